@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(kdar VERSION 0.1.0 LANGUAGES C CXX)
+
+# Bit-comparability with the shaders (DESIGN.md §5): ISO C++, no contraction,
+# no fast-math, no -march=native. GNU mode would default to -ffp-contract=fast.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Release without -DNDEBUG-only surprises: keep -O2 (not -O3) for predictable codegen.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
+# The CLI lands at build/kdar.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+find_package(Threads REQUIRED)          # before glslang (VULKAN-FACTS.md)
+find_package(Vulkan REQUIRED)
+find_package(glslang CONFIG REQUIRED)
+find_package(embree 3 CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(GTest CONFIG REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+include(cmake/EmbedShaders.cmake)
+
+add_subdirectory(shaders)        # kdar_shaders: header-only kernel math + embedded SPIR-V
+add_subdirectory(cpu_reference)  # kdar_cpu_reference: CPU execution of the kernels
+add_subdirectory(host)           # kdar_host library + the kdar CLI
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

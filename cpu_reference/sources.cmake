@@ -1,0 +1,1 @@
+# Fragments per area: target_sources(kdar_cpu_reference PRIVATE ...) lines are added by each kernel.

@@ -1,0 +1,3 @@
+target_sources(kdar PRIVATE
+  cli/main.cpp
+)

@@ -1,0 +1,3 @@
+target_sources(kdar_host PRIVATE
+  scene/derive_space.cpp
+)

@@ -1,0 +1,1 @@
+# vk: target_sources(kdar_host PRIVATE vk/...) — every file named explicitly.

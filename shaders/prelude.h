@@ -1,0 +1,35 @@
+// prelude.h — the few words that differ between GLSL and C++.
+//
+// Every shared header under shaders/ starts with `#include "prelude.h"` and is
+// written in the common subset of GLSL 4.60 and C++20:
+//   * functions are declared `KDAR_FN [PRECISE] type name(...)`;
+//   * reference parameters use INOUT(T) / OUT(T); by-value parameters are plain;
+//   * float literals carry an `f` suffix (C++ would otherwise compute in double);
+//   * no swizzles beyond .x .y .z .w, no GLSL built-ins outside the list that
+//     cpu_reference/glsl_shim.h maps (see there), no transcendental built-ins
+//     (use smath.h), dot/cross/normalize written out in a fixed order.
+// In C++ the headers are included after cpu_reference/glsl_shim.h, inside a
+// namespace or a kernel struct whose members supply the buffers (so the same
+// text reads the same buffers on both sides).
+#ifndef KDAR_PRELUDE_H
+#define KDAR_PRELUDE_H
+
+#ifdef __cplusplus
+#define KDAR_FN inline
+#define INOUT(T) T&
+#define OUT(T) T&
+// C++ is compiled with -ffp-contract=off and no fast-math: every float
+// operation is already evaluated as written, which is what GLSL `precise` asks for.
+#define PRECISE
+#define KDAR_STATIC_ASSERT(cond, msg) static_assert(cond, msg)
+#else
+#define KDAR_FN
+#define INOUT(T) inout T
+#define OUT(T) out T
+// `precise` does not cross function calls on Mesa (VULKAN-FACTS.md): helpers
+// that must not be reassociated are declared `PRECISE type f(...)`.
+#define PRECISE precise
+#define KDAR_STATIC_ASSERT(cond, msg)
+#endif
+
+#endif

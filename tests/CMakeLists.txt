@@ -1,0 +1,21 @@
+# kdar_tests: unit, end-to-end and bad-input tests (GoogleTest).
+# kdar_vulkan_tests: everything that needs a Vulkan device (ctest label "vulkan").
+# Each area adds its files in a fragment; the CLI binary is passed to tests that run it.
+include(GoogleTest)
+add_executable(kdar_tests)
+target_sources(kdar_tests PRIVATE
+  render_space_test.cpp
+  rng_test.cpp
+)
+include(scene_tests.cmake)
+include(tracer_tests.cmake)
+include(film_tests.cmake)
+include(sampler_tests.cmake)
+target_link_libraries(kdar_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main fmt::fmt)
+target_compile_definitions(kdar_tests PRIVATE
+  KDAR_CLI="$<TARGET_FILE:kdar>"
+  KDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(kdar_tests kdar)
+gtest_discover_tests(kdar_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cpu")
+
+include(vulkan_tests.cmake)

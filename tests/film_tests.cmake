@@ -1,0 +1,1 @@
+# film tests: target_sources(kdar_tests PRIVATE ...)

@@ -1,0 +1,1 @@
+# sampler tests: target_sources(kdar_tests PRIVATE ...)

@@ -1,0 +1,1 @@
+# scene tests: target_sources(kdar_tests PRIVATE ...)

@@ -1,0 +1,1 @@
+# tracer tests: target_sources(kdar_tests PRIVATE ...)

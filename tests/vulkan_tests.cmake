@@ -1,0 +1,1 @@
+# vulkan tests: target_sources(kdar_tests PRIVATE ...)
