@@ -6,6 +6,7 @@ add_executable(kdar_tests)
 target_sources(kdar_tests PRIVATE
   render_space_test.cpp
   rng_test.cpp
+  random_sampler_test.cpp
 )
 include(scene_tests.cmake)
 include(tracer_tests.cmake)

@@ -1,1 +1,3 @@
-# sampler: target_sources(kdar_host PRIVATE sampler/...) — every file named explicitly.
+target_sources(kdar_host PRIVATE
+  sampler/random_sampler.cpp
+)

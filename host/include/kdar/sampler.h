@@ -1,0 +1,60 @@
+// sampler.h — the library entry point: sample an integrand over a W × H image.
+//
+// A C++ program can run any sampler on its own Integrand (integrand.h) without a
+// scene file; the CLI wraps scenes into an Integrand and calls the same functions.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "kdar/image.h"
+#include "kdar/integrand.h"
+#include "kdar/stats.h"
+
+namespace kdar {
+
+struct SamplerSettings {
+    int width = 64;
+    int height = 64;
+    int spp = 16;                 // NT = width · height · spp samples in total
+    std::uint32_t seed = 0;
+    int threads = 0;              // CPU workers, 0 = all cores
+
+    // kd-tree sampler (DESIGN.md §3–§4); ignored by the random sampler.
+    double omega = 0.5;           // ω of Eq. 1
+    int u0 = 512;                 // UΩ: max samples per stage-1 leaf
+    int u2 = 8;                   // UΩ₂: max samples per stage-2 leaf
+    int darts = 1;                // K darts per subspace per round
+    std::size_t memBytes = std::size_t(256) << 20;  // --mem: memory budget
+    float rho = 0.6f;             // Poisson radius factor ρ
+    float imageScale = 0.0f;      // s of DESIGN §2; 0 = choose by scene dims
+    int dartTries = 64;           // T: tries before the best candidate is taken
+    int knn = 8;                  // noise removal group size
+    float outlierTau = 8.0f;      // noise removal threshold τ
+    bool borderExtension = true;  // DESIGN §3 stage 2.1
+    bool validate = false;        // run the tree validator between stages
+
+    // Called from worker threads with the fraction done (0..1), monotone per
+    // call site; may be empty. Must be cheap and thread-safe.
+    std::function<void(double)> progress;
+
+    // Scene facts the error metric may use (Eq. 7–8); zero when unknown.
+    float lensRadius = 0.0f;
+    float focalDistance = 0.0f;
+};
+
+struct RenderResult {
+    Image image;   // RGB + AOVs ("spp", "weight", and per sampler: "subspace", "error")
+    RenderStats stats;
+};
+
+// Independent uniform samples, spp per pixel, box filter. The baseline and the
+// reference renderer.
+RenderResult renderRandom(const Integrand& f, const SamplerSettings& settings);
+
+// The kd-tree parallel adaptive sampler of Liu, Wu and Zheng (2012).
+RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings);
+
+}  // namespace kdar
