@@ -1,1 +1,36 @@
-# vulkan tests: target_sources(kdar_tests PRIVATE ...)
+# vulkan tests: a SEPARATE executable, kdar_vulkan_tests (needs a Vulkan
+# device; ctest label "vulkan"), and three ways to run it:
+#   1. every test on its own (gtest_discover_tests);
+#   2. vulkan_sync_validation: the whole binary under VK_LAYER_KHRONOS_validation
+#      with synchronization validation;
+#   3. vulkan_gpu_assisted_validation: a small subset under GPU-assisted
+#      validation (instrumented shaders are slow on lavapipe).
+# The fixture fails a test on any validation message (tests/vulkan_fixture.h).
+# Env names checked against the Debian 12 layer (1.3.239): VK_LAYER_ENABLES in
+# /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json.
+add_executable(kdar_vulkan_tests)
+set(KDAR_VULKAN_TEST_SOURCES
+  vulkan_context_test.cpp
+  vulkan_buffer_test.cpp
+  vulkan_selftest_test.cpp
+  vulkan_timer_test.cpp
+)
+target_sources(kdar_vulkan_tests PRIVATE ${KDAR_VULKAN_TEST_SOURCES})
+set_source_files_properties(${KDAR_VULKAN_TEST_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+target_link_libraries(kdar_vulkan_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main)
+target_include_directories(kdar_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# lavapipe JITs each pipeline at its first dispatch; a build-tree cache keeps
+# the runs fast and independent of the user's ~/.cache.
+set(KDAR_MESA_CACHE "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+gtest_discover_tests(kdar_vulkan_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "vulkan" ENVIRONMENT "${KDAR_MESA_CACHE}")
+
+add_test(NAME vulkan_sync_validation COMMAND kdar_vulkan_tests)
+set_tests_properties(vulkan_sync_validation PROPERTIES LABELS "vulkan" TIMEOUT 600
+  ENVIRONMENT "VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;${KDAR_MESA_CACHE}")
+
+add_test(NAME vulkan_gpu_assisted_validation COMMAND kdar_vulkan_tests
+  "--gtest_filter=*GpuAssisted*:*BufferRoundTripDirect:*RebindingBetweenDispatches*:*ManyDispatches*")
+set_tests_properties(vulkan_gpu_assisted_validation PROPERTIES LABELS "vulkan" TIMEOUT 600
+  ENVIRONMENT "VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_GPU_ASSISTED_EXT;${KDAR_MESA_CACHE}")

@@ -1,1 +1,8 @@
-# film: target_sources(kdar_host PRIVATE film/...) — every file named explicitly.
+# film: image output (EXR, PNG preview), input and comparison — every file named explicitly.
+target_sources(kdar_host PRIVATE
+  film/compare.cpp
+  film/exr_io.cpp
+  film/image_check.cpp
+  film/output_file.cpp
+  film/png_preview.cpp
+)

@@ -1,0 +1,196 @@
+// exr_io.cpp — writeExr / readExr over OpenEXR 3.1. Output goes through an
+// Imf::OStream on the AtomicOutput's descriptor, so that every write error
+// (including those OpenEXR swallows in ~OutputFile) is seen before commit.
+#include "film/exr_io.h"
+
+#include <unistd.h>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfIO.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
+#include <ImfTestFile.h>
+#include <half.h>
+
+#include <cerrno>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <system_error>
+
+#include "film/image_check.h"
+#include "film/output_file.h"
+#include "kdar/error.h"
+
+namespace kdar {
+namespace {
+
+constexpr const char* kRgbNames[3] = {"R", "G", "B"};
+constexpr size_t kMaxPixels = size_t(1) << 28;
+
+// An Imf::OStream that writes with pwrite at a tracked position and remembers
+// any failure, because ~OutputFile writes the offset table and hides errors.
+class FdOStream : public Imf::OStream {
+public:
+    FdOStream(int fd, const std::string& name) : Imf::OStream(name.c_str()), fd_(fd) {}
+    void write(const char c[], int n) override {
+        size_t left = size_t(n);
+        while (left > 0) {
+            ssize_t k = ::pwrite(fd_, c, left, off_t(pos_));
+            if (k < 0 && errno == EINTR) continue;
+            if (k <= 0) {
+                error_ = k < 0 ? std::strerror(errno) : "short write";
+                throw std::runtime_error("write failed: " + error_);
+            }
+            c += k;
+            left -= size_t(k);
+            pos_ += uint64_t(k);
+        }
+    }
+    uint64_t tellp() override { return pos_; }
+    void seekp(uint64_t pos) override { pos_ = pos; }
+    const std::string& error() const { return error_; }
+
+private:
+    int fd_;
+    uint64_t pos_ = 0;
+    std::string error_;
+};
+
+Imf::Header makeHeader(const std::string& path, const Image& img, ExrPixelType type,
+                       const ExrMetadata& metadata) {
+    Imf::Header header(img.width, img.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    const Imf::PixelType rgbType = type == ExrPixelType::Half ? Imf::HALF : Imf::FLOAT;
+    for (const char* c : kRgbNames) header.channels().insert(c, Imf::Channel(rgbType));
+    for (const auto& [name, values] : img.aovs) {
+        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+    }
+    for (const auto& [key, value] : metadata) {
+        if (key.empty()) throw Error("cannot write '" + path + "': empty metadata key");
+        if (header.find(key) != header.end()) {
+            throw Error("cannot write '" + path + "': metadata key '" + key +
+                        "' clashes with a standard EXR header attribute");
+        }
+        header.insert(key, Imf::StringAttribute(value));
+    }
+    return header;
+}
+
+// OutputFile does not convert FLOAT slices to HALF channels: for Half the
+// caller passes `halves`, the RGB rounded to nearest half.
+Imf::FrameBuffer makeFrameBuffer(const Image& img, const std::vector<Imath::half>& halves) {
+    Imf::FrameBuffer fb;
+    const size_t w = size_t(img.width);
+    const bool half = !halves.empty();
+    const size_t size = half ? sizeof(Imath::half) : sizeof(float);
+    char* rgb = half ? reinterpret_cast<char*>(const_cast<Imath::half*>(halves.data()))
+                     : reinterpret_cast<char*>(const_cast<float*>(img.rgb.data()));
+    for (int c = 0; c < 3; ++c) {
+        fb.insert(kRgbNames[c], Imf::Slice(half ? Imf::HALF : Imf::FLOAT, rgb + c * size,
+                                           3 * size, 3 * size * w));
+    }
+    for (const auto& [name, values] : img.aovs) {
+        char* base = reinterpret_cast<char*>(const_cast<float*>(values.data()));
+        fb.insert(name, Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
+    }
+    return fb;
+}
+
+[[noreturn]] void cannotRead(const std::string& path, const std::string& what) {
+    throw Error("cannot read '" + path + "': " + what);
+}
+
+}  // namespace
+
+void writeExr(const std::string& path, const Image& img, ExrPixelType type,
+              const ExrMetadata& metadata) {
+    checkImageConsistent(img, "cannot write '" + path + "'");
+    Imf::Header header = makeHeader(path, img, type, metadata);
+    std::vector<Imath::half> halves;
+    if (type == ExrPixelType::Half) halves.assign(img.rgb.begin(), img.rgb.end());
+    Imf::FrameBuffer fb = makeFrameBuffer(img, halves);
+
+    AtomicOutput out(path);
+    FdOStream os(out.fd(), out.tempPath());
+    try {
+        Imf::OutputFile file(os, header);
+        file.setFrameBuffer(fb);
+        file.writePixels(img.height);
+    } catch (const std::exception& e) {
+        out.fail(std::string("OpenEXR: ") + e.what());
+    }
+    if (!os.error().empty()) out.fail("write failed: " + os.error());
+    out.commit();
+}
+
+Image readExr(const std::string& path, ExrMetadata* metadata) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::file_status st = fs::status(path, ec);
+    if (!fs::exists(st)) cannotRead(path, "no such file");
+    if (fs::is_directory(st)) cannotRead(path, "it is a directory");
+    if (::access(path.c_str(), R_OK) != 0) cannotRead(path, std::strerror(errno));
+    if (!Imf::isOpenExrFile(path.c_str())) cannotRead(path, "not an OpenEXR file");
+
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imf::Header& header = file.header();
+        const Imath::Box2i dw = header.dataWindow();
+        const int64_t w = int64_t(dw.max.x) - dw.min.x + 1;
+        const int64_t h = int64_t(dw.max.y) - dw.min.y + 1;
+        if (w <= 0 || h <= 0 || size_t(w) * size_t(h) > kMaxPixels) {
+            cannotRead(path, "unsupported data window " + std::to_string(w) + "x" +
+                                 std::to_string(h));
+        }
+        Image img(static_cast<int>(w), static_cast<int>(h));
+        const size_t rowRgb = 3 * sizeof(float) * size_t(w);
+        Imf::FrameBuffer fb;
+        bool found[3] = {false, false, false};
+        for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
+            const std::string name = it.name();
+            if (it.channel().xSampling != 1 || it.channel().ySampling != 1) {
+                cannotRead(path, "channel '" + name + "' is subsampled (unsupported)");
+            }
+            int rgbIndex = -1;
+            for (int c = 0; c < 3; ++c) {
+                if (name == kRgbNames[c]) rgbIndex = c;
+            }
+            if (rgbIndex >= 0) {
+                found[rgbIndex] = true;
+                fb.insert(name, Imf::Slice::Make(Imf::FLOAT, img.rgb.data() + rgbIndex, dw,
+                                                 3 * sizeof(float), rowRgb));
+            } else {
+                std::vector<float>& v = img.aov(name);
+                fb.insert(name, Imf::Slice::Make(Imf::FLOAT, v.data(), dw, sizeof(float),
+                                                 sizeof(float) * size_t(w)));
+            }
+        }
+        for (int c = 0; c < 3; ++c) {
+            if (!found[c]) {
+                cannotRead(path, std::string("no '") + kRgbNames[c] +
+                                     "' channel (kdar needs R, G and B)");
+            }
+        }
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+        if (metadata) {
+            metadata->clear();
+            for (auto it = header.begin(); it != header.end(); ++it) {
+                if (auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) {
+                    (*metadata)[it.name()] = s->value();
+                }
+            }
+        }
+        return img;
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {
+        cannotRead(path, std::string("OpenEXR: ") + e.what());
+    }
+}
+
+}  // namespace kdar
