@@ -8,3 +8,4 @@ target_sources(kdar_cpu_reference PRIVATE
 include(sources.cmake)
 target_include_directories(kdar_cpu_reference PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kdar_cpu_reference PUBLIC kdar_shaders TBB::tbb)
+include(kdtree/sources.cmake)

@@ -4,6 +4,7 @@
 add_library(kdar_host STATIC)
 target_sources(kdar_host PRIVATE
   render_space.cpp
+  render_job.cpp
 )
 include(scene/sources.cmake)
 include(tracer/sources.cmake)

@@ -9,6 +9,7 @@ target_link_libraries(kdar_shaders INTERFACE glm::glm)
 # shared headers are valid GLSL.
 set(KDAR_KERNELS
   selftest.comp
+  trace_check.comp
 )
 add_library(kdar_spirv STATIC)
 kdar_embed_shaders(TARGET kdar_spirv SOURCES ${KDAR_KERNELS})

@@ -7,6 +7,7 @@ target_sources(kdar_tests PRIVATE
   render_space_test.cpp
   rng_test.cpp
   random_sampler_test.cpp
+  cli_test.cpp
 )
 include(scene_tests.cmake)
 include(tracer_tests.cmake)

@@ -1,1 +1,7 @@
-# sampler tests: target_sources(kdar_tests PRIVATE ...)
+# sampler tests: kd-tree math, budgets, trees, and the samplers end to end.
+target_sources(kdar_tests PRIVATE
+  kdtree_math_test.cpp
+  kdtree_budget_test.cpp
+  kdtree_tree_test.cpp
+  sampler_kdtree_test.cpp
+)

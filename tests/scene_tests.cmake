@@ -1,1 +1,9 @@
-# scene tests: target_sources(kdar_tests PRIVATE ...)
+# scene tests: the pbrt-v4 subset parser, the PLY reader and the bundled scenes.
+target_sources(kdar_tests PRIVATE
+  pbrt_parser_test.cpp
+  pbrt_motion_test.cpp
+  pbrt_materials_test.cpp
+  pbrt_errors_test.cpp
+  pbrt_scenes_test.cpp
+  ply_reader_test.cpp
+)

@@ -1,1 +1,6 @@
 # tracer tests: target_sources(kdar_tests PRIVATE ...)
+target_sources(kdar_tests PRIVATE
+  tracer_closed_form_test.cpp
+  tracer_compare_test.cpp
+  tracer_shading_test.cpp
+)

@@ -1,3 +1,10 @@
 target_sources(kdar PRIVATE
   cli/main.cpp
+  cli/cmd_render.cpp
+  cli/cmd_info.cpp
+  cli/cmd_compare.cpp
+  cli/default_scene.cpp
+  cli/progress.cpp
+  cli/report.cpp
 )
+target_compile_definitions(kdar PRIVATE KDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

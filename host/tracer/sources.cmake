@@ -1,1 +1,9 @@
 # tracer: target_sources(kdar_host PRIVATE tracer/...) — every file named explicitly.
+target_sources(kdar_host PRIVATE
+  tracer/bvh_build.cpp
+  tracer/embree_device.cpp
+  tracer/embree_tracer.cpp
+  tracer/gpu_scene.cpp
+  tracer/scene_integrand.cpp
+  tracer/synthetic_scene.cpp
+)

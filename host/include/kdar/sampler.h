@@ -35,6 +35,7 @@ struct SamplerSettings {
     float outlierTau = 8.0f;      // noise removal threshold τ
     bool borderExtension = true;  // DESIGN §3 stage 2.1
     bool validate = false;        // run the tree validator between stages
+    int waveSubspaces = 0;        // most subspaces per stage-2 wave, 0 = from memBytes only
 
     // Called from worker threads with the fraction done (0..1), monotone per
     // call site; may be empty. Must be cheap and thread-safe.

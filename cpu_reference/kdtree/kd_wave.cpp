@@ -1,0 +1,120 @@
+// kd_wave.cpp — buffer allocation for a wave of kd-trees (count → prefix sum →
+// scatter) and the byte accounting the memory control uses (DESIGN.md §3 stage 2.4).
+#include "cpu_reference/kdtree/kd_wave.h"
+
+namespace kdar::kd {
+
+uint32_t nodeCapacity(uint32_t samples, uint32_t split) {
+    uint32_t half = (split + 1u) / 2u;
+    if (half < 1u) half = 1u;
+    return 2u * ((samples + half - 1u) / half) + 3u;
+}
+
+std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::size_t pixels) {
+    const std::size_t perSample = (8 + 4 + 4) * sizeof(float) + 3 * sizeof(uint32_t);
+    const std::size_t perNode = (8 + 8 + 8 + 4 + 1) * sizeof(float) + (4 + 1) * sizeof(uint32_t);
+    const std::size_t perDart = (8 + 4 + 4) * sizeof(float) + 4 * sizeof(uint32_t) + 8 * sizeof(float);
+    const std::size_t perPixel = 5 * sizeof(int64_t) + sizeof(uint32_t);
+    const std::size_t perTree = KD_TREE_U * sizeof(uint32_t) + KD_TREE_F * sizeof(float);
+    return perSample * sampleCap + perNode * nodeCap + perDart * K + perPixel * pixels + perTree;
+}
+
+void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
+    params = p;
+    specs = trees;
+    const uint32_t T = uint32_t(trees.size()), K = p.ip.w;
+    std::vector<uint32_t> sBase(T + 1, 0), nBase(T + 1, 0), iBase(T + 1, 0);
+    for (uint32_t t = 0; t < T; ++t) {  // prefix sums of the counts
+        sBase[t + 1] = sBase[t] + trees[t].sampleCap;
+        nBase[t + 1] = nBase[t] + trees[t].nodeCap;
+        iBase[t + 1] = iBase[t] + trees[t].pw * trees[t].ph;
+    }
+    const size_t S = sBase[T], N = nBase[T], I = iBase[T];
+    spos.assign(S * KD_MAXD, 0.0f);
+    sval.assign(S * 4, 0.0f);
+    saux.assign(S * 4, 0.0f);
+    sflag.assign(S, 0u);
+    snext.assign(S, KD_NONE);
+    sout.assign(S, 0u);
+    nlo.assign(N * KD_MAXD, 0.0f);
+    nhi.assign(N * KD_MAXD, 0.0f);
+    naniso.assign(N * KD_MAXD, 0.0f);
+    nstat.assign(N * 4, 0.0f);
+    nlink.assign(N * 4, KD_NONE);
+    heapNode.assign(N, 0u);
+    heapKey.assign(N, 0.0f);
+    tree.assign(size_t(T) * KD_TREE_U, 0u);
+    treeF.assign(size_t(T) * KD_TREE_F, 0.0f);
+    dpos.assign(size_t(T) * K * KD_MAXD, 0.0f);
+    ddat.assign(size_t(T) * K * 4, 0u);
+    dval.assign(size_t(T) * K * 4, 0.0f);
+    daux.assign(size_t(T) * K * 4, 0.0f);
+    simg.assign(I * 5, 0);
+    sspp.assign(I, 0u);
+    for (uint32_t t = 0; t < T; ++t) {  // scatter the descriptors
+        const TreeSpec& sp = trees[t];
+        uint32_t* d = &tree[size_t(t) * KD_TREE_U];
+        d[KT_NODE_BASE] = nBase[t];
+        d[KT_SAMPLE_BASE] = sBase[t];
+        d[KT_NODE_CAP] = sp.nodeCap;
+        d[KT_SAMPLE_CAP] = sp.sampleCap;
+        d[KT_NODE_COUNT] = 1;
+        d[KT_BUDGET] = sp.budget;
+        d[KT_FAKE_CAP] = sp.fakeCap;
+        d[KT_SUBSPACE] = sp.subspace;
+        d[KT_IMG_BASE] = iBase[t];
+        d[KT_PX0] = sp.px0;
+        d[KT_PY0] = sp.py0;
+        d[KT_PW] = sp.pw;
+        d[KT_PH] = sp.ph;
+        for (int k = 0; k < 8; ++k) {
+            treeF[size_t(t) * KD_TREE_F + k] = sp.coreLo[k];
+            treeF[size_t(t) * KD_TREE_F + 8 + k] = sp.coreHi[k];
+            nlo[size_t(nBase[t]) * KD_MAXD + k] = sp.rootLo[k];
+            nhi[size_t(nBase[t]) * KD_MAXD + k] = sp.rootHi[k];
+        }
+    }
+}
+
+uint32_t Wave::addSample(uint32_t t, const float* pos, uint32_t flags) {
+    uint32_t* d = &tree[size_t(t) * KD_TREE_U];
+    uint32_t s = d[KT_SAMPLE_BASE] + d[KT_SAMPLE_COUNT]++;
+    for (uint32_t k = 0; k < params.ip.x; ++k) spos[size_t(s) * KD_MAXD + k] = pos[k];
+    sflag[s] = flags;
+    return s;
+}
+
+Kernels Wave::kernels() {
+    Kernels k{};
+    k.P = params;
+    k.spos = spos.data();
+    k.sval = sval.data();
+    k.saux = saux.data();
+    k.sflag = sflag.data();
+    k.snext = snext.data();
+    k.sout = sout.data();
+    k.nlo = nlo.data();
+    k.nhi = nhi.data();
+    k.naniso = naniso.data();
+    k.nstat = nstat.data();
+    k.nlink = nlink.data();
+    k.heapNode = heapNode.data();
+    k.heapKey = heapKey.data();
+    k.tree = tree.data();
+    k.treeF = treeF.data();
+    k.dpos = dpos.data();
+    k.ddat = ddat.data();
+    k.dval = dval.data();
+    k.daux = daux.data();
+    k.simg = simg.data();
+    k.sspp = sspp.data();
+    return k;
+}
+
+std::size_t Wave::bytes() const {
+    std::size_t b = 0;
+    for (const TreeSpec& s : specs) b += treeBytes(s.sampleCap, s.nodeCap, params.ip.w, size_t(s.pw) * s.ph);
+    return b;
+}
+
+}  // namespace kdar::kd

@@ -1,0 +1,58 @@
+// cmd_info.cpp — `kdar info [SCENE]`: the scene's render space (each dimension
+// with the reason it is present), resolution, spp, triangle and light counts,
+// and the Vulkan devices kdar can see with the features it uses.
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "scene/derive_space.h"
+#include "scene/pbrt_parser.h"
+#include "vk/device_info.h"
+
+namespace kdar::cli {
+
+namespace {
+
+struct InfoOptions {
+    std::string scene;
+    bool strict = false;
+    bool noDevices = false;
+};
+
+void printScene(const InfoOptions& o) {
+    std::string path = o.scene.empty() ? defaultScenePath() : o.scene;
+    Scene scene = loadScene(path, LoadOptions{o.strict});
+    RenderSpace space = deriveRenderSpace(scene);
+    int point = 0, distant = 0, infinite = 0;
+    for (const Light& l : scene.lights) {
+        point += l.kind == LightKind::Point;
+        distant += l.kind == LightKind::Distant;
+        infinite += l.kind == LightKind::Infinite;
+    }
+    fmt::print("scene: {}\n", path);
+    fmt::print("resolution: {}x{}\n", scene.film.width, scene.film.height);
+    fmt::print("spp: {}\n", scene.samplesPerPixel);
+    fmt::print("D: {}\n", space.D());
+    for (int i = 0; i < space.D(); ++i) fmt::print("  {:<3} {}\n", dimName(space.dims[i]), space.reasons[i]);
+    fmt::print("shapes: {}\n", scene.shapes.size());
+    fmt::print("triangles: {}\n", scene.triangleCount());
+    fmt::print("lights: {} area, {} point, {} distant, {} infinite\n", scene.areaLightCount(), point,
+               distant, infinite);
+    for (const std::string& a : scene.approximations) fmt::print("approximated: {}\n", a);
+}
+
+}  // namespace
+
+Runner addInfoCommand(CLI::App& app) {
+    auto o = std::make_shared<InfoOptions>();
+    CLI::App* cmd = app.add_subcommand("info", "Print a scene's render space and the Vulkan devices");
+    cmd->add_option("scene", o->scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
+    cmd->add_flag("--strict", o->strict, "approximated scene features are errors");
+    cmd->add_flag("--no-devices", o->noDevices, "do not list Vulkan devices");
+    return [o] {
+        printScene(*o);
+        if (!o->noDevices) fmt::print("{}", vk::formatDeviceList(vk::listVulkanDevices()));
+        return 0;
+    };
+}
+
+}  // namespace kdar::cli

@@ -1,0 +1,103 @@
+// report.cpp — see report.h.
+#include "cli/report.h"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "kdar/error.h"
+
+namespace kdar::cli {
+
+std::size_t peakResidentBytes() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return std::size_t(usage.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
+std::string formatBytes(double bytes) {
+    if (bytes >= 1024.0 * 1024.0 * 1024.0) return fmt::format("{:.2f} GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+    if (bytes >= 1024.0 * 1024.0) return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0));
+    if (bytes >= 1024.0) return fmt::format("{:.1f} KiB", bytes / 1024.0);
+    return fmt::format("{:.0f} B", bytes);
+}
+
+namespace {
+
+std::string dimList(const RenderSpace& space) {
+    std::string s;
+    for (Dim d : space.dims) s += (s.empty() ? "" : " ") + std::string(dimName(d));
+    return s;
+}
+
+}  // namespace
+
+std::string summaryLine(const RenderJob& job, const RenderOutcome& o, double totalSeconds) {
+    const SamplerSettings& s = job.settings;
+    (void)s;
+    const Image& img = o.result.image;
+    std::string stages;
+    for (const auto& [name, sec] : o.result.stats.stageSeconds)
+        stages += fmt::format("{}{} {:.3f}", stages.empty() ? "" : ", ", name, sec);
+    double nt = o.result.stats.get("NT");
+    return fmt::format("kdar: {}x{} {} spp, D={} ({}), {} on {}: {:.3f} s [{}], {:.2f} Msamples/s, peak {}",
+                       img.width, img.height, img.pixelCount() ? nt / double(img.pixelCount()) : 0.0,
+                       o.space.D(), dimList(o.space), samplerName(job.sampler), o.deviceUsed,
+                       totalSeconds, stages, totalSeconds > 0 ? nt / totalSeconds * 1e-6 : 0.0,
+                       formatBytes(double(peakResidentBytes())));
+}
+
+nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& o, double totalSeconds,
+                         const std::string& outputPath) {
+    nlohmann::json j;
+    j["scene"] = job.scenePath;
+    j["output"] = outputPath;
+    j["sampler"] = samplerName(job.sampler);
+    j["device"] = o.deviceUsed;
+    j["width"] = o.result.image.width;
+    j["height"] = o.result.image.height;
+    j["D"] = o.space.D();
+    std::vector<std::string> dims;
+    for (Dim d : o.space.dims) dims.push_back(dimName(d));
+    j["dims"] = dims;
+    j["seed"] = job.settings.seed;
+    j["seconds_total"] = totalSeconds;
+    nlohmann::json stages = nlohmann::json::object();
+    for (const auto& [name, sec] : o.result.stats.stageSeconds) stages[name] = sec;
+    j["seconds"] = stages;
+    nlohmann::json figures = nlohmann::json::object();
+    for (const auto& [name, value] : o.result.stats.figures) figures[name] = value;
+    j["figures"] = figures;
+    j["sampler_peak_bytes"] = o.result.stats.peakBytes;
+    j["peak_rss_bytes"] = peakResidentBytes();
+    j["approximations"] = o.approximations;
+    return j;
+}
+
+void writeTextFileAtomically(const std::string& path, const std::string& text) {
+    namespace fs = std::filesystem;
+    std::string tmp = fmt::format("{}.tmp-{}", path, getpid());
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw Error(fmt::format("cannot write {}: cannot create a file in its directory", path));
+        out << text;
+        out.close();
+        if (!out) {
+            std::remove(tmp.c_str());
+            throw Error(fmt::format("cannot write {}: write failed", path));
+        }
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        std::remove(tmp.c_str());
+        throw Error(fmt::format("cannot write {}: {}", path, ec.message()));
+    }
+}
+
+}  // namespace kdar::cli

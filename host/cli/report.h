@@ -1,0 +1,24 @@
+// report.h — what a finished command tells the user: the one-line summary of
+// time per stage and peak memory, and the same figures as JSON (--stats).
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "kdar/render_job.h"
+
+namespace kdar::cli {
+
+std::size_t peakResidentBytes();  // the process's peak RSS (getrusage)
+std::string formatBytes(double bytes);
+
+std::string summaryLine(const RenderJob& job, const RenderOutcome& outcome, double totalSeconds);
+nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& outcome, double totalSeconds,
+                         const std::string& outputPath);
+
+// Writes text to path atomically (temp file + rename); throws kdar::Error.
+void writeTextFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace kdar::cli

@@ -1,0 +1,51 @@
+// render_job.h — render a scene file end to end: load, choose the render
+// space, build the tracer, run a sampler, and report per-stage times. The CLI,
+// the benchmark and the tests all render through this one function.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "kdar/render_space.h"
+#include "kdar/sampler.h"
+
+namespace kdar {
+
+enum class SamplerKind { KdTree, Random };
+enum class TracerChoice { Shared, Embree };
+enum class DeviceChoice { Auto, Gpu, Lavapipe, Cpu };
+
+struct RenderJob {
+    std::string scenePath;
+    bool strict = false;                 // approximated scene features become errors
+    SamplerKind sampler = SamplerKind::KdTree;
+    TracerChoice tracer = TracerChoice::Embree;
+    DeviceChoice device = DeviceChoice::Auto;
+    // Overrides of the scene file; unset = the scene's value.
+    std::optional<int> width, height, spp;
+    SamplerSettings settings;            // width/height/spp are filled from scene + overrides
+    // Called after the scene is parsed, before any sampling, with the scene's
+    // Film "filename": the CLI checks the output path here so that a bad path
+    // fails before minutes of rendering.
+    std::function<void(const std::string& filmFilename)> onSceneLoaded;
+};
+
+struct RenderOutcome {
+    RenderResult result;
+    RenderSpace space;
+    std::string deviceUsed;              // "cpu", or the Vulkan device's name
+    std::string notice;                  // e.g. why auto fell back to the CPU
+    std::vector<std::string> approximations;  // from the scene parser
+    size_t triangles = 0;
+    std::string outputHint;              // the scene's Film "filename"
+};
+
+// Throws kdar::Error for bad input; nothing is written to disk here.
+RenderOutcome renderScene(const RenderJob& job);
+
+const char* samplerName(SamplerKind k);
+const char* deviceName(DeviceChoice d);
+
+}  // namespace kdar

@@ -1,0 +1,77 @@
+// budget.cpp — see budget.h.
+#include "sampler/budget.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace kdar::sampler {
+
+InitialSizing initialSizing(uint64_t NT, int D, double omega, std::size_t memBytes, int u0,
+                            std::size_t bytesPerSample) {
+    InitialSizing s;
+    s.NT = NT;
+    s.Mc = std::max(1.0, double(memBytes) / double(std::max<std::size_t>(bytesPerSample, 1)));
+    s.NDelta = uint64_t(std::floor(omega * double(NT) * D / s.Mc + 1.0));
+    double ni = double(s.NDelta) * u0;
+    double lo = std::ceil(0.01 * double(NT)), hi = std::floor(0.05 * double(NT));
+    ni = std::min(std::max(ni, lo), std::max(hi, lo));
+    s.NI = std::min<uint64_t>(NT, std::max<uint64_t>(1, uint64_t(ni)));
+    return s;
+}
+
+std::vector<uint64_t> computeBudgets(const std::vector<double>& err, const std::vector<double>& vol,
+                                     const std::vector<uint64_t>& n, uint64_t NT) {
+    const size_t m = err.size();
+    std::vector<uint64_t> B(m, 0);
+    if (m == 0) return B;
+    uint64_t have = std::accumulate(n.begin(), n.end(), uint64_t(0));
+    if (have >= NT) return B;
+    const uint64_t target = NT - have;
+    double se = 0.0, sv = 0.0;
+    for (size_t i = 0; i < m; ++i) {
+        if (std::isfinite(err[i]) && err[i] > 0.0) se += err[i];
+        sv += vol[i];
+    }
+    const bool byVolume = !(se > 0.0) || !std::isfinite(se);
+    std::vector<double> raw(m, 0.0);
+    double sr = 0.0;
+    for (size_t i = 0; i < m; ++i) {
+        double w = byVolume ? (sv > 0.0 ? vol[i] / sv : 1.0 / double(m))
+                            : ((std::isfinite(err[i]) && err[i] > 0.0) ? err[i] / se : 0.0);
+        raw[i] = std::max(0.0, w * double(NT) - double(n[i]));
+        sr += raw[i];
+    }
+    if (!(sr > 0.0)) {  // every subspace already holds its share: spread evenly
+        for (size_t i = 0; i < m; ++i) raw[i] = 1.0;
+        sr = double(m);
+    }
+    std::vector<double> frac(m);
+    uint64_t given = 0;
+    for (size_t i = 0; i < m; ++i) {
+        double q = raw[i] / sr * double(target);
+        double f = std::floor(q);
+        B[i] = uint64_t(f);
+        frac[i] = q - f;
+        given += B[i];
+    }
+    // Floors can overshoot only by rounding of q; take back from the smallest remainders.
+    std::vector<size_t> order(m);
+    std::iota(order.begin(), order.end(), size_t(0));
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return frac[a] > frac[b] || (frac[a] == frac[b] && a < b);
+    });
+    size_t k = 0;
+    while (given < target) {
+        B[order[k % m]]++;
+        given++;
+        k++;
+    }
+    for (size_t r = m; given > target && r > 0; --r) {
+        size_t i = order[(r - 1) % m];
+        if (B[i] > 0) { B[i]--; given--; if (r == 1 && given > target) r = m + 1; }
+    }
+    return B;
+}
+
+}  // namespace kdar::sampler

@@ -1,0 +1,26 @@
+// budget.h — stage-1 sizing (Eq. 1) and the per-subspace budgets (Eq. 9 as
+// generalised by DESIGN.md §3 stage 1.1 and 1.3). Host C++, deterministic.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace kdar::sampler {
+
+struct InitialSizing {
+    uint64_t NT = 0;      // W·H·spp
+    double Mc = 0;        // samples that fit the memory budget
+    uint64_t NDelta = 0;  // ω·NT·D/Mc + 1 (Eq. 1), floored
+    uint64_t NI = 0;      // NDelta·UΩ clamped to [1 %, 5 %] of NT, >= 1, <= NT
+};
+InitialSizing initialSizing(uint64_t NT, int D, double omega, std::size_t memBytes, int u0,
+                            std::size_t bytesPerSample);
+
+// Bi = max(0, εi/Σε · NT − ni), scaled to sum to NT − Σni and rounded by largest
+// remainder (ties: lower index), so ΣBi = NT − Σni exactly and Bi >= 0.
+// Σε = 0 (or non-finite errors) spreads NT by volume instead. err, vol >= 0.
+std::vector<uint64_t> computeBudgets(const std::vector<double>& err, const std::vector<double>& vol,
+                                     const std::vector<uint64_t>& n, uint64_t NT);
+
+}  // namespace kdar::sampler

@@ -1,0 +1,56 @@
+// kd_config.cpp — see kd_config.h.
+#include "sampler/kd_config.h"
+
+#include <cmath>
+#include <string>
+
+#include "kdar/error.h"
+
+namespace kdar::sampler {
+
+float defaultImageScale(const RenderSpace& space) {
+    return space.has(Dim::Time) ? 1.0f / 16.0f : 1.0f;
+}
+
+KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
+    auto bad = [](const std::string& m) { throw Error("kd-tree sampler: " + m); };
+    if (s.width <= 0 || s.height <= 0) bad("resolution must be positive");
+    if (s.spp <= 0) bad("spp must be at least 1");
+    if (!(s.omega >= 0.0 && s.omega <= 1.0)) bad("omega must be in [0, 1]");
+    if (s.u0 < 2) bad("u0 must be at least 2");
+    if (s.u2 < 1 || s.u2 > 16) bad("u2 must be in 1..16");
+    if (s.darts < 1 || s.darts > 1024) bad("darts must be in 1..1024");
+    if (!(s.rho > 0.0f && s.rho <= 1.0f)) bad("rho must be in (0, 1]");
+    if (s.dartTries < 1 || s.dartTries > 4096) bad("dartTries must be in 1..4096");
+    if (s.knn < 0 || s.knn > 16) bad("knn must be in 0..16");
+    if (!(s.outlierTau > 0.0f)) bad("outlierTau must be positive");
+    if (!(s.imageScale >= 0.0f)) bad("imageScale must be >= 0");
+    const int D = space.D();
+    if (D < 2 || D > 7 || space.indexOf(Dim::X) != 0 || space.indexOf(Dim::Y) != 1)
+        bad("render space must be x, y first and 2..7 dimensions");
+    KdConfig c;
+    c.D = D;
+    c.imageScale = s.imageScale > 0.0f ? s.imageScale : defaultImageScale(space);
+    for (int d = 0; d < 8; ++d) c.scale[d] = 1.0f;
+    c.scale[0] = c.imageScale * float(s.width);
+    c.scale[1] = c.imageScale * float(s.height);
+    kd::KdParams& p = c.params;
+    p.ip = kd::uvec4(uint32_t(D), s.seed, uint32_t(s.u2), uint32_t(s.darts));
+    uint32_t flags = 0;
+    const int td = space.indexOf(Dim::Time);
+    if (space.has(Dim::LensU) && s.lensRadius > 0.0f && s.focalDistance > 0.0f) flags |= KD_FLAG_FDEP;
+    if (td >= 0) flags |= KD_FLAG_FMOT;
+    p.iq = kd::uvec4(uint32_t(s.dartTries), uint32_t(s.knn), td >= 0 ? uint32_t(td) : KD_NONE, flags);
+    p.ir = kd::uvec4(uint32_t(s.width), uint32_t(s.height), 0u, 0u);
+    const float log2Phi = 4.0f + 2.0f * std::log2(c.imageScale);  // 16 pixels of s² each
+    p.fp = kd::vec4(s.rho, 3.0f, log2Phi, 1.0e-3f);
+    p.fq = kd::vec4(s.lensRadius, s.focalDistance > 0.0f ? s.focalDistance : 1.0f, s.outlierTau,
+                    9.5367431640625e-07f);  // 2^-20
+    for (int d = 0; d < 8; ++d) p.scale[d] = c.scale[d];
+    c.stage1 = p;
+    c.stage1.ip.z = uint32_t(s.u0);
+    c.stage1.ip.w = 1u;
+    return c;
+}
+
+}  // namespace kdar::sampler

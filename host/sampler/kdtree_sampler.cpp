@@ -1,0 +1,258 @@
+// kdtree_sampler.cpp — renderKdTree: the kd-tree parallel adaptive sampler of
+// Liu, Wu & Zheng 2012 on the CPU reference path (paper §4–§6; DESIGN.md §3).
+//
+// Stage 1 (stage1.cpp) → subspaces and budgets; stage 2 in waves sized from
+// memBytes (each wave: gather stage-1 samples of the extended boxes, build,
+// rounds of K darts per subspace with one evaluation batch per round); then per
+// wave: noise removal, final split + splat into int64 sub-images, and a gather
+// of the sub-images into double accumulators in subspace order. Every subspace's
+// work depends only on its own inputs and the gather order is the subspace
+// order, so the image is bitwise the same for any thread count and wave size.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "cpu_reference/kdtree/kd_wave.h"
+#include "cpu_reference/parallel.h"
+#include "kdar/error.h"
+#include "kdar/sampler.h"
+#include "sampler/kd_config.h"
+#include "sampler/stage1.h"
+#include "sampler/validate_tree.h"
+
+namespace kdar {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Planned {
+    kd::TreeSpec spec;
+    std::vector<uint32_t> initial;  // stage-1 sample indices in the extended box
+    std::size_t bytes = 0;
+};
+
+uint64_t fnv(uint64_t h, uint32_t v) {
+    for (int i = 0; i < 4; ++i) h = (h ^ ((v >> (8 * i)) & 0xFFu)) * 1099511628211ull;
+    return h;
+}
+uint32_t bitsOf(float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, 4);
+    return u;
+}
+
+}  // namespace
+
+RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s) {
+    const RenderSpace& space = f.space();
+    const sampler::KdConfig cfg = sampler::makeConfig(space, s);
+    if (s.waveSubspaces < 0) throw Error("kd-tree sampler: waveSubspaces must be >= 0");
+    WorkerLimit limit(s.threads);
+    const int D = cfg.D, W = s.width, H = s.height;
+    const uint32_t K = uint32_t(s.darts);
+    RenderResult result;
+    RenderStats& st = result.stats;
+
+    // ---- stage 1
+    auto t0 = Clock::now();
+    sampler::Stage1 s1 = sampler::runStage1(f, s, cfg);
+    if (s.validate) sampler::validateWave(s1.wave, "stage 1", true);
+    st.addStage("stage1", since(t0));
+    const uint64_t NT = s1.sizing.NT;
+    const size_t nsub = s1.subspaces.size();
+
+    // ---- plan: extended boxes, initial samples, capacities, waves
+    auto t1 = Clock::now();
+    std::vector<Planned> plan(nsub);
+    for (size_t i = 0; i < nsub; ++i) {
+        const sampler::Subspace& sub = s1.subspaces[i];
+        kd::TreeSpec& sp = plan[i].spec;
+        sp.subspace = uint32_t(i);
+        sp.budget = uint32_t(sub.budget);
+        float ext = 0.0f;
+        if (s.borderExtension)
+            ext = kd::kdExp2(kd::kdLog2Radius(sub.log2vol, float(std::max<uint64_t>(sub.budget, 1)),
+                                              uint32_t(D), s.rho));
+        for (int d = 0; d < 8; ++d) {
+            sp.coreLo[d] = sp.rootLo[d] = sub.lo[d];
+            sp.coreHi[d] = sp.rootHi[d] = sub.hi[d];
+            if (d < D && ext > 0.0f) {
+                float e = ext / cfg.scale[d];
+                if (sub.lo[d] > 0.0f) sp.rootLo[d] = std::max(0.0f, sub.lo[d] - e);
+                if (sub.hi[d] < 1.0f) sp.rootHi[d] = std::min(1.0f, sub.hi[d] + e);
+            }
+        }
+        sp.fakeCap = s.borderExtension ? std::max<uint32_t>(8, sp.budget) : 0;
+        plan[i].initial = sampler::samplesInBox(s1.wave, sp.rootLo, sp.rootHi);
+        sp.sampleCap = uint32_t(plan[i].initial.size()) + sp.budget + sp.fakeCap + K;
+        sp.nodeCap = kd::nodeCapacity(sp.sampleCap, uint32_t(s.u2));
+        int px0 = std::clamp(int(std::floor(sub.lo[0] * float(W))), 0, W - 1);
+        int px1 = std::clamp(int(std::ceil(sub.hi[0] * float(W))), px0 + 1, W);
+        int py0 = std::clamp(int(std::floor(sub.lo[1] * float(H))), 0, H - 1);
+        int py1 = std::clamp(int(std::ceil(sub.hi[1] * float(H))), py0 + 1, H);
+        sp.px0 = uint32_t(px0);
+        sp.py0 = uint32_t(py0);
+        sp.pw = uint32_t(px1 - px0);
+        sp.ph = uint32_t(py1 - py0);
+        plan[i].bytes = kd::treeBytes(sp.sampleCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph);
+    }
+    const size_t pixels = size_t(W) * H;
+    const size_t accBytes = pixels * (5 * sizeof(double) + sizeof(uint32_t));
+    const size_t fixedBytes = s1.wave.bytes() + accBytes;
+    const size_t avail = s.memBytes > fixedBytes ? s.memBytes - fixedBytes : 0;
+    std::vector<std::pair<size_t, size_t>> waves;  // [begin, end) of subspace ids
+    {
+        size_t b = 0, bytes = 0;
+        for (size_t i = 0; i < nsub; ++i) {
+            bool full = (i > b) && (bytes + plan[i].bytes > avail ||
+                                    (s.waveSubspaces > 0 && i - b >= size_t(s.waveSubspaces)));
+            if (full) {
+                waves.emplace_back(b, i);
+                b = i;
+                bytes = 0;
+            }
+            bytes += plan[i].bytes;
+        }
+        if (nsub > b) waves.emplace_back(b, nsub);
+    }
+    st.addStage("stage2", since(t1));
+
+    // ---- waves
+    std::vector<double> acc(pixels * 5, 0.0);
+    std::vector<uint32_t> sppAcc(pixels, 0);
+    std::size_t peak = fixedBytes;
+    uint64_t darts = 0, rounds = 0, stalled = 0, rejected = 0, fakes = 0, outliers = 0, nonfinite = 0,
+             dropped = 0, own = 0;
+    uint64_t hash = 1469598103934665603ull;
+    const kd::EvalFn eval = sampler::makeEval(f);
+    for (const auto& [wb, we] : waves) {
+        auto t2 = Clock::now();
+        std::vector<kd::TreeSpec> specs;
+        for (size_t i = wb; i < we; ++i) specs.push_back(plan[i].spec);
+        kd::Wave w;
+        w.allocate(cfg.params, specs);
+        peak = std::max(peak, fixedBytes + w.bytes() + size_t(w.treeCount()) * K * (D + 8) * sizeof(float));
+        for (uint32_t t = 0; t < w.treeCount(); ++t) {
+            const kd::TreeSpec& sp = w.specs[t];
+            for (uint32_t src : plan[wb + t].initial) {
+                const float* p = &s1.wave.spos[size_t(src) * KD_MAXD];
+                bool in = true;
+                for (int d = 0; d < D; ++d) in = in && p[d] >= sp.coreLo[d] && p[d] < sp.coreHi[d];
+                uint32_t fl = KD_S_EVAL | (in ? KD_S_OWN : 0u) | (s1.wave.sflag[src] & KD_S_NONFINITE);
+                uint32_t dst = w.addSample(t, p, fl);
+                for (int c = 0; c < 4; ++c) {
+                    w.sval[size_t(dst) * 4 + c] = s1.wave.sval[size_t(src) * 4 + c];
+                    w.saux[size_t(dst) * 4 + c] = s1.wave.saux[size_t(src) * 4 + c];
+                }
+            }
+        }
+        kd::buildAll(w);
+        if (s.validate) sampler::validateWave(w, "stage 2 build", false);
+        kd::RoundStats rs = kd::runRounds(w, eval);
+        if (s.validate) sampler::validateWave(w, "stage 2 rounds", false);
+        st.addStage("stage2", since(t2));
+        rounds += rs.rounds;
+        darts += rs.darts;
+        stalled += rs.stalled;
+
+        auto t3 = Clock::now();
+        kd::noiseAll(w);
+        st.addStage("reconstruct", since(t3));
+
+        auto t4 = Clock::now();
+        kd::splatAll(w);
+        parallelFor(size_t(H), [&](size_t yb, size_t ye) {
+            for (size_t y = yb; y < ye; ++y)
+                for (uint32_t t = 0; t < w.treeCount(); ++t) {
+                    const uint32_t py0 = w.field(t, KT_PY0), ph = w.field(t, KT_PH);
+                    if (y < py0 || y >= py0 + ph) continue;
+                    const uint32_t px0 = w.field(t, KT_PX0), pw = w.field(t, KT_PW);
+                    const double fac = std::ldexp(1.0, -int(int32_t(w.field(t, KT_VEXP))));
+                    for (uint32_t x = px0; x < px0 + pw; ++x) {
+                        const size_t o = w.field(t, KT_IMG_BASE) + (y - py0) * pw + (x - px0);
+                        const size_t p = y * size_t(W) + x;
+                        for (int c = 0; c < 3; ++c) acc[p * 5 + c] += double(w.simg[o * 5 + c]) * fac;
+                        acc[p * 5 + 3] += double(w.simg[o * 5 + 3]);
+                        acc[p * 5 + 4] += double(w.simg[o * 5 + 4]);
+                        sppAcc[p] += w.sspp[o];
+                    }
+                }
+        }, 1);
+        st.addStage("splat", since(t4));
+
+        for (uint32_t t = 0; t < w.treeCount(); ++t) {
+            rejected += w.field(t, KT_REJECTED);
+            fakes += w.field(t, KT_FAKES);
+            outliers += w.field(t, KT_OUTLIERS);
+            nonfinite += w.field(t, KT_NONFINITE);
+            dropped += w.field(t, KT_DROPPED);
+            hash = fnv(hash, w.specs[t].subspace);
+            const uint32_t sb = w.field(t, KT_SAMPLE_BASE), se = sb + w.field(t, KT_SAMPLE_COUNT);
+            for (uint32_t i = sb; i < se; ++i) {
+                if ((w.sflag[i] & (KD_S_OWN | KD_S_EVAL)) == (KD_S_OWN | KD_S_EVAL)) own++;
+                hash = fnv(hash, w.sflag[i]);
+                for (int d = 0; d < D; ++d) hash = fnv(hash, bitsOf(w.spos[size_t(i) * KD_MAXD + d]));
+                for (int c = 0; c < 4; ++c) hash = fnv(hash, bitsOf(w.sval[size_t(i) * 4 + c]));
+            }
+        }
+    }
+
+    // ---- image
+    auto t5 = Clock::now();
+    result.image = Image(W, H);
+    std::vector<float>& sppAov = result.image.aov("spp");
+    std::vector<float>& weightAov = result.image.aov("weight");
+    std::vector<float>& subAov = result.image.aov("subspace");
+    std::vector<float>& errAov = result.image.aov("error");
+    std::vector<uint32_t> subOfNode(s1.wave.field(0, KT_NODE_COUNT), 0);
+    for (size_t i = 0; i < nsub; ++i) subOfNode[s1.subspaces[i].node] = uint32_t(i);
+    parallelFor(size_t(H), [&](size_t yb, size_t ye) {
+        for (size_t y = yb; y < ye; ++y)
+            for (int x = 0; x < W; ++x) {
+                const size_t p = y * size_t(W) + size_t(x);
+                const double wsum = acc[p * 5 + 3];
+                for (int c = 0; c < 3; ++c)
+                    result.image.rgb[p * 3 + c] = wsum > 0.0 ? float(acc[p * 5 + c] / wsum) : 0.0f;
+                weightAov[p] = float(std::ldexp(wsum, -KD_WEIGHT_BITS));
+                errAov[p] = wsum > 0.0 ? float(acc[p * 5 + 4] / wsum / double(KD_ERR_SCALE)) : 0.0f;
+                sppAov[p] = float(sppAcc[p]);
+                float c[8] = {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f};
+                c[0] = (float(x) + 0.5f) / float(W);
+                c[1] = (float(y) + 0.5f) / float(H);
+                subAov[p] = float(subOfNode[sampler::locateLeaf(s1.wave, c)]);
+            }
+    }, 1);
+    st.addStage("splat", since(t5));
+
+    std::vector<uint64_t> budgets;
+    for (const auto& sub : s1.subspaces) budgets.push_back(sub.budget);
+    std::sort(budgets.begin(), budgets.end());
+    st.set("D", D);
+    st.set("NT", double(NT));
+    st.set("NI", double(s1.sizing.NI));
+    st.set("NDelta", double(nsub));
+    st.set("NDelta_eq1", double(s1.sizing.NDelta));
+    st.set("image_scale", cfg.imageScale);
+    st.set("budget_min", budgets.empty() ? 0.0 : double(budgets.front()));
+    st.set("budget_median", budgets.empty() ? 0.0 : double(budgets[budgets.size() / 2]));
+    st.set("budget_max", budgets.empty() ? 0.0 : double(budgets.back()));
+    st.set("samples", double(own));
+    st.set("darts", double(darts));
+    st.set("rejected", double(rejected + s1.wave.field(0, KT_REJECTED)));
+    st.set("fakes", double(fakes));
+    st.set("outliers", double(outliers));
+    st.set("nonfinite", double(nonfinite));
+    st.set("dropped", double(dropped));
+    st.set("stalled", double(stalled));
+    st.set("rounds", double(rounds));
+    st.set("waves", double(waves.size()));
+    st.set("sample_hash", double(hash >> 12));
+    st.peakBytes = peak;
+    st.set("bytes_per_sample", double(peak) / double(NT));
+    return result;
+}
+
+}  // namespace kdar

@@ -1,0 +1,69 @@
+// pbrt_context.h — parser state shared by the directive handlers (internal).
+//
+// pbrt's graphics state (two CTMs for motion, active transform set, orientation,
+// material, area light), the attribute stack, named coordinate systems and
+// materials, and the Scene being built. Split out so that shapes
+// (pbrt_shapes.cpp), materials and lights (pbrt_materials.cpp, pbrt_lights.cpp)
+// live in their own files.
+#pragma once
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "scene/pbrt_lexer.h"
+#include "scene/pbrt_params.h"
+#include "scene/pbrt_parser.h"
+#include "scene/scene.h"
+
+namespace kdar::pbrt {
+
+struct GraphicsState {
+    glm::mat4 ctm[2] = {glm::mat4(1.0f), glm::mat4(1.0f)};  // [0] at start time, [1] at end time
+    bool active[2] = {true, true};                          // ActiveTransform
+    bool reverseOrientation = false;
+    int material = 0;
+    bool areaLight = false;
+    glm::vec3 areaL{0.0f};  // L · scale
+    bool areaTwoSided = false;
+};
+
+struct PushedState {
+    GraphicsState state;
+    bool transformOnly = false;  // TransformBegin restores only the transforms
+    SourceLoc at;
+};
+
+struct Context {
+    Scene scene;
+    LoadOptions options;
+    std::string baseDir;  // relative paths resolve here
+    GraphicsState gs;
+    std::vector<PushedState> stack;
+    std::map<std::string, std::array<glm::mat4, 2>> coordSys;
+    std::map<std::string, int> namedMaterials;
+    float transformStart = 0.0f, transformEnd = 1.0f;
+    bool inWorld = false;
+    int includeDepth = 0;
+
+    // Records "file:line: what", or throws with strict loading.
+    void approximate(const SourceLoc& at, const std::string& what);
+    AnimatedTransform currentTransform() const;
+    std::string resolve(const std::string& file) const;
+};
+
+// Directive handlers beyond the parser core. `at` is the directive's location.
+void addShape(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
+int addMaterial(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at,
+                const std::string& name);
+void setAreaLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
+void addLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
+
+// A colour parameter, recording its approximation (if any) at the parameter.
+glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
+                     const SourceLoc& at);
+
+}  // namespace kdar::pbrt

@@ -1,0 +1,63 @@
+// pbrt_lights.cpp — AreaLightSource "diffuse" (attached to following shapes in the
+// attribute scope) and LightSource point / distant / infinite (constant).
+#include <cmath>
+
+#include "scene/pbrt_context.h"
+
+namespace kdar::pbrt {
+
+void setAreaLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at) {
+    if (type != "diffuse") fail(at, "unsupported area light type \"" + type + "\" (kdar supports \"diffuse\")");
+    glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);
+    bool twoSided = params.getBool("twosided", false);
+    float scale = params.getFloat("scale", 1.0f);
+    if (scale < 0.0f) fail(params.where("scale", at), params.context() + ": scale must be >= 0");
+    params.finish();
+    ctx.gs.areaLight = true;
+    ctx.gs.areaL = L * scale;
+    ctx.gs.areaTwoSided = twoSided;
+}
+
+void addLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at) {
+    Light light;
+    light.where = at.fileLine();
+    const glm::mat4& m = ctx.gs.ctm[0];
+    if (ctx.gs.ctm[0] != ctx.gs.ctm[1])
+        ctx.approximate(at, "light motion ignored (the light uses the start transform)");
+    if (type == "point") {
+        light.kind = LightKind::Point;
+        glm::vec3 I = colorParam(ctx, params, "I", glm::vec3(1.0f), at);
+        glm::vec3 from = params.getPoint("from").value_or(glm::vec3(0.0f));
+        float scale = params.getFloat("scale", 1.0f);
+        light.radiance = I * scale;
+        light.position = glm::vec3(m * glm::vec4(from, 1.0f));
+    } else if (type == "distant") {
+        light.kind = LightKind::Distant;
+        glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);
+        glm::vec3 from = params.getPoint("from").value_or(glm::vec3(0.0f));
+        glm::vec3 to = params.getPoint("to").value_or(glm::vec3(0.0f, 0.0f, 1.0f));
+        float scale = params.getFloat("scale", 1.0f);
+        glm::vec3 d = glm::vec3(m * glm::vec4(to - from, 0.0f));
+        float len = std::sqrt(glm::dot(d, d));
+        if (!(len > 0.0f)) fail(at, params.context() + ": 'from' and 'to' must differ");
+        light.radiance = L * scale;
+        light.direction = d / len;
+    } else if (type == "infinite") {
+        if (params.has("filename"))
+            fail(params.where("filename", at),
+                 params.context() + ": image-based lighting (\"filename\") is not supported; give a constant \"rgb L\"");
+        light.kind = LightKind::Infinite;
+        glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);
+        float scale = params.getFloat("scale", 1.0f);
+        light.radiance = L * scale;
+    } else {
+        fail(at, "unsupported light type \"" + type + "\" (kdar supports point, distant, infinite)");
+    }
+    params.finish();
+    // Colours are checked non-negative already; only a negative scale can get here.
+    if (light.radiance.x < 0.0f || light.radiance.y < 0.0f || light.radiance.z < 0.0f)
+        fail(params.where("scale", at), params.context() + ": scale must be >= 0");
+    ctx.scene.lights.push_back(light);
+}
+
+}  // namespace kdar::pbrt

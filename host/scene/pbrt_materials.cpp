@@ -1,0 +1,112 @@
+// pbrt_materials.cpp — Material / MakeNamedMaterial bodies: diffuse, conductor,
+// coateddiffuse and (approximated) dielectric, reduced to kdar's Material.
+#include <algorithm>
+#include <cmath>
+
+#include "scene/pbrt_context.h"
+#include "scene/pbrt_spectra.h"
+
+namespace kdar::pbrt {
+
+glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
+                     const SourceLoc& at) {
+    SourceLoc pAt = params.where(name, at);
+    std::optional<ColorValue> c = params.getColor(name);
+    if (!c) return fallback;
+    if (!c->approximation.empty()) ctx.approximate(pAt, c->approximation);
+    for (int i = 0; i < 3; ++i)
+        if (c->rgb[i] < 0.0f) fail(pAt, params.context() + ": '" + name + "' must not be negative");
+    return c->rgb;
+}
+
+namespace {
+
+glm::vec3 reflectanceParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
+                           const SourceLoc& at) {
+    SourceLoc pAt = params.where(name, at);
+    glm::vec3 r = colorParam(ctx, params, name, fallback, at);
+    if (r.x > 1.0f || r.y > 1.0f || r.z > 1.0f) {
+        ctx.approximate(pAt, "'" + name + "' above 1 clamped to 1 (as pbrt does)");
+        r = glm::min(r, glm::vec3(1.0f));
+    }
+    return r;
+}
+
+// pbrt's roughness handling: "roughness", or "uroughness"/"vroughness" (averaged
+// when they differ: kdar's lobe is isotropic), remapped to alpha = sqrt(r) unless
+// "remaproughness" is false. kdar stores alpha.
+float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at) {
+    float r = params.getFloat("roughness", 0.0f);
+    float u = params.getFloat("uroughness", r);
+    float v = params.getFloat("vroughness", r);
+    if (u != v) ctx.approximate(params.where("uroughness", at), "anisotropic roughness averaged to an isotropic one");
+    float rough = 0.5f * (u + v);
+    if (rough < 0.0f) fail(params.where("roughness", at), params.context() + ": roughness must be >= 0");
+    bool remap = params.getBool("remaproughness", true);
+    return remap ? std::sqrt(rough) : rough;
+}
+
+// An interface IOR (float or spectrum) as its normal-incidence reflectance.
+glm::vec3 dielectricF0(Context& ctx, ParamList& params, const SourceLoc& at) {
+    glm::vec3 eta = colorParam(ctx, params, "eta", glm::vec3(1.5f), at);
+    if (eta.x <= 0.0f || eta.y <= 0.0f || eta.z <= 0.0f)
+        fail(params.where("eta", at), params.context() + ": eta must be > 0");
+    return fresnelNormalIncidence(eta, glm::vec3(0.0f));
+}
+
+void ignoreParams(Context& ctx, ParamList& params, std::initializer_list<const char*> names, const std::string& why) {
+    for (const char* n : names)
+        if (const Param* p = params.consume(n))
+            ctx.approximate(p->loc, params.context() + " parameter '" + n + "' ignored (" + why + ")");
+}
+
+}  // namespace
+
+int addMaterial(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at,
+                const std::string& name) {
+    Material m;
+    m.name = name;
+    if (type == "diffuse") {
+        m.kind = MaterialKind::Diffuse;
+        m.reflectance = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.5f), at);
+    } else if (type == "conductor") {
+        m.kind = MaterialKind::Conductor;
+        m.reflectance = glm::vec3(0.0f);
+        bool hasR = params.has("reflectance");
+        if (hasR && (params.has("eta") || params.has("k")))
+            fail(params.where("reflectance", at), params.context() + ": give either \"reflectance\" or \"eta\"/\"k\", not both");
+        if (hasR) {
+            m.specular = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.0f), at);
+        } else {
+            glm::vec3 cuEta, cuK;
+            namedSpectrumRgb("metal-Cu-eta", cuEta);
+            namedSpectrumRgb("metal-Cu-k", cuK);
+            glm::vec3 eta = colorParam(ctx, params, "eta", cuEta, at);
+            glm::vec3 k = colorParam(ctx, params, "k", cuK, at);
+            m.specular = fresnelNormalIncidence(eta, k);
+            ctx.approximate(at, "conductor Fresnel term (eta, k) reduced to its normal-incidence colour");
+        }
+        m.roughness = roughnessParam(ctx, params, at);
+    } else if (type == "coateddiffuse") {
+        m.kind = MaterialKind::CoatedDiffuse;
+        m.reflectance = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.5f), at);
+        m.roughness = roughnessParam(ctx, params, at);
+        m.specular = dielectricF0(ctx, params, at);
+        ignoreParams(ctx, params, {"thickness", "albedo", "g", "maxdepth", "nsamples"},
+                     "kdar's coat is one glossy lobe over the diffuse base");
+    } else if (type == "dielectric") {
+        m.kind = MaterialKind::Dielectric;
+        m.reflectance = glm::vec3(0.0f);
+        m.roughness = roughnessParam(ctx, params, at);
+        m.specular = dielectricF0(ctx, params, at);
+        ctx.approximate(at, "dielectric approximated as a glossy coat over black (no refraction)");
+    } else {
+        fail(at, "unsupported material type \"" + type +
+                     "\" (kdar supports diffuse, conductor, coateddiffuse, dielectric)");
+    }
+    params.finish();
+    ctx.scene.materials.push_back(m);
+    return int(ctx.scene.materials.size()) - 1;
+}
+
+}  // namespace kdar::pbrt

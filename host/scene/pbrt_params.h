@@ -1,0 +1,76 @@
+// pbrt_params.h — a directive's parameter list ("type name" [values]) with typed,
+// checked access.
+//
+// Parsing checks each value against its declared type (a float must be a number,
+// an integer integral, an rgb three numbers, ...). Getters check the declared type
+// and count against what kdar expects and mark the parameter used; finish() then
+// rejects any parameter nobody asked for, naming it with file:line:column.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "scene/pbrt_lexer.h"
+
+namespace kdar::pbrt {
+
+struct Param {
+    std::string type;  // normalised: float integer rgb point3 normal3 vector3 bool string spectrum
+    std::string name;
+    SourceLoc loc;     // of the "type name" string
+    std::vector<double> numbers;
+    std::vector<std::string> strings;
+    std::vector<bool> bools;
+    bool used = false;
+    size_t count() const { return numbers.size() + strings.size() + bools.size(); }
+};
+
+// A colour-valued parameter after conversion to RGB; `approximation` is non-empty
+// when the conversion was not exact (spectra sampled at three wavelengths, named
+// spectra from kdar's table).
+struct ColorValue {
+    glm::vec3 rgb{0.0f};
+    std::string approximation;
+};
+
+class ParamList {
+public:
+    ParamList() = default;
+    ParamList(std::vector<Param> params, std::string context)
+        : params_(std::move(params)), context_(std::move(context)) {}
+
+    bool has(const std::string& name) const { return findConst(name) != nullptr; }
+    const Param* findConst(const std::string& name) const;
+    const std::string& context() const { return context_; }
+
+    float getFloat(const std::string& name, float fallback);
+    int getInt(const std::string& name, int fallback);
+    bool getBool(const std::string& name, bool fallback);
+    std::string getString(const std::string& name, const std::string& fallback);
+    std::optional<glm::vec3> getPoint(const std::string& name);  // one point3
+    std::vector<glm::vec3> getPoints(const std::string& name);   // point3 array (any count)
+    std::vector<long long> getInts(const std::string& name);     // integer array
+    // rgb, spectrum (named, or wavelength/value pairs) or float (grey).
+    std::optional<ColorValue> getColor(const std::string& name);
+    // Marks a parameter used without reading it; returns its location when present.
+    const Param* consume(const std::string& name);
+
+    // Throws for the first parameter nobody read.
+    void finish() const;
+    // Location to blame for a parameter's value, or `fallback` when it is absent.
+    SourceLoc where(const std::string& name, const SourceLoc& fallback) const;
+
+private:
+    Param* find(const std::string& name, std::initializer_list<const char*> types);
+    std::vector<Param> params_;
+    std::string context_;
+};
+
+// Reads parameters while the next token is a quoted string. `context` names the
+// directive for messages, e.g. Shape "sphere".
+ParamList parseParams(Lexer& lex, const std::string& context);
+
+}  // namespace kdar::pbrt

@@ -1,0 +1,444 @@
+// pbrt_parser.cpp — the directive loop: files and Include, transforms, attribute
+// scopes, motion (ActiveTransform, TransformTimes), and the options block (Camera,
+// Film, Sampler, Integrator). Shapes, materials and lights are in their own files.
+#include "scene/pbrt_parser.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "kdar/error.h"
+#include "scene/pbrt_context.h"
+#include "scene/transform.h"
+
+namespace kdar {
+
+namespace pbrt {
+
+void Context::approximate(const SourceLoc& at, const std::string& what) {
+    if (options.strict) fail(at, what + " (an approximation; not allowed with strict loading)");
+    scene.approximations.push_back(at.fileLine() + ": " + what);
+}
+
+AnimatedTransform Context::currentTransform() const {
+    AnimatedTransform t;
+    t.start = gs.ctm[0];
+    t.end = gs.ctm[1];
+    t.startTime = transformStart;
+    t.endTime = transformEnd;
+    return t;
+}
+
+std::string Context::resolve(const std::string& file) const {
+    std::filesystem::path p(file);
+    if (p.is_absolute() || baseDir.empty()) return file;
+    return (std::filesystem::path(baseDir) / p).string();
+}
+
+namespace {
+
+bool readFile(const std::string& path, std::string& out, std::string& why) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        why = "is a directory";
+        return false;
+    }
+    std::ifstream f(path, std::ios::binary);
+    if (!f) {
+        why = std::strerror(errno);
+        return false;
+    }
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    out = ss.str();
+    return true;
+}
+
+class Parser {
+public:
+    explicit Parser(Context& ctx) : ctx_(ctx) {}
+
+    void run(Lexer& lex) {
+        while (true) {
+            Token t = lex.next();
+            if (t.kind == TokKind::End) return;
+            if (t.kind != TokKind::Word) fail(t.loc, "expected a directive, got " + t.shown());
+            double num = 0.0;
+            if (parseNumber(t.text, num)) fail(t.loc, "expected a directive, got the number " + t.shown());
+            directive(lex, t);
+        }
+    }
+
+private:
+    // ---- argument helpers ----
+    std::vector<float> numbers(Lexer& lex, const Token& d, int n) {
+        std::vector<float> v;
+        bool bracket = lex.peek().kind == TokKind::LBracket;
+        Token open;
+        if (bracket) open = lex.next();
+        while (int(v.size()) < n) {
+            const Token& p = lex.peek();
+            double x = 0.0;
+            if (p.kind != TokKind::Word || !parseNumber(p.text, x))
+                fail(d.loc, d.text + " expects " + std::to_string(n) + " numbers, got " + std::to_string(v.size()) +
+                                " (then " + p.shown() + " at " + std::to_string(p.loc.line) + ":" +
+                                std::to_string(p.loc.column) + ")");
+            if (!std::isfinite(x)) fail(p.loc, d.text + ": " + p.shown() + " is not a finite number");
+            v.push_back(float(x));
+            lex.next();
+        }
+        const Token& after = lex.peek();
+        double x = 0.0;
+        if (after.kind == TokKind::Word && parseNumber(after.text, x))
+            fail(d.loc, d.text + " expects " + std::to_string(n) + " numbers, got more (" + after.shown() + " at " +
+                            std::to_string(after.loc.line) + ":" + std::to_string(after.loc.column) + ")");
+        if (bracket) {
+            Token close = lex.next();
+            if (close.kind != TokKind::RBracket)
+                fail(close.kind == TokKind::End ? open.loc : close.loc,
+                     d.text + ": unterminated '[' (expected ']' after " + std::to_string(n) + " numbers, got " +
+                         close.shown() + ")");
+        }
+        return v;
+    }
+
+    std::string stringArg(Lexer& lex, const Token& d, const char* what) {
+        Token t = lex.next();
+        if (t.kind != TokKind::String)
+            fail(t.kind == TokKind::End ? d.loc : t.loc,
+                 d.text + " expects a quoted " + what + ", got " + t.shown());
+        return t.text;
+    }
+
+    void noParams(Lexer& lex, const Token& d) {
+        const Token& p = lex.peek();
+        if (p.kind == TokKind::String || p.kind == TokKind::LBracket)
+            fail(p.loc, d.text + " takes no parameters, got " + p.shown());
+    }
+
+    void requireWorld(const Token& d, bool world) {
+        if (world && !ctx_.inWorld) fail(d.loc, d.text + " is only allowed after WorldBegin");
+        if (!world && ctx_.inWorld) fail(d.loc, d.text + " is only allowed before WorldBegin");
+    }
+
+    void apply(const glm::mat4& m, bool replace = false) {
+        for (int i = 0; i < 2; ++i)
+            if (ctx_.gs.active[i]) ctx_.gs.ctm[i] = replace ? m : ctx_.gs.ctm[i] * m;
+    }
+
+    // ---- directives ----
+    void directive(Lexer& lex, const Token& d) {
+        const std::string& w = d.text;
+        if (w == "Include" || w == "Import") return include(lex, d);
+        if (w == "Identity") return noParams(lex, d), apply(glm::mat4(1.0f), true);
+        if (w == "Translate") {
+            auto v = numbers(lex, d, 3);
+            return apply(pbrtTranslate({v[0], v[1], v[2]}));
+        }
+        if (w == "Scale") {
+            auto v = numbers(lex, d, 3);
+            return apply(pbrtScale({v[0], v[1], v[2]}));
+        }
+        if (w == "Rotate") {
+            auto v = numbers(lex, d, 4);
+            if (v[1] == 0.0f && v[2] == 0.0f && v[3] == 0.0f) fail(d.loc, "Rotate: the axis is zero");
+            return apply(pbrtRotate(v[0], {v[1], v[2], v[3]}));
+        }
+        if (w == "LookAt") {
+            auto v = numbers(lex, d, 9);
+            glm::mat4 m;
+            if (!pbrtLookAt({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, m))
+                fail(d.loc, "LookAt: the eye equals the look point, or 'up' is zero or parallel to the view direction");
+            return apply(m);
+        }
+        if (w == "Transform" || w == "ConcatTransform") {
+            auto v = numbers(lex, d, 16);
+            glm::mat4 m;  // the 16 numbers are pbrt's transposed matrix = glm's column-major order
+            for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = v[i];
+            return apply(m, w == "Transform");
+        }
+        if (w == "CoordinateSystem") {
+            std::string name = stringArg(lex, d, "name");
+            ctx_.coordSys[name] = {ctx_.gs.ctm[0], ctx_.gs.ctm[1]};
+            return;
+        }
+        if (w == "CoordSysTransform") {
+            std::string name = stringArg(lex, d, "name");
+            auto it = ctx_.coordSys.find(name);
+            if (it == ctx_.coordSys.end())
+                fail(d.loc, "CoordSysTransform: unknown coordinate system \"" + name + "\"");
+            ctx_.gs.ctm[0] = it->second[0];
+            ctx_.gs.ctm[1] = it->second[1];
+            return;
+        }
+        if (w == "ActiveTransform") {
+            Token t = lex.next();
+            if (t.kind == TokKind::Word && t.text == "StartTime") ctx_.gs.active[0] = true, ctx_.gs.active[1] = false;
+            else if (t.kind == TokKind::Word && t.text == "EndTime") ctx_.gs.active[0] = false, ctx_.gs.active[1] = true;
+            else if (t.kind == TokKind::Word && t.text == "All") ctx_.gs.active[0] = ctx_.gs.active[1] = true;
+            else fail(t.kind == TokKind::End ? d.loc : t.loc,
+                      "ActiveTransform expects StartTime, EndTime or All, got " + t.shown());
+            return;
+        }
+        if (w == "TransformTimes") {
+            requireWorld(d, false);
+            auto v = numbers(lex, d, 2);
+            if (v[1] < v[0]) fail(d.loc, "TransformTimes: the end time is before the start time");
+            ctx_.transformStart = v[0];
+            ctx_.transformEnd = v[1];
+            return;
+        }
+        if (w == "ReverseOrientation") {
+            requireWorld(d, true);
+            noParams(lex, d);
+            ctx_.gs.reverseOrientation = !ctx_.gs.reverseOrientation;
+            return;
+        }
+        if (w == "AttributeBegin" || w == "TransformBegin") {
+            noParams(lex, d);
+            if (w == "AttributeBegin") requireWorld(d, true);
+            else ctx_.approximate(d.loc, "TransformBegin (pbrt-v3) treated as a transform-only AttributeBegin");
+            ctx_.stack.push_back(PushedState{ctx_.gs, w == "TransformBegin", d.loc});
+            return;
+        }
+        if (w == "AttributeEnd" || w == "TransformEnd") {
+            noParams(lex, d);
+            bool transformOnly = w == "TransformEnd";
+            if (ctx_.stack.empty())
+                fail(d.loc, w + " without a matching " + (transformOnly ? "TransformBegin" : "AttributeBegin"));
+            PushedState& top = ctx_.stack.back();
+            if (top.transformOnly != transformOnly)
+                fail(d.loc, w + " closes the " + (top.transformOnly ? "TransformBegin" : "AttributeBegin") +
+                                " at " + top.at.str());
+            if (transformOnly) {
+                ctx_.approximate(d.loc, "TransformEnd (pbrt-v3) treated as a transform-only AttributeEnd");
+                ctx_.gs.ctm[0] = top.state.ctm[0];
+                ctx_.gs.ctm[1] = top.state.ctm[1];
+                ctx_.gs.active[0] = top.state.active[0];
+                ctx_.gs.active[1] = top.state.active[1];
+            } else {
+                ctx_.gs = top.state;
+            }
+            ctx_.stack.pop_back();
+            return;
+        }
+        if (w == "WorldBegin") {
+            noParams(lex, d);
+            if (ctx_.inWorld) fail(d.loc, "WorldBegin given twice");
+            if (!ctx_.stack.empty()) fail(ctx_.stack.back().at, "unclosed " + std::string(ctx_.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin") + " before WorldBegin");
+            ctx_.inWorld = true;
+            ctx_.gs.ctm[0] = ctx_.gs.ctm[1] = glm::mat4(1.0f);
+            ctx_.coordSys["world"] = {glm::mat4(1.0f), glm::mat4(1.0f)};
+            return;
+        }
+        if (w == "WorldEnd") {
+            noParams(lex, d);
+            requireWorld(d, true);
+            ctx_.approximate(d.loc, "WorldEnd (pbrt-v3) ignored");
+            return;
+        }
+        if (w == "Camera") return camera(lex, d);
+        if (w == "Film") return film(lex, d);
+        if (w == "Sampler") return sampler(lex, d);
+        if (w == "Integrator") return integrator(lex, d);
+        if (w == "PixelFilter") {
+            requireWorld(d, false);
+            std::string type = stringArg(lex, d, "filter type");
+            ParamList p = parseParams(lex, "PixelFilter \"" + type + "\"");
+            ctx_.approximate(d.loc, "PixelFilter \"" + type + "\" ignored: kdar reconstructs by splatting kd-tree cells");
+            return;
+        }
+        if (w == "Shape") {
+            requireWorld(d, true);
+            std::string type = stringArg(lex, d, "shape type");
+            ParamList p = parseParams(lex, "Shape \"" + type + "\"");
+            addShape(ctx_, type, p, d.loc);
+            return;
+        }
+        if (w == "Material") {
+            requireWorld(d, true);
+            std::string type = stringArg(lex, d, "material type");
+            ParamList p = parseParams(lex, "Material \"" + type + "\"");
+            ctx_.gs.material = addMaterial(ctx_, type, p, d.loc, type + "@" + d.loc.fileLine());
+            return;
+        }
+        if (w == "MakeNamedMaterial") {
+            requireWorld(d, true);
+            std::string name = stringArg(lex, d, "material name");
+            ParamList p = parseParams(lex, "MakeNamedMaterial \"" + name + "\"");
+            if (!p.has("type")) fail(d.loc, "MakeNamedMaterial \"" + name + "\" needs a \"string type\" parameter");
+            std::string type = p.getString("type", "");
+            if (ctx_.namedMaterials.count(name)) fail(d.loc, "MakeNamedMaterial: \"" + name + "\" is already defined");
+            ctx_.namedMaterials[name] = addMaterial(ctx_, type, p, p.where("type", d.loc), name);
+            return;
+        }
+        if (w == "NamedMaterial") {
+            requireWorld(d, true);
+            std::string name = stringArg(lex, d, "material name");
+            auto it = ctx_.namedMaterials.find(name);
+            if (it == ctx_.namedMaterials.end()) fail(d.loc, "NamedMaterial: unknown material \"" + name + "\"");
+            ctx_.gs.material = it->second;
+            return;
+        }
+        if (w == "AreaLightSource") {
+            requireWorld(d, true);
+            std::string type = stringArg(lex, d, "area light type");
+            ParamList p = parseParams(lex, "AreaLightSource \"" + type + "\"");
+            setAreaLight(ctx_, type, p, d.loc);
+            return;
+        }
+        if (w == "LightSource") {
+            requireWorld(d, true);
+            std::string type = stringArg(lex, d, "light type");
+            ParamList p = parseParams(lex, "LightSource \"" + type + "\"");
+            addLight(ctx_, type, p, d.loc);
+            return;
+        }
+        static const char* const unsupported[] = {
+            "Texture", "ObjectBegin", "ObjectEnd", "ObjectInstance", "MakeNamedMedium", "MediumInterface",
+            "Attribute", "Option", "ColorSpace", "Accelerator"};
+        for (const char* u : unsupported)
+            if (w == u) fail(d.loc, "unsupported directive '" + w + "' (see docs/scene-format.md for kdar's subset)");
+        fail(d.loc, "unknown directive '" + w + "'");
+    }
+
+    void include(Lexer& lex, const Token& d) {
+        std::string name = stringArg(lex, d, "file name");
+        std::string path = ctx_.resolve(name);
+        std::string text, why;
+        if (!readFile(path, text, why)) fail(d.loc, d.text + " \"" + name + "\": cannot open " + path + ": " + why);
+        if (++ctx_.includeDepth > 32) fail(d.loc, d.text + " \"" + name + "\": nested too deeply (an Include cycle?)");
+        Lexer sub(std::move(text), path);
+        run(sub);
+        --ctx_.includeDepth;
+    }
+
+    void camera(Lexer& lex, const Token& d) {
+        requireWorld(d, false);
+        std::string type = stringArg(lex, d, "camera type");
+        ParamList p = parseParams(lex, "Camera \"" + type + "\"");
+        if (type != "perspective")
+            fail(d.loc, "unsupported camera type \"" + type + "\" (kdar supports \"perspective\")");
+        Camera& c = ctx_.scene.camera;
+        c.fovDegrees = p.getFloat("fov", 90.0f);
+        if (!(c.fovDegrees > 0.0f && c.fovDegrees < 180.0f))
+            fail(p.where("fov", d.loc), "Camera: fov must lie in (0, 180) degrees");
+        c.lensRadius = p.getFloat("lensradius", 0.0f);
+        if (c.lensRadius < 0.0f) fail(p.where("lensradius", d.loc), "Camera: lensradius must be >= 0");
+        c.focalDistance = p.getFloat("focaldistance", 1e6f);
+        if (!(c.focalDistance > 0.0f)) fail(p.where("focaldistance", d.loc), "Camera: focaldistance must be > 0");
+        c.shutterOpen = p.getFloat("shutteropen", 0.0f);
+        c.shutterClose = p.getFloat("shutterclose", 1.0f);
+        if (c.shutterClose < c.shutterOpen)
+            fail(p.where("shutterclose", d.loc), "Camera: shutterclose is before shutteropen");
+        p.finish();
+        // The CTM here is camera-from-world; kdar stores its inverse for both times.
+        for (int i = 0; i < 2; ++i) {
+            float det = glm::determinant(ctx_.gs.ctm[i]);
+            if (!(std::fabs(det) > 1e-12f) || !std::isfinite(det))
+                fail(d.loc, "Camera: the current transform is singular and cannot be inverted");
+        }
+        c.cameraToWorld.start = glm::inverse(ctx_.gs.ctm[0]);
+        c.cameraToWorld.end = glm::inverse(ctx_.gs.ctm[1]);
+        c.cameraToWorld.startTime = ctx_.transformStart;
+        c.cameraToWorld.endTime = ctx_.transformEnd;
+        ctx_.coordSys["camera"] = {c.cameraToWorld.start, c.cameraToWorld.end};
+    }
+
+    void film(Lexer& lex, const Token& d) {
+        requireWorld(d, false);
+        std::string type = stringArg(lex, d, "film type");
+        ParamList p = parseParams(lex, "Film \"" + type + "\"");
+        if (type != "rgb") fail(d.loc, "unsupported film type \"" + type + "\" (kdar supports \"rgb\")");
+        Film& f = ctx_.scene.film;
+        f.width = p.getInt("xresolution", 1280);
+        f.height = p.getInt("yresolution", 720);
+        if (f.width <= 0 || f.width > 65536)
+            fail(p.where("xresolution", d.loc), "Film: xresolution must lie in 1..65536, got " + std::to_string(f.width));
+        if (f.height <= 0 || f.height > 65536)
+            fail(p.where("yresolution", d.loc), "Film: yresolution must lie in 1..65536, got " + std::to_string(f.height));
+        f.filename = p.getString("filename", f.filename);
+        p.finish();
+    }
+
+    void sampler(Lexer& lex, const Token& d) {
+        requireWorld(d, false);
+        std::string type = stringArg(lex, d, "sampler type");
+        ParamList p = parseParams(lex, "Sampler \"" + type + "\"");
+        static const char* const known[] = {"halton", "independent", "paddedsobol", "pmj02bn",
+                                            "sobol",  "stratified",  "zsobol"};
+        bool ok = false;
+        for (const char* k : known) ok = ok || type == k;
+        if (!ok) fail(d.loc, "unknown sampler type \"" + type + "\"");
+        ctx_.scene.samplerName = type;
+        int spp = p.getInt("pixelsamples", 16);
+        if (spp <= 0) fail(p.where("pixelsamples", d.loc), "Sampler: pixelsamples must be positive, got " + std::to_string(spp));
+        ctx_.scene.samplesPerPixel = spp;
+        for (const char* ignored : {"seed", "randomization", "jitter", "xsamples", "ysamples"})
+            if (const Param* q = p.consume(ignored))
+                ctx_.approximate(q->loc, "Sampler parameter '" + std::string(ignored) + "' ignored (kdar places samples itself)");
+        p.finish();
+    }
+
+    void integrator(Lexer& lex, const Token& d) {
+        requireWorld(d, false);
+        std::string type = stringArg(lex, d, "integrator type");
+        ParamList p = parseParams(lex, "Integrator \"" + type + "\"");
+        static const char* const known[] = {"volpath", "path", "bdpt", "mlt", "sppm", "ambientocclusion",
+                                            "aov", "lightpath", "randomwalk", "simplepath", "simplevolpath"};
+        bool ok = false;
+        for (const char* k : known) ok = ok || type == k;
+        if (!ok) fail(d.loc, "unknown integrator type \"" + type + "\"");
+        ctx_.scene.integratorName = type;
+        for (const char* name : {"maxdepth", "regularize", "lightsampler", "samplelights", "samplebsdf",
+                                 "cossample", "maxdistance", "visualizestrategies", "visualizeweights",
+                                 "bootstrapsamples", "chains", "mutationsperpixel", "largestepprobability",
+                                 "sigma", "photonsperiteration", "radius", "iterations", "seed"})
+            if (const Param* q = p.consume(name))
+                ctx_.approximate(q->loc, "Integrator parameter '" + std::string(name) + "' ignored (kdar uses its own integrator)");
+        p.finish();
+    }
+
+    Context& ctx_;
+};
+
+Scene finishScene(Context& ctx, const std::string& path) {
+    if (!ctx.stack.empty())
+        fail(ctx.stack.back().at, std::string("missing ") + (ctx.stack.back().transformOnly ? "TransformEnd" : "AttributeEnd") +
+                                      " for this " + (ctx.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin"));
+    if (!ctx.inWorld) throw Error(path + ": the scene has no WorldBegin");
+    ctx.scene.sourcePath = path;
+    return std::move(ctx.scene);
+}
+
+Scene parseWith(std::string text, const std::string& path, const LoadOptions& options) {
+    Context ctx;
+    ctx.options = options;
+    ctx.baseDir = std::filesystem::path(path).parent_path().string();
+    Material def;
+    def.name = "default";
+    ctx.scene.materials.push_back(def);
+    Lexer lex(std::move(text), path);
+    Parser(ctx).run(lex);
+    return finishScene(ctx, path);
+}
+
+}  // namespace
+
+}  // namespace pbrt
+
+Scene loadScene(const std::string& path, const LoadOptions& options) {
+    std::string text, why;
+    if (!pbrt::readFile(path, text, why)) throw Error(path + ": cannot open scene file: " + why);
+    return pbrt::parseWith(std::move(text), path, options);
+}
+
+Scene parseSceneString(const std::string& text, const std::string& virtualPath, const LoadOptions& options) {
+    return pbrt::parseWith(text, virtualPath, options);
+}
+
+}  // namespace kdar

@@ -1,0 +1,178 @@
+// pbrt_shapes.cpp — Shape directives: sphere, trianglemesh, plymesh, disk (tessellated)
+// and bilinearmesh (two triangles per patch), with mesh validation.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "kdar/error.h"
+#include "scene/pbrt_context.h"
+#include "scene/ply_reader.h"
+
+namespace kdar::pbrt {
+
+namespace {
+
+constexpr int kDiskSegments = 64;
+
+Shape baseShape(Context& ctx, const SourceLoc& at) {
+    Shape s;
+    s.objectToWorld = ctx.currentTransform();
+    s.material = ctx.gs.material;
+    s.reverseOrientation = ctx.gs.reverseOrientation;
+    if (ctx.gs.areaLight) {
+        s.emission = ctx.gs.areaL;
+        s.twoSided = ctx.gs.areaTwoSided;
+    }
+    s.where = at.fileLine();
+    return s;
+}
+
+// Positions must be finite; `what` names their source ("'P'", "vertex" in a PLY).
+void checkPositions(const std::vector<glm::vec3>& pos, const SourceLoc& at, const std::string& context,
+                    const std::string& what) {
+    for (size_t i = 0; i < pos.size(); ++i)
+        for (int a = 0; a < 3; ++a)
+            if (!std::isfinite(pos[i][a]))
+                fail(at, context + ": " + what + " vertex " + std::to_string(i) + " has a non-finite coordinate (" +
+                             std::to_string(pos[i][a]) + ")");
+}
+
+// indices → triangles with range checks; `per` = 3 (triangles) or 4 (bilinear patches).
+std::vector<long long> checkIndices(const std::vector<long long>& idx, size_t vertexCount, int per,
+                                    const SourceLoc& at, const std::string& context) {
+    if (idx.size() % size_t(per) != 0)
+        fail(at, context + ": 'indices' has " + std::to_string(idx.size()) + " values, not a multiple of " +
+                     std::to_string(per));
+    for (size_t i = 0; i < idx.size(); ++i)
+        if (idx[i] < 0 || size_t(idx[i]) >= vertexCount)
+            fail(at, context + ": index " + std::to_string(i) + " (value " + std::to_string(idx[i]) +
+                         ") is out of range: there are " + std::to_string(vertexCount) + " vertices");
+    return idx;
+}
+
+void ignoreExtras(Context& ctx, ParamList& params) {
+    if (const Param* n = params.consume("N"))
+        ctx.approximate(n->loc, "shading normals 'N' ignored (kdar shades with geometric normals)");
+    params.consume("uv");  // no textures in kdar's subset: texture coordinates are unused
+}
+
+void sphere(Context& ctx, ParamList& params, const SourceLoc& at) {
+    Shape s = baseShape(ctx, at);
+    s.kind = ShapeKind::Sphere;
+    s.radius = params.getFloat("radius", 1.0f);
+    if (!(s.radius > 0.0f)) fail(params.where("radius", at), "Shape \"sphere\": radius must be > 0");
+    params.finish();
+    ctx.scene.shapes.push_back(std::move(s));
+}
+
+void triangleMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
+    const std::string context = params.context();
+    if (!params.has("P")) fail(at, context + " needs a \"point3 P\" parameter");
+    Shape s = baseShape(ctx, at);
+    SourceLoc pAt = params.where("P", at);
+    s.mesh.positions = params.getPoints("P");
+    checkPositions(s.mesh.positions, pAt, context, "'P'");
+    std::vector<long long> idx;
+    if (params.has("indices")) {
+        SourceLoc iAt = params.where("indices", at);
+        idx = checkIndices(params.getInts("indices"), s.mesh.positions.size(), 3, iAt, context);
+    } else if (s.mesh.positions.size() == 3) {
+        idx = {0, 1, 2};
+    } else {
+        fail(at, context + " needs \"integer indices\" (only a mesh of exactly 3 vertices may omit them)");
+    }
+    ignoreExtras(ctx, params);
+    params.finish();
+    for (size_t i = 0; i < idx.size(); i += 3)
+        s.mesh.triangles.emplace_back(unsigned(idx[i]), unsigned(idx[i + 1]), unsigned(idx[i + 2]));
+    ctx.scene.shapes.push_back(std::move(s));
+}
+
+void plyMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
+    const std::string context = params.context();
+    if (!params.has("filename")) fail(at, context + " needs a \"string filename\" parameter");
+    SourceLoc fAt = params.where("filename", at);
+    std::string name = params.getString("filename", "");
+    params.finish();
+    std::string path = ctx.resolve(name);
+    PlyMesh ply;
+    try {
+        ply = readPly(path);
+    } catch (const Error& e) {
+        fail(fAt, "plymesh \"" + name + "\": " + e.what());
+    }
+    Shape s = baseShape(ctx, at);
+    checkPositions(ply.positions, fAt, "plymesh \"" + name + "\"", "PLY");
+    for (size_t t = 0; t < ply.triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k)
+            if (ply.triangles[t][k] >= ply.positions.size())
+                fail(fAt, "plymesh \"" + name + "\": triangle " + std::to_string(t) + " uses vertex " +
+                              std::to_string(ply.triangles[t][k]) + ", out of range: there are " +
+                              std::to_string(ply.positions.size()) + " vertices");
+    if (ply.triangles.empty()) fail(fAt, "plymesh \"" + name + "\": the mesh has no faces");
+    s.mesh.positions = std::move(ply.positions);
+    s.mesh.triangles = std::move(ply.triangles);
+    ctx.scene.shapes.push_back(std::move(s));
+}
+
+void disk(Context& ctx, ParamList& params, const SourceLoc& at) {
+    float radius = params.getFloat("radius", 1.0f);
+    float height = params.getFloat("height", 0.0f);
+    if (!(radius > 0.0f)) fail(params.where("radius", at), "Shape \"disk\": radius must be > 0");
+    params.finish();
+    ctx.approximate(at, "disk tessellated into " + std::to_string(kDiskSegments) + " triangles");
+    Shape s = baseShape(ctx, at);
+    s.mesh.positions.emplace_back(0.0f, 0.0f, height);
+    for (int i = 0; i < kDiskSegments; ++i) {
+        double phi = 2.0 * 3.14159265358979323846 * double(i) / kDiskSegments;
+        s.mesh.positions.emplace_back(float(radius * std::cos(phi)), float(radius * std::sin(phi)), height);
+    }
+    // Counter-clockwise seen from +z: the front face is +z, as pbrt's disk normal.
+    for (unsigned i = 0; i < unsigned(kDiskSegments); ++i)
+        s.mesh.triangles.emplace_back(0u, 1u + i, 1u + (i + 1) % unsigned(kDiskSegments));
+    ctx.scene.shapes.push_back(std::move(s));
+}
+
+void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
+    const std::string context = params.context();
+    if (!params.has("P")) fail(at, context + " needs a \"point3 P\" parameter");
+    Shape s = baseShape(ctx, at);
+    SourceLoc pAt = params.where("P", at);
+    s.mesh.positions = params.getPoints("P");
+    checkPositions(s.mesh.positions, pAt, context, "'P'");
+    std::vector<long long> idx;
+    if (params.has("indices")) {
+        idx = checkIndices(params.getInts("indices"), s.mesh.positions.size(), 4, params.where("indices", at),
+                           context);
+    } else if (s.mesh.positions.size() == 4) {
+        idx = {0, 1, 2, 3};
+    } else {
+        fail(at, context + " needs \"integer indices\" (only a mesh of exactly 4 vertices may omit them)");
+    }
+    ignoreExtras(ctx, params);
+    params.finish();
+    ctx.approximate(at, "bilinear patches split into two triangles each");
+    // pbrt's patch order is p00 p10 p01 p11 with front side cross(p10-p00, p01-p00):
+    // triangles (p00, p10, p11) and (p00, p11, p01) keep that side.
+    for (size_t i = 0; i < idx.size(); i += 4) {
+        unsigned p00 = unsigned(idx[i]), p10 = unsigned(idx[i + 1]), p01 = unsigned(idx[i + 2]),
+                 p11 = unsigned(idx[i + 3]);
+        s.mesh.triangles.emplace_back(p00, p10, p11);
+        s.mesh.triangles.emplace_back(p00, p11, p01);
+    }
+    ctx.scene.shapes.push_back(std::move(s));
+}
+
+}  // namespace
+
+void addShape(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at) {
+    if (type == "sphere") return sphere(ctx, params, at);
+    if (type == "trianglemesh") return triangleMesh(ctx, params, at);
+    if (type == "plymesh") return plyMesh(ctx, params, at);
+    if (type == "disk") return disk(ctx, params, at);
+    if (type == "bilinearmesh") return bilinearMesh(ctx, params, at);
+    fail(at, "unsupported shape type \"" + type +
+                 "\" (kdar supports sphere, trianglemesh, plymesh, disk, bilinearmesh)");
+}
+
+}  // namespace kdar::pbrt

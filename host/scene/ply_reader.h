@@ -1,0 +1,31 @@
+// ply_reader.h — a small PLY reader for pbrt's "plymesh" shape (Debian 12 ships
+// no PLY library).
+//
+// Reads ASCII and binary_little_endian files: vertex x y z (float or double) and
+// face vertex_indices (or vertex_index) lists of any integer type with 3 or 4
+// entries; quads are split into two triangles (0 1 2, 0 2 3). Other elements and
+// properties are skipped. Errors are kdar::Error naming the file and, for the
+// header and ASCII data, line:column and the offending word; for binary data the
+// byte offset.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace kdar {
+
+struct PlyMesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::uvec3> triangles;  // indices as stored (range is NOT checked here)
+    size_t quadCount = 0;               // faces that were split
+};
+
+// `shownPath` is how the file is named in messages (defaults to `path`).
+PlyMesh readPly(const std::string& path, const std::string& shownPath = "");
+
+// The same from bytes already in memory (tests, and readPly itself).
+PlyMesh parsePly(const std::string& bytes, const std::string& shownPath);
+
+}  // namespace kdar

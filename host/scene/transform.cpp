@@ -1,0 +1,125 @@
+// transform.cpp — decomposition (pbrt-v4's polar decomposition), the nlerp motion
+// rule, and pbrt's directive matrices. See scene.h and transform.h.
+#include "scene/transform.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/quaternion.hpp>
+
+namespace kdar {
+
+DecomposedTransform decompose(const glm::mat4& m) {
+    DecomposedTransform d;
+    d.translation = glm::vec3(m[3]);  // column 3 = pbrt's m[0..2][3]
+    glm::mat3 M(m);                   // upper 3×3, translation and projective row dropped
+
+    // Polar decomposition M = R S by pbrt-v4's iteration R ← (R + R^-T) / 2, stopping
+    // when the largest row sum of |R - Rnext| drops to 1e-4 or after 100 rounds.
+    glm::mat3 R = M;
+    for (int count = 0; count < 100; ++count) {
+        glm::mat3 Rit = glm::transpose(glm::inverse(R));
+        glm::mat3 Rnext = (R + Rit) * 0.5f;
+        float norm = 0.0f;
+        for (int row = 0; row < 3; ++row) {
+            float n = std::fabs(R[0][row] - Rnext[0][row]) + std::fabs(R[1][row] - Rnext[1][row]) +
+                      std::fabs(R[2][row] - Rnext[2][row]);
+            norm = std::max(norm, n);
+        }
+        R = Rnext;
+        if (norm <= 0.0001f) break;
+    }
+    // A mirroring matrix (det < 0, e.g. pbrt's "Scale -1 1 1") has an orthogonal
+    // factor that is not a rotation; kdar moves the reflection into S so that R
+    // stays a proper rotation (pbrt leaves this case undefined).
+    if (glm::determinant(R) < 0.0f) R = -R;
+    d.rotation = glm::normalize(glm::quat_cast(R));
+    glm::mat3 S = glm::inverse(R) * M;
+    d.scale = glm::mat4(S);
+    return d;
+}
+
+glm::mat4 compose(const DecomposedTransform& d) {
+    glm::mat4 r(glm::mat3_cast(d.rotation));
+    glm::mat4 t(1.0f);
+    t[3] = glm::vec4(d.translation, 1.0f);
+    return t * r * d.scale;
+}
+
+DecomposedTransform lerpDecomposed(const DecomposedTransform& a, const DecomposedTransform& b, float t) {
+    DecomposedTransform out;
+    float s = 1.0f - t;
+    out.translation = a.translation * s + b.translation * t;
+    glm::quat q1 = b.rotation;
+    float dot = (a.rotation.w * q1.w + a.rotation.x * q1.x) + (a.rotation.y * q1.y + a.rotation.z * q1.z);
+    if (dot < 0.0f) q1 = -q1;
+    glm::quat q(a.rotation.w * s + q1.w * t, a.rotation.x * s + q1.x * t, a.rotation.y * s + q1.y * t,
+                a.rotation.z * s + q1.z * t);
+    float len = std::sqrt((q.w * q.w + q.x * q.x) + (q.y * q.y + q.z * q.z));
+    out.rotation = len > 0.0f ? glm::quat(q.w / len, q.x / len, q.y / len, q.z / len) : a.rotation;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) out.scale[c][r] = a.scale[c][r] * s + b.scale[c][r] * t;
+    return out;
+}
+
+glm::mat4 interpolate(const AnimatedTransform& at, float time) {
+    if (!at.animated() || time <= at.startTime) return at.start;
+    if (time >= at.endTime) return at.end;
+    float t = (time - at.startTime) / (at.endTime - at.startTime);
+    return compose(lerpDecomposed(decompose(at.start), decompose(at.end), t));
+}
+
+glm::mat4 pbrtTranslate(const glm::vec3& d) {
+    glm::mat4 m(1.0f);
+    m[3] = glm::vec4(d, 1.0f);
+    return m;
+}
+
+glm::mat4 pbrtScale(const glm::vec3& s) {
+    glm::mat4 m(1.0f);
+    m[0][0] = s.x;
+    m[1][1] = s.y;
+    m[2][2] = s.z;
+    return m;
+}
+
+glm::mat4 pbrtRotate(float degrees, const glm::vec3& axis) {
+    glm::vec3 a = axis / std::sqrt(glm::dot(axis, axis));
+    double theta = double(degrees) * 3.14159265358979323846 / 180.0;
+    float sinT = float(std::sin(theta)), cosT = float(std::cos(theta));
+    // Rodrigues' formula, row r / column c as pbrt writes it (m[c][r] in glm).
+    float R[3][3];
+    R[0][0] = a.x * a.x + (1 - a.x * a.x) * cosT;
+    R[0][1] = a.x * a.y * (1 - cosT) - a.z * sinT;
+    R[0][2] = a.x * a.z * (1 - cosT) + a.y * sinT;
+    R[1][0] = a.x * a.y * (1 - cosT) + a.z * sinT;
+    R[1][1] = a.y * a.y + (1 - a.y * a.y) * cosT;
+    R[1][2] = a.y * a.z * (1 - cosT) - a.x * sinT;
+    R[2][0] = a.x * a.z * (1 - cosT) - a.y * sinT;
+    R[2][1] = a.y * a.z * (1 - cosT) + a.x * sinT;
+    R[2][2] = a.z * a.z + (1 - a.z * a.z) * cosT;
+    glm::mat4 m(1.0f);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) m[c][r] = R[r][c];
+    return m;
+}
+
+bool pbrtLookAt(const glm::vec3& eye, const glm::vec3& look, const glm::vec3& up, glm::mat4& m) {
+    glm::vec3 d = look - eye;
+    float dl = std::sqrt(glm::dot(d, d));
+    float ul = std::sqrt(glm::dot(up, up));
+    if (!(dl > 0.0f) || !(ul > 0.0f)) return false;
+    glm::vec3 dir = d / dl;
+    glm::vec3 right = glm::cross(up / ul, dir);
+    float rl = std::sqrt(glm::dot(right, right));
+    if (!(rl > 1e-6f)) return false;
+    right /= rl;
+    glm::vec3 newUp = glm::cross(dir, right);
+    // worldFromCamera has columns right, newUp, dir, eye; LookAt returns its inverse.
+    glm::mat4 worldFromCamera(glm::vec4(right, 0.0f), glm::vec4(newUp, 0.0f), glm::vec4(dir, 0.0f),
+                              glm::vec4(eye, 1.0f));
+    m = glm::inverse(worldFromCamera);
+    return true;
+}
+
+}  // namespace kdar

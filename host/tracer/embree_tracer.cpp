@@ -1,0 +1,170 @@
+// embree_tracer.cpp — see embree_tracer.h.
+#include "tracer/embree_tracer.h"
+
+#include <cmath>
+#include <string>
+
+#include "kdar/error.h"
+#include "tracer/embree_device.h"
+
+namespace kdar {
+namespace {
+
+constexpr unsigned kSampledSteps = 33;
+
+void setTransform(RTCGeometry inst, unsigned step, const shader::TrAffine& a) {
+    float m[12] = {a.r0.x, a.r0.y, a.r0.z, a.r0.w, a.r1.x, a.r1.y,
+                   a.r1.z, a.r1.w, a.r2.x, a.r2.y, a.r2.z, a.r2.w};
+    rtcSetGeometryTransform(inst, step, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
+}
+
+RTCScene childScene(const Shape& s) {
+    RTCDevice dev = embreeDevice();
+    RTCScene child = rtcNewScene(dev);
+    if (s.kind == ShapeKind::Sphere) {
+        RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 16, 1));
+        v[0] = v[1] = v[2] = 0.0f;
+        v[3] = s.radius;
+        rtcCommitGeometry(g);
+        rtcAttachGeometryByID(child, g, 0);
+        rtcReleaseGeometry(g);
+    } else if (!s.mesh.triangles.empty()) {
+        RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+        size_t nv = s.mesh.positions.size(), nt = s.mesh.triangles.size();
+        float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, nv));
+        for (size_t i = 0; i < nv; ++i) {
+            v[3 * i] = s.mesh.positions[i].x;
+            v[3 * i + 1] = s.mesh.positions[i].y;
+            v[3 * i + 2] = s.mesh.positions[i].z;
+        }
+        unsigned* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, nt));
+        for (size_t i = 0; i < nt; ++i) {
+            idx[3 * i] = s.mesh.triangles[i].x;
+            idx[3 * i + 1] = s.mesh.triangles[i].y;
+            idx[3 * i + 2] = s.mesh.triangles[i].z;
+        }
+        rtcCommitGeometry(g);
+        rtcAttachGeometryByID(child, g, 0);
+        rtcReleaseGeometry(g);
+    }
+    rtcCommitScene(child);
+    return child;
+}
+
+}  // namespace
+
+EmbreeTracer::EmbreeTracer(const Scene& scene, const GpuScene& gpu) : gpu_(gpu) {
+    RTCDevice dev = embreeDevice();
+    top_ = rtcNewScene(dev);
+    t0_ = gpu.timeMin;
+    invSpan_ = gpu.timeMax > gpu.timeMin ? 1.0f / (gpu.timeMax - gpu.timeMin) : 0.0f;
+    for (size_t i = 0; i < scene.shapes.size(); ++i) {
+        const Shape& s = scene.shapes[i];
+        RTCScene child = childScene(s);
+        children_.push_back(child);
+        RTCGeometry inst = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
+        rtcSetGeometryInstancedScene(inst, child);
+        const shader::GpuMotion& m = gpu.instances[i].motion;
+        if (m.times.w == 0.0f) {
+            rtcSetGeometryTimeStepCount(inst, 1);
+            shader::TrAffine fwd;
+            fwd.r0 = m.fwd[0];
+            fwd.r1 = m.fwd[1];
+            fwd.r2 = m.fwd[2];
+            setTransform(inst, 0, fwd);
+        } else {
+            bool sameRange = m.times.x == gpu.timeMin && m.times.y == gpu.timeMax;
+            if (m.q0 == m.q1 && sameRange) {
+                rtcSetGeometryTimeStepCount(inst, 2);
+                setTransform(inst, 0, shader::trMotionAt(m, m.times.x).fwd);
+                setTransform(inst, 1, shader::trMotionAt(m, m.times.y).fwd);
+                ++exactMotion_;
+            } else {
+                rtcSetGeometryTimeStepCount(inst, kSampledSteps);
+                for (unsigned k = 0; k < kSampledSteps; ++k) {
+                    float time = gpu.timeMin + (gpu.timeMax - gpu.timeMin) * float(k) / float(kSampledSteps - 1);
+                    setTransform(inst, k, shader::trMotionAt(m, time).fwd);
+                }
+                ++sampledMotion_;
+            }
+        }
+        rtcCommitGeometry(inst);
+        rtcAttachGeometryByID(top_, inst, unsigned(i));
+        rtcReleaseGeometry(inst);
+    }
+    rtcCommitScene(top_);
+    RTCError err = rtcGetDeviceError(dev);
+    if (err != RTC_ERROR_NONE) throw Error("Embree: scene build failed (error " + std::to_string(int(err)) + ")");
+}
+
+EmbreeTracer::~EmbreeTracer() {
+    if (top_) rtcReleaseScene(top_);
+    for (RTCScene c : children_) rtcReleaseScene(c);
+}
+
+float EmbreeTracer::embreeTime(float time) const {
+    float f = (time - t0_) * invSpan_;
+    return f > 0.0f ? (f < 1.0f ? f : 1.0f) : 0.0f;
+}
+
+bool EmbreeTracer::closest(const shader::TrRay& ray, shader::TrHit& hit) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh;
+    rh.ray.org_x = ray.o.x;
+    rh.ray.org_y = ray.o.y;
+    rh.ray.org_z = ray.o.z;
+    rh.ray.dir_x = ray.d.x;
+    rh.ray.dir_y = ray.d.y;
+    rh.ray.dir_z = ray.d.z;
+    rh.ray.tnear = ray.tmin;
+    rh.ray.tfar = ray.tmax;
+    rh.ray.time = embreeTime(ray.time);
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(top_, &ctx, &rh);
+    hit.t = ray.tmax;
+    hit.inst = TR_NONE;
+    hit.prim = TR_NONE;
+    hit.tri = TR_NONE;
+    hit.u = hit.v = 0.0f;
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    hit.t = rh.ray.tfar;
+    hit.inst = rh.hit.instID[0];
+    const shader::GpuInstance& g = gpu_.instances[hit.inst];
+    if (g.geom.x == TR_SHAPE_SPHERE) {
+        hit.prim = 0u;
+    } else {
+        hit.prim = rh.hit.primID;
+        hit.tri = gpu_.triangleSlot[g.geom.z + rh.hit.primID];
+        hit.u = rh.hit.u;
+        hit.v = rh.hit.v;
+    }
+    return true;
+}
+
+bool EmbreeTracer::occluded(const shader::TrRay& ray) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay r;
+    r.org_x = ray.o.x;
+    r.org_y = ray.o.y;
+    r.org_z = ray.o.z;
+    r.dir_x = ray.d.x;
+    r.dir_y = ray.d.y;
+    r.dir_z = ray.d.z;
+    r.tnear = ray.tmin;
+    r.tfar = ray.tmax;
+    r.time = embreeTime(ray.time);
+    r.mask = 0xFFFFFFFFu;
+    r.id = 0;
+    r.flags = 0;
+    rtcOccluded1(top_, &ctx, &r);
+    return r.tfar < 0.0f;
+}
+
+}  // namespace kdar

@@ -1,0 +1,267 @@
+// gpu_scene.cpp — Scene → flat buffers (see gpu_scene.h, docs/tracers.md).
+#include "tracer/gpu_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "kdar/error.h"
+#include "tracer/bvh_build.h"
+
+namespace kdar {
+namespace {
+
+using shader::TrAffine;
+
+TrAffine rowsOf(const glm::mat4& m) {
+    TrAffine a;
+    a.r0 = glm::vec4(m[0][0], m[1][0], m[2][0], m[3][0]);
+    a.r1 = glm::vec4(m[0][1], m[1][1], m[2][1], m[3][1]);
+    a.r2 = glm::vec4(m[0][2], m[1][2], m[2][2], m[3][2]);
+    return a;
+}
+
+// T, unit quaternion (x, y, z, w) and S with R(q)·S = the matrix's linear part:
+// the rotation from scene's decompose(), S recomputed from the normalised q in
+// double so that T·R(q)·S reproduces the matrix to float precision.
+void decomposeForUpload(const glm::mat4& m, glm::vec4& t, glm::vec4& q, glm::vec4 s[3]) {
+    DecomposedTransform d = decompose(m);
+    glm::dquat dq(d.rotation.w, d.rotation.x, d.rotation.y, d.rotation.z);
+    dq = glm::normalize(dq);
+    glm::dmat3 R = glm::mat3_cast(dq);
+    glm::dmat3 M = glm::dmat3(glm::mat3(m));
+    glm::dmat3 S = glm::transpose(R) * M;
+    t = glm::vec4(glm::vec3(m[3]), 0.0f);
+    q = glm::vec4(float(dq.x), float(dq.y), float(dq.z), float(dq.w));
+    for (int r = 0; r < 3; ++r) s[r] = glm::vec4(float(S[0][r]), float(S[1][r]), float(S[2][r]), 0.0f);
+}
+
+void setStatic(shader::GpuMotion& g, const TrAffine& fwd) {
+    g.fwd[0] = fwd.r0;
+    g.fwd[1] = fwd.r1;
+    g.fwd[2] = fwd.r2;
+    TrAffine inv = shader::trInvertAffine(fwd);
+    g.inv[0] = inv.r0;
+    g.inv[1] = inv.r1;
+    g.inv[2] = inv.r2;
+}
+
+struct Box {
+    glm::vec3 lo{INFINITY}, hi{-INFINITY};
+    void add(const glm::vec3& p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
+};
+
+// World bound of an object box over the motion: the 8 corners at 65 times; a
+// rotating motion's corners travel on arcs, so that bound is padded by 0.2 % of
+// the largest corner radius (the sagitta of 1/64 of a half turn is 0.03 %).
+Box worldBoundOverMotion(const shader::GpuMotion& g, const glm::vec3& lo, const glm::vec3& hi) {
+    Box b;
+    bool animated = g.times.w != 0.0f;
+    int steps = animated ? 65 : 1;
+    float radius = 0.0f;
+    for (int k = 0; k < steps; ++k) {
+        float time = animated ? g.times.x + (g.times.y - g.times.x) * float(k) / float(steps - 1) : 0.0f;
+        shader::TrXform x = shader::trMotionAt(g, time);
+        for (int c = 0; c < 8; ++c) {
+            glm::vec3 p((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+            glm::vec3 w = shader::trXfPoint(x.fwd, p);
+            b.add(w);
+            radius = std::max(radius, glm::length(shader::trXfVector(x.fwd, p)));
+        }
+    }
+    float pad = (animated && g.q0 != g.q1) ? 2e-3f * radius : 0.0f;
+    float m = std::max({std::fabs(b.lo.x), std::fabs(b.lo.y), std::fabs(b.lo.z), std::fabs(b.hi.x),
+                        std::fabs(b.hi.y), std::fabs(b.hi.z)});
+    pad += 1e-5f * m + 1e-6f;
+    b.lo -= pad;
+    b.hi += pad;
+    return b;
+}
+
+shader::GpuMaterial toGpuMaterial(const Material& m) {
+    shader::GpuMaterial g{};
+    glm::vec3 spec = m.specular;
+    uint32_t kind = TR_MAT_DIFFUSE;
+    switch (m.kind) {
+        case MaterialKind::Diffuse: kind = TR_MAT_DIFFUSE; break;
+        case MaterialKind::Conductor: kind = TR_MAT_CONDUCTOR; break;
+        case MaterialKind::CoatedDiffuse: kind = TR_MAT_COATED; break;
+        case MaterialKind::Dielectric: kind = TR_MAT_DIELECTRIC; break;
+    }
+    // A coat without a specular colour: F0 of an index-1.5 dielectric.
+    if ((kind == TR_MAT_COATED || kind == TR_MAT_DIELECTRIC) && spec == glm::vec3(0.0f)) spec = glm::vec3(0.04f);
+    float alpha = std::clamp(m.roughness, 0.05f, 1.0f);
+    g.diffuse = glm::vec4(kind == TR_MAT_DIELECTRIC ? glm::vec3(0.0f) : m.reflectance, 0.0f);
+    g.specular = glm::vec4(spec, alpha);
+    g.kind = glm::uvec4(kind, 0u, 0u, 0u);
+    return g;
+}
+
+}  // namespace
+
+shader::GpuMotion toGpuMotion(const AnimatedTransform& at) {
+    shader::GpuMotion g{};
+    decomposeForUpload(at.start, g.t0, g.q0, g.s0);
+    if (!at.animated()) {
+        g.t1 = g.t0;
+        g.q1 = g.q0;
+        for (int r = 0; r < 3; ++r) g.s1[r] = g.s0[r];
+        setStatic(g, rowsOf(at.start));
+        g.times = glm::vec4(at.startTime, at.endTime, 0.0f, 0.0f);
+        return g;
+    }
+    decomposeForUpload(at.end, g.t1, g.q1, g.s1);
+    if (glm::dot(g.q0, g.q1) < 0.0f) g.q1 = -g.q1;  // shortest arc
+    float span = at.endTime - at.startTime;
+    g.times = glm::vec4(at.startTime, at.endTime, span > 0.0f ? 1.0f / span : 0.0f, 1.0f);
+    setStatic(g, shader::trMotionAt(g, at.startTime).fwd);  // informational for animated motions
+    return g;
+}
+
+GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, int height, std::uint32_t seed) {
+    GpuScene out;
+    for (const Material& m : scene.materials) out.materials.push_back(toGpuMaterial(m));
+    if (out.materials.empty()) out.materials.push_back(toGpuMaterial(Material{}));
+
+    const Camera& cam = scene.camera;
+    out.camera.motion = toGpuMotion(cam.cameraToWorld);
+    float aspect = float(width) / float(height);
+    float hx = aspect > 1.0f ? aspect : 1.0f, hy = aspect > 1.0f ? 1.0f : 1.0f / aspect;
+    float tanHalf = float(std::tan(double(cam.fovDegrees) * 0.5 * 3.14159265358979323846 / 180.0));
+    float lensRadius = space.has(Dim::LensU) ? cam.lensRadius : 0.0f;
+    out.camera.lens = glm::vec4(tanHalf, hx, hy, lensRadius);
+    out.camera.shutter = glm::vec4(cam.focalDistance, cam.shutterOpen, cam.shutterClose, 0.0f);
+    out.camera.film = glm::vec4(float(width), float(height), 0.0f, 0.0f);
+    out.timeMin = std::min(cam.shutterOpen, cam.shutterClose);
+    out.timeMax = std::max(cam.shutterOpen, cam.shutterClose);
+    if (cam.cameraToWorld.animated()) {
+        out.timeMin = std::min(out.timeMin, cam.cameraToWorld.startTime);
+        out.timeMax = std::max(out.timeMax, cam.cameraToWorld.endTime);
+    }
+
+    for (size_t i = 0; i < scene.shapes.size(); ++i) {
+        const Shape& s = scene.shapes[i];
+        if (s.material < 0 || size_t(s.material) >= out.materials.size())
+            throw Error(s.where + ": material index " + std::to_string(s.material) + " out of range");
+        shader::GpuInstance g{};
+        g.motion = toGpuMotion(s.objectToWorld);
+        if (s.objectToWorld.animated()) {
+            out.timeMin = std::min(out.timeMin, s.objectToWorld.startTime);
+            out.timeMax = std::max(out.timeMax, s.objectToWorld.endTime);
+        }
+        uint32_t firstTri = uint32_t(out.triangles.size());
+        Box obj;
+        if (s.kind == ShapeKind::Sphere) {
+            g.geom = glm::uvec4(TR_SHAPE_SPHERE, TR_NONE, firstTri, 0u);
+            obj.lo = glm::vec3(-s.radius);
+            obj.hi = glm::vec3(s.radius);
+        } else {
+            const TriangleMesh& mesh = s.mesh;
+            BvhBuild bvh = buildTriangleBvh(mesh.positions, mesh.triangles);
+            uint32_t nodeBase = uint32_t(out.nodes.size());
+            for (shader::GpuBvhNode n : bvh.nodes) {
+                if (n.meta.y == 0u) n.meta.x += nodeBase;
+                else n.meta.x += firstTri;
+                out.nodes.push_back(n);
+            }
+            out.triangleSlot.resize(firstTri + mesh.triangles.size());
+            for (uint32_t k = 0; k < bvh.order.size(); ++k) {
+                const glm::uvec3& t = mesh.triangles[bvh.order[k]];
+                glm::vec3 p0 = mesh.positions[t.x], p1 = mesh.positions[t.y], p2 = mesh.positions[t.z];
+                shader::GpuTriangle tri{};
+                tri.p0 = glm::vec4(p0, 0.0f);
+                tri.e1 = glm::vec4(p1 - p0, 0.0f);
+                tri.e2 = glm::vec4(p2 - p0, 0.0f);
+                tri.id = glm::uvec4(bvh.order[k], 0u, 0u, 0u);
+                out.triangleSlot[firstTri + bvh.order[k]] = firstTri + k;
+                out.triangles.push_back(tri);
+                obj.add(p0);
+                obj.add(p1);
+                obj.add(p2);
+            }
+            g.geom = glm::uvec4(TR_SHAPE_TRIANGLES, bvh.nodes.empty() ? TR_NONE : nodeBase, firstTri,
+                                uint32_t(mesh.triangles.size()));
+            if (mesh.triangles.empty()) obj.lo = obj.hi = glm::vec3(0.0f);
+        }
+        Box world = worldBoundOverMotion(g.motion, obj.lo, obj.hi);
+        g.boundsLo = glm::vec4(world.lo, s.kind == ShapeKind::Sphere ? s.radius : 0.0f);
+        g.boundsHi = glm::vec4(world.hi, 0.0f);
+        g.emission = glm::vec4(s.emission, s.twoSided ? 1.0f : 0.0f);
+        g.shade = glm::uvec4(uint32_t(s.material), TR_NONE, s.reverseOrientation ? 1u : 0u, 0u);
+
+        if (s.isAreaLight()) {
+            shader::GpuAreaLight al{};
+            bool usable = false;
+            if (s.kind == ShapeKind::Sphere) {
+                al.info = glm::uvec4(uint32_t(i), 0u, 0u, 0u);
+                usable = s.radius > 0.0f;
+            } else {
+                uint32_t cdfFirst = uint32_t(out.lightCdf.size());
+                double total = 0.0;
+                std::vector<double> cum;
+                for (uint32_t k = 0; k < s.mesh.triangles.size(); ++k) {
+                    const shader::GpuTriangle& tri = out.triangles[firstTri + k];
+                    glm::dvec3 c = glm::cross(glm::dvec3(glm::vec3(tri.e1)), glm::dvec3(glm::vec3(tri.e2)));
+                    total += 0.5 * glm::length(c);
+                    cum.push_back(total);
+                }
+                if (total > 0.0) {
+                    for (size_t k = 0; k < cum.size(); ++k)
+                        out.lightCdf.push_back(k + 1 == cum.size() ? 1.0f : float(cum[k] / total));
+                    al.info = glm::uvec4(uint32_t(i), cdfFirst, uint32_t(cum.size()), 0u);
+                    usable = true;
+                }
+            }
+            if (usable) {
+                g.shade.y = uint32_t(out.areaLights.size());
+                out.areaLights.push_back(al);
+            }
+        }
+        out.instances.push_back(g);
+    }
+
+    glm::vec3 env(0.0f);
+    bool hasEnv = false;
+    for (const Light& l : scene.lights) {
+        shader::GpuLight g{};
+        g.radiance = glm::vec4(l.radiance, 0.0f);
+        switch (l.kind) {
+            case LightKind::Point:
+                g.kind = glm::uvec4(TR_LIGHT_POINT, 0u, 0u, 0u);
+                g.vec = glm::vec4(l.position, 0.0f);
+                break;
+            case LightKind::Distant: {
+                float len = glm::length(l.direction);
+                if (!(len > 0.0f)) throw Error(l.where + ": distant light with a zero direction");
+                g.kind = glm::uvec4(TR_LIGHT_DISTANT, 0u, 0u, 0u);
+                g.vec = glm::vec4(-l.direction / len, 0.0f);
+                break;
+            }
+            case LightKind::Infinite:
+                g.kind = glm::uvec4(TR_LIGHT_INFINITE, 0u, 0u, 0u);
+                env += l.radiance;
+                hasEnv = true;
+                break;
+        }
+        out.lights.push_back(g);
+    }
+    out.info.counts = glm::uvec4(uint32_t(out.instances.size()), uint32_t(out.lights.size()),
+                                 uint32_t(out.areaLights.size()), seed);
+    out.info.env = glm::vec4(env, hasEnv ? 1.0f : 0.0f);
+
+    const Dim order[7] = {Dim::X, Dim::Y, Dim::Time, Dim::LensU, Dim::LensV, Dim::LightS, Dim::LightT};
+    for (int k = 0; k < 7; ++k) out.dimIndex[k] = space.indexOf(order[k]);
+    out.D = space.D();
+    // Keep every buffer non-empty so that it can be bound as an SSBO.
+    if (out.nodes.empty()) out.nodes.push_back(shader::GpuBvhNode{});
+    if (out.triangles.empty()) out.triangles.push_back(shader::GpuTriangle{});
+    if (out.lights.empty()) out.lights.push_back(shader::GpuLight{});
+    if (out.areaLights.empty()) out.areaLights.push_back(shader::GpuAreaLight{});
+    if (out.lightCdf.empty()) out.lightCdf.push_back(1.0f);
+    if (out.instances.empty()) out.instances.push_back(shader::GpuInstance{});  // counts.x stays 0
+    return out;
+}
+
+}  // namespace kdar

@@ -1,0 +1,100 @@
+// kdtree_abi.h — the buffers the kd-tree kernels share (paper §4–§6, DESIGN.md §3–§5).
+//
+// Declared once for GLSL (std430) and C++. All buffers are plain float/uint/int64
+// arrays indexed with the strides below; one wave holds many subspace trees in
+// the same arrays, each tree owning the ranges [nodeBase, nodeBase+nodeCap) and
+// [sampleBase, sampleBase+sampleCap) (allocated by count → prefix sum → scatter;
+// nothing grows). The only struct is the parameter block.
+//
+// Buffers (C++: members of the kernel struct; GLSL: `buffer` blocks, same names):
+//   spos  float[s*8+d]  sample coordinates in [0,1)
+//   sval  float[s*4+c]  r, g, b, luminance Y            (fakes: 0)
+//   saux  float[s*4+c]  depth, velocity x, velocity y, 0
+//   sflag uint[s]       KD_S_* bits
+//   snext uint[s]       next sample in its leaf's list (KD_NONE ends)
+//   sout  uint[s]       noise-removal verdict (1 = removed), written per sample
+//   nlo, nhi, naniso float[n*8+d]  node box [lo, hi) and anisotropic vector a
+//   nstat float[n*4+c]  log2 error, ideal value f~, log2 volume (scaled units),
+//                       log2 error density inherited from the parent (empty leaves)
+//   nlink uint[n*4+c]   first child (children are n0, n0+1; KD_NONE = leaf),
+//                       head of the sample list (leaves), sample count of the
+//                       subtree (fakes included), parent (KD_NONE = root)
+//   heapNode uint[n], heapKey float[n]  per-tree max-heap of leaves, at nodeBase;
+//                       after the rounds heapNode holds surviving-sample counts
+//   tree  uint[t*KD_TREE_U+KT_*]   per-tree descriptor; treeF float[t*16+d]: core
+//                       box lo (d), hi (8+d): the subspace itself, without extension
+//   dpos  float[j*8+d], ddat uint[j*4+c], dval float[j*4], daux float[j*4]:
+//                       the darts of one round, slot j = tree*K + k
+//   simg  int64[(imgBase+p)*5+c]: per-subspace sub-image, fixed point
+//   sspp  uint[imgBase+p]: samples per pixel of the sub-image
+#ifndef KDAR_KDTREE_ABI_H
+#define KDAR_KDTREE_ABI_H
+#include "../prelude.h"
+
+#define KD_MAXD 8u
+#define KD_NONE 0xFFFFFFFFu
+
+// Sample flags.
+#define KD_S_OWN 1u        // inside the core of the tree's subspace: reconstructed
+#define KD_S_EVAL 2u       // has a value (not a fake)
+#define KD_S_NEW 4u        // thrown in stage 2 (counts toward the budget)
+#define KD_S_NONFINITE 8u  // NaN or Inf value: always removed
+
+// Dart flags (ddat[j*4+1]).
+#define KD_D_VALID 1u
+#define KD_D_FAKE 2u
+
+// Tree descriptor fields.
+#define KD_TREE_U 24u
+#define KT_NODE_BASE 0u
+#define KT_SAMPLE_BASE 1u
+#define KT_NODE_CAP 2u
+#define KT_SAMPLE_CAP 3u
+#define KT_NODE_COUNT 4u
+#define KT_SAMPLE_COUNT 5u
+#define KT_HEAP_COUNT 6u
+#define KT_DART_COUNTER 7u   // darts thrown so far: the RNG index
+#define KT_BUDGET 8u         // Bi: new own samples to evaluate
+#define KT_OWN_DONE 9u
+#define KT_FAKES 10u
+#define KT_FAKE_CAP 11u
+#define KT_SUBSPACE 12u      // RNG stream (subspace id; 0xFFFFFFFF in stage 1)
+#define KT_REJECTED 13u
+#define KT_ROUND_DARTS 14u
+#define KT_VEXP 15u          // fixed-point exponent of the sub-image (int bits)
+#define KT_IMG_BASE 16u
+#define KT_PX0 17u
+#define KT_PY0 18u
+#define KT_PW 19u
+#define KT_PH 20u
+#define KT_OUTLIERS 21u
+#define KT_NONFINITE 22u
+#define KT_DROPPED 23u       // duplicates beyond the final-split capacity
+#define KD_TREE_F 16u
+
+#define KD_STACK 96u          // traversal stack: deeper subtrees are not searched
+#define KD_KNN_MAX 16u
+#define KD_LEAF_MAX 32u       // samples one leaf can hand to the final split
+#define KD_WEIGHT_BITS 28     // splat weights are integers in units of 2^-28
+#define KD_ERR_SCALE 16.0f    // error AOV: log2 error in units of 1/16
+
+// Parameters of one run (uniform block). ip: D, seed, split threshold (UΩ or
+// UΩ₂), darts per tree per round K. iq: dart tries T, knn, index of t (KD_NONE
+// when absent), flags (1 = Fdep, 2 = Fmot). ir: image width, height.
+// fp: rho, a_max, log2 feature volume phi, floor of f~ in Eq. 5.
+// fq: lens radius, focal distance, outlier tau, error floor (relative).
+// scale[d]: scaled extent of dimension d (s·W, s·H, 1, ...).
+struct KdParams {
+    uvec4 ip;
+    uvec4 iq;
+    uvec4 ir;
+    vec4 fp;
+    vec4 fq;
+    float scale[8];
+};
+KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
+
+#define KD_FLAG_FDEP 1u
+#define KD_FLAG_FMOT 2u
+
+#endif

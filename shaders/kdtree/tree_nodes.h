@@ -1,0 +1,190 @@
+// tree_nodes.h — node geometry, the leaf error of Eq. 5–8 and the per-tree
+// leaf heap (paper §5.2; DESIGN.md §4). Shared by GLSL and C++.
+//
+// Included inside the kernel struct (C++) / after the buffer blocks (GLSL);
+// reads the buffers of kdtree_abi.h. Helpers only: each is called by one
+// invocation for nodes of its own tree, so results never depend on scheduling.
+#ifndef KDAR_KDTREE_TREE_NODES_H
+#define KDAR_KDTREE_TREE_NODES_H
+
+KDAR_FN float kdGet(vec4 a, vec4 b, uint d) { return d < 4u ? a[int(d)] : b[int(d - 4u)]; }
+KDAR_FN void kdSet(INOUT(vec4) a, INOUT(vec4) b, uint d, float v) {
+    if (d < 4u) a[int(d)] = v;
+    else b[int(d - 4u)] = v;
+}
+
+KDAR_FN bool kdIsLeaf(uint n) { return nlink[n * 4u] == KD_NONE; }
+
+KDAR_FN float kdLuminance(float r, float g, float b) {
+    PRECISE float y = (0.2126f * r + 0.7152f * g) + 0.0722f * b;
+    return y;
+}
+KDAR_FN bool kdFinite(float x) { return !isnan(x) && !isinf(x); }
+
+// log2 of the node's volume in scaled units (sum of per-dimension log2s: no underflow).
+KDAR_FN PRECISE float kdNodeLog2Vol(uint n) {
+    PRECISE float s = 0.0f;
+    for (uint d = 0u; d < P.ip.x; ++d)
+        s = s + kdLog2((nhi[n * KD_MAXD + d] - nlo[n * KD_MAXD + d]) * P.scale[d]);
+    return s;
+}
+
+// Squared scaled distance from point (q0,q1) to node n's box (0 inside).
+KDAR_FN PRECISE float kdBoxDist2(uint n, vec4 q0, vec4 q1) {
+    PRECISE float s = 0.0f;
+    for (uint d = 0u; d < P.ip.x; ++d) {
+        float c = kdGet(q0, q1, d);
+        float lo = nlo[n * KD_MAXD + d], hi = nhi[n * KD_MAXD + d];
+        PRECISE float g = 0.0f;
+        if (c < lo) g = (lo - c) * P.scale[d];
+        if (c > hi) g = (c - hi) * P.scale[d];
+        s = s + g * g;
+    }
+    return s;
+}
+
+// Luminance as used by the error metric: bounded so that sums stay finite.
+KDAR_FN float kdErrY(uint s) { return clamp(sval[s * 4u + 3u], -1.0e12f, 1.0e12f); }
+
+KDAR_FN bool kdHasValue(uint s) {
+    return (sflag[s] & KD_S_EVAL) != 0u && (sflag[s] & KD_S_NONFINITE) == 0u;
+}
+
+// Eq. 5–8 for leaf n: log2 ε = log2 vol + log2(mean |Y - f~| / max(f~, floor) + errFloor)
+// + log2 Fx, f~ = α f̄ + (1-α) f~parent, α = exp(-(vol-φ)²/δ²), δ = φ/2.
+// Fx (documented clamps): Fdep = 1 / clamp(|1/focal - mean(1/depth)| · lens, 2^-6, 2^6)
+// (1/depth of a miss = 0; depth = focal gives the clamp 2^6); Fmot = 1 + min((mean|vx| +
+// mean|vy|) · t extent, 63) (zero velocity gives 1). A leaf without values inherits
+// the parent's error density: log2 ε = nstat.w + log2 vol.
+KDAR_FN void kdLeafError(uint n) {
+    uint N = 0u;
+    PRECISE float sumY = 0.0f, sumInvD = 0.0f, sumVx = 0.0f, sumVy = 0.0f;
+    uint s = nlink[n * 4u + 1u];
+    while (s != KD_NONE) {
+        if (kdHasValue(s)) {
+            N = N + 1u;
+            sumY = sumY + kdErrY(s);
+            float dep = saux[s * 4u];
+            float inv = dep > 1.0e-20f ? 1.0f / dep : (dep > 0.0f ? 1.0e20f : 0.0f);
+            sumInvD = sumInvD + min(inv, 1.0e20f);
+            sumVx = sumVx + min(abs(saux[s * 4u + 1u]), 1.0e6f);
+            sumVy = sumVy + min(abs(saux[s * 4u + 2u]), 1.0e6f);
+        }
+        s = snext[s];
+    }
+    float log2vol = nstat[n * 4u + 2u];
+    uint par = nlink[n * 4u + 3u];
+    if (N == 0u) {
+        nstat[n * 4u] = nstat[n * 4u + 3u] + log2vol;
+        if (par != KD_NONE) nstat[n * 4u + 1u] = nstat[par * 4u + 1u];
+        return;
+    }
+    PRECISE float invN = 1.0f / float(N);
+    PRECISE float mean = sumY * invN;
+    PRECISE float ft = mean;
+    if (par != KD_NONE) {
+        PRECISE float ratio = kdExp2(clamp(log2vol - P.fp.z, -40.0f, 40.0f));  // vol / φ
+        PRECISE float q = 2.0f * (ratio - 1.0f);                            // (vol-φ)/δ
+        PRECISE float alpha = kdExp2(-KD_INV_LN2 * (q * q));
+        ft = nstat[par * 4u + 1u] * (1.0f - alpha) + mean * alpha;
+    }
+    PRECISE float denom = max(ft, P.fp.w);
+    PRECISE float dev = 0.0f;
+    s = nlink[n * 4u + 1u];
+    while (s != KD_NONE) {
+        if (kdHasValue(s)) dev = dev + min(abs(kdErrY(s) - ft) / denom, 1.0e12f);
+        s = snext[s];
+    }
+    PRECISE float l = log2vol + kdLog2(dev * invN + P.fq.w);
+    if ((P.iq.w & KD_FLAG_FDEP) != 0u) {
+        PRECISE float x = abs(1.0f / P.fq.y - sumInvD * invN) * P.fq.x;
+        l = l - kdLog2(clamp(x, 0.015625f, 64.0f));
+    }
+    if ((P.iq.w & KD_FLAG_FMOT) != 0u) {
+        uint td = P.iq.z;
+        PRECISE float text = nhi[n * KD_MAXD + td] - nlo[n * KD_MAXD + td];
+        PRECISE float mot = (sumVx * invN + sumVy * invN) * text;
+        l = l + kdLog2(1.0f + min(mot, 63.0f));
+    }
+    nstat[n * 4u] = l;
+    nstat[n * 4u + 1u] = ft;
+}
+
+// ---- per-tree max-heap of leaves, keyed by log2 error; ties: lower node index first.
+KDAR_FN bool kdHeapAbove(uint a, uint b) {  // a has priority over b
+    float ka = heapKey[a], kb = heapKey[b];
+    return ka > kb || (ka == kb && heapNode[a] < heapNode[b]);
+}
+KDAR_FN void kdHeapSwap(uint a, uint b) {
+    uint n = heapNode[a];
+    heapNode[a] = heapNode[b];
+    heapNode[b] = n;
+    float k = heapKey[a];
+    heapKey[a] = heapKey[b];
+    heapKey[b] = k;
+}
+KDAR_FN void kdHeapPush(uint t, uint node) {
+    uint base = tree[t * KD_TREE_U + KT_NODE_BASE];
+    uint i = tree[t * KD_TREE_U + KT_HEAP_COUNT];
+    if (i >= tree[t * KD_TREE_U + KT_NODE_CAP]) return;  // cannot happen: heap <= leaves
+    tree[t * KD_TREE_U + KT_HEAP_COUNT] = i + 1u;
+    heapNode[base + i] = node;
+    heapKey[base + i] = nstat[node * 4u];
+    while (i > 0u) {
+        uint p = (i - 1u) / 2u;
+        if (!kdHeapAbove(base + i, base + p)) break;
+        kdHeapSwap(base + i, base + p);
+        i = p;
+    }
+}
+KDAR_FN uint kdHeapPop(uint t) {
+    uint base = tree[t * KD_TREE_U + KT_NODE_BASE];
+    uint cnt = tree[t * KD_TREE_U + KT_HEAP_COUNT];
+    if (cnt == 0u) return KD_NONE;
+    uint top = heapNode[base];
+    cnt = cnt - 1u;
+    tree[t * KD_TREE_U + KT_HEAP_COUNT] = cnt;
+    heapNode[base] = heapNode[base + cnt];
+    heapKey[base] = heapKey[base + cnt];
+    uint i = 0u;
+    while (true) {
+        uint l = 2u * i + 1u, r = l + 1u, m = i;
+        if (l < cnt && kdHeapAbove(base + l, base + m)) m = l;
+        if (r < cnt && kdHeapAbove(base + r, base + m)) m = r;
+        if (m == i) break;
+        kdHeapSwap(base + i, base + m);
+        i = m;
+    }
+    return top;
+}
+
+// Volume of leaf n ∩ core of tree t is positive.
+KDAR_FN bool kdTouchesCore(uint t, uint n) {
+    for (uint d = 0u; d < P.ip.x; ++d) {
+        float lo = max(nlo[n * KD_MAXD + d], treeF[t * KD_TREE_F + d]);
+        float hi = min(nhi[n * KD_MAXD + d], treeF[t * KD_TREE_F + 8u + d]);
+        if (!(lo < hi)) return false;
+    }
+    return true;
+}
+
+KDAR_FN bool kdInCore(uint t, vec4 q0, vec4 q1) {
+    for (uint d = 0u; d < P.ip.x; ++d) {
+        float c = kdGet(q0, q1, d);
+        if (c < treeF[t * KD_TREE_F + d] || !(c < treeF[t * KD_TREE_F + 8u + d])) return false;
+    }
+    return true;
+}
+
+// Link sample s into leaf n; counts of n and its ancestors grow by one.
+KDAR_FN void kdLinkSample(uint n, uint s) {
+    snext[s] = nlink[n * 4u + 1u];
+    nlink[n * 4u + 1u] = s;
+    uint a = n;
+    while (a != KD_NONE) {
+        nlink[a * 4u + 2u] = nlink[a * 4u + 2u] + 1u;
+        a = nlink[a * 4u + 3u];
+    }
+}
+
+#endif

@@ -1,0 +1,165 @@
+// tree_split.h — median split of a leaf along its longest scaled dimension, the
+// anisotropic-vector update on splits, and the initial build of a tree (paper §4,
+// §5, §5.3; DESIGN.md §3 stage 1.2 / stage 2.1, §4). Shared by GLSL and C++.
+//
+// Invocation mapping: called by the one invocation that owns tree t (kdBuild,
+// kdInsert in insert.h); it writes only nodes/samples of tree t, and the order
+// of its own steps is fixed, so results do not depend on scheduling.
+#ifndef KDAR_KDTREE_TREE_SPLIT_H
+#define KDAR_KDTREE_TREE_SPLIT_H
+
+// Number of samples of leaf n whose coordinate d (as uint bits) is <= key.
+KDAR_FN uint kdCountLE(uint n, uint d, uint key) {
+    uint c = 0u;
+    uint s = nlink[n * 4u + 1u];
+    while (s != KD_NONE) {
+        if (floatBitsToUint(spos[s * KD_MAXD + d]) <= key) c = c + 1u;
+        s = snext[s];
+    }
+    return c;
+}
+
+// The k-th smallest (0-based) coordinate d in leaf n, by bisection over the
+// bit patterns (coordinates are >= 0, so uint order = float order): no local
+// arrays, 30 passes over the list.
+KDAR_FN float kdSelectCoord(uint n, uint d, uint k) {
+    uint lo = 0u, hi = 0x3F800000u;
+    while (lo < hi) {
+        uint mid = lo + (hi - lo) / 2u;
+        if (kdCountLE(n, d, mid) >= k + 1u) hi = mid;
+        else lo = mid + 1u;
+    }
+    return uintBitsToFloat(lo);
+}
+
+KDAR_FN uint kdCountLess(uint n, uint d, float plane) {
+    uint c = 0u;
+    uint s = nlink[n * 4u + 1u];
+    while (s != KD_NONE) {
+        if (spos[s * KD_MAXD + d] < plane) c = c + 1u;
+        s = snext[s];
+    }
+    return c;
+}
+
+// Child c (side -1 left, +1 right of split dim d) of parent p: a = a_p + Δa,
+// Δa = ±len·e_d pointing parent→child when ε_c > ε_p, child→parent otherwise,
+// len = min(|ε_c/ε_p - 1|, a_max).
+KDAR_FN void kdAniso(uint p, uint c, uint d, float side) {
+    PRECISE float ratio = kdExp2(clamp(nstat[c * 4u] - nstat[p * 4u], -30.0f, 30.0f));
+    PRECISE float len = min(abs(ratio - 1.0f), P.fp.y);
+    PRECISE float dir = nstat[c * 4u] > nstat[p * 4u] ? side : -side;
+    for (uint i = 0u; i < KD_MAXD; ++i) naniso[c * KD_MAXD + i] = naniso[p * KD_MAXD + i];
+    naniso[c * KD_MAXD + d] = naniso[p * KD_MAXD + d] + dir * len;
+}
+
+// Split leaf n of tree t when it holds more than P.ip.z samples. Dimensions are
+// tried longest scaled extent first (ties: lower index); the plane lies between
+// the two median coordinates, so both children are non-empty. Refused (false)
+// when every dimension has coincident medians or the node capacity is spent.
+KDAR_FN bool kdSplit(uint t, uint n) {
+    uint cnt = nlink[n * 4u + 2u];
+    if (cnt <= P.ip.z) return false;
+    uint tb = t * KD_TREE_U;
+    uint base = tree[tb + KT_NODE_BASE];
+    if (tree[tb + KT_NODE_COUNT] + 2u > tree[tb + KT_NODE_CAP]) return false;
+    uint D = P.ip.x;
+    uint tried = 0u;
+    uint dim = KD_NONE;
+    float plane = 0.0f;
+    for (uint attempt = 0u; attempt < D && dim == KD_NONE; ++attempt) {
+        uint best = KD_NONE;
+        float bestExt = -1.0f;
+        for (uint d = 0u; d < D; ++d) {
+            if ((tried & (1u << d)) != 0u) continue;
+            float ext = (nhi[n * KD_MAXD + d] - nlo[n * KD_MAXD + d]) * P.scale[d];
+            if (ext > bestExt) {
+                bestExt = ext;
+                best = d;
+            }
+        }
+        tried = tried | (1u << best);
+        uint h = cnt / 2u;
+        float a = kdSelectCoord(n, best, h - 1u);
+        float b = kdSelectCoord(n, best, h);
+        PRECISE float m = 0.5f * (a + b);
+        if (!(m > a)) m = b;
+        uint left = kdCountLess(n, best, m);
+        if (left > 0u && left < cnt) {
+            dim = best;
+            plane = m;
+        }
+    }
+    if (dim == KD_NONE) return false;
+
+    uint c0 = base + tree[tb + KT_NODE_COUNT];
+    uint c1 = c0 + 1u;
+    tree[tb + KT_NODE_COUNT] = tree[tb + KT_NODE_COUNT] + 2u;
+    for (uint d = 0u; d < KD_MAXD; ++d) {
+        nlo[c0 * KD_MAXD + d] = nlo[n * KD_MAXD + d];
+        nhi[c0 * KD_MAXD + d] = nhi[n * KD_MAXD + d];
+        nlo[c1 * KD_MAXD + d] = nlo[n * KD_MAXD + d];
+        nhi[c1 * KD_MAXD + d] = nhi[n * KD_MAXD + d];
+    }
+    nhi[c0 * KD_MAXD + dim] = plane;
+    nlo[c1 * KD_MAXD + dim] = plane;
+    nlink[c0 * 4u] = KD_NONE;
+    nlink[c1 * 4u] = KD_NONE;
+    nlink[c0 * 4u + 1u] = KD_NONE;
+    nlink[c1 * 4u + 1u] = KD_NONE;
+    nlink[c0 * 4u + 2u] = 0u;
+    nlink[c1 * 4u + 2u] = 0u;
+    nlink[c0 * 4u + 3u] = n;
+    nlink[c1 * 4u + 3u] = n;
+    uint s = nlink[n * 4u + 1u];
+    while (s != KD_NONE) {
+        uint next = snext[s];
+        uint c = spos[s * KD_MAXD + dim] < plane ? c0 : c1;
+        snext[s] = nlink[c * 4u + 1u];
+        nlink[c * 4u + 1u] = s;
+        nlink[c * 4u + 2u] = nlink[c * 4u + 2u] + 1u;
+        s = next;
+    }
+    nlink[n * 4u] = c0;
+    nlink[n * 4u + 1u] = KD_NONE;
+    PRECISE float density = nstat[n * 4u] - nstat[n * 4u + 2u];
+    nstat[c0 * 4u + 2u] = kdNodeLog2Vol(c0);
+    nstat[c1 * 4u + 2u] = kdNodeLog2Vol(c1);
+    nstat[c0 * 4u + 3u] = density;
+    nstat[c1 * 4u + 3u] = density;
+    nstat[c0 * 4u + 1u] = nstat[n * 4u + 1u];
+    nstat[c1 * 4u + 1u] = nstat[n * 4u + 1u];
+    kdLeafError(c0);
+    kdLeafError(c1);
+    kdAniso(n, c0, dim, -1.0f);
+    kdAniso(n, c1, dim, 1.0f);
+    return true;
+}
+
+// Initial build of tree t: its root (node base, box set, all initial samples
+// linked) is split breadth-first in node order until no leaf exceeds P.ip.z;
+// then every leaf enters the heap in node order.
+KDAR_FN void kdBuild(uint t) {
+    uint tb = t * KD_TREE_U;
+    uint base = tree[tb + KT_NODE_BASE];
+    // Root: box already written (nlo/nhi of node base); samples linked in index order.
+    nlink[base * 4u] = KD_NONE;
+    nlink[base * 4u + 1u] = KD_NONE;
+    nlink[base * 4u + 2u] = 0u;
+    nlink[base * 4u + 3u] = KD_NONE;
+    for (uint d = 0u; d < KD_MAXD; ++d) naniso[base * KD_MAXD + d] = 0.0f;
+    tree[tb + KT_NODE_COUNT] = 1u;
+    uint sb = tree[tb + KT_SAMPLE_BASE];
+    for (uint s = sb; s < sb + tree[tb + KT_SAMPLE_COUNT]; ++s) kdLinkSample(base, s);
+    nstat[base * 4u + 2u] = kdNodeLog2Vol(base);
+    nstat[base * 4u + 3u] = 0.0f;
+    nstat[base * 4u + 1u] = 0.0f;
+    kdLeafError(base);
+    for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i)
+        if (kdIsLeaf(i)) kdSplit(t, i);
+    tree[tb + KT_HEAP_COUNT] = 0u;
+    for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i)
+        if (kdIsLeaf(i)) kdHeapPush(t, i);
+}
+
+#endif

@@ -1,0 +1,72 @@
+// camera.h — camera rays and projection (pbrt-v4 perspective / thin lens).
+//
+// Camera space: +z forward, +y up (left-handed, as pbrt). The screen window is
+// [-hx, hx] × [-hy, hy] with the shorter image axis spanning [-1, 1], scaled by
+// tan(fov/2) onto the plane z = 1. Sample x, y in [0,1) run left→right and
+// top→bottom (raster order). Thin lens: lens point = lensRadius · concentric
+// disk(u, v), aimed through the pinhole ray's point at z = focalDistance.
+// Time = lerp(shutterOpen, shutterClose, s_t). Pure: namespace scope in C++.
+#ifndef KDAR_TRACER_CAMERA_H
+#define KDAR_TRACER_CAMERA_H
+#include "../prelude.h"
+#include "scene_abi.h"
+#include "tmath.h"
+#include "motion.h"
+#include "ray.h"
+
+KDAR_FN PRECISE float trCameraTime(GpuCamera cam, float st) {
+    return trLerp(cam.shutter.y, cam.shutter.z, st);
+}
+
+// Camera-space ray for image point (sx, sy) and lens point (su, sv):
+// origin on the lens (z = 0), direction unit length.
+KDAR_FN void trCameraSpaceRay(GpuCamera cam, float sx, float sy, float su, float sv, OUT(vec3) o,
+                              OUT(vec3) d) {
+    PRECISE float xs = (2.0f * sx - 1.0f) * cam.lens.y;
+    PRECISE float ys = (1.0f - 2.0f * sy) * cam.lens.z;
+    PRECISE vec3 pimg = vec3(xs * cam.lens.x, ys * cam.lens.x, 1.0f);
+    if (cam.lens.w > 0.0f) {
+        PRECISE vec2 disk = trConcentricDisk(su, sv);
+        PRECISE vec3 lensP = vec3(cam.lens.w * disk.x, cam.lens.w * disk.y, 0.0f);
+        PRECISE vec3 focus = pimg * cam.shutter.x;  // pimg.z == 1: the focal plane point
+        o = lensP;
+        d = trNormalize(focus - lensP);
+        return;
+    }
+    o = vec3(0.0f, 0.0f, 0.0f);
+    d = trNormalize(pimg);
+}
+
+// World-space camera ray at time `time`. dirCam: the unit camera-space direction
+// (its z turns the hit's ray parameter into camera-space depth).
+KDAR_FN TrRay trCameraRay(GpuCamera cam, float sx, float sy, float su, float sv, float time,
+                          OUT(vec3) dirCam) {
+    vec3 oc;
+    vec3 dc;
+    trCameraSpaceRay(cam, sx, sy, su, sv, oc, dc);
+    TrXform x = trMotionAt(cam.motion, time);
+    TrRay r;
+    r.o = trXfPoint(x.fwd, oc);
+    r.d = trXfVector(x.fwd, dc);
+    r.tmin = 0.0f;
+    r.tmax = TR_INF_T;
+    r.time = time;
+    dirCam = dc;
+    return r;
+}
+
+// Raster position (pixels, y down) of world point p seen through the pinhole
+// at `time`; false when p is not in front of the camera.
+KDAR_FN bool trProjectToRaster(GpuCamera cam, vec3 p, float time, OUT(vec2) raster) {
+    TrXform x = trMotionAt(cam.motion, time);
+    PRECISE vec3 pc = trXfPoint(x.inv, p);
+    if (!(pc.z > 1.0e-6f)) return false;
+    PRECISE float xs = pc.x / pc.z / cam.lens.x;
+    PRECISE float ys = pc.y / pc.z / cam.lens.x;
+    PRECISE float rx = (xs / cam.lens.y + 1.0f) * 0.5f * cam.film.x;
+    PRECISE float ry = (1.0f - ys / cam.lens.z) * 0.5f * cam.film.y;
+    raster = vec2(rx, ry);
+    return true;
+}
+
+#endif

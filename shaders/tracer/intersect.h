@@ -1,0 +1,76 @@
+// intersect.h — ray–primitive tests in object space, exact ops only.
+//
+// Slab test against an AABB, Möller–Trumbore against a triangle (double-sided),
+// and a ray–sphere test (sphere at the origin) with the numerically robust
+// discriminant of Haines et al. (Ray Tracing Gems, ch. 7). Hits count when
+// tmin < t < tmax. Pure: include at namespace scope in C++.
+#ifndef KDAR_TRACER_INTERSECT_H
+#define KDAR_TRACER_INTERSECT_H
+#include "../prelude.h"
+#include "tmath.h"
+
+// invD from trSafeRcp: finite and non-zero, so no 0·inf NaN can arise.
+KDAR_FN bool trRayBox(vec3 o, vec3 invD, vec3 lo, vec3 hi, float tmin, float tmax) {
+    PRECISE float tx0 = (lo.x - o.x) * invD.x;
+    PRECISE float tx1 = (hi.x - o.x) * invD.x;
+    PRECISE float ty0 = (lo.y - o.y) * invD.y;
+    PRECISE float ty1 = (hi.y - o.y) * invD.y;
+    PRECISE float tz0 = (lo.z - o.z) * invD.z;
+    PRECISE float tz1 = (hi.z - o.z) * invD.z;
+    float tn = max(max(min(tx0, tx1), min(ty0, ty1)), max(min(tz0, tz1), tmin));
+    float tf = min(min(max(tx0, tx1), max(ty0, ty1)), min(max(tz0, tz1), tmax));
+    return tn <= tf;
+}
+
+// Möller–Trumbore. On a hit writes t and the barycentrics (u along e1, v along e2).
+KDAR_FN bool trRayTriangle(vec3 o, vec3 d, vec3 p0, vec3 e1, vec3 e2, float tmin, float tmax,
+                           OUT(float) tHit, OUT(float) bu, OUT(float) bv) {
+    PRECISE vec3 pv = trCross(d, e2);
+    PRECISE float det = trDot(e1, pv);
+    if (abs(det) < 1.0e-30f) return false;  // parallel (and keeps det out of denormals)
+    PRECISE vec3 tv = o - p0;
+    PRECISE float u = trDot(tv, pv) / det;
+    if (u < 0.0f || u > 1.0f) return false;
+    PRECISE vec3 qv = trCross(tv, e1);
+    PRECISE float v = trDot(d, qv) / det;
+    if (v < 0.0f || u + v > 1.0f) return false;
+    PRECISE float t = trDot(e2, qv) / det;
+    if (!(t > tmin && t < tmax)) return false;
+    tHit = t;
+    bu = u;
+    bv = v;
+    return true;
+}
+
+// Sphere of radius r at the origin. Returns the nearest root in (tmin, tmax).
+KDAR_FN bool trRaySphere(vec3 o, vec3 d, float r, float tmin, float tmax, OUT(float) tHit) {
+    PRECISE float a = trDot(d, d);
+    if (!(a > 0.0f)) return false;
+    PRECISE float b = trDot(o, d);  // half of the usual b
+    PRECISE float tc = -b / a;
+    PRECISE vec3 l = o + d * tc;     // closest approach to the centre
+    PRECISE float disc = r * r - trDot(l, l);
+    if (disc < 0.0f) return false;
+    PRECISE float h = sqrt(a * disc);
+    PRECISE float c = trDot(o, o) - r * r;
+    PRECISE float q = b > 0.0f ? -(b + h) : h - b;
+    PRECISE float t0 = tc;
+    PRECISE float t1 = tc;
+    if (q != 0.0f) {
+        t0 = q / a;
+        t1 = c / q;
+    }
+    PRECISE float tn = t0 < t1 ? t0 : t1;
+    PRECISE float tf = t0 < t1 ? t1 : t0;
+    if (tn > tmin && tn < tmax) {
+        tHit = tn;
+        return true;
+    }
+    if (tf > tmin && tf < tmax) {
+        tHit = tf;
+        return true;
+    }
+    return false;
+}
+
+#endif

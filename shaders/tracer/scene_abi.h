@@ -1,0 +1,111 @@
+// scene_abi.h — the "scene" section of the GPU data layout (std430), shared by
+// GLSL and C++. Only vec4 / uvec4 / float / uint members (and structs/arrays of
+// them), so std430 and C++ agree without padding rules; C++ static_asserts the
+// sizes. Filled by host/tracer/gpu_scene.cpp, read by shaders/tracer/*.h.
+//
+// Buffers (names the kernels use; GLSL declares them, C++ kernel structs hold
+// pointers of the same names):
+//   GpuCamera   kdarCamera;        GpuSceneInfo kdarInfo;     (one header block)
+//   GpuInstance kdarInstances[];   one per scene Shape, in Scene::shapes order
+//   GpuBvhNode  kdarNodes[];       all instances' BVHs, depth-first, absolute indices
+//   GpuTriangle kdarTriangles[];   object space, each instance's in BVH-leaf order
+//   GpuMaterial kdarMaterials[];   GpuLight kdarLights[];
+//   GpuAreaLight kdarAreaLights[]; float kdarLightCdf[];  (triangle area CDFs)
+#ifndef KDAR_TRACER_SCENE_ABI_H
+#define KDAR_TRACER_SCENE_ABI_H
+#include "../prelude.h"
+
+#define TR_NONE 0xFFFFFFFFu
+#define TR_SHAPE_TRIANGLES 0u
+#define TR_SHAPE_SPHERE 1u
+#define TR_MAT_DIFFUSE 0u
+#define TR_MAT_CONDUCTOR 1u
+#define TR_MAT_COATED 2u
+#define TR_MAT_DIELECTRIC 3u
+#define TR_LIGHT_POINT 0u
+#define TR_LIGHT_DISTANT 1u
+#define TR_LIGHT_INFINITE 2u
+#define TR_BVH_STACK 64
+#define TR_INF_T 3.0e38f
+#define TR_PI 3.14159265358979f
+#define TR_INV_PI 0.318309886183791f
+
+// Motion of an instance or the camera (scene.h's rule): T and S lerp, R nlerp.
+// Animated: t0/q0/s0 at times.x, t1/q1/s1 at times.y; q1 already sign-fixed to
+// the shortest arc on the host. Static (times.w == 0): fwd/inv are used as is.
+struct GpuMotion {
+    vec4 t0;     // translation at start (w unused)
+    vec4 q0;     // rotation quaternion (x, y, z, w) at start
+    vec4 s0[3];  // rows of the 3×3 scale matrix at start (w unused)
+    vec4 t1;
+    vec4 q1;
+    vec4 s1[3];
+    vec4 fwd[3]; // static only: rows of object→world [A | T]
+    vec4 inv[3]; // static only: rows of world→object
+    vec4 times;  // x start time, y end time, z 1/(end-start) (0 if equal), w 1 = animated
+};
+
+struct GpuInstance {
+    GpuMotion motion;
+    vec4 boundsLo;  // world-space bound over the whole motion; w: sphere radius
+    vec4 boundsHi;  // w unused
+    vec4 emission;  // rgb: area-light radiance L; w: 1 = two-sided
+    uvec4 geom;     // x kind (TR_SHAPE_*), y root node (TR_NONE: empty), z first triangle, w triangle count
+    uvec4 shade;    // x material, y area-light index or TR_NONE, z reverseOrientation, w unused
+};
+
+// Depth-first: an inner node's left child is the next node, its right child is meta.x.
+struct GpuBvhNode {
+    vec4 lo;     // object-space box (slightly padded), w unused
+    vec4 hi;
+    uvec4 meta;  // inner: x right child, y 0, z split axis; leaf: x first triangle, y count (>0)
+};
+
+struct GpuTriangle {
+    vec4 p0;   // object space vertex 0
+    vec4 e1;   // p1 - p0
+    vec4 e2;   // p2 - p0
+    uvec4 id;  // x: index of the triangle in its Shape's mesh
+};
+
+struct GpuMaterial {
+    vec4 diffuse;   // rgb reflectance
+    vec4 specular;  // rgb F0 (Schlick), w: GGX alpha (clamped on the host)
+    uvec4 kind;     // x: TR_MAT_*
+};
+
+struct GpuLight {
+    vec4 radiance;  // rgb: I (point) or L (distant, infinite)
+    vec4 vec;       // point: world position; distant: unit direction TOWARD the light
+    uvec4 kind;     // x: TR_LIGHT_*
+};
+
+struct GpuAreaLight {
+    uvec4 info;  // x instance, y first kdarLightCdf entry, z triangle count (0: sphere), w unused
+};
+
+struct GpuCamera {
+    GpuMotion motion;  // camera → world
+    vec4 lens;         // x tan(fov/2), y screen half-width, z screen half-height, w lens radius
+    vec4 shutter;      // x focal distance, y shutter open, z shutter close, w unused
+    vec4 film;         // x width, y height (pixels), z, w unused
+};
+
+struct GpuSceneInfo {
+    uvec4 counts;  // x instances, y lights, z area lights, w seed
+    vec4 env;      // rgb: summed radiance of the infinite lights, w: 1 if any
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(GpuMotion) == 17 * 16, "GpuMotion std430 size");
+static_assert(sizeof(GpuInstance) == 22 * 16, "GpuInstance std430 size");
+static_assert(sizeof(GpuBvhNode) == 48, "GpuBvhNode std430 size");
+static_assert(sizeof(GpuTriangle) == 64, "GpuTriangle std430 size");
+static_assert(sizeof(GpuMaterial) == 48, "GpuMaterial std430 size");
+static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
+static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");
+static_assert(sizeof(GpuCamera) == 20 * 16, "GpuCamera std430 size");
+static_assert(sizeof(GpuSceneInfo) == 32, "GpuSceneInfo std430 size");
+#endif
+
+#endif

@@ -1,0 +1,262 @@
+// shading.h — the scene integrand's math: camera ray → first hit → direct light.
+//
+// Materials: Lambert; conductor = GGX (Trowbridge–Reitz) lobe with Smith G and
+// Schlick Fresnel (F0 = specular colour); coated diffuse = that lobe plus
+// Lambert weighted by (1 - F(cos_i))(1 - F(cos_o)); dielectric = the lobe only.
+// Lights: every point / distant light (one shadow ray each), every infinite
+// constant light (one cosine-weighted direction from a counter-based hash —
+// noise, not an adaptive dimension), and ONE area light picked uniformly by a
+// hash of the sample (RNG_LIGHT_PICK) and sampled at (ls, lt) — soft shadows.
+// A camera ray that hits an emitter adds its radiance (front side unless
+// two-sided); a miss sees the summed infinite lights. Surfaces are shaded
+// two-sided (normal flipped toward the viewer). docs/tracers.md has the details.
+//
+// Needs, supplied by the includer: bool traceClosest(TrRay, INOUT(TrHit)) and
+// bool traceOccluded(TrRay) (declared before this file in GLSL, members of the
+// same struct in C++), and the buffers kdarCamera, kdarInfo, kdarInstances,
+// kdarTriangles, kdarMaterials, kdarLights, kdarAreaLights, kdarLightCdf.
+// C++: include rng.h, camera.h and their includes at namespace scope first.
+#ifndef KDAR_TRACER_SHADING_H
+#define KDAR_TRACER_SHADING_H
+#include "../prelude.h"
+#include "../rng.h"
+#include "scene_abi.h"
+#include "tmath.h"
+#include "motion.h"
+#include "ray.h"
+#include "camera.h"
+
+#define TR_RNG_ENV (RNG_MISC + 0x100u)  // + 2·light, + 2·light + 1: infinite-light directions
+#define TR_SHADOW_END 0.9999f            // shadow rays to a point stop at this fraction
+
+KDAR_FN TrXform trInstanceXformAt(uint i, float time) { return trMotionAt(kdarInstances[i].motion, time); }
+
+// A key for the hash that depends only on the sample's coordinates (and seed).
+KDAR_FN uint trSampleKey(TrSample s, uint seed) {
+    uvec4 a = pcg4d(uvec4(floatBitsToUint(s.x), floatBitsToUint(s.y), floatBitsToUint(s.t), floatBitsToUint(s.u)));
+    uvec4 b = pcg4d(uvec4(floatBitsToUint(s.v), floatBitsToUint(s.ls), floatBitsToUint(s.lt), seed) ^ a);
+    return b.x;
+}
+
+// Unit geometric normal at world point p of a hit, oriented as pbrt orients it
+// (triangle: cross(p1-p0, p2-p0); sphere: outward; flipped by ReverseOrientation).
+KDAR_FN vec3 trSurfaceNormal(TrHit hit, vec3 p, float time) {
+    TrXform x = trInstanceXformAt(hit.inst, time);
+    PRECISE vec3 no;
+    if (hit.tri == TR_NONE) no = trXfPoint(x.inv, p);
+    else no = trCross(trXyz(kdarTriangles[hit.tri].e1), trXyz(kdarTriangles[hit.tri].e2));
+    PRECISE vec3 nw = trXfNormal(x.inv, no);
+    if (kdarInstances[hit.inst].shade.z != 0u) nw = -nw;
+    return trNormalize(nw);
+}
+
+KDAR_FN PRECISE vec3 trSchlick(vec3 f0, float c) {
+    PRECISE float m = 1.0f - c;
+    PRECISE float m2 = m * m;
+    PRECISE float m5 = m2 * m2 * m;
+    return f0 + (vec3(1.0f, 1.0f, 1.0f) - f0) * m5;
+}
+
+KDAR_FN PRECISE float trSmithG1(float a2, float c) {
+    return 2.0f * c / (c + sqrt(a2 + (1.0f - a2) * (c * c)));
+}
+
+// BRDF value f(wo, wi) about the (viewer-facing) normal n; 0 below the horizon.
+KDAR_FN vec3 trBrdf(uint m, vec3 n, vec3 wo, vec3 wi) {
+    PRECISE float ci = trDot(n, wi);
+    PRECISE float co = trDot(n, wo);
+    if (!(ci > 1.0e-7f) || !(co > 1.0e-7f)) return vec3(0.0f, 0.0f, 0.0f);
+    uint kind = kdarMaterials[m].kind.x;
+    PRECISE vec3 diffuse = trXyz(kdarMaterials[m].diffuse) * TR_INV_PI;
+    if (kind == TR_MAT_DIFFUSE) return diffuse;
+    PRECISE vec3 f0 = trXyz(kdarMaterials[m].specular);
+    PRECISE float alpha = kdarMaterials[m].specular.w;
+    PRECISE float a2 = alpha * alpha;
+    PRECISE vec3 h = trNormalize(wi + wo);
+    PRECISE float nh = trDot(n, h);
+    PRECISE float hi = max(trDot(h, wi), 0.0f);
+    PRECISE float dd = nh * nh * (a2 - 1.0f) + 1.0f;
+    PRECISE float D = a2 / (TR_PI * dd * dd);
+    PRECISE float G = trSmithG1(a2, co) * trSmithG1(a2, ci);
+    PRECISE vec3 spec = trSchlick(f0, hi) * (D * G / (4.0f * co * ci));
+    if (kind != TR_MAT_COATED) return spec;
+    PRECISE vec3 one = vec3(1.0f, 1.0f, 1.0f);
+    return spec + diffuse * ((one - trSchlick(f0, ci)) * (one - trSchlick(f0, co)));
+}
+
+// A point on area light j at time `time` from (ls, lt): world point, unit
+// emitting-side normal and the area density (per world area) of the choice.
+KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3) pl, OUT(vec3) nl,
+                               OUT(float) pdfA) {
+    uint inst = kdarAreaLights[j].info.x;
+    uint count = kdarAreaLights[j].info.z;
+    TrXform x = trInstanceXformAt(inst, time);
+    PRECISE vec3 nw;
+    PRECISE float area;
+    PRECISE float pick = 1.0f;
+    if (count == 0u) {  // sphere: uniform in object-space area, density by the Jacobian
+        PRECISE float r = kdarInstances[inst].boundsLo.w;
+        PRECISE vec3 n0 = trUniformSphere(ls, lt);
+        pl = trXfPoint(x.fwd, n0 * r);
+        nw = trXfNormal(x.inv, n0);
+        vec3 t1;
+        vec3 t2;
+        trTangents(n0, t1, t2);
+        PRECISE float jac = trLength(trCross(trXfVector(x.fwd, t1), trXfVector(x.fwd, t2)));
+        area = 4.0f * TR_PI * r * r * jac;
+    } else {  // triangle by area CDF (ls reused within its bucket), point by the sqrt warp
+        uint first = kdarAreaLights[j].info.y;
+        uint lo = 0u;
+        uint hi = count - 1u;
+        while (lo < hi) {
+            uint mid = (lo + hi) / 2u;
+            if (kdarLightCdf[first + mid] > ls) hi = mid;
+            else lo = mid + 1u;
+        }
+        PRECISE float c0 = lo > 0u ? kdarLightCdf[first + lo - 1u] : 0.0f;
+        PRECISE float c1 = kdarLightCdf[first + lo];
+        pick = c1 - c0;
+        if (!(pick > 0.0f)) return false;
+        PRECISE float lsr = min((ls - c0) / pick, 0.99999994f);
+        uint tri = kdarInstances[inst].geom.z + lo;
+        PRECISE vec3 e1 = trXyz(kdarTriangles[tri].e1);
+        PRECISE vec3 e2 = trXyz(kdarTriangles[tri].e2);
+        PRECISE float su = sqrt(lsr);
+        PRECISE float b1 = su * (1.0f - lt);
+        PRECISE float b2 = su * lt;
+        PRECISE vec3 po = (trXyz(kdarTriangles[tri].p0) + e1 * b1) + e2 * b2;
+        pl = trXfPoint(x.fwd, po);
+        nw = trXfNormal(x.inv, trCross(e1, e2));
+        area = 0.5f * trLength(trCross(trXfVector(x.fwd, e1), trXfVector(x.fwd, e2)));
+    }
+    if (kdarInstances[inst].shade.z != 0u) nw = -nw;
+    nl = trNormalize(nw);
+    if (!(area > 0.0f)) return false;
+    pdfA = pick / area;
+    return true;
+}
+
+// value if the segment po + s·dir, s in (0, tmax), is unoccluded; else 0.
+KDAR_FN vec3 trIfVisible(vec3 po, vec3 dir, float tmax, float time, vec3 value) {
+    TrRay r;
+    r.o = po;
+    r.d = dir;
+    r.tmin = 0.0f;
+    r.tmax = tmax;
+    r.time = time;
+    if (traceOccluded(r)) return vec3(0.0f, 0.0f, 0.0f);
+    return value;
+}
+
+// Radiance reflected at p (viewer-facing normal ns) from all lights.
+KDAR_FN vec3 trDirectLight(TrSample s, uint key, uint m, vec3 p, vec3 ns, vec3 wo, float time) {
+    PRECISE vec3 sum = vec3(0.0f, 0.0f, 0.0f);
+    PRECISE vec3 po = p + ns * (1.0e-4f * (1.0f + trMaxAbs3(p)));  // shadow-ray origin
+    uint seed = kdarInfo.counts.w;
+    for (uint l = 0u; l < kdarInfo.counts.y; l = l + 1u) {
+        uint kind = kdarLights[l].kind.x;
+        PRECISE vec3 L = trXyz(kdarLights[l].radiance);
+        PRECISE vec3 lv = trXyz(kdarLights[l].vec);
+        if (kind == TR_LIGHT_POINT) {
+            PRECISE vec3 wi = lv - p;
+            PRECISE float d2 = trDot(wi, wi);
+            if (!(d2 > 1.0e-20f)) continue;
+            PRECISE float dist = sqrt(d2);
+            PRECISE vec3 wn = wi / dist;
+            PRECISE vec3 f = trBrdf(m, ns, wo, wn);
+            if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
+            PRECISE vec3 val = f * L * (trDot(ns, wn) / d2);
+            sum = sum + trIfVisible(po, lv - po, TR_SHADOW_END, time, val);
+        } else if (kind == TR_LIGHT_DISTANT) {
+            PRECISE vec3 f = trBrdf(m, ns, wo, lv);
+            if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
+            PRECISE vec3 val = f * L * trDot(ns, lv);
+            sum = sum + trIfVisible(po, lv, TR_INF_T, time, val);
+        } else {
+            vec3 t1;
+            vec3 t2;
+            trTangents(ns, t1, t2);
+            PRECISE vec3 loc = trCosineHemisphere(rngFloat(seed, key, 0u, TR_RNG_ENV + 2u * l),
+                                                  rngFloat(seed, key, 0u, TR_RNG_ENV + 2u * l + 1u));
+            PRECISE vec3 wi = trNormalize(trFromLocal(loc, t1, t2, ns));
+            PRECISE vec3 f = trBrdf(m, ns, wo, wi);
+            if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
+            PRECISE vec3 val = f * L * TR_PI;  // L f cos / (cos / pi)
+            sum = sum + trIfVisible(po, wi, TR_INF_T, time, val);
+        }
+    }
+    uint nArea = kdarInfo.counts.z;
+    if (nArea > 0u) {
+        uint j = rngUint(seed, key, 0u, RNG_LIGHT_PICK) % nArea;
+        vec3 pl;
+        vec3 nl;
+        float pdfA = 0.0f;
+        if (trSampleAreaLight(j, s.ls, s.lt, time, pl, nl, pdfA)) {
+            PRECISE vec3 wi = pl - p;
+            PRECISE float d2 = trDot(wi, wi);
+            if (d2 > 1.0e-20f) {
+                PRECISE float dist = sqrt(d2);
+                PRECISE vec3 wn = wi / dist;
+                uint inst = kdarAreaLights[j].info.x;
+                PRECISE float cl = -trDot(nl, wn);
+                if (kdarInstances[inst].emission.w != 0.0f) cl = abs(cl);
+                PRECISE vec3 f = trBrdf(m, ns, wo, wn);
+                if (cl > 0.0f && !(f.x == 0.0f && f.y == 0.0f && f.z == 0.0f)) {
+                    PRECISE vec3 Le = trXyz(kdarInstances[inst].emission);
+                    PRECISE float g = trDot(ns, wn) * cl / (d2 * pdfA) * float(nArea);
+                    sum = sum + trIfVisible(po, pl - po, TR_SHADOW_END, time, Le * f * g);
+                }
+            }
+        }
+    }
+    return sum;
+}
+
+// Raster motion of the surface point p of instance `inst` (hit at `time`) over
+// the shutter; exactly zero when neither the instance nor the camera moves.
+KDAR_FN vec2 trScreenVelocity(uint inst, vec3 p, float time) {
+    if (kdarInstances[inst].motion.times.w == 0.0f && kdarCamera.motion.times.w == 0.0f)
+        return vec2(0.0f, 0.0f);
+    PRECISE vec3 pObj = trXfPoint(trInstanceXformAt(inst, time).inv, p);
+    float t0 = kdarCamera.shutter.y;
+    float t1 = kdarCamera.shutter.z;
+    vec2 r0;
+    vec2 r1;
+    if (!trProjectToRaster(kdarCamera, trXfPoint(trInstanceXformAt(inst, t0).fwd, pObj), t0, r0))
+        return vec2(0.0f, 0.0f);
+    if (!trProjectToRaster(kdarCamera, trXfPoint(trInstanceXformAt(inst, t1).fwd, pObj), t1, r1))
+        return vec2(0.0f, 0.0f);
+    return r1 - r0;
+}
+
+KDAR_FN TrResult trShadeSample(TrSample s) {
+    TrResult res;
+    res.rgb = vec3(0.0f, 0.0f, 0.0f);
+    res.depth = uintBitsToFloat(0x7F800000u);
+    res.velocity = vec2(0.0f, 0.0f);
+    float time = trCameraTime(kdarCamera, s.t);
+    vec3 dirCam;
+    TrRay ray = trCameraRay(kdarCamera, s.x, s.y, s.u, s.v, time, dirCam);
+    TrHit hit;
+    if (!traceClosest(ray, hit)) {
+        res.rgb = trXyz(kdarInfo.env);
+        return res;
+    }
+    res.depth = hit.t * dirCam.z;
+    PRECISE vec3 p = ray.o + ray.d * hit.t;
+    PRECISE vec3 ng = trSurfaceNormal(hit, p, time);
+    PRECISE vec3 wo = -trNormalize(ray.d);
+    PRECISE float co = trDot(ng, wo);
+    PRECISE vec3 ns = co < 0.0f ? -ng : ng;
+    uint inst = hit.inst;
+    PRECISE vec3 rgb = vec3(0.0f, 0.0f, 0.0f);
+    if (kdarInstances[inst].shade.y != TR_NONE && (co > 0.0f || kdarInstances[inst].emission.w != 0.0f))
+        rgb = trXyz(kdarInstances[inst].emission);
+    uint key = trSampleKey(s, kdarInfo.counts.w);
+    rgb = rgb + trDirectLight(s, key, kdarInstances[inst].shade.x, p, ns, wo, time);
+    res.rgb = rgb;
+    res.velocity = trScreenVelocity(inst, p, time);
+    return res;
+}
+
+#endif

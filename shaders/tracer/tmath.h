@@ -1,0 +1,122 @@
+// tmath.h — vector helpers and sampling warps for the tracer, exact ops only.
+//
+// dot, cross, normalize and lerp in the fixed order of VULKAN-FACTS.md; sin/cos
+// only on [-pi/4, pi/4] by Taylor polynomials (error < 3e-9, below float
+// resolution), which is all the concentric disk map needs. Pure functions:
+// include at namespace scope in C++.
+#ifndef KDAR_TRACER_TMATH_H
+#define KDAR_TRACER_TMATH_H
+#include "../prelude.h"
+
+KDAR_FN vec3 trXyz(vec4 v) { return vec3(v.x, v.y, v.z); }
+
+KDAR_FN PRECISE float trDot(vec3 a, vec3 b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+
+KDAR_FN PRECISE vec3 trCross(vec3 a, vec3 b) {
+    PRECISE float x = a.y * b.z - a.z * b.y;
+    PRECISE float y = a.z * b.x - a.x * b.z;
+    PRECISE float z = a.x * b.y - a.y * b.x;
+    return vec3(x, y, z);
+}
+
+KDAR_FN PRECISE float trLength(vec3 v) { return sqrt(trDot(v, v)); }
+
+// v / |v|; the zero vector stays zero (never NaN).
+KDAR_FN PRECISE vec3 trNormalize(vec3 v) {
+    PRECISE float len = sqrt(trDot(v, v));
+    if (!(len > 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
+    return vec3(v.x / len, v.y / len, v.z / len);
+}
+
+KDAR_FN PRECISE float trLerp(float a, float b, float t) { return a * (1.0f - t) + b * t; }
+
+KDAR_FN PRECISE vec4 trLerp4(vec4 a, vec4 b, float t) {
+    PRECISE float s = 1.0f - t;
+    PRECISE float x = a.x * s + b.x * t;
+    PRECISE float y = a.y * s + b.y * t;
+    PRECISE float z = a.z * s + b.z * t;
+    PRECISE float w = a.w * s + b.w * t;
+    return vec4(x, y, z, w);
+}
+
+KDAR_FN float trMaxAbs3(vec3 v) { return max(max(abs(v.x), abs(v.y)), abs(v.z)); }
+
+KDAR_FN float trAxis(vec3 v, uint axis) { return axis == 0u ? v.x : (axis == 1u ? v.y : v.z); }
+
+// Direction reciprocal for the slab test: never infinite, never zero.
+KDAR_FN PRECISE float trSafeRcp(float d) {
+    if (abs(d) < 1.0e-20f) return d < 0.0f ? -1.0e20f : 1.0e20f;
+    return 1.0f / d;
+}
+
+// sin and cos of x for |x| <= pi/4 (Taylor to x^9 / x^10, Horner).
+KDAR_FN PRECISE vec2 trSinCosQuarter(float x) {
+    PRECISE float x2 = x * x;
+    PRECISE float s = x * (1.0f + x2 * (-1.0f / 6.0f + x2 * (1.0f / 120.0f + x2 * (-1.0f / 5040.0f +
+                                                            x2 * (1.0f / 362880.0f)))));
+    PRECISE float c = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24.0f + x2 * (-1.0f / 720.0f +
+                                   x2 * (1.0f / 40320.0f + x2 * (-1.0f / 3628800.0f)))));
+    return vec2(s, c);
+}
+
+// Shirley–Chiu concentric map [0,1)^2 → unit disk (pbrt's SampleUniformDiskConcentric).
+KDAR_FN PRECISE vec2 trConcentricDisk(float u, float v) {
+    PRECISE float ox = 2.0f * u - 1.0f;
+    PRECISE float oy = 2.0f * v - 1.0f;
+    if (ox == 0.0f && oy == 0.0f) return vec2(0.0f, 0.0f);
+    if (abs(ox) > abs(oy)) {
+        PRECISE vec2 sc = trSinCosQuarter(0.785398163397448f * (oy / ox));
+        PRECISE float px = ox * sc.y;
+        PRECISE float py = ox * sc.x;
+        return vec2(px, py);
+    }
+    // theta = pi/2 - pi/4 (ox/oy): cos theta = sin phi, sin theta = cos phi.
+    PRECISE vec2 sc = trSinCosQuarter(0.785398163397448f * (ox / oy));
+    PRECISE float px = oy * sc.x;
+    PRECISE float py = oy * sc.y;
+    return vec2(px, py);
+}
+
+// Uniform point on the unit sphere: concentric disk lifted by the equal-area map
+// z = 1 - 2 r^2, xy = 2 d sqrt(1 - r^2).
+KDAR_FN PRECISE vec3 trUniformSphere(float u, float v) {
+    PRECISE vec2 d = trConcentricDisk(u, v);
+    PRECISE float r2 = d.x * d.x + d.y * d.y;
+    PRECISE float k = 2.0f * sqrt(max(1.0f - r2, 0.0f));
+    PRECISE float x = d.x * k;
+    PRECISE float y = d.y * k;
+    PRECISE float z = 1.0f - 2.0f * r2;
+    return vec3(x, y, z);
+}
+
+// Cosine-weighted direction about +z (Malley's method).
+KDAR_FN PRECISE vec3 trCosineHemisphere(float u, float v) {
+    PRECISE vec2 d = trConcentricDisk(u, v);
+    PRECISE float r2 = d.x * d.x + d.y * d.y;
+    PRECISE float z = sqrt(max(1.0f - r2, 0.0f));
+    return vec3(d.x, d.y, z);
+}
+
+// Orthonormal tangents of a unit normal (Duff et al. 2017), division by >= 1 only.
+KDAR_FN void trTangents(vec3 n, OUT(vec3) t1, OUT(vec3) t2) {
+    PRECISE float sgn = n.z >= 0.0f ? 1.0f : -1.0f;
+    PRECISE float a = -1.0f / (sgn + n.z);
+    PRECISE float b = n.x * n.y * a;
+    PRECISE float t1x = 1.0f + sgn * n.x * n.x * a;
+    PRECISE float t1y = sgn * b;
+    PRECISE float t1z = -sgn * n.x;
+    PRECISE float t2y = sgn + n.y * n.y * a;
+    PRECISE float t2z = -n.y;
+    t1 = vec3(t1x, t1y, t1z);
+    t2 = vec3(b, t2y, t2z);
+}
+
+// Local (x along t1, y along t2, z along n) to world.
+KDAR_FN PRECISE vec3 trFromLocal(vec3 l, vec3 t1, vec3 t2, vec3 n) {
+    PRECISE float x = (t1.x * l.x + t2.x * l.y) + n.x * l.z;
+    PRECISE float y = (t1.y * l.x + t2.y * l.y) + n.y * l.z;
+    PRECISE float z = (t1.z * l.x + t2.z * l.y) + n.z * l.z;
+    return vec3(x, y, z);
+}
+
+#endif

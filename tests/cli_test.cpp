@@ -1,0 +1,173 @@
+// cli_test.cpp — the kdar binary end to end: render, compare, info, --stats,
+// and every bad-input case of the foundation issue, each of which must exit
+// non-zero with a clear message and leave an existing output file untouched.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+    int exitCode;
+    std::string output;  // stdout and stderr together
+};
+
+CliRun kdar(const std::string& args) {
+    std::string cmd = std::string(KDAR_CLI) + " " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+    int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string readFile(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = fs::temp_directory_path() / ("kdar_cli_" + std::to_string(::getpid()) + "_" +
+                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        // A small scene with every effect: moving sphere, lens, area light.
+        write("tiny.pbrt", R"(LookAt 0 1 -5  0 0.5 0  0 1 0
+Camera "perspective" "float fov" [40] "float lensradius" [0.05] "float focaldistance" [5]
+Film "rgb" "integer xresolution" [16] "integer yresolution" [12] "string filename" ["tiny.exr"]
+Sampler "independent" "integer pixelsamples" [4]
+WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [4 4 4]
+  Translate 0 3 0
+  Shape "sphere" "float radius" [0.5]
+AttributeEnd
+Material "diffuse" "rgb reflectance" [0.5 0.5 0.5]
+Shape "trianglemesh" "point3 P" [-5 0 -5  5 0 -5  5 0 5  -5 0 5] "integer indices" [0 1 2 0 2 3]
+AttributeBegin
+  ActiveTransform StartTime
+  Translate 0 0.5 0
+  ActiveTransform EndTime
+  Translate 0.5 0.5 0
+  ActiveTransform All
+  Shape "sphere" "float radius" [0.5]
+AttributeEnd
+)");
+    }
+    void TearDown() override { fs::remove_all(dir); }
+    fs::path write(const std::string& name, const std::string& text) {
+        std::ofstream(dir / name) << text;
+        return dir / name;
+    }
+    std::string p(const std::string& name) const { return (dir / name).string(); }
+    // Runs a failing command and checks that `existing` is untouched.
+    void expectFailureKeepsOutput(const std::string& args, const std::string& mustMention) {
+        fs::path out = dir / "keep.exr";
+        std::ofstream(out) << "precious";
+        CliRun r = kdar(args + " -o " + out.string());
+        EXPECT_NE(r.exitCode, 0) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find(mustMention), std::string::npos) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
+        EXPECT_EQ(readFile(out), "precious") << args;
+        for (const auto& e : fs::directory_iterator(dir))
+            EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+    }
+    fs::path dir;
+};
+
+}  // namespace
+
+TEST_F(Cli, VersionAndHelp) {
+    CliRun v = kdar("--version");
+    EXPECT_EQ(v.exitCode, 0);
+    EXPECT_NE(v.output.find("kdar "), std::string::npos);
+    for (const char* sub : {"render", "info", "compare"}) {
+        CliRun h = kdar(std::string(sub) + " --help");
+        EXPECT_EQ(h.exitCode, 0) << sub;
+        EXPECT_NE(h.output.find("Usage"), std::string::npos) << h.output;
+    }
+}
+
+TEST_F(Cli, RenderCompareAndStats) {
+    std::string a = p("a.exr"), b = p("b.exr"), c = p("c.exr");
+    CliRun r1 = kdar("render " + p("tiny.pbrt") + " --sampler random --threads 1 -o " + a + " --png --stats " +
+                  p("a.json"));
+    ASSERT_EQ(r1.exitCode, 0) << r1.output;
+    EXPECT_TRUE(fs::exists(a));
+    EXPECT_TRUE(fs::exists(p("a.png")));
+    CliRun r2 = kdar("render " + p("tiny.pbrt") + " --sampler random --threads 2 -o " + b);
+    ASSERT_EQ(r2.exitCode, 0) << r2.output;
+    CliRun same = kdar("compare " + a + " " + b + " --require-identical");
+    EXPECT_EQ(same.exitCode, 0) << same.output;
+    EXPECT_NE(same.output.find("identical: yes"), std::string::npos) << same.output;
+
+    CliRun r3 = kdar("render " + p("tiny.pbrt") + " --sampler random --seed 9 -o " + c);
+    ASSERT_EQ(r3.exitCode, 0) << r3.output;
+    CliRun differ = kdar("compare " + a + " " + c + " --require-identical");
+    EXPECT_EQ(differ.exitCode, 1) << differ.output;
+    EXPECT_NE(differ.output.find("PSNR"), std::string::npos) << differ.output;
+
+    nlohmann::json j = nlohmann::json::parse(readFile(p("a.json")));
+    EXPECT_EQ(j["D"], 7);
+    EXPECT_EQ(j["width"], 16);
+    EXPECT_EQ(j["figures"]["NT"], 16 * 12 * 4);
+    EXPECT_TRUE(j["seconds"].contains("load"));
+    EXPECT_GT(j["peak_rss_bytes"].get<double>(), 0.0);
+}
+
+TEST_F(Cli, InfoPrintsRenderSpaceWithReasons) {
+    CliRun r = kdar("info " + p("tiny.pbrt") + " --no-devices");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("D: 7"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("moves during the shutter"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("resolution: 16x12"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("triangles: 2"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, BadInputFailsCleanlyAndKeepsExistingOutput) {
+    std::string scene = p("tiny.pbrt");
+    expectFailureKeepsOutput("render " + p("missing.pbrt"), "missing.pbrt");
+    expectFailureKeepsOutput("render " + scene + " --spp 0", "spp");
+    expectFailureKeepsOutput("render " + scene + " --res 0x5", "--res");
+    expectFailureKeepsOutput("render " + scene + " --res -3x4", "--res");
+    expectFailureKeepsOutput("render " + scene + " --res 12", "--res");
+    fs::path bad = write("bad.pbrt", "Camera \"perspective\" \"float fov\" [40\nWorldBegin\n");
+    expectFailureKeepsOutput("render " + bad.string(), "bad.pbrt:");
+    fs::path str = write("str.pbrt", "Film \"rgb\n");
+    expectFailureKeepsOutput("render " + str.string(), "str.pbrt:1");
+    fs::path unknown = write("unknown.pbrt", "WorldBegin\nFrobnicate 1 2 3\n");
+    expectFailureKeepsOutput("render " + unknown.string(), "unknown.pbrt:2");
+    fs::path zero = write("zero.pbrt", "Film \"rgb\" \"integer xresolution\" [0]\nWorldBegin\n");
+    expectFailureKeepsOutput("render " + zero.string(), "zero.pbrt:1");
+}
+
+TEST_F(Cli, UnwritableOutputFailsBeforeRendering) {
+    CliRun r = kdar("render " + p("tiny.pbrt") + " -o " + p("no/such/dir/out.exr"));
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.output.find("no/such/dir"), std::string::npos) << r.output;
+    CliRun d = kdar("render " + p("tiny.pbrt") + " -o " + dir.string());
+    EXPECT_NE(d.exitCode, 0);
+    EXPECT_NE(d.output.find("error"), std::string::npos) << d.output;
+    EXPECT_TRUE(fs::is_directory(dir));
+}
+
+TEST_F(Cli, CompareRejectsMissingFiles) {
+    CliRun r = kdar("compare " + p("nope.exr") + " " + p("nope2.exr"));
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.output.find("nope.exr"), std::string::npos) << r.output;
+}

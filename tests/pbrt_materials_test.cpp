@@ -1,0 +1,191 @@
+// pbrt_materials_test.cpp — materials, named materials, area lights and light
+// sources reduced to kdar's Scene, checked against hand-computed values.
+#include <gtest/gtest.h>
+
+#include "kdar/error.h"
+#include "scene/pbrt_parser.h"
+
+using namespace kdar;
+
+namespace {
+
+Scene parse(const std::string& text, const LoadOptions& o = {}) { return parseSceneString(text, "mat.pbrt", o); }
+
+// The material of the only shape in "WorldBegin <material line> Shape sphere".
+Material materialOf(const std::string& line, Scene* keep = nullptr) {
+    Scene s = parse("WorldBegin\n" + line + "\nShape \"sphere\"\n");
+    EXPECT_EQ(s.shapes.size(), 1u);
+    Material m = s.materials.at(s.shapes.at(0).material);
+    if (keep) *keep = s;
+    return m;
+}
+
+void expectNear(glm::vec3 a, glm::vec3 b, float eps = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
+
+bool hasApproximation(const Scene& s, const std::string& needle) {
+    for (const std::string& a : s.approximations)
+        if (a.find(needle) != std::string::npos) return true;
+    return false;
+}
+
+}  // namespace
+
+TEST(PbrtMaterials, ShapesWithoutMaterialGetTheDefault) {
+    Scene s = parse("WorldBegin\nShape \"sphere\"\n");
+    EXPECT_EQ(s.shapes[0].material, 0);
+}
+
+TEST(PbrtMaterials, Diffuse) {
+    Material m = materialOf("Material \"diffuse\" \"rgb reflectance\" [0.2 0.4 0.6]");
+    EXPECT_EQ(m.kind, MaterialKind::Diffuse);
+    expectNear(m.reflectance, {0.2f, 0.4f, 0.6f});
+    Material g = materialOf("Material \"diffuse\"");
+    expectNear(g.reflectance, {0.5f, 0.5f, 0.5f});
+}
+
+TEST(PbrtMaterials, ConductorWithReflectanceAndRemappedRoughness) {
+    Scene s;
+    Material m = materialOf("Material \"conductor\" \"rgb reflectance\" [0.9 0.8 0.7] \"float roughness\" 0.09", &s);
+    EXPECT_EQ(m.kind, MaterialKind::Conductor);
+    expectNear(m.specular, {0.9f, 0.8f, 0.7f});
+    EXPECT_NEAR(m.roughness, 0.3f, 1e-6f);  // alpha = sqrt(roughness)
+    EXPECT_TRUE(s.approximations.empty());
+    Material raw = materialOf(
+        "Material \"conductor\" \"rgb reflectance\" [1 1 1] \"float roughness\" 0.09 \"bool remaproughness\" false");
+    EXPECT_NEAR(raw.roughness, 0.09f, 1e-6f);
+}
+
+TEST(PbrtMaterials, ConductorEtaKGiveNormalIncidenceFresnel) {
+    // F0 = ((n-1)^2 + k^2) / ((n+1)^2 + k^2): n=2,k=0 → 1/9; n=2,k=1 → 2/10; n=1,k=0 → 0.
+    Scene s;
+    Material m = materialOf("Material \"conductor\" \"rgb eta\" [2 2 1] \"rgb k\" [0 1 0]", &s);
+    expectNear(m.specular, {1.0f / 9.0f, 0.2f, 0.0f});
+    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: conductor Fresnel"));
+    EXPECT_THROW(parse("WorldBegin\nMaterial \"conductor\" \"rgb eta\" [2 2 1] \"rgb k\" [0 1 0]\n", LoadOptions{true}),
+                 Error);
+}
+
+TEST(PbrtMaterials, NamedMetalSpectraAndTheCopperDefault) {
+    Scene s;
+    Material gold = materialOf("Material \"conductor\" \"spectrum eta\" \"metal-Au-eta\" \"spectrum k\" \"metal-Au-k\"", &s);
+    // Gold reflects red more than green more than blue, and strongly.
+    EXPECT_GT(gold.specular.x, gold.specular.y);
+    EXPECT_GT(gold.specular.y, gold.specular.z);
+    EXPECT_GT(gold.specular.x, 0.8f);
+    EXPECT_TRUE(hasApproximation(s, "metal-Au-eta"));
+    Material copper = materialOf("Material \"conductor\"");
+    EXPECT_GT(copper.specular.x, copper.specular.z);
+    Material silver = materialOf("Material \"conductor\" \"spectrum eta\" \"metal-Ag-eta\" \"spectrum k\" \"metal-Ag-k\"");
+    EXPECT_GT(silver.specular.z, 0.8f);
+}
+
+TEST(PbrtMaterials, SampledSpectraAreInterpolated) {
+    // eta flat 1.5, k flat 0 → F0 = (0.5/2.5)^2 = 0.04 on every channel.
+    Material m = materialOf("Material \"conductor\" \"spectrum eta\" [400 1.5 700 1.5] \"spectrum k\" [400 0 700 0]");
+    expectNear(m.specular, {0.04f, 0.04f, 0.04f});
+    // A ramp 0 at 400 nm → 1 at 700 nm sampled at 630/532/465 nm.
+    Material r = materialOf("Material \"diffuse\" \"spectrum reflectance\" [400 0 700 1]");
+    expectNear(r.reflectance, {230.0f / 300.0f, 132.0f / 300.0f, 65.0f / 300.0f});
+}
+
+TEST(PbrtMaterials, CoatedDiffuse) {
+    Material m = materialOf("Material \"coateddiffuse\" \"rgb reflectance\" [0.1 0.5 0.9] \"float roughness\" 0.04");
+    EXPECT_EQ(m.kind, MaterialKind::CoatedDiffuse);
+    expectNear(m.reflectance, {0.1f, 0.5f, 0.9f});
+    EXPECT_NEAR(m.roughness, 0.2f, 1e-6f);
+    expectNear(m.specular, {0.04f, 0.04f, 0.04f});  // eta 1.5 by default
+    Material e = materialOf("Material \"coateddiffuse\" \"float eta\" 2");
+    expectNear(e.specular, glm::vec3(1.0f / 9.0f));
+}
+
+TEST(PbrtMaterials, DielectricIsAnApproximationWithItsLine) {
+    Scene s;
+    Material m = materialOf("Material \"dielectric\" \"float eta\" 1.5", &s);
+    EXPECT_EQ(m.kind, MaterialKind::Dielectric);
+    expectNear(m.specular, glm::vec3(0.04f));
+    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: dielectric"));
+    try {
+        parse("WorldBegin\nMaterial \"dielectric\"\n", LoadOptions{true});
+        FAIL() << "strict loading accepted a dielectric";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("mat.pbrt:2:"), std::string::npos) << e.what();
+    }
+}
+
+TEST(PbrtMaterials, NamedMaterialsAreSharedAndSelected) {
+    Scene s = parse(R"(WorldBegin
+MakeNamedMaterial "red" "string type" "diffuse" "rgb reflectance" [0.8 0 0]
+MakeNamedMaterial "steel" "string type" "conductor" "rgb reflectance" [0.6 0.6 0.6] "float roughness" 0.01
+NamedMaterial "steel"
+Shape "sphere"
+NamedMaterial "red"
+Shape "sphere"
+Shape "sphere"
+)");
+    ASSERT_EQ(s.shapes.size(), 3u);
+    const Material& a = s.materials[s.shapes[0].material];
+    const Material& b = s.materials[s.shapes[1].material];
+    EXPECT_EQ(a.kind, MaterialKind::Conductor);
+    EXPECT_EQ(a.name, "steel");
+    EXPECT_EQ(b.kind, MaterialKind::Diffuse);
+    EXPECT_EQ(b.name, "red");
+    EXPECT_EQ(s.shapes[1].material, s.shapes[2].material);
+    EXPECT_EQ(s.materials.size(), 3u);  // default + two named
+}
+
+TEST(PbrtMaterials, AreaLightsOnSpheresAndTrianglesInTheirScope) {
+    Scene s = parse(R"(WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [1 2 3] "float scale" 2 "bool twosided" true
+  Shape "sphere" "float radius" 0.5
+  Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "integer indices" [0 1 2]
+AttributeEnd
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [5 5 5]
+  Shape "bilinearmesh" "point3 P" [0 0 0 1 0 0 0 1 0 1 1 0]
+AttributeEnd
+Shape "sphere"
+)");
+    ASSERT_EQ(s.shapes.size(), 4u);
+    expectNear(s.shapes[0].emission, {2, 4, 6});
+    EXPECT_TRUE(s.shapes[0].twoSided);
+    expectNear(s.shapes[1].emission, {2, 4, 6});
+    EXPECT_EQ(s.shapes[1].kind, ShapeKind::Triangles);
+    expectNear(s.shapes[2].emission, {5, 5, 5});
+    EXPECT_FALSE(s.shapes[2].twoSided);
+    EXPECT_FALSE(s.shapes[3].isAreaLight());
+    EXPECT_EQ(s.areaLightCount(), 3);
+}
+
+TEST(PbrtMaterials, PointDistantAndInfiniteLights) {
+    Scene s = parse(R"(WorldBegin
+AttributeBegin
+  Translate 0 5 0
+  LightSource "point" "rgb I" [1 2 3] "point3 from" [1 0 0] "float scale" 10
+AttributeEnd
+AttributeBegin
+  Rotate 90 1 0 0
+  LightSource "distant" "rgb L" [3 3 3] "point3 from" [0 0 0] "point3 to" [0 0 2]
+AttributeEnd
+LightSource "infinite" "rgb L" [0.1 0.2 0.3]
+LightSource "point"
+)");
+    ASSERT_EQ(s.lights.size(), 4u);
+    EXPECT_EQ(s.lights[0].kind, LightKind::Point);
+    expectNear(s.lights[0].position, {1, 5, 0});
+    expectNear(s.lights[0].radiance, {10, 20, 30});
+    EXPECT_EQ(s.lights[0].where, "mat.pbrt:4");
+    EXPECT_EQ(s.lights[1].kind, LightKind::Distant);
+    // +z rotated 90° about +x is -y: the light travels towards -y.
+    expectNear(s.lights[1].direction, {0, -1, 0});
+    expectNear(s.lights[1].radiance, {3, 3, 3});
+    EXPECT_EQ(s.lights[2].kind, LightKind::Infinite);
+    expectNear(s.lights[2].radiance, {0.1f, 0.2f, 0.3f});
+    expectNear(s.lights[3].position, {0, 0, 0});
+    expectNear(s.lights[3].radiance, {1, 1, 1});
+    EXPECT_EQ(s.areaLightCount(), 0);
+}

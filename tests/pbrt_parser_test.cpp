@@ -1,0 +1,295 @@
+// pbrt_parser_test.cpp — directives of the pbrt-v4 subset against hand-computed
+// expectations: options block, transforms, attribute scopes, Include, shapes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "kdar/error.h"
+#include "scene/pbrt_parser.h"
+
+using namespace kdar;
+
+namespace {
+
+Scene parse(const std::string& text, const LoadOptions& o = {}) { return parseSceneString(text, "test.pbrt", o); }
+
+glm::vec3 apply(const glm::mat4& m, glm::vec3 p, float w = 1.0f) { return glm::vec3(m * glm::vec4(p, w)); }
+
+void expectNear(glm::vec3 a, glm::vec3 b, float eps = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
+
+std::filesystem::path tempDir(const std::string& name) {
+    auto dir = std::filesystem::temp_directory_path() / ("kdar_pbrt_" + name + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+void writeFile(const std::filesystem::path& p, const std::string& text) {
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+}
+
+bool hasApproximation(const Scene& s, const std::string& needle) {
+    for (const std::string& a : s.approximations)
+        if (a.find(needle) != std::string::npos) return true;
+    return false;
+}
+
+}  // namespace
+
+TEST(PbrtParser, EmptyWorldHasPbrtDefaults) {
+    Scene s = parse("# only a comment\nWorldBegin\n");
+    EXPECT_EQ(s.film.width, 1280);
+    EXPECT_EQ(s.film.height, 720);
+    EXPECT_EQ(s.samplesPerPixel, 16);
+    ASSERT_EQ(s.materials.size(), 1u);
+    EXPECT_EQ(s.materials[0].kind, MaterialKind::Diffuse);
+    EXPECT_FLOAT_EQ(s.materials[0].reflectance.y, 0.5f);
+    EXPECT_TRUE(s.shapes.empty());
+    EXPECT_TRUE(s.approximations.empty());
+    EXPECT_EQ(s.sourcePath, "test.pbrt");
+}
+
+TEST(PbrtParser, OptionsBlockIsRecorded) {
+    Scene s = parse(R"(
+LookAt 0 0 -5  0 0 0  0 1 0
+Camera "perspective" "float fov" [ 45 ] "float lensradius" 0.1 "float focaldistance" [5]
+    "float shutteropen" 0 "float shutterclose" 0.5
+Film "rgb" "integer xresolution" [ 320 ] "integer yresolution" 240 "string filename" "out.exr"
+Sampler "halton" "integer pixelsamples" 32
+Integrator "path"
+WorldBegin
+)");
+    EXPECT_FLOAT_EQ(s.camera.fovDegrees, 45.0f);
+    EXPECT_FLOAT_EQ(s.camera.lensRadius, 0.1f);
+    EXPECT_FLOAT_EQ(s.camera.focalDistance, 5.0f);
+    EXPECT_FLOAT_EQ(s.camera.shutterOpen, 0.0f);
+    EXPECT_FLOAT_EQ(s.camera.shutterClose, 0.5f);
+    EXPECT_EQ(s.film.width, 320);
+    EXPECT_EQ(s.film.height, 240);
+    EXPECT_EQ(s.film.filename, "out.exr");
+    EXPECT_EQ(s.samplesPerPixel, 32);
+    EXPECT_EQ(s.samplerName, "halton");
+    EXPECT_EQ(s.integratorName, "path");
+    // LookAt from (0,0,-5) at the origin, up +y: right = +x, up = +y, forward = +z.
+    const glm::mat4& c2w = s.camera.cameraToWorld.start;
+    expectNear(apply(c2w, {0, 0, 0}), {0, 0, -5});
+    expectNear(apply(c2w, {1, 0, 0}, 0), {1, 0, 0});
+    expectNear(apply(c2w, {0, 1, 0}, 0), {0, 1, 0});
+    expectNear(apply(c2w, {0, 0, 1}, 0), {0, 0, 1});
+    EXPECT_FALSE(s.camera.cameraToWorld.animated());
+}
+
+TEST(PbrtParser, LookAtSideways) {
+    // Eye at (1,2,3) looking along +x with +z up: right = up × dir = +y,
+    // camera up = dir × right = +z.
+    Scene s = parse("LookAt 1 2 3  2 2 3  0 0 1\nCamera \"perspective\"\nWorldBegin\n");
+    const glm::mat4& c2w = s.camera.cameraToWorld.start;
+    expectNear(apply(c2w, {0, 0, 0}), {1, 2, 3});
+    expectNear(apply(c2w, {1, 0, 0}, 0), {0, 1, 0});
+    expectNear(apply(c2w, {0, 1, 0}, 0), {0, 0, 1});
+    expectNear(apply(c2w, {0, 0, 1}, 0), {1, 0, 0});
+}
+
+TEST(PbrtParser, HandednessFlipBeforeLookAt) {
+    // pbrt scenes often write "Scale -1 1 1" before LookAt: camera +x then maps to -right.
+    Scene s = parse("Scale -1 1 1\nLookAt 0 0 -5  0 0 0  0 1 0\nCamera \"perspective\"\nWorldBegin\n");
+    const glm::mat4& c2w = s.camera.cameraToWorld.start;
+    expectNear(apply(c2w, {0, 0, 0}), {0, 0, -5});
+    expectNear(apply(c2w, {1, 0, 0}, 0), {-1, 0, 0});
+    expectNear(apply(c2w, {0, 0, 1}, 0), {0, 0, 1});
+}
+
+TEST(PbrtParser, TransformsComposeLikePbrt) {
+    // CTM = T · R · S: (1,0,0) → scale 2 → (2,0,0) → 90° about z → (0,2,0) → +(1,2,3).
+    Scene s = parse("WorldBegin\nTranslate 1 2 3\nRotate 90 0 0 1\nScale 2 2 2\nShape \"sphere\"\n");
+    ASSERT_EQ(s.shapes.size(), 1u);
+    const glm::mat4& m = s.shapes[0].objectToWorld.start;
+    expectNear(apply(m, {1, 0, 0}), {1, 4, 3});
+    expectNear(apply(m, {0, 0, 1}), {1, 2, 5});
+    EXPECT_EQ(s.shapes[0].where, "test.pbrt:5");
+}
+
+TEST(PbrtParser, RotateNormalisesTheAxis) {
+    Scene s = parse("WorldBegin\nRotate 180 0 0 10\nShape \"sphere\"\n");
+    expectNear(apply(s.shapes[0].objectToWorld.start, {1, 0, 0}), {-1, 0, 0});
+}
+
+TEST(PbrtParser, TransformAndConcatTransformAreColumnMajor) {
+    Scene s = parse(R"(WorldBegin
+Translate 9 9 9
+Transform [ 1 0 0 0  0 1 0 0  0 0 1 0  5 6 7 1 ]
+ConcatTransform [ 2 0 0 0  0 2 0 0  0 0 2 0  0 0 0 1 ]
+Shape "sphere"
+Identity
+Shape "sphere"
+)");
+    ASSERT_EQ(s.shapes.size(), 2u);
+    expectNear(apply(s.shapes[0].objectToWorld.start, {1, 1, 1}), {7, 8, 9});
+    EXPECT_EQ(s.shapes[1].objectToWorld.start, glm::mat4(1.0f));
+}
+
+TEST(PbrtParser, NamedCoordinateSystems) {
+    Scene s = parse(R"(LookAt 0 0 -5  0 0 0  0 1 0
+Camera "perspective"
+WorldBegin
+Translate 1 0 0
+CoordinateSystem "mine"
+Identity
+CoordSysTransform "mine"
+Shape "sphere"
+CoordSysTransform "camera"
+Shape "sphere"
+CoordSysTransform "world"
+Shape "sphere"
+)");
+    ASSERT_EQ(s.shapes.size(), 3u);
+    expectNear(apply(s.shapes[0].objectToWorld.start, {0, 0, 0}), {1, 0, 0});
+    expectNear(apply(s.shapes[1].objectToWorld.start, {0, 0, 0}), {0, 0, -5});
+    EXPECT_EQ(s.shapes[2].objectToWorld.start, glm::mat4(1.0f));
+}
+
+TEST(PbrtParser, AttributeScopesRestoreEverything) {
+    Scene s = parse(R"(WorldBegin
+Material "diffuse" "rgb reflectance" [0.1 0.2 0.3]
+AttributeBegin
+  Translate 0 1 0
+  Material "diffuse" "rgb reflectance" [0.9 0.9 0.9]
+  ReverseOrientation
+  AreaLightSource "diffuse" "rgb L" [4 4 4]
+  Shape "sphere"
+AttributeEnd
+Shape "sphere"
+)");
+    ASSERT_EQ(s.shapes.size(), 2u);
+    const Shape& inner = s.shapes[0];
+    const Shape& outer = s.shapes[1];
+    expectNear(apply(inner.objectToWorld.start, {0, 0, 0}), {0, 1, 0});
+    EXPECT_TRUE(inner.reverseOrientation);
+    EXPECT_TRUE(inner.isAreaLight());
+    EXPECT_FLOAT_EQ(s.materials[inner.material].reflectance.x, 0.9f);
+    EXPECT_EQ(outer.objectToWorld.start, glm::mat4(1.0f));
+    EXPECT_FALSE(outer.reverseOrientation);
+    EXPECT_FALSE(outer.isAreaLight());
+    EXPECT_FLOAT_EQ(s.materials[outer.material].reflectance.x, 0.1f);
+}
+
+TEST(PbrtParser, TransformBeginIsATransformOnlyScopeAndRecorded) {
+    const char* text = R"(WorldBegin
+TransformBegin
+  Translate 0 1 0
+  Material "diffuse" "rgb reflectance" [0.9 0.9 0.9]
+TransformEnd
+Shape "sphere"
+)";
+    Scene s = parse(text);
+    ASSERT_EQ(s.shapes.size(), 1u);
+    EXPECT_EQ(s.shapes[0].objectToWorld.start, glm::mat4(1.0f));
+    EXPECT_FLOAT_EQ(s.materials[s.shapes[0].material].reflectance.x, 0.9f);  // not restored
+    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: TransformBegin"));
+    EXPECT_THROW(parse(text, LoadOptions{true}), Error);
+}
+
+TEST(PbrtParser, IncludeResolvesAgainstTheSceneDirectory) {
+    auto dir = tempDir("include");
+    writeFile(dir / "parts" / "ball.pbrt", "# a ball\nTranslate 0 0 3\nShape \"sphere\" \"float radius\" 0.25\n");
+    writeFile(dir / "main.pbrt", "WorldBegin\nAttributeBegin\nInclude \"parts/ball.pbrt\"\nAttributeEnd\nShape \"sphere\"\n");
+    Scene s = loadScene((dir / "main.pbrt").string());
+    ASSERT_EQ(s.shapes.size(), 2u);
+    EXPECT_FLOAT_EQ(s.shapes[0].radius, 0.25f);
+    expectNear(apply(s.shapes[0].objectToWorld.start, {0, 0, 0}), {0, 0, 3});
+    EXPECT_EQ(s.shapes[0].where, (dir / "parts" / "ball.pbrt").string() + ":3");
+    EXPECT_EQ(s.shapes[1].objectToWorld.start, glm::mat4(1.0f));
+    // parseSceneString anchors relative paths at virtualPath's directory.
+    Scene t = parseSceneString("WorldBegin\nInclude \"parts/ball.pbrt\"\n", (dir / "virtual.pbrt").string());
+    EXPECT_EQ(t.shapes.size(), 1u);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(PbrtParser, TriangleMeshKeepsIndicesAndIgnoresUv) {
+    Scene s = parse(R"(WorldBegin
+Shape "trianglemesh" "point3 P" [0 0 0  1 0 0  1 1 0  0 1 0] "integer indices" [0 1 2  0 2 3]
+    "point2 uv" [0 0 1 0 1 1 0 1]
+Shape "trianglemesh" "point P" [0 0 0  1 0 0  0 1 0]
+)");
+    ASSERT_EQ(s.shapes.size(), 2u);
+    const TriangleMesh& m = s.shapes[0].mesh;
+    EXPECT_EQ(s.shapes[0].kind, ShapeKind::Triangles);
+    ASSERT_EQ(m.positions.size(), 4u);
+    ASSERT_EQ(m.triangles.size(), 2u);
+    EXPECT_EQ(m.triangles[1], glm::uvec3(0, 2, 3));
+    expectNear(m.positions[2], {1, 1, 0});
+    EXPECT_TRUE(s.approximations.empty());
+    EXPECT_EQ(s.shapes[1].mesh.triangles.size(), 1u);  // 3 vertices may omit indices
+    EXPECT_EQ(s.triangleCount(), 3u);
+}
+
+TEST(PbrtParser, ShadingNormalsAreAcceptedAndRecorded) {
+    Scene s = parse("WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]\n"
+                    "  \"normal N\" [0 0 1 0 0 1 0 0 1]\n");
+    EXPECT_EQ(s.shapes.size(), 1u);
+    EXPECT_TRUE(hasApproximation(s, "test.pbrt:3: shading normals"));
+}
+
+TEST(PbrtParser, DiskIsTessellatedFacingPlusZ) {
+    Scene s = parse("WorldBegin\nShape \"disk\" \"float radius\" 2 \"float height\" 0.5\n");
+    ASSERT_EQ(s.shapes.size(), 1u);
+    const TriangleMesh& m = s.shapes[0].mesh;
+    EXPECT_GE(m.triangles.size(), 16u);
+    float area = 0.0f;
+    for (const glm::uvec3& t : m.triangles) {
+        glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+        EXPECT_GT(n.z, 0.0f);
+        area += 0.5f * n.z;
+    }
+    for (const glm::vec3& p : m.positions) {
+        EXPECT_FLOAT_EQ(p.z, 0.5f);
+        EXPECT_LE(std::sqrt(p.x * p.x + p.y * p.y), 2.0f + 1e-5f);
+    }
+    EXPECT_NEAR(area, 3.14159265f * 4.0f, 0.05f * 4.0f * 3.14159265f);  // within 5 % of πr²
+    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: disk"));
+}
+
+TEST(PbrtParser, BilinearPatchBecomesTwoTrianglesOnItsFrontSide) {
+    // pbrt order p00 p10 p01 p11; front side = cross(p10 - p00, p01 - p00) = +z here.
+    Scene s = parse("WorldBegin\nShape \"bilinearmesh\" \"point3 P\" [0 0 0  2 0 0  0 1 0  2 1 0]\n");
+    ASSERT_EQ(s.shapes.size(), 1u);
+    const TriangleMesh& m = s.shapes[0].mesh;
+    ASSERT_EQ(m.triangles.size(), 2u);
+    float area = 0.0f;
+    for (const glm::uvec3& t : m.triangles) {
+        glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+        EXPECT_GT(n.z, 0.0f);
+        area += 0.5f * n.z;
+    }
+    EXPECT_FLOAT_EQ(area, 2.0f);
+    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: bilinear"));
+}
+
+TEST(PbrtParser, SphereRadiusAndSingleValueWithoutBrackets) {
+    Scene s = parse("WorldBegin\nShape \"sphere\" \"float radius\" 3.5\n");
+    ASSERT_EQ(s.shapes.size(), 1u);
+    EXPECT_EQ(s.shapes[0].kind, ShapeKind::Sphere);
+    EXPECT_FLOAT_EQ(s.shapes[0].radius, 3.5f);
+}
+
+TEST(PbrtParser, StringsHonourEscapesAndCommentsEndAtNewline) {
+    Scene s = parse("Film \"rgb\" \"string filename\" \"a\\\"b.exr\" # \"string filename\" \"x\"\nWorldBegin\n");
+    EXPECT_EQ(s.film.filename, "a\"b.exr");
+}
+
+TEST(PbrtParser, PixelFilterAndIntegratorParamsAreApproximations) {
+    const char* text = "PixelFilter \"gaussian\" \"float sigma\" 0.5\nIntegrator \"volpath\" \"integer maxdepth\" 5\nWorldBegin\n";
+    Scene s = parse(text);
+    EXPECT_TRUE(hasApproximation(s, "test.pbrt:1: PixelFilter"));
+    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: Integrator parameter 'maxdepth'"));
+    EXPECT_EQ(s.integratorName, "volpath");
+    EXPECT_THROW(parse(text, LoadOptions{true}), Error);
+}

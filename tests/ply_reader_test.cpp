@@ -1,0 +1,172 @@
+// ply_reader_test.cpp — PLY ASCII and binary_little_endian round trips (files
+// written here into a temp dir), plymesh in a scene, and malformed files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <vector>
+
+#include <unistd.h>
+
+#include "kdar/error.h"
+#include "scene/pbrt_parser.h"
+#include "scene/ply_reader.h"
+
+using namespace kdar;
+
+namespace {
+
+class PlyTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = std::filesystem::temp_directory_path() /
+              ("kdar_ply_" + std::to_string(::getpid()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        std::filesystem::remove_all(dir);
+        std::filesystem::create_directories(dir);
+    }
+    void TearDown() override { std::filesystem::remove_all(dir); }
+    std::string write(const std::string& name, const std::string& bytes) {
+        auto p = dir / name;
+        std::ofstream(p, std::ios::binary) << bytes;
+        return p.string();
+    }
+    std::filesystem::path dir;
+};
+
+template <typename T>
+void put(std::string& out, T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out.append(b, sizeof(T));
+}
+
+const std::vector<glm::vec3> kCube = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5f, 0.25f, -1.75f}};
+
+std::string asciiPly() {
+    return "ply\nformat ascii 1.0\ncomment written by the test\n"
+           "element vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+           "property float nx\nproperty uchar red\n"
+           "element face 2\nproperty list uchar int vertex_indices\nproperty int flags\n"
+           "end_header\n"
+           "0 0 0 0 255\n1 0 0 0 1\n1 1 0 0 2\n0 1 0 0 3\n0.5 0.25 -1.75 0 4\n"
+           "4 0 1 2 3 7\n3 0 1 4 9\n";
+}
+
+// double coordinates, an extra element with a list before the faces, uint indices.
+std::string binaryPly(size_t dropBytes = 0, float nanAt = 0.0f) {
+    std::string h = "ply\r\nformat binary_little_endian 1.0\r\n"
+                    "element vertex 5\r\nproperty double x\r\nproperty double y\r\nproperty double z\r\n"
+                    "element extra 1\r\nproperty list int short stuff\r\n"
+                    "element face 2\r\nproperty list uchar uint vertex_indices\r\n"
+                    "end_header\r\n";
+    std::string d;
+    for (size_t i = 0; i < kCube.size(); ++i)
+        for (int a = 0; a < 3; ++a) put<double>(d, (i == 2 && a == 1 && nanAt != 0.0f) ? double(nanAt) : kCube[i][a]);
+    put<int32_t>(d, 2);
+    put<int16_t>(d, 7);
+    put<int16_t>(d, 8);
+    put<uint8_t>(d, 4);
+    for (uint32_t v : {0u, 1u, 2u, 3u}) put<uint32_t>(d, v);
+    put<uint8_t>(d, 3);
+    for (uint32_t v : {0u, 1u, 4u}) put<uint32_t>(d, v);
+    d.resize(d.size() - dropBytes);
+    return h + d;
+}
+
+void expectMesh(const PlyMesh& m) {
+    ASSERT_EQ(m.positions.size(), kCube.size());
+    for (size_t i = 0; i < kCube.size(); ++i) EXPECT_EQ(m.positions[i], kCube[i]) << "vertex " << i;
+    ASSERT_EQ(m.triangles.size(), 3u);
+    EXPECT_EQ(m.triangles[0], glm::uvec3(0, 1, 2));  // the quad, split 0 1 2 / 0 2 3
+    EXPECT_EQ(m.triangles[1], glm::uvec3(0, 2, 3));
+    EXPECT_EQ(m.triangles[2], glm::uvec3(0, 1, 4));
+    EXPECT_EQ(m.quadCount, 1u);
+}
+
+void expectThrowsWith(const std::function<void()>& f, const std::vector<std::string>& needles) {
+    try {
+        f();
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        std::string msg = e.what();
+        for (const std::string& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
+    }
+}
+
+}  // namespace
+
+TEST_F(PlyTest, AsciiRoundTrip) { expectMesh(readPly(write("a.ply", asciiPly()))); }
+
+TEST_F(PlyTest, BinaryLittleEndianRoundTrip) { expectMesh(readPly(write("b.ply", binaryPly()))); }
+
+TEST_F(PlyTest, PlymeshInASceneResolvesRelativeToTheScene) {
+    write("b.ply", binaryPly());
+    std::filesystem::create_directories(dir / "meshes");
+    std::ofstream(dir / "meshes" / "a.ply", std::ios::binary) << asciiPly();
+    std::ofstream(dir / "s.pbrt") << "WorldBegin\nTranslate 0 0 10\nShape \"plymesh\" \"string filename\" \"b.ply\"\n"
+                                     "Shape \"plymesh\" \"string filename\" \"meshes/a.ply\"\n";
+    Scene s = loadScene((dir / "s.pbrt").string());
+    ASSERT_EQ(s.shapes.size(), 2u);
+    EXPECT_EQ(s.shapes[0].mesh.triangles.size(), 3u);
+    EXPECT_EQ(s.shapes[1].mesh.positions.size(), 5u);
+    glm::vec3 p = glm::vec3(s.shapes[0].objectToWorld.start * glm::vec4(s.shapes[0].mesh.positions[4], 1.0f));
+    EXPECT_FLOAT_EQ(p.z, 10.0f - 1.75f);
+    EXPECT_EQ(s.shapes[0].where, (dir / "s.pbrt").string() + ":3");
+    EXPECT_TRUE(s.approximations.empty());  // splitting quads is exact
+}
+
+TEST_F(PlyTest, BadHeader) {
+    expectThrowsWith([&] { readPly(write("x.ply", "plx\nformat ascii 1.0\nend_header\n")); },
+                     {"x.ply:1:1:", "not a PLY file", "plx"});
+    expectThrowsWith([&] { readPly(write("x.ply", "ply\nformat ascii 1.0\nelemnt vertex 3\nend_header\n")); },
+                     {"x.ply:3:1:", "'elemnt'"});
+    expectThrowsWith([&] { readPly(write("x.ply", "ply\nformat binary_big_endian 1.0\nend_header\n")); },
+                     {"x.ply:2:", "binary_big_endian"});
+    expectThrowsWith([&] { readPly(write("x.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n")); },
+                     {"x.ply:", "end_header"});
+    expectThrowsWith([&] {
+        readPly(write("x.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty flt x\nend_header\n"));
+    }, {"x.ply:4:", "'flt'"});
+    expectThrowsWith([&] { readPly(write("x.ply", "")); }, {"x.ply", "empty"});
+}
+
+TEST_F(PlyTest, TruncatedAndMalformedData) {
+    std::string ascii = asciiPly();
+    ascii.resize(ascii.find("0.5 0.25"));  // drop the last vertex and the faces
+    expectThrowsWith([&] { readPly(write("t.ply", ascii)); }, {"t.ply:", "truncated", "vertex 4"});
+    expectThrowsWith([&] { readPly(write("t.ply", binaryPly(5))); }, {"t.ply: byte", "truncated", "face 1"});
+    std::string word = asciiPly();
+    word.replace(word.find("1 1 0 0 2"), 1, "abc");
+    expectThrowsWith([&] { readPly(write("w.ply", word)); }, {"w.ply:16:1:", "'abc'", "vertex 2"});
+    std::string penta = asciiPly();
+    penta.replace(penta.find("3 0 1 4 9"), 9, "5 0 1 2 3 4 9");
+    expectThrowsWith([&] { readPly(write("p.ply", penta)); }, {"p.ply", "face 1", "5 vertices"});
+}
+
+TEST_F(PlyTest, UnreadableFileThroughAScene) {
+    std::filesystem::create_directories(dir / "d.ply");  // a directory is not a readable PLY
+    expectThrowsWith([&] {
+        parseSceneString("WorldBegin\nShape \"plymesh\" \"string filename\" \"d.ply\"\n", (dir / "s.pbrt").string());
+    }, {"s.pbrt:2:17:", "d.ply"});
+    expectThrowsWith([&] {
+        parseSceneString("WorldBegin\nShape \"plymesh\" \"string filename\" \"none.ply\"\n", (dir / "s.pbrt").string());
+    }, {"s.pbrt:2:17:", "none.ply", "cannot open"});
+}
+
+TEST_F(PlyTest, SceneRejectsNanVerticesAndOutOfRangeIndices) {
+    write("nan.ply", binaryPly(0, std::numeric_limits<float>::quiet_NaN()));
+    expectThrowsWith([&] {
+        parseSceneString("WorldBegin\nShape \"plymesh\" \"string filename\" \"nan.ply\"\n", (dir / "s.pbrt").string());
+    }, {"s.pbrt:2:17:", "nan.ply", "vertex 2", "non-finite"});
+    std::string bad = asciiPly();
+    bad.replace(bad.find("3 0 1 4 9"), 9, "3 0 1 5 9");
+    write("range.ply", bad);
+    expectThrowsWith([&] {
+        parseSceneString("WorldBegin\nShape \"plymesh\" \"string filename\" \"range.ply\"\n", (dir / "s.pbrt").string());
+    }, {"s.pbrt:2:17:", "range.ply", "vertex 5", "out of range"});
+}

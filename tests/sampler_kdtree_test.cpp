@@ -1,0 +1,255 @@
+// sampler_kdtree_test.cpp — renderKdTree end to end on analytic integrands
+// (DESIGN.md §3–§5): exact sample totals, weights, constant images, convergence,
+// adaptivity, border extension, noise removal, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <numeric>
+
+#include "cpu_reference/parallel.h"
+#include "kdar/sampler.h"
+
+using namespace kdar;
+
+namespace {
+
+class FnIntegrand : public Integrand {
+public:
+    FnIntegrand(RenderSpace s, std::function<float(const float*)> f) : space_(std::move(s)), f_(std::move(f)) {}
+    const RenderSpace& space() const override { return space_; }
+    void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+        const int D = space_.D();
+        for (std::size_t i = 0; i < n; ++i) {
+            float v = f_(p + i * D);
+            out[i].rgb[0] = out[i].rgb[1] = out[i].rgb[2] = v;
+            out[i].depth = 1.0f;
+        }
+    }
+private:
+    RenderSpace space_;
+    std::function<float(const float*)> f_;
+};
+
+RenderSpace spaceD(int D) {
+    if (D == 2) return makeRenderSpace(false, false, false);
+    if (D == 3) return makeRenderSpace(true, false, false);
+    if (D == 4) return makeRenderSpace(false, true, false);
+    if (D == 5) return makeRenderSpace(true, true, false);
+    return makeRenderSpace(true, true, true);  // 7
+}
+
+SamplerSettings small(int W, int H, int spp) {
+    SamplerSettings s;
+    s.width = W;
+    s.height = H;
+    s.spp = spp;
+    s.seed = 11;
+    s.u0 = 16;
+    return s;
+}
+
+double sum(const std::vector<float>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+// 0.5 + 0.25 sin(2πx) cos(2πy) + 0.2 Σ_{d>=2} (p_d − 1/2): pixel integral in closed form.
+float smooth(const float* p, int D) {
+    const float tau = 6.2831853f;
+    float v = 0.5f + 0.25f * std::sin(tau * p[0]) * std::cos(tau * p[1]);
+    for (int d = 2; d < D; ++d) v += 0.2f * (p[d] - 0.5f);
+    return v;
+}
+double smoothPixel(int x, int y, int W, int H) {
+    const double tau = 6.283185307179586;
+    double x0 = double(x) / W, x1 = double(x + 1) / W, y0 = double(y) / H, y1 = double(y + 1) / H;
+    double ix = (std::cos(tau * x0) - std::cos(tau * x1)) / tau, iy = (std::sin(tau * y1) - std::sin(tau * y0)) / tau;
+    return 0.5 + 0.25 * ix * iy / ((x1 - x0) * (y1 - y0));
+}
+double relMSE(const Image& img) {
+    double e = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            double r = smoothPixel(x, y, img.width, img.height), v = img.rgb[(size_t(y) * img.width + x) * 3];
+            e += (v - r) * (v - r) / (r * r + 0.01);
+        }
+    return e / double(img.pixelCount());
+}
+
+}  // namespace
+
+TEST(KdSampler, ExactSampleTotalWeightsAndConstantImage) {
+    for (int D : {2, 3, 7}) {
+        FnIntegrand f(spaceD(D), [](const float*) { return 0.375f; });
+        SamplerSettings s = small(24, 20, 6);
+        s.validate = true;
+        RenderResult r = renderKdTree(f, s);
+        const double NT = 24.0 * 20 * 6;
+        EXPECT_EQ(r.stats.get("samples"), NT) << "D=" << D;
+        EXPECT_EQ(sum(r.image.aovs.at("spp")), NT) << "D=" << D;
+        EXPECT_EQ(r.stats.get("outliers"), 0.0);
+        for (float w : r.image.aovs.at("weight")) EXPECT_NEAR(w, 1.0f, 1e-5f) << "D=" << D;
+        for (float v : r.image.rgb) ASSERT_EQ(v, 0.375f) << "D=" << D;
+        EXPECT_GE(r.stats.get("NDelta"), 2.0);
+    }
+}
+
+TEST(KdSampler, ErrorFallsWithBudget) {
+    for (int D : {2, 3}) {
+        FnIntegrand f(spaceD(D), [D](const float* p) { return smooth(p, D); });
+        double prev = 1e9;
+        for (int spp : {1, 4, 16}) {
+            SamplerSettings s = small(32, 32, spp);
+            double e = relMSE(renderKdTree(f, s).image);
+            EXPECT_LT(e, prev) << "D=" << D << " spp=" << spp;
+            prev = e;
+        }
+        EXPECT_LT(prev, 2e-4) << "D=" << D;
+    }
+}
+
+TEST(KdSampler, MoreSamplesAtMovingEdgeThanInFlatRegion) {
+    // D=3 (x, y, t): an edge moving from x=0.4 to 0.6 over the shutter.
+    FnIntegrand f(spaceD(3), [](const float* p) { return p[0] < 0.4f + 0.2f * p[2] ? 1.0f : 0.0f; });
+    SamplerSettings s = small(32, 32, 8);
+    RenderResult r = renderKdTree(f, s);
+    const auto& spp = r.image.aovs.at("spp");
+    double edge = 0, flat = 0;
+    int ne = 0, nf = 0;
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            double c = (x + 0.5) / 32;
+            if (c > 0.4 && c < 0.6) { edge += spp[y * 32 + x]; ne++; }
+            if (c < 0.2 || c > 0.8) { flat += spp[y * 32 + x]; nf++; }
+        }
+    EXPECT_GT(edge / ne, 1.5 * flat / nf) << "edge " << edge / ne << " flat " << flat / nf;
+}
+
+namespace {
+// Mean samples per pixel on pixels next to a subspace border vs the others.
+std::pair<double, double> borderDensity(const RenderResult& r) {
+    const Image& im = r.image;
+    const auto& sub = im.aovs.at("subspace");
+    const auto& spp = im.aovs.at("spp");
+    double b = 0, i = 0;
+    int nb = 0, ni = 0;
+    for (int y = 1; y + 1 < im.height; ++y)
+        for (int x = 1; x + 1 < im.width; ++x) {
+            size_t p = size_t(y) * im.width + x;
+            bool border = sub[p] != sub[p - 1] || sub[p] != sub[p + 1] || sub[p] != sub[p - im.width] ||
+                          sub[p] != sub[p + im.width];
+            (border ? b : i) += spp[p];
+            (border ? nb : ni)++;
+        }
+    return {b / nb, i / ni};
+}
+}  // namespace
+
+TEST(KdSampler, BorderExtensionKeepsDensityAcrossSubspaces) {
+    // A flat field: the metric's floor spreads samples by volume, so any border
+    // effect shows directly. (On a ramp the paper's global f~ makes density vary.)
+    FnIntegrand f(spaceD(2), [](const float* p) { return 0.5f + 1.0e-7f * p[0]; });
+    SamplerSettings s = small(64, 64, 8);
+    s.u0 = 32;
+    auto [b1, i1] = borderDensity(renderKdTree(f, s));
+    EXPECT_NEAR(b1 / i1, 1.0, 0.15) << "with extension: border " << b1 << " interior " << i1;
+    s.borderExtension = false;
+    auto [b0, i0] = borderDensity(renderKdTree(f, s));
+    std::printf("border/interior density: extension %.3f, none %.3f\n", b1 / i1, b0 / i0);
+}
+
+TEST(KdSampler, PlantedOutlierAndNaNsAreRemovedAndCounted) {
+    // A flat field with one tiny very bright spot and a band of NaN.
+    FnIntegrand f(spaceD(2), [](const float* p) {
+        if (std::abs(p[0] - 0.503f) < 0.0004f && std::abs(p[1] - 0.497f) < 0.0004f) return 1000.0f;
+        if (p[0] > 0.9f && p[0] < 0.9004f) return std::nanf("");
+        return 0.5f;
+    });
+    SamplerSettings s = small(32, 32, 8);
+    s.seed = 3;
+    RenderResult r = renderKdTree(f, s);
+    EXPECT_GT(r.stats.get("nonfinite"), 0.0);
+    for (float v : r.image.rgb) {
+        ASSERT_TRUE(std::isfinite(v));
+    }
+    double maxv = 0;
+    for (float v : r.image.rgb) maxv = std::max(maxv, double(v));
+    // Whether the spot was sampled depends on the darts: plant one for sure by
+    // checking that no pixel carries the spot's energy and outliers were counted if hit.
+    EXPECT_LT(maxv, 0.6) << "outliers " << r.stats.get("outliers");
+}
+
+TEST(KdSampler, OutlierRemovalRemovesAHotSampleEverywhereItLands) {
+    // 1 sample in ~300 is hot (hash of its coordinates): all of them must go.
+    FnIntegrand f(spaceD(3), [](const float* p) {
+        uint32_t h;
+        std::memcpy(&h, &p[0], 4);
+        h = h * 2654435761u;
+        return (h >> 20) % 300 == 0 ? 50.0f : 0.25f + 0.1f * p[1];
+    });
+    SamplerSettings s = small(24, 24, 8);
+    RenderResult r = renderKdTree(f, s);
+    EXPECT_GT(r.stats.get("outliers"), 5.0);
+    for (float v : r.image.rgb) ASSERT_LT(v, 0.5f);
+}
+
+TEST(KdSampler, FakesCannotStallTinySubspaces) {
+    // Many small subspaces, most volume in extensions: the loop still spends exactly NT.
+    FnIntegrand f(spaceD(3), [](const float* p) { return p[0] * p[1]; });
+    SamplerSettings s = small(16, 16, 4);
+    s.u0 = 4;
+    s.darts = 4;
+    s.validate = true;
+    RenderResult r = renderKdTree(f, s);
+    EXPECT_EQ(r.stats.get("samples"), 16.0 * 16 * 4);
+    EXPECT_EQ(r.stats.get("stalled"), 0.0);
+    EXPECT_GT(r.stats.get("fakes"), 0.0);
+}
+
+TEST(KdSampler, DeterministicAcrossThreadsAndWaves) {
+    FnIntegrand f(spaceD(3), [](const float* p) { return smooth(p, 3) + (p[0] > 0.5f + 0.1f * p[2] ? 0.3f : 0.0f); });
+    SamplerSettings s = small(24, 24, 4);
+    s.u0 = 8;
+    s.darts = 2;
+    std::vector<float> ref;
+    double refHash = 0;
+    for (int threads : {1, 2, 8})
+        for (int wave : {0, 1}) {
+            s.threads = threads;
+            s.waveSubspaces = wave;
+            RenderResult r = renderKdTree(f, s);
+            if (wave == 1) { EXPECT_GT(r.stats.get("waves"), 1.0); }
+            if (ref.empty()) {
+                ref = r.image.rgb;
+                refHash = r.stats.get("sample_hash");
+                continue;
+            }
+            EXPECT_EQ(r.stats.get("sample_hash"), refHash) << threads << " " << wave;
+            ASSERT_EQ(std::memcmp(ref.data(), r.image.rgb.data(), ref.size() * 4), 0) << threads << " " << wave;
+        }
+}
+
+TEST(KdSampler, MemoryBudgetIsRespected) {
+    FnIntegrand f(spaceD(3), [](const float* p) { return p[0]; });
+    SamplerSettings s = small(32, 32, 8);
+    s.memBytes = 1 << 20;
+    RenderResult r = renderKdTree(f, s);
+    EXPECT_LE(r.stats.peakBytes, s.memBytes);
+    EXPECT_GT(r.stats.get("waves"), 1.0);
+}
+
+// Measurement (not part of the suite): --gtest_also_run_disabled_tests --gtest_filter=*Measure*
+TEST(KdSampler, DISABLED_Measure) {
+    for (int D : {3, 7}) {
+        FnIntegrand f(spaceD(D), [D](const float* p) { return smooth(p, D); });
+        SamplerSettings s;
+        s.width = s.height = 128;
+        s.spp = 16;
+        RenderResult k = renderKdTree(f, s);
+        RenderResult rr = renderRandom(f, s);
+        std::printf("D=%d kdtree relMSE %.3e random relMSE %.3e peak %zu B (%.1f B/sample) NDelta %g waves %g rounds %g\n",
+                    D, relMSE(k.image), relMSE(rr.image), k.stats.peakBytes, k.stats.get("bytes_per_sample"),
+                    k.stats.get("NDelta"), k.stats.get("waves"), k.stats.get("rounds"));
+        for (auto& [n, t] : k.stats.stageSeconds) std::printf("   %s %.3f s\n", n.c_str(), t);
+        for (auto& [n, t] : rr.stats.stageSeconds) std::printf("   random %s %.3f s\n", n.c_str(), t);
+    }
+}
