@@ -17,31 +17,14 @@
 #include "film/output_file.h"
 #include "film/png_preview.h"
 #include "kdar/error.h"
+#include "temp_dir.h"
 
 using namespace kdar;
+using kdar::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        static int counter = 0;
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path = fs::temp_directory_path() /
-               ("kdar-exr-at-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
-                "-" + info->name());
-        fs::create_directories(path);
-    }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& name) const { return (path / name).string(); }
-    std::vector<std::string> entries() const {
-        std::vector<std::string> out;
-        for (const auto& e : fs::directory_iterator(path)) out.push_back(e.path().filename());
-        std::sort(out.begin(), out.end());
-        return out;
-    }
-};
 
 std::string readBytes(const std::string& p) {
     std::ifstream in(p, std::ios::binary);
@@ -74,13 +57,13 @@ const std::string kOld = "previous render, must survive\n";
 }  // namespace
 
 TEST(CheckOutputWritable, AcceptsNewFileAndCreatesNothing) {
-    TempDir dir;
+    TempDir dir("kdar-exr-at");
     EXPECT_NO_THROW(checkOutputWritable(dir.file("new.exr")));
     EXPECT_TRUE(dir.entries().empty());
 }
 
 TEST(CheckOutputWritable, AcceptsExistingFileAndLeavesItIntact) {
-    TempDir dir;
+    TempDir dir("kdar-exr-at");
     writeBytes(dir.file("old.exr"), kOld);
     EXPECT_NO_THROW(checkOutputWritable(dir.file("old.exr")));
     EXPECT_EQ(readBytes(dir.file("old.exr")), kOld);
@@ -88,7 +71,7 @@ TEST(CheckOutputWritable, AcceptsExistingFileAndLeavesItIntact) {
 }
 
 TEST(CheckOutputWritable, RejectsBadPathsNamingThem) {
-    TempDir dir;
+    TempDir dir("kdar-exr-at");
     writeBytes(dir.file("plain"), kOld);
     const std::string missingDir = dir.file("nope/out.exr");
     const std::string underFile = dir.file("plain/out.exr");
@@ -102,7 +85,7 @@ TEST(CheckOutputWritable, RejectsBadPathsNamingThem) {
 }
 
 TEST(ExrAtomic, NonExistentDirectoryThrowsAndCreatesNothing) {
-    TempDir dir;
+    TempDir dir("kdar-exr-at");
     const std::string p = dir.file("nope/out.exr");
     std::string msg = messageOf([&] { writeExr(p, noiseImage(4, 4)); });
     EXPECT_NE(msg.find(p), std::string::npos) << msg;
@@ -111,7 +94,7 @@ TEST(ExrAtomic, NonExistentDirectoryThrowsAndCreatesNothing) {
 }
 
 TEST(ExrAtomic, InconsistentImageLeavesExistingFileIntact) {
-    TempDir dir;
+    TempDir dir("kdar-exr-at");
     const std::string p = dir.file("out.exr");
     writeBytes(p, kOld);
     Image bad = noiseImage(4, 4);
@@ -128,7 +111,7 @@ TEST(ExrAtomic, InconsistentImageLeavesExistingFileIntact) {
 }
 
 TEST(ExrAtomic, PathThatIsADirectoryThrowsAndLeavesNoTempFile) {
-    TempDir dir;
+    TempDir dir("kdar-exr-at");
     fs::create_directory(dir.path / "sub.exr");
     const std::string p = dir.file("sub.exr");
     EXPECT_NE(messageOf([&] { writeExr(p, noiseImage(4, 4)); }).find(p), std::string::npos);
@@ -141,7 +124,7 @@ TEST(ExrAtomic, PathThatIsADirectoryThrowsAndLeavesNoTempFile) {
 
 // A write that fails half way (file size limit → EFBIG), works even as root.
 TEST(ExrAtomic, FailureMidWriteLeavesExistingFileIntactAndNoTempFile) {
-    TempDir dir;
+    TempDir dir("kdar-exr-at");
     const std::string exr = dir.file("out.exr"), png = dir.file("out.png");
     writeBytes(exr, kOld);
     writeBytes(png, kOld);
@@ -166,7 +149,7 @@ TEST(ExrAtomic, FailureMidWriteLeavesExistingFileIntactAndNoTempFile) {
 }
 
 TEST(ExrAtomic, SuccessfulWriteReplacesExistingFileAndLeavesNoTempFile) {
-    TempDir dir;
+    TempDir dir("kdar-exr-at");
     const std::string p = dir.file("out.exr");
     writeBytes(p, kOld);
     Image img = noiseImage(5, 3);
@@ -176,7 +159,7 @@ TEST(ExrAtomic, SuccessfulWriteReplacesExistingFileAndLeavesNoTempFile) {
 }
 
 TEST(ExrAtomic, RelativePathInCurrentDirectory) {
-    TempDir dir;
+    TempDir dir("kdar-exr-at");
     const fs::path cwd = fs::current_path();
     fs::current_path(dir.path);
     EXPECT_NO_THROW(checkOutputWritable("rel.exr"));

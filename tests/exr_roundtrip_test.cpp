@@ -18,25 +18,14 @@
 
 #include "film/exr_io.h"
 #include "kdar/error.h"
+#include "temp_dir.h"
 
 using namespace kdar;
+using kdar::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        static int counter = 0;
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path = fs::temp_directory_path() /
-               ("kdar-exr-rt-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
-                "-" + info->name());
-        fs::create_directories(path);
-    }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 uint32_t bits(float f) {
     uint32_t u;
@@ -67,7 +56,7 @@ Image randomImage(int w, int h, uint32_t seed) {
 }  // namespace
 
 TEST(ExrRoundTrip, FloatIsBitExact) {
-    TempDir dir;
+    TempDir dir("kdar-exr-rt");
     Image img = randomImage(13, 7, 1);
     writeExr(dir.file("a.exr"), img);
     Image back = readExr(dir.file("a.exr"));
@@ -81,7 +70,7 @@ TEST(ExrRoundTrip, FloatIsBitExact) {
 }
 
 TEST(ExrRoundTrip, PixelOrderIsRowMajorTopRowFirst) {
-    TempDir dir;
+    TempDir dir("kdar-exr-rt");
     Image img(3, 2);
     for (size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = float(i);
     writeExr(dir.file("o.exr"), img);
@@ -90,7 +79,7 @@ TEST(ExrRoundTrip, PixelOrderIsRowMajorTopRowFirst) {
 }
 
 TEST(ExrRoundTrip, HalfIsNearestHalfAndChannelTypesAreRight) {
-    TempDir dir;
+    TempDir dir("kdar-exr-rt");
     Image img(9, 5);
     std::mt19937 rng(2);
     std::uniform_real_distribution<float> u(-1000.0f, 1000.0f);
@@ -119,7 +108,7 @@ TEST(ExrRoundTrip, HalfIsNearestHalfAndChannelTypesAreRight) {
 }
 
 TEST(ExrRoundTrip, AovsAndMetadataRoundTrip) {
-    TempDir dir;
+    TempDir dir("kdar-exr-rt");
     Image img = randomImage(6, 4, 3);
     const char* names[] = {"spp", "weight", "subspace", "error"};
     uint32_t seed = 10;
@@ -145,7 +134,7 @@ TEST(ExrRoundTrip, AovsAndMetadataRoundTrip) {
 }
 
 TEST(ExrRoundTrip, MetadataKeyClashingWithStandardAttributeThrows) {
-    TempDir dir;
+    TempDir dir("kdar-exr-rt");
     Image img(2, 2);
     EXPECT_THROW(writeExr(dir.file("c.exr"), img, ExrPixelType::Float, {{"compression", "x"}}),
                  Error);
@@ -154,7 +143,7 @@ TEST(ExrRoundTrip, MetadataKeyClashingWithStandardAttributeThrows) {
 }
 
 TEST(ExrRead, MissingFileThrowsNamingThePath) {
-    TempDir dir;
+    TempDir dir("kdar-exr-rt");
     const std::string p = dir.file("missing.exr");
     try {
         readExr(p);
@@ -165,7 +154,7 @@ TEST(ExrRead, MissingFileThrowsNamingThePath) {
 }
 
 TEST(ExrRead, TextFileThrowsNamingThePath) {
-    TempDir dir;
+    TempDir dir("kdar-exr-rt");
     const std::string p = dir.file("notes.exr");
     std::ofstream(p) << "this is not an image\n";
     try {
@@ -178,7 +167,7 @@ TEST(ExrRead, TextFileThrowsNamingThePath) {
 }
 
 TEST(ExrRead, TruncatedFileThrowsNamingThePath) {
-    TempDir dir;
+    TempDir dir("kdar-exr-rt");
     const std::string p = dir.file("cut.exr");
     writeExr(p, randomImage(32, 32, 4));
     fs::resize_file(p, fs::file_size(p) / 2);
@@ -191,6 +180,6 @@ TEST(ExrRead, TruncatedFileThrowsNamingThePath) {
 }
 
 TEST(ExrRead, DirectoryThrows) {
-    TempDir dir;
+    TempDir dir("kdar-exr-rt");
     EXPECT_THROW(readExr(dir.path.string()), Error);
 }

@@ -11,25 +11,14 @@
 
 #include "film/png_preview.h"
 #include "kdar/error.h"
+#include "temp_dir.h"
 
 using namespace kdar;
+using kdar::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        static int counter = 0;
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path = fs::temp_directory_path() /
-               ("kdar-png-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-                info->name());
-        fs::create_directories(path);
-    }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 struct Decoded {
     int width = 0, height = 0;
@@ -70,7 +59,7 @@ TEST(PngPreview, ToneCurve) {
 }
 
 TEST(PngPreview, WritesValidPngWithSrgbValues) {
-    TempDir dir;
+    TempDir dir("kdar-png");
     Image img(5, 3);
     for (size_t p = 0; p < img.pixelCount(); ++p) {
         img.rgb[3 * p + 0] = 0.5f;
@@ -91,7 +80,7 @@ TEST(PngPreview, WritesValidPngWithSrgbValues) {
 }
 
 TEST(PngPreview, InconsistentImageThrowsAndWritesNothing) {
-    TempDir dir;
+    TempDir dir("kdar-png");
     Image img(4, 4);
     img.rgb.resize(5);
     EXPECT_THROW(writePngPreview(dir.file("p.png"), img), Error);
