@@ -11,6 +11,8 @@ include(tracer/sources.cmake)
 include(film/sources.cmake)
 include(sampler/sources.cmake)
 include(vk/sources.cmake)
+include(vk_trace/sources.cmake)
+include(crosscheck/sources.cmake)
 
 target_include_directories(kdar_host
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

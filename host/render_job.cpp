@@ -9,6 +9,8 @@
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "tracer/scene_integrand.h"
+#include "vk/context.h"
+#include "vk_trace/vulkan_trace_path.h"
 
 namespace kdar {
 
@@ -54,20 +56,32 @@ RenderOutcome renderScene(const RenderJob& job) {
     out.triangles = scene.triangleCount();
     out.outputHint = scene.film.filename;
 
-    // The Vulkan path arrives with the Vulkan issue; until then every device
-    // request is served by the CPU reference, and a named Vulkan device is an error.
-    if (job.device == DeviceChoice::Gpu || job.device == DeviceChoice::Lavapipe)
-        throw Error(fmt::format("--device {}: the Vulkan render path is not built in this version; "
-                                "use --device cpu (or auto)", deviceName(job.device)));
-    out.deviceUsed = "cpu";
-    if (job.device == DeviceChoice::Auto)
-        out.notice = "device auto: rendering on the CPU reference path";
-
+    // Device choice. On a Vulkan device kdar currently runs the trace kernel
+    // (bit-identical to the CPU shared tracer: `kdar crosscheck`); the sampler's
+    // own kernels run on the CPU reference. `auto` takes a real GPU when there
+    // is one, else the CPU, where Embree outruns lavapipe's tracing several
+    // times (docs/vulkan.md). A named device that is missing is an error.
     t0 = std::chrono::steady_clock::now();
-    auto integrand = makeSceneIntegrand(scene, out.space,
-                                        job.tracer == TracerChoice::Shared ? TracerKind::Shared
-                                                                           : TracerKind::Embree,
-                                        settings.width, settings.height, settings.seed);
+    std::unique_ptr<Integrand> integrand;
+    if (job.device != DeviceChoice::Cpu) {
+        vk::DevicePreference pref = job.device == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
+                                                                         : vk::DevicePreference::Gpu;
+        std::string why;
+        integrand = makeVulkanIntegrand(scene, out.space, settings.width, settings.height, settings.seed, pref, &why);
+        if (integrand) {
+            out.deviceUsed = why.empty() ? std::string(deviceName(job.device)) : why;
+        } else if (job.device == DeviceChoice::Auto) {
+            out.notice = fmt::format("device auto: no Vulkan GPU ({}); rendering on the CPU", why);
+        } else {
+            throw Error(fmt::format("--device {}: {}", deviceName(job.device), why));
+        }
+    }
+    if (!integrand) {
+        out.deviceUsed = "cpu";
+        integrand = makeSceneIntegrand(scene, out.space,
+                                       job.tracer == TracerChoice::Shared ? TracerKind::Shared : TracerKind::Embree,
+                                       settings.width, settings.height, settings.seed);
+    }
     double buildSeconds = secondsSince(t0);
 
     out.result = job.sampler == SamplerKind::KdTree ? renderKdTree(*integrand, settings)

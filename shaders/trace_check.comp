@@ -1,9 +1,14 @@
-// trace_check.comp — the scene integrand on the GPU: one render-space sample per
-// invocation through the shared BVH tracer and the shared shading code
-// (shaders/tracer/). Compiling it proves the shared tracer headers are valid
-// GLSL; host/tracer/ runs the same headers in C++ (host/tracer/shader_kernels.h).
+// trace_check.comp — the trace kernel: the scene integrand on the GPU, one
+// render-space sample per invocation through the shared BVH tracer and the
+// shared shading code (shaders/tracer/). Run by host/vk_trace/
+// (VulkanTracePath); its C++ twin is the same headers in host/tracer/
+// (shader_kernels.h, TracerKind::Shared), and `kdar crosscheck` compares the
+// two bitwise (docs/vulkan.md, "Trace kernel").
 // Invocation i reads samples[i*D .. i*D+D-1] and writes results[i*8 .. i*8+7] =
-// (r, g, b, depth, velocity x, velocity y, 0, 0): no sharing between invocations.
+// (r, g, b, depth, velocity x, velocity y, 0, 0): no sharing between
+// invocations, no subgroup operations, so the work group size (64) assumes no
+// subgroup width. The name stays "trace_check" (host/tracer/shared_tracer.h and
+// docs/tracers.md refer to it).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "tracer/scene_abi.h"

@@ -166,6 +166,17 @@ TEST_F(Cli, UnwritableOutputFailsBeforeRendering) {
     EXPECT_TRUE(fs::is_directory(dir));
 }
 
+TEST_F(Cli, LavapipeTraceGivesTheCpuSharedTracersImageBitForBit) {
+    CliRun lv = kdar("render " + p("tiny.pbrt") + " --sampler random --device lavapipe -o " + p("lv.exr"));
+    if (lv.output.find("no Vulkan") != std::string::npos || lv.output.find("no lavapipe") != std::string::npos)
+        GTEST_SKIP() << "no lavapipe device: " << lv.output;
+    ASSERT_EQ(lv.exitCode, 0) << lv.output;
+    CliRun cpu = kdar("render " + p("tiny.pbrt") + " --sampler random --device cpu --tracer shared -o " + p("cpu.exr"));
+    ASSERT_EQ(cpu.exitCode, 0) << cpu.output;
+    CliRun same = kdar("compare " + p("lv.exr") + " " + p("cpu.exr") + " --require-identical");
+    EXPECT_EQ(same.exitCode, 0) << same.output;
+}
+
 TEST_F(Cli, CompareRejectsMissingFiles) {
     CliRun r = kdar("compare " + p("nope.exr") + " " + p("nope2.exr"));
     EXPECT_NE(r.exitCode, 0);

@@ -14,11 +14,23 @@ set(KDAR_VULKAN_TEST_SOURCES
   vulkan_buffer_test.cpp
   vulkan_selftest_test.cpp
   vulkan_timer_test.cpp
+  vulkan_trace_test.cpp
+  vulkan_crosscheck_test.cpp
 )
 target_sources(kdar_vulkan_tests PRIVATE ${KDAR_VULKAN_TEST_SOURCES})
 set_source_files_properties(${KDAR_VULKAN_TEST_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 target_link_libraries(kdar_vulkan_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main)
 target_include_directories(kdar_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(kdar_vulkan_tests PRIVATE
+  KDAR_CLI="$<TARGET_FILE:kdar>"
+  KDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(kdar_vulkan_tests kdar)
+# The Vulkan trace path and the crosscheck live in kdar_host; their fragments
+# belong in host/CMakeLists.txt (include(vk_trace/sources.cmake),
+# include(crosscheck/sources.cmake)). Until they are listed there they are
+# included here; include_guard(GLOBAL) makes a second include a no-op.
+include(${PROJECT_SOURCE_DIR}/host/vk_trace/sources.cmake)
+include(${PROJECT_SOURCE_DIR}/host/crosscheck/sources.cmake)
 
 # lavapipe JITs each pipeline at its first dispatch; a build-tree cache keeps
 # the runs fast and independent of the user's ~/.cache.

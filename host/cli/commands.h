@@ -13,6 +13,7 @@ using Runner = std::function<int()>;
 Runner addRenderCommand(CLI::App& app);
 Runner addInfoCommand(CLI::App& app);
 Runner addCompareCommand(CLI::App& app);
+Runner addCrosscheckCommand(CLI::App& app);
 
 // The scene `kdar render` and `kdar info` use when given none.
 std::string defaultScenePath();

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     kdar::cli::Runner render = kdar::cli::addRenderCommand(app);
     kdar::cli::Runner info = kdar::cli::addInfoCommand(app);
     kdar::cli::Runner compare = kdar::cli::addCompareCommand(app);
+    kdar::cli::Runner crosscheck = kdar::cli::addCrosscheckCommand(app);
 
     try {
         app.parse(argc, argv);
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
             if (name == "render") return render();
             if (name == "info") return info();
             if (name == "compare") return compare();
+            if (name == "crosscheck") return crosscheck();
         }
     } catch (const kdar::Error& e) {
         fmt::print(stderr, "kdar: error: {}\n", e.what());

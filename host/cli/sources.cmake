@@ -3,6 +3,7 @@ target_sources(kdar PRIVATE
   cli/cmd_render.cpp
   cli/cmd_info.cpp
   cli/cmd_compare.cpp
+  cli/cmd_crosscheck.cpp
   cli/default_scene.cpp
   cli/progress.cpp
   cli/report.cpp

@@ -1,0 +1,103 @@
+// vulkan_crosscheck_test.cpp — `kdar crosscheck` end to end (exit code and
+// output), and the report of a difference (compareSampleValues on values
+// altered on purpose: index, pixel, field, hex values, ULP distance).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "crosscheck/crosscheck.h"
+#include "vulkan_fixture.h"
+
+using kdar::vk::test::contains;
+
+namespace {
+
+struct CliRun {
+    int exitCode;
+    std::string output;  // stdout and stderr together
+};
+
+CliRun kdarCli(const std::string& args) {
+    std::string cmd = std::string(KDAR_CLI) + " " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf;
+    while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+    int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+const char* testDeviceName() {
+    return kdar::vk::devicePreferenceName(kdar::vk::test::testDevicePreference());
+}
+
+}  // namespace
+
+TEST(VulkanCrosscheckCli, DefaultSceneIsBitIdentical) {
+    CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/default.pbrt --res 40x30 --spp 4 " +
+                       "--seed 3 --device " + testDeviceName());
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, "bit-identical: 4800 samples")) << r.output;
+}
+
+TEST(VulkanCrosscheckCli, SamplesCapsTheCount) {
+    CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/soft_shadows.pbrt --res 20x10 " +
+                       "--spp 2 --samples 123 --device " + testDeviceName());
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, "bit-identical: 123 samples")) << r.output;
+}
+
+TEST(VulkanCrosscheckCli, BadArgumentsFailClearly) {
+    CliRun bad = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/default.pbrt --res 40by30");
+    EXPECT_EQ(bad.exitCode, 1) << bad.output;
+    EXPECT_TRUE(contains(bad.output, "expected WIDTHxHEIGHT")) << bad.output;
+    CliRun missing = kdarCli("crosscheck /no/such/scene.pbrt --device lavapipe");
+    EXPECT_EQ(missing.exitCode, 1) << missing.output;
+    EXPECT_TRUE(contains(missing.output, "/no/such/scene.pbrt")) << missing.output;
+}
+
+TEST(VulkanCrosscheckCli, NoDeviceOfTheKindIsAClearError) {
+    // Only meaningful where no GPU is present (lavapipe-only machines, CI).
+    bool gpu = false;
+    for (const auto& d : kdar::vk::listVulkanDevices()) gpu = gpu || (d.usable && d.isGpu());
+    if (gpu) GTEST_SKIP() << "a GPU is present";
+    CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/default.pbrt --res 8x8 --device gpu");
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_TRUE(contains(r.output, "crosscheck needs a Vulkan device (--device gpu)")) << r.output;
+}
+
+TEST(CrosscheckReport, NamesTheFirstDifferenceAndTheMaxUlp) {
+    kdar::RenderSpace space = kdar::makeRenderSpace(true, false, false);  // x y t
+    const int W = 4, H = 2, spp = 2;
+    std::vector<float> points = kdar::randomSamplerPoints(space, W, H, spp, 1u);
+    const std::size_t n = points.size() / 3;
+    ASSERT_EQ(n, 16u);
+    std::vector<kdar::SampleValue> a(n), b(n);
+    for (std::size_t i = 0; i < n; ++i) a[i].rgb[0] = b[i].rgb[0] = 0.25f * float(i);
+    b[11].depth = std::nextafter(a[11].depth, 1.0f);              // 1 ULP (0 → smallest denormal)
+    b[13].velocity[1] = -0.0f;                                    // bits differ, 0 ULP
+    b[14].rgb[2] = std::nextafter(std::nextafter(0.0f, 1.0f), 1.0f);
+    b[14].rgb[1] = 1.0f;                                          // 0x3F800000 from 0: large ULP
+    kdar::CrosscheckReport r = kdar::compareSampleValues(space, points.data(), a.data(), b.data(), n, W, H, spp);
+    EXPECT_FALSE(r.identical());
+    EXPECT_EQ(r.differing, 3u);
+    EXPECT_EQ(r.firstIndex, 11u);
+    EXPECT_EQ(r.firstField, 3);  // depth
+    EXPECT_EQ(r.pixelX, 1);      // sample 11 = pixel 5 = (1, 1)
+    EXPECT_EQ(r.pixelY, 1);
+    EXPECT_EQ(r.firstUlp, 1u);
+    EXPECT_EQ(r.maxUlp, 0x3F800000u);
+    std::string text = kdar::formatCrosscheck(r);
+    EXPECT_TRUE(contains(text, "stage trace")) << text;
+    EXPECT_TRUE(contains(text, "first differing sample 11 (pixel 1, 1)")) << text;
+    EXPECT_TRUE(contains(text, "field depth: C++ 0x00000000 (0) vs Vulkan 0x00000001")) << text;
+    EXPECT_TRUE(contains(text, "3 of 16 samples differ; max ULP distance 1065353216")) << text;
+    EXPECT_EQ(kdar::ulpDistance(-0.0f, 0.0f), 0u);
+    EXPECT_EQ(kdar::ulpDistance(-std::nextafter(0.0f, 1.0f), std::nextafter(0.0f, 1.0f)), 2u);
+}
