@@ -8,8 +8,12 @@
 
 namespace kdar::sampler {
 
+// Chosen by measurement (docs/sampler.md, "Image scale"): relMSE against a
+// 1024-spp reference at 80x60, 16 spp. Motion-only space (x y t):
+// s = 1/16: 1.14e-3, 1/4: 6.8e-4, 1: 2.1e-3. Full D = 7 default scene:
+// s = 1/16: 5.5e-2, 1/4: 1.1e-2, 1: 4.6e-3 (random: 7.0e-3).
 float defaultImageScale(const RenderSpace& space) {
-    return space.has(Dim::Time) ? 1.0f / 16.0f : 1.0f;
+    return space.D() == 3 && space.has(Dim::Time) ? 0.25f : 1.0f;
 }
 
 KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
@@ -41,7 +45,7 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     if (space.has(Dim::LensU) && s.lensRadius > 0.0f && s.focalDistance > 0.0f) flags |= KD_FLAG_FDEP;
     if (td >= 0) flags |= KD_FLAG_FMOT;
     p.iq = kd::uvec4(uint32_t(s.dartTries), uint32_t(s.knn), td >= 0 ? uint32_t(td) : KD_NONE, flags);
-    p.ir = kd::uvec4(uint32_t(s.width), uint32_t(s.height), 0u, 0u);
+    p.ir = kd::uvec4(uint32_t(s.width), uint32_t(s.height), KD_KNN_LEAVES, 0u);
     const float log2Phi = 4.0f + 2.0f * std::log2(c.imageScale);  // 16 pixels of s² each
     p.fp = kd::vec4(s.rho, 3.0f, log2Phi, 1.0e-3f);
     p.fq = kd::vec4(s.lensRadius, s.focalDistance > 0.0f ? s.focalDistance : 1.0f, s.outlierTau,

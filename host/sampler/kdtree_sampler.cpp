@@ -3,7 +3,8 @@
 //
 // Stage 1 (stage1.cpp) → subspaces and budgets; stage 2 in waves sized from
 // memBytes (each wave: gather stage-1 samples of the extended boxes, build,
-// rounds of K darts per subspace with one evaluation batch per round); then per
+// rounds of K darts per subspace, each tree's rounds run to completion in one CPU
+// task, bit-identical to lock-step rounds, see kd_run.cpp); then per
 // wave: noise removal, final split + splat into int64 sub-images, and a gather
 // of the sub-images into double accumulators in subspace order. Every subspace's
 // work depends only on its own inputs and the gather order is the subspace
@@ -85,7 +86,8 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s) {
                 if (sub.hi[d] < 1.0f) sp.rootHi[d] = std::min(1.0f, sub.hi[d] + e);
             }
         }
-        sp.fakeCap = s.borderExtension ? std::max<uint32_t>(8, sp.budget) : 0;
+        // Fake rule (docs/sampler.md): at most max(8, Bi/8) fakes, then darts stay in the core.
+        sp.fakeCap = s.borderExtension ? std::max<uint32_t>(8, sp.budget / 8) : 0;
         plan[i].initial = sampler::samplesInBox(s1.wave, sp.rootLo, sp.rootHi);
         sp.sampleCap = uint32_t(plan[i].initial.size()) + sp.budget + sp.fakeCap + K;
         sp.nodeCap = kd::nodeCapacity(sp.sampleCap, uint32_t(s.u2));

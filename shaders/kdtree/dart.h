@@ -16,37 +16,101 @@
 #ifndef KDAR_KDTREE_DART_H
 #define KDAR_KDTREE_DART_H
 
-// min(r2, smallest anisotropic d² from (q0,q1) to any sample of tree t).
-KDAR_FN PRECISE float kdMinDist2(uint t, vec4 q0, vec4 q1, float r2, vec4 ah0, vec4 ah1,
-                                 float s2m1) {
-    uint stack[KD_STACK];
-    uint sp = 1u;
-    stack[0] = tree[t * KD_TREE_U + KT_NODE_BASE];
-    PRECISE float best = r2;
+// min(r2, smallest anisotropic d² from (q0,q1) to any sample of start's tree), or any
+// value <= lose as soon as the minimum is known to be <= lose (the caller's best
+// candidate so far: such a candidate can neither win nor be accepted, so the
+// caller's choice and rejection count are the same as with the full minimum).
+// Pruning: a subtree whose box is at scaled distance² >= the running minimum
+// cannot lower it (d² >= |Δ|², since s² - 1 >= 0); the child on the query's
+// side of each split is visited first so the running minimum falls early. The
+// search starts at `start` (the dart's leaf, which holds the candidate: box
+// distance 0) and then takes the sibling subtree of each ancestor up to the root,
+// so the path from the root is never walked down. Every sample is covered once;
+// the minimum itself does not depend on the visit order.
+KDAR_FN PRECISE float kdMinDist2(uint start, vec4 q0, vec4 q1, float r2, vec4 ah0, vec4 ah1,
+                                 float s2m1, float lose) {
     uint D = P.ip.x;
-    while (sp > 0u) {
-        sp = sp - 1u;
-        uint n = stack[sp];
-        if (kdBoxDist2(n, q0, q1) >= best) continue;
-        if (kdIsLeaf(n)) {
-            uint s = nlink[n * 4u + 1u];
-            while (s != KD_NONE) {
-                PRECISE float e2 = 0.0f, ad = 0.0f;
-                for (uint d = 0u; d < D; ++d) {
-                    PRECISE float dd = (kdGet(q0, q1, d) - spos[s * KD_MAXD + d]) * P.scale[d];
-                    e2 = e2 + dd * dd;
-                    ad = ad + kdGet(ah0, ah1, d) * dd;
+    float qa[KD_MAXD], aa[KD_MAXD], sc[KD_MAXD];  // flat copies: no per-use component select
+    for (uint d = 0u; d < KD_MAXD; ++d) {
+        qa[d] = kdGet(q0, q1, d);
+        aa[d] = kdGet(ah0, ah1, d);
+        sc[d] = P.scale[d];
+    }
+    uint stack[KD_STACK];
+    float sdist[KD_STACK];
+    uint sp = 1u;
+    stack[0] = start;
+    sdist[0] = 0.0f;
+    PRECISE float best = r2;
+    uint up = start;
+    while (true) {
+        while (sp > 0u) {
+            sp = sp - 1u;
+            uint n = stack[sp];
+            float bn = sdist[sp];
+            if (bn >= best) continue;
+            if (kdIsLeaf(n)) {
+                uint s = nlink[n * 4u + 1u];
+                while (s != KD_NONE) {
+                    PRECISE float e2 = 0.0f, ad = 0.0f;
+                    bool far = false;  // partial |Δ|² >= best: d² >= best, skip the rest
+                    for (uint d = 0u; d < D && !far; ++d) {
+                        PRECISE float dd = (qa[d] - spos[s * KD_MAXD + d]) * sc[d];
+                        e2 = e2 + dd * dd;
+                        ad = ad + aa[d] * dd;
+                        far = e2 >= best;
+                    }
+                    if (!far) {
+                        PRECISE float d2 = e2 + s2m1 * (ad * ad);
+                        if (d2 < best) best = d2;
+                    }
+                    s = snext[s];
                 }
-                PRECISE float d2 = e2 + s2m1 * (ad * ad);
-                if (d2 < best) best = d2;
-                s = snext[s];
+                if (best <= lose) return best;
+            } else if (sp + 2u <= KD_STACK) {
+                // The children differ from n only along the split dimension (the one
+                // where c0's hi is n's hi no longer): the child on the query's side has
+                // n's box distance exactly (it goes on top), only the other one is
+                // computed (kdBoxDist2 term by term, stopped once >= best).
+                uint c0 = nlink[n * 4u];
+                uint dim = 0u;
+                while (dim + 1u < D && nhi[c0 * KD_MAXD + dim] == nhi[n * KD_MAXD + dim]) dim = dim + 1u;
+                bool qLeft = qa[dim] < nhi[c0 * KD_MAXD + dim];
+                uint nearC = qLeft ? c0 : c0 + 1u;
+                uint farC = qLeft ? c0 + 1u : c0;
+                PRECISE float bf = 0.0f;
+                for (uint d = 0u; d < D && bf < best; ++d) {
+                    float c = qa[d];
+                    float lo = nlo[farC * KD_MAXD + d], hi = nhi[farC * KD_MAXD + d];
+                    PRECISE float g = 0.0f;
+                    if (c < lo) g = (lo - c) * sc[d];
+                    if (c > hi) g = (c - hi) * sc[d];
+                    bf = bf + g * g;
+                }
+                stack[sp] = farC;
+                sdist[sp] = bf;
+                stack[sp + 1u] = nearC;
+                sdist[sp + 1u] = bn;
+                sp = sp + 2u;
             }
-        } else if (sp + 2u <= KD_STACK) {
-            uint c0 = nlink[n * 4u];
-            stack[sp] = c0 + 1u;
-            stack[sp + 1u] = c0;
-            sp = sp + 2u;
         }
+        // Bottom-up: next the sibling subtree of each ancestor of start, to the root.
+        uint par = nlink[up * 4u + 3u];
+        if (par == KD_NONE) break;
+        uint sib = nlink[par * 4u] == up ? up + 1u : nlink[par * 4u];
+        PRECISE float bs = 0.0f;
+        for (uint d = 0u; d < D && bs < best; ++d) {
+            float c = qa[d];
+            float lo = nlo[sib * KD_MAXD + d], hi = nhi[sib * KD_MAXD + d];
+            PRECISE float g = 0.0f;
+            if (c < lo) g = (lo - c) * sc[d];
+            if (c > hi) g = (c - hi) * sc[d];
+            bs = bs + g * g;
+        }
+        stack[0] = sib;
+        sdist[0] = bs;
+        sp = 1u;
+        up = par;
     }
     return best;
 }
@@ -89,25 +153,38 @@ KDAR_FN void kdThrowDart(uint j) {
     }
     uint idx = tree[tb + KT_DART_COUNTER] + k;
     uint stream = tree[tb + KT_SUBSPACE];
+    // Pass 0: accept/reject only (a search stops at the first sample within r).
+    // The first accepted try is the dart. Pass 1 (all T tries rejected): the exact
+    // minima pick the best candidate. Same dart and count as one full pass.
     PRECISE float best = -1.0f;
     uint rejected = 0u;
-    for (uint tr = 0u; tr < P.iq.x; ++tr) {
-        vec4 c0 = vec4(0.0f), c1 = vec4(0.0f);
-        for (uint d = 0u; d < D; ++d) {
-            float u = rngFloat(P.ip.y, stream, idx, RNG_DART + tr * 8u + d);
-            float lo = kdGet(lo0, lo1, d), hi = kdGet(hi0, hi1, d);
-            PRECISE float c = lo + u * (hi - lo);
-            if (!(c < hi)) c = uintBitsToFloat(floatBitsToUint(hi) - 1u);
-            if (c < lo) c = lo;
-            kdSet(c0, c1, d, c);
+    float below = r2 > 0.0f ? uintBitsToFloat(floatBitsToUint(r2) - 1u) : -1.0f;
+    bool accepted = false;
+    for (uint pass = 0u; pass < 2u && !accepted; ++pass) {
+        best = -1.0f;
+        rejected = 0u;
+        for (uint tr = 0u; tr < P.iq.x; ++tr) {
+            vec4 c0 = vec4(0.0f), c1 = vec4(0.0f);
+            for (uint d = 0u; d < D; ++d) {
+                float u = rngFloat(P.ip.y, stream, idx, RNG_DART + tr * 8u + d);
+                float lo = kdGet(lo0, lo1, d), hi = kdGet(hi0, hi1, d);
+                PRECISE float c = lo + u * (hi - lo);
+                if (!(c < hi)) c = uintBitsToFloat(floatBitsToUint(hi) - 1u);
+                if (c < lo) c = lo;
+                kdSet(c0, c1, d, c);
+            }
+            PRECISE float m2 = kdMinDist2(leaf, c0, c1, r2, ah0, ah1, s2m1, pass == 0u ? below : best);
+            if (m2 >= r2) {
+                accepted = true;
+                for (uint d = 0u; d < KD_MAXD; ++d) dpos[j * KD_MAXD + d] = kdGet(c0, c1, d);
+                break;
+            }
+            if (pass == 1u && m2 > best) {
+                best = m2;
+                for (uint d = 0u; d < KD_MAXD; ++d) dpos[j * KD_MAXD + d] = kdGet(c0, c1, d);
+            }
+            rejected = rejected + 1u;
         }
-        PRECISE float m2 = kdMinDist2(t, c0, c1, r2, ah0, ah1, s2m1);
-        if (m2 > best) {
-            best = m2;
-            for (uint d = 0u; d < KD_MAXD; ++d) dpos[j * KD_MAXD + d] = kdGet(c0, c1, d);
-        }
-        if (m2 >= r2) break;
-        rejected = rejected + 1u;
     }
     vec4 p0 = vec4(0.0f), p1 = vec4(0.0f);
     for (uint d = 0u; d < D; ++d) kdSet(p0, p1, d, dpos[j * KD_MAXD + d]);

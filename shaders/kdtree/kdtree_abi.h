@@ -74,6 +74,7 @@
 
 #define KD_STACK 96u          // traversal stack: deeper subtrees are not searched
 #define KD_KNN_MAX 16u
+#define KD_KNN_LEAVES 8u      // default noise-removal leaf cap (P.ir.z)
 #define KD_LEAF_MAX 32u       // samples one leaf can hand to the final split
 #define KD_WEIGHT_BITS 28     // splat weights are integers in units of 2^-28
 #define KD_ERR_SCALE 16.0f    // error AOV: log2 error in units of 1/16
@@ -82,6 +83,8 @@
 // UΩ₂), darts per tree per round K. iq: dart tries T, knn, index of t (KD_NONE
 // when absent), flags (1 = Fdep, 2 = Fmot). ir: image width, height.
 // fp: rho, a_max, log2 feature volume phi, floor of f~ in Eq. 5.
+// ir.z: noise-removal leaf cap (leaves visited per kNN search once k are found;
+// 0 = exact search), default KD_KNN_LEAVES.
 // fq: lens radius, focal distance, outlier tau, error floor (relative).
 // scale[d]: scaled extent of dimension d (s·W, s·H, 1, ...).
 struct KdParams {

@@ -12,6 +12,13 @@
 // The statistics exclude the leader: with the leader included the ratio is
 // bounded by (k+1)/2, so tau = 8 could never fire for k = 8. The absolute and
 // relative floor keep constant regions intact. NaN/Inf samples: sout = 2.
+//
+// Approximate kNN (bounded search): the traversal is depth first, nearer child
+// first, so it reaches the leader's own leaf first and then the nearest sibling
+// subtrees; it stops after P.ir.z leaves once k neighbours are found (P.ir.z = 0:
+// exact search). In D = 7 the exact search visits hundreds of leaves per sample
+// (the k-ball is wide in the unscaled dims); the group only has to be local.
+// The visit order is a fixed function of the tree, so verdicts stay deterministic.
 #ifndef KDAR_KDTREE_NOISE_H
 #define KDAR_KDTREE_NOISE_H
 
@@ -34,11 +41,15 @@ KDAR_FN void kdNoise(uint t, uint s) {
     uint stack[KD_STACK];
     uint sp = 1u;
     stack[0] = tree[t * KD_TREE_U + KT_NODE_BASE];
+    uint leaves = 0u;
+    uint maxLeaves = P.ir.z;
     while (sp > 0u) {
+        if (maxLeaves != 0u && leaves >= maxLeaves && found == k) break;
         sp = sp - 1u;
         uint n = stack[sp];
         if (found == k && kdBoxDist2(n, q0, q1) > bd[k - 1u]) continue;
         if (kdIsLeaf(n)) {
+            leaves = leaves + 1u;
             uint o = nlink[n * 4u + 1u];
             while (o != KD_NONE) {
                 if (o != s && kdHasValue(o)) {
@@ -62,8 +73,10 @@ KDAR_FN void kdNoise(uint t, uint s) {
                 o = snext[o];
             }
         } else if (sp + 2u <= KD_STACK) {  // nearer child on top: tight bound early
-            uint c0 = nlink[n * 4u];
-            bool firstNear = kdBoxDist2(c0, q0, q1) <= kdBoxDist2(c0 + 1u, q0, q1);
+            uint c0 = nlink[n * 4u];  // the child on the leader's side of the split is nearer
+            uint dim = 0u;
+            while (dim + 1u < D && nhi[c0 * KD_MAXD + dim] == nhi[n * KD_MAXD + dim]) dim = dim + 1u;
+            bool firstNear = kdGet(q0, q1, dim) < nhi[c0 * KD_MAXD + dim];
             stack[sp] = firstNear ? c0 + 1u : c0;
             stack[sp + 1u] = firstNear ? c0 : c0 + 1u;
             sp = sp + 2u;
