@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(kdar VERSION 0.1.0 LANGUAGES C CXX)
 
 # Bit-comparability with the shaders (DESIGN.md §5): ISO C++, no contraction,
-# no fast-math, no -march=native. GNU mode would default to -ffp-contract=fast.
+# no fast-math, no native-arch tuning. GNU mode would otherwise contract a*b+c into FMA.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

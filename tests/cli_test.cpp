@@ -13,24 +13,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "run_cli.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-    int exitCode;
-    std::string output;  // stdout and stderr together
-};
-
-CliRun kdar(const std::string& args) {
-    std::string cmd = std::string(KDAR_CLI) + " " + args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-    int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using kdar::test::CliRun;
+CliRun cli(const std::string& args) { return kdar::test::runKdar(args); }
 
 std::string readFile(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -79,7 +69,7 @@ AttributeEnd
     void expectFailureKeepsOutput(const std::string& args, const std::string& mustMention) {
         fs::path out = dir / "keep.exr";
         std::ofstream(out) << "precious";
-        CliRun r = kdar(args + " -o " + out.string());
+        CliRun r = cli(args + " -o " + out.string());
         EXPECT_NE(r.exitCode, 0) << args << "\n" << r.output;
         EXPECT_NE(r.output.find(mustMention), std::string::npos) << args << "\n" << r.output;
         EXPECT_NE(r.output.find("error"), std::string::npos) << r.output;
@@ -93,11 +83,11 @@ AttributeEnd
 }  // namespace
 
 TEST_F(Cli, VersionAndHelp) {
-    CliRun v = kdar("--version");
+    CliRun v = cli("--version");
     EXPECT_EQ(v.exitCode, 0);
     EXPECT_NE(v.output.find("kdar "), std::string::npos);
     for (const char* sub : {"render", "info", "compare"}) {
-        CliRun h = kdar(std::string(sub) + " --help");
+        CliRun h = cli(std::string(sub) + " --help");
         EXPECT_EQ(h.exitCode, 0) << sub;
         EXPECT_NE(h.output.find("Usage"), std::string::npos) << h.output;
     }
@@ -105,20 +95,20 @@ TEST_F(Cli, VersionAndHelp) {
 
 TEST_F(Cli, RenderCompareAndStats) {
     std::string a = p("a.exr"), b = p("b.exr"), c = p("c.exr");
-    CliRun r1 = kdar("render " + p("tiny.pbrt") + " --sampler random --threads 1 -o " + a + " --png --stats " +
+    CliRun r1 = cli("render " + p("tiny.pbrt") + " --sampler random --threads 1 -o " + a + " --png --stats " +
                   p("a.json"));
     ASSERT_EQ(r1.exitCode, 0) << r1.output;
     EXPECT_TRUE(fs::exists(a));
     EXPECT_TRUE(fs::exists(p("a.png")));
-    CliRun r2 = kdar("render " + p("tiny.pbrt") + " --sampler random --threads 2 -o " + b);
+    CliRun r2 = cli("render " + p("tiny.pbrt") + " --sampler random --threads 2 -o " + b);
     ASSERT_EQ(r2.exitCode, 0) << r2.output;
-    CliRun same = kdar("compare " + a + " " + b + " --require-identical");
+    CliRun same = cli("compare " + a + " " + b + " --require-identical");
     EXPECT_EQ(same.exitCode, 0) << same.output;
     EXPECT_NE(same.output.find("identical: yes"), std::string::npos) << same.output;
 
-    CliRun r3 = kdar("render " + p("tiny.pbrt") + " --sampler random --seed 9 -o " + c);
+    CliRun r3 = cli("render " + p("tiny.pbrt") + " --sampler random --seed 9 -o " + c);
     ASSERT_EQ(r3.exitCode, 0) << r3.output;
-    CliRun differ = kdar("compare " + a + " " + c + " --require-identical");
+    CliRun differ = cli("compare " + a + " " + c + " --require-identical");
     EXPECT_EQ(differ.exitCode, 1) << differ.output;
     EXPECT_NE(differ.output.find("PSNR"), std::string::npos) << differ.output;
 
@@ -131,7 +121,7 @@ TEST_F(Cli, RenderCompareAndStats) {
 }
 
 TEST_F(Cli, InfoPrintsRenderSpaceWithReasons) {
-    CliRun r = kdar("info " + p("tiny.pbrt") + " --no-devices");
+    CliRun r = cli("info " + p("tiny.pbrt") + " --no-devices");
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_NE(r.output.find("D: 7"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("moves during the shutter"), std::string::npos) << r.output;
@@ -157,28 +147,28 @@ TEST_F(Cli, BadInputFailsCleanlyAndKeepsExistingOutput) {
 }
 
 TEST_F(Cli, UnwritableOutputFailsBeforeRendering) {
-    CliRun r = kdar("render " + p("tiny.pbrt") + " -o " + p("no/such/dir/out.exr"));
+    CliRun r = cli("render " + p("tiny.pbrt") + " -o " + p("no/such/dir/out.exr"));
     EXPECT_NE(r.exitCode, 0);
     EXPECT_NE(r.output.find("no/such/dir"), std::string::npos) << r.output;
-    CliRun d = kdar("render " + p("tiny.pbrt") + " -o " + dir.string());
+    CliRun d = cli("render " + p("tiny.pbrt") + " -o " + dir.string());
     EXPECT_NE(d.exitCode, 0);
     EXPECT_NE(d.output.find("error"), std::string::npos) << d.output;
     EXPECT_TRUE(fs::is_directory(dir));
 }
 
 TEST_F(Cli, LavapipeTraceGivesTheCpuSharedTracersImageBitForBit) {
-    CliRun lv = kdar("render " + p("tiny.pbrt") + " --sampler random --device lavapipe -o " + p("lv.exr"));
+    CliRun lv = cli("render " + p("tiny.pbrt") + " --sampler random --device lavapipe -o " + p("lv.exr"));
     if (lv.output.find("no Vulkan") != std::string::npos || lv.output.find("no lavapipe") != std::string::npos)
         GTEST_SKIP() << "no lavapipe device: " << lv.output;
     ASSERT_EQ(lv.exitCode, 0) << lv.output;
-    CliRun cpu = kdar("render " + p("tiny.pbrt") + " --sampler random --device cpu --tracer shared -o " + p("cpu.exr"));
+    CliRun cpu = cli("render " + p("tiny.pbrt") + " --sampler random --device cpu --tracer shared -o " + p("cpu.exr"));
     ASSERT_EQ(cpu.exitCode, 0) << cpu.output;
-    CliRun same = kdar("compare " + p("lv.exr") + " " + p("cpu.exr") + " --require-identical");
+    CliRun same = cli("compare " + p("lv.exr") + " " + p("cpu.exr") + " --require-identical");
     EXPECT_EQ(same.exitCode, 0) << same.output;
 }
 
 TEST_F(Cli, CompareRejectsMissingFiles) {
-    CliRun r = kdar("compare " + p("nope.exr") + " " + p("nope2.exr"));
+    CliRun r = cli("compare " + p("nope.exr") + " " + p("nope2.exr"));
     EXPECT_NE(r.exitCode, 0);
     EXPECT_NE(r.output.find("nope.exr"), std::string::npos) << r.output;
 }

@@ -12,26 +12,15 @@
 #include <vector>
 
 #include "crosscheck/crosscheck.h"
+#include "run_cli.h"
 #include "vulkan_fixture.h"
 
 using kdar::vk::test::contains;
 
 namespace {
 
-struct CliRun {
-    int exitCode;
-    std::string output;  // stdout and stderr together
-};
-
-CliRun kdarCli(const std::string& args) {
-    std::string cmd = std::string(KDAR_CLI) + " " + args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf;
-    while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-    int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using kdar::test::CliRun;
+CliRun kdarCli(const std::string& args) { return kdar::test::runKdar(args); }
 
 const char* testDeviceName() {
     return kdar::vk::devicePreferenceName(kdar::vk::test::testDevicePreference());

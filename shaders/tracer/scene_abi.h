@@ -86,7 +86,7 @@ struct GpuAreaLight {
 
 struct GpuCamera {
     GpuMotion motion;  // camera → world
-    vec4 lens;         // x tan(fov/2), y screen half-width, z screen half-height, w lens radius
+    vec4 lens;         // x tangent of half the fov, y screen half-width, z screen half-height, w lens radius
     vec4 shutter;      // x focal distance, y shutter open, z shutter close, w unused
     vec4 film;         // x width, y height (pixels), z, w unused
 };
