@@ -33,8 +33,7 @@ using glm::floatBitsToUint;
 using glm::intBitsToFloat;
 using glm::uintBitsToFloat;
 
-// min/max/clamp: GLSL and glm agree for non-NaN inputs; shared code keeps NaN out
-// (VULKAN-FACTS.md: lavapipe returns the non-NaN operand).
+// min/max/clamp/abs of vectors and integers: glm's; the scalar float forms are below.
 using glm::abs;
 using glm::ceil;
 using glm::clamp;
@@ -44,6 +43,25 @@ using glm::min;
 using glm::sign;
 using glm::sqrt;
 using glm::trunc;
+
+// Scalar float abs/min/max/clamp as lavapipe computes them (VULKAN-FACTS,
+// measured): abs clears the sign bit (abs(-0) = +0; glm's x >= 0 ? x : -x keeps
+// -0); min/max return the non-NaN operand and, on ties such as min(+0, -0), the
+// second operand (glm returns the first); clamp = min(max(x, lo), hi). The
+// kd-tree edge-case tests caught the -0 difference. Vector and integer forms
+// stay glm's (the shared code uses them only where no -0 or NaN can reach).
+inline float abs(float x) { return std::fabs(x); }
+inline float max(float a, float b) {
+    if (std::isnan(a)) return b;
+    if (std::isnan(b)) return a;
+    return a > b ? a : b;
+}
+inline float min(float a, float b) {
+    if (std::isnan(a)) return b;
+    if (std::isnan(b)) return a;
+    return a < b ? a : b;
+}
+inline float clamp(float x, float lo, float hi) { return min(max(x, lo), hi); }
 
 inline bool isnan(float x) { return std::isnan(x); }
 inline bool isinf(float x) { return std::isinf(x); }

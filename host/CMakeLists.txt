@@ -12,6 +12,7 @@ include(film/sources.cmake)
 include(sampler/sources.cmake)
 include(vk/sources.cmake)
 include(vk_trace/sources.cmake)
+include(vk_kdtree/sources.cmake)
 include(crosscheck/sources.cmake)
 
 target_include_directories(kdar_host

@@ -5,12 +5,13 @@
 
 #include <fmt/format.h>
 
+#include "job_settings.h"
 #include "kdar/error.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "tracer/scene_integrand.h"
 #include "vk/context.h"
-#include "vk_trace/vulkan_trace_path.h"
+#include "vk_kdtree/vulkan_render_device.h"
 
 namespace kdar {
 
@@ -34,13 +35,7 @@ const char* deviceName(DeviceChoice d) {
     return "?";
 }
 
-RenderOutcome renderScene(const RenderJob& job) {
-    RenderOutcome out;
-    auto t0 = std::chrono::steady_clock::now();
-    Scene scene = loadScene(job.scenePath, LoadOptions{job.strict});
-    double loadSeconds = secondsSince(t0);
-    if (job.onSceneLoaded) job.onSceneLoaded(scene.film.filename);
-
+SamplerSettings resolveSettings(const RenderJob& job, const Scene& scene) {
     SamplerSettings settings = job.settings;
     settings.width = job.width.value_or(scene.film.width);
     settings.height = job.height.value_or(scene.film.height);
@@ -50,42 +45,66 @@ RenderOutcome renderScene(const RenderJob& job) {
     if (settings.spp <= 0) throw Error(fmt::format("spp {} must be at least 1", settings.spp));
     settings.lensRadius = scene.camera.lensRadius;
     settings.focalDistance = scene.camera.focalDistance;
+    return settings;
+}
+
+RenderOutcome renderScene(const RenderJob& job) {
+    RenderOutcome out;
+    auto t0 = std::chrono::steady_clock::now();
+    Scene scene = loadScene(job.scenePath, LoadOptions{job.strict});
+    double loadSeconds = secondsSince(t0);
+    if (job.onSceneLoaded) job.onSceneLoaded(scene.film.filename);
+
+    const SamplerSettings settings = resolveSettings(job, scene);
 
     out.space = deriveRenderSpace(scene);
     out.approximations = scene.approximations;
     out.triangles = scene.triangleCount();
     out.outputHint = scene.film.filename;
 
-    // Device choice. On a Vulkan device kdar currently runs the trace kernel
-    // (bit-identical to the CPU shared tracer: `kdar crosscheck`); the sampler's
-    // own kernels run on the CPU reference. `auto` takes a real GPU when there
-    // is one, else the CPU, where Embree outruns lavapipe's tracing several
-    // times (docs/vulkan.md). A named device that is missing is an error.
+    // Device choice (docs/vulkan.md): gpu and lavapipe must exist (else an error
+    // naming what was found); auto takes a GPU, else lavapipe, else the CPU
+    // reference with a notice. On a Vulkan device the random sampler traces every
+    // sample there; the kd-tree sampler runs stage 1 on the CPU (shared tracer,
+    // bit-identical to the trace kernel) and stage 2 + reconstruction there.
     t0 = std::chrono::steady_clock::now();
-    std::unique_ptr<Integrand> integrand;
+    std::unique_ptr<VulkanRenderDevice> device;
     if (job.device != DeviceChoice::Cpu) {
-        vk::DevicePreference pref = job.device == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
-                                                                         : vk::DevicePreference::Gpu;
         std::string why;
-        integrand = makeVulkanIntegrand(scene, out.space, settings.width, settings.height, settings.seed, pref, &why);
-        if (integrand) {
-            out.deviceUsed = why.empty() ? std::string(deviceName(job.device)) : why;
-        } else if (job.device == DeviceChoice::Auto) {
-            out.notice = fmt::format("device auto: no Vulkan GPU ({}); rendering on the CPU", why);
+        auto open = [&](vk::DevicePreference pref) {
+            return VulkanRenderDevice::create(scene, out.space, settings.width, settings.height, settings.seed, pref,
+                                              &why);
+        };
+        if (job.device == DeviceChoice::Auto) {
+            device = open(vk::DevicePreference::Gpu);
+            if (!device) {
+                std::string noGpu = why;
+                device = open(vk::DevicePreference::Lavapipe);
+                out.notice = device ? fmt::format("device auto: no Vulkan GPU ({}); using lavapipe", noGpu)
+                                    : fmt::format("device auto: no Vulkan device ({}); rendering on the CPU", why);
+            }
         } else {
-            throw Error(fmt::format("--device {}: {}", deviceName(job.device), why));
+            device = open(job.device == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
+                                                               : vk::DevicePreference::Gpu);
+            if (!device) throw Error(fmt::format("--device {}: {}", deviceName(job.device), why));
         }
     }
-    if (!integrand) {
+    std::unique_ptr<Integrand> cpuIntegrand;
+    if (device) {
+        out.deviceUsed = device->context().info().name;
+    } else {
         out.deviceUsed = "cpu";
-        integrand = makeSceneIntegrand(scene, out.space,
-                                       job.tracer == TracerChoice::Shared ? TracerKind::Shared : TracerKind::Embree,
-                                       settings.width, settings.height, settings.seed);
+        cpuIntegrand = makeSceneIntegrand(scene, out.space,
+                                          job.tracer == TracerChoice::Shared ? TracerKind::Shared : TracerKind::Embree,
+                                          settings.width, settings.height, settings.seed);
     }
     double buildSeconds = secondsSince(t0);
 
-    out.result = job.sampler == SamplerKind::KdTree ? renderKdTree(*integrand, settings)
-                                                    : renderRandom(*integrand, settings);
+    if (job.sampler == SamplerKind::KdTree)
+        out.result = device ? renderKdTree(device->stage1Integrand(), settings, device->waveBackend())
+                            : renderKdTree(*cpuIntegrand, settings);
+    else
+        out.result = renderRandom(device ? device->traceIntegrand() : *cpuIntegrand, settings);
     // Loading and acceleration-structure time lead the sampler's own stages.
     auto& stages = out.result.stats.stageSeconds;
     stages.insert(stages.begin(), {{"load", loadSeconds}, {"accel", buildSeconds}});

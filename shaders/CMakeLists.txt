@@ -10,6 +10,14 @@ target_link_libraries(kdar_shaders INTERFACE glm::glm)
 set(KDAR_KERNELS
   selftest.comp
   trace_check.comp
+  kd_select.comp
+  kd_throw.comp
+  kd_trace.comp
+  kd_insert.comp
+  kd_noise.comp
+  kd_splat_samples.comp
+  kd_splat_leaves.comp
+  kd_splat_cells.comp
 )
 add_library(kdar_spirv STATIC)
 kdar_embed_shaders(TARGET kdar_spirv SOURCES ${KDAR_KERNELS})

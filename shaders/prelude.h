@@ -22,6 +22,12 @@
 // operation is already evaluated as written, which is what GLSL `precise` asks for.
 #define PRECISE
 #define KDAR_STATIC_ASSERT(cond, msg) static_assert(cond, msg)
+// Integer read-modify-writes that several GPU invocations may do to one word
+// (sub-image sums, counters). Integer addition and max are exact and
+// commutative, so the result is the same in any order; the CPU reference runs
+// the same calls one after another.
+#define ATOMIC_ADD(ref, v) ((ref) += (v))
+#define ATOMIC_MAX(ref, v) ((ref) = (ref) > (v) ? (ref) : (v))
 #else
 #define KDAR_FN
 #define INOUT(T) inout T
@@ -30,6 +36,8 @@
 // that must not be reassociated are declared `PRECISE type f(...)`.
 #define PRECISE precise
 #define KDAR_STATIC_ASSERT(cond, msg)
+#define ATOMIC_ADD(ref, v) atomicAdd(ref, v)
+#define ATOMIC_MAX(ref, v) atomicMax(ref, v)
 #endif
 
 #endif

@@ -13,6 +13,7 @@
 
 #include "crosscheck/crosscheck.h"
 #include "run_cli.h"
+#include "temp_dir.h"
 #include "vulkan_fixture.h"
 
 using kdar::vk::test::contains;
@@ -28,18 +29,37 @@ const char* testDeviceName() {
 
 }  // namespace
 
-TEST(VulkanCrosscheckCli, DefaultSceneIsBitIdentical) {
-    CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/default.pbrt --res 40x30 --spp 4 " +
-                       "--seed 3 --device " + testDeviceName());
-    EXPECT_EQ(r.exitCode, 0) << r.output;
-    EXPECT_TRUE(contains(r.output, "bit-identical: 4800 samples")) << r.output;
+TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
+    for (const char* scene : {"default", "motion_balls", "pool_dof", "soft_shadows", "pinhole_static"}) {
+        CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/" + scene + ".pbrt --res 24x16 " +
+                           "--spp 4 --seed 3 --darts 3 --u0 4 --waves 2 --trace-samples 512 --device " +
+                           testDeviceName());
+        EXPECT_EQ(r.exitCode, 0) << scene << "\n" << r.output;
+        for (const char* stage : {"trace:  bit-identical", "stage1: bit-identical", "waves:  bit-identical",
+                                  "image:  bit-identical"})
+            EXPECT_TRUE(contains(r.output, stage)) << scene << ": no '" << stage << "'\n" << r.output;
+        EXPECT_TRUE(contains(r.output, "\nbit-identical on ")) << r.output;
+    }
 }
 
-TEST(VulkanCrosscheckCli, SamplesCapsTheCount) {
+TEST(VulkanCrosscheckCli, TraceSamplesCapsTheTraceCheck) {
     CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/soft_shadows.pbrt --res 20x10 " +
-                       "--spp 2 --samples 123 --device " + testDeviceName());
+                       "--spp 2 --trace-samples 123 --device " + testDeviceName());
     EXPECT_EQ(r.exitCode, 0) << r.output;
-    EXPECT_TRUE(contains(r.output, "bit-identical: 123 samples")) << r.output;
+    EXPECT_TRUE(contains(r.output, "trace:  bit-identical (123 random-sampler samples")) << r.output;
+}
+
+TEST(VulkanCrosscheckCli, KdTreeRenderOnLavapipeEqualsTheCpuSharedTracerBitForBit) {
+    kdar::test::TempDir dir("kdar-kd-lavapipe");
+    const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/motion_balls.pbrt --res 32x24 --spp 4 --darts 2";
+    const std::string lv = (dir.path / "lv.exr").string(), cpu = (dir.path / "cpu.exr").string();
+    CliRun a = kdarCli("render " + scene + " --device lavapipe -o " + lv);
+    ASSERT_EQ(a.exitCode, 0) << a.output;
+    EXPECT_TRUE(contains(a.output, "kdtree on llvmpipe")) << a.output;
+    CliRun b = kdarCli("render " + scene + " --device cpu --tracer shared -o " + cpu);
+    ASSERT_EQ(b.exitCode, 0) << b.output;
+    CliRun same = kdarCli("compare " + lv + " " + cpu + " --require-identical");
+    EXPECT_EQ(same.exitCode, 0) << same.output;
 }
 
 TEST(VulkanCrosscheckCli, BadArgumentsFailClearly) {

@@ -2,6 +2,9 @@
 // scatter) and the byte accounting the memory control uses (DESIGN.md §3 stage 2.4).
 #include "cpu_reference/kdtree/kd_wave.h"
 
+#include <algorithm>
+#include <cstdlib>
+
 namespace kdar::kd {
 
 uint32_t nodeCapacity(uint32_t samples, uint32_t split) {
@@ -17,6 +20,19 @@ std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::siz
     const std::size_t perPixel = 5 * sizeof(int64_t) + sizeof(uint32_t);
     const std::size_t perTree = KD_TREE_U * sizeof(uint32_t) + KD_TREE_F * sizeof(float);
     return perSample * sampleCap + perNode * nodeCap + perDart * K + perPixel * pixels + perTree;
+}
+
+WaveCounts countsOf(const TreeSpec& spec) {
+    return {1, spec.sampleCap, spec.nodeCap, std::size_t(spec.pw) * spec.ph};
+}
+
+std::size_t largestBufferBytes(const WaveCounts& c, uint32_t K) {
+    std::size_t b = c.samples * KD_MAXD * sizeof(float);                   // spos
+    b = std::max(b, c.nodes * KD_MAXD * sizeof(float));                    // nlo, nhi, naniso
+    b = std::max(b, c.trees * K * KD_MAXD * sizeof(float));                // dpos
+    b = std::max(b, c.pixels * 5 * sizeof(int64_t));                       // simg
+    b = std::max(b, c.trees * std::size_t(KD_TREE_U) * sizeof(uint32_t));  // tree
+    return b;
 }
 
 void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
@@ -109,6 +125,32 @@ Kernels Wave::kernels() {
     k.simg = simg.data();
     k.sspp = sspp.data();
     return k;
+}
+
+std::vector<WaveArray> Wave::arrays() {
+    auto f = [](const char* n, uint32_t b, uint32_t stride, std::vector<float>& v) {
+        return WaveArray{n, b, ElemType::F32, stride, v.data(), v.size()};
+    };
+    auto u = [](const char* n, uint32_t b, uint32_t stride, std::vector<uint32_t>& v) {
+        return WaveArray{n, b, ElemType::U32, stride, v.data(), v.size()};
+    };
+    std::vector<WaveArray> a = {
+        f("spos", KD_B_SPOS, KD_MAXD, spos),        f("sval", KD_B_SVAL, 4, sval),
+        f("saux", KD_B_SAUX, 4, saux),              u("sflag", KD_B_SFLAG, 1, sflag),
+        u("snext", KD_B_SNEXT, 1, snext),           u("sout", KD_B_SOUT, 1, sout),
+        f("nlo", KD_B_NLO, KD_MAXD, nlo),           f("nhi", KD_B_NHI, KD_MAXD, nhi),
+        f("naniso", KD_B_NANISO, KD_MAXD, naniso),  f("nstat", KD_B_NSTAT, 4, nstat),
+        u("nlink", KD_B_NLINK, 4, nlink),           u("heapNode", KD_B_HEAPNODE, 1, heapNode),
+        f("heapKey", KD_B_HEAPKEY, 1, heapKey),     u("tree", KD_B_TREE, KD_TREE_U, tree),
+        f("treeF", KD_B_TREEF, KD_TREE_F, treeF),   f("dpos", KD_B_DPOS, KD_MAXD, dpos),
+        u("ddat", KD_B_DDAT, 4, ddat),              f("dval", KD_B_DVAL, 4, dval),
+        f("daux", KD_B_DAUX, 4, daux),
+        WaveArray{"simg", KD_B_SIMG, ElemType::I64, 5, simg.data(), simg.size()},
+        u("sspp", KD_B_SSPP, 1, sspp),
+    };
+    for (uint32_t i = 0; i < a.size(); ++i)
+        if (a[i].binding != i) std::abort();  // the table above is in binding order
+    return a;
 }
 
 std::size_t Wave::bytes() const {

@@ -32,12 +32,35 @@ struct TreeSpec {
 // `split` samples and gives both children at least (split+1)/2 (kdSplit refuses
 // a split that would exceed the capacity, so the bound is a sizing, not a proof).
 uint32_t nodeCapacity(uint32_t samples, uint32_t split);
+// Element counts of a wave's arrays (or of one tree's share): the planner keeps
+// every array of a wave within the device's largest binding.
+struct WaveCounts {
+    std::size_t trees = 0, samples = 0, nodes = 0, pixels = 0;
+    WaveCounts operator+(const WaveCounts& o) const {
+        return {trees + o.trees, samples + o.samples, nodes + o.nodes, pixels + o.pixels};
+    }
+};
+WaveCounts countsOf(const TreeSpec& spec);
+// Bytes of the largest array of a wave with these counts (K dart slots per tree).
+std::size_t largestBufferBytes(const WaveCounts& c, uint32_t K);
 // Bytes this module allocates for one tree.
 std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::size_t pixels);
 
 // Evaluates count points (D floats each) into out (8 floats each: r, g, b,
 // depth, velocity x, velocity y, 0, 0). Called once per round: the trace dispatch.
 using EvalFn = std::function<void(const float* points, std::size_t count, float* out)>;
+
+// One array of a wave, as the kernels see it (binding = KD_B_* of kdtree_abi.h).
+enum class ElemType { F32, U32, I64 };
+struct WaveArray {
+    const char* name;   // the kernels' name: "spos", "nlink", ...
+    uint32_t binding;
+    ElemType type;
+    uint32_t stride;    // elements per record (sample, node, tree, slot, pixel)
+    void* data;
+    std::size_t count;  // elements
+    std::size_t bytes() const { return count * (type == ElemType::I64 ? 8 : 4); }
+};
 
 class Wave {
 public:
@@ -52,6 +75,8 @@ public:
     // Appends an initial sample to tree t (before build); returns its index.
     uint32_t addSample(uint32_t t, const float* pos, uint32_t flags);
     Kernels kernels();
+    // All KD_BINDINGS arrays in binding order (for device copies and comparisons).
+    std::vector<WaveArray> arrays();
     std::size_t bytes() const;
     uint32_t treeCount() const { return uint32_t(specs.size()); }
     uint32_t field(uint32_t t, uint32_t f) const { return tree[t * KD_TREE_U + f]; }
@@ -63,9 +88,13 @@ struct RoundStats {
     uint64_t stalled = 0;  // trees whose heap ran dry before the budget (0 by the fake rule)
 };
 
-void buildAll(Wave& w);
-RoundStats runRounds(Wave& w, const EvalFn& eval);
-void noiseAll(Wave& w);
-void splatAll(Wave& w);
+void buildAll(Wave& w);                          // kd_build.cpp
+RoundStats runRounds(Wave& w, const EvalFn& eval);  // kd_rounds.cpp
+// The statistics of finished rounds, from the descriptors (KT_ROUNDS, dart
+// counters, budgets): the same for the CPU's tree-by-tree and the GPU's lock-step
+// loop. rounds = the largest per-tree count; stalled as in runRounds.
+RoundStats roundStats(const Wave& w);
+void noiseAll(Wave& w);  // kd_noise.cpp
+void splatAll(Wave& w);  // kd_splat.cpp
 
 }  // namespace kdar::kd

@@ -1,6 +1,7 @@
 target_sources(kdar PRIVATE
   cli/main.cpp
   cli/cmd_render.cpp
+  cli/job_options.cpp
   cli/cmd_info.cpp
   cli/cmd_compare.cpp
   cli/cmd_crosscheck.cpp

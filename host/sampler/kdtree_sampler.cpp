@@ -18,6 +18,7 @@
 #include "cpu_reference/parallel.h"
 #include "kdar/error.h"
 #include "kdar/sampler.h"
+#include "kdar/wave_backend.h"
 #include "sampler/kd_config.h"
 #include "sampler/stage1.h"
 #include "sampler/validate_tree.h"
@@ -48,10 +49,16 @@ uint32_t bitsOf(float f) {
 }  // namespace
 
 RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s) {
+    CpuWaveBackend cpu(f);
+    return renderKdTree(f, s, cpu);
+}
+
+RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBackend& backend) {
     const RenderSpace& space = f.space();
     const sampler::KdConfig cfg = sampler::makeConfig(space, s);
     if (s.waveSubspaces < 0) throw Error("kd-tree sampler: waveSubspaces must be >= 0");
     WorkerLimit limit(s.threads);
+    backend.setSyncEveryStage(s.validate);  // the validator reads the host copy
     const int D = cfg.D, W = s.width, H = s.height;
     const uint32_t K = uint32_t(s.darts);
     RenderResult result;
@@ -105,18 +112,31 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s) {
     const size_t accBytes = pixels * (5 * sizeof(double) + sizeof(uint32_t));
     const size_t fixedBytes = s1.wave.bytes() + accBytes;
     const size_t avail = s.memBytes > fixedBytes ? s.memBytes - fixedBytes : 0;
+    // Waves: consecutive subspaces while the wave fits memBytes, the subspace cap,
+    // and the backend's largest buffer (no array of a wave may exceed it).
+    const uint64_t bufLimit = backend.maxBufferBytes();
+    auto largest = [&](const kd::WaveCounts& c) { return kd::largestBufferBytes(c, K); };
     std::vector<std::pair<size_t, size_t>> waves;  // [begin, end) of subspace ids
     {
         size_t b = 0, bytes = 0;
+        kd::WaveCounts counts;
         for (size_t i = 0; i < nsub; ++i) {
+            const kd::WaveCounts one = kd::countsOf(plan[i].spec);
+            if (largest(one) > bufLimit)
+                throw Error("kd-tree sampler: subspace " + std::to_string(i) + " needs a buffer of " +
+                            std::to_string(largest(one)) + " bytes, more than the " + std::to_string(bufLimit) +
+                            " bytes one buffer of device " + backend.name() + " may hold (use a larger u0 or fewer spp)");
             bool full = (i > b) && (bytes + plan[i].bytes > avail ||
-                                    (s.waveSubspaces > 0 && i - b >= size_t(s.waveSubspaces)));
+                                    (s.waveSubspaces > 0 && i - b >= size_t(s.waveSubspaces)) ||
+                                    largest(counts + one) > bufLimit);
             if (full) {
                 waves.emplace_back(b, i);
                 b = i;
                 bytes = 0;
+                counts = kd::WaveCounts{};
             }
             bytes += plan[i].bytes;
+            counts = counts + one;
         }
         if (nsub > b) waves.emplace_back(b, nsub);
     }
@@ -129,7 +149,6 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s) {
     uint64_t darts = 0, rounds = 0, stalled = 0, rejected = 0, fakes = 0, outliers = 0, nonfinite = 0,
              dropped = 0, own = 0;
     uint64_t hash = 1469598103934665603ull;
-    const kd::EvalFn eval = sampler::makeEval(f);
     for (const auto& [wb, we] : waves) {
         auto t2 = Clock::now();
         std::vector<kd::TreeSpec> specs;
@@ -151,9 +170,9 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s) {
                 }
             }
         }
-        kd::buildAll(w);
+        backend.build(w);
         if (s.validate) sampler::validateWave(w, "stage 2 build", false);
-        kd::RoundStats rs = kd::runRounds(w, eval);
+        kd::RoundStats rs = backend.rounds(w);
         if (s.validate) sampler::validateWave(w, "stage 2 rounds", false);
         st.addStage("stage2", since(t2));
         rounds += rs.rounds;
@@ -161,11 +180,11 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s) {
         stalled += rs.stalled;
 
         auto t3 = Clock::now();
-        kd::noiseAll(w);
+        backend.noise(w);
         st.addStage("reconstruct", since(t3));
 
         auto t4 = Clock::now();
-        kd::splatAll(w);
+        backend.splat(w);
         parallelFor(size_t(H), [&](size_t yb, size_t ye) {
             for (size_t y = yb; y < ye; ++y)
                 for (uint32_t t = 0; t < w.treeCount(); ++t) {

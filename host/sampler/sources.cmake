@@ -5,4 +5,5 @@ target_sources(kdar_host PRIVATE
   sampler/stage1.cpp
   sampler/validate_tree.cpp
   sampler/kdtree_sampler.cpp
+  sampler/cpu_wave_backend.cpp
 )

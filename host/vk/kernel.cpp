@@ -82,10 +82,12 @@ struct Kernel::State {
     }
 };
 
-Kernel::Kernel(VulkanContext& ctx, const char* spirvName, std::uint32_t bindings, std::uint32_t pushBytes)
-    : Kernel(ctx, lookup(spirvName), bindings, pushBytes) {}
+Kernel::Kernel(VulkanContext& ctx, const char* spirvName, std::uint32_t bindings, std::uint32_t pushBytes,
+               std::uint32_t localSizeX)
+    : Kernel(ctx, lookup(spirvName), bindings, pushBytes, localSizeX) {}
 
-Kernel::Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings, std::uint32_t pushBytes)
+Kernel::Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings, std::uint32_t pushBytes,
+               std::uint32_t localSizeX)
     : k_(std::make_unique<State>()) {
     State& k = *k_;
     k.s = &ctx.state();
@@ -130,6 +132,15 @@ Kernel::Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings
     ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     ci.stage.module = k.module;
     ci.stage.pName = "main";
+    // local_size_x_id = 0 in the shader: the work-group width, chosen per device.
+    VkSpecializationMapEntry entry{0, 0, sizeof(std::uint32_t)};
+    VkSpecializationInfo spec{1, &entry, sizeof(std::uint32_t), &localSizeX};
+    if (localSizeX > 0) {
+        if (localSizeX > k.s->info.maxComputeWorkGroupInvocations)
+            throw Error("kernel '" + k.name + "': work-group width " + std::to_string(localSizeX) + " exceeds " +
+                        std::to_string(k.s->info.maxComputeWorkGroupInvocations) + " on device " + k.s->info.name);
+        ci.stage.pSpecializationInfo = &spec;
+    }
     ci.layout = k.layout;
     vkCheck(vk.vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &k.pipeline),
             "vkCreateComputePipelines(" + k.name + ")");

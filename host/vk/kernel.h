@@ -29,8 +29,12 @@ class VulkanContext;
 class Kernel {
 public:
     // By registry name (shaders/spirv_registry.h); kdar::Error when unknown.
-    Kernel(VulkanContext& ctx, const char* spirvName, std::uint32_t bindings, std::uint32_t pushBytes);
-    Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings, std::uint32_t pushBytes);
+    // localSizeX > 0: the value of specialization constant 0, which the kd
+    // kernels use as local_size_x_id (0: no specialization, the shader's size).
+    Kernel(VulkanContext& ctx, const char* spirvName, std::uint32_t bindings, std::uint32_t pushBytes,
+           std::uint32_t localSizeX = 0);
+    Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings, std::uint32_t pushBytes,
+           std::uint32_t localSizeX = 0);
     Kernel(Kernel&&) noexcept;
     Kernel& operator=(Kernel&&) noexcept;
     Kernel(const Kernel&) = delete;

@@ -15,6 +15,7 @@
 #include "vk/kernel.h"
 #include "vk/recorder.h"
 #include "vk/timer.h"
+#include "vk_trace/scene_buffers.h"
 
 namespace kdar {
 
@@ -48,7 +49,7 @@ struct VulkanTracePath::State {
     std::size_t maxBatch = 0;
     int D = 2;
     TracePush push{};
-    std::vector<vk::Buffer> scene;               // bindings 0..7
+    std::optional<SceneBuffers> scene;           // bindings 0..7
     std::optional<vk::Buffer> samples, results;  // bindings 8, 9; grown on demand
     std::size_t capacity = 0;                    // samples the two buffers hold now
     std::optional<vk::Kernel> kernel;
@@ -56,22 +57,6 @@ struct VulkanTracePath::State {
     std::optional<vk::Timer> timer;
     std::vector<float> staging;                  // one batch of results
     VulkanTraceStats stats;
-
-    // One scene buffer: kdar::Error naming it when it exceeds one binding.
-    void addSceneBuffer(const char* name, const void* data, std::size_t bytes) {
-        if (bytes > bindingLimit)
-            throw Error(fmt::format("scene buffer '{}' of {} exceeds the maxStorageBufferRange of {} of device {} "
-                                    "for one binding: the scene is too large for the Vulkan trace path",
-                                    name, mib(bytes), mib(bindingLimit), ctx->info().name));
-        // Empty arrays are bound as one zeroed element (never read: the counts say 0).
-        std::size_t size = std::max<std::size_t>(bytes, 16);
-        scene.emplace_back(*ctx, size, name);
-        if (bytes > 0) scene.back().upload(data, bytes);
-        else {
-            std::uint8_t zero[16] = {};
-            scene.back().upload(zero, sizeof zero);
-        }
-    }
 
     void ensureCapacity(std::size_t n) {
         if (n <= capacity) return;
@@ -106,30 +91,12 @@ VulkanTracePath::VulkanTracePath(vk::VulkanContext& ctx, const GpuScene& g, cons
                                 info.name, mib(s.bindingLimit)));
     s.maxBatch = std::size_t(batch);
 
-    for (int i = 0; i < 4; ++i) {
-        s.push.dimsA[i] = g.dimIndex[i] >= 0 ? std::uint32_t(g.dimIndex[i]) : TR_NONE;
-        s.push.dimsB[i] = i < 3 && g.dimIndex[4 + i] >= 0 ? std::uint32_t(g.dimIndex[4 + i]) : TR_NONE;
-    }
+    traceDims(g, s.push.dimsA, s.push.dimsB);
     s.push.D = std::uint32_t(g.D);
-
-    struct Header {
-        shader::GpuCamera camera;
-        shader::GpuSceneInfo info;
-    } header{g.camera, g.info};
-    static_assert(sizeof(Header) == sizeof(shader::GpuCamera) + sizeof(shader::GpuSceneInfo));
-    auto bytesOf = [](const auto& v) { return v.size() * sizeof(v[0]); };
-    s.scene.reserve(8);
-    s.addSceneBuffer("scene header", &header, sizeof header);
-    s.addSceneBuffer("scene instances", g.instances.data(), bytesOf(g.instances));
-    s.addSceneBuffer("scene bvh nodes", g.nodes.data(), bytesOf(g.nodes));
-    s.addSceneBuffer("scene triangles", g.triangles.data(), bytesOf(g.triangles));
-    s.addSceneBuffer("scene materials", g.materials.data(), bytesOf(g.materials));
-    s.addSceneBuffer("scene lights", g.lights.data(), bytesOf(g.lights));
-    s.addSceneBuffer("scene area lights", g.areaLights.data(), bytesOf(g.areaLights));
-    s.addSceneBuffer("scene light cdf", g.lightCdf.data(), bytesOf(g.lightCdf));
+    s.scene.emplace(ctx, g, s.bindingLimit);
 
     s.kernel.emplace(ctx, "trace_check", kBindings, std::uint32_t(sizeof(TracePush)));
-    for (std::uint32_t b = 0; b < 8; ++b) s.kernel->bind(b, s.scene[b]);
+    s.scene->bind(*s.kernel, 0);
     s.recorder.emplace(ctx, "trace");
     s.timer.emplace(ctx, 4);
 }

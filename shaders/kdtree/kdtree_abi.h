@@ -45,7 +45,7 @@
 #define KD_D_FAKE 2u
 
 // Tree descriptor fields.
-#define KD_TREE_U 24u
+#define KD_TREE_U 32u
 #define KT_NODE_BASE 0u
 #define KT_SAMPLE_BASE 1u
 #define KT_NODE_CAP 2u
@@ -70,6 +70,9 @@
 #define KT_OUTLIERS 21u
 #define KT_NONFINITE 22u
 #define KT_DROPPED 23u       // duplicates beyond the final-split capacity
+#define KT_ROUNDS 24u        // rounds that threw at least one dart
+#define KT_MAXABS 25u        // bits of the largest |value| of a survivor (splat; >= 0: uint order)
+// 26..31: spare, 0
 #define KD_TREE_F 16u
 
 #define KD_STACK 96u          // traversal stack: deeper subtrees are not searched
@@ -99,5 +102,52 @@ KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
 
 #define KD_FLAG_FDEP 1u
 #define KD_FLAG_FMOT 2u
+
+// ---- Vulkan side (shaders/kd_*.comp, host/vk_kdtree/): binding numbers of the
+// buffers above, in set 0, the same for every kd kernel (each declares all of
+// them, shaders/kdtree/kd_bindings.glsl), and the push-constant blocks.
+#define KD_B_SPOS 0
+#define KD_B_SVAL 1
+#define KD_B_SAUX 2
+#define KD_B_SFLAG 3
+#define KD_B_SNEXT 4
+#define KD_B_SOUT 5
+#define KD_B_NLO 6
+#define KD_B_NHI 7
+#define KD_B_NANISO 8
+#define KD_B_NSTAT 9
+#define KD_B_NLINK 10
+#define KD_B_HEAPNODE 11
+#define KD_B_HEAPKEY 12
+#define KD_B_TREE 13
+#define KD_B_TREEF 14
+#define KD_B_DPOS 15
+#define KD_B_DDAT 16
+#define KD_B_DVAL 17
+#define KD_B_DAUX 18
+#define KD_B_SIMG 19
+#define KD_B_SSPP 20
+#define KD_BINDINGS 21       // kd_trace.comp adds the 8 scene buffers at 21..28
+#define KD_B_SCENE 21
+#define KD_TRACE_BINDINGS 29
+
+// Push constants of every kd kernel but kd_trace: the parameters and the
+// invocation range (run.x = invocations, run.y = index of the first: dispatches
+// longer than maxComputeWorkGroupCount are split). 128 bytes: the guaranteed
+// minimum of maxPushConstantsSize.
+struct KdPush {
+    KdParams P;
+    uvec4 run;
+};
+KDAR_STATIC_ASSERT(sizeof(KdPush) == 128, "KdPush must match std430 and fit 128 bytes");
+
+// kd_trace.comp: dimsA = index in a sample of (x, y, t, u), dimsB = (v, ls, lt, -),
+// TR_NONE when absent; run = (dart slots, first slot, D, 0).
+struct KdTracePush {
+    uvec4 dimsA;
+    uvec4 dimsB;
+    uvec4 run;
+};
+KDAR_STATIC_ASSERT(sizeof(KdTracePush) == 48, "KdTracePush must match std430");
 
 #endif

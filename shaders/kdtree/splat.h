@@ -2,10 +2,16 @@
 // per-subspace sub-image (paper §6, §6.2; DESIGN.md reconstruction 1–3).
 // Shared by GLSL and C++.
 //
-// Invocation mapping: one invocation = one tree t (kdSplatTree). It reads the
-// tree and noise verdicts and writes only tree t's sub-image (simg/sspp at its
-// KT_IMG_BASE) and descriptor. Sums are int64 (exact, so any order gives the same
-// bits); the host gathers sub-images in subspace order.
+// Three steps, each with bounded work per invocation (lavapipe ends an
+// invocation after 65535 loop iterations, VULKAN-FACTS; a tree can hold 10^5
+// samples): kdSplatSample (one sample: spp, outlier counts, largest |value|),
+// kdSplatLeafCount (one leaf: its survivors, added to itself and its ancestors),
+// kdSplatNode (one node: the root fixes the exponent and splats an empty tree;
+// a leaf with survivors final-splits and splats its cells). They write only tree
+// t's sub-image (simg/sspp at its KT_IMG_BASE), survivor counts (heapNode) and
+// descriptor, through ATOMIC_ADD/ATOMIC_MAX on integers: exact and commutative,
+// so any order gives the same bits. kdSplatTree runs the steps in order on the
+// CPU; the host gathers sub-images in subspace order.
 //
 // Survivors: own samples with a value and no removal verdict. Cells: a node's
 // subtree without survivors is merged into its sibling, i.e. a leaf's cell is
@@ -25,7 +31,7 @@ KDAR_FN bool kdSurvives(uint s) {
 }
 
 KDAR_FN void kdSplatCell(uint t, uint s, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1, float err,
-                         bool hasValue) {
+                         bool hasValue, int vexp) {
     uint tb = t * KD_TREE_U;
     PRECISE float vol = 1.0f;
     for (uint d = 2u; d < P.ip.x; ++d) {
@@ -35,7 +41,6 @@ KDAR_FN void kdSplatCell(uint t, uint s, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1,
     if (!(vol > 0.0f)) return;
     float W = float(P.ir.x), H = float(P.ir.y);
     PRECISE float x0 = lo0.x * W, x1 = hi0.x * W, y0 = lo0.y * H, y1 = hi0.y * H;
-    int vexp = int(tree[tb + KT_VEXP]);
     float scale = uintBitsToFloat(uint(vexp + 127) << 23u);
     int64_t v0 = 0, v1 = 0, v2 = 0;
     if (hasValue) {
@@ -59,11 +64,11 @@ KDAR_FN void kdSplatCell(uint t, uint s, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1,
             int64_t wi = int64_t(floor(w * 268435456.0f + 0.5f));
             if (wi == 0) continue;
             uint o = (ibase + uint((py - py0) * pw + (px - px0))) * 5u;
-            simg[o] = simg[o] + v0 * wi;
-            simg[o + 1u] = simg[o + 1u] + v1 * wi;
-            simg[o + 2u] = simg[o + 2u] + v2 * wi;
-            simg[o + 3u] = simg[o + 3u] + wi;
-            simg[o + 4u] = simg[o + 4u] + eq * wi;
+            ATOMIC_ADD(simg[o], v0 * wi);
+            ATOMIC_ADD(simg[o + 1u], v1 * wi);
+            ATOMIC_ADD(simg[o + 2u], v2 * wi);
+            ATOMIC_ADD(simg[o + 3u], wi);
+            ATOMIC_ADD(simg[o + 4u], eq * wi);
         }
     }
 }
@@ -74,7 +79,7 @@ KDAR_FN bool kdCoordLess(uint a, uint b, uint d) {
 }
 
 // Median-split the effective box of leaf n until each cell holds one survivor.
-KDAR_FN void kdFinalSplit(uint t, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1) {
+KDAR_FN void kdFinalSplit(uint t, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1, int vexp) {
     uint tb = t * KD_TREE_U;
     uint D = P.ip.x;
     float err = nstat[n * 4u];
@@ -87,7 +92,7 @@ KDAR_FN void kdFinalSplit(uint t, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1
                 idx[m] = s;
                 m = m + 1u;
             } else {
-                tree[tb + KT_DROPPED] = tree[tb + KT_DROPPED] + 1u;
+                ATOMIC_ADD(tree[tb + KT_DROPPED], 1u);
             }
         }
         s = snext[s];
@@ -155,8 +160,8 @@ KDAR_FN void kdFinalSplit(uint t, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1
         }
         if (dim == KD_NONE) {  // one survivor, or coincident samples: first one takes the cell
             if (e > b) {
-                kdSplatCell(t, idx[b], l0, l1, h0, h1, err, true);
-                tree[tb + KT_DROPPED] = tree[tb + KT_DROPPED] + (e - b - 1u);
+                kdSplatCell(t, idx[b], l0, l1, h0, h1, err, true, vexp);
+                ATOMIC_ADD(tree[tb + KT_DROPPED], e - b - 1u);
             }
             continue;
         }
@@ -206,80 +211,86 @@ KDAR_FN void kdEffectiveBox(uint t, uint n, OUT(vec4) lo0, OUT(vec4) lo1, OUT(ve
     }
 }
 
-KDAR_FN void kdSplatTree(uint t) {
+// Step 1, one sample s of tree t: per-pixel sample counts, outlier / non-finite
+// counts, largest |value| of a survivor.
+KDAR_FN void kdSplatSample(uint t, uint s) {
     uint tb = t * KD_TREE_U;
-    uint base = tree[tb + KT_NODE_BASE];
-    uint sb = tree[tb + KT_SAMPLE_BASE];
-    uint se = sb + tree[tb + KT_SAMPLE_COUNT];
-    // Survivor counts, children before parents (children have larger indices).
-    for (uint i = base + tree[tb + KT_NODE_COUNT]; i > base; --i) {
-        uint n = i - 1u;
-        uint c = 0u;
-        if (kdIsLeaf(n)) {
-            uint s = nlink[n * 4u + 1u];
-            while (s != KD_NONE) {
-                if (kdSurvives(s)) c = c + 1u;
-                s = snext[s];
-            }
-        } else {
-            c = heapNode[nlink[n * 4u]] + heapNode[nlink[n * 4u] + 1u];
-        }
-        heapNode[n] = c;
+    if ((sflag[s] & (KD_S_OWN | KD_S_EVAL)) != (KD_S_OWN | KD_S_EVAL)) return;
+    if (sout[s] == 1u) ATOMIC_ADD(tree[tb + KT_OUTLIERS], 1u);
+    if (sout[s] == 2u) ATOMIC_ADD(tree[tb + KT_NONFINITE], 1u);
+    if (kdSurvives(s)) {
+        float m = max(abs(sval[s * 4u]), max(abs(sval[s * 4u + 1u]), abs(sval[s * 4u + 2u])));
+        ATOMIC_MAX(tree[tb + KT_MAXABS], floatBitsToUint(m));
     }
-    // Exponent and per-pixel sample counts.
-    float maxAbs = 0.0f;
-    uint outl = 0u, nonf = 0u;
     uint W = P.ir.x, H = P.ir.y;
-    for (uint s = sb; s < se; ++s) {
-        if ((sflag[s] & (KD_S_OWN | KD_S_EVAL)) != (KD_S_OWN | KD_S_EVAL)) continue;
-        if (sout[s] == 1u) outl = outl + 1u;
-        if (sout[s] == 2u) nonf = nonf + 1u;
-        if (kdSurvives(s))
-            maxAbs = max(maxAbs, max(abs(sval[s * 4u]), max(abs(sval[s * 4u + 1u]), abs(sval[s * 4u + 2u]))));
-        uint px = min(uint(spos[s * KD_MAXD] * float(W)), W - 1u);
-        uint py = min(uint(spos[s * KD_MAXD + 1u] * float(H)), H - 1u);
-        uint rx = px - tree[tb + KT_PX0], ry = py - tree[tb + KT_PY0];
-        if (rx < tree[tb + KT_PW] && ry < tree[tb + KT_PH]) {
-            uint o = tree[tb + KT_IMG_BASE] + ry * tree[tb + KT_PW] + rx;
-            sspp[o] = sspp[o] + 1u;
-        }
+    uint px = min(uint(spos[s * KD_MAXD] * float(W)), W - 1u);
+    uint py = min(uint(spos[s * KD_MAXD + 1u] * float(H)), H - 1u);
+    uint rx = px - tree[tb + KT_PX0], ry = py - tree[tb + KT_PY0];
+    if (rx < tree[tb + KT_PW] && ry < tree[tb + KT_PH])
+        ATOMIC_ADD(sspp[tree[tb + KT_IMG_BASE] + ry * tree[tb + KT_PW] + rx], 1u);
+}
+
+// Step 2, one node n of tree t (heapNode of the tree's nodes zeroed before):
+// a leaf adds its survivor count to itself and every ancestor, so afterwards
+// heapNode[n] = survivors in n's subtree.
+KDAR_FN void kdSplatLeafCount(uint t, uint n) {
+    if (!kdIsLeaf(n)) return;
+    uint c = 0u;
+    uint s = nlink[n * 4u + 1u];
+    while (s != KD_NONE) {
+        if (kdSurvives(s)) c = c + 1u;
+        s = snext[s];
     }
-    tree[tb + KT_OUTLIERS] = outl;
-    tree[tb + KT_NONFINITE] = nonf;
+    if (c == 0u) return;
+    uint a = n;
+    while (a != KD_NONE) {
+        ATOMIC_ADD(heapNode[a], c);
+        a = nlink[a * 4u + 3u];
+    }
+}
+
+// Fixed-point exponent of tree t's sub-image from its largest |value| (after step 1).
+KDAR_FN int kdSplatExponent(uint t) {
+    float maxAbs = uintBitsToFloat(tree[t * KD_TREE_U + KT_MAXABS]);
     int vexp = 0;
     if (maxAbs >= 1.17549435e-38f) {
         int e = int((floatBitsToUint(maxAbs) >> 23u) & 0xFFu) - 127;
         vexp = clamp(23 - e, -126, 126);
     }
-    tree[tb + KT_VEXP] = uint(vexp);
-    if (heapNode[base] == 0u) {
-        vec4 lo0, lo1, hi0, hi1;
-        kdEffectiveBox(t, base, lo0, lo1, hi0, hi1);
-        kdSplatCell(t, 0u, lo0, lo1, hi0, hi1, 0.0f, false);
-        return;
-    }
-    uint stack[KD_STACK];
-    uint sp = 1u;
-    stack[0] = base;
-    while (sp > 0u) {
-        sp = sp - 1u;
-        uint n = stack[sp];
-        if (kdIsLeaf(n)) {
-            vec4 lo0, lo1, hi0, hi1;
-            kdEffectiveBox(t, n, lo0, lo1, hi0, hi1);
-            kdFinalSplit(t, n, lo0, lo1, hi0, hi1);
-            continue;
-        }
-        uint c0 = nlink[n * 4u];
-        if (heapNode[c0 + 1u] > 0u && sp < KD_STACK) {
-            stack[sp] = c0 + 1u;
-            sp = sp + 1u;
-        }
-        if (heapNode[c0] > 0u && sp < KD_STACK) {
-            stack[sp] = c0;
-            sp = sp + 1u;
+    return vexp;
+}
+
+// Step 3, one node n of tree t: the root records the exponent and, when the tree
+// has no survivors, splats its core with value 0; a leaf with survivors splats
+// its final-split cells over its effective box.
+KDAR_FN void kdSplatNode(uint t, uint n) {
+    uint tb = t * KD_TREE_U;
+    uint base = tree[tb + KT_NODE_BASE];
+    int vexp = kdSplatExponent(t);
+    vec4 lo0, lo1, hi0, hi1;
+    if (n == base) {
+        tree[tb + KT_VEXP] = uint(vexp);
+        if (heapNode[base] == 0u) {
+            kdEffectiveBox(t, base, lo0, lo1, hi0, hi1);
+            kdSplatCell(t, 0u, lo0, lo1, hi0, hi1, 0.0f, false, vexp);
         }
     }
+    if (!kdIsLeaf(n) || heapNode[n] == 0u) return;
+    kdEffectiveBox(t, n, lo0, lo1, hi0, hi1);
+    kdFinalSplit(t, n, lo0, lo1, hi0, hi1, vexp);
+}
+
+// The three steps over tree t in order (the CPU reference's invocation).
+KDAR_FN void kdSplatTree(uint t) {
+    uint tb = t * KD_TREE_U;
+    uint base = tree[tb + KT_NODE_BASE];
+    uint nend = base + tree[tb + KT_NODE_COUNT];
+    uint sb = tree[tb + KT_SAMPLE_BASE];
+    uint se = sb + tree[tb + KT_SAMPLE_COUNT];
+    for (uint s = sb; s < se; ++s) kdSplatSample(t, s);
+    for (uint n = base; n < nend; ++n) heapNode[n] = 0u;
+    for (uint n = base; n < nend; ++n) kdSplatLeafCount(t, n);
+    for (uint n = base; n < nend; ++n) kdSplatNode(t, n);
 }
 
 #endif

@@ -55,7 +55,12 @@ struct RenderResult {
 // reference renderer.
 RenderResult renderRandom(const Integrand& f, const SamplerSettings& settings);
 
-// The kd-tree parallel adaptive sampler of Liu, Wu and Zheng (2012).
+class WaveBackend;  // wave_backend.h
+
+// The kd-tree parallel adaptive sampler of Liu, Wu and Zheng (2012). Stage 1 and
+// the plan run on the CPU with `f`; stage 2 and reconstruction on `backend`
+// (default: the CPU reference, darts evaluated by `f`).
 RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings);
+RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings, WaveBackend& backend);
 
 }  // namespace kdar

@@ -1,0 +1,76 @@
+// job_options.cpp — see job_options.h.
+#include "cli/job_options.h"
+
+#include <regex>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "kdar/error.h"
+
+namespace kdar::cli {
+
+namespace {
+
+void parseResolution(const std::string& text, RenderJob& job) {
+    std::smatch m;
+    static const std::regex re(R"(^\s*(-?\d+)\s*[xX]\s*(-?\d+)\s*$)");
+    if (!std::regex_match(text, m, re))
+        throw Error(fmt::format("--res '{}': expected WIDTHxHEIGHT, e.g. 640x480", text));
+    int w = std::stoi(m[1]), h = std::stoi(m[2]);
+    if (w <= 0 || h <= 0) throw Error(fmt::format("--res {}: width and height must be positive", text));
+    if (double(w) * double(h) > double(1 << 28))
+        throw Error(fmt::format("--res {}: more than 2^28 pixels is not supported", text));
+    job.width = w;
+    job.height = h;
+}
+
+}  // namespace
+
+void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
+    cmd.add_option("scene", o.scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
+    cmd.add_option("--res", o.resolution, "resolution WIDTHxHEIGHT, overrides the scene");
+    cmd.add_option("--spp", o.spp, "samples per pixel, overrides the scene");
+    cmd.add_option("--seed", o.settings.seed, "random seed");
+    cmd.add_option("--threads", o.settings.threads, "CPU worker threads (0 = all cores)")
+        ->check(CLI::NonNegativeNumber);
+    cmd.add_option("--device", o.device, "auto|gpu|lavapipe|cpu")
+        ->check(CLI::IsMember({"auto", "gpu", "lavapipe", "cpu"}));
+    if (withSampler)
+        cmd.add_option("--sampler", o.sampler, "kdtree|random")->check(CLI::IsMember({"kdtree", "random"}));
+    cmd.add_flag("--strict", o.strict, "approximated scene features are errors");
+    cmd.add_option("--omega", o.settings.omega, "ω of Eq. 1: more, smaller subspaces")->check(CLI::Range(0.0, 1.0));
+    cmd.add_option("--rho", o.settings.rho, "Poisson radius factor ρ")->check(CLI::Range(0.5, 0.75));
+    cmd.add_option("--u0", o.settings.u0, "max samples per stage-1 leaf (UΩ)")->check(CLI::Range(2, 1 << 20));
+    cmd.add_option("--u2", o.settings.u2, "max samples per stage-2 leaf (UΩ₂)")->check(CLI::Range(1, 64));
+    cmd.add_option("--darts", o.settings.darts, "darts per subspace per round (K)")->check(CLI::Range(1, 4096));
+    cmd.add_option("--mem", o.settings.memBytes, "memory budget in bytes for sample storage")
+        ->check(CLI::Range(std::size_t(1) << 16, std::size_t(1) << 40));
+    cmd.add_option("--waves", o.settings.waveSubspaces, "at most N subspaces per stage-2 wave (0 = from --mem)")
+        ->check(CLI::NonNegativeNumber);
+    cmd.add_option("--knn", o.settings.knn, "noise removal group size")->check(CLI::Range(1, 64));
+    cmd.add_option("--outlier-tau", o.settings.outlierTau, "noise removal threshold τ")->check(CLI::PositiveNumber);
+    cmd.add_option("--image-scale", o.settings.imageScale, "scale s of the image dims (0 = by scene)")
+        ->check(CLI::NonNegativeNumber);
+    cmd.add_flag("--validate", o.settings.validate, "check kd-tree invariants between stages");
+}
+
+RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
+    RenderJob job;
+    job.scenePath = o.scene.empty() ? defaultScenePath() : o.scene;
+    job.strict = o.strict;
+    job.sampler = o.sampler == "random" ? SamplerKind::Random : SamplerKind::KdTree;
+    job.device = o.device == "gpu"        ? DeviceChoice::Gpu
+                 : o.device == "lavapipe" ? DeviceChoice::Lavapipe
+                 : o.device == "cpu"      ? DeviceChoice::Cpu
+                                          : DeviceChoice::Auto;
+    if (!o.resolution.empty()) parseResolution(o.resolution, job);
+    if (cmd.count("--spp")) {
+        if (o.spp <= 0) throw Error(fmt::format("--spp {}: must be at least 1", o.spp));
+        job.spp = o.spp;
+    }
+    job.settings = o.settings;
+    return job;
+}
+
+}  // namespace kdar::cli

@@ -1,0 +1,29 @@
+// job_options.h — the options that say what to render, shared by `kdar render`
+// and `kdar crosscheck` (scene, resolution, spp, seed, device, sampler and its
+// parameters), and their translation into a RenderJob.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "kdar/render_job.h"
+
+namespace kdar::cli {
+
+struct JobOptions {
+    std::string scene;
+    std::string resolution;
+    int spp = 0;
+    std::string sampler = "kdtree";
+    std::string device = "auto";
+    bool strict = false;
+    SamplerSettings settings;
+};
+
+// withSampler: also --sampler kdtree|random (crosscheck checks the kd-tree path only).
+void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler);
+// kdar::Error for a malformed --res or --spp.
+RenderJob makeJob(const JobOptions& o, const CLI::App& cmd);
+
+}  // namespace kdar::cli

@@ -1,0 +1,58 @@
+// vulkan_wave_backend.h — VulkanWaveBackend: stage 2 and reconstruction of the
+// kd-tree sampler as Vulkan compute (shaders/kd_*.comp), bit-identical to the
+// CPU reference on lavapipe (docs/vulkan.md, "kd-tree kernels").
+//
+// Per wave: upload (DeviceWave), kd_build; then lock-step rounds — kd_select
+// (per tree) → kd_throw (per dart slot) → kd_trace (per slot, the shared tracer
+// over the scene uploaded once) → kd_insert (per tree) — recorded many rounds per
+// command buffer, each dispatch separated by one named barrier; after each
+// command buffer the tree descriptors are read back and the rounds stop when no
+// tree selected a dart in the last round (extra rounds are no-ops, so the
+// batch size never changes a bit); kd_noise (per sample slot); kd_splat (per
+// tree, int64 sub-images); download. Timestamps per stage.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "kdar/wave_backend.h"
+#include "vk/context.h"
+
+namespace kdar {
+
+struct GpuScene;
+
+struct VulkanWaveOptions {
+    bool syncEveryStage = false;  // copy the wave back after every stage (crosscheck, --validate)
+    std::uint32_t maxRoundsPerSubmit = 1024;  // rounds recorded into one command buffer
+    std::uint64_t maxBindingBytes = 0;        // 0: the device's maxStorageBufferRange
+};
+
+class VulkanWaveBackend final : public WaveBackend {
+public:
+    // ctx must outlive the backend; the scene is uploaded once.
+    VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& scene, const VulkanWaveOptions& options = {});
+    ~VulkanWaveBackend() override;
+
+    std::string name() const override;
+    std::uint64_t maxBufferBytes() const override;
+    void build(kd::Wave& w) override;
+    kd::RoundStats rounds(kd::Wave& w) override;
+    void noise(kd::Wave& w) override;
+    void splat(kd::Wave& w) override;
+    double deviceSeconds(const char* stage) const override;
+
+    void setSyncEveryStage(bool on) override;
+    std::uint64_t submits() const;
+    std::uint64_t dispatches() const;
+
+    struct State;
+
+private:
+    std::unique_ptr<State> s_;
+};
+
+}  // namespace kdar

@@ -1,0 +1,28 @@
+// kd_insert.comp — end of one adaptive round: insert the evaluated darts of each
+// tree, update errors (Eq. 5–8) and the anisotropic vectors, split at u2 (paper
+// §4, §5.2, §5.3; DESIGN.md §3 stage 2.3). C++ twin: cpu_reference/kdtree/kd_rounds.cpp
+// (kdInsertRound); test: tests/kd_kernels_test.cpp.
+// Invocation t = one tree, dart k = kdRun.w of the round (kdInsertDart in
+// kdtree/insert.h; the host dispatches k = 0..K-1 in order, barrier between, and
+// the last one ends the round): the tree's samples, nodes, heap, descriptor.
+// Trees share nothing. One dart per dispatch keeps each invocation's loop count
+// bounded (lavapipe's 65535-iteration limit, VULKAN-FACTS).
+// New samples are placed at the tree's own count (sample base + count, the range
+// allocated by count → prefix sum on the host): no atomic append anywhere.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "kdtree/kd_bindings.glsl"
+#include "kdtree/kd_push.glsl"
+#include "kdtree/tree_nodes.h"
+#include "kdtree/tree_split.h"
+#include "kdtree/dart.h"
+#include "kdtree/insert.h"
+
+
+
+void main() {
+    uint t = kdInvocation();
+    if (t == KD_NONE) return;
+    kdInsertDart(t, kdRun.w);
+    if (kdRun.w + 1u == P.ip.w) kdEndRound(t);
+}

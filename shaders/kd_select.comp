@@ -1,0 +1,22 @@
+// kd_select.comp — start of one adaptive round: each tree pops up to K leaves of
+// largest error into its dart slots (paper §5.2; DESIGN.md §3 stage 2.2).
+// C++ twin: cpu_reference/kdtree/kd_rounds.cpp (kdSelect); test: tests/kd_kernels_test.cpp.
+// Invocation t = one tree (kdSelect in kdtree/insert.h). Buffers: tree t's heap,
+// descriptor and dart slots t·K .. t·K+K-1. Trees share nothing: the result is
+// independent of scheduling. A tree that is done selects nothing and changes
+// nothing, so extra lock-step rounds are no-ops.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "kdtree/kd_bindings.glsl"
+#include "kdtree/kd_push.glsl"
+#include "kdtree/tree_nodes.h"
+#include "kdtree/tree_split.h"
+#include "kdtree/dart.h"
+#include "kdtree/insert.h"
+
+
+
+void main() {
+    uint t = kdInvocation();
+    if (t != KD_NONE) kdSelect(t);
+}

@@ -1,0 +1,35 @@
+// kd_bindings.glsl — the buffers of kdtree_abi.h as GLSL storage blocks (GLSL only).
+//
+// Every kd kernel includes this first, then the shared headers it runs, so the
+// kernel text reads the same names as its C++ twin (cpu_reference/kdtree/kernels.h,
+// whose struct members are these buffers). All blocks are declared by every
+// kernel (one descriptor-set layout for all of them); a kernel touches only the
+// ranges its header comment names. The parameters are push constants (KdPush).
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require  // splat sums (ATOMIC_ADD on int64)
+
+#include "../rng.h"
+#include "smath.h"
+#include "kdtree_abi.h"
+
+layout(std430, set = 0, binding = KD_B_SPOS) buffer KdSpos { float spos[]; };
+layout(std430, set = 0, binding = KD_B_SVAL) buffer KdSval { float sval[]; };
+layout(std430, set = 0, binding = KD_B_SAUX) buffer KdSaux { float saux[]; };
+layout(std430, set = 0, binding = KD_B_SFLAG) buffer KdSflag { uint sflag[]; };
+layout(std430, set = 0, binding = KD_B_SNEXT) buffer KdSnext { uint snext[]; };
+layout(std430, set = 0, binding = KD_B_SOUT) buffer KdSout { uint sout[]; };
+layout(std430, set = 0, binding = KD_B_NLO) buffer KdNlo { float nlo[]; };
+layout(std430, set = 0, binding = KD_B_NHI) buffer KdNhi { float nhi[]; };
+layout(std430, set = 0, binding = KD_B_NANISO) buffer KdNaniso { float naniso[]; };
+layout(std430, set = 0, binding = KD_B_NSTAT) buffer KdNstat { float nstat[]; };
+layout(std430, set = 0, binding = KD_B_NLINK) buffer KdNlink { uint nlink[]; };
+layout(std430, set = 0, binding = KD_B_HEAPNODE) buffer KdHeapNode { uint heapNode[]; };
+layout(std430, set = 0, binding = KD_B_HEAPKEY) buffer KdHeapKey { float heapKey[]; };
+layout(std430, set = 0, binding = KD_B_TREE) buffer KdTree { uint tree[]; };
+layout(std430, set = 0, binding = KD_B_TREEF) buffer KdTreeF { float treeF[]; };
+layout(std430, set = 0, binding = KD_B_DPOS) buffer KdDpos { float dpos[]; };
+layout(std430, set = 0, binding = KD_B_DDAT) buffer KdDdat { uint ddat[]; };
+layout(std430, set = 0, binding = KD_B_DVAL) buffer KdDval { float dval[]; };
+layout(std430, set = 0, binding = KD_B_DAUX) buffer KdDaux { float daux[]; };
+layout(std430, set = 0, binding = KD_B_SIMG) buffer KdSimg { int64_t simg[]; };
+layout(std430, set = 0, binding = KD_B_SSPP) buffer KdSspp { uint sspp[]; };
