@@ -1,7 +1,7 @@
 // kd_insert.comp — end of one adaptive round: insert the evaluated darts of each
 // tree, update errors (Eq. 5–8) and the anisotropic vectors, split at u2 (paper
 // §4, §5.2, §5.3; DESIGN.md §3 stage 2.3). C++ twin: cpu_reference/kdtree/kd_rounds.cpp
-// (kdInsertRound); test: tests/kd_kernels_test.cpp.
+// (kdInsertRound, the same darts in one call); test: tests/kd_kernels_test.cpp.
 // Invocation t = one tree, dart k = kdRun.w of the round (kdInsertDart in
 // kdtree/insert.h; the host dispatches k = 0..K-1 in order, barrier between, and
 // the last one ends the round): the tree's samples, nodes, heap, descriptor.
@@ -25,4 +25,5 @@ void main() {
     if (t == KD_NONE) return;
     kdInsertDart(t, kdRun.w);
     if (kdRun.w + 1u == P.ip.w) kdEndRound(t);
+    kdCheckLoopLimit(t, KD_K_INSERT);
 }

@@ -20,4 +20,5 @@ void main() {
     uint t = kdTreeOf(s, KT_SAMPLE_BASE);
     uint sb = tree[t * KD_TREE_U + KT_SAMPLE_BASE];
     if (s - sb < tree[t * KD_TREE_U + KT_SAMPLE_COUNT]) kdNoise(t, s);
+    kdCheckLoopLimit(t, KD_K_NOISE);
 }

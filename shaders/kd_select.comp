@@ -18,5 +18,7 @@
 
 void main() {
     uint t = kdInvocation();
-    if (t != KD_NONE) kdSelect(t);
+    if (t == KD_NONE) return;
+    kdSelect(t);
+    kdCheckLoopLimit(t, KD_K_SELECT);
 }

@@ -20,4 +20,5 @@ void main() {
     if (n == KD_NONE) return;
     uint t = kdTreeOf(n, KT_NODE_BASE);
     if (n - tree[t * KD_TREE_U + KT_NODE_BASE] < tree[t * KD_TREE_U + KT_NODE_COUNT]) kdSplatNode(t, n);
+    kdCheckLoopLimit(t, KD_K_SPLAT_CELLS);
 }

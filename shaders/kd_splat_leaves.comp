@@ -18,4 +18,5 @@ void main() {
     if (n == KD_NONE) return;
     uint t = kdTreeOf(n, KT_NODE_BASE);
     if (n - tree[t * KD_TREE_U + KT_NODE_BASE] < tree[t * KD_TREE_U + KT_NODE_COUNT]) kdSplatLeafCount(t, n);
+    kdCheckLoopLimit(t, KD_K_SPLAT_LEAVES);
 }

@@ -18,4 +18,5 @@ void main() {
     if (s == KD_NONE) return;
     uint t = kdTreeOf(s, KT_SAMPLE_BASE);
     if (s - tree[t * KD_TREE_U + KT_SAMPLE_BASE] < tree[t * KD_TREE_U + KT_SAMPLE_COUNT]) kdSplatSample(t, s);
+    kdCheckLoopLimit(t, KD_K_SPLAT_SAMPLES);
 }

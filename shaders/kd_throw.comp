@@ -16,5 +16,7 @@
 
 void main() {
     uint j = kdInvocation();
-    if (j != KD_NONE) kdThrowDart(j);
+    if (j == KD_NONE) return;
+    kdThrowDart(j);
+    kdCheckLoopLimit(j / P.ip.w, KD_K_THROW);
 }

@@ -9,6 +9,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "kdtree/kd_bindings.glsl"
+#include "kdtree/kd_loop_probe.glsl"
 #include "tracer/scene_abi.h"
 
 layout(local_size_x_id = 0) in;  // the width is chosen per device (host/vk_kdtree/)
@@ -52,4 +53,5 @@ void main() {
     daux[j * 4u + 0u] = r.depth;
     daux[j * 4u + 1u] = r.velocity.x;
     daux[j * 4u + 2u] = r.velocity.y;
+    kdCheckLoopLimit(j / pc.run.z, KD_K_TRACE);  // run.z = K
 }

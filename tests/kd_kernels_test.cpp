@@ -16,6 +16,7 @@
 
 #include "cpu_reference/kdtree/kd_wave.h"
 #include "crosscheck/wave_crosscheck.h"
+#include "kdar/error.h"
 #include "vk_kdtree/vulkan_render_device.h"
 #include "tracer/synthetic_scene.h"
 #include "vulkan_fixture.h"
@@ -252,4 +253,31 @@ TEST_F(KdKernels, ManyDartsPerRoundAndSplitsAtEverySample) {
     }
     EXPECT_EQ(crosscheck(makeWave(p, trees), spaceOf(4)), "");
     for (int t = 0; t < 5; ++t) EXPECT_EQ(last.field(uint32_t(t), KT_OWN_DONE), 150u - 20u * uint32_t(t));
+}
+
+// lavapipe's loop limit (65535 iterations per SIMD batch) would cut a dart's
+// search short and give wrong bits silently; the kernels' probe turns that into
+// a clear error. 4096 tries at rho = 1 in a 2000-sample D = 7 tree: every try is
+// rejected, so the best-candidate pass searches 4096 times.
+TEST_F(KdKernels, LavapipeLoopLimitIsAnErrorNotWrongBits) {
+    if (!ctx->info().isLavapipe()) GTEST_SKIP() << "the loop limit is lavapipe's";
+    kd::KdParams p = baseParams(7, 1, 8);
+    p.iq.x = 4096;  // T tries
+    p.fp.x = 1.0f;  // rho
+    auto v = [](uint32_t i) -> std::array<float, 6> { return {float(i % 4), 1.0f, 1.0f, 2.0f, 0.0f, 0.0f}; };
+    TreeInput t = spread(7, 2000, 0.0f, 1.0f, 2, v);
+    kd::Wave w = makeWave(p, {t});
+    SyntheticSceneOptions so;
+    Scene scene = makeSyntheticScene(so);
+    auto dev = VulkanRenderDevice::onContext(*ctx, scene, spaceOf(7), 16, 12, 7);
+    dev->waveBackend().build(w);
+    try {
+        dev->waveBackend().rounds(w);
+        FAIL() << "no loop-limit error";
+    } catch (const kdar::Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("kd_throw"), std::string::npos) << m;
+        EXPECT_NE(m.find("loop limit"), std::string::npos) << m;
+        EXPECT_NE(m.find("subspace 0"), std::string::npos) << m;
+    }
 }

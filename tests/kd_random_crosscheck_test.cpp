@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "crosscheck/render_crosscheck.h"
+#include "kdar/error.h"
 #include "scene/derive_space.h"
 #include "tracer/synthetic_scene.h"
 #include "vk_kdtree/vulkan_render_device.h"
@@ -122,4 +123,39 @@ TEST_F(KdRandomCrosscheck, TwoHundredSixteenConfigurationsAreBitIdentical) {
     EXPECT_GT(subspaces, 2 * std::size_t(kConfigs)) << "too few multi-subspace configurations";
     std::printf("%d configurations, %zu subspaces, %zu waves, D histogram: 2:%d 3:%d 4:%d 5:%d 6:%d 7:%d\n", kConfigs, subspaces, waves, dims[2],
                 dims[3], dims[4], dims[5], dims[6], dims[7]);
+}
+
+// maxStorageBufferRange: work too large for one binding is split into more
+// waves, never refused, and the image does not change (a binding limit of
+// 48 KiB stands in for lavapipe's 128 MiB).
+TEST_F(KdRandomCrosscheck, ArraysLargerThanOneBindingAreSplitIntoWaves) {
+    SyntheticSceneOptions so;
+    so.moving = true;
+    Scene scene = makeSyntheticScene(so);
+    const RenderSpace space = deriveRenderSpace(scene);
+    SamplerSettings s;
+    s.width = 48;
+    s.height = 32;
+    s.spp = 4;
+    s.u0 = 8;
+    s.darts = 4;
+    VulkanWaveOptions small;
+    small.maxBindingBytes = 48 << 10;
+    auto dev = VulkanRenderDevice::onContext(*ctx, scene, space, s.width, s.height, s.seed, small);
+    ASSERT_EQ(dev->waveBackend().maxBufferBytes(), 48u << 10);
+    RenderResult split = renderKdTree(dev->stage1Integrand(), s, dev->waveBackend());
+    RenderResult whole = renderKdTree(dev->stage1Integrand(), s);  // CPU reference, no binding limit
+    EXPECT_GT(split.stats.get("waves"), whole.stats.get("waves"));
+    EXPECT_GE(split.stats.get("waves"), 4.0);
+    EXPECT_FALSE(firstImageDifference(whole.image, split.image).has_value());
+    // One subspace larger than a binding (one stage-1 leaf for all 6144 samples:
+    // 196 KiB of positions) is refused with the sizes named.
+    SamplerSettings one = s;
+    one.u0 = 1 << 16;
+    try {
+        renderKdTree(dev->stage1Integrand(), one, dev->waveBackend());
+        FAIL() << "no error for a subspace beyond the binding limit";
+    } catch (const kdar::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("49152 bytes"), std::string::npos) << e.what();
+    }
 }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <filesystem>
 #include <vector>
 
 #include "crosscheck/crosscheck.h"
@@ -109,4 +110,36 @@ TEST(CrosscheckReport, NamesTheFirstDifferenceAndTheMaxUlp) {
     EXPECT_TRUE(contains(text, "3 of 16 samples differ; max ULP distance 1065353216")) << text;
     EXPECT_EQ(kdar::ulpDistance(-0.0f, 0.0f), 0u);
     EXPECT_EQ(kdar::ulpDistance(-std::nextafter(0.0f, 1.0f), std::nextafter(0.0f, 1.0f)), 2u);
+}
+
+// --device auto: a GPU, else lavapipe (saying so), else the CPU (saying so).
+TEST(VulkanDeviceChoiceCli, AutoFallsBackToLavapipeThenToTheCpuAndSaysSo) {
+    bool gpu = false;
+    for (const auto& d : kdar::vk::listVulkanDevices()) gpu = gpu || (d.usable && d.isGpu());
+    if (gpu) GTEST_SKIP() << "a GPU is present";
+    kdar::test::TempDir dir("kdar-auto");
+    const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt --res 16x12 --spp 2";
+    CliRun lv = kdarCli("render " + scene + " -o " + dir.file("a.exr"));
+    ASSERT_EQ(lv.exitCode, 0) << lv.output;
+    EXPECT_TRUE(contains(lv.output, "device auto: no Vulkan GPU")) << lv.output;
+    EXPECT_TRUE(contains(lv.output, "using lavapipe")) << lv.output;
+    EXPECT_TRUE(contains(lv.output, "kdtree on llvmpipe")) << lv.output;
+    // No ICD at all: the loader finds no device; auto renders on the CPU, gpu fails.
+    const std::string noIcd = "env VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json ";
+    FILE* pipe = popen((noIcd + KDAR_CLI + " render " + scene + " -o " + dir.file("c.exr") + " 2>&1").c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string out;
+    char buf[512];
+    while (fgets(buf, sizeof buf, pipe)) out += buf;
+    const int rc = pclose(pipe);
+    EXPECT_EQ(WEXITSTATUS(rc), 0) << out;
+    EXPECT_TRUE(contains(out, "rendering on the CPU")) << out;
+    EXPECT_TRUE(contains(out, "kdtree on cpu")) << out;
+    pipe = popen((noIcd + KDAR_CLI + " render " + scene + " --device gpu -o " + dir.file("d.exr") + " 2>&1").c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    out.clear();
+    while (fgets(buf, sizeof buf, pipe)) out += buf;
+    EXPECT_EQ(WEXITSTATUS(pclose(pipe)), 1) << out;
+    EXPECT_TRUE(contains(out, "--device gpu")) << out;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("d.exr")));
 }

@@ -18,6 +18,7 @@ set(KDAR_VULKAN_TEST_SOURCES
   vulkan_crosscheck_test.cpp
   kd_kernels_test.cpp
   kd_random_crosscheck_test.cpp
+  vulkan_bench_cli_test.cpp
 )
 target_sources(kdar_vulkan_tests PRIVATE ${KDAR_VULKAN_TEST_SOURCES})
 set_source_files_properties(${KDAR_VULKAN_TEST_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)

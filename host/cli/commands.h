@@ -14,6 +14,7 @@ Runner addRenderCommand(CLI::App& app);
 Runner addInfoCommand(CLI::App& app);
 Runner addCompareCommand(CLI::App& app);
 Runner addCrosscheckCommand(CLI::App& app);
+Runner addBenchCommand(CLI::App& app);
 
 // The scene `kdar render` and `kdar info` use when given none.
 std::string defaultScenePath();

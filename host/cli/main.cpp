@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     kdar::cli::Runner info = kdar::cli::addInfoCommand(app);
     kdar::cli::Runner compare = kdar::cli::addCompareCommand(app);
     kdar::cli::Runner crosscheck = kdar::cli::addCrosscheckCommand(app);
+    kdar::cli::Runner bench = kdar::cli::addBenchCommand(app);
 
     try {
         app.parse(argc, argv);
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
             if (name == "info") return info();
             if (name == "compare") return compare();
             if (name == "crosscheck") return crosscheck();
+            if (name == "bench") return bench();
         }
     } catch (const kdar::Error& e) {
         fmt::print(stderr, "kdar: error: {}\n", e.what());

@@ -4,7 +4,7 @@
 // Stage 1 (stage1.cpp) → subspaces and budgets; stage 2 in waves sized from
 // memBytes (each wave: gather stage-1 samples of the extended boxes, build,
 // rounds of K darts per subspace, each tree's rounds run to completion in one CPU
-// task, bit-identical to lock-step rounds, see kd_run.cpp); then per
+// task, bit-identical to lock-step rounds, see kd_rounds.cpp); then per
 // wave: noise removal, final split + splat into int64 sub-images, and a gather
 // of the sub-images into double accumulators in subspace order. Every subspace's
 // work depends only on its own inputs and the gather order is the subspace

@@ -85,6 +85,26 @@ struct VulkanWaveBackend::State {
         for (const vk::StageTime& st : timer->results()) deviceMs[st.name] += st.ms;
     }
 
+    // The shaders' loop-limit probe (shaders/kdtree/kd_loop_probe.glsl): a
+    // kernel whose loops lavapipe cut short would leave wrong bits; fail instead.
+    void checkLoopLimit(kd::Wave& w, const char* stage) {
+        static const char* names[] = {"kd_select", "kd_throw", "kd_trace", "kd_insert",
+                                      "kd_noise", "kd_splat_samples", "kd_splat_leaves", "kd_splat_cells"};
+        for (std::uint32_t t = 0; t < w.treeCount(); ++t) {
+            const std::uint32_t bits = w.field(t, KT_LOOP_LIMIT);
+            if (bits == 0) continue;
+            std::string kernels;
+            for (int b = 0; b < 8; ++b)
+                if (bits & (1u << b)) kernels += std::string(kernels.empty() ? "" : ", ") + names[b];
+            throw Error(fmt::format(
+                "device {}: {} of the {} stage ran into the driver's loop limit (65535 iterations per "
+                "invocation) in subspace {}: its result would be wrong. Use more, smaller subspaces (a smaller "
+                "--u0, a larger --omega), fewer dart tries, or --device cpu (docs/vulkan.md, \"lavapipe's loop "
+                "limit\")",
+                ctx->info().name, kernels, stage, w.specs[t].subspace));
+        }
+    }
+
     void ensureResident(kd::Wave& w) {
         if (resident == &w && wave) return;
         wave.reset();
@@ -174,6 +194,7 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
         std::max(1u, std::min(s.options.maxRoundsPerSubmit, 4096u / (3u + K)));
     std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>(estimate, perSubmit));
     const kd::KdPush push = s.pushFor(w);
+    s.tracePush.run.z = K;  // kd_trace maps slot → tree for its loop-limit probe
     for (;;) {
         s.timer->begin(*s.rec, "rounds");
         for (std::uint32_t r = 0; r < batch; ++r) {
@@ -194,6 +215,7 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
         s.timer->end(*s.rec, "rounds");
         s.submit();
         s.wave->downloadDescriptors(w);
+        s.checkLoopLimit(w, "rounds");
         bool threw = false;  // a tree selected darts in the last round: it may go on
         for (std::uint32_t t = 0; t < T && !threw; ++t) threw = w.field(t, KT_ROUND_DARTS) > 0;
         if (!threw) break;
@@ -210,6 +232,8 @@ void VulkanWaveBackend::noise(kd::Wave& w) {
     s.dispatchRange(*s.noise, s.pushFor(w), std::uint32_t(w.sflag.size()), s.sampleLocal);
     s.timer->end(*s.rec, "noise");
     s.submit();
+    s.wave->downloadDescriptors(w);
+    s.checkLoopLimit(w, "noise");
     s.syncIfAsked(w);
 }
 
@@ -226,6 +250,8 @@ void VulkanWaveBackend::splat(kd::Wave& w) {
     s.dispatchRange(*s.splatCells, push, std::uint32_t(w.heapNode.size()));
     s.timer->end(*s.rec, "splat");
     s.submit();
+    s.wave->downloadDescriptors(w);
+    s.checkLoopLimit(w, "splat");
     s.wave->download(w);  // the host gathers the sub-images (and reads every array for stats)
     s.wave.reset();
     s.resident = nullptr;

@@ -54,11 +54,15 @@ KDAR_FN PRECISE float kdMinDist2(uint start, vec4 q0, vec4 q1, float r2, vec4 ah
                 while (s != KD_NONE) {
                     PRECISE float e2 = 0.0f, ad = 0.0f;
                     bool far = false;  // partial |Δ|² >= best: d² >= best, skip the rest
-                    for (uint d = 0u; d < D && !far; ++d) {
-                        PRECISE float dd = (qa[d] - spos[s * KD_MAXD + d]) * sc[d];
-                        e2 = e2 + dd * dd;
-                        ad = ad + aa[d] * dd;
-                        far = e2 >= best;
+                    // Constant trip count: compilers unroll it, so it adds no loop
+                    // iterations (lavapipe's 65535-iteration limit, VULKAN-FACTS).
+                    for (uint d = 0u; d < KD_MAXD; ++d) {
+                        if (d < D && !far) {
+                            PRECISE float dd = (qa[d] - spos[s * KD_MAXD + d]) * sc[d];
+                            e2 = e2 + dd * dd;
+                            ad = ad + aa[d] * dd;
+                            far = e2 >= best;
+                        }
                     }
                     if (!far) {
                         PRECISE float d2 = e2 + s2m1 * (ad * ad);
@@ -79,13 +83,15 @@ KDAR_FN PRECISE float kdMinDist2(uint start, vec4 q0, vec4 q1, float r2, vec4 ah
                 uint nearC = qLeft ? c0 : c0 + 1u;
                 uint farC = qLeft ? c0 + 1u : c0;
                 PRECISE float bf = 0.0f;
-                for (uint d = 0u; d < D && bf < best; ++d) {
-                    float c = qa[d];
-                    float lo = nlo[farC * KD_MAXD + d], hi = nhi[farC * KD_MAXD + d];
-                    PRECISE float g = 0.0f;
-                    if (c < lo) g = (lo - c) * sc[d];
-                    if (c > hi) g = (c - hi) * sc[d];
-                    bf = bf + g * g;
+                for (uint d = 0u; d < KD_MAXD; ++d) {
+                    if (d < D && bf < best) {
+                        float c = qa[d];
+                        float lo = nlo[farC * KD_MAXD + d], hi = nhi[farC * KD_MAXD + d];
+                        PRECISE float g = 0.0f;
+                        if (c < lo) g = (lo - c) * sc[d];
+                        if (c > hi) g = (c - hi) * sc[d];
+                        bf = bf + g * g;
+                    }
                 }
                 stack[sp] = farC;
                 sdist[sp] = bf;
@@ -99,13 +105,15 @@ KDAR_FN PRECISE float kdMinDist2(uint start, vec4 q0, vec4 q1, float r2, vec4 ah
         if (par == KD_NONE) break;
         uint sib = nlink[par * 4u] == up ? up + 1u : nlink[par * 4u];
         PRECISE float bs = 0.0f;
-        for (uint d = 0u; d < D && bs < best; ++d) {
-            float c = qa[d];
-            float lo = nlo[sib * KD_MAXD + d], hi = nhi[sib * KD_MAXD + d];
-            PRECISE float g = 0.0f;
-            if (c < lo) g = (lo - c) * sc[d];
-            if (c > hi) g = (c - hi) * sc[d];
-            bs = bs + g * g;
+        for (uint d = 0u; d < KD_MAXD; ++d) {
+            if (d < D && bs < best) {
+                float c = qa[d];
+                float lo = nlo[sib * KD_MAXD + d], hi = nhi[sib * KD_MAXD + d];
+                PRECISE float g = 0.0f;
+                if (c < lo) g = (lo - c) * sc[d];
+                if (c > hi) g = (c - hi) * sc[d];
+                bs = bs + g * g;
+            }
         }
         stack[0] = sib;
         sdist[0] = bs;

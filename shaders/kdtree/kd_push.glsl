@@ -29,3 +29,5 @@ uint kdTreeOf(uint r, uint field) {
     }
     return lo;
 }
+
+#include "kd_loop_probe.glsl"

@@ -72,7 +72,18 @@
 #define KT_DROPPED 23u       // duplicates beyond the final-split capacity
 #define KT_ROUNDS 24u        // rounds that threw at least one dart
 #define KT_MAXABS 25u        // bits of the largest |value| of a survivor (splat; >= 0: uint order)
-// 26..31: spare, 0
+#define KT_LOOP_LIMIT 26u    // GPU only: KD_K_* bits of kernels whose loops lavapipe cut short
+#define KT_ZERO 27u          // always 0 (the loop-limit probe reads it); 28..31: spare, 0
+
+// Kernel bits of KT_LOOP_LIMIT.
+#define KD_K_SELECT 1u
+#define KD_K_THROW 2u
+#define KD_K_TRACE 4u
+#define KD_K_INSERT 8u
+#define KD_K_NOISE 16u
+#define KD_K_SPLAT_SAMPLES 32u
+#define KD_K_SPLAT_LEAVES 64u
+#define KD_K_SPLAT_CELLS 128u
 #define KD_TREE_F 16u
 
 #define KD_STACK 96u          // traversal stack: deeper subtrees are not searched
@@ -142,7 +153,7 @@ struct KdPush {
 KDAR_STATIC_ASSERT(sizeof(KdPush) == 128, "KdPush must match std430 and fit 128 bytes");
 
 // kd_trace.comp: dimsA = index in a sample of (x, y, t, u), dimsB = (v, ls, lt, -),
-// TR_NONE when absent; run = (dart slots, first slot, D, 0).
+// TR_NONE when absent; run = (dart slots, first slot, K darts per tree, 0).
 struct KdTracePush {
     uvec4 dimsA;
     uvec4 dimsB;
