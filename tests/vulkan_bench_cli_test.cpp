@@ -124,9 +124,7 @@ TEST(VulkanBenchCli, BadArgumentsFailClearly) {
 
 TEST(VulkanBenchCli, NoDeviceOfTheKindIsAClearError) {
     // Only meaningful where no GPU is present (lavapipe-only machines, CI).
-    bool gpu = false;
-    for (const auto& d : kdar::vk::listVulkanDevices()) gpu = gpu || (d.usable && d.isGpu());
-    if (gpu) GTEST_SKIP() << "a GPU is present";
+    if (kdar::vk::test::gpuPresent()) GTEST_SKIP() << "a GPU is present";
     CliRun r = kdarCli("bench --devices --sizes 16x12 --spp 1 --vulkan-device gpu");
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_TRUE(contains(r.output, "bench --devices needs a Vulkan device (--vulkan-device gpu)")) << r.output;

@@ -74,9 +74,7 @@ TEST(VulkanCrosscheckCli, BadArgumentsFailClearly) {
 
 TEST(VulkanCrosscheckCli, NoDeviceOfTheKindIsAClearError) {
     // Only meaningful where no GPU is present (lavapipe-only machines, CI).
-    bool gpu = false;
-    for (const auto& d : kdar::vk::listVulkanDevices()) gpu = gpu || (d.usable && d.isGpu());
-    if (gpu) GTEST_SKIP() << "a GPU is present";
+    if (kdar::vk::test::gpuPresent()) GTEST_SKIP() << "a GPU is present";
     CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/default.pbrt --res 8x8 --device gpu");
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_TRUE(contains(r.output, "crosscheck needs a Vulkan device (--device gpu)")) << r.output;
@@ -114,9 +112,7 @@ TEST(CrosscheckReport, NamesTheFirstDifferenceAndTheMaxUlp) {
 
 // --device auto: a GPU, else lavapipe (saying so), else the CPU (saying so).
 TEST(VulkanDeviceChoiceCli, AutoFallsBackToLavapipeThenToTheCpuAndSaysSo) {
-    bool gpu = false;
-    for (const auto& d : kdar::vk::listVulkanDevices()) gpu = gpu || (d.usable && d.isGpu());
-    if (gpu) GTEST_SKIP() << "a GPU is present";
+    if (kdar::vk::test::gpuPresent()) GTEST_SKIP() << "a GPU is present";
     kdar::test::TempDir dir("kdar-auto");
     const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt --res 16x12 --spp 2";
     CliRun lv = kdarCli("render " + scene + " -o " + dir.file("a.exr"));

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "vk/context.h"
+#include "vk/device_info.h"
 #include "vk/message_log.h"
 
 namespace kdar::vk::test {
@@ -30,6 +31,13 @@ inline DevicePreference testDevicePreference() {
 inline bool layerFeatureEnabled(const char* feature) {
     const char* env = std::getenv("VK_LAYER_ENABLES");
     return env && std::strstr(env, feature) != nullptr;
+}
+
+// A usable discrete/integrated/virtual GPU is present (tests of "no GPU" skip then).
+inline bool gpuPresent() {
+    for (const auto& d : listVulkanDevices())
+        if (d.usable && d.isGpu()) return true;
+    return false;
 }
 
 inline std::string joinMessages(const VulkanContext& ctx) {

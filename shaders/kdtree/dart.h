@@ -16,6 +16,24 @@
 #ifndef KDAR_KDTREE_DART_H
 #define KDAR_KDTREE_DART_H
 
+// Squared scaled distance from qa to node n's box, summed dimension by dimension
+// and stopped (a partial sum) once it reaches `best`: only "is it below best"
+// matters to the caller. Constant trip count (unrolled: no loop iterations).
+KDAR_FN PRECISE float kdBoxDist2Below(uint n, float qa[KD_MAXD], float sc[KD_MAXD], float best) {
+    PRECISE float b = 0.0f;
+    for (uint d = 0u; d < KD_MAXD; ++d) {
+        if (d < P.ip.x && b < best) {
+            float c = qa[d];
+            float lo = nlo[n * KD_MAXD + d], hi = nhi[n * KD_MAXD + d];
+            PRECISE float g = 0.0f;
+            if (c < lo) g = (lo - c) * sc[d];
+            if (c > hi) g = (c - hi) * sc[d];
+            b = b + g * g;
+        }
+    }
+    return b;
+}
+
 // min(r2, smallest anisotropic d² from (q0,q1) to any sample of start's tree), or any
 // value <= lose as soon as the minimum is known to be <= lose (the caller's best
 // candidate so far: such a candidate can neither win nor be accepted, so the
@@ -82,17 +100,7 @@ KDAR_FN PRECISE float kdMinDist2(uint start, vec4 q0, vec4 q1, float r2, vec4 ah
                 bool qLeft = qa[dim] < nhi[c0 * KD_MAXD + dim];
                 uint nearC = qLeft ? c0 : c0 + 1u;
                 uint farC = qLeft ? c0 + 1u : c0;
-                PRECISE float bf = 0.0f;
-                for (uint d = 0u; d < KD_MAXD; ++d) {
-                    if (d < D && bf < best) {
-                        float c = qa[d];
-                        float lo = nlo[farC * KD_MAXD + d], hi = nhi[farC * KD_MAXD + d];
-                        PRECISE float g = 0.0f;
-                        if (c < lo) g = (lo - c) * sc[d];
-                        if (c > hi) g = (c - hi) * sc[d];
-                        bf = bf + g * g;
-                    }
-                }
+                PRECISE float bf = kdBoxDist2Below(farC, qa, sc, best);
                 stack[sp] = farC;
                 sdist[sp] = bf;
                 stack[sp + 1u] = nearC;
@@ -104,17 +112,7 @@ KDAR_FN PRECISE float kdMinDist2(uint start, vec4 q0, vec4 q1, float r2, vec4 ah
         uint par = nlink[up * 4u + 3u];
         if (par == KD_NONE) break;
         uint sib = nlink[par * 4u] == up ? up + 1u : nlink[par * 4u];
-        PRECISE float bs = 0.0f;
-        for (uint d = 0u; d < KD_MAXD; ++d) {
-            if (d < D && bs < best) {
-                float c = qa[d];
-                float lo = nlo[sib * KD_MAXD + d], hi = nhi[sib * KD_MAXD + d];
-                PRECISE float g = 0.0f;
-                if (c < lo) g = (lo - c) * sc[d];
-                if (c > hi) g = (c - hi) * sc[d];
-                bs = bs + g * g;
-            }
-        }
+        PRECISE float bs = kdBoxDist2Below(sib, qa, sc, best);
         stack[0] = sib;
         sdist[0] = bs;
         sp = 1u;
