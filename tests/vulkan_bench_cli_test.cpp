@@ -17,16 +17,13 @@
 #include "vulkan_fixture.h"
 
 using kdar::vk::test::contains;
+using kdar::vk::test::testDeviceName;
 
 namespace {
 
 using kdar::test::CliRun;
 CliRun kdarCli(const std::string& args) { return kdar::test::runKdar(args); }
 
-// lavapipe unless KDAR_TEST_DEVICE says otherwise (the bench takes lavapipe|gpu|auto).
-const char* testDeviceName() {
-    return kdar::vk::devicePreferenceName(kdar::vk::test::testDevicePreference());
-}
 
 std::vector<std::string> tokens(const std::string& line) {
     std::istringstream in(line);

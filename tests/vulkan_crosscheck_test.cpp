@@ -18,15 +18,13 @@
 #include "vulkan_fixture.h"
 
 using kdar::vk::test::contains;
+using kdar::vk::test::testDeviceName;
 
 namespace {
 
 using kdar::test::CliRun;
 CliRun kdarCli(const std::string& args) { return kdar::test::runKdar(args); }
 
-const char* testDeviceName() {
-    return kdar::vk::devicePreferenceName(kdar::vk::test::testDevicePreference());
-}
 
 }  // namespace
 

@@ -26,6 +26,9 @@ inline DevicePreference testDevicePreference() {
     return p ? *p : DevicePreference::Lavapipe;
 }
 
+// The name of that preference for a CLI flag: "lavapipe", "gpu" or "auto".
+inline const char* testDeviceName() { return devicePreferenceName(testDevicePreference()); }
+
 // True when the environment asks the validation layer for this feature
 // (VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_..._EXT).
 inline bool layerFeatureEnabled(const char* feature) {
