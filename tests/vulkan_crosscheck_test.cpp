@@ -52,7 +52,7 @@ TEST(VulkanCrosscheckCli, KdTreeRenderOnLavapipeEqualsTheCpuSharedTracerBitForBi
     kdar::test::TempDir dir("kdar-kd-lavapipe");
     const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/motion_balls.pbrt --res 32x24 --spp 4 --darts 2";
     const std::string lv = (dir.path / "lv.exr").string(), cpu = (dir.path / "cpu.exr").string();
-    CliRun a = kdarCli("render " + scene + " --device lavapipe -o " + lv);
+    CliRun a = kdarCli("render " + scene + " --device lavapipe --validate -o " + lv);  // host copies each stage
     ASSERT_EQ(a.exitCode, 0) << a.output;
     EXPECT_TRUE(contains(a.output, "kdtree on llvmpipe")) << a.output;
     CliRun b = kdarCli("render " + scene + " --device cpu --tracer shared -o " + cpu);
