@@ -81,6 +81,10 @@ void Recorder::beginIfNeeded() {
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     vkCheck(s_->vk.vkBeginCommandBuffer(cmd_, &bi), "vkBeginCommandBuffer(" + name_ + ")");
     recording_ = true;
+    // A barrier's first scope reaches commands of earlier submissions on the queue;
+    // the host's fence wait alone does not make one submission's shader writes
+    // visible to the next one's shaders (a wave's stages span several submits).
+    barrier("writes of earlier submissions -> this command buffer");
 }
 
 void Recorder::dispatch(Kernel& kernel, const void* push, std::size_t pushSize, std::uint32_t gx, std::uint32_t gy,
