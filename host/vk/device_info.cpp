@@ -161,8 +161,10 @@ std::string formatDeviceList(const std::vector<VulkanDeviceInfo>& devices) {
                       VK_API_VERSION_PATCH(d.apiVersion));
         out += line;
         std::snprintf(line, sizeof line,
-                      "  subgroup size %u, max workgroup invocations %u, max storage buffer range %s\n",
-                      d.subgroupSize, d.maxComputeWorkGroupInvocations, formatBytes(d.maxStorageBufferRange).c_str());
+                      "  subgroup size %u, max workgroup invocations %u, max storage buffer range %s, push "
+                      "constants %u bytes\n",
+                      d.subgroupSize, d.maxComputeWorkGroupInvocations, formatBytes(d.maxStorageBufferRange).c_str(),
+                      d.maxPushConstantsSize);
         out += line;
         std::snprintf(line, sizeof line, "  int64 %s, int64 buffer atomics %s, float64 %s, host-mapped device memory %s\n",
                       yes(d.shaderInt64), yes(d.shaderBufferInt64Atomics), yes(d.shaderFloat64),
