@@ -70,24 +70,17 @@ RenderOutcome renderScene(const RenderJob& job) {
     t0 = std::chrono::steady_clock::now();
     std::unique_ptr<VulkanRenderDevice> device;
     if (job.device != DeviceChoice::Cpu) {
+        const vk::DevicePreference pref = job.device == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
+                                          : job.device == DeviceChoice::Gpu    ? vk::DevicePreference::Gpu
+                                                                               : vk::DevicePreference::Auto;
         std::string why;
-        auto open = [&](vk::DevicePreference pref) {
-            return VulkanRenderDevice::create(scene, out.space, settings.width, settings.height, settings.seed, pref,
-                                              &why);
-        };
-        if (job.device == DeviceChoice::Auto) {
-            device = open(vk::DevicePreference::Gpu);
-            if (!device) {
-                std::string noGpu = why;
-                device = open(vk::DevicePreference::Lavapipe);
-                out.notice = device ? fmt::format("device auto: no Vulkan GPU ({}); using lavapipe", noGpu)
-                                    : fmt::format("device auto: no Vulkan device ({}); rendering on the CPU", why);
-            }
-        } else {
-            device = open(job.device == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
-                                                               : vk::DevicePreference::Gpu);
-            if (!device) throw Error(fmt::format("--device {}: {}", deviceName(job.device), why));
-        }
+        device = VulkanRenderDevice::create(scene, out.space, settings.width, settings.height, settings.seed, pref,
+                                            &why);
+        if (!device && job.device != DeviceChoice::Auto)
+            throw Error(fmt::format("--device {}: {}", deviceName(job.device), why));
+        if (!device) out.notice = fmt::format("device auto: no Vulkan device ({}); rendering on the CPU", why);
+        else if (job.device == DeviceChoice::Auto && device->context().info().isLavapipe())
+            out.notice = "device auto: no Vulkan GPU; using lavapipe";
     }
     std::unique_ptr<Integrand> cpuIntegrand;
     if (device) {

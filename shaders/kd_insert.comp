@@ -18,8 +18,6 @@
 #include "kdtree/dart.h"
 #include "kdtree/insert.h"
 
-
-
 void main() {
     uint t = kdInvocation();
     if (t == KD_NONE) return;

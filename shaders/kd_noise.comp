@@ -12,8 +12,6 @@
 #include "kdtree/tree_nodes.h"
 #include "kdtree/noise.h"
 
-
-
 void main() {
     uint s = kdInvocation();
     if (s == KD_NONE) return;

@@ -12,8 +12,6 @@
 #include "kdtree/tree_nodes.h"
 #include "kdtree/dart.h"
 
-
-
 void main() {
     uint j = kdInvocation();
     if (j == KD_NONE) return;

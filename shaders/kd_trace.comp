@@ -13,14 +13,14 @@
 #include "tracer/scene_abi.h"
 
 layout(local_size_x_id = 0) in;  // the width is chosen per device (host/vk_kdtree/)
-layout(std430, set = 0, binding = 21) readonly buffer SceneHeader { GpuCamera kdarCamera; GpuSceneInfo kdarInfo; };
-layout(std430, set = 0, binding = 22) readonly buffer Instances { GpuInstance kdarInstances[]; };
-layout(std430, set = 0, binding = 23) readonly buffer Nodes { GpuBvhNode kdarNodes[]; };
-layout(std430, set = 0, binding = 24) readonly buffer Triangles { GpuTriangle kdarTriangles[]; };
-layout(std430, set = 0, binding = 25) readonly buffer Materials { GpuMaterial kdarMaterials[]; };
-layout(std430, set = 0, binding = 26) readonly buffer Lights { GpuLight kdarLights[]; };
-layout(std430, set = 0, binding = 27) readonly buffer AreaLights { GpuAreaLight kdarAreaLights[]; };
-layout(std430, set = 0, binding = 28) readonly buffer LightCdf { float kdarLightCdf[]; };
+layout(std430, set = 0, binding = KD_B_SCENE + 0) readonly buffer SceneHeader { GpuCamera kdarCamera; GpuSceneInfo kdarInfo; };
+layout(std430, set = 0, binding = KD_B_SCENE + 1) readonly buffer Instances { GpuInstance kdarInstances[]; };
+layout(std430, set = 0, binding = KD_B_SCENE + 2) readonly buffer Nodes { GpuBvhNode kdarNodes[]; };
+layout(std430, set = 0, binding = KD_B_SCENE + 3) readonly buffer Triangles { GpuTriangle kdarTriangles[]; };
+layout(std430, set = 0, binding = KD_B_SCENE + 4) readonly buffer Materials { GpuMaterial kdarMaterials[]; };
+layout(std430, set = 0, binding = KD_B_SCENE + 5) readonly buffer Lights { GpuLight kdarLights[]; };
+layout(std430, set = 0, binding = KD_B_SCENE + 6) readonly buffer AreaLights { GpuAreaLight kdarAreaLights[]; };
+layout(std430, set = 0, binding = KD_B_SCENE + 7) readonly buffer LightCdf { float kdarLightCdf[]; };
 layout(std430, push_constant) uniform KdTracePushBlock { KdTracePush pc; };
 
 #include "tracer/bvh_traverse.h"

@@ -5,7 +5,7 @@
 // (shader_kernels.h, TracerKind::Shared), and `kdar crosscheck` compares the
 // two bitwise (docs/vulkan.md, "Trace kernel").
 // Invocation i reads samples[i*D .. i*D+D-1] and writes results[i*8 .. i*8+7] =
-// (r, g, b, depth, velocity x, velocity y, 0, 0): no sharing between
+// (r, g, b, depth, velocity x, velocity y, loop-limit flag, 0): no sharing between
 // invocations, no subgroup operations, so the work group size (64) assumes no
 // subgroup width. The name stays "trace_check" (host/tracer/shared_tracer.h and
 // docs/tracers.md refer to it).
@@ -55,6 +55,12 @@ void main() {
     results[i * 8u + 3u] = r.depth;
     results[i * 8u + 4u] = r.velocity.x;
     results[i * 8u + 5u] = r.velocity.y;
-    results[i * 8u + 6u] = 0.0f;
+    // lavapipe's loop-limit probe (shaders/kdtree/kd_loop_probe.glsl explains
+    // it): a loop whose trip count (2) the compiler cannot know; if the driver cut
+    // this batch's loops short, slot 6 says so and the host fails the call.
+    uint want = 2u + (pc.D >> 8u);
+    uint n = 0u;
+    for (uint k = 0u; k < want; ++k) n = n + 1u;
+    results[i * 8u + 6u] = n == want ? 0.0f : 1.0f;
     results[i * 8u + 7u] = 0.0f;
 }

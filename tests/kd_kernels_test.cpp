@@ -281,3 +281,37 @@ TEST_F(KdKernels, LavapipeLoopLimitIsAnErrorNotWrongBits) {
         EXPECT_NE(m.find("subspace 0"), std::string::npos) << m;
     }
 }
+
+// Dispatches longer than maxComputeWorkGroupCount are split (run.y = first
+// index of the part): a limit of 2 groups splits every kd dispatch into many
+// parts, and the wave still matches the CPU reference bit for bit.
+TEST_F(KdKernels, DispatchesSplitAtTheGroupCountLimit) {
+    kd::KdParams p = baseParams(3, 5, 2);
+    auto v = [](uint32_t i) -> std::array<float, 6> { return {float(i % 5), 0.5f, 0.25f, 2.0f, 0.1f, 0.0f}; };
+    std::vector<TreeInput> trees;
+    for (int t = 0; t < 7; ++t) {
+        TreeInput in = spread(3, 12u + uint32_t(t), 0.0f, 1.0f, 20u + 3u * uint32_t(t), v);
+        in.lo[1] = float(t) / 7.0f;
+        in.hi[1] = float(t + 1) / 7.0f;
+        for (auto& q : in.positions) q[1] = in.lo[1] + q[1] * (in.hi[1] - in.lo[1]);
+        trees.push_back(in);
+    }
+    SyntheticSceneOptions so;
+    so.moving = true;
+    Scene scene = makeSyntheticScene(so);
+    VulkanWaveOptions o;
+    o.maxGroupsX = 2;
+    kd::Wave w = makeWave(p, trees);
+    auto dev = VulkanRenderDevice::onContext(*ctx, scene, spaceOf(3), 16, 12, 7, o);
+    CpuWaveBackend cpu(dev->stage1Integrand());
+    CrosscheckBackend cross(cpu, dev->waveBackend());
+    try {
+        cross.build(w);
+        cross.rounds(w);
+        cross.noise(w);
+        cross.splat(w);
+    } catch (const WaveDivergence& d) {
+        FAIL() << d.what();
+    }
+    for (int t = 0; t < 7; ++t) EXPECT_EQ(w.field(uint32_t(t), KT_OWN_DONE), 20u + 3u * uint32_t(t));
+}

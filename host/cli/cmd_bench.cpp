@@ -128,13 +128,8 @@ double stageSeconds(const RenderStats& st, const std::string& name) {
 std::unique_ptr<VulkanRenderDevice> openDevice(const std::string& choice, const Scene& scene,
                                                const RenderSpace& space, const SamplerSettings& s) {
     std::string why;
-    auto open = [&](vk::DevicePreference p) {
-        return VulkanRenderDevice::create(scene, space, s.width, s.height, s.seed, p, &why);
-    };
-    std::unique_ptr<VulkanRenderDevice> device;
-    if (choice == "lavapipe") device = open(vk::DevicePreference::Lavapipe);
-    else if (choice == "gpu") device = open(vk::DevicePreference::Gpu);
-    else if (!(device = open(vk::DevicePreference::Gpu))) device = open(vk::DevicePreference::Lavapipe);
+    std::unique_ptr<VulkanRenderDevice> device =
+        VulkanRenderDevice::create(scene, space, s.width, s.height, s.seed, *vk::parseDevicePreference(choice), &why);
     if (!device)
         throw Error(fmt::format("bench --devices needs a Vulkan device (--vulkan-device {}): {}", choice, why));
     return device;

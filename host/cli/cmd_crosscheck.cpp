@@ -31,13 +31,8 @@ int runCrosscheck(CrosscheckCliOptions& o, const CLI::App& cmd) {
     const SamplerSettings s = resolveSettings(job, scene);
     const RenderSpace space = deriveRenderSpace(scene);
     std::string why;
-    std::unique_ptr<VulkanRenderDevice> device;
-    auto open = [&](vk::DevicePreference p) {
-        return VulkanRenderDevice::create(scene, space, s.width, s.height, s.seed, p, &why);
-    };
-    if (job.device == DeviceChoice::Lavapipe) device = open(vk::DevicePreference::Lavapipe);
-    else if (job.device == DeviceChoice::Gpu) device = open(vk::DevicePreference::Gpu);
-    else if (!(device = open(vk::DevicePreference::Gpu))) device = open(vk::DevicePreference::Lavapipe);
+    std::unique_ptr<VulkanRenderDevice> device =
+        VulkanRenderDevice::create(scene, space, s.width, s.height, s.seed, *vk::parseDevicePreference(o.job.device), &why);
     if (!device) throw Error(fmt::format("crosscheck needs a Vulkan device (--device {}): {}", o.job.device, why));
     fmt::print("crosscheck {}: {}x{}, {} spp, D = {}, seed {}, K = {}, u2 = {}, on {}\n", job.scenePath, s.width,
                s.height, s.spp, space.D(), s.seed, s.darts, s.u2, device->context().info().name);

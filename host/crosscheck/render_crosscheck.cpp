@@ -93,8 +93,13 @@ RenderCrosscheck crosscheckRender(const Scene& scene, const RenderSpace& space, 
     t0 = std::chrono::steady_clock::now();
     RenderResult reference = renderKdTree(device.stage1Integrand(), s);
     r.cpuSeconds = secondsSince(t0);
-    r.image = firstImageDifference(reference.image, onDevice.image);
     r.imageCompared = true;
+    r.image = firstImageDifference(reference.image, onDevice.image);
+    r.imagePath = "checked";
+    if (r.image) return r;
+    RenderResult plain = renderKdTree(device.stage1Integrand(), s, device.waveBackend());  // as `kdar render`
+    r.image = firstImageDifference(reference.image, plain.image);
+    r.imagePath = "plain";
     return r;
 }
 
@@ -110,8 +115,8 @@ std::string formatRenderCrosscheck(const RenderCrosscheck& r) {
                        verdict(!r.wave), r.subspaces, r.waves + (r.wave ? 1 : 0), r.waveStages,
                        r.waveBytes / 1048576.0);
     if (r.imageCompared)
-        out += fmt::format("image:  {} ({} pixels, rgb and every AOV; CPU reference {:.2f} s, device path with "
-                           "per-stage checks {:.2f} s)\n",
+        out += fmt::format("image:  {} ({} pixels, rgb and every AOV, device path checked stage by stage and "
+                           "plain; CPU reference {:.2f} s, checked device path {:.2f} s)\n",
                            verdict(!r.image), r.pixels, r.cpuSeconds, r.deviceSeconds);
     else
         out += "image:  not compared (an earlier stage differs)\n";
@@ -124,10 +129,10 @@ std::string formatRenderCrosscheck(const RenderCrosscheck& r) {
     if (!r.stage1.identical()) out += formatCrosscheck(r.stage1);
     if (r.wave) out += formatWaveDifference(*r.wave);
     if (r.image)
-        out += fmt::format("first image difference: {} pixel ({}, {}) channel {}: cpu {:.9g} vs device {:.9g}; {} "
-                           "value(s) differ\n",
-                           r.image->plane, r.image->x, r.image->y, r.image->channel, r.image->cpu, r.image->gpu,
-                           r.image->differing);
+        out += fmt::format("first image difference ({} device render): {} pixel ({}, {}) channel {}: cpu {:.9g} "
+                           "vs device {:.9g}; {} value(s) differ\n",
+                           r.imagePath, r.image->plane, r.image->x, r.image->y, r.image->channel, r.image->cpu,
+                           r.image->gpu, r.image->differing);
     return out;
 }
 

@@ -2,11 +2,14 @@
 // Vulkan kd-tree path against the CPU reference on the same inputs, stage by
 // stage (DESIGN.md §5, docs/vulkan.md "Crosscheck"):
 //   trace   the trace kernel vs the C++ shared tracer on random-sampler points
-//   stage1  the stage-1 samples (CPU) re-traced on the device: bitwise equal
-//           values, so the device path's initialization is the reference's
+//   stage1  stage 1 runs on the CPU for both paths (shared tracer); its sample
+//           positions are re-traced by the trace kernel and must give the same
+//           bits, i.e. the device would have initialized the same way
 //   waves   every stage (build, rounds, noise, splat) of every wave, all arrays
 //           (CrosscheckBackend); stops at the first difference
-//   image   the device path's final image vs an independent CPU-reference render
+//   image   the device path's final image, once as checked stage by stage and
+//           once from a plain render (no copies between stages, as `kdar render`
+//           runs), vs an independent CPU-reference render
 #pragma once
 
 #include <cstddef>
@@ -43,6 +46,7 @@ struct RenderCrosscheck {
     std::optional<WaveDifference> wave;    // first difference of a wave stage
     bool imageCompared = false;
     std::optional<ImageDifference> image;  // first difference of the final images
+    std::string imagePath;                 // which device image differed: "checked" or "plain"
     std::size_t pixels = 0;
     double cpuSeconds = 0.0, deviceSeconds = 0.0;
 

@@ -92,7 +92,7 @@ std::optional<WaveDifference> compareWaves(kd::Wave& cpu, kd::Wave& gpu, const c
             d.gpuHex = fmt::format("0x{:016x}", std::uint64_t(y));
             d.cpuValue = std::to_string(x);
             d.gpuValue = std::to_string(y);
-            d.ulp = x > y ? std::uint64_t(x - y) : std::uint64_t(y - x);
+            d.ulp = x > y ? std::uint64_t(x) - std::uint64_t(y) : std::uint64_t(y) - std::uint64_t(x);
         } else {
             std::uint32_t x, y;
             std::memcpy(&x, static_cast<const char*>(a[k].data) + first * 4, 4);
@@ -122,7 +122,6 @@ WaveDivergence::WaveDivergence(WaveDifference d)
 
 struct CrosscheckBackend::CpuCopy {
     kd::Wave wave;
-    const kd::Wave* of = nullptr;
 };
 
 CrosscheckBackend::CrosscheckBackend(WaveBackend& cpu, WaveBackend& device)
@@ -139,13 +138,12 @@ std::uint64_t CrosscheckBackend::maxBufferBytes() const {
 void CrosscheckBackend::check(kd::Wave& w, const char* stage) {
     std::optional<WaveDifference> d = compareWaves(copy_->wave, w, stage, waves_);
     ++stages_;
-    bytes_ += w.bytes();
+    for (const kd::WaveArray& a : w.arrays()) bytes_ += a.bytes();
     if (d) throw WaveDivergence(*d);
 }
 
 void CrosscheckBackend::build(kd::Wave& w) {
     copy_->wave = w;  // the same input for both
-    copy_->of = &w;
     cpu_.build(copy_->wave);
     device_.build(w);
     check(w, "build");

@@ -125,7 +125,8 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
             if (largest(one) > bufLimit)
                 throw Error("kd-tree sampler: subspace " + std::to_string(i) + " needs a buffer of " +
                             std::to_string(largest(one)) + " bytes, more than the " + std::to_string(bufLimit) +
-                            " bytes one buffer of device " + backend.name() + " may hold (use a larger u0 or fewer spp)");
+                            " bytes one buffer of device " + backend.name() +
+                            " may hold: use smaller subspaces (a smaller --u0, a larger --omega) or fewer spp");
             bool full = (i > b) && (bytes + plan[i].bytes > avail ||
                                     (s.waveSubspaces > 0 && i - b >= size_t(s.waveSubspaces)) ||
                                     largest(counts + one) > bufLimit);

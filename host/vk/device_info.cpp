@@ -63,6 +63,7 @@ VulkanDeviceInfo describeDevice(VkPhysicalDevice device) {
     const VkPhysicalDeviceLimits& lim = basic.limits;
     d.maxStorageBufferRange = lim.maxStorageBufferRange;
     d.maxComputeWorkGroupInvocations = lim.maxComputeWorkGroupInvocations;
+    for (int i = 0; i < 3; ++i) d.maxComputeWorkGroupSize[i] = lim.maxComputeWorkGroupSize[i];
     for (int i = 0; i < 3; ++i) d.maxComputeWorkGroupCount[i] = lim.maxComputeWorkGroupCount[i];
     d.maxPushConstantsSize = lim.maxPushConstantsSize;
     d.minStorageBufferOffsetAlignment = lim.minStorageBufferOffsetAlignment;

@@ -35,6 +35,7 @@ struct VulkanDeviceInfo {
     std::uint64_t maxMemoryAllocationSize = 0;
     std::uint32_t maxComputeWorkGroupInvocations = 0;
     std::uint32_t maxComputeWorkGroupCount[3] = {0, 0, 0};
+    std::uint32_t maxComputeWorkGroupSize[3] = {0, 0, 0};
     std::uint32_t maxPushConstantsSize = 0;
     std::uint64_t minStorageBufferOffsetAlignment = 0;
     float timestampPeriodNs = 0.0f;

@@ -1,6 +1,8 @@
 // kernel.cpp — pipeline creation and the descriptor-set cache (see kernel.h).
 #include "vk/kernel.h"
 
+#include <algorithm>
+
 #include <utility>
 #include <vector>
 
@@ -136,9 +138,12 @@ Kernel::Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings
     VkSpecializationMapEntry entry{0, 0, sizeof(std::uint32_t)};
     VkSpecializationInfo spec{1, &entry, sizeof(std::uint32_t), &localSizeX};
     if (localSizeX > 0) {
-        if (localSizeX > k.s->info.maxComputeWorkGroupInvocations)
+        const std::uint32_t most =
+            std::min(k.s->info.maxComputeWorkGroupInvocations, k.s->info.maxComputeWorkGroupSize[0]);
+        if (localSizeX > most)
             throw Error("kernel '" + k.name + "': work-group width " + std::to_string(localSizeX) + " exceeds " +
-                        std::to_string(k.s->info.maxComputeWorkGroupInvocations) + " on device " + k.s->info.name);
+                        std::to_string(most) + " (maxComputeWorkGroupSize[0] / maxComputeWorkGroupInvocations) on "
+                        "device " + k.s->info.name);
         ci.stage.pSpecializationInfo = &spec;
     }
     ci.layout = k.layout;

@@ -9,19 +9,22 @@
 
 namespace kdar {
 
-DeviceWave::DeviceWave(vk::VulkanContext& ctx, kd::Wave& w) {
+bool DeviceWave::load(kd::Wave& w) {
     std::vector<kd::WaveArray> arrays = w.arrays();
-    buffers_.reserve(arrays.size());
-    // Empty arrays (e.g. no pixels) still need a buffer to bind: 16 bytes, never read.
-    for (const kd::WaveArray& a : arrays)
-        buffers_.emplace_back(ctx, std::max<std::uint64_t>(a.bytes(), 16), std::string("kd ") + a.name);
-    upload(w);
-}
-
-void DeviceWave::upload(kd::Wave& w) {
-    std::vector<kd::WaveArray> arrays = w.arrays();
+    bool created = buffers_.empty();
+    if (buffers_.empty()) buffers_.reserve(arrays.size());
+    for (std::size_t i = 0; i < arrays.size(); ++i) {
+        // Empty arrays (e.g. no pixels) still need a buffer to bind: 16 bytes, never read.
+        const std::uint64_t need = std::max<std::uint64_t>(arrays[i].bytes(), 16);
+        if (i < buffers_.size() && buffers_[i].size() >= need) continue;
+        vk::Buffer b(*ctx_, need, std::string("kd ") + arrays[i].name);
+        if (i < buffers_.size()) buffers_[i] = std::move(b);
+        else buffers_.push_back(std::move(b));
+        created = true;
+    }
     for (std::size_t i = 0; i < arrays.size(); ++i)
         if (arrays[i].bytes() > 0) buffers_[i].upload(arrays[i].data, arrays[i].bytes());
+    return created;
 }
 
 void DeviceWave::download(kd::Wave& w) const {
@@ -36,12 +39,6 @@ void DeviceWave::downloadDescriptors(kd::Wave& w) const {
 
 void DeviceWave::bind(vk::Kernel& kernel) const {
     for (std::uint32_t b = 0; b < KD_BINDINGS; ++b) kernel.bind(b, buffers_[b]);
-}
-
-std::uint64_t DeviceWave::bytes() const {
-    std::uint64_t b = 0;
-    for (const vk::Buffer& buf : buffers_) b += buf.size();
-    return b;
 }
 
 }  // namespace kdar

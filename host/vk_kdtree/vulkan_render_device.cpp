@@ -35,14 +35,17 @@ struct VulkanRenderDevice::State {
     std::optional<vk::VulkanContext> owned;
     vk::VulkanContext* ctx = nullptr;
     std::unique_ptr<Integrand> cpu;
+    GpuScene gpuScene;  // kept for the trace integrand, which is uploaded on first use
+    RenderSpace space;
+    std::once_flag traceOnce;
     std::optional<TraceIntegrand> trace;
     std::optional<VulkanWaveBackend> backend;
 
-    void upload(const Scene& scene, const RenderSpace& space, int width, int height, std::uint32_t seed,
+    void upload(const Scene& scene, const RenderSpace& sp, int width, int height, std::uint32_t seed,
                 const VulkanWaveOptions& options) {
-        GpuScene g = buildGpuScene(scene, space, width, height, seed);
-        trace.emplace(*ctx, g, space);
-        backend.emplace(*ctx, g, options);
+        space = sp;
+        gpuScene = buildGpuScene(scene, space, width, height, seed);
+        backend.emplace(*ctx, gpuScene, options);
         cpu = makeSceneIntegrand(scene, space, TracerKind::Shared, width, height, seed);
     }
 };
@@ -74,7 +77,11 @@ VulkanRenderDevice::VulkanRenderDevice(std::unique_ptr<State> s) : s_(std::move(
 VulkanRenderDevice::~VulkanRenderDevice() = default;
 
 vk::VulkanContext& VulkanRenderDevice::context() { return *s_->ctx; }
-const Integrand& VulkanRenderDevice::traceIntegrand() { return *s_->trace; }
+const Integrand& VulkanRenderDevice::traceIntegrand() {
+    State& s = *s_;
+    std::call_once(s.traceOnce, [&s] { s.trace.emplace(*s.ctx, s.gpuScene, s.space); });
+    return *s.trace;
+}
 const Integrand& VulkanRenderDevice::stage1Integrand() { return *s_->cpu; }
 VulkanWaveBackend& VulkanRenderDevice::waveBackend() { return *s_->backend; }
 

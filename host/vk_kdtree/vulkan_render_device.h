@@ -35,7 +35,7 @@ public:
     ~VulkanRenderDevice();
 
     vk::VulkanContext& context();
-    const Integrand& traceIntegrand();   // the trace kernel, serialised
+    const Integrand& traceIntegrand();   // the trace kernel, serialised (its scene copy uploaded on first use)
     const Integrand& stage1Integrand();  // the C++ shared tracer (CPU)
     VulkanWaveBackend& waveBackend();
 

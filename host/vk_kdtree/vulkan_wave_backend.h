@@ -2,14 +2,16 @@
 // kd-tree sampler as Vulkan compute (shaders/kd_*.comp), bit-identical to the
 // CPU reference on lavapipe (docs/vulkan.md, "kd-tree kernels").
 //
-// Per wave: upload (DeviceWave), kd_build; then lock-step rounds — kd_select
-// (per tree) → kd_throw (per dart slot) → kd_trace (per slot, the shared tracer
-// over the scene uploaded once) → kd_insert (per tree) — recorded many rounds per
-// command buffer, each dispatch separated by one named barrier; after each
-// command buffer the tree descriptors are read back and the rounds stop when no
-// tree selected a dart in the last round (extra rounds are no-ops, so the
-// batch size never changes a bit); kd_noise (per sample slot); kd_splat (per
-// tree, int64 sub-images); download. Timestamps per stage.
+// Per wave: kdBuild on the host, upload (DeviceWave, reused across waves); then
+// lock-step rounds — kd_select (per tree) → kd_throw (per dart slot) → kd_trace
+// (per slot, the shared tracer over the scene uploaded once) → kd_insert (per
+// tree, one dispatch per dart) — recorded many rounds per command buffer, each
+// dispatch separated by one named barrier; after each command buffer the tree
+// descriptors are read back, and the rounds stop when no tree selected a dart in
+// the last round (extra rounds are no-ops, so the batch size never changes a
+// bit); kd_noise (per sample slot); kd_splat_samples → kd_splat_leaves →
+// kd_splat_cells (int64 sub-images); download. Timestamps per stage. After a
+// failure the backend starts its command buffer afresh and can be used again.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +31,7 @@ struct VulkanWaveOptions {
     bool syncEveryStage = false;  // copy the wave back after every stage (crosscheck, --validate)
     std::uint32_t maxRoundsPerSubmit = 1024;  // rounds recorded into one command buffer
     std::uint64_t maxBindingBytes = 0;        // 0: the device's maxStorageBufferRange
+    std::uint32_t maxGroupsX = 0;             // 0: maxComputeWorkGroupCount[0] (tests split dispatches)
 };
 
 class VulkanWaveBackend final : public WaveBackend {
@@ -46,8 +49,6 @@ public:
     double deviceSeconds(const char* stage) const override;
 
     void setSyncEveryStage(bool on) override;
-    std::uint64_t submits() const;
-    std::uint64_t dispatches() const;
 
     struct State;
 

@@ -129,6 +129,11 @@ void VulkanTracePath::evaluate(const float* points, std::size_t count, SampleVal
         s.results->download(s.staging.data(), std::uint64_t(n) * kResultFloats * sizeof(float));
         for (std::size_t i = 0; i < n; ++i) {
             const float* r = &s.staging[i * kResultFloats];
+            if (r[6] != 0.0f)
+                throw Error(fmt::format("device {}: the trace kernel ran into the driver's loop limit (65535 loop "
+                                        "iterations per SIMD batch) at sample {}: its result would be wrong; use "
+                                        "--device cpu (docs/vulkan.md, \"lavapipe's loop limit\")",
+                                        s.ctx->info().name, first + i));
             SampleValue& v = out[first + i];
             std::memcpy(v.rgb, r, 3 * sizeof(float));
             v.depth = r[3];

@@ -280,7 +280,10 @@ KDAR_FN void kdSplatNode(uint t, uint n) {
     kdFinalSplit(t, n, lo0, lo1, hi0, hi1, vexp);
 }
 
-// The three steps over tree t in order (the CPU reference's invocation).
+// The three steps over tree t in order (the CPU reference's invocation). Runs
+// once per wave: the counters of step 1 (KT_OUTLIERS, KT_NONFINITE, KT_MAXABS,
+// KT_DROPPED) accumulate from the 0 that allocation leaves. heapNode is zeroed
+// over the tree's whole node range, as the GPU fills the whole buffer.
 KDAR_FN void kdSplatTree(uint t) {
     uint tb = t * KD_TREE_U;
     uint base = tree[tb + KT_NODE_BASE];
@@ -288,7 +291,7 @@ KDAR_FN void kdSplatTree(uint t) {
     uint sb = tree[tb + KT_SAMPLE_BASE];
     uint se = sb + tree[tb + KT_SAMPLE_COUNT];
     for (uint s = sb; s < se; ++s) kdSplatSample(t, s);
-    for (uint n = base; n < nend; ++n) heapNode[n] = 0u;
+    for (uint n = base; n < base + tree[tb + KT_NODE_CAP]; ++n) heapNode[n] = 0u;
     for (uint n = base; n < nend; ++n) kdSplatLeafCount(t, n);
     for (uint n = base; n < nend; ++n) kdSplatNode(t, n);
 }

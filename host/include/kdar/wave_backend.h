@@ -41,8 +41,8 @@ public:
     virtual void noise(kd::Wave& w) = 0;
     virtual void splat(kd::Wave& w) = 0;
 
-    // A device backend copies the wave back after every stage when on
-    // (renderKdTree turns it on for --validate); the CPU works in place anyway.
+    // A device backend copies the wave back after every stage when on (the
+    // crosscheck; renderKdTree sets it to --validate); the CPU works in place anyway.
     virtual void setSyncEveryStage(bool /*on*/) {}
 
     // Device time of the stages so far, seconds (0 where not measured).
@@ -55,6 +55,8 @@ class CpuWaveBackend final : public WaveBackend {
 public:
     explicit CpuWaveBackend(const Integrand& f) : f_(f) {}
     std::string name() const override { return "cpu"; }
+    // The kernels index arrays with 32-bit integers on the CPU too.
+    std::uint64_t maxBufferBytes() const override { return std::uint64_t(1) << 32; }
     void build(kd::Wave& w) override;
     kd::RoundStats rounds(kd::Wave& w) override;
     void noise(kd::Wave& w) override;
