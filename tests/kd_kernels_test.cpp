@@ -84,7 +84,7 @@ class KdKernels : public VulkanTest {
 protected:
     // Runs build, rounds, noise and splat on both sides from the same input;
     // "" when every array is bit-identical after every stage, else the report.
-    std::string crosscheck(kd::Wave w, const RenderSpace& space) {
+    std::string crosscheck(kd::Wave w, const RenderSpace& space, const VulkanWaveOptions& options = {}) {
         SyntheticSceneOptions so;
         so.triangles = 60;
         so.spheres = 6;
@@ -92,7 +92,7 @@ protected:
         Scene scene = makeSyntheticScene(so);
         if (space.has(Dim::LensU)) scene.camera.lensRadius = 0.2f;
         auto dev = VulkanRenderDevice::onContext(*ctx, scene, space, int(w.params.ir.x), int(w.params.ir.y),
-                                                 w.params.ip.y);
+                                                 w.params.ip.y, options);
         CpuWaveBackend cpu(dev->stage1Integrand());
         CrosscheckBackend cross(cpu, dev->waveBackend());
         try {
@@ -296,22 +296,8 @@ TEST_F(KdKernels, DispatchesSplitAtTheGroupCountLimit) {
         for (auto& q : in.positions) q[1] = in.lo[1] + q[1] * (in.hi[1] - in.lo[1]);
         trees.push_back(in);
     }
-    SyntheticSceneOptions so;
-    so.moving = true;
-    Scene scene = makeSyntheticScene(so);
     VulkanWaveOptions o;
     o.maxGroupsX = 2;
-    kd::Wave w = makeWave(p, trees);
-    auto dev = VulkanRenderDevice::onContext(*ctx, scene, spaceOf(3), 16, 12, 7, o);
-    CpuWaveBackend cpu(dev->stage1Integrand());
-    CrosscheckBackend cross(cpu, dev->waveBackend());
-    try {
-        cross.build(w);
-        cross.rounds(w);
-        cross.noise(w);
-        cross.splat(w);
-    } catch (const WaveDivergence& d) {
-        FAIL() << d.what();
-    }
-    for (int t = 0; t < 7; ++t) EXPECT_EQ(w.field(uint32_t(t), KT_OWN_DONE), 20u + 3u * uint32_t(t));
+    EXPECT_EQ(crosscheck(makeWave(p, trees), spaceOf(3), o), "");
+    for (int t = 0; t < 7; ++t) EXPECT_EQ(last.field(uint32_t(t), KT_OWN_DONE), 20u + 3u * uint32_t(t));
 }
