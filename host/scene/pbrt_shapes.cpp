@@ -65,24 +65,34 @@ void sphere(Context& ctx, ParamList& params, const SourceLoc& at) {
     ctx.scene.shapes.push_back(std::move(s));
 }
 
-void triangleMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
-    const std::string context = params.context();
-    if (!params.has("P")) fail(at, context + " needs a \"point3 P\" parameter");
-    Shape s = baseShape(ctx, at);
+// The shared part of trianglemesh and bilinearmesh: "point3 P" into the shape's
+// positions and "integer indices" in groups of `arity` (omitted only when the
+// mesh has exactly `arity` vertices), all checked, errors at the parameter.
+std::vector<long long> meshIndices(Context& ctx, ParamList& params, const SourceLoc& at, Shape& s,
+                                   std::size_t arity) {
+    const std::string context = params.context();  // the caller checked that P is there
     SourceLoc pAt = params.where("P", at);
     s.mesh.positions = params.getPoints("P");
     checkPositions(s.mesh.positions, pAt, context, "'P'");
     std::vector<long long> idx;
     if (params.has("indices")) {
-        SourceLoc iAt = params.where("indices", at);
-        idx = checkIndices(params.getInts("indices"), s.mesh.positions.size(), 3, iAt, context);
-    } else if (s.mesh.positions.size() == 3) {
-        idx = {0, 1, 2};
+        idx = checkIndices(params.getInts("indices"), s.mesh.positions.size(), int(arity), params.where("indices", at),
+                           context);
+    } else if (s.mesh.positions.size() == arity) {
+        for (std::size_t i = 0; i < arity; ++i) idx.push_back((long long)i);
     } else {
-        fail(at, context + " needs \"integer indices\" (only a mesh of exactly 3 vertices may omit them)");
+        fail(at, context + " needs \"integer indices\" (only a mesh of exactly " + std::to_string(arity) +
+                     " vertices may omit them)");
     }
     ignoreExtras(ctx, params);
     params.finish();
+    return idx;
+}
+
+void triangleMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
+    if (!params.has("P")) fail(at, params.context() + " needs a \"point3 P\" parameter");
+    Shape s = baseShape(ctx, at);
+    const std::vector<long long> idx = meshIndices(ctx, params, at, s, 3);
     for (size_t i = 0; i < idx.size(); i += 3)
         s.mesh.triangles.emplace_back(unsigned(idx[i]), unsigned(idx[i + 1]), unsigned(idx[i + 2]));
     ctx.scene.shapes.push_back(std::move(s));
@@ -134,23 +144,9 @@ void disk(Context& ctx, ParamList& params, const SourceLoc& at) {
 }
 
 void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
-    const std::string context = params.context();
-    if (!params.has("P")) fail(at, context + " needs a \"point3 P\" parameter");
+    if (!params.has("P")) fail(at, params.context() + " needs a \"point3 P\" parameter");
     Shape s = baseShape(ctx, at);
-    SourceLoc pAt = params.where("P", at);
-    s.mesh.positions = params.getPoints("P");
-    checkPositions(s.mesh.positions, pAt, context, "'P'");
-    std::vector<long long> idx;
-    if (params.has("indices")) {
-        idx = checkIndices(params.getInts("indices"), s.mesh.positions.size(), 4, params.where("indices", at),
-                           context);
-    } else if (s.mesh.positions.size() == 4) {
-        idx = {0, 1, 2, 3};
-    } else {
-        fail(at, context + " needs \"integer indices\" (only a mesh of exactly 4 vertices may omit them)");
-    }
-    ignoreExtras(ctx, params);
-    params.finish();
+    const std::vector<long long> idx = meshIndices(ctx, params, at, s, 4);
     ctx.approximate(at, "bilinear patches split into two triangles each");
     // pbrt's patch order is p00 p10 p01 p11 with front side cross(p10-p00, p01-p00):
     // triangles (p00, p10, p11) and (p00, p11, p01) keep that side.
