@@ -14,6 +14,7 @@ include(vk/sources.cmake)
 include(vk_trace/sources.cmake)
 include(vk_kdtree/sources.cmake)
 include(crosscheck/sources.cmake)
+include(analytic/sources.cmake)
 
 target_include_directories(kdar_host
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

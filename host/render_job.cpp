@@ -1,7 +1,9 @@
 // render_job.cpp — the one path from a scene file to a rendered image.
 #include "kdar/render_job.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -45,6 +47,11 @@ SamplerSettings resolveSettings(const RenderJob& job, const Scene& scene) {
     if (settings.spp <= 0) throw Error(fmt::format("spp {} must be at least 1", settings.spp));
     settings.lensRadius = scene.camera.lensRadius;
     settings.focalDistance = scene.camera.focalDistance;
+    // The camera's image plane (z = 1) spans ±tan(fov/2)·aspect along the longer axis
+    // (fov is of the shorter axis, as in pbrt; tracer/gpu_scene.cpp).
+    const double aspect = double(settings.width) / double(settings.height);
+    const double tanHalf = std::tan(double(scene.camera.fovDegrees) * 0.5 * 3.14159265358979323846 / 180.0);
+    settings.pixelsPerTangent = float(double(settings.width) / (2.0 * tanHalf * std::max(aspect, 1.0)));
     return settings;
 }
 

@@ -10,6 +10,8 @@ target_link_libraries(kdar_shaders INTERFACE glm::glm)
 set(KDAR_KERNELS
   selftest.comp
   trace_check.comp
+  kd_gen_error.comp
+  kd_gen_plan.comp
   kd_select.comp
   kd_throw.comp
   kd_trace.comp
@@ -17,7 +19,7 @@ set(KDAR_KERNELS
   kd_noise.comp
   kd_splat_samples.comp
   kd_splat_leaves.comp
-  kd_splat_cells.comp
+  kd_splat_pixels.comp
 )
 add_library(kdar_spirv STATIC)
 kdar_embed_shaders(TARGET kdar_spirv SOURCES ${KDAR_KERNELS})

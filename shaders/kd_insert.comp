@@ -1,6 +1,7 @@
-// kd_insert.comp — end of one adaptive round: insert the evaluated darts of each
-// tree, update errors (Eq. 5–8) and the anisotropic vectors, split at u2 (paper
-// §4, §5.2, §5.3; DESIGN.md §3 stage 2.3). C++ twin: cpu_reference/kdtree/kd_rounds.cpp
+// kd_insert.comp — end of one round: insert the evaluated darts of each tree
+// (stage 2: down from the stratum, with its weight), split at u2 with the
+// children's errors (Eq. 5–8) and anisotropic vectors (paper §4, §5.2, §5.3;
+// DESIGN.md §3 stage 2.3; kdtree/generation.h). C++ twin: cpu_reference/kdtree/kd_rounds.cpp
 // (kdInsertRound, the same darts in one call); test: tests/kd_kernels_test.cpp.
 // Invocation t = one tree, dart k = kdRun.w of the round (kdInsertDart in
 // kdtree/insert.h; the host dispatches k = 0..K-1 in order, barrier between, and
@@ -15,6 +16,7 @@
 #include "kdtree/kd_push.glsl"
 #include "kdtree/tree_nodes.h"
 #include "kdtree/tree_split.h"
+#include "kdtree/generation.h"
 #include "kdtree/dart.h"
 #include "kdtree/insert.h"
 

@@ -1,10 +1,9 @@
 // kd_splat_samples.comp — splat step 1: per-pixel sample counts, outlier and
-// non-finite counts, largest |value| of a survivor (paper §6.2; DESIGN.md
-// reconstruction 3). C++ twin: cpu_reference/kdtree/kd_splat.cpp (kdSplatTree);
+// non-finite counts (paper §6.2; DESIGN.md reconstruction 3). C++ twin: cpu_reference/kdtree/kd_splat.cpp (kdSplatTree);
 // test: tests/kd_kernels_test.cpp.
 // Invocation s = one sample slot of the wave (tree by binary search, kdRun.z =
 // trees); slots past a tree's count do nothing. Writes sspp and descriptor
-// counters by integer atomicAdd/atomicMax: exact and commutative, so the
+// counters by integer atomicAdd: exact and commutative, so the
 // result does not depend on scheduling.
 #version 460
 #extension GL_GOOGLE_include_directive : require

@@ -3,13 +3,14 @@
 // (kdThrowDart); test: tests/kd_kernels_test.cpp.
 // Invocation j = one dart slot tree·K + k (kdThrowDart in kdtree/dart.h). Reads
 // the tree as kd_select left it, writes dpos[j], ddat[j] only: darts of a round
-// are tested against the tree, never against each other, so slot order and
-// work-group size do not matter.
+// are tested against the tree (samples of their own generation), never against
+// each other, so slot order and work-group size do not matter.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "kdtree/kd_bindings.glsl"
 #include "kdtree/kd_push.glsl"
 #include "kdtree/tree_nodes.h"
+#include "kdtree/generation.h"
 #include "kdtree/dart.h"
 
 void main() {

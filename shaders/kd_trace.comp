@@ -1,11 +1,11 @@
 // kd_trace.comp — evaluates the darts of one round: the scene integrand at every
-// valid, non-fake dart slot (paper §4: "sampling" of a round), through the same
+// valid dart slot (paper §4: "sampling" of a round), through the same
 // shared tracer and shading as trace_check.comp. C++ twin: the CPU loop in
 // cpu_reference/kdtree/kd_rounds.cpp calls the Integrand (shared tracer in the
 // crosscheck) on the same points; test: the crosscheck tests.
 // Invocation j = one dart slot: reads dpos[j] and ddat[j], writes dval[j], daux[j]
 // (r, g, b / depth, velocity x, y). An evaluation depends on its point only, so
-// slot order, fakes in between and work-group size do not matter.
+// slot order and work-group size do not matter.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "kdtree/kd_bindings.glsl"
@@ -36,7 +36,7 @@ void main() {
     if (gl_GlobalInvocationID.x >= pc.run.x) return;
     uint j = gl_GlobalInvocationID.x + pc.run.y;
     uint fl = ddat[j * 4u + 1u];
-    if ((fl & KD_D_VALID) == 0u || (fl & KD_D_FAKE) != 0u) return;
+    if ((fl & KD_D_VALID) == 0u) return;
     uint base = j * KD_MAXD;
     TrSample s;
     s.x = coord(base, pc.dimsA.x);

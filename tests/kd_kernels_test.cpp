@@ -30,9 +30,9 @@ kd::KdParams baseParams(uint32_t D, uint32_t K, uint32_t u2) {
     kd::KdParams p{};
     p.ip = kd::uvec4(D, 7u, u2, K);
     p.iq = kd::uvec4(8u, 8u, KD_NONE, 0u);
-    p.ir = kd::uvec4(16u, 12u, KD_KNN_LEAVES, 0u);
-    p.fp = kd::vec4(0.6f, 3.0f, 4.0f, 1.0e-3f);
-    p.fq = kd::vec4(0.0f, 1.0f, 8.0f, 9.5367431640625e-07f);
+    p.ir = kd::uvec4(16u, 12u, KD_KNN_LEAVES, 4u);  // stage 2: 4 generations
+    p.fp = kd::vec4(0.6f, 3.0f, 4.0f, 1.0f);
+    p.fq = kd::vec4(0.0f, 1.0f, 8.0f, 0.5f);
     for (int d = 0; d < 8; ++d) p.scale[d] = 1.0f;
     p.scale[0] = 16.0f;
     p.scale[1] = 12.0f;
@@ -41,7 +41,7 @@ kd::KdParams baseParams(uint32_t D, uint32_t K, uint32_t u2) {
 
 struct TreeInput {
     float lo[8] = {}, hi[8] = {1, 1, 1, 1, 1, 1, 1, 1};
-    uint32_t budget = 0, fakeCap = 0;
+    uint32_t budget = 0;
     std::vector<std::vector<float>> positions;   // D coordinates each
     std::vector<std::array<float, 6>> values;    // r g b depth vx vy
 };
@@ -52,9 +52,8 @@ kd::Wave makeWave(const kd::KdParams& p, const std::vector<TreeInput>& trees) {
         kd::TreeSpec sp;
         sp.subspace = uint32_t(t);
         sp.budget = trees[t].budget;
-        sp.fakeCap = trees[t].fakeCap;
-        sp.sampleCap = uint32_t(trees[t].positions.size()) + sp.budget + sp.fakeCap + p.ip.w;
-        sp.nodeCap = kd::nodeCapacity(sp.sampleCap, p.ip.z);
+        sp.sampleCap = uint32_t(trees[t].positions.size()) + sp.budget + p.ip.w;
+        sp.nodeCap = kd::nodeCapacity(sp.sampleCap, p.ip.z) + 2u * (p.ir.x + 2u) * (p.ir.y + 2u);  // + pixel cuts
         for (int d = 0; d < 8; ++d) {
             sp.rootLo[d] = sp.coreLo[d] = trees[t].lo[d];
             sp.rootHi[d] = sp.coreHi[d] = trees[t].hi[d];
@@ -118,7 +117,9 @@ std::vector<float> uniformPoint(uint32_t D, uint32_t i, uint32_t stream) {
 }  // namespace
 
 TEST_F(KdKernels, BuildOfPlainTreesIsBitIdentical) {
+  for (uint32_t G : {0u, 1u, 4u}) {  // 0: stage 1's loop (heap), else stage 2's generations
     kd::KdParams p = baseParams(2, 1, 4);
+    p.ir.w = G;
     TreeInput a, b;
     a.hi[0] = 0.5f;
     b.lo[0] = 0.5f;
@@ -134,9 +135,10 @@ TEST_F(KdKernels, BuildOfPlainTreesIsBitIdentical) {
     a.budget = 30;
     b.budget = 7;
     RenderSpace space = makeRenderSpace(false, false, false);
-    EXPECT_EQ(crosscheck(makeWave(p, {a, b}), space), "");
+    EXPECT_EQ(crosscheck(makeWave(p, {a, b}), space), "") << "G = " << G;
     EXPECT_EQ(last.field(0, KT_OWN_DONE), 30u);
     EXPECT_EQ(last.field(1, KT_OWN_DONE), 7u);
+  }
 }
 
 namespace {
@@ -155,7 +157,6 @@ TreeInput spread(uint32_t D, uint32_t n, float lo, float hi, uint32_t budget, F 
         t.hi[d] = d < D ? hi : 1.0f;
     }
     t.budget = budget;
-    t.fakeCap = 8;
     for (uint32_t i = 0; i < n; ++i) {
         std::vector<float> q = uniformPoint(D, i, 5);
         for (float& c : q) c = lo + c * (hi - lo);
@@ -200,12 +201,14 @@ TEST_F(KdKernels, NonFiniteDenormalSignedZeroAndHugeValues) {
 }
 
 // Coordinates at the ends of [0, 1) and denormal ones; coincident samples whose
-// splits are refused and whose cells keep one sample (the rest counted dropped).
+// splits are refused and whose cells (the cells estimator) keep one sample, the
+// rest counted dropped; the density estimator keeps them all.
 TEST_F(KdKernels, ZeroDenormalAndLastCoordinatesAndCoincidentSamples) {
+  for (bool cells : {false, true}) {
     kd::KdParams p = baseParams(3, 2, 2);
+    if (cells) p.iq.w |= KD_FLAG_CELLS;
     TreeInput t;
     t.budget = 24;
-    t.fakeCap = 8;
     const float coords[] = {0.0f, kDenorm, 1.1754944e-38f, 0.5f, kBelowOne};
     for (float x : coords)
         for (float y : coords) {
@@ -216,8 +219,17 @@ TEST_F(KdKernels, ZeroDenormalAndLastCoordinatesAndCoincidentSamples) {
         t.positions.push_back({0.25f, 0.75f, 0.5f});
         t.values.push_back({float(i), 1.0f, 1.0f, 1.0f, 0.0f, 0.0f});
     }
-    EXPECT_EQ(crosscheck(makeWave(p, {t}), spaceOf(3)), "");
-    EXPECT_GT(last.field(0, KT_DROPPED), 0u);
+    EXPECT_EQ(crosscheck(makeWave(p, {t}), spaceOf(3)), "") << (cells ? "cells" : "density");
+    // Dropped survivors: the leaf's excess over KD_LEAF_MAX (descriptor) plus the
+    // coincident ones (counted in the pixel records, once each).
+    uint32_t dropped = last.field(0, KT_DROPPED);
+    for (std::size_t o = 0; o < last.sspp.size(); ++o) dropped += last.simg[o * KD_IMG_WORDS + KD_IMG_DROPPED];
+    if (cells) {
+        EXPECT_EQ(dropped, 11u);  // twelve at one point: one cell
+    } else {
+        EXPECT_EQ(dropped, 0u);
+    }
+  }
 }
 
 // Tiny volumes (boxes of 2^-20 per side in D = 7: 2^-140, below FLT_MIN) and
@@ -257,15 +269,17 @@ TEST_F(KdKernels, ManyDartsPerRoundAndSplitsAtEverySample) {
 
 // lavapipe's loop limit (65535 iterations per SIMD batch) would cut a dart's
 // search short and give wrong bits silently; the kernels' probe turns that into
-// a clear error. 4096 tries at rho = 1 in a 2000-sample D = 7 tree: every try is
+// a clear error. 4096 tries at rho = 1 in a D = 7 tree of one generation of 600
+// darts: the later darts see hundreds of their own generation, every try is
 // rejected, so the best-candidate pass searches 4096 times.
 TEST_F(KdKernels, LavapipeLoopLimitIsAnErrorNotWrongBits) {
     if (!ctx->info().isLavapipe()) GTEST_SKIP() << "the loop limit is lavapipe's";
     kd::KdParams p = baseParams(7, 1, 8);
     p.iq.x = 4096;  // T tries
     p.fp.x = 1.0f;  // rho
+    p.ir.w = 1;     // one generation: every dart is spaced against all earlier ones
     auto v = [](uint32_t i) -> std::array<float, 6> { return {float(i % 4), 1.0f, 1.0f, 2.0f, 0.0f, 0.0f}; };
-    TreeInput t = spread(7, 2000, 0.0f, 1.0f, 2, v);
+    TreeInput t = spread(7, 20, 0.0f, 1.0f, 600, v);
     kd::Wave w = makeWave(p, {t});
     SyntheticSceneOptions so;
     Scene scene = makeSyntheticScene(so);

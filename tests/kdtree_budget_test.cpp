@@ -1,6 +1,7 @@
 // kdtree_budget_test.cpp — Eq. 1 sizing and Eq. 9 budgets (host/sampler/budget.h).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
 #include <random>
 
@@ -47,11 +48,35 @@ TEST(KdBudget, ProportionalToErrorAndClampedAtZero) {
 }
 
 TEST(KdBudget, InitialSizingClampsToOneToFivePercent) {
-    InitialSizing a = initialSizing(262144, 3, 0.5, std::size_t(256) << 20, 512, 150);
+    InitialSizing a = initialSizing(262144, 3, 0.0, std::size_t(256) << 20, 512, 150);
     EXPECT_EQ(a.NDelta, 1u);
     EXPECT_EQ(a.NI, 2622u);  // 512 < 1 % of NT
     InitialSizing b = initialSizing(262144, 7, 1.0, 1 << 20, 512, 150);  // tiny memory: many subspaces
     EXPECT_EQ(b.NI, uint64_t(0.05 * 262144));
     InitialSizing c = initialSizing(10, 2, 0.5, 1 << 20, 512, 150);
     EXPECT_EQ(c.NI, 1u);
+}
+
+TEST(KdBudget, OmegaPlacesNIInTheBandAtTheDefaultMemory) {
+    // 320x240 at 16 spp, D = 7, 256 MiB: Eq. 1 alone gives NΔ·UΩ far below 1 %.
+    const uint64_t NT = 320ull * 240 * 16;
+    const InitialSizing lo = initialSizing(NT, 7, 0.0, std::size_t(256) << 20, 512, 150);
+    const InitialSizing mid = initialSizing(NT, 7, 0.5, std::size_t(256) << 20, 512, 150);
+    const InitialSizing hi = initialSizing(NT, 7, 1.0, std::size_t(256) << 20, 512, 150);
+    EXPECT_EQ(lo.NI, uint64_t(std::ceil(0.01 * double(NT))));
+    EXPECT_EQ(mid.NI, uint64_t(0.03 * double(NT)));
+    EXPECT_EQ(hi.NI, uint64_t(std::floor(0.05 * double(NT))));
+    // A small --mem: Eq. 1's subspaces need more than the band's lower end.
+    const InitialSizing small = initialSizing(NT, 7, 0.0, std::size_t(1) << 20, 512, 150);
+    EXPECT_GE(small.NI, lo.NI);
+}
+
+TEST(KdBudget, MinimumRaisesSmallBudgetsAndKeepsTheTotal) {
+    const std::vector<uint64_t> B = applyMinimum({1000, 10, 0, 590}, {100, 100, 100, 100});
+    EXPECT_EQ(std::accumulate(B.begin(), B.end(), uint64_t(0)), 1600u);
+    for (uint64_t b : B) EXPECT_GE(b, 100u);
+    EXPECT_GT(B[0], B[3]);  // the raise came from the parts above the minimum, in proportion
+    // Minima above the total: the total is split in proportion to them.
+    const std::vector<uint64_t> C = applyMinimum({50, 50}, {300, 100});
+    EXPECT_EQ(C, (std::vector<uint64_t>{75, 25}));
 }

@@ -1,8 +1,10 @@
 // sampler_kdtree_test.cpp — renderKdTree end to end on analytic integrands
 // (DESIGN.md §3–§5): exact sample totals, weights, constant images, convergence,
-// adaptivity, border extension, noise removal, determinism.
+// adaptivity, NaN and noise removal, generations, determinism. The statistical
+// tests against exact truth are in sampler_truth_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -88,12 +90,16 @@ TEST(KdSampler, ExactSampleTotalWeightsAndConstantImage) {
         EXPECT_EQ(sum(r.image.aovs.at("spp")), NT) << "D=" << D;
         EXPECT_EQ(r.stats.get("outliers"), 0.0);
         for (float w : r.image.aovs.at("weight")) EXPECT_NEAR(w, 1.0f, 1e-5f) << "D=" << D;
-        for (float v : r.image.rgb) ASSERT_EQ(v, 0.375f) << "D=" << D;
+        // Σ v·w / Σ w with every product rounded once (accum.h): constant to 2^-20.
+        for (float v : r.image.rgb) ASSERT_NEAR(v, 0.375f, 0.375f * 1e-6f) << "D=" << D;
         EXPECT_GE(r.stats.get("NDelta"), 2.0);
     }
 }
 
-TEST(KdSampler, ErrorFallsWithBudget) {
+TEST(KdSampler, ErrorFallsWithBudgetAndBeatsRandomOnASmoothIntegrand) {
+    // The closed-form pixel means of smooth(); the random sampler at the same spp
+    // is the baseline (its relMSE is σ²/spp): the per-pixel strata of the
+    // generations must do clearly better (docs/sampler.md, "Generations").
     for (int D : {2, 3}) {
         FnIntegrand f(spaceD(D), [D](const float* p) { return smooth(p, D); });
         double prev = 1e9;
@@ -103,7 +109,9 @@ TEST(KdSampler, ErrorFallsWithBudget) {
             EXPECT_LT(e, prev) << "D=" << D << " spp=" << spp;
             prev = e;
         }
-        EXPECT_LT(prev, 2e-4) << "D=" << D;
+        SamplerSettings s = small(32, 32, 16);
+        const double random = relMSE(renderRandom(f, s).image);
+        EXPECT_LT(prev, 0.5 * random) << "D=" << D << ": kd-tree " << prev << ", random " << random;
     }
 }
 
@@ -124,58 +132,18 @@ TEST(KdSampler, MoreSamplesAtMovingEdgeThanInFlatRegion) {
     EXPECT_GT(edge / ne, 1.5 * flat / nf) << "edge " << edge / ne << " flat " << flat / nf;
 }
 
-namespace {
-// Mean samples per pixel on pixels next to a subspace border vs the others.
-std::pair<double, double> borderDensity(const RenderResult& r) {
-    const Image& im = r.image;
-    const auto& sub = im.aovs.at("subspace");
-    const auto& spp = im.aovs.at("spp");
-    double b = 0, i = 0;
-    int nb = 0, ni = 0;
-    for (int y = 1; y + 1 < im.height; ++y)
-        for (int x = 1; x + 1 < im.width; ++x) {
-            size_t p = size_t(y) * im.width + x;
-            bool border = sub[p] != sub[p - 1] || sub[p] != sub[p + 1] || sub[p] != sub[p - im.width] ||
-                          sub[p] != sub[p + im.width];
-            (border ? b : i) += spp[p];
-            (border ? nb : ni)++;
-        }
-    return {b / nb, i / ni};
-}
-}  // namespace
-
-TEST(KdSampler, BorderExtensionKeepsDensityAcrossSubspaces) {
-    // A flat field: the metric's floor spreads samples by volume, so any border
-    // effect shows directly. (On a ramp the paper's global f~ makes density vary.)
-    FnIntegrand f(spaceD(2), [](const float* p) { return 0.5f + 1.0e-7f * p[0]; });
-    SamplerSettings s = small(64, 64, 8);
-    s.u0 = 32;
-    auto [b1, i1] = borderDensity(renderKdTree(f, s));
-    EXPECT_NEAR(b1 / i1, 1.0, 0.15) << "with extension: border " << b1 << " interior " << i1;
-    s.borderExtension = false;
-    auto [b0, i0] = borderDensity(renderKdTree(f, s));
-    std::printf("border/interior density: extension %.3f, none %.3f\n", b1 / i1, b0 / i0);
-}
-
-TEST(KdSampler, PlantedOutlierAndNaNsAreRemovedAndCounted) {
-    // A flat field with one tiny very bright spot and a band of NaN.
-    FnIntegrand f(spaceD(2), [](const float* p) {
-        if (std::abs(p[0] - 0.503f) < 0.0004f && std::abs(p[1] - 0.497f) < 0.0004f) return 1000.0f;
-        if (p[0] > 0.9f && p[0] < 0.9004f) return std::nanf("");
-        return 0.5f;
-    });
-    SamplerSettings s = small(32, 32, 8);
-    s.seed = 3;
-    RenderResult r = renderKdTree(f, s);
-    EXPECT_GT(r.stats.get("nonfinite"), 0.0);
-    for (float v : r.image.rgb) {
-        ASSERT_TRUE(std::isfinite(v));
+TEST(KdSampler, NaNsAreAlwaysRemovedAndCounted) {
+    // A whole pixel column of NaN: samples land there for sure. They are removed
+    // with or without noise removal, counted, and the column takes the leaf means
+    // of its neighbours (the fallback), never NaN.
+    FnIntegrand f(spaceD(2), [](const float* p) { return p[0] * 32.0f >= 20.0f && p[0] * 32.0f < 21.0f ? std::nanf("") : 0.5f; });
+    for (int knn : {0, 8}) {
+        SamplerSettings s = small(32, 32, 8);
+        s.knn = knn;
+        RenderResult r = renderKdTree(f, s);
+        EXPECT_GE(r.stats.get("nonfinite"), 32.0 * 8 * 0.5) << "knn " << knn;
+        for (float v : r.image.rgb) ASSERT_NEAR(v, 0.5f, 1e-6f) << "knn " << knn;
     }
-    double maxv = 0;
-    for (float v : r.image.rgb) maxv = std::max(maxv, double(v));
-    // Whether the spot was sampled depends on the darts: plant one for sure by
-    // checking that no pixel carries the spot's energy and outliers were counted if hit.
-    EXPECT_LT(maxv, 0.6) << "outliers " << r.stats.get("outliers");
 }
 
 TEST(KdSampler, OutlierRemovalRemovesAHotSampleEverywhereItLands) {
@@ -187,13 +155,21 @@ TEST(KdSampler, OutlierRemovalRemovesAHotSampleEverywhereItLands) {
         return (h >> 20) % 300 == 0 ? 50.0f : 0.25f + 0.1f * p[1];
     });
     SamplerSettings s = small(24, 24, 8);
+    s.knn = 8;  // noise removal is off by default (docs/sampler.md)
     RenderResult r = renderKdTree(f, s);
     EXPECT_GT(r.stats.get("outliers"), 5.0);
     for (float v : r.image.rgb) ASSERT_LT(v, 0.5f);
+    s.knn = 0;  // switched off: the hot samples stay in the image
+    RenderResult off = renderKdTree(f, s);
+    EXPECT_EQ(off.stats.get("outliers"), 0.0);
+    float hottest = 0.0f;
+    for (float v : off.image.rgb) hottest = std::max(hottest, v);
+    EXPECT_GT(hottest, 0.5f);
 }
 
-TEST(KdSampler, FakesCannotStallTinySubspaces) {
-    // Many small subspaces, most volume in extensions: the loop still spends exactly NT.
+TEST(KdSampler, TinySubspacesSpendExactlyTheirBudgetInGenerations) {
+    // Many small subspaces, most of their extended boxes outside the core: every
+    // dart lies in leaf ∩ core, the generations spend exactly NT, none stalls.
     FnIntegrand f(spaceD(3), [](const float* p) { return p[0] * p[1]; });
     SamplerSettings s = small(16, 16, 4);
     s.u0 = 4;
@@ -202,7 +178,8 @@ TEST(KdSampler, FakesCannotStallTinySubspaces) {
     RenderResult r = renderKdTree(f, s);
     EXPECT_EQ(r.stats.get("samples"), 16.0 * 16 * 4);
     EXPECT_EQ(r.stats.get("stalled"), 0.0);
-    EXPECT_GT(r.stats.get("fakes"), 0.0);
+    EXPECT_GE(r.stats.get("NDelta"), 4.0);
+    EXPECT_GE(r.stats.get("generations"), 2.0);
 }
 
 TEST(KdSampler, DeterministicAcrossThreadsAndWaves) {

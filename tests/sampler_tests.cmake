@@ -4,4 +4,6 @@ target_sources(kdar_tests PRIVATE
   kdtree_budget_test.cpp
   kdtree_tree_test.cpp
   sampler_kdtree_test.cpp
+  sampler_truth_test.cpp
+  analytic_test.cpp
 )

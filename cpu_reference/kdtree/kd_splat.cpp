@@ -1,10 +1,13 @@
-// kd_splat.cpp — CPU twin of shaders/kd_splat_{samples,leaves,cells}.comp: final split and splatting into
-// per-tree int64 sub-images (paper §6, §6.2; DESIGN.md reconstruction 1–3).
-// Test: tests/kd_kernels_test.cpp.
-// Invocation t = one tree (kdSplatTree runs the three GPU steps in order): it writes only tree t's sub-image and
-// descriptor; sums are integers, so the chunking cannot change a bit.
-#include "cpu_reference/kdtree/kd_wave.h"
+// kd_splat.cpp — CPU twin of shaders/kd_splat_{samples,leaves,pixels}.comp: the
+// reconstruction of every tree into its sub-image (paper §6, §6.2; DESIGN.md
+// reconstruction; shaders/kdtree/splat.h). Tests: tests/kd_kernels_test.cpp,
+// tests/kd_accum_test.cpp, tests/sampler_truth_test.cpp.
+// Steps 1–2 run per tree (one task owns a tree's counters, as the atomics on the
+// GPU leave them); step 3 runs per sub-image pixel, each writing only its own
+// record, so the chunking cannot change a bit.
+#include <algorithm>
 
+#include "cpu_reference/kdtree/kd_wave.h"
 #include "cpu_reference/parallel.h"
 
 namespace kdar::kd {
@@ -12,8 +15,23 @@ namespace kdar::kd {
 void splatAll(Wave& w) {
     Kernels k = w.kernels();
     parallelFor(w.treeCount(), [&](size_t b, size_t e) {
-        for (size_t t = b; t < e; ++t) k.kdSplatTree(uint32_t(t));
+        for (size_t ti = b; ti < e; ++ti) {
+            const uint32_t t = uint32_t(ti);
+            const uint32_t base = w.field(t, KT_NODE_BASE), sb = w.field(t, KT_SAMPLE_BASE);
+            for (uint32_t s = sb; s < sb + w.field(t, KT_SAMPLE_COUNT); ++s) k.kdSplatSample(t, s);
+            // The GPU zeroes the whole heapNode buffer: every slot of the tree's range.
+            std::fill(w.heapNode.begin() + base, w.heapNode.begin() + base + w.field(t, KT_NODE_CAP), 0u);
+            for (uint32_t n = base; n < base + w.field(t, KT_NODE_COUNT); ++n) k.kdSplatLeafCount(t, n);
+        }
     }, 1);
+    const size_t pixels = w.sspp.size();
+    parallelFor(pixels, [&](size_t b, size_t e) {
+        uint32_t t = 0;
+        for (size_t i = b; i < e; ++i) {
+            while (t + 1 < w.treeCount() && w.field(t + 1, KT_IMG_BASE) <= i) ++t;
+            k.kdSplatPixel(t, uint32_t(i - w.field(t, KT_IMG_BASE)));
+        }
+    }, 16);
 }
 
 }  // namespace kdar::kd

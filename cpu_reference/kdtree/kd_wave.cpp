@@ -15,9 +15,9 @@ uint32_t nodeCapacity(uint32_t samples, uint32_t split) {
 
 std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::size_t pixels) {
     const std::size_t perSample = (8 + 4 + 4) * sizeof(float) + 3 * sizeof(uint32_t);
-    const std::size_t perNode = (8 + 8 + 8 + 4 + 1) * sizeof(float) + (4 + 1) * sizeof(uint32_t);
+    const std::size_t perNode = (8 + 8 + 8 + 4 + 1) * sizeof(float) + (4 + 1 + 2) * sizeof(uint32_t);
     const std::size_t perDart = (8 + 4 + 4) * sizeof(float) + 4 * sizeof(uint32_t) + 8 * sizeof(float);
-    const std::size_t perPixel = 5 * sizeof(int64_t) + sizeof(uint32_t);
+    const std::size_t perPixel = (KD_IMG_WORDS + 1) * sizeof(uint32_t);
     const std::size_t perTree = KD_TREE_U * sizeof(uint32_t) + KD_TREE_F * sizeof(float);
     return perSample * sampleCap + perNode * nodeCap + perDart * K + perPixel * pixels + perTree;
 }
@@ -30,7 +30,7 @@ std::size_t largestBufferBytes(const WaveCounts& c, uint32_t K) {
     std::size_t b = c.samples * KD_MAXD * sizeof(float);                   // spos
     b = std::max(b, c.nodes * KD_MAXD * sizeof(float));                    // nlo, nhi, naniso
     b = std::max(b, c.trees * K * KD_MAXD * sizeof(float));                // dpos
-    b = std::max(b, c.pixels * 5 * sizeof(int64_t));                       // simg
+    b = std::max(b, c.pixels * KD_IMG_WORDS * sizeof(uint32_t));           // simg
     b = std::max(b, c.trees * std::size_t(KD_TREE_U) * sizeof(uint32_t));  // tree
     return b;
 }
@@ -65,8 +65,9 @@ void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
     ddat.assign(size_t(T) * K * 4, 0u);
     dval.assign(size_t(T) * K * 4, 0.0f);
     daux.assign(size_t(T) * K * 4, 0.0f);
-    simg.assign(I * 5, 0);
+    simg.assign(I * KD_IMG_WORDS, 0u);
     sspp.assign(I, 0u);
+    nplan.assign(N * 2, 0u);
     for (uint32_t t = 0; t < T; ++t) {  // scatter the descriptors
         const TreeSpec& sp = trees[t];
         uint32_t* d = &tree[size_t(t) * KD_TREE_U];
@@ -76,13 +77,18 @@ void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
         d[KT_SAMPLE_CAP] = sp.sampleCap;
         d[KT_NODE_COUNT] = 1;
         d[KT_BUDGET] = sp.budget;
-        d[KT_FAKE_CAP] = sp.fakeCap;
         d[KT_SUBSPACE] = sp.subspace;
         d[KT_IMG_BASE] = iBase[t];
         d[KT_PX0] = sp.px0;
         d[KT_PY0] = sp.py0;
         d[KT_PW] = sp.pw;
         d[KT_PH] = sp.ph;
+        // Generations (generation.h): stage 1 (G = 0) throws generation 0 and sees
+        // every value; a stage-2 tree sees its stage-1 samples (generation 0) and
+        // plans generation 1 after its build.
+        d[KT_GEN] = 0;
+        d[KT_VIS] = p.ir.w == 0 ? KD_NONE : 1u;
+        d[KT_GEN_END] = p.ir.w == 0 ? sp.budget : 0u;
         for (int k = 0; k < 8; ++k) {
             treeF[size_t(t) * KD_TREE_F + k] = sp.coreLo[k];
             treeF[size_t(t) * KD_TREE_F + 8 + k] = sp.coreHi[k];
@@ -124,6 +130,7 @@ Kernels Wave::kernels() {
     k.daux = daux.data();
     k.simg = simg.data();
     k.sspp = sspp.data();
+    k.nplan = nplan.data();
     return k;
 }
 
@@ -145,8 +152,8 @@ std::vector<WaveArray> Wave::arrays() {
         f("treeF", KD_B_TREEF, KD_TREE_F, treeF),   f("dpos", KD_B_DPOS, KD_MAXD, dpos),
         u("ddat", KD_B_DDAT, 4, ddat),              f("dval", KD_B_DVAL, 4, dval),
         f("daux", KD_B_DAUX, 4, daux),
-        WaveArray{"simg", KD_B_SIMG, ElemType::I64, 5, simg.data(), simg.size()},
-        u("sspp", KD_B_SSPP, 1, sspp),
+        u("simg", KD_B_SIMG, KD_IMG_WORDS, simg), u("sspp", KD_B_SSPP, 1, sspp),
+        u("nplan", KD_B_NPLAN, 2, nplan),
     };
     for (uint32_t i = 0; i < a.size(); ++i)
         if (a[i].binding != i) std::abort();  // the table above is in binding order

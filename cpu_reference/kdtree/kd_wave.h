@@ -20,8 +20,7 @@ namespace kdar::kd {
 struct TreeSpec {
     uint32_t subspace = 0;   // RNG stream
     uint32_t budget = 0;     // Bi: new own samples to evaluate
-    uint32_t fakeCap = 0;
-    uint32_t sampleCap = 0;  // initial + budget + fakeCap + K
+    uint32_t sampleCap = 0;  // initial + budget + K
     uint32_t nodeCap = 0;
     float rootLo[8] = {}, rootHi[8] = {};  // extended box
     float coreLo[8] = {}, coreHi[8] = {};  // the subspace
@@ -51,7 +50,7 @@ std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::siz
 using EvalFn = std::function<void(const float* points, std::size_t count, float* out)>;
 
 // One array of a wave, as the kernels see it (binding = KD_B_* of kdtree_abi.h).
-enum class ElemType { F32, U32, I64 };
+enum class ElemType { F32, U32 };
 struct WaveArray {
     const char* name;   // the kernels' name: "spos", "nlink", ...
     uint32_t binding;
@@ -59,7 +58,7 @@ struct WaveArray {
     uint32_t stride;    // elements per record (sample, node, tree, slot, pixel)
     void* data;
     std::size_t count;  // elements
-    std::size_t bytes() const { return count * (type == ElemType::I64 ? 8 : 4); }
+    std::size_t bytes() const { return count * 4; }
 };
 
 class Wave {
@@ -67,8 +66,7 @@ public:
     KdParams params{};
     std::vector<TreeSpec> specs;
     std::vector<float> spos, sval, saux, nlo, nhi, naniso, nstat, heapKey, treeF, dpos, dval, daux;
-    std::vector<uint32_t> sflag, snext, sout, nlink, heapNode, tree, ddat, sspp;
-    std::vector<int64_t> simg;
+    std::vector<uint32_t> sflag, snext, sout, nlink, heapNode, tree, ddat, simg, sspp, nplan;
 
     // Allocates all buffers for these trees (K dart slots each).
     void allocate(const KdParams& p, const std::vector<TreeSpec>& trees);
@@ -88,7 +86,11 @@ struct RoundStats {
     uint64_t stalled = 0;  // trees whose heap ran dry before the budget (0 by the fake rule)
 };
 
-void buildAll(Wave& w);                          // kd_build.cpp
+// kd_build.cpp: the initial trees, then (stage 2, P.ir.w = G > 0) the plan of
+// generation 1, else (stage 1) the heap.
+void buildAll(Wave& w);
+// kd_generation.cpp: open the next generation of tree t (generation.h).
+void generationPass(Wave& w, uint32_t t);
 RoundStats runRounds(Wave& w, const EvalFn& eval);  // kd_rounds.cpp
 // The statistics of finished rounds, from the descriptors (KT_ROUNDS, dart
 // counters, budgets): the same for the CPU's tree-by-tree and the GPU's lock-step

@@ -38,11 +38,13 @@ struct Kernels {
     uint* ddat;
     float* dval;
     float* daux;
-    int64_t* simg;
+    uint* simg;
     uint* sspp;
+    uint* nplan;
 
 #include "shaders/kdtree/tree_nodes.h"
 #include "shaders/kdtree/tree_split.h"
+#include "shaders/kdtree/generation.h"
 #include "shaders/kdtree/dart.h"
 #include "shaders/kdtree/insert.h"
 #include "shaders/kdtree/noise.h"

@@ -3,6 +3,7 @@
 target_sources(kdar_cpu_reference PRIVATE
   kdtree/kd_wave.cpp
   kdtree/kd_build.cpp
+  kdtree/kd_generation.cpp
   kdtree/kd_rounds.cpp
   kdtree/kd_noise.cpp
   kdtree/kd_splat.cpp

@@ -48,7 +48,15 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
         ->check(CLI::Range(std::size_t(1) << 16, std::size_t(1) << 40));
     cmd.add_option("--waves", o.settings.waveSubspaces, "at most N subspaces per stage-2 wave (0 = from --mem)")
         ->check(CLI::NonNegativeNumber);
-    cmd.add_option("--knn", o.settings.knn, "noise removal group size")->check(CLI::Range(1, 64));
+    cmd.add_option("--knn", o.settings.knn, "noise removal group size, 0 = off (the default)")->check(CLI::Range(0, 16));
+    cmd.add_option("--tries", o.settings.dartTries, "Poisson tries per dart; 1 = uniform in its stratum (default)")
+        ->check(CLI::Range(1, 4096));
+    cmd.add_option("--generations", o.settings.generations, "stage-2 dart generations G (1..8)")->check(CLI::Range(1, 8));
+    cmd.add_option("--error-floor", o.settings.errorFloor, "added to the relative error: larger = less adaptive")
+        ->check(CLI::Range(1.0e-6, 1.0e12));
+    cmd.add_option("--reconstruct", o.reconstruct, "density (default) | cells (the paper's Eq. 10)")
+        ->check(CLI::IsMember({"density", "cells"}));
+    cmd.add_flag("--no-border-extension", o.noBorderExtension, "subspaces do not borrow their neighbours' samples");
     cmd.add_option("--outlier-tau", o.settings.outlierTau, "noise removal threshold τ")->check(CLI::PositiveNumber);
     cmd.add_option("--image-scale", o.settings.imageScale, "scale s of the image dims (0 = by scene)")
         ->check(CLI::NonNegativeNumber);
@@ -70,6 +78,8 @@ RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
         job.spp = o.spp;
     }
     job.settings = o.settings;
+    job.settings.reconstruction = o.reconstruct == "cells" ? Reconstruction::Cells : Reconstruction::Density;
+    if (o.noBorderExtension) job.settings.borderExtension = false;
     return job;
 }
 

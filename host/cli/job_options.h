@@ -18,6 +18,8 @@ struct JobOptions {
     std::string sampler = "kdtree";
     std::string device = "auto";
     bool strict = false;
+    std::string reconstruct = "density";
+    bool noBorderExtension = false;
     SamplerSettings settings;
 };
 

@@ -62,7 +62,7 @@ std::optional<WaveDifference> compareWaves(kd::Wave& cpu, kd::Wave& gpu, const c
         if (a[k].count != b[k].count)
             throw Error(fmt::format("crosscheck: array {} has {} elements on the CPU, {} on the device", a[k].name,
                                     a[k].count, b[k].count));
-        const std::size_t esz = a[k].type == kd::ElemType::I64 ? 8 : 4;
+        const std::size_t esz = 4;  // every array holds 32-bit words
         if (std::memcmp(a[k].data, b[k].data, a[k].count * esz) == 0) continue;
         if (result) {
             result->alsoDiffer += std::string(result->alsoDiffer.empty() ? "" : ", ") + a[k].name;
@@ -85,32 +85,24 @@ std::optional<WaveDifference> compareWaves(kd::Wave& cpu, kd::Wave& gpu, const c
         d.record = fmt::format("{} {}", recordKind(a[k].binding), r);
         d.tree = treeOfRecord(cpu, a[k].binding, r);
         d.subspace = cpu.specs[d.tree].subspace;
-        if (a[k].type == kd::ElemType::I64) {
-            const std::int64_t x = static_cast<const std::int64_t*>(a[k].data)[first];
-            const std::int64_t y = static_cast<const std::int64_t*>(b[k].data)[first];
-            d.cpuHex = fmt::format("0x{:016x}", std::uint64_t(x));
-            d.gpuHex = fmt::format("0x{:016x}", std::uint64_t(y));
+        std::uint32_t x, y;
+        std::memcpy(&x, static_cast<const char*>(a[k].data) + first * 4, 4);
+        std::memcpy(&y, static_cast<const char*>(b[k].data) + first * 4, 4);
+        d.cpuHex = fmt::format("0x{:08x}", x);
+        d.gpuHex = fmt::format("0x{:08x}", y);
+        // simg holds float accumulators in its even words (splat.h): show them as floats.
+        const bool asFloat = a[k].type == kd::ElemType::F32 || (a[k].binding == KD_B_SIMG && d.field < KD_IMG_DROPPED && d.field % 2 == 0);
+        if (asFloat) {
+            float fx, fy;
+            std::memcpy(&fx, &x, 4);
+            std::memcpy(&fy, &y, 4);
+            d.cpuValue = fmt::format("{:.9g}", fx);
+            d.gpuValue = fmt::format("{:.9g}", fy);
+            d.ulp = ulpDistance(fx, fy);
+        } else {
             d.cpuValue = std::to_string(x);
             d.gpuValue = std::to_string(y);
-            d.ulp = x > y ? std::uint64_t(x) - std::uint64_t(y) : std::uint64_t(y) - std::uint64_t(x);
-        } else {
-            std::uint32_t x, y;
-            std::memcpy(&x, static_cast<const char*>(a[k].data) + first * 4, 4);
-            std::memcpy(&y, static_cast<const char*>(b[k].data) + first * 4, 4);
-            d.cpuHex = fmt::format("0x{:08x}", x);
-            d.gpuHex = fmt::format("0x{:08x}", y);
-            if (a[k].type == kd::ElemType::F32) {
-                float fx, fy;
-                std::memcpy(&fx, &x, 4);
-                std::memcpy(&fy, &y, 4);
-                d.cpuValue = fmt::format("{:.9g}", fx);
-                d.gpuValue = fmt::format("{:.9g}", fy);
-                d.ulp = ulpDistance(fx, fy);
-            } else {
-                d.cpuValue = std::to_string(x);
-                d.gpuValue = std::to_string(y);
-                d.ulp = x > y ? x - y : y - x;
-            }
+            d.ulp = x > y ? x - y : y - x;
         }
         result = d;
     }

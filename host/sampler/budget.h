@@ -12,7 +12,7 @@ struct InitialSizing {
     uint64_t NT = 0;      // W·H·spp
     double Mc = 0;        // samples that fit the memory budget
     uint64_t NDelta = 0;  // ω·NT·D/Mc + 1 (Eq. 1), floored
-    uint64_t NI = 0;      // NDelta·UΩ clamped to [1 %, 5 %] of NT, >= 1, <= NT
+    uint64_t NI = 0;      // max(NDelta·UΩ, (1 % + 4 %·ω)·NT) clamped to [1 %, 5 %] of NT, >= 1, <= NT
 };
 InitialSizing initialSizing(uint64_t NT, int D, double omega, std::size_t memBytes, int u0,
                             std::size_t bytesPerSample);
@@ -22,5 +22,14 @@ InitialSizing initialSizing(uint64_t NT, int D, double omega, std::size_t memByt
 // Σε = 0 (or non-finite errors) spreads NT by volume instead. err, vol >= 0.
 std::vector<uint64_t> computeBudgets(const std::vector<double>& err, const std::vector<double>& vol,
                                      const std::vector<uint64_t>& n, uint64_t NT);
+
+// total split in proportion to weights (>= 0; all 0: evenly) by largest
+// remainder (ties: lower index): the parts sum to total exactly.
+std::vector<uint64_t> largestRemainder(const std::vector<double>& weights, uint64_t total);
+
+// Budgets raised to at least minimum[i] each, the same total: the raise comes
+// from the others' parts above their minimum, in proportion. When the minima
+// exceed the total, the total is split in proportion to them.
+std::vector<uint64_t> applyMinimum(const std::vector<uint64_t>& B, const std::vector<uint64_t>& minimum);
 
 }  // namespace kdar::sampler

@@ -29,6 +29,8 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     if (s.knn < 0 || s.knn > 16) bad("knn must be in 0..16");
     if (!(s.outlierTau > 0.0f)) bad("outlierTau must be positive");
     if (!(s.imageScale >= 0.0f)) bad("imageScale must be >= 0");
+    if (s.generations < 1 || s.generations > 8) bad("generations must be in 1..8");
+    if (!(s.errorFloor > 0.0f) || !(s.errorFloor <= 1.0e12f)) bad("errorFloor must be in (0, 1e12]");
     const int D = space.D();
     if (D < 2 || D > 7 || space.indexOf(Dim::X) != 0 || space.indexOf(Dim::Y) != 1)
         bad("render space must be x, y first and 2..7 dimensions");
@@ -42,18 +44,23 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     p.ip = kd::uvec4(uint32_t(D), s.seed, uint32_t(s.u2), uint32_t(s.darts));
     uint32_t flags = 0;
     const int td = space.indexOf(Dim::Time);
-    if (space.has(Dim::LensU) && s.lensRadius > 0.0f && s.focalDistance > 0.0f) flags |= KD_FLAG_FDEP;
+    if (space.has(Dim::LensU) && s.lensRadius > 0.0f && s.focalDistance > 0.0f && s.pixelsPerTangent > 0.0f)
+        flags |= KD_FLAG_FDEP;
     if (td >= 0) flags |= KD_FLAG_FMOT;
+    if (s.reconstruction == Reconstruction::Cells) flags |= KD_FLAG_CELLS;
     p.iq = kd::uvec4(uint32_t(s.dartTries), uint32_t(s.knn), td >= 0 ? uint32_t(td) : KD_NONE, flags);
-    p.ir = kd::uvec4(uint32_t(s.width), uint32_t(s.height), KD_KNN_LEAVES, 0u);
+    p.ir = kd::uvec4(uint32_t(s.width), uint32_t(s.height), KD_KNN_LEAVES, uint32_t(s.generations));
     const float log2Phi = 4.0f + 2.0f * std::log2(c.imageScale);  // 16 pixels of s² each
-    p.fp = kd::vec4(s.rho, 3.0f, log2Phi, 1.0e-3f);
-    p.fq = kd::vec4(s.lensRadius, s.focalDistance > 0.0f ? s.focalDistance : 1.0f, s.outlierTau,
-                    9.5367431640625e-07f);  // 2^-20
+    // fp.w, the level scale, comes from the stage-1 seeds (stage1.cpp); 1 until then.
+    p.fp = kd::vec4(s.rho, 3.0f, log2Phi, 1.0f);
+    // CoC radius in pixels = lens radius · |1/focal − 1/depth| · pixels per unit tangent.
+    p.fq = kd::vec4(s.lensRadius * s.pixelsPerTangent, s.focalDistance > 0.0f ? s.focalDistance : 1.0f, s.outlierTau,
+                    s.errorFloor);
     for (int d = 0; d < 8; ++d) p.scale[d] = c.scale[d];
     c.stage1 = p;
     c.stage1.ip.z = uint32_t(s.u0);
     c.stage1.ip.w = 1u;
+    c.stage1.ir.w = 0u;  // stage 1 has no generations: its darts see every value
     return c;
 }
 

@@ -93,11 +93,14 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
                 if (sub.hi[d] < 1.0f) sp.rootHi[d] = std::min(1.0f, sub.hi[d] + e);
             }
         }
-        // Fake rule (docs/sampler.md): at most max(8, Bi/8) fakes, then darts stay in the core.
-        sp.fakeCap = s.borderExtension ? std::max<uint32_t>(8, sp.budget / 8) : 0;
         plan[i].initial = sampler::samplesInBox(s1.wave, sp.rootLo, sp.rootHi);
-        sp.sampleCap = uint32_t(plan[i].initial.size()) + sp.budget + sp.fakeCap + K;
-        sp.nodeCap = kd::nodeCapacity(sp.sampleCap, uint32_t(s.u2));
+        sp.sampleCap = uint32_t(plan[i].initial.size()) + sp.budget + K;
+        // Splits by count, plus the cuts at pixel boundaries of the extended box (kdPixelSplit).
+        const auto pixelsSpanned = [](float lo, float hi, int res) {
+            return std::size_t(std::ceil(hi * float(res)) - std::floor(lo * float(res)));
+        };
+        const std::size_t cuts = pixelsSpanned(sp.rootLo[0], sp.rootHi[0], W) * pixelsSpanned(sp.rootLo[1], sp.rootHi[1], H);
+        sp.nodeCap = uint32_t(kd::nodeCapacity(sp.sampleCap, uint32_t(s.u2)) + 2 * cuts);
         int px0 = std::clamp(int(std::floor(sub.lo[0] * float(W))), 0, W - 1);
         int px1 = std::clamp(int(std::ceil(sub.hi[0] * float(W))), px0 + 1, W);
         int py0 = std::clamp(int(std::floor(sub.lo[1] * float(H))), 0, H - 1);
@@ -109,7 +112,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
         plan[i].bytes = kd::treeBytes(sp.sampleCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph);
     }
     const size_t pixels = size_t(W) * H;
-    const size_t accBytes = pixels * (5 * sizeof(double) + sizeof(uint32_t));
+    const size_t accBytes = pixels * (KD_ACC_N * sizeof(double) + sizeof(uint32_t));
     const size_t fixedBytes = s1.wave.bytes() + accBytes;
     const size_t avail = s.memBytes > fixedBytes ? s.memBytes - fixedBytes : 0;
     // Waves: consecutive subspaces while the wave fits memBytes, the subspace cap,
@@ -144,18 +147,20 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     st.addStage("stage2", since(t1));
 
     // ---- waves
-    std::vector<double> acc(pixels * 5, 0.0);
+    std::vector<double> acc(pixels * KD_ACC_N, 0.0);  // the accumulators of splat.h, summed over subspaces
     std::vector<uint32_t> sppAcc(pixels, 0);
     std::size_t peak = fixedBytes;
-    uint64_t darts = 0, rounds = 0, stalled = 0, rejected = 0, fakes = 0, outliers = 0, nonfinite = 0,
+    uint64_t darts = 0, rounds = 0, stalled = 0, rejected = 0, outliers = 0, nonfinite = 0, generations = 0, holes = 0,
              dropped = 0, own = 0;
-    uint64_t hash = 1469598103934665603ull;
+    uint64_t hash = 1469598103934665603ull, positionHash = 1469598103934665603ull;
     for (const auto& [wb, we] : waves) {
         auto t2 = Clock::now();
         std::vector<kd::TreeSpec> specs;
         for (size_t i = wb; i < we; ++i) specs.push_back(plan[i].spec);
         kd::Wave w;
-        w.allocate(cfg.params, specs);
+        kd::KdParams params = cfg.params;
+        params.fp.w = s1.levelScale;
+        w.allocate(params, specs);
         peak = std::max(peak, fixedBytes + w.bytes() + size_t(w.treeCount()) * K * (D + 8) * sizeof(float));
         for (uint32_t t = 0; t < w.treeCount(); ++t) {
             const kd::TreeSpec& sp = w.specs[t];
@@ -192,31 +197,39 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
                     const uint32_t py0 = w.field(t, KT_PY0), ph = w.field(t, KT_PH);
                     if (y < py0 || y >= py0 + ph) continue;
                     const uint32_t px0 = w.field(t, KT_PX0), pw = w.field(t, KT_PW);
-                    const double fac = std::ldexp(1.0, -int(int32_t(w.field(t, KT_VEXP))));
                     for (uint32_t x = px0; x < px0 + pw; ++x) {
                         const size_t o = w.field(t, KT_IMG_BASE) + (y - py0) * pw + (x - px0);
                         const size_t p = y * size_t(W) + x;
-                        for (int c = 0; c < 3; ++c) acc[p * 5 + c] += double(w.simg[o * 5 + c]) * fac;
-                        acc[p * 5 + 3] += double(w.simg[o * 5 + 3]);
-                        acc[p * 5 + 4] += double(w.simg[o * 5 + 4]);
+                        const uint32_t* rec = &w.simg[o * KD_IMG_WORDS];
+                        for (uint32_t i = 0; i < KD_ACC_N; ++i) {
+                            float m;
+                            std::memcpy(&m, &rec[2 * i], 4);
+                            acc[p * KD_ACC_N + i] += std::ldexp(double(m), int32_t(rec[2 * i + 1]));
+                        }
                         sppAcc[p] += w.sspp[o];
                     }
                 }
         }, 1);
+        for (size_t o = 0; o < w.sspp.size(); ++o) dropped += w.simg[o * KD_IMG_WORDS + KD_IMG_DROPPED];
         st.addStage("splat", since(t4));
 
         for (uint32_t t = 0; t < w.treeCount(); ++t) {
             rejected += w.field(t, KT_REJECTED);
-            fakes += w.field(t, KT_FAKES);
             outliers += w.field(t, KT_OUTLIERS);
             nonfinite += w.field(t, KT_NONFINITE);
             dropped += w.field(t, KT_DROPPED);
+            generations = std::max<uint64_t>(generations, w.field(t, KT_GEN));
+            holes += w.field(t, KT_HOLES);
             hash = fnv(hash, w.specs[t].subspace);
             const uint32_t sb = w.field(t, KT_SAMPLE_BASE), se = sb + w.field(t, KT_SAMPLE_COUNT);
             for (uint32_t i = sb; i < se; ++i) {
                 if ((w.sflag[i] & (KD_S_OWN | KD_S_EVAL)) == (KD_S_OWN | KD_S_EVAL)) own++;
                 hash = fnv(hash, w.sflag[i]);
-                for (int d = 0; d < D; ++d) hash = fnv(hash, bitsOf(w.spos[size_t(i) * KD_MAXD + d]));
+                positionHash = fnv(positionHash, w.sflag[i] & ~uint32_t(KD_S_NONFINITE));
+                for (int d = 0; d < D; ++d) {
+                    hash = fnv(hash, bitsOf(w.spos[size_t(i) * KD_MAXD + d]));
+                    positionHash = fnv(positionHash, bitsOf(w.spos[size_t(i) * KD_MAXD + d]));
+                }
                 for (int c = 0; c < 4; ++c) hash = fnv(hash, bitsOf(w.sval[size_t(i) * 4 + c]));
             }
         }
@@ -231,15 +244,22 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     std::vector<float>& errAov = result.image.aov("error");
     std::vector<uint32_t> subOfNode(s1.wave.field(0, KT_NODE_COUNT), 0);
     for (size_t i = 0; i < nsub; ++i) subOfNode[s1.subspaces[i].node] = uint32_t(i);
+    std::vector<uint32_t> fallbackCount(size_t(H), 0);  // per row: pixels that no sample landed in
     parallelFor(size_t(H), [&](size_t yb, size_t ye) {
         for (size_t y = yb; y < ye; ++y)
             for (int x = 0; x < W; ++x) {
                 const size_t p = y * size_t(W) + size_t(x);
-                const double wsum = acc[p * 5 + 3];
+                const double* a = &acc[p * KD_ACC_N];
+                // The estimator where a sample landed in the pixel, else the leaf means
+                // of the cells that cover it (docs/sampler.md, "Reconstruction").
+                const double den = a[KD_ACC_DEN], cover = a[KD_ACC_COVER];
+                if (!(den > 0.0)) fallbackCount[y]++;
                 for (int c = 0; c < 3; ++c)
-                    result.image.rgb[p * 3 + c] = wsum > 0.0 ? float(acc[p * 5 + c] / wsum) : 0.0f;
-                weightAov[p] = float(std::ldexp(wsum, -KD_WEIGHT_BITS));
-                errAov[p] = wsum > 0.0 ? float(acc[p * 5 + 4] / wsum / double(KD_ERR_SCALE)) : 0.0f;
+                    result.image.rgb[p * 3 + c] = den > 0.0     ? float(a[KD_ACC_NUM + c] / den)
+                                                  : cover > 0.0 ? float(a[KD_ACC_FB + c] / cover)
+                                                                : 0.0f;
+                weightAov[p] = float(cover);
+                errAov[p] = cover > 0.0 ? float(a[KD_ACC_ERR] / cover) : 0.0f;
                 sppAov[p] = float(sppAcc[p]);
                 float c[8] = {0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f};
                 c[0] = (float(x) + 0.5f) / float(W);
@@ -249,6 +269,8 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     }, 1);
     st.addStage("splat", since(t5));
 
+    uint64_t fallbackPixels = 0;
+    for (uint32_t c : fallbackCount) fallbackPixels += c;
     std::vector<uint64_t> budgets;
     for (const auto& sub : s1.subspaces) budgets.push_back(sub.budget);
     std::sort(budgets.begin(), budgets.end());
@@ -264,14 +286,17 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     st.set("samples", double(own));
     st.set("darts", double(darts));
     st.set("rejected", double(rejected + s1.wave.field(0, KT_REJECTED)));
-    st.set("fakes", double(fakes));
     st.set("outliers", double(outliers));
     st.set("nonfinite", double(nonfinite));
     st.set("dropped", double(dropped));
     st.set("stalled", double(stalled));
     st.set("rounds", double(rounds));
+    st.set("generations", double(generations));
+    st.set("strata_without_darts", double(holes));
+    st.set("fallback_pixels", double(fallbackPixels));
     st.set("waves", double(waves.size()));
     st.set("sample_hash", double(hash >> 12));
+    st.set("position_hash", double(positionHash >> 12));  // positions and flags only: the radiance scale test
     st.peakBytes = peak;
     st.set("bytes_per_sample", double(peak) / double(NT));
     return result;

@@ -29,6 +29,28 @@ kd::EvalFn makeEval(const Integrand& f) {
     };
 }
 
+// The error metric's level (docs/sampler.md, "Error metric"): the median |Y| of
+// the seeds, or their mean |Y| when most are 0, as a power of two 2^e; the metric
+// multiplies Y by 2^-e. Scaling all radiance by 2^k moves e by k exactly, so the
+// metric, and every sample position, stays bit-identical.
+float levelScaleOf(const kd::Wave& w) {
+    std::vector<float> y;
+    double sum = 0.0;
+    for (uint32_t s = 0; s < w.field(0, KT_SAMPLE_COUNT); ++s) {
+        if (w.sflag[s] & KD_S_NONFINITE) continue;
+        y.push_back(std::abs(w.sval[size_t(s) * 4 + 3]));
+        sum += y.back();
+    }
+    if (y.empty()) return 1.0f;
+    std::nth_element(y.begin(), y.begin() + y.size() / 2, y.end());
+    double level = y[y.size() / 2];
+    if (!(level > 0.0)) level = sum / double(y.size());
+    if (!(level > 0.0) || !std::isfinite(level)) return 1.0f;
+    int e = 0;
+    std::frexp(level, &e);  // level = m · 2^e, m in [0.5, 1)
+    return float(std::ldexp(1.0, std::clamp(1 - e, -120, 120)));
+}
+
 Stage1 runStage1(const Integrand& f, const SamplerSettings& s, const KdConfig& cfg) {
     Stage1 r;
     const int D = cfg.D;
@@ -42,7 +64,6 @@ Stage1 runStage1(const Integrand& f, const SamplerSettings& s, const KdConfig& c
     kd::TreeSpec spec;
     spec.subspace = 0xFFFFFFFFu;
     spec.budget = uint32_t(NI - r.seeds);
-    spec.fakeCap = 0;
     spec.sampleCap = uint32_t(NI) + 1;
     spec.nodeCap = kd::nodeCapacity(spec.sampleCap, uint32_t(s.u0));
     for (int d = 0; d < 8; ++d) {
@@ -66,6 +87,8 @@ Stage1 runStage1(const Integrand& f, const SamplerSettings& s, const KdConfig& c
         const float* o = &out[i * 8];
         k.kdWriteValue(si, o[0], o[1], o[2], o[3], o[4], o[5]);
     }
+    r.levelScale = levelScaleOf(r.wave);
+    r.wave.params.fp.w = r.levelScale;
     kd::buildAll(r.wave);
     r.rounds = kd::runRounds(r.wave, eval);
 
@@ -97,6 +120,16 @@ Stage1 runStage1(const Integrand& f, const SamplerSettings& s, const KdConfig& c
         r.subspaces.push_back(sub);
     }
     std::vector<uint64_t> B = computeBudgets(err, vol, n, NT);
+    // Every generation gives each stratum (each pixel a subspace covers, at least)
+    // a dart (generation.h): two generations' worth of darts per covered pixel,
+    // or what spp allows, before the error decides the rest.
+    std::vector<uint64_t> minimum;
+    for (const Subspace& sub : r.subspaces) {
+        const double px = std::ceil(double(sub.hi[0]) * s.width) - std::floor(double(sub.lo[0]) * s.width);
+        const double py = std::ceil(double(sub.hi[1]) * s.height) - std::floor(double(sub.lo[1]) * s.height);
+        minimum.push_back(uint64_t(std::max(0.0, px * py)) * uint64_t(std::min(s.spp, 2)));
+    }
+    B = applyMinimum(B, minimum);
     for (size_t i = 0; i < B.size(); ++i) r.subspaces[i].budget = B[i];
     return r;
 }

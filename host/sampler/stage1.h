@@ -24,6 +24,7 @@ struct Subspace {
 struct Stage1 {
     InitialSizing sizing;
     uint64_t seeds = 0;
+    float levelScale = 1.0f;  // KdParams fp.w for stage 2: 2^-e, e the exponent of the seeds' median |Y|
     kd::Wave wave;          // one tree (index 0) over [0,1)^D holding the NI samples
     kd::RoundStats rounds;
     std::vector<Subspace> subspaces;  // stage-1 leaves in node order: id = index
@@ -33,7 +34,7 @@ struct Stage1 {
 kd::EvalFn makeEval(const Integrand& f);
 
 // Seeds ceil(NI/2) uniform points (RNG_SEEDING, stream 0, index i), evaluates
-// them in one batch, builds the tree (leaves of at most UΩ samples), then throws
+// them in one batch, takes the level scale from their median luminance, builds the tree (leaves of at most UΩ samples), then throws
 // the remaining NI − seeds darts one per round into the largest-error leaf
 // (same kernels as stage 2, stream 0xFFFFFFFF) and computes the budgets.
 Stage1 runStage1(const Integrand& f, const SamplerSettings& s, const KdConfig& cfg);

@@ -27,22 +27,30 @@ constexpr std::uint32_t kDispatchesPerSubmit = 4096;
 
 // KT_LOOP_LIMIT bit b ↔ kernel name; the order of the KD_K_* bits in kdtree_abi.h.
 constexpr const char* kKernelOfBit[] = {"kd_select", "kd_throw",         "kd_trace",        "kd_insert",
-                                        "kd_noise",  "kd_splat_samples", "kd_splat_leaves", "kd_splat_cells"};
+                                        "kd_noise",  "kd_splat_samples", "kd_splat_leaves", "kd_splat_pixels",
+                                        "kd_gen_error/kd_gen_plan"};
 static_assert(KD_K_SELECT == 1u << 0 && KD_K_THROW == 1u << 1 && KD_K_TRACE == 1u << 2 &&
               KD_K_INSERT == 1u << 3 && KD_K_NOISE == 1u << 4 && KD_K_SPLAT_SAMPLES == 1u << 5 &&
-              KD_K_SPLAT_LEAVES == 1u << 6 && KD_K_SPLAT_CELLS == 1u << 7, "kKernelOfBit follows the KD_K_* bits");
+              KD_K_SPLAT_LEAVES == 1u << 6 && KD_K_SPLAT_PIXELS == 1u << 7 &&
+                  KD_K_GENERATION == 1u << 8, "kKernelOfBit follows the KD_K_* bits");
 
-// Rounds the wave still needs at least: the largest tree's remaining budget and
-// fake allowance in K-dart rounds, plus the round that finds it done.
+// Rounds the wave still needs at least: the largest tree's darts left in its
+// current generation in K-dart rounds, plus the round that finds it done.
 std::uint64_t roundsStillNeeded(const kd::Wave& w) {
     const std::uint32_t K = w.params.ip.w;
     std::uint64_t most = 1;
     for (std::uint32_t t = 0; t < w.treeCount(); ++t) {
-        const std::uint64_t own = w.field(t, KT_BUDGET) - std::min(w.field(t, KT_BUDGET), w.field(t, KT_OWN_DONE));
-        const std::uint64_t fakes = w.field(t, KT_FAKE_CAP) - std::min(w.field(t, KT_FAKE_CAP), w.field(t, KT_FAKES));
-        most = std::max<std::uint64_t>(most, (own + fakes + K - 1) / K + 1);
+        const std::uint64_t left = w.field(t, KT_GEN_END) - std::min(w.field(t, KT_GEN_END), w.field(t, KT_OWN_DONE));
+        most = std::max<std::uint64_t>(most, (left + K - 1) / K + 1);
     }
     return most;
+}
+
+// Some tree has darts left in a later generation (the host opens it).
+bool anotherGeneration(const kd::Wave& w) {
+    for (std::uint32_t t = 0; t < w.treeCount(); ++t)
+        if (w.field(t, KT_OWN_DONE) < w.field(t, KT_BUDGET) && w.field(t, KT_GEN_SIZE) > 0) return true;
+    return false;
 }
 
 }  // namespace
@@ -54,7 +62,8 @@ struct VulkanWaveBackend::State {
     std::uint32_t maxGroups = 0;
     SceneBuffers scene;
     kd::KdTracePush tracePush{};
-    std::optional<vk::Kernel> select, thr, trace, insert, noise, splatSamples, splatLeaves, splatCells;
+    std::optional<vk::Kernel> select, thr, trace, insert, genError, genPlan, noise, splatSamples, splatLeaves,
+        splatPixels;
     std::uint32_t treeLocal = 32, listLocal = 64, traceLocal = 32;  // work-group widths (see the constructor)
     std::optional<vk::Recorder> rec;
     std::optional<vk::Timer> timer;
@@ -113,7 +122,7 @@ struct VulkanWaveBackend::State {
             const std::uint32_t bits = w.field(t, KT_LOOP_LIMIT);
             if (bits == 0) continue;
             std::string kernels;
-            for (int b = 0; b < 8; ++b)
+            for (int b = 0; b < 9; ++b)
                 if (bits & (1u << b)) kernels += std::string(kernels.empty() ? "" : ", ") + kKernelOfBit[b];
             throw Error(fmt::format(
                 "device {}: {} of the {} stage ran into the driver's loop limit (65535 loop iterations per SIMD "
@@ -127,8 +136,8 @@ struct VulkanWaveBackend::State {
 
     void load(kd::Wave& w) {
         if (wave.load(w))
-            for (vk::Kernel* k : {&*select, &*thr, &*trace, &*insert, &*noise, &*splatSamples, &*splatLeaves,
-                                  &*splatCells})
+            for (vk::Kernel* k : {&*select, &*thr, &*trace, &*insert, &*genError, &*genPlan, &*noise,
+                                  &*splatSamples, &*splatLeaves, &*splatPixels})
                 wave.bind(*k);
         resident = &w;
     }
@@ -178,10 +187,12 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     s.thr.emplace(ctx, "kd_throw", KD_BINDINGS, pushBytes, s.treeLocal);
     s.trace.emplace(ctx, "kd_trace", KD_TRACE_BINDINGS, std::uint32_t(sizeof(kd::KdTracePush)), s.traceLocal);
     s.insert.emplace(ctx, "kd_insert", KD_BINDINGS, pushBytes, s.treeLocal);
+    s.genError.emplace(ctx, "kd_gen_error", KD_BINDINGS, pushBytes, s.listLocal);
+    s.genPlan.emplace(ctx, "kd_gen_plan", KD_BINDINGS, pushBytes, s.treeLocal);
     s.noise.emplace(ctx, "kd_noise", KD_BINDINGS, pushBytes, s.listLocal);
     s.splatSamples.emplace(ctx, "kd_splat_samples", KD_BINDINGS, pushBytes, s.listLocal);
     s.splatLeaves.emplace(ctx, "kd_splat_leaves", KD_BINDINGS, pushBytes, s.listLocal);
-    s.splatCells.emplace(ctx, "kd_splat_cells", KD_BINDINGS, pushBytes, s.treeLocal);
+    s.splatPixels.emplace(ctx, "kd_splat_pixels", KD_BINDINGS, pushBytes, s.listLocal);
     s.scene.bind(*s.trace, KD_B_SCENE);
     s.rec.emplace(ctx, "kd waves");
     s.timer.emplace(ctx, 8);
@@ -220,33 +231,45 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
             std::max(1u, std::min(s.options.maxRoundsPerSubmit, kDispatchesPerSubmit / (3u + K)));
         const kd::KdPush push = s.pushFor(w);
         s.tracePush.run.z = K;  // kd_trace maps slot → tree for its loop-limit probe
-        for (;;) {
-            // As many rounds as the largest tree still needs at least (from the
-            // descriptors), up to a command buffer's worth.
-            const std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>(roundsStillNeeded(w), perSubmit));
-            s.timer->begin(*s.rec, "rounds");
-            for (std::uint32_t r = 0; r < batch; ++r) {
-                s.dispatchRange(*s.select, push, T, s.treeLocal);
-                s.rec->barrier("kd_select filled the dart slots and popped the heaps -> kd_throw reads them");
-                s.dispatchRange(*s.thr, push, T * K, s.treeLocal);
-                s.rec->barrier("kd_throw wrote dart positions and flags -> kd_trace reads them");
-                s.dispatchTrace(T * K);
-                s.rec->barrier("kd_trace wrote dart values -> kd_insert reads them");
-                for (std::uint32_t k = 0; k < K; ++k) {
-                    kd::KdPush pk = push;
-                    pk.run.w = k;  // dart k of every tree
-                    s.dispatchRange(*s.insert, pk, T, s.treeLocal);
-                    s.rec->barrier(k + 1 < K ? "kd_insert of dart k changed the trees -> dart k+1 reads them"
-                                             : "kd_insert changed trees, heaps and descriptors -> the next kd_select");
+        for (;;) {  // generations (generation.h): rounds until none throws, then the pass
+            for (;;) {
+                // As many rounds as the largest tree still needs at least (from the
+                // descriptors), up to a command buffer's worth.
+                const std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>(roundsStillNeeded(w), perSubmit));
+                s.timer->begin(*s.rec, "rounds");
+                for (std::uint32_t r = 0; r < batch; ++r) {
+                    s.dispatchRange(*s.select, push, T, s.treeLocal);
+                    s.rec->barrier("kd_select filled the dart slots -> kd_throw reads them");
+                    s.dispatchRange(*s.thr, push, T * K, s.treeLocal);
+                    s.rec->barrier("kd_throw wrote dart positions and flags -> kd_trace reads them");
+                    s.dispatchTrace(T * K);
+                    s.rec->barrier("kd_trace wrote dart values -> kd_insert reads them");
+                    for (std::uint32_t k = 0; k < K; ++k) {
+                        kd::KdPush pk = push;
+                        pk.run.w = k;  // dart k of every tree
+                        s.dispatchRange(*s.insert, pk, T, s.treeLocal);
+                        s.rec->barrier(k + 1 < K ? "kd_insert of dart k changed the trees -> dart k+1 reads them"
+                                                 : "kd_insert changed trees and descriptors -> the next kd_select");
+                    }
                 }
+                s.timer->end(*s.rec, "rounds");
+                s.submit();
+                s.wave.downloadDescriptors(w);
+                s.checkLoopLimit(w, "rounds");
+                bool threw = false;  // a tree selected darts in the last round: it may go on
+                for (std::uint32_t t = 0; t < T && !threw; ++t) threw = w.field(t, KT_ROUND_DARTS) > 0;
+                if (!threw) break;
             }
-            s.timer->end(*s.rec, "rounds");
+            if (!anotherGeneration(w)) break;
+            s.timer->begin(*s.rec, "generations");
+            s.dispatchRange(*s.genError, push, std::uint32_t(w.heapNode.size()), s.listLocal);
+            s.rec->barrier("kd_gen_error wrote every leaf's error -> kd_gen_plan reads them");
+            s.dispatchRange(*s.genPlan, push, T, s.treeLocal);
+            s.rec->barrier("kd_gen_plan wrote plans and descriptors -> the next kd_select");
+            s.timer->end(*s.rec, "generations");
             s.submit();
             s.wave.downloadDescriptors(w);
-            s.checkLoopLimit(w, "rounds");
-            bool threw = false;  // a tree selected darts in the last round: it may go on
-            for (std::uint32_t t = 0; t < T && !threw; ++t) threw = w.field(t, KT_ROUND_DARTS) > 0;
-            if (!threw) break;
+            s.checkLoopLimit(w, "generation");
         }
         s.syncIfAsked(w);
         return kd::roundStats(w);
@@ -277,8 +300,8 @@ void VulkanWaveBackend::splat(kd::Wave& w) {
         s.rec->fill(s.wave.buffer(KD_B_HEAPNODE), 0u);  // survivor counts start at 0 (all trees' node slots)
         s.rec->barrier("kd_splat_samples set the exponents' maxima; heapNode zeroed -> kd_splat_leaves");
         s.dispatchRange(*s.splatLeaves, push, std::uint32_t(w.heapNode.size()), s.listLocal);
-        s.rec->barrier("kd_splat_leaves counted the survivors of every subtree -> kd_splat_cells reads them");
-        s.dispatchRange(*s.splatCells, push, std::uint32_t(w.heapNode.size()), s.treeLocal);
+        s.rec->barrier("kd_splat_leaves counted the survivors of every subtree -> kd_splat_pixels reads them");
+        s.dispatchRange(*s.splatPixels, push, std::uint32_t(w.sspp.size()), s.listLocal);
         s.timer->end(*s.rec, "splat");
         s.submit();
         s.wave.download(w);  // the host gathers the sub-images (and reads every array for stats)

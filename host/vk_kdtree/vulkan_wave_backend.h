@@ -10,7 +10,7 @@
 // descriptors are read back, and the rounds stop when no tree selected a dart in
 // the last round (extra rounds are no-ops, so the batch size never changes a
 // bit); kd_noise (per sample slot); kd_splat_samples → kd_splat_leaves →
-// kd_splat_cells (int64 sub-images); download. Timestamps per stage. After a
+// kd_splat_pixels (one invocation per sub-image pixel); download. Timestamps per stage. After a
 // failure the backend starts its command buffer afresh and can be used again.
 #pragma once
 

@@ -7,12 +7,11 @@
 // darts of one round are tested against the tree, not against each other, so
 // the result does not depend on the order in which slots run.
 //
-// Candidates are uniform in the leaf box (in leaf ∩ core once the tree's fake
-// cap is reached), keyed (seed, subspace, dart counter + k, RNG_DART + try·8 + dim).
+// Candidates are uniform in leaf ∩ core (the stratum's, stage 2), keyed (seed, subspace, dart counter + k, RNG_DART + try·8 + dim).
 // Distance: d² = |Δ|² + (s² - 1)(â·Δ)², Δ in scaled units, s = 1 + min(|a|, a_max)
-// with a the leaf's anisotropic vector. Accept at d² >= r² for every sample
-// (fakes and borrowed samples included); after T tries the candidate with the
-// largest minimum distance (first one on ties) is taken.
+// with a the leaf's anisotropic vector. Accept at d² >= r² for every sample of
+// the dart's generation (generation.h says why the others do not count); after T
+// tries the candidate with the largest minimum distance (first one on ties) is taken.
 #ifndef KDAR_KDTREE_DART_H
 #define KDAR_KDTREE_DART_H
 
@@ -46,7 +45,7 @@ KDAR_FN PRECISE float kdBoxDist2Below(uint n, float qa[KD_MAXD], float sc[KD_MAX
 // so the path from the root is never walked down. Every sample is covered once;
 // the minimum itself does not depend on the visit order.
 KDAR_FN PRECISE float kdMinDist2(uint start, vec4 q0, vec4 q1, float r2, vec4 ah0, vec4 ah1,
-                                 float s2m1, float lose) {
+                                 float s2m1, float lose, uint genBits) {
     uint D = P.ip.x;
     float qa[KD_MAXD], aa[KD_MAXD], sc[KD_MAXD];  // flat copies: no per-use component select
     for (uint d = 0u; d < KD_MAXD; ++d) {
@@ -71,7 +70,8 @@ KDAR_FN PRECISE float kdMinDist2(uint start, vec4 q0, vec4 q1, float r2, vec4 ah
                 uint s = nlink[n * 4u + 1u];
                 while (s != KD_NONE) {
                     PRECISE float e2 = 0.0f, ad = 0.0f;
-                    bool far = false;  // partial |Δ|² >= best: d² >= best, skip the rest
+                    // Only the dart's own generation spaces it (generation.h).
+                    bool far = (sflag[s] & KD_S_GEN_MASK) != genBits;  // partial |Δ|² >= best: skip the rest
                     // Constant trip count: compilers unroll it, so it adds no loop
                     // iterations (lavapipe's 65535-iteration limit, VULKAN-FACTS).
                     for (uint d = 0u; d < KD_MAXD; ++d) {
@@ -121,6 +121,37 @@ KDAR_FN PRECISE float kdMinDist2(uint start, vec4 q0, vec4 q1, float r2, vec4 ah
     return best;
 }
 
+// Part i of n equal-volume parts of the box (lo, hi): halve n (n1 = n/2 parts on
+// the low side) along the longest scaled dimension at the fraction n1/n, go to
+// the side holding i, repeat until one part is left. Only + - * /: the same on
+// every device; log2(n) steps.
+KDAR_FN void kdStratumPart(INOUT(vec4) lo0, INOUT(vec4) lo1, INOUT(vec4) hi0, INOUT(vec4) hi1, uint i, uint n) {
+    uint D = P.ip.x;
+    for (uint step = 0u; step < 32u && n > 1u; ++step) {
+        uint best = 0u;
+        float bestExt = -1.0f;
+        for (uint d = 0u; d < KD_MAXD; ++d) {
+            if (d >= D) continue;
+            float ext = (kdGet(hi0, hi1, d) - kdGet(lo0, lo1, d)) * P.scale[d];
+            if (ext > bestExt) {
+                bestExt = ext;
+                best = d;
+            }
+        }
+        uint n1 = n / 2u;
+        float lo = kdGet(lo0, lo1, best), hi = kdGet(hi0, hi1, best);
+        PRECISE float plane = lo + (hi - lo) * (float(n1) / float(n));
+        if (i < n1) {
+            kdSet(hi0, hi1, best, plane);
+            n = n1;
+        } else {
+            kdSet(lo0, lo1, best, plane);
+            i = i - n1;
+            n = n - n1;
+        }
+    }
+}
+
 KDAR_FN void kdThrowDart(uint j) {
     uint K = P.ip.w;
     uint t = j / K;
@@ -129,18 +160,19 @@ KDAR_FN void kdThrowDart(uint j) {
     if ((ddat[j * 4u + 1u] & KD_D_VALID) == 0u) return;
     uint leaf = ddat[j * 4u];
     uint D = P.ip.x;
-    bool capped = tree[tb + KT_FAKES] >= tree[tb + KT_FAKE_CAP];
     vec4 lo0 = vec4(0.0f), lo1 = vec4(0.0f), hi0 = vec4(0.0f), hi1 = vec4(0.0f);
     for (uint d = 0u; d < D; ++d) {
-        float lo = nlo[leaf * KD_MAXD + d], hi = nhi[leaf * KD_MAXD + d];
-        if (capped) {
-            lo = max(lo, treeF[t * KD_TREE_F + d]);
-            hi = min(hi, treeF[t * KD_TREE_F + 8u + d]);
-        }
-        kdSet(lo0, lo1, d, lo);
-        kdSet(hi0, hi1, d, hi);
+        kdSet(lo0, lo1, d, max(nlo[leaf * KD_MAXD + d], treeF[t * KD_TREE_F + d]));
+        kdSet(hi0, hi1, d, min(nhi[leaf * KD_MAXD + d], treeF[t * KD_TREE_F + 8u + d]));
     }
-    PRECISE float l2r = kdLog2Radius(nstat[leaf * 4u + 2u], float(P.ip.z), D, P.fp.x);
+    // Eq. 4: stage 1 spaces UΩ samples over the leaf; stage 2 the darts its plan
+    // gives the stratum (generation.h), over stratum ∩ core.
+    uint planned = ddat[j * 4u + 3u];
+    // Stage 2: the stratum (leaf ∩ core) is cut into `planned` equal parts and the
+    // dart lies in part ddat[j].z (kdStratumPart): jittered, every part gets one.
+    if (planned > 0u) kdStratumPart(lo0, lo1, hi0, hi1, ddat[j * 4u + 2u], planned);
+    PRECISE float l2r = planned == 0u ? kdLog2Radius(nstat[leaf * 4u + 2u], float(P.ip.z), D, P.fp.x)
+                                      : kdLog2Radius(kdCoreLog2Vol(t, leaf), float(planned), D, P.fp.x);
     PRECISE float r2 = kdExp2(2.0f * l2r);
     vec4 a0 = vec4(0.0f), a1 = vec4(0.0f);
     PRECISE float alen2 = 0.0f;
@@ -166,6 +198,20 @@ KDAR_FN void kdThrowDart(uint j) {
     uint rejected = 0u;
     float below = r2 > 0.0f ? uintBitsToFloat(floatBitsToUint(r2) - 1u) : -1.0f;
     bool accepted = false;
+    // One try (the default, docs/sampler.md "Darts"): the candidate is the dart, uniform
+    // in its stratum; no distance search.
+    if (P.iq.x == 1u) {
+        for (uint d = 0u; d < KD_MAXD; ++d) dpos[j * KD_MAXD + d] = 0.0f;
+        for (uint d = 0u; d < D; ++d) {
+            float u = rngFloat(P.ip.y, stream, idx, RNG_DART + d);
+            float lo = kdGet(lo0, lo1, d), hi = kdGet(hi0, hi1, d);
+            PRECISE float c = lo + u * (hi - lo);
+            if (!(c < hi)) c = uintBitsToFloat(floatBitsToUint(hi) - 1u);
+            if (c < lo) c = lo;
+            dpos[j * KD_MAXD + d] = c;
+        }
+        accepted = true;
+    }
     for (uint pass = 0u; pass < 2u && !accepted; ++pass) {
         best = -1.0f;
         rejected = 0u;
@@ -179,7 +225,8 @@ KDAR_FN void kdThrowDart(uint j) {
                 if (c < lo) c = lo;
                 kdSet(c0, c1, d, c);
             }
-            PRECISE float m2 = kdMinDist2(leaf, c0, c1, r2, ah0, ah1, s2m1, pass == 0u ? below : best);
+            PRECISE float m2 =
+                kdMinDist2(leaf, c0, c1, r2, ah0, ah1, s2m1, pass == 0u ? below : best, tree[tb + KT_GEN] << KD_S_GEN_SHIFT);
             if (m2 >= r2) {
                 accepted = true;
                 for (uint d = 0u; d < KD_MAXD; ++d) dpos[j * KD_MAXD + d] = kdGet(c0, c1, d);
@@ -192,10 +239,6 @@ KDAR_FN void kdThrowDart(uint j) {
             rejected = rejected + 1u;
         }
     }
-    vec4 p0 = vec4(0.0f), p1 = vec4(0.0f);
-    for (uint d = 0u; d < D; ++d) kdSet(p0, p1, d, dpos[j * KD_MAXD + d]);
-    bool fake = !kdInCore(t, p0, p1);
-    ddat[j * 4u + 1u] = KD_D_VALID | (fake ? KD_D_FAKE : 0u);
     ddat[j * 4u + 2u] = rejected;
 }
 

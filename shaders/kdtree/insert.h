@@ -1,27 +1,35 @@
-// insert.h — one round of a tree's adaptive loop around the trace dispatch
-// (paper §4, §5; DESIGN.md §3 stage 2.2–2.3): select K leaves, then insert the
-// evaluated darts, recompute errors, split. Shared by GLSL and C++.
+// insert.h — one round of a tree's loop around the trace dispatch (paper §4,
+// §5; DESIGN.md §3 stage 2.2–2.3; generation.h): select K darts' leaves, then
+// insert the evaluated darts and split. Shared by GLSL and C++.
 //
 // Invocation mapping: one invocation = one tree t (kdSelect, kdInsertDart k).
-// It touches only tree t's nodes, samples, heap and dart slots t·K .. t·K+K-1,
-// darts in a fixed order (k = 0..K-1), so the result does not depend on scheduling.
+// It touches only tree t's nodes, samples, heap, plan and dart slots t·K ..
+// t·K+K-1, darts in a fixed order (k = 0..K-1), so the result does not depend on
+// scheduling.
 //
-// Fake rule (DESIGN §3 stage 2.2): a dart outside the core is a fake: inserted
-// (position only, spacing and splitting), never evaluated, not counted toward
-// Bi. Once the tree has KT_FAKE_CAP fakes, candidates come from leaf ∩ core and
-// leaves that do not touch the core leave the heap for good; every later dart
-// is then an own sample, so the loop ends after at most Bi + cap + K darts.
+// Stage 1 (one tree, P.ir.w = 0) is the paper's loop: the leaf of largest error
+// (the heap) gets the next dart, its error is recomputed after the insertion.
+// Stage 2 (P.ir.w = G generations) hands out the darts of the current
+// generation's plan in order: dart q goes to the stratum whose range holds q.
+// Every dart lies in its leaf ∩ core (kdThrowDart), so no dart is a fake: the
+// border extension brings the neighbours' stage-1 samples, for the error metric.
 #ifndef KDAR_KDTREE_INSERT_H
 #define KDAR_KDTREE_INSERT_H
+
+// A channel as stored: denormals flushed to 0 (DESIGN.md §5; the accumulators keep
+// every normal float, accum.h).
+KDAR_FN float kdFlushDenormal(float v) { return abs(v) < 1.17549435e-38f ? 0.0f : v; }
 
 // Value of sample s from an evaluation; flags NONFINITE (value zeroed) when any
 // channel is NaN or Inf.
 KDAR_FN void kdWriteValue(uint s, float r, float g, float b, float dep, float vx, float vy) {
     bool ok = kdFinite(r) && kdFinite(g) && kdFinite(b);
-    sval[s * 4u] = ok ? r : 0.0f;
-    sval[s * 4u + 1u] = ok ? g : 0.0f;
-    sval[s * 4u + 2u] = ok ? b : 0.0f;
-    sval[s * 4u + 3u] = ok ? kdLuminance(r, g, b) : 0.0f;
+    float fr = ok ? kdFlushDenormal(r) : 0.0f, fg = ok ? kdFlushDenormal(g) : 0.0f;
+    float fb = ok ? kdFlushDenormal(b) : 0.0f;
+    sval[s * 4u] = fr;
+    sval[s * 4u + 1u] = fg;
+    sval[s * 4u + 2u] = fb;
+    sval[s * 4u + 3u] = kdFlushDenormal(kdLuminance(fr, fg, fb));
     saux[s * 4u] = isnan(dep) ? 0.0f : dep;
     saux[s * 4u + 1u] = kdFinite(vx) ? vx : 0.0f;
     saux[s * 4u + 2u] = kdFinite(vy) ? vy : 0.0f;
@@ -29,66 +37,84 @@ KDAR_FN void kdWriteValue(uint s, float r, float g, float b, float dep, float vx
     if (!ok) sflag[s] = sflag[s] | KD_S_NONFINITE;
 }
 
-// Pop up to min(K, Bi - own done) leaves into the tree's dart slots.
+// Fill tree t's dart slots: min(K, darts left in this generation) of them.
+// ddat[j] = (leaf or stratum node, KD_D_VALID, the dart's index among the
+// stratum's darts (stage 2; kdThrowDart replaces it by its rejected tries),
+// darts planned for the stratum (stage 2) or 0).
 KDAR_FN void kdSelect(uint t) {
     uint K = P.ip.w;
     uint tb = t * KD_TREE_U;
-    uint remaining = tree[tb + KT_BUDGET] - tree[tb + KT_OWN_DONE];
-    uint want = min(K, remaining);
-    bool capped = tree[tb + KT_FAKES] >= tree[tb + KT_FAKE_CAP];
+    uint end = tree[tb + KT_GEN_END], done = tree[tb + KT_OWN_DONE];
+    uint want = min(K, end > done ? end - done : 0u);
     uint got = 0u;
-    while (got < want) {
-        uint n = kdHeapPop(t);
-        if (n == KD_NONE) break;
-        if (capped && !kdTouchesCore(t, n)) continue;
-        ddat[(t * K + got) * 4u] = n;
-        ddat[(t * K + got) * 4u + 1u] = KD_D_VALID;
-        got = got + 1u;
+    if (P.ir.w == 0u) {
+        while (got < want) {
+            uint n = kdHeapPop(t);
+            if (n == KD_NONE) break;
+            ddat[(t * K + got) * 4u] = n;
+            ddat[(t * K + got) * 4u + 3u] = 0u;
+            ddat[(t * K + got) * 4u + 1u] = KD_D_VALID;
+            got = got + 1u;
+        }
+    } else {
+        uint base = tree[tb + KT_NODE_BASE];
+        for (; got < want; ++got) {
+            uint q = tree[tb + KT_PLAN_NEXT] + got;
+            uint k = kdStratumOf(t, q);
+            uint n = kdStratumDarts(t, k);
+            ddat[(t * K + got) * 4u] = nplan[(base + k) * 2u];
+            ddat[(t * K + got) * 4u + 2u] = q - (nplan[(base + k) * 2u + 1u] - n);  // its part of the stratum
+            ddat[(t * K + got) * 4u + 3u] = n;
+            ddat[(t * K + got) * 4u + 1u] = KD_D_VALID;
+        }
+        tree[tb + KT_PLAN_NEXT] = tree[tb + KT_PLAN_NEXT] + got;
     }
     for (uint k = got; k < K; ++k) ddat[(t * K + k) * 4u + 1u] = 0u;
     tree[tb + KT_ROUND_DARTS] = got;
 }
 
-// Insert dart k of tree t's round (values in dval/daux for non-fakes); a no-op
-// for k >= the round's darts. The GPU runs one dispatch per k (each invocation's
-// work stays bounded: lavapipe ends any invocation after 65535 loop iterations,
-// VULKAN-FACTS); the CPU runs k = 0..K-1 in one call (kdInsertRound).
+// Insert dart k of tree t's round (its value in dval/daux); a no-op for k >= the
+// round's darts. Stage 2: the dart goes down from its stratum to the leaf that
+// holds it and weighs c_g · vol(stratum ∩ core) / n (generation.h). The GPU runs
+// one dispatch per k (each invocation's work stays bounded: lavapipe ends any
+// invocation after 65535 loop iterations, VULKAN-FACTS); the CPU runs k = 0..K-1
+// in one call (kdInsertRound).
 KDAR_FN void kdInsertDart(uint t, uint k) {
     uint K = P.ip.w;
     uint tb = t * KD_TREE_U;
     if (k >= tree[tb + KT_ROUND_DARTS]) return;
     uint j = t * K + k;
     uint leaf = ddat[j * 4u];
-    bool fake = (ddat[j * 4u + 1u] & KD_D_FAKE) != 0u;
     tree[tb + KT_REJECTED] = tree[tb + KT_REJECTED] + ddat[j * 4u + 2u];
     if (tree[tb + KT_SAMPLE_COUNT] >= tree[tb + KT_SAMPLE_CAP]) {  // unreachable by sizing
-        kdHeapPush(t, leaf);
+        if (P.ir.w == 0u) kdHeapPush(t, leaf);
         return;
     }
     uint s = tree[tb + KT_SAMPLE_BASE] + tree[tb + KT_SAMPLE_COUNT];
     tree[tb + KT_SAMPLE_COUNT] = tree[tb + KT_SAMPLE_COUNT] + 1u;
     for (uint d = 0u; d < KD_MAXD; ++d) spos[s * KD_MAXD + d] = dpos[j * KD_MAXD + d];
-    if (fake) {
-        sflag[s] = 0u;
-        for (uint c = 0u; c < 4u; ++c) {
-            sval[s * 4u + c] = 0.0f;
-            saux[s * 4u + c] = 0.0f;
-        }
-        tree[tb + KT_FAKES] = tree[tb + KT_FAKES] + 1u;
-    } else {
-        sflag[s] = KD_S_OWN | KD_S_EVAL | KD_S_NEW;
-        kdWriteValue(s, dval[j * 4u], dval[j * 4u + 1u], dval[j * 4u + 2u], daux[j * 4u], daux[j * 4u + 1u],
-                     daux[j * 4u + 2u]);
-        tree[tb + KT_OWN_DONE] = tree[tb + KT_OWN_DONE] + 1u;
-    }
+    sflag[s] = KD_S_OWN | KD_S_EVAL | KD_S_NEW | (tree[tb + KT_GEN] << KD_S_GEN_SHIFT);
+    kdWriteValue(s, dval[j * 4u], dval[j * 4u + 1u], dval[j * 4u + 2u], daux[j * 4u], daux[j * 4u + 1u],
+                 daux[j * 4u + 2u]);
+    tree[tb + KT_OWN_DONE] = tree[tb + KT_OWN_DONE] + 1u;
     sout[s] = 0u;
+    if (P.ir.w != 0u) {
+        PRECISE float share = float(tree[tb + KT_GEN_SIZE]) / float(tree[tb + KT_BUDGET]);
+        PRECISE float w = (kdCorePixelVolume(t, leaf) / float(ddat[j * 4u + 3u])) * share;
+        saux[s * 4u + 3u] = w < 1.17549435e-38f ? 0.0f : w;
+        vec4 q0 = vec4(0.0f), q1 = vec4(0.0f);
+        for (uint d = 0u; d < P.ip.x; ++d) kdSet(q0, q1, d, spos[s * KD_MAXD + d]);
+        while (!kdIsLeaf(leaf)) leaf = kdChildToward(leaf, q0, q1);
+    }
     kdLinkSample(leaf, s);
-    if (kdSplit(t, leaf)) {
+    bool split = kdSplit(t, leaf);
+    if (P.ir.w != 0u) return;  // stage 2 needs no heap: the plan decides
+    if (split) {
         uint c0 = nlink[leaf * 4u];
         kdHeapPush(t, c0);
         kdHeapPush(t, c0 + 1u);
     } else {
-        kdLeafError(leaf);
+        kdLeafError(leaf, tree[tb + KT_VIS]);
         kdHeapPush(t, leaf);
     }
 }

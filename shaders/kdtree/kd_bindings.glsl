@@ -5,8 +5,6 @@
 // whose struct members are these buffers). All blocks are declared by every
 // kernel (one descriptor-set layout for all of them); a kernel touches only the
 // ranges its header comment names. The parameters are push constants (KdPush).
-#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
-#extension GL_EXT_shader_atomic_int64 : require  // splat sums (ATOMIC_ADD on int64)
 
 #include "../rng.h"
 #include "smath.h"
@@ -31,5 +29,6 @@ layout(std430, set = 0, binding = KD_B_DPOS) buffer KdDpos { float dpos[]; };
 layout(std430, set = 0, binding = KD_B_DDAT) buffer KdDdat { uint ddat[]; };
 layout(std430, set = 0, binding = KD_B_DVAL) buffer KdDval { float dval[]; };
 layout(std430, set = 0, binding = KD_B_DAUX) buffer KdDaux { float daux[]; };
-layout(std430, set = 0, binding = KD_B_SIMG) buffer KdSimg { int64_t simg[]; };
+layout(std430, set = 0, binding = KD_B_SIMG) buffer KdSimg { uint simg[]; };
 layout(std430, set = 0, binding = KD_B_SSPP) buffer KdSspp { uint sspp[]; };
+layout(std430, set = 0, binding = KD_B_NPLAN) buffer KdNplan { uint nplan[]; };

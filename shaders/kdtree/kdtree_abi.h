@@ -9,8 +9,9 @@
 // Buffers (C++: members of the kernel struct; GLSL: `buffer` blocks, same names):
 //   spos  float[s*8+d]  sample coordinates in [0,1)
 //   sval  float[s*4+c]  r, g, b, luminance Y            (fakes: 0)
-//   saux  float[s*4+c]  depth, velocity x, velocity y, 0
-//   sflag uint[s]       KD_S_* bits
+//   saux  float[s*4+c]  depth, velocity x, velocity y, reconstruction weight
+//                       (the pixel volume it stands for, generation.h)
+//   sflag uint[s]       KD_S_* bits, generation in bits 8..15
 //   snext uint[s]       next sample in its leaf's list (KD_NONE ends)
 //   sout  uint[s]       noise-removal verdict (1 = removed), written per sample
 //   nlo, nhi, naniso float[n*8+d]  node box [lo, hi) and anisotropic vector a
@@ -19,13 +20,17 @@
 //   nlink uint[n*4+c]   first child (children are n0, n0+1; KD_NONE = leaf),
 //                       head of the sample list (leaves), sample count of the
 //                       subtree (fakes included), parent (KD_NONE = root)
-//   heapNode uint[n], heapKey float[n]  per-tree max-heap of leaves, at nodeBase;
-//                       after the rounds heapNode holds surviving-sample counts
+//   heapNode uint[n], heapKey float[n]  stage 1: max-heap of leaves, at nodeBase;
+//                       stage 2: heapNode holds per-node sample counts where a
+//                       pass needs them (reconstruction)
+//   nplan uint[n*2+c]   stage 2: the current generation's strata at nodeBase: leaf
+//                       node, end of its darts in the generation (prefix sum)
 //   tree  uint[t*KD_TREE_U+KT_*]   per-tree descriptor; treeF float[t*16+d]: core
 //                       box lo (d), hi (8+d): the subspace itself, without extension
 //   dpos  float[j*8+d], ddat uint[j*4+c], dval float[j*4], daux float[j*4]:
 //                       the darts of one round, slot j = tree*K + k
-//   simg  int64[(imgBase+p)*5+c]: per-subspace sub-image, fixed point
+//   simg  uint[(imgBase+p)*KD_IMG_WORDS+w]: per-subspace sub-image, one record per
+//         pixel: accumulators (float m, int e) and counts (splat.h)
 //   sspp  uint[imgBase+p]: samples per pixel of the sub-image
 #ifndef KDAR_KDTREE_ABI_H
 #define KDAR_KDTREE_ABI_H
@@ -39,10 +44,11 @@
 #define KD_S_EVAL 2u       // has a value (not a fake)
 #define KD_S_NEW 4u        // thrown in stage 2 (counts toward the budget)
 #define KD_S_NONFINITE 8u  // NaN or Inf value: always removed
+#define KD_S_GEN_SHIFT 8u  // bits 8..15: the generation the sample was thrown in (generation.h)
+#define KD_S_GEN_MASK 0xFF00u
 
 // Dart flags (ddat[j*4+1]).
 #define KD_D_VALID 1u
-#define KD_D_FAKE 2u
 
 // Tree descriptor fields.
 #define KD_TREE_U 32u
@@ -56,12 +62,9 @@
 #define KT_DART_COUNTER 7u   // darts thrown so far: the RNG index
 #define KT_BUDGET 8u         // Bi: new own samples to evaluate
 #define KT_OWN_DONE 9u
-#define KT_FAKES 10u
-#define KT_FAKE_CAP 11u
 #define KT_SUBSPACE 12u      // RNG stream (subspace id; 0xFFFFFFFF in stage 1)
 #define KT_REJECTED 13u
 #define KT_ROUND_DARTS 14u
-#define KT_VEXP 15u          // fixed-point exponent of the sub-image (int bits)
 #define KT_IMG_BASE 16u
 #define KT_PX0 17u
 #define KT_PY0 18u
@@ -69,11 +72,17 @@
 #define KT_PH 20u
 #define KT_OUTLIERS 21u
 #define KT_NONFINITE 22u
-#define KT_DROPPED 23u       // duplicates beyond the final-split capacity
+#define KT_DROPPED 23u       // survivors the cells estimator could not give a cell
 #define KT_ROUNDS 24u        // rounds that threw at least one dart
-#define KT_MAXABS 25u        // bits of the largest |value| of a survivor (splat; >= 0: uint order)
 #define KT_LOOP_LIMIT 26u    // GPU only: KD_K_* bits of kernels whose loops lavapipe cut short
-#define KT_ZERO 27u          // always 0 (the loop-limit probe reads it); 28..31: spare, 0
+#define KT_ZERO 27u          // always 0 (the loop-limit probe reads it); 11: spare, 0
+#define KT_HOLES 10u         // strata a generation gave no dart (its budget was below its strata)
+#define KT_GEN 15u           // generation of the darts thrown now (stage 1: 0; generation.h)
+#define KT_VIS 25u           // the error metric sees samples of generations < KT_VIS
+#define KT_GEN_END 28u       // own samples done when the current generation ends
+#define KT_PLAN_COUNT 29u    // strata of the current generation (nplan entries at KT_NODE_BASE)
+#define KT_PLAN_NEXT 30u     // darts of the current generation handed out so far
+#define KT_GEN_SIZE 31u      // darts of the current generation
 
 // Kernel bits of KT_LOOP_LIMIT.
 #define KD_K_SELECT 1u
@@ -83,23 +92,25 @@
 #define KD_K_NOISE 16u
 #define KD_K_SPLAT_SAMPLES 32u
 #define KD_K_SPLAT_LEAVES 64u
-#define KD_K_SPLAT_CELLS 128u
+#define KD_K_SPLAT_PIXELS 128u
+#define KD_K_GENERATION 256u
 #define KD_TREE_F 16u
 
 #define KD_STACK 96u          // traversal stack: deeper subtrees are not searched
 #define KD_KNN_MAX 16u
 #define KD_KNN_LEAVES 8u      // default noise-removal leaf cap (P.ir.z)
-#define KD_LEAF_MAX 32u       // samples one leaf can hand to the final split
-#define KD_WEIGHT_BITS 28     // splat weights are integers in units of 2^-28
-#define KD_ERR_SCALE 16.0f    // error AOV: log2 error in units of 1/16
+#define KD_LEAF_MAX 32u       // survivors of one leaf the cells estimator's final split takes
+#define KD_LEVEL_FLOOR 0.0625f  // relative error: deviations over max(level, this) in level-scaled units
 
 // Parameters of one run (uniform block). ip: D, seed, split threshold (UΩ or
 // UΩ₂), darts per tree per round K. iq: dart tries T, knn, index of t (KD_NONE
-// when absent), flags (1 = Fdep, 2 = Fmot). ir: image width, height.
-// fp: rho, a_max, log2 feature volume phi, floor of f~ in Eq. 5.
-// ir.z: noise-removal leaf cap (leaves visited per kNN search once k are found;
-// 0 = exact search), default KD_KNN_LEAVES.
-// fq: lens radius, focal distance, outlier tau, error floor (relative).
+// when absent), flags (1 = Fdep, 2 = Fmot, 4 = cells estimator). ir: image
+// width, height, noise-removal leaf cap (leaves visited per kNN search once k
+// are found; 0 = exact search, default KD_KNN_LEAVES), stage-2 generations G.
+// fp: rho, a_max, log2 feature volume phi, level scale (a power of two: 1 / the
+// image's typical luminance, so the metric sees Y relative to it: scale invariant).
+// fq: CoC scale (circle of confusion radius in pixels per unit of
+// |1/focal - 1/depth|), focal distance, outlier tau, error floor (relative).
 // scale[d]: scaled extent of dimension d (s·W, s·H, 1, ...).
 struct KdParams {
     uvec4 ip;
@@ -113,6 +124,7 @@ KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
 
 #define KD_FLAG_FDEP 1u
 #define KD_FLAG_FMOT 2u
+#define KD_FLAG_CELLS 4u     // reconstruct with the paper's cells (Eq. 10), not the density estimator
 
 // ---- Vulkan side (shaders/kd_*.comp, host/vk_kdtree/): binding numbers of the
 // buffers above, in set 0, the same for every kd kernel (each declares all of
@@ -138,9 +150,10 @@ KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
 #define KD_B_DAUX 18
 #define KD_B_SIMG 19
 #define KD_B_SSPP 20
-#define KD_BINDINGS 21       // kd_trace.comp adds the 8 scene buffers at 21..28
-#define KD_B_SCENE 21
-#define KD_TRACE_BINDINGS 29
+#define KD_B_NPLAN 21
+#define KD_BINDINGS 22       // kd_trace.comp adds the 8 scene buffers at 22..29
+#define KD_B_SCENE 22
+#define KD_TRACE_BINDINGS 30
 
 // Push constants of every kd kernel but kd_trace: the parameters and the
 // invocation range (run.x = invocations, run.y = index of the first: dispatches

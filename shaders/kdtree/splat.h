@@ -1,76 +1,137 @@
-// splat.h — final split to one sample per cell and splatting of Eq. 10 into a
-// per-subspace sub-image (paper §6, §6.2; DESIGN.md reconstruction 1–3).
-// Shared by GLSL and C++.
+// splat.h — reconstruction of a tree's subspace into its sub-image (paper §6,
+// §6.2; DESIGN.md reconstruction; docs/sampler.md "Reconstruction"). Shared by
+// GLSL and C++.
 //
 // Three steps, each with bounded work per invocation (lavapipe ends an
-// invocation after 65535 loop iterations, VULKAN-FACTS; a tree can hold 10^5
-// samples): kdSplatSample (one sample: spp, outlier counts, largest |value|),
-// kdSplatLeafCount (one leaf: its survivors, added to itself and its ancestors),
-// kdSplatNode (one node: the root fixes the exponent and splats an empty tree;
-// a leaf with survivors final-splits and splats its cells). They write only tree
-// t's sub-image (simg/sspp at its KT_IMG_BASE), survivor counts (heapNode) and
-// descriptor, through ATOMIC_ADD/ATOMIC_MAX on integers: exact and commutative,
-// so any order gives the same bits. kdSplatTree runs the steps in order on the
-// CPU; the host gathers sub-images in subspace order.
+// invocation after 65535 loop iterations, VULKAN-FACTS):
+//   kdSplatSample(t, s)    one sample: samples per pixel, outlier / non-finite counts;
+//   kdSplatLeafCount(t, n) one leaf: its survivors, added to itself and its
+//                          ancestors (heapNode = survivors of the subtree);
+//   kdSplatPixel(t, p)     one pixel of the sub-image: walks the tree's leaves
+//                          whose cells overlap the pixel and sums them, in a
+//                          fixed order, into the pixel's accumulators (accum.h).
+// Steps 1–2 use integer ATOMIC_ADD (exact, commutative); step 3 writes only its
+// own pixel's record. So no result depends on scheduling.
 //
-// Survivors: own samples with a value and no removal verdict. Cells: a node's
-// subtree without survivors is merged into its sibling, i.e. a leaf's cell is
-// the core box cut only by the split planes of ancestors whose other child has
-// survivors; inside a leaf the cell is median-split (longest scaled dimension
-// first, plane midway between the two median samples) until each cell holds one
-// survivor. So the cells of all subspaces tile [0,1)^D. Positions only: each cell
-// keeps its leaf's error. A tree without survivors splats its core with value 0.
-// Fixed point: value v → round(v · 2^e), e per sub-image from its largest |v|
-// (|v·2^e| < 2^24); weight w = (overlap_x · overlap_y in pixels) · (volume in the
-// other dims) → round(w · 2^28). Per pixel: Σ v_i·W_i (r, g, b), Σ W_i, Σ err_i·W_i.
+// Survivors: own samples with a value and no removal verdict. Cells: a subtree
+// without survivors merges into its sibling, i.e. a leaf's cell E is the core
+// box cut only by the split planes of ancestors whose other child has
+// survivors, so the cells of all leaves (and of all subspaces) tile [0,1)^D.
+// Volumes are in pixel units: x, y in pixels, the other dimensions in [0,1),
+// so a pixel's slab has volume 1.
+//
+// Estimators (P.iq.w & KD_FLAG_CELLS picks):
+//   density (default) — pixel = Σ_{s in pixel} v_s w_s / Σ_{s in pixel} w_s, w_s
+//     the weight its generation gave it (the volume it stands for, generation.h)
+//     times the generation's share: the weights undo the adaptive density, and
+//     only samples inside the pixel contribute, so nothing leaks into a footprint
+//     where the integrand is 0.
+//   cells (the paper's Eq. 10) — each leaf's cell is median-split to one
+//     survivor per cell and each cell adds value × (its overlap with the pixel
+//     slab); cells may carry a value across pixel borders.
+// Both also record the fallback every pixel gets: each leaf's mean over its
+// cell's overlap with the pixel (used for a pixel that no sample landed in), the
+// overlap itself (the weight AOV: the overlaps of a pixel sum to 1) and the
+// leaf's log2 error weighted by it (the error AOV).
 #ifndef KDAR_KDTREE_SPLAT_H
 #define KDAR_KDTREE_SPLAT_H
+#include "accum.h"
 
-KDAR_FN bool kdSurvives(uint s) {
-    return (sflag[s] & (KD_S_OWN | KD_S_EVAL)) == (KD_S_OWN | KD_S_EVAL) && sout[s] == 0u;
+// Accumulators of one pixel record (KD_IMG_WORDS words at (imgBase + p)·KD_IMG_WORDS:
+// word 2i = float bits of m, 2i+1 = int bits of e, for accumulator i).
+#define KD_ACC_NUM 0u      // 0..2: Σ v·w over the pixel's survivors (r, g, b)
+#define KD_ACC_DEN 3u      // Σ w
+#define KD_ACC_FB 4u       // 4..6: fallback, Σ leaf mean · overlap
+#define KD_ACC_COVER 7u    // Σ overlap of the cells with the pixel slab (1 when they tile it)
+#define KD_ACC_ERR 8u      // Σ log2 error · overlap
+#define KD_ACC_N 9u
+#define KD_IMG_DROPPED 18u // word: survivors not reconstructed here (coincident cells, stack)
+#define KD_IMG_WORDS 20u
+
+struct KdPixelAcc {
+    float m[KD_ACC_N];
+    int e[KD_ACC_N];
+};
+
+KDAR_FN void kdAcc(INOUT(KdPixelAcc) a, uint i, float x, float y) { kdAccAdd(a.m[i], a.e[i], x, y); }
+
+// Pixel column / row of a sample (the same rule as the spp count).
+KDAR_FN uint kdPixelX(uint s) { return min(uint(spos[s * KD_MAXD] * float(P.ir.x)), P.ir.x - 1u); }
+KDAR_FN uint kdPixelY(uint s) { return min(uint(spos[s * KD_MAXD + 1u] * float(P.ir.y)), P.ir.y - 1u); }
+
+// Leaf n adds its survivors to itself and every ancestor (heapNode); returns them.
+KDAR_FN uint kdCountLeaf(uint n) {
+    if (!kdIsLeaf(n)) return 0u;
+    uint c = 0u;
+    uint s = nlink[n * 4u + 1u];
+    while (s != KD_NONE) {
+        if (kdSurvives(s)) c = c + 1u;
+        s = snext[s];
+    }
+    if (c == 0u) return 0u;
+    uint a = n;
+    while (a != KD_NONE) {
+        ATOMIC_ADD(heapNode[a], c);
+        a = nlink[a * 4u + 3u];
+    }
+    return c;
 }
 
-KDAR_FN void kdSplatCell(uint t, uint s, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1, float err,
-                         bool hasValue, int vexp) {
-    uint tb = t * KD_TREE_U;
+// Cell of leaf n: the core box cut by the planes of ancestors whose other child
+// has survivors (heapNode holds the counts).
+KDAR_FN void kdEffectiveBox(uint t, uint n, OUT(vec4) lo0, OUT(vec4) lo1, OUT(vec4) hi0, OUT(vec4) hi1) {
+    lo0 = vec4(0.0f);
+    lo1 = vec4(0.0f);
+    hi0 = vec4(1.0f);
+    hi1 = vec4(1.0f);
+    for (uint d = 0u; d < P.ip.x; ++d) {
+        kdSet(lo0, lo1, d, treeF[t * KD_TREE_F + d]);
+        kdSet(hi0, hi1, d, treeF[t * KD_TREE_F + 8u + d]);
+    }
+    uint c = n;
+    uint p = nlink[c * 4u + 3u];
+    while (p != KD_NONE) {
+        uint c0 = nlink[p * 4u];
+        uint sib = c == c0 ? c0 + 1u : c0;
+        if (heapNode[sib] > 0u) {
+            for (uint d = 0u; d < P.ip.x; ++d) {
+                float clo = nlo[c * KD_MAXD + d], chi = nhi[c * KD_MAXD + d];
+                if (clo != nlo[p * KD_MAXD + d]) kdSet(lo0, lo1, d, max(kdGet(lo0, lo1, d), clo));
+                if (chi != nhi[p * KD_MAXD + d]) kdSet(hi0, hi1, d, min(kdGet(hi0, hi1, d), chi));
+            }
+        }
+        c = p;
+        p = nlink[c * 4u + 3u];
+    }
+}
+
+// Volume of a box in the dimensions after x and y (flushed below 2^-100).
+KDAR_FN PRECISE float kdVolOther(vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1) {
     PRECISE float vol = 1.0f;
     for (uint d = 2u; d < P.ip.x; ++d) {
         vol = vol * (kdGet(hi0, hi1, d) - kdGet(lo0, lo1, d));
         if (vol < 7.88860905e-31f) vol = 0.0f;  // 2^-100: explicit flush, no denormals
     }
-    if (!(vol > 0.0f)) return;
-    float W = float(P.ir.x), H = float(P.ir.y);
-    PRECISE float x0 = lo0.x * W, x1 = hi0.x * W, y0 = lo0.y * H, y1 = hi0.y * H;
-    float scale = uintBitsToFloat(uint(vexp + 127) << 23u);
-    int64_t v0 = 0, v1 = 0, v2 = 0;
-    if (hasValue) {
-        v0 = int64_t(floor(sval[s * 4u] * scale + 0.5f));
-        v1 = int64_t(floor(sval[s * 4u + 1u] * scale + 0.5f));
-        v2 = int64_t(floor(sval[s * 4u + 2u] * scale + 0.5f));
-    }
-    int64_t eq = int64_t(floor(clamp(err, -4096.0f, 4096.0f) * KD_ERR_SCALE + 0.5f));
-    int px0 = int(tree[tb + KT_PX0]), py0 = int(tree[tb + KT_PY0]);
-    int pw = int(tree[tb + KT_PW]), ph = int(tree[tb + KT_PH]);
-    int ia = max(int(floor(x0)), px0), ib = min(int(ceil(x1)) - 1, px0 + pw - 1);
-    int ja = max(int(floor(y0)), py0), jb = min(int(ceil(y1)) - 1, py0 + ph - 1);
-    uint ibase = tree[tb + KT_IMG_BASE];
-    for (int py = ja; py <= jb; ++py) {
-        PRECISE float oy = min(y1, float(py + 1)) - max(y0, float(py));
-        if (!(oy > 0.0f)) continue;
-        for (int px = ia; px <= ib; ++px) {
-            PRECISE float ox = min(x1, float(px + 1)) - max(x0, float(px));
-            if (!(ox > 0.0f)) continue;
-            PRECISE float w = (ox * oy) * vol;
-            int64_t wi = int64_t(floor(w * 268435456.0f + 0.5f));
-            if (wi == 0) continue;
-            uint o = (ibase + uint((py - py0) * pw + (px - px0))) * 5u;
-            ATOMIC_ADD(simg[o], v0 * wi);
-            ATOMIC_ADD(simg[o + 1u], v1 * wi);
-            ATOMIC_ADD(simg[o + 2u], v2 * wi);
-            ATOMIC_ADD(simg[o + 3u], wi);
-            ATOMIC_ADD(simg[o + 4u], eq * wi);
-        }
-    }
+    return vol;
+}
+
+// Overlap (pixel units) of [lo, hi) (unit coordinates along an axis of `res`
+// pixels) with pixel [p, p+1).
+KDAR_FN PRECISE float kdOverlap1(float lo, float hi, float res, float p) {
+    PRECISE float a = lo * res, b = hi * res;
+    PRECISE float o = min(b, p + 1.0f) - max(a, p);
+    return o > 0.0f ? o : 0.0f;
+}
+
+// Cell (box) of survivor s: adds its value × its overlap with pixel (px, py) to
+// the estimate (the cells estimator).
+KDAR_FN void kdSplatCell(INOUT(KdPixelAcc) a, uint s, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1, float px,
+                         float py) {
+    PRECISE float ov = kdOverlap1(lo0.x, hi0.x, float(P.ir.x), px) * kdOverlap1(lo0.y, hi0.y, float(P.ir.y), py);
+    PRECISE float w = ov * kdVolOther(lo0, lo1, hi0, hi1);
+    if (!(w > 0.0f)) return;
+    for (uint c = 0u; c < 3u; ++c) kdAcc(a, KD_ACC_NUM + c, sval[s * 4u + c], w);
+    kdAcc(a, KD_ACC_DEN, 1.0f, w);
 }
 
 KDAR_FN bool kdCoordLess(uint a, uint b, uint d) {
@@ -78,22 +139,22 @@ KDAR_FN bool kdCoordLess(uint a, uint b, uint d) {
     return ca < cb || (ca == cb && a < b);
 }
 
-// Median-split the effective box of leaf n until each cell holds one survivor.
-KDAR_FN void kdFinalSplit(uint t, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1, int vexp) {
-    uint tb = t * KD_TREE_U;
+// The cells estimator inside leaf n: median-split its cell (longest scaled
+// dimension first, plane midway between the two median samples) until each cell
+// holds one survivor, and splat the cells that overlap pixel (px, py). Returns
+// the survivors it could not give a cell: coincident ones (counted by the pixel
+// holding the cell's lower corner, so once) and those beyond KD_LEAF_MAX
+// (counted by kdSplatLeafCount).
+KDAR_FN uint kdFinalSplit(INOUT(KdPixelAcc) a, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1, float px,
+                          float py) {
     uint D = P.ip.x;
-    float err = nstat[n * 4u];
     uint idx[KD_LEAF_MAX];
     uint m = 0u;
     uint s = nlink[n * 4u + 1u];
     while (s != KD_NONE) {
-        if (kdSurvives(s)) {
-            if (m < KD_LEAF_MAX) {
-                idx[m] = s;
-                m = m + 1u;
-            } else {
-                ATOMIC_ADD(tree[tb + KT_DROPPED], 1u);
-            }
+        if (kdSurvives(s) && m < KD_LEAF_MAX) {
+            idx[m] = s;
+            m = m + 1u;
         }
         s = snext[s];
     }
@@ -107,6 +168,7 @@ KDAR_FN void kdFinalSplit(uint t, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1
         }
         idx[q] = v;
     }
+    uint dropped = 0u;
     uint stB[8], stE[8];
     float stBox[8 * 16];
     uint sp = 1u;
@@ -124,6 +186,10 @@ KDAR_FN void kdFinalSplit(uint t, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1
         vec4 l1 = vec4(stBox[o + 4u], stBox[o + 5u], stBox[o + 6u], stBox[o + 7u]);
         vec4 h0 = vec4(stBox[o + 8u], stBox[o + 9u], stBox[o + 10u], stBox[o + 11u]);
         vec4 h1 = vec4(stBox[o + 12u], stBox[o + 13u], stBox[o + 14u], stBox[o + 15u]);
+        // A cell that does not reach the pixel cannot hold a part that does.
+        if (!(kdOverlap1(l0.x, h0.x, float(P.ir.x), px) > 0.0f) ||
+            !(kdOverlap1(l0.y, h0.y, float(P.ir.y), py) > 0.0f))
+            continue;
         uint dim = KD_NONE;
         float plane = 0.0f;
         uint h = b + (e - b) / 2u;
@@ -150,18 +216,19 @@ KDAR_FN void kdFinalSplit(uint t, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1
                 }
                 idx[q] = v;
             }
-            float a = spos[idx[h - 1u] * KD_MAXD + best], c = spos[idx[h] * KD_MAXD + best];
-            if (a < c) {
-                PRECISE float mid = 0.5f * (a + c);
-                if (!(mid > a)) mid = c;
+            float ca = spos[idx[h - 1u] * KD_MAXD + best], cc = spos[idx[h] * KD_MAXD + best];
+            if (ca < cc) {
+                PRECISE float mid = 0.5f * (ca + cc);
+                if (!(mid > ca)) mid = cc;
                 dim = best;
                 plane = mid;
             }
         }
-        if (dim == KD_NONE) {  // one survivor, or coincident samples: first one takes the cell
+        if (dim == KD_NONE) {  // one survivor, or coincident samples: the first one takes the cell
             if (e > b) {
-                kdSplatCell(t, idx[b], l0, l1, h0, h1, err, true, vexp);
-                ATOMIC_ADD(tree[tb + KT_DROPPED], e - b - 1u);
+                kdSplatCell(a, idx[b], l0, l1, h0, h1, px, py);
+                if (floor(l0.x * float(P.ir.x)) == px && floor(l0.y * float(P.ir.y)) == py)
+                    dropped = dropped + (e - b - 1u);
             }
             continue;
         }
@@ -180,120 +247,137 @@ KDAR_FN void kdFinalSplit(uint t, uint n, vec4 lo0, vec4 lo1, vec4 hi0, vec4 hi1
         stE[sp + 1u] = h;
         sp = sp + 2u;
     }
+    return dropped;
 }
 
-// Effective box of leaf n: core box cut by the planes of ancestors whose other
-// child has survivors (heapNode holds survivor counts here).
-KDAR_FN void kdEffectiveBox(uint t, uint n, OUT(vec4) lo0, OUT(vec4) lo1, OUT(vec4) hi0,
-                            OUT(vec4) hi1) {
-    lo0 = vec4(0.0f);
-    lo1 = vec4(0.0f);
-    hi0 = vec4(1.0f);
-    hi1 = vec4(1.0f);
-    for (uint d = 0u; d < P.ip.x; ++d) {
-        kdSet(lo0, lo1, d, treeF[t * KD_TREE_F + d]);
-        kdSet(hi0, hi1, d, treeF[t * KD_TREE_F + 8u + d]);
-    }
-    uint c = n;
-    uint p = nlink[c * 4u + 3u];
-    while (p != KD_NONE) {
-        uint c0 = nlink[p * 4u];
-        uint sib = c == c0 ? c0 + 1u : c0;
-        if (heapNode[sib] > 0u) {
-            for (uint d = 0u; d < P.ip.x; ++d) {
-                float clo = nlo[c * KD_MAXD + d], chi = nhi[c * KD_MAXD + d];
-                if (clo != nlo[p * KD_MAXD + d]) kdSet(lo0, lo1, d, max(kdGet(lo0, lo1, d), clo));
-                if (chi != nhi[p * KD_MAXD + d]) kdSet(hi0, hi1, d, min(kdGet(hi0, hi1, d), chi));
-            }
-        }
-        c = p;
-        p = nlink[c * 4u + 3u];
-    }
-}
-
-// Step 1, one sample s of tree t: per-pixel sample counts, outlier / non-finite
-// counts, largest |value| of a survivor.
+// Step 1, one sample s of tree t: per-pixel sample counts, outlier / non-finite counts.
 KDAR_FN void kdSplatSample(uint t, uint s) {
     uint tb = t * KD_TREE_U;
     if ((sflag[s] & (KD_S_OWN | KD_S_EVAL)) != (KD_S_OWN | KD_S_EVAL)) return;
     if (sout[s] == 1u) ATOMIC_ADD(tree[tb + KT_OUTLIERS], 1u);
     if (sout[s] == 2u) ATOMIC_ADD(tree[tb + KT_NONFINITE], 1u);
-    if (kdSurvives(s)) {
-        float m = max(abs(sval[s * 4u]), max(abs(sval[s * 4u + 1u]), abs(sval[s * 4u + 2u])));
-        ATOMIC_MAX(tree[tb + KT_MAXABS], floatBitsToUint(m));
-    }
-    uint W = P.ir.x, H = P.ir.y;
-    uint px = min(uint(spos[s * KD_MAXD] * float(W)), W - 1u);
-    uint py = min(uint(spos[s * KD_MAXD + 1u] * float(H)), H - 1u);
-    uint rx = px - tree[tb + KT_PX0], ry = py - tree[tb + KT_PY0];
+    uint rx = kdPixelX(s) - tree[tb + KT_PX0], ry = kdPixelY(s) - tree[tb + KT_PY0];
     if (rx < tree[tb + KT_PW] && ry < tree[tb + KT_PH])
         ATOMIC_ADD(sspp[tree[tb + KT_IMG_BASE] + ry * tree[tb + KT_PW] + rx], 1u);
 }
 
 // Step 2, one node n of tree t (heapNode of the tree's nodes zeroed before):
 // a leaf adds its survivor count to itself and every ancestor, so afterwards
-// heapNode[n] = survivors in n's subtree.
+// heapNode[n] = survivors in n's subtree. The cells estimator gives at most
+// KD_LEAF_MAX survivors of a leaf a cell: the rest are counted as dropped.
 KDAR_FN void kdSplatLeafCount(uint t, uint n) {
-    if (!kdIsLeaf(n)) return;
-    uint c = 0u;
+    uint c = kdCountLeaf(n);
+    if ((P.iq.w & KD_FLAG_CELLS) != 0u && c > KD_LEAF_MAX)
+        ATOMIC_ADD(tree[t * KD_TREE_U + KT_DROPPED], c - KD_LEAF_MAX);
+}
+
+// Leaf n (with survivors) and pixel (px, py): the estimator's part, the fallback,
+// the cover and the error. Returns the survivors it dropped (cells only).
+KDAR_FN uint kdSplatLeafInPixel(uint t, uint n, INOUT(KdPixelAcc) a, uint px, uint py) {
+    vec4 lo0, lo1, hi0, hi1;
+    kdEffectiveBox(t, n, lo0, lo1, hi0, hi1);
+    float fx = float(px), fy = float(py);
+    PRECISE float volOther = kdVolOther(lo0, lo1, hi0, hi1);
+    PRECISE float cover = (kdOverlap1(lo0.x, hi0.x, float(P.ir.x), fx) *
+                           kdOverlap1(lo0.y, hi0.y, float(P.ir.y), fy)) * volOther;
+    if (!(cover > 0.0f)) return 0u;
+    PRECISE float fb = cover / float(heapNode[n]);  // a survivor's share of the leaf mean over the overlap
+    bool density = (P.iq.w & KD_FLAG_CELLS) == 0u;
     uint s = nlink[n * 4u + 1u];
     while (s != KD_NONE) {
-        if (kdSurvives(s)) c = c + 1u;
+        if (kdSurvives(s)) {
+            for (uint c = 0u; c < 3u; ++c) kdAcc(a, KD_ACC_FB + c, sval[s * 4u + c], fb);
+            if (density && kdPixelX(s) == px && kdPixelY(s) == py) {
+                PRECISE float w = saux[s * 4u + 3u];  // 0 for stage-1 samples: they only steer
+                for (uint c = 0u; c < 3u; ++c) kdAcc(a, KD_ACC_NUM + c, sval[s * 4u + c], w);
+                kdAcc(a, KD_ACC_DEN, 1.0f, w);
+            }
+        }
         s = snext[s];
     }
-    if (c == 0u) return;
-    uint a = n;
-    while (a != KD_NONE) {
-        ATOMIC_ADD(heapNode[a], c);
-        a = nlink[a * 4u + 3u];
-    }
+    kdAcc(a, KD_ACC_COVER, 1.0f, cover);
+    kdAcc(a, KD_ACC_ERR, nstat[n * 4u], cover);
+    if (!density) return kdFinalSplit(a, n, lo0, lo1, hi0, hi1, fx, fy);
+    return 0u;
 }
 
-// Fixed-point exponent of tree t's sub-image from its largest |value| (after step 1).
-KDAR_FN int kdSplatExponent(uint t) {
-    float maxAbs = uintBitsToFloat(tree[t * KD_TREE_U + KT_MAXABS]);
-    int vexp = 0;
-    if (maxAbs >= 1.17549435e-38f) {
-        int e = int((floatBitsToUint(maxAbs) >> 23u) & 0xFFu) - 127;
-        vexp = clamp(23 - e, -126, 126);
-    }
-    return vexp;
-}
-
-// Step 3, one node n of tree t: the root records the exponent and, when the tree
-// has no survivors, splats its core with value 0; a leaf with survivors splats
-// its final-split cells over its effective box.
-KDAR_FN void kdSplatNode(uint t, uint n) {
+// Step 3, pixel p (0 .. pw·ph − 1) of tree t's sub-image: depth first over the
+// nodes whose cells overlap the pixel (child 0 before child 1), so the sums run
+// in one fixed order. A tree without survivors covers its core with value 0.
+KDAR_FN void kdSplatPixel(uint t, uint p) {
     uint tb = t * KD_TREE_U;
-    uint base = tree[tb + KT_NODE_BASE];
-    int vexp = kdSplatExponent(t);
-    vec4 lo0, lo1, hi0, hi1;
-    if (n == base) {
-        tree[tb + KT_VEXP] = uint(vexp);
-        if (heapNode[base] == 0u) {
-            kdEffectiveBox(t, base, lo0, lo1, hi0, hi1);
-            kdSplatCell(t, 0u, lo0, lo1, hi0, hi1, 0.0f, false, vexp);
+    uint pw = tree[tb + KT_PW];
+    uint px = tree[tb + KT_PX0] + p % pw, py = tree[tb + KT_PY0] + p / pw;
+    float fx = float(px), fy = float(py);
+    float W = float(P.ir.x), H = float(P.ir.y);
+    KdPixelAcc a;
+    for (uint i = 0u; i < KD_ACC_N; ++i) {
+        a.m[i] = 0.0f;
+        a.e[i] = 0;
+    }
+    uint dropped = 0u;
+    uint root = tree[tb + KT_NODE_BASE];
+    if (heapNode[root] == 0u) {
+        vec4 lo0, lo1, hi0, hi1;
+        kdEffectiveBox(t, root, lo0, lo1, hi0, hi1);
+        kdAcc(a, KD_ACC_COVER, 1.0f,
+              (kdOverlap1(lo0.x, hi0.x, W, fx) * kdOverlap1(lo0.y, hi0.y, H, fy)) * kdVolOther(lo0, lo1, hi0, hi1));
+    } else {
+        // Stack of nodes with the x/y extent of their cells (cut only where both
+        // children have survivors, as kdEffectiveBox does).
+        uint stack[KD_STACK];
+        float sx0[KD_STACK], sx1[KD_STACK], sy0[KD_STACK], sy1[KD_STACK];
+        uint sp = 1u;
+        stack[0] = root;
+        sx0[0] = treeF[t * KD_TREE_F];
+        sx1[0] = treeF[t * KD_TREE_F + 8u];
+        sy0[0] = treeF[t * KD_TREE_F + 1u];
+        sy1[0] = treeF[t * KD_TREE_F + 9u];
+        while (sp > 0u) {
+            sp = sp - 1u;
+            uint n = stack[sp];
+            float x0 = sx0[sp], x1 = sx1[sp], y0 = sy0[sp], y1 = sy1[sp];
+            if (!(kdOverlap1(x0, x1, W, fx) > 0.0f) || !(kdOverlap1(y0, y1, H, fy) > 0.0f)) continue;
+            if (kdIsLeaf(n)) {
+                dropped = dropped + kdSplatLeafInPixel(t, n, a, px, py);
+                continue;
+            }
+            uint c0 = nlink[n * 4u];
+            uint dim = 0u;
+            while (dim + 1u < P.ip.x && nhi[c0 * KD_MAXD + dim] == nhi[n * KD_MAXD + dim]) dim = dim + 1u;
+            float plane = nhi[c0 * KD_MAXD + dim];
+            bool both = heapNode[c0] > 0u && heapNode[c0 + 1u] > 0u;
+            if (sp + 2u > KD_STACK) {  // deeper than any tree the sizing allows: say so
+                dropped = dropped + heapNode[n];
+                continue;
+            }
+            for (uint k = 0u; k < 2u; ++k) {  // child 1 first on the stack: child 0 pops first
+                uint c = c0 + 1u - k;
+                if (heapNode[c] == 0u) continue;
+                stack[sp] = c;
+                sx0[sp] = x0;
+                sx1[sp] = x1;
+                sy0[sp] = y0;
+                sy1[sp] = y1;
+                if (both && dim == 0u) {
+                    if (c == c0) sx1[sp] = min(x1, plane);
+                    else sx0[sp] = max(x0, plane);
+                }
+                if (both && dim == 1u) {
+                    if (c == c0) sy1[sp] = min(y1, plane);
+                    else sy0[sp] = max(y0, plane);
+                }
+                sp = sp + 1u;
+            }
         }
     }
-    if (!kdIsLeaf(n) || heapNode[n] == 0u) return;
-    kdEffectiveBox(t, n, lo0, lo1, hi0, hi1);
-    kdFinalSplit(t, n, lo0, lo1, hi0, hi1, vexp);
-}
-
-// The three steps over tree t in order (the CPU reference's invocation). Runs
-// once per wave: the counters of step 1 (KT_OUTLIERS, KT_NONFINITE, KT_MAXABS,
-// KT_DROPPED) accumulate from the 0 that allocation leaves. heapNode is zeroed
-// over the tree's whole node range, as the GPU fills the whole buffer.
-KDAR_FN void kdSplatTree(uint t) {
-    uint tb = t * KD_TREE_U;
-    uint base = tree[tb + KT_NODE_BASE];
-    uint nend = base + tree[tb + KT_NODE_COUNT];
-    uint sb = tree[tb + KT_SAMPLE_BASE];
-    uint se = sb + tree[tb + KT_SAMPLE_COUNT];
-    for (uint s = sb; s < se; ++s) kdSplatSample(t, s);
-    for (uint n = base; n < base + tree[tb + KT_NODE_CAP]; ++n) heapNode[n] = 0u;
-    for (uint n = base; n < nend; ++n) kdSplatLeafCount(t, n);
-    for (uint n = base; n < nend; ++n) kdSplatNode(t, n);
+    uint o = (tree[tb + KT_IMG_BASE] + p) * KD_IMG_WORDS;
+    for (uint i = 0u; i < KD_ACC_N; ++i) {
+        simg[o + 2u * i] = floatBitsToUint(a.m[i]);
+        simg[o + 2u * i + 1u] = uint(a.e[i]);
+    }
+    simg[o + KD_IMG_DROPPED] = dropped;
+    simg[o + KD_IMG_DROPPED + 1u] = 0u;
 }
 
 #endif

@@ -43,25 +43,41 @@ KDAR_FN PRECISE float kdBoxDist2(uint n, vec4 q0, vec4 q1) {
     return s;
 }
 
-// Luminance as used by the error metric: bounded so that sums stay finite.
-KDAR_FN float kdErrY(uint s) { return clamp(sval[s * 4u + 3u], -1.0e12f, 1.0e12f); }
+// Luminance as the error metric sees it: relative to the image's level (P.fp.w
+// is a power of two, so scaling all radiance by 2^k scales every Y here by 2^k
+// exactly and leaves every ratio below bit-identical), bounded so sums stay finite.
+KDAR_FN float kdErrY(uint s) {
+    PRECISE float y = clamp(sval[s * 4u + 3u] * P.fp.w, -1.26765060e30f, 1.26765060e30f);
+    return abs(y) < 1.17549435e-38f ? 0.0f : y;  // no denormals (DESIGN.md §5)
+}
 
 KDAR_FN bool kdHasValue(uint s) {
     return (sflag[s] & KD_S_EVAL) != 0u && (sflag[s] & KD_S_NONFINITE) == 0u;
 }
+// An own sample with a value and no removal verdict: reconstructed.
+KDAR_FN bool kdSurvives(uint s) {
+    return (sflag[s] & (KD_S_OWN | KD_S_EVAL)) == (KD_S_OWN | KD_S_EVAL) && sout[s] == 0u;
+}
+KDAR_FN uint kdGenOf(uint s) { return (sflag[s] & KD_S_GEN_MASK) >> KD_S_GEN_SHIFT; }
+// A value the error metric may use: thrown in a generation before `vis` (generation.h:
+// a sample never steers the darts of its own generation).
+KDAR_FN bool kdVisible(uint s, uint vis) { return kdHasValue(s) && kdGenOf(s) < vis; }
 
-// Eq. 5–8 for leaf n: log2 ε = log2 vol + log2(mean |Y - f~| / max(f~, floor) + errFloor)
-// + log2 Fx, f~ = α f̄ + (1-α) f~parent, α = exp(-(vol-φ)²/δ²), δ = φ/2.
-// Fx (documented clamps): Fdep = 1 / clamp(|1/focal - mean(1/depth)| · lens, 2^-6, 2^6)
-// (1/depth of a miss = 0; depth = focal gives the clamp 2^6); Fmot = 1 + min((mean|vx| +
-// mean|vy|) · t extent, 63) (zero velocity gives 1). A leaf without values inherits
-// the parent's error density: log2 ε = nstat.w + log2 vol.
-KDAR_FN void kdLeafError(uint n) {
+// Eq. 5–8 for leaf n over the samples visible below generation vis (docs/sampler.md,
+// "Error metric"): log2 ε = log2 vol + log2(D / L + floor) + log2 Fx, with
+//   f~ = α f̄ + (1-α) f~parent, α = exp(-(vol-φ)²/δ²), δ = φ/2 (the paper's smoothed level);
+//   D = mean |Y - f̄| (own mean) for two or more values, |Y - f~parent| for one;
+//   L = max(|f~|, |f̄|, KD_LEVEL_FLOOR), Y relative to the image level (kdErrY).
+// Fdep = 1 / clamp(CoC radius in pixels, 1, 64), CoC = P.fq.x · |1/focal - mean(1/depth)|
+// (a miss has 1/depth = 0; in focus gives 1); Fmot = 1 + min((mean|vx| + mean|vy|) ·
+// t extent, 63) (zero velocity gives 1). A leaf without visible values inherits its
+// parent's error density: log2 ε = nstat.w + log2 vol.
+KDAR_FN void kdLeafError(uint n, uint vis) {
     uint N = 0u;
     PRECISE float sumY = 0.0f, sumInvD = 0.0f, sumVx = 0.0f, sumVy = 0.0f;
     uint s = nlink[n * 4u + 1u];
     while (s != KD_NONE) {
-        if (kdHasValue(s)) {
+        if (kdVisible(s, vis)) {
             N = N + 1u;
             sumY = sumY + kdErrY(s);
             float dep = saux[s * 4u];
@@ -82,23 +98,26 @@ KDAR_FN void kdLeafError(uint n) {
     PRECISE float invN = 1.0f / float(N);
     PRECISE float mean = sumY * invN;
     PRECISE float ft = mean;
+    PRECISE float ref = mean;
     if (par != KD_NONE) {
         PRECISE float ratio = kdExp2(clamp(log2vol - P.fp.z, -40.0f, 40.0f));  // vol / φ
         PRECISE float q = 2.0f * (ratio - 1.0f);                            // (vol-φ)/δ
         PRECISE float alpha = kdExp2(-KD_INV_LN2 * (q * q));
         ft = nstat[par * 4u + 1u] * (1.0f - alpha) + mean * alpha;
+        if (N == 1u) ref = nstat[par * 4u + 1u];
     }
-    PRECISE float denom = max(ft, P.fp.w);
+    PRECISE float level = max(max(abs(ft), abs(mean)), KD_LEVEL_FLOOR);
     PRECISE float dev = 0.0f;
     s = nlink[n * 4u + 1u];
     while (s != KD_NONE) {
-        if (kdHasValue(s)) dev = dev + min(abs(kdErrY(s) - ft) / denom, 1.0e12f);
+        if (kdVisible(s, vis)) dev = dev + abs(kdErrY(s) - ref);
         s = snext[s];
     }
-    PRECISE float l = log2vol + kdLog2(dev * invN + P.fq.w);
+    PRECISE float rel = min((dev * invN) / level, 1.0e12f);
+    PRECISE float l = log2vol + kdLog2(rel + P.fq.w);
     if ((P.iq.w & KD_FLAG_FDEP) != 0u) {
-        PRECISE float x = abs(1.0f / P.fq.y - sumInvD * invN) * P.fq.x;
-        l = l - kdLog2(clamp(x, 0.015625f, 64.0f));
+        PRECISE float coc = abs(1.0f / P.fq.y - sumInvD * invN) * P.fq.x;
+        l = l - kdLog2(clamp(coc, 1.0f, 64.0f));
     }
     if ((P.iq.w & KD_FLAG_FMOT) != 0u) {
         uint td = P.iq.z;
@@ -158,22 +177,28 @@ KDAR_FN uint kdHeapPop(uint t) {
     return top;
 }
 
-// Volume of leaf n ∩ core of tree t is positive.
-KDAR_FN bool kdTouchesCore(uint t, uint n) {
-    for (uint d = 0u; d < P.ip.x; ++d) {
-        float lo = max(nlo[n * KD_MAXD + d], treeF[t * KD_TREE_F + d]);
-        float hi = min(nhi[n * KD_MAXD + d], treeF[t * KD_TREE_F + 8u + d]);
-        if (!(lo < hi)) return false;
-    }
-    return true;
+// Stage 1's heap from all leaves of tree t, pushed in node order.
+KDAR_FN void kdBuildHeap(uint t) {
+    uint tb = t * KD_TREE_U;
+    uint base = tree[tb + KT_NODE_BASE];
+    tree[tb + KT_HEAP_COUNT] = 0u;
+    for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i)
+        if (kdIsLeaf(i)) kdHeapPush(t, i);
 }
 
-KDAR_FN bool kdInCore(uint t, vec4 q0, vec4 q1) {
-    for (uint d = 0u; d < P.ip.x; ++d) {
-        float c = kdGet(q0, q1, d);
-        if (c < treeF[t * KD_TREE_F + d] || !(c < treeF[t * KD_TREE_F + 8u + d])) return false;
-    }
-    return true;
+// Split dimension of internal node n: the one where child 0's box ends early.
+KDAR_FN uint kdSplitDim(uint n) {
+    uint c0 = nlink[n * 4u];
+    uint dim = 0u;
+    while (dim + 1u < P.ip.x && nhi[c0 * KD_MAXD + dim] == nhi[n * KD_MAXD + dim]) dim = dim + 1u;
+    return dim;
+}
+
+// The child of internal node n that holds point (q0, q1).
+KDAR_FN uint kdChildToward(uint n, vec4 q0, vec4 q1) {
+    uint c0 = nlink[n * 4u];
+    uint dim = kdSplitDim(n);
+    return kdGet(q0, q1, dim) < nhi[c0 * KD_MAXD + dim] ? c0 : c0 + 1u;
 }
 
 // Link sample s into leaf n; counts of n and its ancestors grow by one.

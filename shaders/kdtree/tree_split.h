@@ -43,55 +43,26 @@ KDAR_FN uint kdCountLess(uint n, uint d, float plane) {
 }
 
 // Child c (side -1 left, +1 right of split dim d) of parent p: a = a_p + Δa,
-// Δa = ±len·e_d pointing parent→child when ε_c > ε_p, child→parent otherwise,
-// len = min(|ε_c/ε_p - 1|, a_max).
+// Δa = ±len·e_d pointing parent→child when the child's error density exceeds the
+// parent's, child→parent otherwise, len = min(|ρ_c/ρ_p - 1|, a_max), ρ = ε / vol
+// (densities, not ε: a child's ε is half its parent's in a flat region).
 KDAR_FN void kdAniso(uint p, uint c, uint d, float side) {
-    PRECISE float ratio = kdExp2(clamp(nstat[c * 4u] - nstat[p * 4u], -30.0f, 30.0f));
+    PRECISE float lc = nstat[c * 4u] - nstat[c * 4u + 2u], lp = nstat[p * 4u] - nstat[p * 4u + 2u];
+    PRECISE float ratio = kdExp2(clamp(lc - lp, -30.0f, 30.0f));
     PRECISE float len = min(abs(ratio - 1.0f), P.fp.y);
-    PRECISE float dir = nstat[c * 4u] > nstat[p * 4u] ? side : -side;
+    PRECISE float dir = lc > lp ? side : -side;
     for (uint i = 0u; i < KD_MAXD; ++i) naniso[c * KD_MAXD + i] = naniso[p * KD_MAXD + i];
     naniso[c * KD_MAXD + d] = naniso[p * KD_MAXD + d] + dir * len;
 }
 
-// Split leaf n of tree t when it holds more than P.ip.z samples. Dimensions are
-// tried longest scaled extent first (ties: lower index); the plane lies between
-// the two median coordinates, so both children are non-empty. Refused (false)
-// when every dimension has coincident medians or the node capacity is spent.
-KDAR_FN bool kdSplit(uint t, uint n) {
-    uint cnt = nlink[n * 4u + 2u];
-    if (cnt <= P.ip.z) return false;
+// Split leaf n of tree t at `plane` along `dim` (lo < plane < hi of the leaf):
+// two children in the next node slots, the samples distributed (< plane: child
+// 0), their statistics, errors (values of generations < KT_VIS) and anisotropy.
+// False when the node capacity is spent.
+KDAR_FN bool kdSplitAt(uint t, uint n, uint dim, float plane) {
     uint tb = t * KD_TREE_U;
     uint base = tree[tb + KT_NODE_BASE];
     if (tree[tb + KT_NODE_COUNT] + 2u > tree[tb + KT_NODE_CAP]) return false;
-    uint D = P.ip.x;
-    uint tried = 0u;
-    uint dim = KD_NONE;
-    float plane = 0.0f;
-    for (uint attempt = 0u; attempt < D && dim == KD_NONE; ++attempt) {
-        uint best = KD_NONE;
-        float bestExt = -1.0f;
-        for (uint d = 0u; d < D; ++d) {
-            if ((tried & (1u << d)) != 0u) continue;
-            float ext = (nhi[n * KD_MAXD + d] - nlo[n * KD_MAXD + d]) * P.scale[d];
-            if (ext > bestExt) {
-                bestExt = ext;
-                best = d;
-            }
-        }
-        tried = tried | (1u << best);
-        uint h = cnt / 2u;
-        float a = kdSelectCoord(n, best, h - 1u);
-        float b = kdSelectCoord(n, best, h);
-        PRECISE float m = 0.5f * (a + b);
-        if (!(m > a)) m = b;
-        uint left = kdCountLess(n, best, m);
-        if (left > 0u && left < cnt) {
-            dim = best;
-            plane = m;
-        }
-    }
-    if (dim == KD_NONE) return false;
-
     uint c0 = base + tree[tb + KT_NODE_COUNT];
     uint c1 = c0 + 1u;
     tree[tb + KT_NODE_COUNT] = tree[tb + KT_NODE_COUNT] + 2u;
@@ -129,16 +100,86 @@ KDAR_FN bool kdSplit(uint t, uint n) {
     nstat[c1 * 4u + 3u] = density;
     nstat[c0 * 4u + 1u] = nstat[n * 4u + 1u];
     nstat[c1 * 4u + 1u] = nstat[n * 4u + 1u];
-    kdLeafError(c0);
-    kdLeafError(c1);
+    uint vis = tree[tb + KT_VIS];
+    kdLeafError(c0, vis);
+    kdLeafError(c1, vis);
     kdAniso(n, c0, dim, -1.0f);
     kdAniso(n, c1, dim, 1.0f);
     return true;
 }
 
+// Split leaf n of tree t when it holds more than P.ip.z samples. Dimensions are
+// tried longest scaled extent first (ties: lower index); the plane lies between
+// the two median coordinates, so both children are non-empty. Refused (false)
+// when every dimension has coincident medians or the node capacity is spent.
+KDAR_FN bool kdSplit(uint t, uint n) {
+    uint cnt = nlink[n * 4u + 2u];
+    if (cnt <= P.ip.z) return false;
+    uint tb = t * KD_TREE_U;
+    if (tree[tb + KT_NODE_COUNT] + 2u > tree[tb + KT_NODE_CAP]) return false;
+    uint D = P.ip.x;
+    uint tried = 0u;
+    for (uint attempt = 0u; attempt < D; ++attempt) {
+        uint best = KD_NONE;
+        float bestExt = -1.0f;
+        for (uint d = 0u; d < D; ++d) {
+            if ((tried & (1u << d)) != 0u) continue;
+            float ext = (nhi[n * KD_MAXD + d] - nlo[n * KD_MAXD + d]) * P.scale[d];
+            if (ext > bestExt) {
+                bestExt = ext;
+                best = d;
+            }
+        }
+        tried = tried | (1u << best);
+        uint h = cnt / 2u;
+        float a = kdSelectCoord(n, best, h - 1u);
+        float b = kdSelectCoord(n, best, h);
+        PRECISE float m = 0.5f * (a + b);
+        if (!(m > a)) m = b;
+        uint left = kdCountLess(n, best, m);
+        if (left > 0u && left < cnt) return kdSplitAt(t, n, best, m);
+    }
+    return false;
+}
+
+// The plane between pixel columns (or rows) k-1 and k of an axis of `res` pixels:
+// the smallest float p with float(p · res) >= k, so that x < p exactly when the
+// sample's pixel index uint(x · res) is below k (the rule of kdPixelX).
+KDAR_FN float kdPixelPlane(uint k, float res) {
+    float p = float(k) / res;
+    for (uint i = 0u; i < 4u; ++i) {  // a few ulps at most: bounded
+        float below = uintBitsToFloat(floatBitsToUint(p) - 1u);
+        if (below * res >= float(k)) p = below;
+    }
+    for (uint i = 0u; i < 4u; ++i)
+        if (p * res < float(k)) p = uintBitsToFloat(floatBitsToUint(p) + 1u);
+    return p;
+}
+
+// Stage 2: split every leaf of tree t that spans more than one pixel in x or y at
+// a pixel boundary (the middle one), so that every stratum lies in one pixel
+// (generation.h). Runs on the root before the count splits, in node order; the
+// children are split in turn. Leaves that cannot be split (node capacity) stay as they are.
+KDAR_FN void kdPixelSplit(uint t) {
+    uint tb = t * KD_TREE_U;
+    uint base = tree[tb + KT_NODE_BASE];
+    for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i) {
+        if (!kdIsLeaf(i)) continue;
+        for (uint d = 0u; d < 2u; ++d) {
+            float res = float(d == 0u ? P.ir.x : P.ir.y);
+            uint first = uint(floor(nlo[i * KD_MAXD + d] * res)) + 1u;
+            uint last = uint(ceil(nhi[i * KD_MAXD + d] * res)) - 1u;
+            if (first > last) continue;  // within one pixel along d
+            float plane = kdPixelPlane(first + (last - first) / 2u, res);
+            if (plane > nlo[i * KD_MAXD + d] && plane < nhi[i * KD_MAXD + d] && kdSplitAt(t, i, d, plane)) break;
+        }
+    }
+}
+
 // Initial build of tree t: its root (node base, box set, all initial samples
-// linked) is split breadth-first in node order until no leaf exceeds P.ip.z;
-// then every leaf enters the heap in node order.
+// linked) is cut at pixel boundaries in stage 2 (kdPixelSplit), then split
+// breadth-first in node order until no leaf exceeds P.ip.z. Then
+// stage 1 builds its heap (kdBuildHeap), stage 2 plans generation 1 (generation.h).
 KDAR_FN void kdBuild(uint t) {
     uint tb = t * KD_TREE_U;
     uint base = tree[tb + KT_NODE_BASE];
@@ -154,12 +195,11 @@ KDAR_FN void kdBuild(uint t) {
     nstat[base * 4u + 2u] = kdNodeLog2Vol(base);
     nstat[base * 4u + 3u] = 0.0f;
     nstat[base * 4u + 1u] = 0.0f;
-    kdLeafError(base);
+    kdLeafError(base, tree[tb + KT_VIS]);
+    if (P.ir.w > 0u) kdPixelSplit(t);  // the pixel grid first: strata are whole pixels
     for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i)
         if (kdIsLeaf(i)) kdSplit(t, i);
     tree[tb + KT_HEAP_COUNT] = 0u;
-    for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i)
-        if (kdIsLeaf(i)) kdHeapPush(t, i);
 }
 
 #endif

@@ -15,6 +15,12 @@
 
 namespace kdar {
 
+// How the kd-tree sampler turns its samples into pixels (docs/sampler.md, "Reconstruction").
+enum class Reconstruction {
+    Density,  // each sample weighted by its leaf's volume per sample, only in its own pixel
+    Cells,    // the paper's Eq. 10: one cell per sample, splatted over its footprint
+};
+
 struct SamplerSettings {
     int width = 64;
     int height = 64;
@@ -30,10 +36,13 @@ struct SamplerSettings {
     std::size_t memBytes = std::size_t(256) << 20;  // --mem: memory budget
     float rho = 0.6f;             // Poisson radius factor ρ
     float imageScale = 0.0f;      // s of DESIGN §2; 0 = choose by scene dims
-    int dartTries = 64;           // T: tries before the best candidate is taken
-    int knn = 8;                  // noise removal group size
+    int dartTries = 1;            // T: Poisson tries before the best candidate is taken (1: uniform in the stratum)
+    int knn = 0;                  // noise removal group size, 0 = off (docs/sampler.md: it removes thin features)
     float outlierTau = 8.0f;      // noise removal threshold τ
     bool borderExtension = true;  // DESIGN §3 stage 2.1
+    Reconstruction reconstruction = Reconstruction::Density;
+    int generations = 4;          // G: stage-2 dart generations (generation.h; 1 = adapt to stage 1 only)
+    float errorFloor = 0.5f;      // added to the relative error (Eq. 5): larger = less adaptive, 1e6 ≈ stratified
     bool validate = false;        // run the tree validator between stages
     int waveSubspaces = 0;        // most subspaces per stage-2 wave, 0 = from memBytes only
 
@@ -44,6 +53,7 @@ struct SamplerSettings {
     // Scene facts the error metric may use (Eq. 7–8); zero when unknown.
     float lensRadius = 0.0f;
     float focalDistance = 0.0f;
+    float pixelsPerTangent = 0.0f;  // image pixels per unit of tan(angle) on the image plane, W / (2 tan(fov_x/2))
 };
 
 struct RenderResult {

@@ -7,8 +7,8 @@
 //   build   initial trees, heaps (kdBuild; on the CPU for every backend)
 //   rounds  kd_select → kd_throw → kd_trace → kd_insert until no tree throws
 //   noise   kd_noise     verdicts in sout
-//   splat   kd_splat_samples → kd_splat_leaves → kd_splat_cells:
-//           fixed-point sub-images, descriptor counters
+//   splat   kd_splat_samples → kd_splat_leaves → kd_splat_pixels:
+//           per-pixel accumulator records (splat.h), descriptor counters
 // A device backend may keep the wave resident between calls and copy it back
 // only after splat (syncEveryStage = false); the crosscheck asks for a copy
 // after every stage. Backends: CpuWaveBackend (below), VulkanWaveBackend

@@ -1,0 +1,19 @@
+// kd_generation.cpp — CPU twin of shaders/kd_gen_error.comp and kd_gen_plan.comp:
+// the pass that opens a generation of stage-2 darts (errors with the previous
+// generations visible, then the plan of strata; shaders/kdtree/generation.h).
+// Tests: tests/kd_kernels_test.cpp, tests/sampler_truth_test.cpp.
+// One call runs both GPU steps over one tree in order; a tree's pass reads and
+// writes only that tree's ranges, so running trees one by one (kd_rounds.cpp,
+// kd_build.cpp) gives the bits of the GPU's wave-wide dispatches.
+#include "cpu_reference/kdtree/kd_wave.h"
+
+namespace kdar::kd {
+
+void generationPass(Wave& w, uint32_t t) {
+    Kernels k = w.kernels();
+    const uint32_t base = w.field(t, KT_NODE_BASE), end = base + w.field(t, KT_NODE_COUNT);
+    for (uint32_t n = base; n < end; ++n) k.kdGenLeafError(t, n);
+    k.kdGenPlan(t);
+}
+
+}  // namespace kdar::kd

@@ -1,0 +1,21 @@
+// kd_gen_error.comp — generation pass step 1: every leaf's error (Eq. 5–8) with
+// the values of the generations thrown so far visible (kdtree/generation.h;
+// DESIGN.md §3 stage 2.2). C++ twin: cpu_reference/kdtree/kd_generation.cpp
+// (generationPass); tests: tests/kd_kernels_test.cpp.
+// Invocation n = one node slot of the wave (tree by binary search over
+// KT_NODE_BASE). A leaf reads its own samples and its parent's statistics and
+// writes only its own nstat: independent of scheduling.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "kdtree/kd_bindings.glsl"
+#include "kdtree/kd_push.glsl"
+#include "kdtree/tree_nodes.h"
+#include "kdtree/generation.h"
+
+void main() {
+    uint n = kdInvocation();
+    if (n == KD_NONE) return;
+    uint t = kdTreeOf(n, KT_NODE_BASE);
+    if (n - tree[t * KD_TREE_U + KT_NODE_BASE] < tree[t * KD_TREE_U + KT_NODE_COUNT]) kdGenLeafError(t, n);
+    kdCheckLoopLimit(t, KD_K_GENERATION);
+}

@@ -1,0 +1,157 @@
+// generation.h — stage 2 as generations of stratified darts, the weights that
+// keep adaptive sampling unbiased (DESIGN.md §3–§4; docs/sampler.md,
+// "Generations"). Shared by GLSL and C++.
+//
+// Why: when a sample's value steers darts towards itself (the paper's loop: the
+// leaf of largest error gets the next dart, its error recomputed at once), the
+// leaves whose samples happened to miss a feature stop being refined while their
+// samples keep standing for them, and a hit's own weight shrinks with the
+// refinement it caused: a line 1/64 px wide lost 90 % of its energy, edges kept a
+// bias that more samples did not remove. Here a subspace's Bi darts are thrown
+// in generations g = 1..G (doubling sizes, Bi/2^(G-1) .. Bi/2), and:
+//   * a generation is planned before any of its darts is thrown: its strata are
+//     the tree's leaves (each inside one pixel: kdPixelSplit), each stratum gets
+//     n >= 1 darts, the rest in proportion to its error (Eq. 5–8 over the values
+//     of earlier generations only: kdVisible), by cumulative rounding;
+//   * a dart is uniform in its stratum ∩ core (Poisson-spaced against its own
+//     generation only), so nothing about where a generation's samples go depends
+//     on their own values;
+//   * a sample weighs c_g · vol(stratum)/n, c_g = (darts of its generation)/Bi:
+//     each generation is a stratified estimate of every pixel, and the mixture
+//     with fixed shares c_g is one too (splat.h).
+// Stage-1 samples steer (error metric, borrowed across borders) but are not
+// reconstructed. Splits inside a generation (more than UΩ₂ samples in a leaf)
+// refine the strata of the next one.
+//
+// The pass that opens generation g (after the build, and after each generation),
+// each step over every tree of the wave:
+//   kdGenLeafError(t, n)  one node: a leaf's error with generations < g visible;
+//                         writes only its node;
+//   kdGenPlan(t)          one tree: the strata, their darts, the generation's size.
+// No result depends on scheduling.
+#ifndef KDAR_KDTREE_GENERATION_H
+#define KDAR_KDTREE_GENERATION_H
+
+// log2 volume (scaled units) of leaf n ∩ the core of tree t; KD_LOG2_ZERO when empty.
+KDAR_FN PRECISE float kdCoreLog2Vol(uint t, uint n) {
+    PRECISE float s = 0.0f;
+    for (uint d = 0u; d < P.ip.x; ++d) {
+        float lo = max(nlo[n * KD_MAXD + d], treeF[t * KD_TREE_F + d]);
+        float hi = min(nhi[n * KD_MAXD + d], treeF[t * KD_TREE_F + 8u + d]);
+        if (!(lo < hi)) return KD_LOG2_ZERO;
+        s = s + kdLog2((hi - lo) * P.scale[d]);
+    }
+    return s;
+}
+
+// Volume in pixel units (x, y in pixels, other dimensions in [0,1)) of leaf n ∩ core.
+KDAR_FN PRECISE float kdCorePixelVolume(uint t, uint n) {
+    PRECISE float v = 1.0f;
+    for (uint d = 0u; d < P.ip.x; ++d) {
+        float lo = max(nlo[n * KD_MAXD + d], treeF[t * KD_TREE_F + d]);
+        float hi = min(nhi[n * KD_MAXD + d], treeF[t * KD_TREE_F + 8u + d]);
+        PRECISE float e = hi - lo;
+        if (d == 0u) e = e * float(P.ir.x);
+        if (d == 1u) e = e * float(P.ir.y);
+        v = v * (e > 0.0f ? e : 0.0f);
+        if (v < 7.88860905e-31f) v = 0.0f;  // 2^-100: explicit flush, no denormals
+    }
+    return v;
+}
+
+// Step 1, node n of tree t: a leaf's error with the generations before KT_GEN + 1
+// visible (the pass runs before kdGenPlan advances the generation).
+KDAR_FN bool kdTreeDone(uint t) { return tree[t * KD_TREE_U + KT_OWN_DONE] >= tree[t * KD_TREE_U + KT_BUDGET]; }
+
+KDAR_FN void kdGenLeafError(uint t, uint n) {
+    if (kdIsLeaf(n) && !kdTreeDone(t)) kdLeafError(n, tree[t * KD_TREE_U + KT_GEN] + 1u);
+}
+
+// Darts of generation g (of G) for a tree with B darts, `done` of them thrown, and
+// L strata: the cumulative target B / 2^(G-g), at least one per stratum, and the
+// whole rest when the next generation could not give every stratum two.
+KDAR_FN uint kdGenSize(uint B, uint done, uint g, uint G, uint L) {
+    uint rest = B > done ? B - done : 0u;
+    uint target = g >= G ? B : (B >> (G - g));
+    uint n = target > done ? target - done : 0u;
+    if (n < L) n = L;
+    if (n >= rest || rest - n < 2u * L) n = rest;
+    return n;
+}
+
+// Step 2, tree t: opens the next generation. Strata: the leaves that meet the
+// core, in node order (nplan[2i] = node). Each gets one dart, the rest go in
+// proportion to ε · vol(leaf ∩ core) / vol(leaf) by cumulative rounding (no sort,
+// the total is exact; nplan[2i+1] = end of stratum i's darts). With fewer darts
+// than strata (a budget too small to cover its pixels) the first strata get none
+// of the +1 and the rounding alone decides.
+KDAR_FN void kdGenPlan(uint t) {
+    if (kdTreeDone(t)) return;  // its budget is spent: nothing changes (extra passes are no-ops)
+    uint tb = t * KD_TREE_U;
+    uint base = tree[tb + KT_NODE_BASE];
+    uint g = tree[tb + KT_GEN] + 1u;
+    tree[tb + KT_GEN] = g;
+    tree[tb + KT_VIS] = g;
+    // Strata and the largest log2 share (shares are taken relative to it: no overflow).
+    uint L = 0u;
+    PRECISE float lmax = KD_LOG2_ZERO;
+    for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i) {
+        if (!kdIsLeaf(i)) continue;
+        PRECISE float lc = kdCoreLog2Vol(t, i);
+        if (!(lc > KD_LOG2_ZERO)) continue;
+        PRECISE float l = nstat[i * 4u] - nstat[i * 4u + 2u] + lc;
+        nplan[(base + L) * 2u] = i;
+        nplan[(base + L) * 2u + 1u] = floatBitsToUint(l);  // the share, until the second loop
+        lmax = max(lmax, l);
+        L = L + 1u;
+    }
+    PRECISE float total = 0.0f;
+    for (uint k = 0u; k < L; ++k) {
+        PRECISE float sh = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f));
+        nplan[(base + k) * 2u + 1u] = floatBitsToUint(sh);
+        total = total + sh;
+    }
+    uint done = tree[tb + KT_OWN_DONE];
+    uint N = kdGenSize(tree[tb + KT_BUDGET], done, g, P.ir.w, L);
+    uint one = N >= L ? 1u : 0u;
+    uint holes = 0u;
+    uint M = N - one * L;  // darts given by the shares
+    PRECISE float cum = 0.0f;
+    uint prevC = 0u, end = 0u;
+    for (uint k = 0u; k < L; ++k) {
+        cum = cum + uintBitsToFloat(nplan[(base + k) * 2u + 1u]);
+        uint C = k + 1u == L ? M : min(M, uint(floor((cum / total) * float(M))));
+        if (C < prevC) C = prevC;
+        end = end + one + (C - prevC);
+        if (one + (C - prevC) == 0u) holes = holes + 1u;
+        prevC = C;
+        nplan[(base + k) * 2u + 1u] = end;
+    }
+    tree[tb + KT_PLAN_COUNT] = L;
+    tree[tb + KT_PLAN_NEXT] = 0u;
+    tree[tb + KT_GEN_SIZE] = N;
+    tree[tb + KT_GEN_END] = done + N;
+    tree[tb + KT_HOLES] = tree[tb + KT_HOLES] + holes;
+}
+
+// The stratum of dart q (0-based in the generation) of tree t: binary search over
+// the strata's ends. Returns the index into the tree's plan.
+KDAR_FN uint kdStratumOf(uint t, uint q) {
+    uint base = tree[t * KD_TREE_U + KT_NODE_BASE];
+    uint lo = 0u, hi = tree[t * KD_TREE_U + KT_PLAN_COUNT];
+    while (lo < hi) {
+        uint mid = lo + (hi - lo) / 2u;
+        if (nplan[(base + mid) * 2u + 1u] <= q) lo = mid + 1u;
+        else hi = mid;
+    }
+    return lo;
+}
+
+// Darts planned for stratum k of tree t.
+KDAR_FN uint kdStratumDarts(uint t, uint k) {
+    uint base = tree[t * KD_TREE_U + KT_NODE_BASE];
+    uint end = nplan[(base + k) * 2u + 1u];
+    return k == 0u ? end : end - nplan[(base + k - 1u) * 2u + 1u];
+}
+
+#endif
