@@ -3,7 +3,7 @@
 // energy error, z-scores of the image and edge-band means, leaks and lost values.
 //
 //   kdar_analytic_bench [--res WxH] [--spp 4,16,64] [--seeds N] [--cases a,b] [--samplers kdtree,random]
-//                       [--knn K] [--tries T] [--rho R] [--darts K] [--generations G] [--error-floor F] [--u2 N] [--omega W] [--reconstruct density|cells]
+//                       [--knn K] [--tries T] [--rho R] [--darts K] [--generations G] [--adaptivity A] [--u2 N] [--omega W] [--reconstruct density|cells]
 //
 // A measurement, never a timed test (docs/benchmarks.md).
 #include <cstdio>
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
         else if (a == "--no-extension") base.borderExtension = v != "1";
         else if (a == "--tries") base.dartTries = std::atoi(v.c_str());
         else if (a == "--generations") base.generations = std::atoi(v.c_str());
-        else if (a == "--error-floor") base.errorFloor = float(std::atof(v.c_str()));
+        else if (a == "--adaptivity") base.adaptivity = float(std::atof(v.c_str()));
         else if (a == "--rho") base.rho = float(std::atof(v.c_str()));
         else if (a == "--omega") base.omega = std::atof(v.c_str());
         else if (a == "--reconstruct") base.reconstruction = v == "cells" ? Reconstruction::Cells : Reconstruction::Density;

@@ -32,7 +32,7 @@ kd::KdParams baseParams(uint32_t D, uint32_t K, uint32_t u2) {
     p.iq = kd::uvec4(8u, 8u, KD_NONE, 0u);
     p.ir = kd::uvec4(16u, 12u, KD_KNN_LEAVES, 4u);  // stage 2: 4 generations
     p.fp = kd::vec4(0.6f, 3.0f, 4.0f, 1.0f);
-    p.fq = kd::vec4(0.0f, 1.0f, 8.0f, 0.5f);
+    p.fq = kd::vec4(0.0f, 1.0f, 8.0f, 0.75f);  // adaptivity
     for (int d = 0; d < 8; ++d) p.scale[d] = 1.0f;
     p.scale[0] = 16.0f;
     p.scale[1] = 12.0f;

@@ -52,8 +52,9 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("--tries", o.settings.dartTries, "Poisson tries per dart; 1 = uniform in its stratum (default)")
         ->check(CLI::Range(1, 4096));
     cmd.add_option("--generations", o.settings.generations, "stage-2 dart generations G (1..8)")->check(CLI::Range(1, 8));
-    cmd.add_option("--error-floor", o.settings.errorFloor, "added to the relative error: larger = less adaptive")
-        ->check(CLI::Range(1.0e-6, 1.0e12));
+    cmd.add_option("--adaptivity", o.settings.adaptivity,
+                   "share of each generation's darts placed by error, the rest by volume (0..1)")
+        ->check(CLI::Range(0.0, 1.0));
     cmd.add_option("--reconstruct", o.reconstruct, "density (default) | cells (the paper's Eq. 10)")
         ->check(CLI::IsMember({"density", "cells"}));
     cmd.add_flag("--no-border-extension", o.noBorderExtension, "subspaces do not borrow their neighbours' samples");

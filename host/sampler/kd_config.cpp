@@ -30,7 +30,7 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     if (!(s.outlierTau > 0.0f)) bad("outlierTau must be positive");
     if (!(s.imageScale >= 0.0f)) bad("imageScale must be >= 0");
     if (s.generations < 1 || s.generations > 8) bad("generations must be in 1..8");
-    if (!(s.errorFloor > 0.0f) || !(s.errorFloor <= 1.0e12f)) bad("errorFloor must be in (0, 1e12]");
+    if (!(s.adaptivity >= 0.0f && s.adaptivity <= 1.0f)) bad("adaptivity must be in [0, 1]");
     const int D = space.D();
     if (D < 2 || D > 7 || space.indexOf(Dim::X) != 0 || space.indexOf(Dim::Y) != 1)
         bad("render space must be x, y first and 2..7 dimensions");
@@ -55,7 +55,7 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     p.fp = kd::vec4(s.rho, 3.0f, log2Phi, 1.0f);
     // CoC radius in pixels = lens radius · |1/focal − 1/depth| · pixels per unit tangent.
     p.fq = kd::vec4(s.lensRadius * s.pixelsPerTangent, s.focalDistance > 0.0f ? s.focalDistance : 1.0f, s.outlierTau,
-                    s.errorFloor);
+                    s.adaptivity);
     for (int d = 0; d < 8; ++d) p.scale[d] = c.scale[d];
     c.stage1 = p;
     c.stage1.ip.z = uint32_t(s.u0);

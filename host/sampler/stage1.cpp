@@ -119,7 +119,19 @@ Stage1 runStage1(const Integrand& f, const SamplerSettings& s, const KdConfig& c
         n.push_back(sub.n);
         r.subspaces.push_back(sub);
     }
-    std::vector<uint64_t> B = computeBudgets(err, vol, n, NT);
+    // The defensive mixture of the generations (generation.h) at the subspace
+    // level too: a share `adaptivity` of the budget follows the error, the rest
+    // the volume, so no subspace's pixels fall far below the mean spp.
+    double se = 0.0, sv = 0.0;
+    for (size_t i = 0; i < err.size(); ++i) {
+        if (std::isfinite(err[i])) se += err[i];
+        sv += vol[i];
+    }
+    std::vector<double> mix(err.size());
+    for (size_t i = 0; i < err.size(); ++i)
+        mix[i] = (se > 0.0 ? double(s.adaptivity) * (std::isfinite(err[i]) ? err[i] : 0.0) / se : 0.0) +
+                 (sv > 0.0 ? (1.0 - double(s.adaptivity)) * vol[i] / sv : 0.0);
+    std::vector<uint64_t> B = computeBudgets(mix, vol, n, NT);
     // Every generation gives each stratum (each pixel a subspace covers, at least)
     // a dart (generation.h): two generations' worth of darts per covered pixel,
     // or what spp allows, before the error decides the rest.

@@ -94,20 +94,32 @@ KDAR_FN void kdGenPlan(uint t) {
     tree[tb + KT_VIS] = g;
     // Strata and the largest log2 share (shares are taken relative to it: no overflow).
     uint L = 0u;
-    PRECISE float lmax = KD_LOG2_ZERO;
+    PRECISE float lmax = KD_LOG2_ZERO, vmax = KD_LOG2_ZERO;
     for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i) {
         if (!kdIsLeaf(i)) continue;
         PRECISE float lc = kdCoreLog2Vol(t, i);
         if (!(lc > KD_LOG2_ZERO)) continue;
         PRECISE float l = nstat[i * 4u] - nstat[i * 4u + 2u] + lc;
         nplan[(base + L) * 2u] = i;
-        nplan[(base + L) * 2u + 1u] = floatBitsToUint(l);  // the share, until the second loop
+        nplan[(base + L) * 2u + 1u] = floatBitsToUint(l);  // the error share, until the second loop
         lmax = max(lmax, l);
+        vmax = max(vmax, lc);
         L = L + 1u;
+    }
+    // Defensive mixture (docs/sampler.md, "Generations"): a share P.fq.w of the
+    // darts follows the error, the rest the volume, so no stratum is sampled less
+    // than (1 - a) times its volume's share and no weight exceeds 1/(1 - a) times
+    // the uniform one.
+    PRECISE float se = 0.0f, sv = 0.0f;
+    for (uint k = 0u; k < L; ++k) {
+        se = se + kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f));
+        sv = sv + kdExp2(max(kdCoreLog2Vol(t, nplan[(base + k) * 2u]) - vmax, -120.0f));
     }
     PRECISE float total = 0.0f;
     for (uint k = 0u; k < L; ++k) {
-        PRECISE float sh = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f));
+        PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f)) / se;
+        PRECISE float v = kdExp2(max(kdCoreLog2Vol(t, nplan[(base + k) * 2u]) - vmax, -120.0f)) / sv;
+        PRECISE float sh = P.fq.w * e + (1.0f - P.fq.w) * v;
         nplan[(base + k) * 2u + 1u] = floatBitsToUint(sh);
         total = total + sh;
     }

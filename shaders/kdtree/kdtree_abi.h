@@ -101,6 +101,7 @@
 #define KD_KNN_LEAVES 8u      // default noise-removal leaf cap (P.ir.z)
 #define KD_LEAF_MAX 32u       // survivors of one leaf the cells estimator's final split takes
 #define KD_LEVEL_FLOOR 0.0625f  // relative error: deviations over max(level, this) in level-scaled units
+#define KD_ERR_FLOOR 0.5f       // added to the relative error: bounds how far a flat leaf falls behind
 
 // Parameters of one run (uniform block). ip: D, seed, split threshold (UΩ or
 // UΩ₂), darts per tree per round K. iq: dart tries T, knn, index of t (KD_NONE
@@ -110,7 +111,8 @@
 // fp: rho, a_max, log2 feature volume phi, level scale (a power of two: 1 / the
 // image's typical luminance, so the metric sees Y relative to it: scale invariant).
 // fq: CoC scale (circle of confusion radius in pixels per unit of
-// |1/focal - 1/depth|), focal distance, outlier tau, error floor (relative).
+// |1/focal - 1/depth|), focal distance, outlier tau, adaptivity a (the share of
+// a generation's darts that follows the error, generation.h).
 // scale[d]: scaled extent of dimension d (s·W, s·H, 1, ...).
 struct KdParams {
     uvec4 ip;

@@ -114,7 +114,7 @@ KDAR_FN void kdLeafError(uint n, uint vis) {
         s = snext[s];
     }
     PRECISE float rel = min((dev * invN) / level, 1.0e12f);
-    PRECISE float l = log2vol + kdLog2(rel + P.fq.w);
+    PRECISE float l = log2vol + kdLog2(rel + KD_ERR_FLOOR);
     if ((P.iq.w & KD_FLAG_FDEP) != 0u) {
         PRECISE float coc = abs(1.0f / P.fq.y - sumInvD * invN) * P.fq.x;
         l = l - kdLog2(clamp(coc, 1.0f, 64.0f));

@@ -42,7 +42,7 @@ struct SamplerSettings {
     bool borderExtension = true;  // DESIGN §3 stage 2.1
     Reconstruction reconstruction = Reconstruction::Density;
     int generations = 4;          // G: stage-2 dart generations (generation.h; 1 = adapt to stage 1 only)
-    float errorFloor = 0.5f;      // added to the relative error (Eq. 5): larger = less adaptive, 1e6 ≈ stratified
+    float adaptivity = 0.75f;     // share of each generation's darts placed by error, the rest by volume (0: stratified)
     bool validate = false;        // run the tree validator between stages
     int waveSubspaces = 0;        // most subspaces per stage-2 wave, 0 = from memBytes only
 
