@@ -153,11 +153,11 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     uint64_t darts = 0, rounds = 0, stalled = 0, rejected = 0, outliers = 0, nonfinite = 0, generations = 0, holes = 0,
              dropped = 0, own = 0;
     uint64_t hash = 1469598103934665603ull, positionHash = 1469598103934665603ull;
+    kd::Wave w;  // one set of buffers for every wave: the later ones reuse the memory
     for (const auto& [wb, we] : waves) {
         auto t2 = Clock::now();
         std::vector<kd::TreeSpec> specs;
         for (size_t i = wb; i < we; ++i) specs.push_back(plan[i].spec);
-        kd::Wave w;
         kd::KdParams params = cfg.params;
         params.fp.w = s1.levelScale;
         w.allocate(params, specs);

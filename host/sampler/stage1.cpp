@@ -13,7 +13,8 @@ namespace kdar::sampler {
 
 kd::EvalFn makeEval(const Integrand& f) {
     return [&f](const float* pts, std::size_t count, float* out) {
-        std::vector<SampleValue> v(count);
+        thread_local std::vector<SampleValue> v;  // one per worker: no allocation per round
+        v.resize(count);
         f.evaluate(pts, count, v.data());
         for (std::size_t i = 0; i < count; ++i) {
             float* o = out + i * 8;

@@ -171,6 +171,26 @@ KDAR_FN void kdThrowDart(uint j) {
     // Stage 2: the stratum (leaf ∩ core) is cut into `planned` equal parts and the
     // dart lies in part ddat[j].z (kdStratumPart): jittered, every part gets one.
     if (planned > 0u) kdStratumPart(lo0, lo1, hi0, hi1, ddat[j * 4u + 2u], planned);
+    uint idx = tree[tb + KT_DART_COUNTER] + k;
+    uint stream = tree[tb + KT_SUBSPACE];
+    // One try (the default, docs/sampler.md "Generations"): the candidate is the
+    // dart, uniform in its part; no radius, no distance search.
+    if (P.iq.x == 1u) {
+        for (uint d = 0u; d < KD_MAXD; ++d) {
+            float c = 0.0f;
+            if (d < D) {
+                float u = rngFloat(P.ip.y, stream, idx, RNG_DART + d);
+                float lo = kdGet(lo0, lo1, d), hi = kdGet(hi0, hi1, d);
+                PRECISE float x = lo + u * (hi - lo);
+                if (!(x < hi)) x = uintBitsToFloat(floatBitsToUint(hi) - 1u);
+                if (x < lo) x = lo;
+                c = x;
+            }
+            dpos[j * KD_MAXD + d] = c;
+        }
+        ddat[j * 4u + 2u] = 0u;
+        return;
+    }
     PRECISE float l2r = planned == 0u ? kdLog2Radius(nstat[leaf * 4u + 2u], float(P.ip.z), D, P.fp.x)
                                       : kdLog2Radius(kdCoreLog2Vol(t, leaf), float(planned), D, P.fp.x);
     PRECISE float r2 = kdExp2(2.0f * l2r);
@@ -189,8 +209,6 @@ KDAR_FN void kdThrowDart(uint j) {
         s2m1 = sa * sa - 1.0f;
         for (uint d = 0u; d < D; ++d) kdSet(ah0, ah1, d, kdGet(a0, a1, d) / alen);
     }
-    uint idx = tree[tb + KT_DART_COUNTER] + k;
-    uint stream = tree[tb + KT_SUBSPACE];
     // Pass 0: accept/reject only (a search stops at the first sample within r).
     // The first accepted try is the dart. Pass 1 (all T tries rejected): the exact
     // minima pick the best candidate. Same dart and count as one full pass.
@@ -198,20 +216,6 @@ KDAR_FN void kdThrowDart(uint j) {
     uint rejected = 0u;
     float below = r2 > 0.0f ? uintBitsToFloat(floatBitsToUint(r2) - 1u) : -1.0f;
     bool accepted = false;
-    // One try (the default, docs/sampler.md "Darts"): the candidate is the dart, uniform
-    // in its stratum; no distance search.
-    if (P.iq.x == 1u) {
-        for (uint d = 0u; d < KD_MAXD; ++d) dpos[j * KD_MAXD + d] = 0.0f;
-        for (uint d = 0u; d < D; ++d) {
-            float u = rngFloat(P.ip.y, stream, idx, RNG_DART + d);
-            float lo = kdGet(lo0, lo1, d), hi = kdGet(hi0, hi1, d);
-            PRECISE float c = lo + u * (hi - lo);
-            if (!(c < hi)) c = uintBitsToFloat(floatBitsToUint(hi) - 1u);
-            if (c < lo) c = lo;
-            dpos[j * KD_MAXD + d] = c;
-        }
-        accepted = true;
-    }
     for (uint pass = 0u; pass < 2u && !accepted; ++pass) {
         best = -1.0f;
         rejected = 0u;

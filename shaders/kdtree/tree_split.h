@@ -100,6 +100,18 @@ KDAR_FN bool kdSplitAt(uint t, uint n, uint dim, float plane) {
     nstat[c1 * 4u + 3u] = density;
     nstat[c0 * 4u + 1u] = nstat[n * 4u + 1u];
     nstat[c1 * 4u + 1u] = nstat[n * 4u + 1u];
+    // Stage 2 with one try: errors matter only to the next plan, which recomputes
+    // them (generation.h), and the anisotropy only to Poisson tries: the children
+    // inherit the parent's error density and vector.
+    if (P.ir.w > 0u && P.iq.x == 1u) {
+        nstat[c0 * 4u] = density + nstat[c0 * 4u + 2u];
+        nstat[c1 * 4u] = density + nstat[c1 * 4u + 2u];
+        for (uint d = 0u; d < KD_MAXD; ++d) {
+            naniso[c0 * KD_MAXD + d] = naniso[n * KD_MAXD + d];
+            naniso[c1 * KD_MAXD + d] = naniso[n * KD_MAXD + d];
+        }
+        return true;
+    }
     uint vis = tree[tb + KT_VIS];
     kdLeafError(c0, vis);
     kdLeafError(c1, vis);
