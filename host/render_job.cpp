@@ -70,24 +70,26 @@ RenderOutcome renderScene(const RenderJob& job) {
     out.outputHint = scene.film.filename;
 
     // Device choice (docs/vulkan.md): gpu and lavapipe must exist (else an error
-    // naming what was found); auto takes a GPU, else lavapipe, else the CPU
-    // reference with a notice. On a Vulkan device the random sampler traces every
+    // naming what was found); auto takes a Vulkan GPU, else the CPU reference with
+    // a one-line notice: lavapipe is the correctness device, used only when named
+    // (it has the CPU's cores and runs the kd kernels several times slower). On a Vulkan device the random sampler traces every
     // sample there; the kd-tree sampler runs stage 1 on the CPU (shared tracer,
     // bit-identical to the trace kernel) and stage 2 + reconstruction there.
     t0 = std::chrono::steady_clock::now();
     std::unique_ptr<VulkanRenderDevice> device;
     if (job.device != DeviceChoice::Cpu) {
         const vk::DevicePreference pref = job.device == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
-                                          : job.device == DeviceChoice::Gpu    ? vk::DevicePreference::Gpu
-                                                                               : vk::DevicePreference::Auto;
+                                                                               : vk::DevicePreference::Gpu;
         std::string why;
         device = VulkanRenderDevice::create(scene, out.space, settings.width, settings.height, settings.seed, pref,
                                             &why);
         if (!device && job.device != DeviceChoice::Auto)
             throw Error(fmt::format("--device {}: {}", deviceName(job.device), why));
-        if (!device) out.notice = fmt::format("device auto: no Vulkan device ({}); rendering on the CPU", why);
-        else if (job.device == DeviceChoice::Auto && device->context().info().isLavapipe())
-            out.notice = "device auto: no Vulkan GPU; using lavapipe";
+        if (!device)
+            out.notice = fmt::format(
+                "device auto: no Vulkan GPU ({}); rendering on the CPU (--device lavapipe runs the kernels on Mesa's "
+                "software Vulkan)",
+                why);
     }
     std::unique_ptr<Integrand> cpuIntegrand;
     if (device) {

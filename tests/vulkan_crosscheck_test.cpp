@@ -109,14 +109,17 @@ TEST(CrosscheckReport, NamesTheFirstDifferenceAndTheMaxUlp) {
 }
 
 // --device auto: a GPU, else lavapipe (saying so), else the CPU (saying so).
-TEST(VulkanDeviceChoiceCli, AutoFallsBackToLavapipeThenToTheCpuAndSaysSo) {
+TEST(VulkanDeviceChoiceCli, AutoTakesTheCpuWithoutAGpuAndLavapipeOnlyWhenNamed) {
     if (kdar::vk::test::gpuPresent()) GTEST_SKIP() << "a GPU is present";
     kdar::test::TempDir dir("kdar-auto");
     const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt --res 16x12 --spp 2";
-    CliRun lv = kdarCli("render " + scene + " -o " + dir.file("a.exr"));
+    CliRun cpu = kdarCli("render " + scene + " -o " + dir.file("a.exr"));
+    ASSERT_EQ(cpu.exitCode, 0) << cpu.output;
+    EXPECT_TRUE(contains(cpu.output, "device auto: no Vulkan GPU")) << cpu.output;
+    EXPECT_TRUE(contains(cpu.output, "rendering on the CPU")) << cpu.output;
+    EXPECT_TRUE(contains(cpu.output, "kdtree on cpu")) << cpu.output;
+    CliRun lv = kdarCli("render " + scene + " --device lavapipe -o " + dir.file("b.exr"));
     ASSERT_EQ(lv.exitCode, 0) << lv.output;
-    EXPECT_TRUE(contains(lv.output, "device auto: no Vulkan GPU")) << lv.output;
-    EXPECT_TRUE(contains(lv.output, "using lavapipe")) << lv.output;
     EXPECT_TRUE(contains(lv.output, "kdtree on llvmpipe")) << lv.output;
     // No ICD at all: the loader finds no device; auto renders on the CPU, gpu fails.
     const std::string noIcd = "env VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json ";
