@@ -3,6 +3,7 @@ target_sources(kdar_tests PRIVATE
   kdtree_math_test.cpp
   kdtree_budget_test.cpp
   kdtree_tree_test.cpp
+  kdtree_metric_test.cpp
   sampler_kdtree_test.cpp
   sampler_truth_test.cpp
   analytic_test.cpp

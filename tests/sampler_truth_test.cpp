@@ -37,6 +37,9 @@ TEST_P(Truth, KdTreeAndRandomAreUnbiasedAndLoseNothing) {
         SCOPED_TRACE(formatRow(nullptr) + "\n" + formatRow(&r));
         EXPECT_LT(std::abs(r.meanZ()), kZ) << "image mean off the truth";
         EXPECT_LT(std::abs(r.bandZ()), kZ) << "edge-band mean off the truth";
+        // The target is bias² <= 10 % of the MSE at 64 spp; estimated from 6
+        // seeds the bias² carries about ±10 % of the MSE itself, so the test allows 25 %.
+        EXPECT_LT(r.bias2, 0.25 * r.relMSE) << "bias² is too large a part of the error";
         EXPECT_EQ(r.zeroLeaks, 0) << "pixels whose truth is exactly 0 are not";
         EXPECT_EQ(r.lostPositives, 0) << "pixels left 0 where a sample of positive value landed";
     }
