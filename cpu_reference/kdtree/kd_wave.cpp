@@ -13,9 +13,9 @@ uint32_t nodeCapacity(uint32_t samples, uint32_t split) {
     return 2u * ((samples + half - 1u) / half) + 3u;
 }
 
-std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::size_t pixels) {
+std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::size_t pixels, bool anisotropy) {
     const std::size_t perSample = (8 + 4 + 4) * sizeof(float) + 3 * sizeof(uint32_t);
-    const std::size_t perNode = (8 + 8 + 8 + 4 + 1) * sizeof(float) + (4 + 1 + 2) * sizeof(uint32_t);
+    const std::size_t perNode = (8 + 8 + (anisotropy ? 8 : 0) + 4 + 1) * sizeof(float) + (4 + 1 + 2) * sizeof(uint32_t);
     const std::size_t perDart = (8 + 4 + 4) * sizeof(float) + 4 * sizeof(uint32_t) + 8 * sizeof(float);
     const std::size_t perPixel = (KD_IMG_WORDS + 1) * sizeof(uint32_t);
     const std::size_t perTree = KD_TREE_U * sizeof(uint32_t) + KD_TREE_F * sizeof(float);
@@ -54,7 +54,7 @@ void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
     sout.assign(S, 0u);
     nlo.assign(N * KD_MAXD, 0.0f);
     nhi.assign(N * KD_MAXD, 0.0f);
-    naniso.assign(N * KD_MAXD, 0.0f);
+    naniso.assign((p.iq.x > 1u ? N : 1u) * KD_MAXD, 0.0f);  // vectors for Poisson tries only
     nstat.assign(N * 4, 0.0f);
     nlink.assign(N * 4, KD_NONE);
     heapNode.assign(N, 0u);
@@ -135,10 +135,10 @@ Kernels Wave::kernels() {
 }
 
 std::vector<WaveArray> Wave::arrays() {
-    auto f = [](const char* n, uint32_t b, uint32_t stride, std::vector<float>& v) {
+    auto f = [](const char* n, uint32_t b, uint32_t stride, WaveVector<float>& v) {
         return WaveArray{n, b, ElemType::F32, stride, v.data(), v.size()};
     };
-    auto u = [](const char* n, uint32_t b, uint32_t stride, std::vector<uint32_t>& v) {
+    auto u = [](const char* n, uint32_t b, uint32_t stride, WaveVector<uint32_t>& v) {
         return WaveArray{n, b, ElemType::U32, stride, v.data(), v.size()};
     };
     std::vector<WaveArray> a = {
@@ -162,7 +162,8 @@ std::vector<WaveArray> Wave::arrays() {
 
 std::size_t Wave::bytes() const {
     std::size_t b = 0;
-    for (const TreeSpec& s : specs) b += treeBytes(s.sampleCap, s.nodeCap, params.ip.w, size_t(s.pw) * s.ph);
+    for (const TreeSpec& s : specs)
+        b += treeBytes(s.sampleCap, s.nodeCap, params.ip.w, size_t(s.pw) * s.ph, params.iq.x > 1u);
     return b;
 }
 

@@ -13,6 +13,7 @@
 #include <functional>
 #include <vector>
 
+#include "cpu_reference/huge_page_allocator.h"
 #include "cpu_reference/kdtree/kernels.h"
 
 namespace kdar::kd {
@@ -42,8 +43,8 @@ struct WaveCounts {
 WaveCounts countsOf(const TreeSpec& spec);
 // Bytes of the largest array of a wave with these counts (K dart slots per tree).
 std::size_t largestBufferBytes(const WaveCounts& c, uint32_t K);
-// Bytes this module allocates for one tree.
-std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::size_t pixels);
+// Bytes this module allocates for one tree (anisotropy: the Poisson tries' node vectors).
+std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::size_t pixels, bool anisotropy);
 
 // Evaluates count points (D floats each) into out (8 floats each: r, g, b,
 // depth, velocity x, velocity y, 0, 0). Called once per round: the trace dispatch.
@@ -61,12 +62,16 @@ struct WaveArray {
     std::size_t bytes() const { return count * 4; }
 };
 
+// The arrays of a wave: large, written from the start (HugePageAllocator).
+template <class T>
+using WaveVector = std::vector<T, HugePageAllocator<T>>;
+
 class Wave {
 public:
     KdParams params{};
     std::vector<TreeSpec> specs;
-    std::vector<float> spos, sval, saux, nlo, nhi, naniso, nstat, heapKey, treeF, dpos, dval, daux;
-    std::vector<uint32_t> sflag, snext, sout, nlink, heapNode, tree, ddat, simg, sspp, nplan;
+    WaveVector<float> spos, sval, saux, nlo, nhi, naniso, nstat, heapKey, treeF, dpos, dval, daux;
+    WaveVector<uint32_t> sflag, snext, sout, nlink, heapNode, tree, ddat, simg, sspp, nplan;
 
     // Allocates all buffers for these trees (K dart slots each).
     void allocate(const KdParams& p, const std::vector<TreeSpec>& trees);

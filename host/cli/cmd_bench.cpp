@@ -52,7 +52,7 @@ namespace {
 // The sampler stages of RenderStats::stageSeconds, in the order they run.
 const char* const kStages[] = {"stage1", "stage2", "reconstruct", "splat"};
 // The stages VulkanWaveBackend times with GPU timestamps.
-const char* const kDeviceStages[] = {"rounds", "noise", "splat"};
+const char* const kDeviceStages[] = {"rounds", "generations", "noise", "splat"};
 
 struct BenchOptions {
     bool devices = false;

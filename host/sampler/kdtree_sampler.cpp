@@ -36,10 +36,8 @@ struct Planned {
     std::size_t bytes = 0;
 };
 
-uint64_t fnv(uint64_t h, uint32_t v) {
-    for (int i = 0; i < 4; ++i) h = (h ^ ((v >> (8 * i)) & 0xFFu)) * 1099511628211ull;
-    return h;
-}
+// FNV-1a over 32-bit words (a word per step: the hashes run over every sample).
+uint64_t fnv(uint64_t h, uint32_t v) { return (h ^ v) * 1099511628211ull; }
 uint32_t bitsOf(float f) {
     uint32_t u;
     std::memcpy(&u, &f, 4);
@@ -109,7 +107,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
         sp.py0 = uint32_t(py0);
         sp.pw = uint32_t(px1 - px0);
         sp.ph = uint32_t(py1 - py0);
-        plan[i].bytes = kd::treeBytes(sp.sampleCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph);
+        plan[i].bytes = kd::treeBytes(sp.sampleCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph, s.dartTries > 1);
     }
     const size_t pixels = size_t(W) * H;
     const size_t accBytes = pixels * (KD_ACC_N * sizeof(double) + sizeof(uint32_t));

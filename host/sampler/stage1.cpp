@@ -57,7 +57,7 @@ Stage1 runStage1(const Integrand& f, const SamplerSettings& s, const KdConfig& c
     const int D = cfg.D;
     const uint64_t NT = uint64_t(s.width) * uint64_t(s.height) * uint64_t(s.spp);
     const uint32_t perSampleNodes = kd::nodeCapacity(1024, uint32_t(s.u2));
-    const std::size_t bps = kd::treeBytes(1024, perSampleNodes, 0, 0) / 1024;
+    const std::size_t bps = kd::treeBytes(1024, perSampleNodes, 0, 0, s.dartTries > 1) / 1024;
     r.sizing = initialSizing(NT, D, s.omega, s.memBytes, s.u0, bps);
     const uint64_t NI = r.sizing.NI;
     r.seeds = std::max<uint64_t>(1, (NI + 1) / 2);

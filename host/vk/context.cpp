@@ -76,12 +76,12 @@ void createDevice(detail::DeviceState& s) {
     queue.pQueuePriorities = &priority;
 
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
-    f12.shaderBufferInt64Atomics = VK_TRUE;
+    f12.shaderBufferInt64Atomics = d.shaderBufferInt64Atomics;  // optional: no kernel needs int64
     f12.shaderSharedInt64Atomics = d.shaderSharedInt64Atomics;
     f12.scalarBlockLayout = d.scalarBlockLayout;
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features.pNext = &f12;
-    features.features.shaderInt64 = VK_TRUE;
+    features.features.shaderInt64 = d.shaderInt64;
     features.features.shaderFloat64 = d.shaderFloat64;
 
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};

@@ -45,9 +45,7 @@ std::string unusableReason(const VulkanDeviceInfo& d) {
         return "supports only Vulkan " + std::to_string(VK_API_VERSION_MAJOR(d.apiVersion)) + "." +
                std::to_string(VK_API_VERSION_MINOR(d.apiVersion)) + " (kdar needs 1.2)";
     if (d.computeQueueFamily < 0) return "has no compute queue";
-    if (!d.shaderInt64) return "lacks shaderInt64";
-    if (!d.shaderBufferInt64Atomics) return "lacks int64 buffer atomics (VK_KHR_shader_atomic_int64)";
-    return "";
+    return "";  // the kernels use 32-bit integers and floats only (no int64 since the per-pixel accumulators)
 }
 }  // namespace
 

@@ -49,7 +49,7 @@ struct VulkanDeviceInfo {
     bool scalarBlockLayout = false;
     FloatControls floatControls;
     bool usable = false;           // kdar can run its kernels on it
-    std::string whyUnusable;       // "lacks shaderInt64", ... when !usable
+    std::string whyUnusable;       // "has no compute queue", ... when !usable
 
     bool isLavapipe() const;       // driver MESA_LLVMPIPE or a CPU-type device
     bool isGpu() const;            // discrete, integrated or virtual GPU

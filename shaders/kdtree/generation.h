@@ -102,6 +102,7 @@ KDAR_FN void kdGenPlan(uint t) {
         PRECISE float l = nstat[i * 4u] - nstat[i * 4u + 2u] + lc;
         nplan[(base + L) * 2u] = i;
         nplan[(base + L) * 2u + 1u] = floatBitsToUint(l);  // the error share, until the second loop
+        heapKey[base + L] = lc;                              // scratch: stage 2 has no heap
         lmax = max(lmax, l);
         vmax = max(vmax, lc);
         L = L + 1u;
@@ -113,12 +114,12 @@ KDAR_FN void kdGenPlan(uint t) {
     PRECISE float se = 0.0f, sv = 0.0f;
     for (uint k = 0u; k < L; ++k) {
         se = se + kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f));
-        sv = sv + kdExp2(max(kdCoreLog2Vol(t, nplan[(base + k) * 2u]) - vmax, -120.0f));
+        sv = sv + kdExp2(max(heapKey[base + k] - vmax, -120.0f));
     }
     PRECISE float total = 0.0f;
     for (uint k = 0u; k < L; ++k) {
         PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f)) / se;
-        PRECISE float v = kdExp2(max(kdCoreLog2Vol(t, nplan[(base + k) * 2u]) - vmax, -120.0f)) / sv;
+        PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f)) / sv;
         PRECISE float sh = P.fq.w * e + (1.0f - P.fq.w) * v;
         nplan[(base + k) * 2u + 1u] = floatBitsToUint(sh);
         total = total + sh;

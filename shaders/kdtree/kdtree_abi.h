@@ -1,6 +1,6 @@
 // kdtree_abi.h — the buffers the kd-tree kernels share (paper §4–§6, DESIGN.md §3–§5).
 //
-// Declared once for GLSL (std430) and C++. All buffers are plain float/uint/int64
+// Declared once for GLSL (std430) and C++. All buffers are plain float/uint
 // arrays indexed with the strides below; one wave holds many subspace trees in
 // the same arrays, each tree owning the ranges [nodeBase, nodeBase+nodeCap) and
 // [sampleBase, sampleBase+sampleCap) (allocated by count → prefix sum → scatter;
@@ -14,7 +14,8 @@
 //   sflag uint[s]       KD_S_* bits, generation in bits 8..15
 //   snext uint[s]       next sample in its leaf's list (KD_NONE ends)
 //   sout  uint[s]       noise-removal verdict (1 = removed), written per sample
-//   nlo, nhi, naniso float[n*8+d]  node box [lo, hi) and anisotropic vector a
+//   nlo, nhi, naniso float[n*8+d]  node box [lo, hi) and anisotropic vector a (a
+//                       for Poisson tries T > 1 only; with T = 1 naniso is one record)
 //   nstat float[n*4+c]  log2 error, ideal value f~, log2 volume (scaled units),
 //                       log2 error density inherited from the parent (empty leaves)
 //   nlink uint[n*4+c]   first child (children are n0, n0+1; KD_NONE = leaf),

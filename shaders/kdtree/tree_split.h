@@ -101,22 +101,20 @@ KDAR_FN bool kdSplitAt(uint t, uint n, uint dim, float plane) {
     nstat[c0 * 4u + 1u] = nstat[n * 4u + 1u];
     nstat[c1 * 4u + 1u] = nstat[n * 4u + 1u];
     // Stage 2 with one try: errors matter only to the next plan, which recomputes
-    // them (generation.h), and the anisotropy only to Poisson tries: the children
-    // inherit the parent's error density and vector.
+    // them (generation.h), and the anisotropy only to Poisson tries (naniso holds
+    // one record then): the children inherit the parent's error density.
     if (P.ir.w > 0u && P.iq.x == 1u) {
         nstat[c0 * 4u] = density + nstat[c0 * 4u + 2u];
         nstat[c1 * 4u] = density + nstat[c1 * 4u + 2u];
-        for (uint d = 0u; d < KD_MAXD; ++d) {
-            naniso[c0 * KD_MAXD + d] = naniso[n * KD_MAXD + d];
-            naniso[c1 * KD_MAXD + d] = naniso[n * KD_MAXD + d];
-        }
         return true;
     }
     uint vis = tree[tb + KT_VIS];
     kdLeafError(c0, vis);
     kdLeafError(c1, vis);
-    kdAniso(n, c0, dim, -1.0f);
-    kdAniso(n, c1, dim, 1.0f);
+    if (P.iq.x > 1u) {  // the vectors exist for Poisson tries only
+        kdAniso(n, c0, dim, -1.0f);
+        kdAniso(n, c1, dim, 1.0f);
+    }
     return true;
 }
 
@@ -144,11 +142,36 @@ KDAR_FN bool kdSplit(uint t, uint n) {
         }
         tried = tried | (1u << best);
         uint h = cnt / 2u;
-        float a = kdSelectCoord(n, best, h - 1u);
-        float b = kdSelectCoord(n, best, h);
+        float a, b;
+        uint left = 0u;
+        if (cnt <= KD_LEAF_MAX) {  // the usual leaf (UΩ₂ + 1 samples): sort its coordinates once
+            float c[KD_LEAF_MAX];
+            uint m = 0u;
+            uint s = nlink[n * 4u + 1u];
+            while (s != KD_NONE && m < KD_LEAF_MAX) {
+                float v = spos[s * KD_MAXD + best];
+                uint q = m;
+                while (q > 0u && v < c[q - 1u]) {
+                    c[q] = c[q - 1u];
+                    q = q - 1u;
+                }
+                c[q] = v;
+                m = m + 1u;
+                s = snext[s];
+            }
+            a = c[h - 1u];
+            b = c[h];
+            PRECISE float mid = 0.5f * (a + b);
+            if (!(mid > a)) mid = b;
+            while (left < cnt && c[left] < mid) left = left + 1u;
+            if (left > 0u && left < cnt) return kdSplitAt(t, n, best, mid);
+            continue;
+        }
+        a = kdSelectCoord(n, best, h - 1u);
+        b = kdSelectCoord(n, best, h);
         PRECISE float m = 0.5f * (a + b);
         if (!(m > a)) m = b;
-        uint left = kdCountLess(n, best, m);
+        left = kdCountLess(n, best, m);
         if (left > 0u && left < cnt) return kdSplitAt(t, n, best, m);
     }
     return false;
@@ -200,7 +223,8 @@ KDAR_FN void kdBuild(uint t) {
     nlink[base * 4u + 1u] = KD_NONE;
     nlink[base * 4u + 2u] = 0u;
     nlink[base * 4u + 3u] = KD_NONE;
-    for (uint d = 0u; d < KD_MAXD; ++d) naniso[base * KD_MAXD + d] = 0.0f;
+    if (P.iq.x > 1u)  // anisotropic vectors exist for Poisson tries only (kd_wave.cpp)
+        for (uint d = 0u; d < KD_MAXD; ++d) naniso[base * KD_MAXD + d] = 0.0f;
     tree[tb + KT_NODE_COUNT] = 1u;
     uint sb = tree[tb + KT_SAMPLE_BASE];
     for (uint s = sb; s < sb + tree[tb + KT_SAMPLE_COUNT]; ++s) kdLinkSample(base, s);
