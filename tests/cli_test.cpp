@@ -172,3 +172,18 @@ TEST_F(Cli, CompareRejectsMissingFiles) {
     EXPECT_NE(r.exitCode, 0);
     EXPECT_NE(r.output.find("nope.exr"), std::string::npos) << r.output;
 }
+
+TEST(CliBench, SamplersReportsTheKdTreesOwnCostNextToRandom) {
+    // A benchmark is not a timed test: this checks that it runs and reports.
+    const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt";
+    CliRun r = cli("bench --samplers " + scene + " --sizes 16x12,24x16 --spp 4 --no-warmup");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("sampler us/s"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("16x12"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("24x16"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("kd-tree stages: stage1"), std::string::npos) << r.output;
+    // Neither mode, or both: a clear error.
+    CliRun none = cli("bench " + scene);
+    EXPECT_EQ(none.exitCode, 1) << none.output;
+    EXPECT_NE(none.output.find("--samplers"), std::string::npos) << none.output;
+}

@@ -1,6 +1,10 @@
 // cmd_bench.cpp — `kdar bench --devices [SCENE]`: how fast the kd-tree sampler
 // renders one scene on the CPU reference and on a Vulkan device, side by side,
-// in one run, at a few image sizes.
+// in one run, at a few image sizes. `kdar bench --samplers [SCENE]`: what the
+// kd-tree sampler costs next to the random sampler on the CPU (Embree), same
+// scene, size, spp and threads: its own time per sample (its total minus the
+// random sampler's, which is tracing, shading and film only) and its memory per
+// sample.
 //
 // What it measures, per size and device: wall time of renderKdTree (the whole
 // sampler: stage 1, stage 2, reconstruction, splat — not scene loading or
@@ -22,6 +26,7 @@
 // Warm-up: before the timed render, each side renders the same size at 1 spp
 // untimed on the same device, so that pipeline JIT, first-touch allocations and
 // worker start-up are not counted (--no-warmup counts them).
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -56,6 +61,7 @@ const char* const kDeviceStages[] = {"rounds", "generations", "noise", "splat"};
 
 struct BenchOptions {
     bool devices = false;
+    bool samplers = false;
     std::string scene;
     std::string sizes = "160x120,320x240";
     int spp = 0;
@@ -262,9 +268,80 @@ nlohmann::json sizeJson(const SizeRun& run) {
     return j;
 }
 
+// --samplers: one size, both samplers on the CPU with the scene's own tracer.
+struct SamplerRun {
+    double kdSeconds = 0.0, randomSeconds = 0.0;
+    RenderResult kd;
+    double samples = 0.0;
+};
+
+SamplerRun runSamplers(const BenchOptions& o, const Scene& scene, const RenderSpace& space, const SamplerSettings& s) {
+    std::unique_ptr<Integrand> f = makeSceneIntegrand(scene, space, TracerKind::Embree, s.width, s.height, s.seed);
+    if (o.warmup) {
+        (void)renderKdTree(*f, warmupSettings(s));
+        (void)renderRandom(*f, warmupSettings(s));
+    }
+    SamplerRun r;
+    auto t0 = std::chrono::steady_clock::now();
+    (void)renderRandom(*f, s);
+    r.randomSeconds = secondsSince(t0);
+    t0 = std::chrono::steady_clock::now();
+    r.kd = renderKdTree(*f, s);
+    r.kdSeconds = secondsSince(t0);
+    r.samples = r.kd.stats.get("samples");
+    return r;
+}
+
+int runSamplerBench(const BenchOptions& o, const std::vector<Size>& sizes, const std::string& scenePath,
+                    const Scene& scene, const RenderSpace& space, int threads) {
+    fmt::print("kdar bench --samplers: {}, D = {}, {} CPU threads, Embree tracer\n", scenePath, space.D(), threads);
+    fmt::print("{:<10} {:>5} {:>9} {:>9} {:>8} {:>13} {:>13} {:>11} {:>11}\n", "size", "spp", "random s", "kdtree s",
+               "kd/rnd", "random us/smp", "sampler us/s", "B/sample", "generations");
+    nlohmann::json rows = nlohmann::json::array();
+    for (const Size& size : sizes) {
+        const SamplerSettings s = settingsFor(o, scene, size);
+        const SamplerRun r = runSamplers(o, scene, space, s);
+        // Microseconds of wall time per sample: the random sampler's is the integrand's
+        // cost (trace + shade + film); the kd-tree's excess over it is the sampler's own.
+        const double us = 1e6 / std::max(r.samples, 1.0);
+        const double randomUs = r.randomSeconds * us, samplerUs = (r.kdSeconds - r.randomSeconds) * us;
+        const double bps = r.kd.stats.get("sampler_bytes_per_sample");
+        fmt::print("{:<10} {:>5} {:>9.3f} {:>9.3f} {:>7.2f}x {:>13.3f} {:>13.3f} {:>11.1f} {:>11.0f}\n",
+                   fmt::format("{}x{}", size.width, size.height), s.spp, r.randomSeconds, r.kdSeconds,
+                   r.kdSeconds / std::max(r.randomSeconds, 1e-9), randomUs, samplerUs, bps,
+                   r.kd.stats.get("generations"));
+        std::string stages;
+        for (const auto& [n, t] : r.kd.stats.stageSeconds) stages += fmt::format("{}{} {:.3f}", stages.empty() ? "" : ", ", n, t);
+        fmt::print("{:<10} kd-tree stages: {}\n", "", stages);
+        nlohmann::json j;
+        j["width"] = size.width;
+        j["height"] = size.height;
+        j["spp"] = s.spp;
+        j["samples"] = r.samples;
+        j["random_seconds"] = r.randomSeconds;
+        j["kdtree_seconds"] = r.kdSeconds;
+        j["random_us_per_sample"] = randomUs;
+        j["sampler_us_per_sample"] = samplerUs;
+        j["sampler_bytes_per_sample"] = bps;
+        j["kdtree_stages"] = nlohmann::json::object();
+        for (const auto& [n, t] : r.kd.stats.stageSeconds) j["kdtree_stages"][n] = t;
+        rows.push_back(j);
+        std::fflush(stdout);
+    }
+    if (!o.json.empty()) {
+        nlohmann::json j;
+        j["scene"] = scenePath;
+        j["threads"] = threads;
+        j["sizes"] = rows;
+        writeTextFileAtomically(o.json, j.dump(2) + "\n");
+    }
+    return 0;
+}
+
 int runBench(BenchOptions& o) {
-    if (!o.devices)
-        throw Error("bench: say what to benchmark: --devices (the CPU reference against a Vulkan device)");
+    if (o.devices == o.samplers)
+        throw Error("bench: say what to benchmark: --devices (the CPU reference against a Vulkan device) or "
+                    "--samplers (the kd-tree sampler against the random sampler on the CPU)");
     const std::vector<Size> sizes = parseSizes(o.sizes);
     const std::string scenePath = o.scene.empty() ? defaultScenePath() : o.scene;
     if (!o.json.empty()) checkOutputWritable(o.json);  // fail before minutes of rendering
@@ -273,6 +350,7 @@ int runBench(BenchOptions& o) {
     for (const std::string& a : scene.approximations) fmt::print(stderr, "kdar: warning: approximated: {}\n", a);
     const RenderSpace space = deriveRenderSpace(scene);
     const int threads = o.threads > 0 ? o.threads : int(std::thread::hardware_concurrency());
+    if (o.samplers) return runSamplerBench(o, sizes, scenePath, scene, space, threads);
 
     nlohmann::json sizesJson = nlohmann::json::array();
     std::string vulkanName;
@@ -328,8 +406,9 @@ int runBench(BenchOptions& o) {
 
 Runner addBenchCommand(CLI::App& app) {
     auto o = std::make_shared<BenchOptions>();
-    CLI::App* cmd = app.add_subcommand("bench", "Benchmark the kd-tree sampler: CPU reference vs a Vulkan device");
+    CLI::App* cmd = app.add_subcommand("bench", "Benchmark the kd-tree sampler: --devices (CPU vs Vulkan) or --samplers (vs random)");
     cmd->add_flag("--devices", o->devices, "time the CPU reference and a Vulkan device side by side");
+    cmd->add_flag("--samplers", o->samplers, "time the kd-tree sampler against the random sampler on the CPU");
     cmd->add_option("scene", o->scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
     cmd->add_option("--sizes", o->sizes, "comma-separated image sizes WIDTHxHEIGHT")->capture_default_str();
     cmd->add_option("--spp", o->spp, "samples per pixel (default: the scene's)")->check(CLI::PositiveNumber);

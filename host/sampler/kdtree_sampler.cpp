@@ -148,6 +148,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     std::vector<double> acc(pixels * KD_ACC_N, 0.0);  // the accumulators of splat.h, summed over subspaces
     std::vector<uint32_t> sppAcc(pixels, 0);
     std::size_t peak = fixedBytes;
+    std::size_t heldAtPeak = s1.wave.sflag.size();
     uint64_t darts = 0, rounds = 0, stalled = 0, rejected = 0, outliers = 0, nonfinite = 0, generations = 0, holes = 0,
              dropped = 0, own = 0;
     uint64_t hash = 1469598103934665603ull, positionHash = 1469598103934665603ull;
@@ -159,7 +160,12 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
         kd::KdParams params = cfg.params;
         params.fp.w = s1.levelScale;
         w.allocate(params, specs);
-        peak = std::max(peak, fixedBytes + w.bytes() + size_t(w.treeCount()) * K * (D + 8) * sizeof(float));
+        const std::size_t waveBytes = fixedBytes + w.bytes() + size_t(w.treeCount()) * K * (D + 8) * sizeof(float);
+        if (waveBytes > peak) {
+            peak = waveBytes;
+            // The samples the sampler holds at that peak: the wave's slots and stage 1's.
+            heldAtPeak = w.sflag.size() + s1.wave.sflag.size();
+        }
         for (uint32_t t = 0; t < w.treeCount(); ++t) {
             const kd::TreeSpec& sp = w.specs[t];
             for (uint32_t src : plan[wb + t].initial) {
@@ -297,6 +303,9 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     st.set("position_hash", double(positionHash >> 12));  // positions and flags only: the radiance scale test
     st.peakBytes = peak;
     st.set("bytes_per_sample", double(peak) / double(NT));
+    // The sampler's state at its peak over the samples it holds then (waves cap the
+    // peak, so peak/NT hides the per-sample cost when there are several).
+    st.set("sampler_bytes_per_sample", double(peak) / double(std::max<std::size_t>(heldAtPeak, 1)));
     return result;
 }
 
