@@ -22,8 +22,12 @@ namespace kdar {
 
 namespace {
 
-// Dispatches per command buffer, at most (each round: select, throw, trace and K inserts).
+// Dispatches per command buffer, at most (each round: select, throw, trace and the inserts).
 constexpr std::uint32_t kDispatchesPerSubmit = 4096;
+// Darts one kd_insert invocation inserts in order: a split sorts at most
+// KD_LEAF_MAX coordinates per dimension tried, so 16 inserts stay far below
+// lavapipe's 65535 loop iterations per invocation (the probe checks).
+constexpr std::uint32_t kInsertChunk = 16;
 
 // KT_LOOP_LIMIT bit b ↔ kernel name; the order of the KD_K_* bits in kdtree_abi.h.
 constexpr const char* kKernelOfBit[] = {"kd_select", "kd_throw",         "kd_trace",        "kd_insert",
@@ -62,7 +66,7 @@ struct VulkanWaveBackend::State {
     std::uint32_t maxGroups = 0;
     SceneBuffers scene;
     kd::KdTracePush tracePush{};
-    std::optional<vk::Kernel> select, thr, trace, insert, genError, genPlan, noise, splatSamples, splatLeaves,
+    std::optional<vk::Kernel> select, thr, thrOneTry, trace, insert, genError, genPlan, noise, splatSamples, splatLeaves,
         splatPixels;
     std::uint32_t treeLocal = 32, listLocal = 64, traceLocal = 32;  // work-group widths (see the constructor)
     std::optional<vk::Recorder> rec;
@@ -136,7 +140,7 @@ struct VulkanWaveBackend::State {
 
     void load(kd::Wave& w) {
         if (wave.load(w))
-            for (vk::Kernel* k : {&*select, &*thr, &*trace, &*insert, &*genError, &*genPlan, &*noise,
+            for (vk::Kernel* k : {&*select, &*thr, &*thrOneTry, &*trace, &*insert, &*genError, &*genPlan, &*noise,
                                   &*splatSamples, &*splatLeaves, &*splatPixels})
                 wave.bind(*k);
         resident = &w;
@@ -185,6 +189,9 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     const std::uint32_t pushBytes = sizeof(kd::KdPush);
     s.select.emplace(ctx, "kd_select", KD_BINDINGS, pushBytes, s.treeLocal);
     s.thr.emplace(ctx, "kd_throw", KD_BINDINGS, pushBytes, s.treeLocal);
+    // With one try a dart does no distance search (a few bounded loops): a full
+    // batch stays far below lavapipe's loop limit, as for the per-sample kernels.
+    s.thrOneTry.emplace(ctx, "kd_throw", KD_BINDINGS, pushBytes, s.listLocal);
     s.trace.emplace(ctx, "kd_trace", KD_TRACE_BINDINGS, std::uint32_t(sizeof(kd::KdTracePush)), s.traceLocal);
     s.insert.emplace(ctx, "kd_insert", KD_BINDINGS, pushBytes, s.treeLocal);
     s.genError.emplace(ctx, "kd_gen_error", KD_BINDINGS, pushBytes, s.listLocal);
@@ -228,7 +235,8 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
     return s.guarded([&] {
         const std::uint32_t T = w.treeCount(), K = w.params.ip.w;
         const std::uint32_t perSubmit =
-            std::max(1u, std::min(s.options.maxRoundsPerSubmit, kDispatchesPerSubmit / (3u + K)));
+            std::max(1u, std::min(s.options.maxRoundsPerSubmit,
+                                  kDispatchesPerSubmit / (3u + (K + kInsertChunk - 1) / kInsertChunk)));
         const kd::KdPush push = s.pushFor(w);
         s.tracePush.run.z = K;  // kd_trace maps slot → tree for its loop-limit probe
         for (;;) {  // generations (generation.h): rounds until none throws, then the pass
@@ -240,15 +248,17 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
                 for (std::uint32_t r = 0; r < batch; ++r) {
                     s.dispatchRange(*s.select, push, T, s.treeLocal);
                     s.rec->barrier("kd_select filled the dart slots -> kd_throw reads them");
-                    s.dispatchRange(*s.thr, push, T * K, s.treeLocal);
+                    if (w.params.iq.x == 1u) s.dispatchRange(*s.thrOneTry, push, T * K, s.listLocal);
+                    else s.dispatchRange(*s.thr, push, T * K, s.treeLocal);
                     s.rec->barrier("kd_throw wrote dart positions and flags -> kd_trace reads them");
                     s.dispatchTrace(T * K);
                     s.rec->barrier("kd_trace wrote dart values -> kd_insert reads them");
-                    for (std::uint32_t k = 0; k < K; ++k) {
+                    for (std::uint32_t k = 0; k < K; k += kInsertChunk) {
+                        const std::uint32_t n = std::min(kInsertChunk, K - k);
                         kd::KdPush pk = push;
-                        pk.run.w = k;  // dart k of every tree
+                        pk.run.w = k | (n << 16);  // darts k .. k+n-1 of every tree
                         s.dispatchRange(*s.insert, pk, T, s.treeLocal);
-                        s.rec->barrier(k + 1 < K ? "kd_insert of dart k changed the trees -> dart k+1 reads them"
+                        s.rec->barrier(k + n < K ? "kd_insert of a chunk changed the trees -> the next chunk reads them"
                                                  : "kd_insert changed trees and descriptors -> the next kd_select");
                     }
                 }

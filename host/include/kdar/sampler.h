@@ -32,7 +32,7 @@ struct SamplerSettings {
     double omega = 0.5;           // ω of Eq. 1
     int u0 = 512;                 // UΩ: max samples per stage-1 leaf
     int u2 = 8;                   // UΩ₂: max samples per stage-2 leaf
-    int darts = 1;                // K darts per subspace per round
+    int darts = 64;               // K darts per subspace per round (with one try the image does not depend on K)
     std::size_t memBytes = std::size_t(256) << 20;  // --mem: memory budget
     float rho = 0.6f;             // Poisson radius factor ρ
     float imageScale = 0.0f;      // s of DESIGN §2; 0 = choose by scene dims
