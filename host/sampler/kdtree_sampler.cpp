@@ -107,7 +107,10 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
         sp.py0 = uint32_t(py0);
         sp.pw = uint32_t(px1 - px0);
         sp.ph = uint32_t(py1 - py0);
-        plan[i].bytes = kd::treeBytes(sp.sampleCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph, s.dartTries > 1);
+        // The tree's arrays, and its share of the round scratch (K points and values
+        // of the evaluation batch) that the peak counts too.
+        plan[i].bytes = kd::treeBytes(sp.sampleCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph, s.dartTries > 1) +
+                        size_t(K) * (D + 8) * sizeof(float);
     }
     const size_t pixels = size_t(W) * H;
     const size_t accBytes = pixels * (KD_ACC_N * sizeof(double) + sizeof(uint32_t));
