@@ -76,9 +76,9 @@ KDAR_FN void kdSelect(uint t) {
 // Insert dart k of tree t's round (its value in dval/daux); a no-op for k >= the
 // round's darts. Stage 2: the dart goes down from its stratum to the leaf that
 // holds it and weighs c_g · vol(stratum ∩ core) / n (generation.h). The GPU runs
-// one dispatch per k (each invocation's work stays bounded: lavapipe ends any
-// invocation after 65535 loop iterations, VULKAN-FACTS); the CPU runs k = 0..K-1
-// in one call (kdInsertRound).
+// the darts in chunks of a few per dispatch (each invocation's work stays
+// bounded: lavapipe ends any invocation after 65535 loop iterations,
+// VULKAN-FACTS); the CPU runs k = 0..K-1 in one call (kdInsertRound).
 KDAR_FN void kdInsertDart(uint t, uint k) {
     uint K = P.ip.w;
     uint tb = t * KD_TREE_U;
