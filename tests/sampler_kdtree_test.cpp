@@ -230,3 +230,23 @@ TEST(KdSampler, DISABLED_Measure) {
         for (auto& [n, t] : rr.stats.stageSeconds) std::printf("   random %s %.3f s\n", n.c_str(), t);
     }
 }
+
+TEST(KdSampler, WithOneTryTheImageDoesNotDependOnTheDartsPerRound) {
+    // A dart's position depends only on its plan entry and index, and darts are
+    // inserted in index order (docs/sampler.md, "Generations"): K only batches.
+    FnIntegrand f(spaceD(5), [](const float* p) { return p[0] < 0.4f + 0.2f * p[2] + 0.1f * p[3] ? 1.0f : 0.1f; });
+    SamplerSettings s = small(24, 20, 8);
+    std::vector<float> ref;
+    double refHash = 0;
+    for (int K : {1, 7, 64}) {
+        s.darts = K;
+        RenderResult r = renderKdTree(f, s);
+        if (ref.empty()) {
+            ref = r.image.rgb;
+            refHash = r.stats.get("position_hash");
+            continue;
+        }
+        EXPECT_EQ(r.stats.get("position_hash"), refHash) << "K = " << K;
+        ASSERT_EQ(std::memcmp(ref.data(), r.image.rgb.data(), ref.size() * 4), 0) << "K = " << K;
+    }
+}
