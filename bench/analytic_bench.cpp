@@ -3,7 +3,8 @@
 // energy error, z-scores of the image and edge-band means, leaks and lost values.
 //
 //   kdar_analytic_bench [--res WxH] [--spp 4,16,64] [--seeds N] [--cases a,b] [--samplers kdtree,random]
-//                       [--knn K] [--tries T] [--rho R] [--darts K] [--generations G] [--adaptivity A] [--u2 N] [--omega W] [--reconstruct density|cells]
+//                       [--knn K] [--tries T] [--rho R] [--darts K] [--generations G] [--adaptivity A]
+//                       [--u0 N] [--u2 N] [--omega W] [--reconstruct density|cells] [--no-border-extension]
 //
 // A measurement, never a timed test (docs/benchmarks.md).
 #include <cstdio>
@@ -13,7 +14,10 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "kdar/convergence.h"
+#include "kdar/error.h"
 
 using namespace kdar;
 
@@ -28,49 +32,66 @@ std::vector<std::string> split(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    int W = 64, H = 64, seeds = 6;
-    std::vector<int> spps{4, 16, 64};
-    std::vector<std::string> cases = analytic::caseNames(), samplers{"kdtree", "random"};
+    CLI::App app{"Every sampler against the exact truth of the analytic cases (kdar/analytic.h)"};
+    std::string res = "64x64", spp = "4,16,64", cases, samplerList = "kdtree,random", reconstruct = "density";
+    int seeds = 6;
+    bool noExtension = false;
     SamplerSettings base;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        const std::string a = argv[i], v = argv[i + 1];
-        if (a == "--res") std::sscanf(v.c_str(), "%dx%d", &W, &H);
-        else if (a == "--seeds") seeds = std::atoi(v.c_str());
-        else if (a == "--cases") cases = split(v);
-        else if (a == "--samplers") samplers = split(v);
-        else if (a == "--knn") base.knn = std::atoi(v.c_str());
-        else if (a == "--darts") base.darts = std::atoi(v.c_str());
-        else if (a == "--u2") base.u2 = std::atoi(v.c_str());
-        else if (a == "--u0") base.u0 = std::atoi(v.c_str());
-        else if (a == "--seed") base.seed = uint32_t(std::atoi(v.c_str()));
-        else if (a == "--no-extension") base.borderExtension = v != "1";
-        else if (a == "--tries") base.dartTries = std::atoi(v.c_str());
-        else if (a == "--generations") base.generations = std::atoi(v.c_str());
-        else if (a == "--adaptivity") base.adaptivity = float(std::atof(v.c_str()));
-        else if (a == "--rho") base.rho = float(std::atof(v.c_str()));
-        else if (a == "--omega") base.omega = std::atof(v.c_str());
-        else if (a == "--reconstruct") base.reconstruction = v == "cells" ? Reconstruction::Cells : Reconstruction::Density;
-        else if (a == "--spp") {
-            spps.clear();
-            for (const std::string& x : split(v)) spps.push_back(std::atoi(x.c_str()));
-        } else {
-            std::fprintf(stderr, "unknown option %s\n", a.c_str());
-            return 2;
+    app.add_option("--res", res, "image size WIDTHxHEIGHT")->capture_default_str();
+    app.add_option("--spp", spp, "comma-separated spp")->capture_default_str();
+    app.add_option("--seeds", seeds, "seeds per case, sampler and spp (>= 2: bias and variance apart)")
+        ->check(CLI::Range(2, 100000))
+        ->capture_default_str();
+    app.add_option("--seed", base.seed, "first seed");
+    app.add_option("--cases", cases, "comma-separated cases (default: all)");
+    app.add_option("--samplers", samplerList, "comma-separated: kdtree, random")->capture_default_str();
+    app.add_option("--knn", base.knn, "kd-tree noise removal group size (0 = off)");
+    app.add_option("--darts", base.darts, "kd-tree darts per round");
+    app.add_option("--u0", base.u0, "kd-tree stage-1 leaf size");
+    app.add_option("--u2", base.u2, "kd-tree stage-2 leaf size");
+    app.add_option("--tries", base.dartTries, "kd-tree Poisson tries per dart");
+    app.add_option("--generations", base.generations, "kd-tree generations");
+    app.add_option("--adaptivity", base.adaptivity, "kd-tree adaptivity");
+    app.add_option("--rho", base.rho, "kd-tree Poisson radius factor");
+    app.add_option("--omega", base.omega, "kd-tree omega of Eq. 1");
+    app.add_option("--reconstruct", reconstruct, "density | cells")->check(CLI::IsMember({"density", "cells"}));
+    app.add_flag("--no-border-extension", noExtension, "subspaces do not borrow their neighbours' samples");
+    CLI11_PARSE(app, argc, argv);
+    try {
+        int W = 0, H = 0;
+        char x = 0;
+        if (std::sscanf(res.c_str(), "%d%c%d", &W, &x, &H) != 3 || (x != 'x' && x != 'X') || W <= 0 || H <= 0)
+            throw Error("--res " + res + ": expected WIDTHxHEIGHT, e.g. 64x64");
+        std::vector<int> spps;
+        for (const std::string& v : split(spp)) {
+            spps.push_back(std::atoi(v.c_str()));
+            if (spps.back() < 1) throw Error("--spp " + spp + ": every entry must be at least 1");
         }
-    }
-    std::printf("%s\n", analytic::formatRow(nullptr).c_str());
-    for (const std::string& name : cases) {
-        const analytic::AnalyticIntegrand c = analytic::makeCase(name, W, H);
-        for (int spp : spps)
-            for (const std::string& s : samplers) {
-                analytic::SamplerFn fn = s == "random" ? analytic::SamplerFn(renderRandom)
-                                                       : analytic::SamplerFn([](const Integrand& f, const SamplerSettings& st) {
-                                                             return renderKdTree(f, st);
-                                                         });
-                const analytic::Convergence r = analytic::measure(c, s, fn, base, spp, seeds);
-                std::printf("%s\n", analytic::formatRow(&r).c_str());
-                std::fflush(stdout);
-            }
+        const std::vector<std::string> caseList = cases.empty() ? analytic::caseNames() : split(cases);
+        const std::vector<std::string> samplers = split(samplerList);
+        for (const std::string& s : samplers)
+            if (s != "kdtree" && s != "random") throw Error("--samplers: unknown sampler '" + s + "' (kdtree, random)");
+        base.reconstruction = reconstruct == "cells" ? Reconstruction::Cells : Reconstruction::Density;
+        base.borderExtension = !noExtension;
+        std::vector<analytic::AnalyticIntegrand> integrands;
+        for (const std::string& name : caseList) integrands.push_back(analytic::makeCase(name, W, H));  // names first
+
+        std::printf("%s\n", analytic::formatRow(nullptr).c_str());
+        for (const analytic::AnalyticIntegrand& c : integrands)
+            for (int n : spps)
+                for (const std::string& s : samplers) {
+                    analytic::SamplerFn fn =
+                        s == "random" ? analytic::SamplerFn(renderRandom)
+                                      : analytic::SamplerFn([](const Integrand& f, const SamplerSettings& st) {
+                                            return renderKdTree(f, st);
+                                        });
+                    const analytic::Convergence r = analytic::measure(c, s, fn, base, n, seeds);
+                    std::printf("%s\n", analytic::formatRow(&r).c_str());
+                    std::fflush(stdout);
+                }
+    } catch (const Error& e) {
+        std::fprintf(stderr, "kdar_analytic_bench: error: %s\n", e.what());
+        return 1;
     }
     return 0;
 }

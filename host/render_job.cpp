@@ -102,6 +102,7 @@ RenderOutcome renderScene(const RenderJob& job) {
     }
     double buildSeconds = secondsSince(t0);
 
+    out.settings = settings;
     if (job.sampler == SamplerKind::KdTree)
         out.result = device ? renderKdTree(device->stage1Integrand(), settings, device->waveBackend())
                             : renderKdTree(*cpuIntegrand, settings);

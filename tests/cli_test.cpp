@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run_cli.h"
+#include "temp_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -186,4 +187,23 @@ TEST(CliBench, SamplersReportsTheKdTreesOwnCostNextToRandom) {
     CliRun none = cli("bench " + scene);
     EXPECT_EQ(none.exitCode, 1) << none.output;
     EXPECT_NE(none.output.find("--samplers"), std::string::npos) << none.output;
+}
+
+TEST(CliOutputs, NoOutputMayReplaceTheSceneOrAnotherOutput) {
+    kdar::test::TempDir dir("kdar-outputs");
+    const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt";
+    const std::string before = readFile(scene);
+    // `--png SCENE` (the scene typed after an optional value) must not overwrite the scene.
+    CliRun png = cli("render --png " + scene + " --res 8x6 --spp 1 -o " + dir.file("a.exr"));
+    EXPECT_EQ(png.exitCode, 1) << png.output;
+    EXPECT_NE(png.output.find("must end in .png"), std::string::npos) << png.output;
+    CliRun same = cli("render " + scene + " --res 8x6 --spp 1 -o " + dir.file("b.exr") + " --stats " + dir.file("b.exr"));
+    EXPECT_EQ(same.exitCode, 1) << same.output;
+    EXPECT_NE(same.output.find("name the same file"), std::string::npos) << same.output;
+    CliRun self = cli("render " + scene + " --res 8x6 --spp 1 -o " + scene);
+    EXPECT_EQ(self.exitCode, 1) << self.output;
+    EXPECT_NE(self.output.find("that is the scene file"), std::string::npos) << self.output;
+    EXPECT_EQ(readFile(scene), before);
+    EXPECT_FALSE(fs::exists(dir.file("a.exr")));
+    EXPECT_FALSE(fs::exists(dir.file("b.exr")));
 }

@@ -340,8 +340,9 @@ int runSamplerBench(const BenchOptions& o, const std::vector<Size>& sizes, const
 
 int runBench(BenchOptions& o) {
     if (o.devices == o.samplers)
-        throw Error("bench: say what to benchmark: --devices (the CPU reference against a Vulkan device) or "
-                    "--samplers (the kd-tree sampler against the random sampler on the CPU)");
+        throw Error(fmt::format("bench: {}: --devices (the CPU reference against a Vulkan device) or --samplers (the "
+                                "kd-tree sampler against the random sampler on the CPU)",
+                                o.devices ? "choose one mode" : "say what to benchmark"));
     const std::vector<Size> sizes = parseSizes(o.sizes);
     const std::string scenePath = o.scene.empty() ? defaultScenePath() : o.scene;
     if (!o.json.empty()) checkOutputWritable(o.json);  // fail before minutes of rendering

@@ -46,9 +46,28 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
     job.settings.progress = [&progress](double f) { progress.update(f); };
     job.onSceneLoaded = [&](const std::string& filmFilename) {
         if (o.output.empty()) o.output = filmFilename.empty() ? "kdar.exr" : filmFilename;
-        checkOutputWritable(o.output);
-        if (o.pngRequested) checkOutputWritable(pngPathFor(o));
-        if (!o.statsPath.empty()) checkOutputWritable(o.statsPath);
+        // No output may replace the scene or another output (a `--png scene.pbrt`
+        // typed for `--png scene.pbrt` would otherwise overwrite the scene).
+        std::vector<std::pair<std::string, std::string>> outputs{{"-o", o.output}};
+        if (o.pngRequested) {
+            if (!o.png.empty() && std::filesystem::path(o.png).extension() != ".png")
+                throw Error(fmt::format("--png {}: a PNG path must end in .png (the scene goes before the options "
+                                        "or after --png=PATH)",
+                                        o.png));
+            outputs.emplace_back("--png", pngPathFor(o));
+        }
+        if (!o.statsPath.empty()) outputs.emplace_back("--stats", o.statsPath);
+        std::error_code ec;
+        for (size_t i = 0; i < outputs.size(); ++i) {
+            const std::filesystem::path a = std::filesystem::weakly_canonical(outputs[i].second, ec);
+            if (std::filesystem::weakly_canonical(job.scenePath, ec) == a)
+                throw Error(fmt::format("{} {}: that is the scene file", outputs[i].first, outputs[i].second));
+            for (size_t j = 0; j < i; ++j)
+                if (std::filesystem::weakly_canonical(outputs[j].second, ec) == a)
+                    throw Error(fmt::format("{} and {} name the same file {}", outputs[j].first, outputs[i].first,
+                                            outputs[i].second));
+        }
+        for (const auto& [flag, path] : outputs) checkOutputWritable(path);
     };
 
     auto t0 = std::chrono::steady_clock::now();
@@ -57,7 +76,17 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
     if (!outcome.notice.empty()) fmt::print(stderr, "kdar: {}\n", outcome.notice);
 
     auto tw = std::chrono::steady_clock::now();
+    const SamplerSettings& st = outcome.settings;
     std::map<std::string, std::string> metadata{{"kdar:sampler", samplerName(job.sampler)},
+                                                {"kdar:spp", std::to_string(st.spp)},
+                                                {"kdar:resolution", fmt::format("{}x{}", st.width, st.height)},
+                                                {"kdar:kdtree",
+                                                 fmt::format("adaptivity {} generations {} tries {} darts {} u0 {} u2 {} "
+                                                             "omega {} knn {} reconstruct {}",
+                                                             st.adaptivity, st.generations, st.dartTries, st.darts,
+                                                             st.u0, st.u2, st.omega, st.knn,
+                                                             st.reconstruction == Reconstruction::Cells ? "cells"
+                                                                                                         : "density")},
                                                 {"kdar:scene", job.scenePath},
                                                 {"kdar:seed", std::to_string(job.settings.seed)},
                                                 {"kdar:device", outcome.deviceUsed}};

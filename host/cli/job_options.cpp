@@ -42,19 +42,28 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("--omega", o.settings.omega, "ω of Eq. 1: more, smaller subspaces")->check(CLI::Range(0.0, 1.0));
     cmd.add_option("--rho", o.settings.rho, "Poisson radius factor ρ")->check(CLI::Range(0.5, 0.75));
     cmd.add_option("--u0", o.settings.u0, "max samples per stage-1 leaf (UΩ)")->check(CLI::Range(2, 1 << 20));
-    cmd.add_option("--u2", o.settings.u2, "max samples per stage-2 leaf (UΩ₂)")->check(CLI::Range(1, 64));
-    cmd.add_option("--darts", o.settings.darts, "darts per subspace per round (K)")->check(CLI::Range(1, 4096));
+    cmd.add_option("--u2", o.settings.u2, "max samples per stage-2 leaf (UΩ₂)")->check(CLI::Range(1, 16));
+    cmd.add_option("--darts", o.settings.darts, "darts per subspace per round (K; with one try K does not change the image)")
+        ->check(CLI::Range(1, 1024))
+        ->capture_default_str();
     cmd.add_option("--mem", o.settings.memBytes, "memory budget in bytes for sample storage")
         ->check(CLI::Range(std::size_t(1) << 16, std::size_t(1) << 40));
     cmd.add_option("--waves", o.settings.waveSubspaces, "at most N subspaces per stage-2 wave (0 = from --mem)")
         ->check(CLI::NonNegativeNumber);
-    cmd.add_option("--knn", o.settings.knn, "noise removal group size, 0 = off (the default)")->check(CLI::Range(0, 16));
-    cmd.add_option("--tries", o.settings.dartTries, "Poisson tries per dart; 1 = uniform in its stratum (default)")
-        ->check(CLI::Range(1, 4096));
-    cmd.add_option("--generations", o.settings.generations, "stage-2 dart generations G (1..8)")->check(CLI::Range(1, 8));
+    cmd.add_option("--knn", o.settings.knn, "noise removal group size: 0 = off (the default), 2..16")
+        ->check(CLI::IsMember({0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}))
+        ->capture_default_str();
+    cmd.add_option("--tries", o.settings.dartTries,
+                   "Poisson tries per dart (1 = uniform in its part of the stratum: no radius, --rho unused)")
+        ->check(CLI::Range(1, 4096))
+        ->capture_default_str();
+    cmd.add_option("--generations", o.settings.generations, "stage-2 dart generations G (1..8)")
+        ->check(CLI::Range(1, 8))
+        ->capture_default_str();
     cmd.add_option("--adaptivity", o.settings.adaptivity,
                    "share of each generation's darts placed by error, the rest by volume (0..1)")
-        ->check(CLI::Range(0.0, 1.0));
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
     cmd.add_option("--reconstruct", o.reconstruct, "density (default) | cells (the paper's Eq. 10)")
         ->check(CLI::IsMember({"density", "cells"}));
     cmd.add_flag("--no-border-extension", o.noBorderExtension, "subspaces do not borrow their neighbours' samples");

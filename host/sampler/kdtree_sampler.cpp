@@ -10,6 +10,7 @@
 // work depends only on its own inputs and the gather order is the subspace
 // order, so the image is bitwise the same for any thread count and wave size.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -46,9 +47,38 @@ uint32_t bitsOf(float f) {
 
 }  // namespace
 
+// The CPU path's progress: the fraction of NT evaluated so far, reported from the
+// evaluating worker (the callback is thread-safe and monotone per call site by
+// contract; the count is atomic, so each report is at least the previous one).
+class ProgressIntegrand final : public Integrand {
+public:
+    ProgressIntegrand(const Integrand& f, const SamplerSettings& s)
+        : f_(f), report_(s.progress), total_(double(s.width) * double(s.height) * double(s.spp)) {}
+    const RenderSpace& space() const override { return f_.space(); }
+    void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+        f_.evaluate(p, n, out);
+        const uint64_t done = done_.fetch_add(n, std::memory_order_relaxed) + n;
+        if (done - std::min(done, reported_.load(std::memory_order_relaxed)) >= uint64_t(total_ / 200.0) + 1) {
+            reported_.store(done, std::memory_order_relaxed);
+            report_(std::min(1.0, double(done) / total_));
+        }
+    }
+
+private:
+    const Integrand& f_;
+    const std::function<void(double)>& report_;
+    double total_;
+    mutable std::atomic<uint64_t> done_{0}, reported_{0};
+};
+
 RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s) {
-    CpuWaveBackend cpu(f);
-    return renderKdTree(f, s, cpu);
+    if (!s.progress) {
+        CpuWaveBackend cpu(f);
+        return renderKdTree(f, s, cpu);
+    }
+    ProgressIntegrand counted(f, s);
+    CpuWaveBackend cpu(counted);
+    return renderKdTree(counted, s, cpu);
 }
 
 RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBackend& backend) {
@@ -219,6 +249,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
         }, 1);
         for (size_t o = 0; o < w.sspp.size(); ++o) dropped += w.simg[o * KD_IMG_WORDS + KD_IMG_DROPPED];
         st.addStage("splat", since(t4));
+        if (s.progress) s.progress(double(we) / double(nsub));  // a device path reports per wave
 
         for (uint32_t t = 0; t < w.treeCount(); ++t) {
             rejected += w.field(t, KT_REJECTED);

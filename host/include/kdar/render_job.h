@@ -40,6 +40,7 @@ struct RenderOutcome {
     std::vector<std::string> approximations;  // from the scene parser
     size_t triangles = 0;
     std::string outputHint;              // the scene's Film "filename"
+    SamplerSettings settings;            // as rendered: the scene's values with the job's overrides
 };
 
 // Throws kdar::Error for bad input; nothing is written to disk here.
