@@ -25,6 +25,15 @@ SamplerFn kdTree() {
     return [](const Integrand& f, const SamplerSettings& s) { return renderKdTree(f, s); };
 }
 
+// Settings for one kW × kH render at spp samples per pixel.
+SamplerSettings settingsAt(int spp) {
+    SamplerSettings s;
+    s.width = kW;
+    s.height = kH;
+    s.spp = spp;
+    return s;
+}
+
 class Truth : public ::testing::TestWithParam<std::string> {};
 
 }  // namespace
@@ -58,10 +67,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, Truth, ::testing::ValuesIn(caseNames()),
 TEST(TruthHdr, StripesKeepTheirValuesAndNoPixelIsZero) {
     const AnalyticIntegrand c = makeCase("hdr-ramp", kW, kH);
     const std::vector<double> truth = c.exactImage();
-    SamplerSettings s;
-    s.width = kW;
-    s.height = kH;
-    s.spp = 16;
+    const SamplerSettings s = settingsAt(16);
     for (int k = 0; k < 2; ++k) {
         const RenderResult r = k == 0 ? renderKdTree(c, s) : renderRandom(c, s);
         int flat = 0;
@@ -103,10 +109,7 @@ private:
 // image × 2^k bit for bit, for |k| <= 100.
 TEST(TruthScale, RadianceTimesPowerOfTwoGivesTheSameSamplesAndAScaledImage) {
     const AnalyticIntegrand c = makeCase("defocus-rects", kW, kH);
-    SamplerSettings s;
-    s.width = kW;
-    s.height = kH;
-    s.spp = 8;
+    const SamplerSettings s = settingsAt(8);
     const RenderResult ref = renderKdTree(c, s);
     for (int k : {-100, -37, 1, 64, 100}) {
         const Scaled f(c, k);
@@ -122,10 +125,7 @@ TEST(TruthScale, RadianceTimesPowerOfTwoGivesTheSameSamplesAndAScaledImage) {
 TEST(TruthShare, ZeroRegionsGetNoMoreThanTheirShare) {
     const AnalyticIntegrand c = makeCase("zero-beside-lit", kW, kH);
     const std::vector<double> truth = c.exactImage();
-    SamplerSettings s;
-    s.width = kW;
-    s.height = kH;
-    s.spp = 16;
+    const SamplerSettings s = settingsAt(16);
     const RenderResult r = renderKdTree(c, s);
     double spp = 0;
     int n = 0;
