@@ -51,7 +51,7 @@ TEST(KdBudget, InitialSizingClampsToOneToFivePercent) {
     InitialSizing a = initialSizing(262144, 3, 0.0, std::size_t(256) << 20, 512, 150);
     EXPECT_EQ(a.NDelta, 1u);
     EXPECT_EQ(a.NI, 2622u);  // 512 < 1 % of NT
-    InitialSizing b = initialSizing(262144, 7, 1.0, 1 << 20, 512, 150);  // tiny memory: many subspaces
+    InitialSizing b = initialSizing(262144, 7, 1.0, 4 << 20, 512, 150);  // small memory: many subspaces
     EXPECT_EQ(b.NI, uint64_t(0.05 * 262144));
     InitialSizing c = initialSizing(10, 2, 0.5, 1 << 20, 512, 150);
     EXPECT_EQ(c.NI, 1u);
@@ -67,8 +67,20 @@ TEST(KdBudget, OmegaPlacesNIInTheBandAtTheDefaultMemory) {
     EXPECT_EQ(mid.NI, uint64_t(0.03 * double(NT)));
     EXPECT_EQ(hi.NI, uint64_t(std::floor(0.05 * double(NT))));
     // A small --mem: Eq. 1's subspaces need more than the band's lower end.
-    const InitialSizing small = initialSizing(NT, 7, 0.0, std::size_t(1) << 20, 512, 150);
+    const InitialSizing small = initialSizing(NT, 7, 0.0, std::size_t(4) << 20, 512, 150);
     EXPECT_GE(small.NI, lo.NI);
+}
+
+// Stage 1 is one tree: NI never exceeds what --mem holds (Mc) nor 2^30, however
+// large NT is (64x64 at spp 2^31 - 1 asked for 4.4e11 samples, truncated to 32 bits).
+TEST(KdBudget, StageOneFitsTheMemoryBudgetAtHugeSampleCounts) {
+    const uint64_t NT = 64ull * 64 * 2147483647ull;
+    const InitialSizing s = initialSizing(NT, 7, 0.5, std::size_t(256) << 20, 512, 150);
+    EXPECT_EQ(s.NI, (uint64_t(256) << 20) / 150);  // ⌊Mc⌋, far below 1 % of NT
+    // 1 MiB holds 6990 samples of 150 B: below the band's 5 % of 262144.
+    EXPECT_EQ(initialSizing(262144, 7, 1.0, 1 << 20, 512, 150).NI, (uint64_t(1) << 20) / 150);
+    // A memory budget beyond 2^30 samples: capped at 2^30.
+    EXPECT_EQ(initialSizing(NT, 2, 0.5, std::size_t(1) << 40, 512, 150).NI, kMaxStage1Samples);
 }
 
 TEST(KdBudget, MinimumRaisesSmallBudgetsAndKeepsTheTotal) {

@@ -18,6 +18,11 @@ InitialSizing initialSizing(uint64_t NT, int D, double omega, std::size_t memByt
     double ni = std::max(double(s.NDelta) * u0, (0.01 + 0.04 * omega) * double(NT));
     double lo = std::ceil(0.01 * double(NT)), hi = std::floor(0.05 * double(NT));
     ni = std::min(std::max(ni, lo), std::max(hi, lo));
+    // Stage 1 holds all NI samples in one tree: at most what the memory budget
+    // holds (Mc) and what 32-bit sample indices address. Only huge NT reach
+    // this cap (spp 10^6 at 64x64 would otherwise ask for 4.7 GB); NI then falls
+    // below 1 % of NT and stage 2 gets the rest.
+    ni = std::min(ni, std::min(std::floor(s.Mc), double(kMaxStage1Samples)));
     s.NI = std::min<uint64_t>(NT, std::max<uint64_t>(1, uint64_t(ni)));
     return s;
 }

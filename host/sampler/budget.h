@@ -12,8 +12,11 @@ struct InitialSizing {
     uint64_t NT = 0;      // W·H·spp
     double Mc = 0;        // samples that fit the memory budget
     uint64_t NDelta = 0;  // ω·NT·D/Mc + 1 (Eq. 1), floored
-    uint64_t NI = 0;      // max(NDelta·UΩ, (1 % + 4 %·ω)·NT) clamped to [1 %, 5 %] of NT, >= 1, <= NT
+    uint64_t NI = 0;      // max(NDelta·UΩ, (1 % + 4 %·ω)·NT) clamped to [1 %, 5 %] of NT, then
+                          // to <= Mc and <= kMaxStage1Samples; >= 1, <= NT
 };
+// Stage 1's one tree indexes samples with 32 bits (and nodes with about twice that many).
+constexpr uint64_t kMaxStage1Samples = uint64_t(1) << 30;
 InitialSizing initialSizing(uint64_t NT, int D, double omega, std::size_t memBytes, int u0,
                             std::size_t bytesPerSample);
 
