@@ -5,10 +5,14 @@
 #include <chrono>
 #include <cmath>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "job_settings.h"
 #include "kdar/error.h"
+#include "kdar/limits.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "tracer/scene_integrand.h"
@@ -42,8 +46,14 @@ SamplerSettings resolveSettings(const RenderJob& job, const Scene& scene) {
     settings.width = job.width.value_or(scene.film.width);
     settings.height = job.height.value_or(scene.film.height);
     settings.spp = job.spp.value_or(scene.samplesPerPixel);
+    const char* from = job.width ? "--res" : "the scene's Film";
     if (settings.width <= 0 || settings.height <= 0)
-        throw Error(fmt::format("resolution {}x{} is not positive", settings.width, settings.height));
+        throw Error(fmt::format("{}: resolution {}x{} is not positive", from, settings.width, settings.height));
+    if (settings.width > kMaxImageSide || settings.height > kMaxImageSide ||
+        (long long)settings.width * settings.height > kMaxImagePixels)
+        throw Error(fmt::format("{}: resolution {}x{}: at most {} pixels a side and {} pixels in all (2^28) are "
+                                "supported",
+                                from, settings.width, settings.height, kMaxImageSide, kMaxImagePixels));
     if (settings.spp <= 0) throw Error(fmt::format("spp {} must be at least 1", settings.spp));
     settings.lensRadius = scene.camera.lensRadius;
     settings.focalDistance = scene.camera.focalDistance;
@@ -55,6 +65,26 @@ SamplerSettings resolveSettings(const RenderJob& job, const Scene& scene) {
     return settings;
 }
 
+void checkMemoryEstimate(const SamplerSettings& s, std::uint64_t availableBytes) {
+    const std::uint64_t film = std::uint64_t(s.width) * std::uint64_t(s.height) * kFilmBytesPerPixel;
+    const std::uint64_t need = film + s.memBytes;
+    if (need <= availableBytes) return;
+    const double GiB = double(1 << 30);
+    throw Error(fmt::format("{}x{} needs about {:.1f} GiB ({:.1f} GiB of film at {} B per pixel, plus --mem {:.2f} GiB "
+                            "for samples), more than the {:.1f} GiB this machine can give",
+                            s.width, s.height, double(need) / GiB, double(film) / GiB, kFilmBytesPerPixel,
+                            double(s.memBytes) / GiB, double(availableBytes) / GiB));
+}
+
+std::uint64_t availableMemoryBytes() {
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+    std::uint64_t bytes = pages > 0 && page > 0 ? std::uint64_t(pages) * std::uint64_t(page) : UINT64_MAX;
+    struct rlimit lim {};
+    if (::getrlimit(RLIMIT_AS, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY)
+        bytes = std::min<std::uint64_t>(bytes, lim.rlim_cur);
+    return bytes;
+}
+
 RenderOutcome renderScene(const RenderJob& job) {
     RenderOutcome out;
     auto t0 = std::chrono::steady_clock::now();
@@ -63,6 +93,7 @@ RenderOutcome renderScene(const RenderJob& job) {
     if (job.onSceneLoaded) job.onSceneLoaded(scene.film.filename);
 
     const SamplerSettings settings = resolveSettings(job, scene);
+    checkMemoryEstimate(settings, availableMemoryBytes());
 
     out.space = deriveRenderSpace(scene);
     out.approximations = scene.approximations;
@@ -108,6 +139,19 @@ RenderOutcome renderScene(const RenderJob& job) {
                             : renderKdTree(*cpuIntegrand, settings);
     else
         out.result = renderRandom(device ? device->traceIntegrand() : *cpuIntegrand, settings);
+    // A sample of NaN or infinite radiance is a fault of the scene or a material:
+    // both samplers remove it (never in the image); the user hears of it, and
+    // --strict refuses the image.
+    if (const double bad = out.result.stats.get("nonfinite"); bad > 0) {
+        std::string where;
+        if (out.result.stats.get("nonfinite_first_x", -1.0) >= 0.0)
+            where = fmt::format(", the first at pixel ({}, {})", out.result.stats.get("nonfinite_first_x"),
+                                out.result.stats.get("nonfinite_first_y"));
+        const std::string what = fmt::format("{} of {} samples had non-finite radiance (NaN or Inf){}", bad,
+                                             out.result.stats.get("NT"), where);
+        if (job.strict) throw Error(what + "; --strict: no image written");
+        out.warnings.push_back(what + " and were removed; --strict makes this an error");
+    }
     // Loading and acceleration-structure time lead the sampler's own stages.
     auto& stages = out.result.stats.stageSeconds;
     stages.insert(stages.begin(), {{"load", loadSeconds}, {"accel", buildSeconds}});

@@ -8,6 +8,7 @@ target_sources(kdar_tests PRIVATE
   rng_test.cpp
   random_sampler_test.cpp
   cli_test.cpp
+  cli_limits_test.cpp
 )
 include(scene_tests.cmake)
 include(tracer_tests.cmake)

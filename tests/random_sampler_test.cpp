@@ -75,15 +75,33 @@ TEST(RandomSampler, BitwiseIdenticalForAnyThreadCount) {
     EXPECT_NE(0, std::memcmp(one.image.rgb.data(), diff.image.rgb.data(), one.image.rgb.size() * sizeof(float)));
 }
 
-TEST(RandomSampler, NonFiniteRadianceIsAnErrorNamingThePixel) {
+// Column 0 is NaN everywhere: its 4 rows × 2 samples are removed and counted,
+// the first at pixel (0, 0); the pixel holds no sample (0, spp AOV 0), the
+// others are exactly 1, and no NaN reaches the image.
+TEST(RandomSampler, NonFiniteRadianceIsRemovedCountedAndLocated) {
     NanColumnIntegrand f(makeRenderSpace(false, false, false), 6);
-    try {
-        renderRandom(f, settings(6, 4, 2));
-        FAIL() << "expected kdar::Error";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("pixel (0,"), std::string::npos) << e.what();
-    }
+    const RenderResult r = renderRandom(f, settings(6, 4, 2));
+    EXPECT_EQ(r.stats.get("nonfinite"), 8.0);
+    EXPECT_EQ(r.stats.get("nonfinite_first_x"), 0.0);
+    EXPECT_EQ(r.stats.get("nonfinite_first_y"), 0.0);
+    const std::vector<float>& spp = r.image.aovs.at("spp");
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 6; ++x) {
+            const size_t p = size_t(y) * 6 + x;
+            EXPECT_EQ(r.image.rgb[p * 3], x == 0 ? 0.0f : 1.0f) << x << "," << y;
+            EXPECT_EQ(spp[p], x == 0 ? 0.0f : 2.0f) << x << "," << y;
+        }
+}
+
+// 2^24 + 4096 samples of 1 in one pixel: the mean is exactly 1 (a float sum
+// stalls at 2^24 and gives 0.99976), and the evaluation runs in bounded batches
+// (one batch of all samples would hold 1 GB).
+TEST(RandomSampler, HugeSampleCountsKeepTheMeanAndBoundedMemory) {
+    ConstantIntegrand f(makeRenderSpace(false, false, false), 1.0f);
+    const RenderResult r = renderRandom(f, settings(1, 1, (1 << 24) + 4096));
+    EXPECT_EQ(r.image.rgb[0], 1.0f);
+    EXPECT_EQ(r.stats.get("nonfinite"), 0.0);
+    EXPECT_LT(r.stats.peakBytes, size_t(64) << 20);
 }
 
 TEST(RandomSampler, RejectsImpossibleSettings) {

@@ -30,7 +30,6 @@
 #include <chrono>
 #include <map>
 #include <memory>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -38,6 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/job_options.h"
 #include "cli/report.h"
 #include "crosscheck/render_crosscheck.h"
 #include "film/output_file.h"
@@ -99,21 +99,12 @@ std::string trim(const std::string& s) {
 
 // "160x120,320x240" → sizes; kdar::Error naming the bad entry.
 std::vector<Size> parseSizes(const std::string& text) {
-    static const std::regex re(R"(^(-?\d+)[xX](-?\d+)$)");
     std::vector<Size> out;
     std::stringstream in(text);
     std::string item;
     while (std::getline(in, item, ',')) {
-        item = trim(item);
-        std::smatch m;
-        if (!std::regex_match(item, m, re))
-            throw Error(fmt::format("--sizes '{}': '{}' is not WIDTHxHEIGHT, e.g. 160x120,320x240", text, item));
-        Size s{std::stoi(m[1]), std::stoi(m[2])};
-        if (s.width <= 0 || s.height <= 0)
-            throw Error(fmt::format("--sizes: {}: width and height must be positive", item));
-        if (double(s.width) * double(s.height) > double(1 << 28))
-            throw Error(fmt::format("--sizes: {}: more than 2^28 pixels is not supported", item));
-        out.push_back(s);
+        const auto [w, h] = parseResolution(trim(item), "--sizes " + text + ":");
+        out.push_back(Size{w, h});
     }
     if (out.empty()) throw Error("--sizes: no size given (e.g. 160x120,320x240)");
     return out;

@@ -29,6 +29,7 @@ int runCrosscheck(CrosscheckCliOptions& o, const CLI::App& cmd) {
     RenderJob job = makeJob(o.job, cmd);
     Scene scene = loadScene(job.scenePath, LoadOptions{job.strict});
     const SamplerSettings s = resolveSettings(job, scene);
+    checkMemoryEstimate(s, availableMemoryBytes());
     const RenderSpace space = deriveRenderSpace(scene);
     std::string why;
     std::unique_ptr<VulkanRenderDevice> device =

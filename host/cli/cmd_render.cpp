@@ -41,6 +41,10 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
     RenderJob job = makeJob(o.job, cmd);
     job.tracer = o.tracer == "shared" ? TracerChoice::Shared : TracerChoice::Embree;
     o.pngRequested = cmd.count("--png") > 0;
+    // An empty path given on purpose is a mistake (an unset shell variable), not a
+    // request for the default: say so instead of writing somewhere else.
+    if (cmd.count("--output") && o.output.empty()) throw Error("-o '': the output path is empty");
+    if (cmd.count("--stats") && o.statsPath.empty()) throw Error("--stats '': the stats path is empty");
 
     ProgressBar progress;
     job.settings.progress = [&progress](double f) { progress.update(f); };
@@ -96,6 +100,7 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
     double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     fmt::print(stderr, "{}\n", summaryLine(job, outcome, total));
+    for (const std::string& w : outcome.warnings) fmt::print(stderr, "kdar: warning: {}\n", w);
     if (!o.statsPath.empty())
         writeTextFileAtomically(o.statsPath, statsJson(job, outcome, total, o.output).dump(2) + "\n");
     fmt::print("{}\n", o.output);

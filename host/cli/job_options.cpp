@@ -2,43 +2,42 @@
 #include "cli/job_options.h"
 
 #include <regex>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "cli/commands.h"
 #include "kdar/error.h"
+#include "kdar/limits.h"
 
 namespace kdar::cli {
 
-namespace {
-
-void parseResolution(const std::string& text, RenderJob& job) {
+std::pair<int, int> parseResolution(const std::string& text, const std::string& what) {
     std::smatch m;
-    static const std::regex re(R"(^\s*(-?\d+)\s*[xX]\s*(-?\d+)\s*$)");
+    static const std::regex re(R"(^\s*(-?\d{1,12})\s*[xX]\s*(-?\d{1,12})\s*$)");
     if (!std::regex_match(text, m, re))
-        throw Error(fmt::format("--res '{}': expected WIDTHxHEIGHT, e.g. 640x480", text));
-    int w = std::stoi(m[1]), h = std::stoi(m[2]);
-    if (w <= 0 || h <= 0) throw Error(fmt::format("--res {}: width and height must be positive", text));
-    if (double(w) * double(h) > double(1 << 28))
-        throw Error(fmt::format("--res {}: more than 2^28 pixels is not supported", text));
-    job.width = w;
-    job.height = h;
+        throw Error(fmt::format("{} '{}': expected WIDTHxHEIGHT, e.g. 640x480", what, text));
+    // At most 12 digits each: stoll cannot overflow, and the checks below see the true value.
+    const long long w = std::stoll(m[1]), h = std::stoll(m[2]);
+    if (w <= 0 || h <= 0) throw Error(fmt::format("{} {}: width and height must be positive", what, text));
+    if (w > kMaxImageSide || h > kMaxImageSide || w * h > kMaxImagePixels)
+        throw Error(fmt::format("{} {}: at most {} pixels a side and {} pixels in all (2^28) are supported", what,
+                                text, kMaxImageSide, kMaxImagePixels));
+    return {int(w), int(h)};
 }
-
-}  // namespace
 
 void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("scene", o.scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
     cmd.add_option("--res", o.resolution, "resolution WIDTHxHEIGHT, overrides the scene");
     cmd.add_option("--spp", o.spp, "samples per pixel, overrides the scene");
-    cmd.add_option("--seed", o.settings.seed, "random seed");
+    cmd.add_option("--seed", o.settings.seed, "random seed, 0..4294967295")->type_name("UINT32");
     cmd.add_option("--threads", o.settings.threads, "CPU worker threads (0 = all cores)")
         ->check(CLI::NonNegativeNumber);
     cmd.add_option("--device", o.device, "auto|gpu|lavapipe|cpu")
         ->check(CLI::IsMember({"auto", "gpu", "lavapipe", "cpu"}));
     if (withSampler)
         cmd.add_option("--sampler", o.sampler, "kdtree|random")->check(CLI::IsMember({"kdtree", "random"}));
-    cmd.add_flag("--strict", o.strict, "approximated scene features are errors");
+    cmd.add_flag("--strict", o.strict, "approximated scene features and non-finite radiance samples are errors");
     cmd.add_option("--omega", o.settings.omega, "ω of Eq. 1: more, smaller subspaces")->check(CLI::Range(0.0, 1.0));
     cmd.add_option("--rho", o.settings.rho, "Poisson radius factor ρ")->check(CLI::Range(0.5, 0.75));
     cmd.add_option("--u0", o.settings.u0, "max samples per stage-1 leaf (UΩ)")->check(CLI::Range(2, 1 << 20));
@@ -82,7 +81,7 @@ RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
                  : o.device == "lavapipe" ? DeviceChoice::Lavapipe
                  : o.device == "cpu"      ? DeviceChoice::Cpu
                                           : DeviceChoice::Auto;
-    if (!o.resolution.empty()) parseResolution(o.resolution, job);
+    if (!o.resolution.empty()) std::tie(job.width, job.height) = parseResolution(o.resolution, "--res");
     if (cmd.count("--spp")) {
         if (o.spp <= 0) throw Error(fmt::format("--spp {}: must be at least 1", o.spp));
         job.spp = o.spp;

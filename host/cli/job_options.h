@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 
@@ -25,6 +26,10 @@ struct JobOptions {
 
 // withSampler: also --sampler kdtree|random (crosscheck checks the kd-tree path only).
 void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler);
+// "640x480" → {640, 480}; kdar::Error naming `what` (the option) for a malformed
+// text, a non-positive side, or a size beyond kdar/limits.h.
+std::pair<int, int> parseResolution(const std::string& text, const std::string& what);
+
 // kdar::Error for a malformed --res or --spp.
 RenderJob makeJob(const JobOptions& o, const CLI::App& cmd);
 

@@ -1,6 +1,6 @@
 // main.cpp — the kdar command line: builds the CLI11 app from the subcommands
 // (cli/cmd_*.cpp), runs the chosen one, and turns kdar::Error into one clear
-// message and exit code 1. No rendering logic lives here.
+// message and exit code 1 (usage errors too). No rendering logic lives here.
 #include <cstdio>
 #include <exception>
 
@@ -13,7 +13,6 @@ int main(int argc, char** argv) {
     CLI::App app{"kdar — kd-tree parallel adaptive rendering (Liu, Wu & Zheng 2012)", "kdar"};
     app.set_version_flag("--version", std::string("kdar ") + KDAR_VERSION);
     app.require_subcommand(1);
-    app.failure_message(CLI::FailureMessage::help);
 
     kdar::cli::Runner render = kdar::cli::addRenderCommand(app);
     kdar::cli::Runner info = kdar::cli::addInfoCommand(app);
@@ -24,7 +23,14 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        // --help and --version (exit code 0) print as CLI11 does; a usage error is
+        // one line in kdar's own format, exit 1, like every other bad input.
+        if (e.get_exit_code() == 0) return app.exit(e);
+        const auto subs = app.get_subcommands();
+        const std::string command = subs.empty() ? "kdar" : "kdar " + subs.front()->get_name();
+        fmt::print(stderr, "kdar: error: {}\nkdar: '{} --help' lists the options\n", kdar::abbreviated(e.what()),
+                   command);
+        return 1;
     }
     try {
         for (const CLI::App* sub : app.get_subcommands()) {
@@ -36,10 +42,10 @@ int main(int argc, char** argv) {
             if (name == "bench") return bench();
         }
     } catch (const kdar::Error& e) {
-        fmt::print(stderr, "kdar: error: {}\n", e.what());
+        fmt::print(stderr, "kdar: error: {}\n", kdar::abbreviated(e.what()));
         return 1;
     } catch (const std::exception& e) {
-        fmt::print(stderr, "kdar: internal error: {}\n", e.what());
+        fmt::print(stderr, "kdar: internal error: {}\n", kdar::abbreviated(e.what()));
         return 2;
     }
     return 1;

@@ -45,11 +45,13 @@ std::string summaryLine(const RenderJob& job, const RenderOutcome& o, double tot
     for (const auto& [name, sec] : o.result.stats.stageSeconds)
         stages += fmt::format("{}{} {:.3f}", stages.empty() ? "" : ", ", name, sec);
     double nt = o.result.stats.get("NT");
-    return fmt::format("kdar: {}x{} {} spp, D={} ({}), {} on {}: {:.3f} s [{}], {:.2f} Msamples/s, peak {}",
+    const double nonFinite = o.result.stats.get("nonfinite");
+    return fmt::format("kdar: {}x{} {} spp, D={} ({}), {} on {}: {:.3f} s [{}], {:.2f} Msamples/s, peak {}{}",
                        img.width, img.height, img.pixelCount() ? nt / double(img.pixelCount()) : 0.0,
                        o.space.D(), dimList(o.space), samplerName(job.sampler), o.deviceUsed,
                        totalSeconds, stages, totalSeconds > 0 ? nt / totalSeconds * 1e-6 : 0.0,
-                       formatBytes(double(peakResidentBytes())));
+                       formatBytes(double(peakResidentBytes())),
+                       nonFinite > 0 ? fmt::format(", WARNING {} non-finite samples removed", nonFinite) : "");
 }
 
 nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& o, double totalSeconds,
@@ -76,6 +78,7 @@ nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& o, double to
     j["sampler_peak_bytes"] = o.result.stats.peakBytes;
     j["peak_rss_bytes"] = peakResidentBytes();
     j["approximations"] = o.approximations;
+    j["warnings"] = o.warnings;
     return j;
 }
 

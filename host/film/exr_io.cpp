@@ -24,12 +24,12 @@
 #include "film/image_check.h"
 #include "film/output_file.h"
 #include "kdar/error.h"
+#include "kdar/limits.h"
 
 namespace kdar {
 namespace {
 
 constexpr const char* kRgbNames[3] = {"R", "G", "B"};
-constexpr size_t kMaxPixels = size_t(1) << 28;
 
 // An Imf::OStream that writes with pwrite at a tracked position and remembers
 // any failure, because ~OutputFile writes the offset table and hides errors.
@@ -142,7 +142,7 @@ Image readExr(const std::string& path, ExrMetadata* metadata) {
         const Imath::Box2i dw = header.dataWindow();
         const int64_t w = int64_t(dw.max.x) - dw.min.x + 1;
         const int64_t h = int64_t(dw.max.y) - dw.min.y + 1;
-        if (w <= 0 || h <= 0 || size_t(w) * size_t(h) > kMaxPixels) {
+        if (w <= 0 || h <= 0 || w * h > kMaxImagePixels) {
             cannotRead(path, "unsupported data window " + std::to_string(w) + "x" +
                                  std::to_string(h));
         }

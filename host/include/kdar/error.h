@@ -4,6 +4,7 @@
 // the CLI prints it as "kdar: error: <message>" and exits non-zero.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -13,5 +14,15 @@ class Error : public std::runtime_error {
 public:
     explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
+
+// A message for a terminal: text longer than maxChars keeps its head (where the
+// file:line and the option are) and its tail, and says how much was cut, so a
+// 10 MB token in a scene or on the command line is not echoed whole.
+inline std::string abbreviated(const std::string& text, std::size_t maxChars = 400) {
+    if (text.size() <= maxChars) return text;
+    const std::size_t tail = maxChars / 4, head = maxChars - tail;
+    return text.substr(0, head) + " [... " + std::to_string(text.size() - head - tail) + " characters ...] " +
+           text.substr(text.size() - tail);
+}
 
 }  // namespace kdar

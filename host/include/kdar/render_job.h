@@ -19,7 +19,7 @@ enum class DeviceChoice { Auto, Gpu, Lavapipe, Cpu };
 
 struct RenderJob {
     std::string scenePath;
-    bool strict = false;                 // approximated scene features become errors
+    bool strict = false;                 // approximated scene features and non-finite samples become errors
     SamplerKind sampler = SamplerKind::KdTree;
     TracerChoice tracer = TracerChoice::Embree;
     DeviceChoice device = DeviceChoice::Auto;
@@ -37,6 +37,7 @@ struct RenderOutcome {
     RenderSpace space;
     std::string deviceUsed;              // "cpu", or the Vulkan device's name
     std::string notice;                  // e.g. why auto fell back to the CPU
+    std::vector<std::string> warnings;   // e.g. non-finite samples removed (--strict: an error instead)
     std::vector<std::string> approximations;  // from the scene parser
     size_t triangles = 0;
     std::string outputHint;              // the scene's Film "filename"

@@ -1,0 +1,142 @@
+// cli_limits_test.cpp — the kdar binary at the edges of what it accepts
+// (kdar/limits.h, docs/limits.md): usage errors in one line and exit 1, sizes
+// beyond the limits refused before anything is allocated, empty output paths,
+// and samples of non-finite radiance (removed and reported; --strict refuses).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "film/exr_io.h"
+#include "job_settings.h"
+#include "kdar/error.h"
+#include "run_cli.h"
+#include "temp_dir.h"
+
+namespace fs = std::filesystem;
+using kdar::test::CliRun;
+
+namespace {
+
+CliRun cli(const std::string& args) { return kdar::test::runKdar(args); }
+
+const std::string kScene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt";
+
+// A point light of intensity 3e38 a tenth of a unit from a white sphere: every
+// input is a finite float, but I/r² = 3e40 overflows, so lit samples are +Inf.
+const char* kOverflowScene = R"(LookAt 0 0 5  0 0 0  0 1 0
+Camera "perspective" "float fov" [30]
+Film "rgb" "integer xresolution" [12] "integer yresolution" [12] "string filename" ["hot.exr"]
+WorldBegin
+LightSource "point" "rgb I" [3e38 3e38 3e38] "point3 from" [0 0 1.1]
+Material "diffuse" "rgb reflectance" [1 1 1]
+Shape "sphere" "float radius" [1]
+)";
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+}  // namespace
+
+// A CLI11 usage error is one kdar line and exit 1 (not the whole help and 105).
+TEST(CliLimits, UsageErrorsAreOneLineAndExitOne) {
+    const CliRun seed = cli("render " + kScene + " --seed 4294967296 --res 8x6 --spp 1");
+    EXPECT_EQ(seed.exitCode, 1) << seed.output;
+    EXPECT_TRUE(contains(seed.output, "kdar: error:")) << seed.output;
+    EXPECT_TRUE(contains(seed.output, "--seed")) << seed.output;
+    EXPECT_TRUE(contains(seed.output, "kdar render --help")) << seed.output;
+    EXPECT_FALSE(contains(seed.output, "Options:")) << "the help was printed:\n" << seed.output;
+    // A 100 000-character token is not echoed whole.
+    const CliRun longToken = cli("render " + kScene + " --bogus " + std::string(100000, 'a'));
+    EXPECT_EQ(longToken.exitCode, 1);
+    EXPECT_TRUE(contains(longToken.output, "characters ...]")) << longToken.output.substr(0, 300);
+    EXPECT_LT(longToken.output.size(), 1000u);
+    // --help still prints the help and succeeds.
+    const CliRun help = cli("render --help");
+    EXPECT_EQ(help.exitCode, 0);
+    EXPECT_TRUE(contains(help.output, "Options:"));
+}
+
+// Sizes beyond kdar/limits.h name the option (or the scene's Film) and the limit;
+// digits that overflow int are no "internal error: stoi".
+TEST(CliLimits, ResolutionsBeyondTheLimitsAreRefusedByName) {
+    kdar::test::TempDir dir("kdar-limits");
+    for (const std::string res : {"99999999999x1", "16777217x1", "20000x20000"}) {
+        const CliRun r = cli("render " + kScene + " --res " + res + " --spp 1 -o " + dir.file("a.exr"));
+        EXPECT_EQ(r.exitCode, 1) << res << "\n" << r.output;
+        EXPECT_TRUE(contains(r.output, "--res " + res)) << r.output;
+        EXPECT_TRUE(contains(r.output, "2^28")) << r.output;
+        EXPECT_FALSE(contains(r.output, "internal error")) << r.output;
+    }
+    // The same limits hold for the scene's own Film.
+    std::ofstream(dir.file("big.pbrt")) << R"(Film "rgb" "integer xresolution" [65536] "integer yresolution" [65536]
+WorldBegin
+Shape "sphere" "float radius" [1]
+)";
+    const CliRun film = cli("render " + dir.file("big.pbrt") + " --spp 1 -o " + dir.file("a.exr"));
+    EXPECT_EQ(film.exitCode, 1) << film.output;
+    EXPECT_TRUE(contains(film.output, "Film")) << film.output;
+    EXPECT_TRUE(contains(film.output, "65536x65536")) << film.output;
+    EXPECT_FALSE(fs::exists(dir.file("a.exr")));
+}
+
+// The film and --mem are estimated before a render: a 16384² film (32 GiB)
+// does not fit 8 GiB, a 320x240 one does.
+TEST(CliLimits, MemoryEstimateRefusesAFilmThatDoesNotFit) {
+    kdar::SamplerSettings s;
+    s.width = 16384;
+    s.height = 16384;
+    try {
+        kdar::checkMemoryEstimate(s, std::uint64_t(8) << 30);
+        FAIL() << "expected kdar::Error";
+    } catch (const kdar::Error& e) {
+        EXPECT_TRUE(contains(e.what(), "16384x16384")) << e.what();
+        EXPECT_TRUE(contains(e.what(), "32.0 GiB of film")) << e.what();
+        EXPECT_TRUE(contains(e.what(), "8.0 GiB")) << e.what();
+    }
+    s.width = 320;
+    s.height = 240;
+    EXPECT_NO_THROW(kdar::checkMemoryEstimate(s, std::uint64_t(8) << 30));
+    EXPECT_GT(kdar::availableMemoryBytes(), std::uint64_t(1) << 28);
+}
+
+// An empty path given on purpose is an error, not a silent fallback to the Film filename.
+TEST(CliLimits, EmptyOutputPathsAreErrors) {
+    kdar::test::TempDir dir("kdar-limits");
+    const CliRun o = cli("render " + kScene + " --res 8x6 --spp 1 -o ''");
+    EXPECT_EQ(o.exitCode, 1) << o.output;
+    EXPECT_TRUE(contains(o.output, "-o ''")) << o.output;
+    const CliRun st = cli("render " + kScene + " --res 8x6 --spp 1 -o " + dir.file("a.exr") + " --stats ''");
+    EXPECT_EQ(st.exitCode, 1) << st.output;
+    EXPECT_TRUE(contains(st.output, "--stats ''")) << st.output;
+    EXPECT_FALSE(fs::exists(dir.file("a.exr")));
+    EXPECT_FALSE(fs::exists("pinhole_static.exr"));
+}
+
+// Radiance overflowing to +Inf: both samplers remove those samples (the image
+// is finite), say how many in the summary line and a warning; --strict refuses
+// and leaves the existing output untouched.
+TEST(CliLimits, NonFiniteSamplesAreRemovedReportedAndRefusedWithStrict) {
+    kdar::test::TempDir dir("kdar-limits");
+    std::ofstream(dir.file("hot.pbrt")) << kOverflowScene;
+    for (const std::string sampler : {"kdtree", "random"}) {
+        const std::string out = dir.file(sampler + ".exr");
+        const CliRun r = cli("render " + dir.file("hot.pbrt") + " --spp 4 --device cpu --sampler " + sampler + " -o " + out);
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        EXPECT_TRUE(contains(r.output, "non-finite samples removed")) << r.output;
+        EXPECT_TRUE(contains(r.output, "kdar: warning:")) << r.output;
+        const kdar::Image img = kdar::readExr(out);
+        for (float v : img.rgb) ASSERT_TRUE(std::isfinite(v)) << sampler;
+
+        std::ofstream(dir.file("keep.exr")) << "precious";
+        const CliRun strict = cli("render " + dir.file("hot.pbrt") + " --spp 4 --device cpu --strict --sampler " +
+                                  sampler + " -o " + dir.file("keep.exr"));
+        EXPECT_EQ(strict.exitCode, 1) << strict.output;
+        EXPECT_TRUE(contains(strict.output, "non-finite radiance")) << strict.output;
+        std::ifstream in(dir.file("keep.exr"));
+        std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        EXPECT_TRUE(kept == "precious") << sampler << ": the existing output was replaced";
+    }
+    EXPECT_EQ(dir.entries().size(), 4u);  // hot.pbrt, kdtree.exr, random.exr, keep.exr: no temp files
+}
