@@ -110,7 +110,7 @@ TEST(VulkanBenchCli, BadArgumentsFailClearly) {
     EXPECT_TRUE(contains(none.output, "--devices")) << none.output;
     CliRun bad = kdarCli("bench --devices --sizes 16x12,24by16");
     EXPECT_EQ(bad.exitCode, 1) << bad.output;
-    EXPECT_TRUE(contains(bad.output, "'24by16' is not WIDTHxHEIGHT")) << bad.output;
+    EXPECT_TRUE(contains(bad.output, "'24by16': expected WIDTHxHEIGHT")) << bad.output;
     CliRun zero = kdarCli("bench --devices --sizes 0x12");
     EXPECT_EQ(zero.exitCode, 1) << zero.output;
     EXPECT_TRUE(contains(zero.output, "must be positive")) << zero.output;

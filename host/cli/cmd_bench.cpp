@@ -324,7 +324,7 @@ int runSamplerBench(const BenchOptions& o, const std::vector<Size>& sizes, const
         j["scene"] = scenePath;
         j["threads"] = threads;
         j["sizes"] = rows;
-        writeTextFileAtomically(o.json, j.dump(2) + "\n");
+        writeTextFile(o.json, j.dump(2) + "\n");
     }
     return 0;
 }
@@ -384,7 +384,7 @@ int runBench(BenchOptions& o) {
         j["sizes"] = sizesJson;
         j["identical"] = allIdentical;
         j["peak_rss_bytes"] = peakResidentBytes();
-        writeTextFileAtomically(o.json, j.dump(2) + "\n");
+        writeTextFile(o.json, j.dump(2) + "\n");
     }
     if (!allIdentical) {
         fmt::print("kdar bench: the Vulkan and CPU images differ: the Vulkan path should equal "

@@ -1,7 +1,7 @@
 // cmd_render.cpp — `kdar render [SCENE] -o OUT.exr ...`: render a scene to an
-// EXR (and optionally a PNG preview). Paths are checked before sampling, and
-// outputs are written atomically, so a failure never leaves a partial file or
-// touches a file the user already had.
+// EXR (and optionally a PNG preview and a stats file). Paths are checked
+// before sampling, and the outputs are committed together (OutputSet), so a
+// failure never leaves a partial file or touches a file the user already had.
 #include <chrono>
 #include <filesystem>
 
@@ -94,15 +94,21 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
                                                 {"kdar:scene", job.scenePath},
                                                 {"kdar:seed", std::to_string(job.settings.seed)},
                                                 {"kdar:device", outcome.deviceUsed}};
-    writeExr(o.output, outcome.result.image, o.half ? ExrPixelType::Half : ExrPixelType::Float, metadata);
-    if (o.pngRequested) writePngPreview(pngPathFor(o), outcome.result.image);
+    // All outputs or none: a PNG or stats file that fails leaves the EXR as it was.
+    OutputSet outputs;
+    writeExr(outputs.add(o.output), outcome.result.image, o.half ? ExrPixelType::Half : ExrPixelType::Float,
+             metadata);
+    if (o.pngRequested) writePngPreview(outputs.add(pngPathFor(o)), outcome.result.image);
     outcome.result.stats.addStage("write", std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count());
     double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!o.statsPath.empty()) {
+        const std::string json = statsJson(job, outcome, total, o.output).dump(2) + "\n";
+        outputs.add(o.statsPath).writeAll(json.data(), json.size());
+    }
+    outputs.commit();
 
     fmt::print(stderr, "{}\n", summaryLine(job, outcome, total));
     for (const std::string& w : outcome.warnings) fmt::print(stderr, "kdar: warning: {}\n", w);
-    if (!o.statsPath.empty())
-        writeTextFileAtomically(o.statsPath, statsJson(job, outcome, total, o.output).dump(2) + "\n");
     fmt::print("{}\n", o.output);
     return 0;
 }

@@ -2,15 +2,8 @@
 #include "cli/report.h"
 
 #include <sys/resource.h>
-#include <unistd.h>
-
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 
 #include <fmt/format.h>
-
-#include "kdar/error.h"
 
 namespace kdar::cli {
 
@@ -80,27 +73,6 @@ nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& o, double to
     j["approximations"] = o.approximations;
     j["warnings"] = o.warnings;
     return j;
-}
-
-void writeTextFileAtomically(const std::string& path, const std::string& text) {
-    namespace fs = std::filesystem;
-    std::string tmp = fmt::format("{}.tmp-{}", path, getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw Error(fmt::format("cannot write {}: cannot create a file in its directory", path));
-        out << text;
-        out.close();
-        if (!out) {
-            std::remove(tmp.c_str());
-            throw Error(fmt::format("cannot write {}: write failed", path));
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw Error(fmt::format("cannot write {}: {}", path, ec.message()));
-    }
 }
 
 }  // namespace kdar::cli

@@ -18,7 +18,4 @@ std::string summaryLine(const RenderJob& job, const RenderOutcome& outcome, doub
 nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& outcome, double totalSeconds,
                          const std::string& outputPath);
 
-// Writes text to path atomically (temp file + rename); throws kdar::Error.
-void writeTextFileAtomically(const std::string& path, const std::string& text);
-
 }  // namespace kdar::cli

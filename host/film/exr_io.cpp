@@ -109,12 +109,20 @@ Imf::FrameBuffer makeFrameBuffer(const Image& img, const std::vector<Imath::half
 void writeExr(const std::string& path, const Image& img, ExrPixelType type,
               const ExrMetadata& metadata) {
     checkImageConsistent(img, "cannot write '" + path + "'");
+    makeHeader(path, img, type, metadata);  // bad metadata is refused before any file is touched
+    AtomicOutput out(path);
+    writeExr(out, img, type, metadata);
+    out.commit();
+}
+
+void writeExr(AtomicOutput& out, const Image& img, ExrPixelType type, const ExrMetadata& metadata) {
+    const std::string& path = out.target();
+    checkImageConsistent(img, "cannot write '" + path + "'");
     Imf::Header header = makeHeader(path, img, type, metadata);
     std::vector<Imath::half> halves;
     if (type == ExrPixelType::Half) halves.assign(img.rgb.begin(), img.rgb.end());
     Imf::FrameBuffer fb = makeFrameBuffer(img, halves);
 
-    AtomicOutput out(path);
     FdOStream os(out.fd(), out.tempPath());
     try {
         Imf::OutputFile file(os, header);
@@ -124,7 +132,6 @@ void writeExr(const std::string& path, const Image& img, ExrPixelType type,
         out.fail(std::string("OpenEXR: ") + e.what());
     }
     if (!os.error().empty()) out.fail("write failed: " + os.error());
-    out.commit();
 }
 
 Image readExr(const std::string& path, ExrMetadata* metadata) {

@@ -13,6 +13,8 @@
 
 namespace kdar {
 
+class AtomicOutput;
+
 enum class ExrPixelType { Half, Float };
 
 // Header string attributes, e.g. {"kdar:sampler", "kdtree"}.
@@ -25,6 +27,9 @@ using ExrMetadata = std::map<std::string, std::string>;
 // Half: values are rounded to nearest half; |v| > 65504 becomes ±inf.
 void writeExr(const std::string& path, const Image& img,
               ExrPixelType type = ExrPixelType::Float, const ExrMetadata& metadata = {});
+// The same into an output of an OutputSet: written, not yet committed.
+void writeExr(AtomicOutput& out, const Image& img, ExrPixelType type = ExrPixelType::Float,
+              const ExrMetadata& metadata = {});
 
 // Reads R, G, B into rgb and every other channel into aovs (as float, any
 // stored type). When `metadata` is given it receives every string attribute.

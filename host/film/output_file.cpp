@@ -1,5 +1,6 @@
-// output_file.cpp — checkOutputWritable and AtomicOutput (POSIX: open with
-// O_EXCL, fsync, rename(2), which replaces the target atomically).
+// output_file.cpp — checkOutputWritable, AtomicOutput and OutputSet (POSIX:
+// open with O_CREAT | O_EXCL, which never follows a planted symlink; fsync;
+// rename(2), which replaces the target atomically; link(2) for the backups).
 #include "film/output_file.h"
 
 #include <fcntl.h>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "film/temp_registry.h"
 #include "kdar/error.h"
 
 namespace kdar {
@@ -70,11 +72,13 @@ AtomicOutput::AtomicOutput(const std::string& target) : target_(target) {
     checkOutputWritable(target_);
     fd_ = createUnique(target_, temp_);
     if (fd_ < 0) fail("cannot create temporary file: " + errnoText(errno));
+    slot_ = registerTempFile(temp_);
 }
 
 AtomicOutput::~AtomicOutput() {
     if (fd_ >= 0) ::close(fd_);
     if (!committed_ && !temp_.empty()) ::unlink(temp_.c_str());
+    unregisterTempFile(slot_);
 }
 
 void AtomicOutput::writeAll(const void* data, size_t n) {
@@ -92,15 +96,78 @@ void AtomicOutput::writeAll(const void* data, size_t n) {
 }
 
 void AtomicOutput::commit() {
+    finish();
+    SignalsHeld held;  // the temp is registered until the rename is done
+    publish();
+}
+
+void AtomicOutput::finish() {
     if (fd_ < 0) fail("commit after close");
     if (::fsync(fd_) != 0) fail("fsync failed: " + errnoText(errno));
     int fd = fd_;
     fd_ = -1;
     if (::close(fd) != 0) fail("close failed: " + errnoText(errno));
+}
+
+void AtomicOutput::publish() {
+    if (committed_) fail("published twice");
     if (::rename(temp_.c_str(), target_.c_str()) != 0) {
         fail("cannot rename temporary file into place: " + errnoText(errno));
     }
     committed_ = true;
+    unregisterTempFile(slot_);
+    slot_ = -1;
+}
+
+AtomicOutput& OutputSet::add(const std::string& target) {
+    outputs_.push_back(std::make_unique<AtomicOutput>(target));
+    return *outputs_.back();
+}
+
+void OutputSet::commit() {
+    for (auto& o : outputs_) o->finish();
+    SignalsHeld held;
+    // A hard link keeps each file about to be replaced, so that a failed rename
+    // can put back the ones already done (where the filesystem has no hard
+    // links, a failure in the middle can leave the earlier ones replaced).
+    std::vector<std::string> backups(outputs_.size());
+    for (size_t i = 0; i < outputs_.size(); ++i) {
+        const std::string& target = outputs_[i]->target();
+        std::string name;
+        for (int attempt = 0; attempt < 100 && backups[i].empty(); ++attempt) {
+            name = target + ".bak-" + std::to_string(::getpid()) + "-" + std::to_string(g_counter++);
+            if (::link(target.c_str(), name.c_str()) == 0) backups[i] = name;
+            else if (errno != EEXIST) break;  // no file there (ENOENT), or no hard links here
+        }
+    }
+    auto removeBackups = [&] {
+        for (const std::string& b : backups)
+            if (!b.empty()) ::unlink(b.c_str());
+    };
+    for (size_t i = 0; i < outputs_.size(); ++i) {
+        try {
+            outputs_[i]->publish();
+        } catch (...) {
+            for (size_t j = i; j-- > 0;) {
+                const std::string& target = outputs_[j]->target();
+                if (backups[j].empty()) {
+                    ::unlink(target.c_str());  // it did not exist before this run
+                } else {
+                    ::rename(backups[j].c_str(), target.c_str());
+                    backups[j].clear();
+                }
+            }
+            removeBackups();
+            throw;
+        }
+    }
+    removeBackups();
+}
+
+void writeTextFile(const std::string& path, const std::string& text) {
+    AtomicOutput out(path);
+    out.writeAll(text.data(), text.size());
+    out.commit();
 }
 
 void AtomicOutput::fail(const std::string& what) const { cannotWrite(target_, what); }

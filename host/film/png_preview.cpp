@@ -22,7 +22,14 @@ uint8_t toSrgb8(float linear) {
 }
 
 void writePngPreview(const std::string& path, const Image& img) {
-    const std::string context = "cannot write '" + path + "'";
+    checkImageConsistent(img, "cannot write '" + path + "'");
+    AtomicOutput out(path);
+    writePngPreview(out, img);
+    out.commit();
+}
+
+void writePngPreview(AtomicOutput& out, const Image& img) {
+    const std::string context = "cannot write '" + out.target() + "'";
     checkImageConsistent(img, context);
     std::vector<uint8_t> pixels(img.rgb.size());
     for (size_t i = 0; i < img.rgb.size(); ++i) pixels[i] = toSrgb8(img.rgb[i]);
@@ -47,9 +54,7 @@ void writePngPreview(const std::string& path, const Image& img) {
     }
     png_image_free(&image);
 
-    AtomicOutput out(path);
     out.writeAll(encoded.data(), size);
-    out.commit();
 }
 
 }  // namespace kdar

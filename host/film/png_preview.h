@@ -10,6 +10,8 @@
 
 namespace kdar {
 
+class AtomicOutput;
+
 // One linear value → 8-bit sRGB code (0.5 → 188).
 uint8_t toSrgb8(float linear);
 
@@ -17,5 +19,7 @@ uint8_t toSrgb8(float linear);
 // `path` on an inconsistent image or a failed write; then no temp file
 // remains and an existing file at `path` is untouched.
 void writePngPreview(const std::string& path, const Image& img);
+// The same into an output of an OutputSet: written, not yet committed.
+void writePngPreview(AtomicOutput& out, const Image& img);
 
 }  // namespace kdar

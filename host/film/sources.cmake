@@ -5,4 +5,5 @@ target_sources(kdar_host PRIVATE
   film/image_check.cpp
   film/output_file.cpp
   film/png_preview.cpp
+  film/temp_registry.cpp
 )
