@@ -140,3 +140,13 @@ TEST(CliLimits, NonFiniteSamplesAreRemovedReportedAndRefusedWithStrict) {
     }
     EXPECT_EQ(dir.entries().size(), 4u);  // hot.pbrt, kdtree.exr, random.exr, keep.exr: no temp files
 }
+
+// --tracer chooses the CPU tracer: named with a Vulkan device it would be
+// ignored, so it is an error naming both options.
+TEST(CliLimits, ATracerNamedForAVulkanDeviceIsRefused) {
+    const CliRun r = cli("render " + kScene + " --device lavapipe --tracer embree --res 8x6 --spp 1 -o /tmp/never.exr");
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_TRUE(contains(r.output, "--tracer embree")) << r.output;
+    EXPECT_TRUE(contains(r.output, "--device lavapipe")) << r.output;
+    EXPECT_FALSE(fs::exists("/tmp/never.exr"));
+}

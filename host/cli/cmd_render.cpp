@@ -40,6 +40,12 @@ std::string pngPathFor(const RenderOptions& o) {
 int runRender(RenderOptions& o, CLI::App& cmd) {
     RenderJob job = makeJob(o.job, cmd);
     job.tracer = o.tracer == "shared" ? TracerChoice::Shared : TracerChoice::Embree;
+    // On a Vulkan device the trace kernel traces every ray: a tracer named for
+    // such a render would be ignored, so it is refused rather than accepted.
+    if (cmd.count("--tracer") && (job.device == DeviceChoice::Gpu || job.device == DeviceChoice::Lavapipe))
+        throw Error(fmt::format("--tracer {} applies to --device cpu (and auto without a GPU); on --device {} the "
+                                "trace kernel traces every ray",
+                                o.tracer, deviceName(job.device)));
     o.pngRequested = cmd.count("--png") > 0;
     // An empty path given on purpose is a mistake (an unset shell variable), not a
     // request for the default: say so instead of writing somewhere else.
