@@ -21,4 +21,10 @@ target_compile_definitions(kdar_tests PRIVATE
 add_dependencies(kdar_tests kdar)
 gtest_discover_tests(kdar_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cpu")
 
+# kdar_extremes_tests: both samplers at the edges of the documented ranges
+# (docs/limits.md); label "extremes" (and "cpu": they need no device).
+add_executable(kdar_extremes_tests extremes_test.cpp)
+target_link_libraries(kdar_extremes_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main)
+gtest_discover_tests(kdar_extremes_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "extremes;cpu")
+
 include(vulkan_tests.cmake)

@@ -1,0 +1,162 @@
+// extremes_test.cpp — both samplers at the edges of the documented ranges
+// (docs/limits.md; ctest label "extremes"): radiance from 0 and FLT_MIN to
+// 3e38, every sampler parameter at both ends of its range, one-pixel-wide and
+// one-pixel-high images, D = 2 and D = 7. The expectations are closed forms
+// (a constant image is that constant; a linear integrand's image mean is
+// known), the tree validator runs between stages, and no pixel may be
+// non-finite or denormal.
+#include <gtest/gtest.h>
+
+#include <cfloat>
+#include <cstdio>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analytic_integrands.h"
+#include "kdar/error.h"
+#include "kdar/sampler.h"
+
+using namespace kdar;
+using kdar::test::ConstantIntegrand;
+using kdar::test::LinearIntegrand;
+
+namespace {
+
+RenderSpace spaceD(int D) { return D == 2 ? makeRenderSpace(false, false, false) : makeRenderSpace(true, true, true); }
+
+SamplerSettings settings(int W, int H, int spp) {
+    SamplerSettings s;
+    s.width = W;
+    s.height = H;
+    s.spp = spp;
+    s.seed = 5;
+    s.validate = true;
+    return s;
+}
+
+RenderResult render(bool kd, const Integrand& f, const SamplerSettings& s) {
+    return kd ? renderKdTree(f, s) : renderRandom(f, s);
+}
+
+// Every channel value finite and not denormal.
+void expectNormalNumbers(const Image& img, const std::string& what) {
+    for (size_t i = 0; i < img.rgb.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(img.rgb[i])) << what << " value " << i;
+        ASSERT_NE(std::fpclassify(img.rgb[i]), FP_SUBNORMAL) << what << " value " << i;
+    }
+}
+
+}  // namespace
+
+// A constant c is the image, for c at both ends of the accumulators' range
+// (shaders/kdtree/accum.h) and 3e38 near FLT_MAX, at D = 2 and D = 7.
+TEST(Extremes, ConstantRadianceAcrossTheFloatRangeIsTheImage) {
+    for (float c : {0.0f, FLT_MIN, 1e-30f, 1.0f, 1e30f, 3e38f})
+        for (int D : {2, 7})
+            for (bool kd : {true, false}) {
+                char cText[32];
+                std::snprintf(cText, sizeof cText, "%g", double(c));
+                const std::string what =
+                    std::string(kd ? "kdtree" : "random") + " D " + std::to_string(D) + " c " + cText;
+                const ConstantIntegrand f(spaceD(D), c);
+                const RenderResult r = render(kd, f, settings(12, 8, 8));
+                expectNormalNumbers(r.image, what);
+                for (size_t i = 0; i < r.image.rgb.size(); ++i) {
+                    if (c == 0.0f) ASSERT_EQ(r.image.rgb[i], 0.0f) << what;
+                    else ASSERT_NEAR(r.image.rgb[i] / c, 1.0f, 1e-5f) << what << " value " << i;
+                }
+            }
+}
+
+// Images one pixel wide or high, and one pixel: a constant is still the image.
+TEST(Extremes, OnePixelWideHighAndSingleImages) {
+    const ConstantIntegrand f(spaceD(7), 0.5f);
+    for (auto [W, H] : {std::pair{1, 1}, std::pair{1, 4096}, std::pair{4096, 1}})
+        for (bool kd : {true, false}) {
+            const RenderResult r = render(kd, f, settings(W, H, 4));
+            ASSERT_EQ(r.image.rgb.size(), size_t(W) * H * 3);
+            for (float v : r.image.rgb) ASSERT_NEAR(v, 0.5f, 1e-6f) << W << "x" << H << (kd ? " kdtree" : " random");
+        }
+}
+
+// Each kd-tree parameter at both ends of its CLI range, with the validator on:
+// the render completes, every value is a normal number, and the image mean of
+// the linear integrand is its closed form within the noise of 16 spp.
+TEST(Extremes, EveryKdTreeParameterAtBothEndsOfItsRange) {
+    struct Case {
+        const char* name;
+        std::function<void(SamplerSettings&)> set;
+    };
+    const std::vector<Case> cases = {
+        {"omega 0", [](SamplerSettings& s) { s.omega = 0.0; }},
+        {"omega 1", [](SamplerSettings& s) { s.omega = 1.0; }},
+        {"u0 2", [](SamplerSettings& s) { s.u0 = 2; }},
+        {"u0 2^20", [](SamplerSettings& s) { s.u0 = 1 << 20; }},
+        {"u2 1", [](SamplerSettings& s) { s.u2 = 1; }},
+        {"u2 16", [](SamplerSettings& s) { s.u2 = 16; }},
+        {"darts 1", [](SamplerSettings& s) { s.darts = 1; }},
+        {"darts 1024", [](SamplerSettings& s) { s.darts = 1024; }},
+        {"generations 1", [](SamplerSettings& s) { s.generations = 1; }},
+        {"generations 8", [](SamplerSettings& s) { s.generations = 8; }},
+        {"adaptivity 0", [](SamplerSettings& s) { s.adaptivity = 0.0; }},
+        {"adaptivity 1", [](SamplerSettings& s) { s.adaptivity = 1.0; }},
+        {"tries 8 rho 0.5", [](SamplerSettings& s) { s.dartTries = 8; s.rho = 0.5; }},
+        {"tries 64 rho 0.75", [](SamplerSettings& s) { s.dartTries = 64; s.rho = 0.75; }},
+        {"knn 2", [](SamplerSettings& s) { s.knn = 2; }},
+        {"knn 16", [](SamplerSettings& s) { s.knn = 16; }},
+        {"mem 64 KiB", [](SamplerSettings& s) { s.memBytes = 1 << 16; }},
+        {"waves of 1", [](SamplerSettings& s) { s.waveSubspaces = 1; }},
+        {"cells", [](SamplerSettings& s) { s.reconstruction = Reconstruction::Cells; }},
+        {"no border extension", [](SamplerSettings& s) { s.borderExtension = false; }},
+    };
+    for (int D : {2, 7}) {
+        const LinearIntegrand f(spaceD(D));
+        const int W = 16, H = 12;
+        double truth = 0.0;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) truth += f.pixelIntegral(x, y, W, H);
+        truth /= W * H;
+        for (const Case& c : cases) {
+            const std::string what = std::string(c.name) + " D " + std::to_string(D);
+            SamplerSettings s = settings(W, H, 16);
+            s.u0 = 16;  // several subspaces, so that waves and borders are exercised
+            c.set(s);
+            RenderResult r;
+            try {
+                r = renderKdTree(f, s);
+            } catch (const Error& e) {
+                ADD_FAILURE() << what << ": " << e.what();
+                continue;
+            }
+            expectNormalNumbers(r.image, what);
+            double mean = 0.0;
+            for (size_t p = 0; p < size_t(W) * H; ++p) mean += r.image.rgb[p * 3];
+            mean /= W * H;
+            EXPECT_NEAR(mean / truth, 1.0, 0.01) << what;
+            EXPECT_EQ(r.stats.get("samples"), double(W) * H * 16) << what << ": every sample of the budget is taken";
+            // The cases that bound the waves must have made several.
+            if (c.name == std::string("mem 64 KiB") || c.name == std::string("waves of 1"))
+                EXPECT_GT(r.stats.get("waves"), 1.0) << what;
+        }
+    }
+}
+
+// spp 1 and 4096 (a small image), both samplers, and a linear integrand whose
+// pixels are known: spp 1 is finite and near, spp 4096 close.
+TEST(Extremes, SamplesPerPixelAtBothEnds) {
+    const LinearIntegrand f(spaceD(7));
+    for (int spp : {1, 4096})
+        for (bool kd : {true, false}) {
+            const int W = spp == 1 ? 32 : 4, H = spp == 1 ? 24 : 3;
+            const RenderResult r = render(kd, f, settings(W, H, spp));
+            expectNormalNumbers(r.image, "spp " + std::to_string(spp));
+            double worst = 0.0;
+            for (int y = 0; y < H; ++y)
+                for (int x = 0; x < W; ++x)
+                    worst = std::max(worst, std::abs(r.image.rgb[(size_t(y) * W + x) * 3] -
+                                                     f.pixelIntegral(x, y, W, H)));
+            EXPECT_LT(worst, spp == 1 ? 1.0 : 0.02) << (kd ? "kdtree" : "random") << " spp " << spp;
+        }
+}
