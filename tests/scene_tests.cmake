@@ -6,4 +6,5 @@ target_sources(kdar_tests PRIVATE
   pbrt_errors_test.cpp
   pbrt_scenes_test.cpp
   ply_reader_test.cpp
+  scene_input_files_test.cpp
 )

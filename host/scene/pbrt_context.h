@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -48,6 +49,7 @@ struct Context {
     float transformStart = 0.0f, transformEnd = 1.0f;
     bool inWorld = false;
     int includeDepth = 0;
+    std::uint64_t textBytes = 0;  // scene text read so far (kMaxSceneTextBytes in all)
 
     // Records "file:line: what", or throws with strict loading.
     void approximate(const SourceLoc& at, const std::string& what);

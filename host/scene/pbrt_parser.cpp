@@ -3,15 +3,12 @@
 // Film, Sampler, Integrator). Shapes, materials and lights are in their own files.
 #include "scene/pbrt_parser.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <functional>
-#include <sstream>
 
 #include "kdar/error.h"
+#include "scene/input_file.h"
 #include "scene/pbrt_context.h"
 #include "scene/transform.h"
 
@@ -41,20 +38,13 @@ std::string Context::resolve(const std::string& file) const {
 
 namespace {
 
-bool readFile(const std::string& path, std::string& out, std::string& why) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-        why = "is a directory";
-        return false;
-    }
-    std::ifstream f(path, std::ios::binary);
-    if (!f) {
-        why = std::strerror(errno);
-        return false;
-    }
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    out = ss.str();
+const std::string kTextLimitName = "kdar's limit of " + formatByteLimit(kMaxSceneTextBytes) +
+                                   " for the scene text (the scene file and its Includes together)";
+
+// Reads one scene text file within what is left of the scene-text budget.
+bool readSceneText(Context& ctx, const std::string& path, std::string& out, std::string& why) {
+    if (!readInputFile(path, kMaxSceneTextBytes - ctx.textBytes, kTextLimitName, out, why)) return false;
+    ctx.textBytes += out.size();
     return true;
 }
 
@@ -309,9 +299,11 @@ private:
     void include(Lexer& lex, const Token& d) {
         std::string name = stringArg(lex, d, "file name");
         std::string path = ctx_.resolve(name);
+        if (ctx_.includeDepth + 1 > 32) fail(d.loc, d.text + " \"" + name + "\": nested too deeply (an Include cycle?)");
         std::string text, why;
-        if (!readFile(path, text, why)) fail(d.loc, d.text + " \"" + name + "\": cannot open " + path + ": " + why);
-        if (++ctx_.includeDepth > 32) fail(d.loc, d.text + " \"" + name + "\": nested too deeply (an Include cycle?)");
+        if (!readSceneText(ctx_, path, text, why))
+            fail(d.loc, d.text + " \"" + name + "\": cannot open " + path + ": " + why);
+        ++ctx_.includeDepth;
         Lexer sub(std::move(text), path);
         run(sub);
         --ctx_.includeDepth;
@@ -415,9 +407,7 @@ Scene finishScene(Context& ctx, const std::string& path) {
     return std::move(ctx.scene);
 }
 
-Scene parseWith(std::string text, const std::string& path, const LoadOptions& options) {
-    Context ctx;
-    ctx.options = options;
+Scene parseWith(Context& ctx, std::string text, const std::string& path) {
     ctx.baseDir = std::filesystem::path(path).parent_path().string();
     Material def;
     def.name = "default";
@@ -427,18 +417,30 @@ Scene parseWith(std::string text, const std::string& path, const LoadOptions& op
     return finishScene(ctx, path);
 }
 
+// Text given in memory counts against the scene-text budget like a file.
+Scene parseText(const std::string& text, const std::string& path, const LoadOptions& options) {
+    Context ctx;
+    ctx.options = options;
+    if (text.size() > kMaxSceneTextBytes)
+        throw Error(path + ": the scene text is " + std::to_string(text.size()) + " bytes, over " + kTextLimitName);
+    ctx.textBytes = text.size();
+    return parseWith(ctx, text, path);
+}
+
 }  // namespace
 
 }  // namespace pbrt
 
 Scene loadScene(const std::string& path, const LoadOptions& options) {
+    pbrt::Context ctx;
+    ctx.options = options;
     std::string text, why;
-    if (!pbrt::readFile(path, text, why)) throw Error(path + ": cannot open scene file: " + why);
-    return pbrt::parseWith(std::move(text), path, options);
+    if (!pbrt::readSceneText(ctx, path, text, why)) throw Error(path + ": cannot open scene file: " + why);
+    return pbrt::parseWith(ctx, std::move(text), path);
 }
 
 Scene parseSceneString(const std::string& text, const std::string& virtualPath, const LoadOptions& options) {
-    return pbrt::parseWith(text, virtualPath, options);
+    return pbrt::parseText(text, virtualPath, options);
 }
 
 }  // namespace kdar

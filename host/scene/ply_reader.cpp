@@ -7,10 +7,10 @@
 #include <cstdlib>
 #include <cctype>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 #include "kdar/error.h"
+#include "scene/input_file.h"
 
 namespace kdar {
 
@@ -304,12 +304,11 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
 
 PlyMesh readPly(const std::string& path, const std::string& shownPath) {
     const std::string& shown = shownPath.empty() ? path : shownPath;
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw Error(shown + ": cannot open PLY file: " + std::strerror(errno));
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    if (f.bad()) throw Error(shown + ": cannot read PLY file");
-    return parsePly(ss.str(), shown);
+    std::string bytes, why;
+    if (!readInputFile(path, kMaxPlyBytes, "kdar's limit of " + formatByteLimit(kMaxPlyBytes) + " for a PLY file",
+                       bytes, why))
+        throw Error(shown + ": cannot open PLY file: " + why);
+    return parsePly(bytes, shown);
 }
 
 }  // namespace kdar

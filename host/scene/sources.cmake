@@ -1,5 +1,6 @@
 target_sources(kdar_host PRIVATE
   scene/derive_space.cpp
+  scene/input_file.cpp
   scene/pbrt_lexer.cpp
   scene/pbrt_params.cpp
   scene/pbrt_spectra.cpp
