@@ -170,3 +170,24 @@ TEST_F(PlyTest, SceneRejectsNanVerticesAndOutOfRangeIndices) {
         parseSceneString("WorldBegin\nShape \"plymesh\" \"string filename\" \"range.ply\"\n", (dir / "s.pbrt").string());
     }, {"s.pbrt:2:17:", "range.ply", "vertex 5", "out of range"});
 }
+
+// Issue 12: an element with entries but no properties has no data that could
+// run out, so its count alone drove the read loop (10^18 never ended). It is
+// refused from the header; a small count shows it here without the hang
+// (cli_hostile_test runs the 10^18 case under a time limit).
+TEST_F(PlyTest, AnElementWithEntriesButNoPropertiesIsRefusedAtItsLine) {
+    std::string ply = asciiPly();
+    ply.replace(ply.find("element face"), 0, "element junk 1000\n");
+    expectThrowsWith([&] { parsePly(ply, "j.ply"); }, {"j.ply:10:1:", "element 'junk'", "1000", "no properties"});
+    std::string empty = asciiPly();
+    empty.replace(empty.find("element face"), 0, "element junk 0\n");  // no entries: nothing to refuse
+    expectMesh(parsePly(empty, "e.ply"));
+}
+
+// A declared count far beyond the data is reported where the data ends, and
+// reserves no memory for the count (2^50 vertices would need 12 PiB).
+TEST_F(PlyTest, AHugeDeclaredCountIsReportedWhereTheDataEndsWithoutAllocatingForIt) {
+    std::string ply = binaryPly();
+    ply.replace(ply.find("element vertex 5"), 16, "element vertex 1125899906842624");
+    expectThrowsWith([&] { parsePly(ply, "h.ply"); }, {"h.ply: byte", "truncated", "the file ends in vertex 6 of 1125899906842624"});
+}

@@ -1,6 +1,7 @@
 // ply_reader.cpp — PLY header parsing and ASCII / binary_little_endian data reading.
 #include "scene/ply_reader.h"
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cstdint>
@@ -139,8 +140,22 @@ private:
 
 public:
     void setLineStart(size_t s) { lineStart_ = s; }
-    size_t remaining() const { return b_.size() - pos_; }
 };
+
+// The fewest bytes one entry of `e` can take: binary, each scalar's size and
+// each list's count; ASCII, two characters (a digit and a separator) per value.
+// Lists may be empty, except the face's index list (`indexProp`) which kdar
+// reads only with 3 or 4 entries.
+size_t minEntryBytes(const Element& e, bool ascii, int indexProp) {
+    size_t n = 0;
+    for (size_t k = 0; k < e.props.size(); ++k) {
+        const Property& p = e.props[k];
+        size_t listMin = int(k) == indexProp ? 3 : 0;
+        if (ascii) n += 2 * (p.isList ? 1 + listMin : 1);
+        else n += p.isList ? typeSize(p.countType) + listMin * typeSize(p.valueType) : typeSize(p.valueType);
+    }
+    return n;
+}
 
 }  // namespace
 
@@ -246,19 +261,27 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
     if (!faceEl->props[indexProp].isList || isFloatType(faceEl->props[indexProp].valueType))
         failAt(faceEl->line, 1, "face 'vertex_indices' must be a list of integers");
 
+    // An element without properties has no data to run out of: its count alone
+    // would drive the read loop (a hostile 10^18 never ends), so it is refused.
+    for (const Element& e : elements)
+        if (e.count > 0 && e.props.empty())
+            failAt(e.line, 1, "element '" + e.name + "' declares " + std::to_string(e.count) +
+                                  " entries but no properties (entries without data)");
+    const size_t dataBytes = bytes.size() - pos;
+
     // --- data ---
     DataReader in(bytes, pos, ascii, line + 1, file);
     in.setLineStart(pos);
     PlyMesh mesh;
     for (const Element& e : elements) {
         bool isVertex = &e == vertexEl, isFace = &e == faceEl;
-        // A malformed count must not make us allocate the moon.
-        size_t minBytes = ascii ? 2 : 1;
-        if (e.count > 0 && !e.props.empty() && e.count > in.remaining() / minBytes + 1)
-            failAt(e.line, 1, "truncated data: element '" + e.name + "' declares " + std::to_string(e.count) +
-                                  " entries but the file is too short");
-        if (isVertex) mesh.positions.reserve(e.count);
-        if (isFace) mesh.triangles.reserve(e.count);
+        // Reserve no more than the data can hold: a count beyond it is reported
+        // where the data ends, but must not allocate memory first.
+        if (isVertex || isFace) {  // both have properties (checked above), so entries take bytes
+            size_t fits = dataBytes / minEntryBytes(e, ascii, isFace ? indexProp : -1) + 1;
+            if (isVertex) mesh.positions.reserve(std::min(e.count, fits));
+            else mesh.triangles.reserve(std::min(e.count, fits));
+        }
         for (size_t i = 0; i < e.count; ++i) {
             std::string what = e.name + " " + std::to_string(i) + " of " + std::to_string(e.count);
             glm::vec3 p(0.0f);
