@@ -121,7 +121,7 @@ TEST(PbrtErrors, ImpossibleResolutionAndSampleCounts) {
 
 TEST(PbrtErrors, BadMeshes) {
     expectError(W + "Shape \"trianglemesh\" \"point3 P\" [0 0 0 nan 0 0 0 1 0] \"integer indices\" [0 1 2]\n",
-                {"bad.pbrt:2:22:", "vertex 1", "non-finite"});
+                {"bad.pbrt:2:40:", "\"point3 P\"", "'nan'", "not a finite number"});
     expectError(W + "Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 3]\n",
                 {"bad.pbrt:2:53:", "out of range", "value 3", "3 vertices"});
     expectError(W + "Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 -1 2]\n",

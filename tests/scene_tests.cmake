@@ -7,4 +7,5 @@ target_sources(kdar_tests PRIVATE
   pbrt_scenes_test.cpp
   ply_reader_test.cpp
   scene_input_files_test.cpp
+  scene_float_range_test.cpp
 )

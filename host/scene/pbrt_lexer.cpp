@@ -2,6 +2,8 @@
 #include "scene/pbrt_lexer.h"
 
 #include <cerrno>
+#include <cfloat>
+#include <cmath>
 #include <cstdlib>
 #include <utility>
 
@@ -128,6 +130,10 @@ Token Lexer::scan() {
     }
     return t;
 }
+
+bool finiteAsFloat(double x) { return std::isfinite(x) && std::fabs(x) <= double(FLT_MAX); }
+
+const char* const kFloatRangeNote = "kdar computes in single precision: |x| must not exceed 3.4028235e38";
 
 bool parseNumber(const std::string& word, double& out) {
     if (word.empty()) return false;

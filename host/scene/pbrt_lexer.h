@@ -58,4 +58,11 @@ private:
 // A Word that parses completely as a number (strtod); false otherwise.
 bool parseNumber(const std::string& word, double& out);
 
+// kdar computes in single precision: a number read as a double must also be
+// finite as a float (|x| <= FLT_MAX), or it would turn into inf or NaN later
+// (a Translate 1e39 became an infinite transform and the shape vanished).
+bool finiteAsFloat(double x);
+// The explanation appended to messages about such numbers.
+extern const char* const kFloatRangeNote;
+
 }  // namespace kdar::pbrt

@@ -48,6 +48,7 @@ void addValue(Param& p, const TypeInfo& ti, const Token& t) {
                 fail(t.loc, decl + ": expected a number, got " + t.shown());
             if (ti.kind == ValueKind::Integer && (std::floor(v) != v || std::fabs(v) > 9.0e15))
                 fail(t.loc, decl + ": expected an integer, got " + t.shown());
+            if (!finiteAsFloat(v)) fail(t.loc, decl + ": " + t.shown() + " is not a finite number (" + kFloatRangeNote + ")");
             p.numbers.push_back(v);
             return;
         }
@@ -75,6 +76,8 @@ void addValue(Param& p, const TypeInfo& ti, const Token& t) {
             } else if (t.kind == TokKind::Word && parseNumber(t.text, v)) {
                 if (!p.strings.empty())
                     fail(t.loc, decl + ": a spectrum is one name or wavelength/value pairs, got " + t.shown());
+                if (!finiteAsFloat(v))
+                    fail(t.loc, decl + ": " + t.shown() + " is not a finite number (" + kFloatRangeNote + ")");
                 p.numbers.push_back(v);
             } else {
                 fail(t.loc, decl + ": expected a spectrum name or numbers, got " + t.shown());

@@ -77,7 +77,8 @@ private:
                 fail(d.loc, d.text + " expects " + std::to_string(n) + " numbers, got " + std::to_string(v.size()) +
                                 " (then " + p.shown() + " at " + std::to_string(p.loc.line) + ":" +
                                 std::to_string(p.loc.column) + ")");
-            if (!std::isfinite(x)) fail(p.loc, d.text + ": " + p.shown() + " is not a finite number");
+            if (!finiteAsFloat(x))
+                fail(p.loc, d.text + ": " + p.shown() + " is not a finite number (" + kFloatRangeNote + ")");
             v.push_back(float(x));
             lex.next();
         }
@@ -115,41 +116,51 @@ private:
         if (!world && ctx_.inWorld) fail(d.loc, d.text + " is only allowed before WorldBegin");
     }
 
-    void apply(const glm::mat4& m, bool replace = false) {
-        for (int i = 0; i < 2; ++i)
-            if (ctx_.gs.active[i]) ctx_.gs.ctm[i] = replace ? m : ctx_.gs.ctm[i] * m;
+    // Finite arguments can still give a non-finite product (Scale 1e30 twice),
+    // which would make shapes vanish and count as motion (NaN != NaN): refused.
+    void apply(const Token& d, const glm::mat4& m, bool replace = false) {
+        for (int i = 0; i < 2; ++i) {
+            if (!ctx_.gs.active[i]) continue;
+            glm::mat4 next = replace ? m : ctx_.gs.ctm[i] * m;
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r)
+                    if (!std::isfinite(next[c][r]))
+                        fail(d.loc, d.text + ": the current transform becomes non-finite in single precision "
+                                             "(an entry overflows float)");
+            ctx_.gs.ctm[i] = next;
+        }
     }
 
     // ---- directives ----
     void directive(Lexer& lex, const Token& d) {
         const std::string& w = d.text;
         if (w == "Include" || w == "Import") return include(lex, d);
-        if (w == "Identity") return noParams(lex, d), apply(glm::mat4(1.0f), true);
+        if (w == "Identity") return noParams(lex, d), apply(d, glm::mat4(1.0f), true);
         if (w == "Translate") {
             auto v = numbers(lex, d, 3);
-            return apply(pbrtTranslate({v[0], v[1], v[2]}));
+            return apply(d, pbrtTranslate({v[0], v[1], v[2]}));
         }
         if (w == "Scale") {
             auto v = numbers(lex, d, 3);
-            return apply(pbrtScale({v[0], v[1], v[2]}));
+            return apply(d, pbrtScale({v[0], v[1], v[2]}));
         }
         if (w == "Rotate") {
             auto v = numbers(lex, d, 4);
             if (v[1] == 0.0f && v[2] == 0.0f && v[3] == 0.0f) fail(d.loc, "Rotate: the axis is zero");
-            return apply(pbrtRotate(v[0], {v[1], v[2], v[3]}));
+            return apply(d, pbrtRotate(v[0], {v[1], v[2], v[3]}));
         }
         if (w == "LookAt") {
             auto v = numbers(lex, d, 9);
             glm::mat4 m;
             if (!pbrtLookAt({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, m))
                 fail(d.loc, "LookAt: the eye equals the look point, or 'up' is zero or parallel to the view direction");
-            return apply(m);
+            return apply(d, m);
         }
         if (w == "Transform" || w == "ConcatTransform") {
             auto v = numbers(lex, d, 16);
             glm::mat4 m;  // the 16 numbers are pbrt's transposed matrix = glm's column-major order
             for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = v[i];
-            return apply(m, w == "Transform");
+            return apply(d, m, w == "Transform");
         }
         if (w == "CoordinateSystem") {
             std::string name = stringArg(lex, d, "name");
@@ -336,6 +347,10 @@ private:
         }
         c.cameraToWorld.start = glm::inverse(ctx_.gs.ctm[0]);
         c.cameraToWorld.end = glm::inverse(ctx_.gs.ctm[1]);
+        for (const glm::mat4* m : {&c.cameraToWorld.start, &c.cameraToWorld.end})
+            for (int k = 0; k < 16; ++k)
+                if (!std::isfinite((*m)[k / 4][k % 4]))
+                    fail(d.loc, "Camera: the inverse of the current transform overflows single precision");
         c.cameraToWorld.startTime = ctx_.transformStart;
         c.cameraToWorld.endTime = ctx_.transformEnd;
         ctx_.coordSys["camera"] = {c.cameraToWorld.start, c.cameraToWorld.end};

@@ -84,7 +84,10 @@ glm::mat4 pbrtScale(const glm::vec3& s) {
 }
 
 glm::mat4 pbrtRotate(float degrees, const glm::vec3& axis) {
-    glm::vec3 a = axis / std::sqrt(glm::dot(axis, axis));
+    // Normalised in double: in float the squared length of (0, 1, 1e20)
+    // overflows and that of (1e-30, 0, 0) underflows, giving a zero or NaN axis.
+    glm::dvec3 ad(axis);
+    glm::vec3 a(ad / std::sqrt(glm::dot(ad, ad)));
     double theta = double(degrees) * 3.14159265358979323846 / 180.0;
     float sinT = float(std::sin(theta)), cosT = float(std::cos(theta));
     // Rodrigues' formula, row r / column c as pbrt writes it (m[c][r] in glm).

@@ -1,0 +1,78 @@
+// scene_float_range_test.cpp — numbers finite as double but not as float
+// (issue 12): transform arguments, parameters and products that overflow
+// single precision are parse errors naming file:line:column and the value,
+// instead of turning into inf/NaN transforms (the shape vanished and NaN
+// counted as motion).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "kdar/error.h"
+#include "scene/pbrt_parser.h"
+
+using namespace kdar;
+
+namespace {
+
+void expectError(const std::string& text, const std::vector<std::string>& needles) {
+    try {
+        parseSceneString(text, "bad.pbrt");
+        ADD_FAILURE() << "no error for:\n" << text;
+    } catch (const Error& e) {
+        std::string msg = e.what();
+        for (const std::string& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
+    }
+}
+
+const std::string W = "WorldBegin\n";  // line 1; the line under test is line 2
+const std::string kShape = "Shape \"sphere\"\n";
+
+// The image of `v` under the 3×3 part of the only shape's transform.
+glm::vec3 mapped(const std::string& directive, const glm::vec3& v) {
+    Scene s = parseSceneString(W + directive + "\n" + kShape, "ok.pbrt");
+    return glm::vec3(s.shapes.at(0).objectToWorld.start * glm::vec4(v, 0.0f));
+}
+
+}  // namespace
+
+TEST(SceneFloatRange, TransformArgumentsBeyondFloatAreRefusedAtTheValue) {
+    expectError(W + "Translate 1e39 0 0\n" + kShape, {"bad.pbrt:2:11:", "Translate", "'1e39'", "single precision"});
+    expectError(W + "Rotate 30 0 1 1e308\n" + kShape, {"bad.pbrt:2:15:", "Rotate", "'1e308'"});
+    expectError(W + "Scale 1 -3.5e38 1\n" + kShape, {"bad.pbrt:2:9:", "'-3.5e38'"});
+    expectError("TransformTimes 0 1e39\n" + W, {"bad.pbrt:1:18:", "TransformTimes", "'1e39'"});
+    expectError(W + "ConcatTransform [1 0 0 0 0 1 0 0 0 0 1 0 4e38 0 0 1]\n" + kShape, {"bad.pbrt:2:42:", "'4e38'"});
+}
+
+TEST(SceneFloatRange, ParameterValuesBeyondFloatAreRefusedAtTheValue) {
+    expectError(W + "Shape \"sphere\" \"float radius\" [ 1e39 ]\n", {"bad.pbrt:2:33:", "\"float radius\"", "'1e39'"});
+    // A wavelength of 1e39 nm used to pass: the spectrum just ended there.
+    expectError(W + "Material \"diffuse\" \"spectrum reflectance\" [300 0.5 1e39 0.5]\n",
+                {"bad.pbrt:2:52:", "\"spectrum reflectance\"", "'1e39'"});
+    // The largest float itself is a finite number.
+    EXPECT_NO_THROW(parseSceneString(W + "Shape \"sphere\" \"float radius\" 3.4e38\n", "ok.pbrt"));
+}
+
+TEST(SceneFloatRange, ATransformWhoseProductOverflowsIsRefusedAtTheDirective) {
+    expectError(W + "Scale 1e30 1e30 1e30\nScale 1e30 1 1\n" + kShape, {"bad.pbrt:3:1:", "Scale", "non-finite"});
+    expectError(W + "Translate 3e38 0 0\nTranslate 3e38 0 0\n" + kShape, {"bad.pbrt:3:1:", "Translate", "non-finite"});
+    expectError(W + "Transform [1e20 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1]\nConcatTransform [1e20 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1]\n" +
+                    kShape,
+                {"bad.pbrt:3:1:", "ConcatTransform", "non-finite"});
+    // Only the active transform set is checked and changed: the end-time one overflows here.
+    expectError(W + "Scale 1e30 1 1\nActiveTransform EndTime\nScale 1e30 1 1\n" + kShape, {"bad.pbrt:4:1:", "Scale"});
+}
+
+TEST(SceneFloatRange, RotateNormalisesExtremeButFiniteAxes) {
+    // (0, 1, 1e20) is the z axis to float precision; its squared length
+    // overflows float. (1e-30, 0, 0) is the x axis; its squared length underflows.
+    glm::vec3 x = mapped("Rotate 90 0 1 1e20", {1, 0, 0});
+    EXPECT_NEAR(x.x, 0.0f, 1e-6f);
+    EXPECT_NEAR(x.y, 1.0f, 1e-6f);
+    EXPECT_NEAR(x.z, 0.0f, 1e-6f);
+    glm::vec3 y = mapped("Rotate 90 1e-30 0 0", {0, 1, 0});
+    EXPECT_NEAR(y.x, 0.0f, 1e-6f);
+    EXPECT_NEAR(y.y, 0.0f, 1e-6f);
+    EXPECT_NEAR(y.z, 1.0f, 1e-6f);
+}
