@@ -76,3 +76,28 @@ TEST(SceneFloatRange, RotateNormalisesExtremeButFiniteAxes) {
     EXPECT_NEAR(y.y, 0.0f, 1e-6f);
     EXPECT_NEAR(y.z, 1.0f, 1e-6f);
 }
+
+// Every shape is an instance entered through its inverse transform: a
+// singular one (or one whose float inverse overflows) made rays of inf/NaN
+// and Embree aborted the process. Refused at the Shape, naming the reason.
+TEST(SceneFloatRange, ShapesPlacedBySingularTransformsAreRefused) {
+    expectError(W + "Scale 0 1 1\n" + kShape, {"bad.pbrt:3:1:", "Shape \"sphere\"", "singular"});
+    expectError(W + "Scale 1e-20 1e-20 1e-20\n" + kShape, {"bad.pbrt:3:1:", "singular", "overflows single precision"});
+    expectError(W + "Transform [1 0 0 0  2 0 0 0  0 0 1 0  0 0 0 1]\n" + kShape, {"bad.pbrt:3:1:", "singular"});
+    // Only at the end time:
+    expectError(W + "ActiveTransform EndTime\nScale 1 1 0\nActiveTransform All\n" + kShape,
+                {"bad.pbrt:5:1:", "singular", "end time"});
+    // Invertible at both ends, singular half way: a mirror flip over the shutter.
+    expectError(W + "ActiveTransform EndTime\nScale -1 1 1\nActiveTransform All\n" + kShape,
+                {"bad.pbrt:5:1:", "motion passes through a singular transform"});
+    // A static mirror, a tiny but invertible scale and a rotating motion are fine.
+    EXPECT_NO_THROW(parseSceneString(W + "Scale -1 1 1\n" + kShape, "ok.pbrt"));
+    EXPECT_NO_THROW(parseSceneString(W + "Scale 1e-6 1e-6 1e-6\n" + kShape, "ok.pbrt"));
+    EXPECT_NO_THROW(
+        parseSceneString(W + "ActiveTransform EndTime\nRotate 170 0 1 0\nActiveTransform All\n" + kShape, "ok.pbrt"));
+}
+
+TEST(SceneFloatRange, LensRadiusBeyondEmbreesRangeIsRefused) {
+    expectError("Camera \"perspective\" \"float lensradius\" 1e19\n" + W, {"bad.pbrt:1:", "lensradius", "1e18"});
+    EXPECT_NO_THROW(parseSceneString("Camera \"perspective\" \"float lensradius\" 1e18\n" + W, "ok.pbrt"));
+}

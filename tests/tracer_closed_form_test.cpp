@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "kdar/error.h"
 #include "scene/transform.h"
 #include "tracer/bvh_build.h"
 #include "tracer/embree_tracer.h"
@@ -243,6 +244,29 @@ TEST(TracerClosedForm, WarpsStayOnTheirDomains) {
     glm::vec2 sc = shader::trSinCosQuarter(0.785398163f);
     EXPECT_NEAR(sc.x, std::sin(0.785398163), 2e-7);
     EXPECT_NEAR(sc.y, std::cos(0.785398163), 2e-7);
+}
+
+}  // namespace
+}  // namespace kdar
+
+namespace kdar {
+namespace {
+
+// Embree aborts the process (an assertion in its release build) on a ray with
+// a coordinate beyond 1.844e18; kdar's Embree tracer refuses it with an Error
+// the command line reports, and still traces the largest accepted origin.
+TEST(TracerClosedForm, EmbreeRefusesRaysBeyondItsRangeWithAnError) {
+    Scene scene;
+    scene.materials.push_back(Material{});
+    scene.shapes.push_back(sphereShape(1.0f, glm::mat4(1.0f), glm::mat4(1.0f)));
+    Both b(scene);
+    TrHit h;
+    EXPECT_THROW(b.embree.closest(makeRay({1e19f, 0.0f, -5.0f}, {0.0f, 0.0f, 1.0f}), h), Error);
+    EXPECT_THROW(b.embree.occluded(makeRay({0.0f, 0.0f, -5.0f}, {0.0f, NAN, 1.0f})), Error);
+    EXPECT_THROW(b.embree.closest(makeRay({0.0f, 0.0f, -5.0f}, {0.0f, 0.0f, INFINITY}), h), Error);
+    EXPECT_FALSE(b.embree.closest(makeRay({1.8e18f, 0.0f, -5.0f}, {0.0f, 0.0f, 1.0f}), h));
+    ASSERT_TRUE(b.embree.closest(makeRay({0.0f, 0.0f, -5.0f}, {0.0f, 0.0f, 1.0f}), h));
+    EXPECT_NEAR(h.t, 4.0f, 1e-5f);
 }
 
 }  // namespace

@@ -257,6 +257,8 @@ private:
             requireWorld(d, true);
             std::string type = stringArg(lex, d, "shape type");
             ParamList p = parseParams(lex, "Shape \"" + type + "\"");
+            std::string why = whyNotPlaceable(ctx_.currentTransform());
+            if (!why.empty()) fail(d.loc, "Shape \"" + type + "\": " + why);
             addShape(ctx_, type, p, d.loc);
             return;
         }
@@ -332,6 +334,10 @@ private:
             fail(p.where("fov", d.loc), "Camera: fov must lie in (0, 180) degrees");
         c.lensRadius = p.getFloat("lensradius", 0.0f);
         if (c.lensRadius < 0.0f) fail(p.where("lensradius", d.loc), "Camera: lensradius must be >= 0");
+        // Rays start on the lens; Embree traces coordinates up to 1.8e18 only.
+        if (c.lensRadius > 1e18f)
+            fail(p.where("lensradius", d.loc), "Camera: lensradius must be <= 1e18 (rays start on the lens, and single "
+                                               "precision ray origins beyond 1.8e18 cannot be traced)");
         c.focalDistance = p.getFloat("focaldistance", 1e6f);
         if (!(c.focalDistance > 0.0f)) fail(p.where("focaldistance", d.loc), "Camera: focaldistance must be > 0");
         c.shutterOpen = p.getFloat("shutteropen", 0.0f);

@@ -125,4 +125,47 @@ bool pbrtLookAt(const glm::vec3& eye, const glm::vec3& look, const glm::vec3& up
     return true;
 }
 
+namespace {
+
+// Determinant of the linear part in double (exact for float entries up to
+// rounding of the three products), and whether the float inverse is finite.
+double linearDeterminant(const glm::mat4& m) {
+    glm::dmat3 a = glm::dmat3(glm::mat3(m));
+    return glm::determinant(a);
+}
+
+bool floatInverseFinite(const glm::mat4& m) {
+    glm::mat3 inv = glm::inverse(glm::mat3(m));
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r)
+            if (!std::isfinite(inv[c][r])) return false;
+    return true;
+}
+
+}  // namespace
+
+std::string whyNotPlaceable(const AnimatedTransform& at) {
+    const char* singular = "the current transform is singular (it flattens the shape onto a plane, line or point; "
+                           "a Scale with a 0 factor does this) or its inverse overflows single precision";
+    bool moving = at.start != at.end;
+    if (!moving) return linearDeterminant(at.start) != 0.0 && floatInverseFinite(at.start) ? "" : singular;
+    DecomposedTransform a = decompose(at.start), b = decompose(at.end);
+    constexpr int kSteps = 64;
+    double firstSign = 0.0;
+    for (int k = 0; k <= kSteps; ++k) {
+        glm::mat4 m = k == 0 ? at.start : k == kSteps ? at.end : compose(lerpDecomposed(a, b, float(k) / kSteps));
+        double det = linearDeterminant(m);
+        if (det == 0.0 || !floatInverseFinite(m))
+            return k == 0 || k == kSteps ? std::string(singular) + (k == 0 ? " at the start time" : " at the end time")
+                                         : "the motion passes through a singular transform between the start and end "
+                                           "times (a scale factor crosses 0)";
+        double sign = det > 0.0 ? 1.0 : -1.0;
+        if (k == 0) firstSign = sign;
+        else if (sign != firstSign)
+            return "the motion passes through a singular transform between the start and end times (the start and end "
+                   "transforms differ in handedness, so a scale factor crosses 0)";
+    }
+    return "";
+}
+
 }  // namespace kdar

@@ -6,6 +6,8 @@
 // Matrices are glm (column-major, column vectors: p' = M p), like pbrt's math.
 #pragma once
 
+#include <string>
+
 #include <glm/glm.hpp>
 
 #include "scene/scene.h"
@@ -26,5 +28,13 @@ glm::mat4 pbrtRotate(float degrees, const glm::vec3& axis);  // axis must be non
 // pbrt's LookAt: the camera-from-world matrix. Returns false (m untouched) when
 // `up` is parallel to the view direction or eye == look.
 bool pbrtLookAt(const glm::vec3& eye, const glm::vec3& look, const glm::vec3& up, glm::mat4& m);
+
+// Why a shape cannot be placed by `at`, or "" when it can. Every shape is an
+// instance that tracers enter through the inverse transform, so the linear
+// part must be invertible, with a finite float inverse, at every time of the
+// motion: a singular matrix (Scale 0 1 1) or a motion whose scale passes
+// through zero (a mirror flip from start to end) gave rays of inf/NaN, which
+// Embree aborts on. Checked at the ends and at 64 steps between them.
+std::string whyNotPlaceable(const AnimatedTransform& at);
 
 }  // namespace kdar

@@ -12,6 +12,21 @@ namespace {
 
 constexpr unsigned kSampledSteps = 33;
 
+// Embree's RayK::valid(): |origin| and |direction| components at most
+// FLT_LARGE (1.844e18), finite tnear/tfar. Its release build asserts on this
+// and aborts the process; kdar refuses such a ray with an error instead (a
+// lens radius or a translation beyond 1.8e18 produces one).
+constexpr float kEmbreeLargest = 1.844e18f;
+
+void requireEmbreeAccepts(const shader::TrRay& r) {
+    auto inRange = [](const glm::vec3& v) {
+        return std::fabs(v.x) <= kEmbreeLargest && std::fabs(v.y) <= kEmbreeLargest && std::fabs(v.z) <= kEmbreeLargest;
+    };
+    if (inRange(r.o) && inRange(r.d) && std::isfinite(r.tmin) && !std::isnan(r.tmax)) return;
+    throw Error("a ray outside the range Embree traces (origin or direction component beyond 1.8e18, or not finite): "
+                "the scene's coordinates are too large for single precision (scale the scene down)");
+}
+
 void setTransform(RTCGeometry inst, unsigned step, const shader::TrAffine& a) {
     float m[12] = {a.r0.x, a.r0.y, a.r0.z, a.r0.w, a.r1.x, a.r1.y,
                    a.r1.z, a.r1.w, a.r2.x, a.r2.y, a.r2.z, a.r2.w};
@@ -109,6 +124,7 @@ float EmbreeTracer::embreeTime(float time) const {
 }
 
 bool EmbreeTracer::closest(const shader::TrRay& ray, shader::TrHit& hit) const {
+    requireEmbreeAccepts(ray);
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
@@ -148,6 +164,7 @@ bool EmbreeTracer::closest(const shader::TrRay& ray, shader::TrHit& hit) const {
 }
 
 bool EmbreeTracer::occluded(const shader::TrRay& ray) const {
+    requireEmbreeAccepts(ray);
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRay r;
