@@ -101,3 +101,14 @@ TEST(SceneFloatRange, LensRadiusBeyondEmbreesRangeIsRefused) {
     expectError("Camera \"perspective\" \"float lensradius\" 1e19\n" + W, {"bad.pbrt:1:", "lensradius", "1e18"});
     EXPECT_NO_THROW(parseSceneString("Camera \"perspective\" \"float lensradius\" 1e18\n" + W, "ok.pbrt"));
 }
+
+TEST(SceneFloatRange, EmissionThatOverflowsFloatIsRefusedAtTheScale) {
+    expectError(W + "LightSource \"point\" \"rgb I\" [1e30 1 1] \"float scale\" 1e10\n",
+                {"bad.pbrt:2:40:", "I times scale overflows single precision"});
+    expectError(W + "AreaLightSource \"diffuse\" \"rgb L\" [1 1 1e30] \"float scale\" 1e9\n" + kShape,
+                {"bad.pbrt:2:", "L times scale overflows"});
+    expectError(W + "LightSource \"infinite\" \"rgb L\" [3e38 1 1] \"float scale\" 2\n", {"bad.pbrt:2:", "overflows"});
+    expectError(W + "LightSource \"distant\" \"rgb L\" [3e38 1 1] \"float scale\" 2\n", {"bad.pbrt:2:", "overflows"});
+    Scene s = parseSceneString(W + "LightSource \"point\" \"rgb I\" [1e30 1 1] \"float scale\" 1e8\n", "ok.pbrt");
+    EXPECT_FLOAT_EQ(s.lights.at(0).radiance.x, 1e38f);
+}

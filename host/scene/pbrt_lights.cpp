@@ -5,6 +5,21 @@
 #include "scene/pbrt_context.h"
 
 namespace kdar::pbrt {
+namespace {
+
+// colour × scale, refused where the product overflows float (L 1e30 with
+// scale 1e10): an infinite emission makes every sample it reaches inf/NaN.
+glm::vec3 scaledEmission(const glm::vec3& colour, float scale, const char* colourName, ParamList& params,
+                         const SourceLoc& at) {
+    glm::vec3 r = colour * scale;
+    if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.z))
+        fail(params.where("scale", at), params.context() + ": " + colourName +
+                                            " times scale overflows single precision (the emission must stay "
+                                            "below 3.4e38)");
+    return r;
+}
+
+}  // namespace
 
 void setAreaLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at) {
     if (type != "diffuse") fail(at, "unsupported area light type \"" + type + "\" (kdar supports \"diffuse\")");
@@ -14,7 +29,7 @@ void setAreaLight(Context& ctx, const std::string& type, ParamList& params, cons
     if (scale < 0.0f) fail(params.where("scale", at), params.context() + ": scale must be >= 0");
     params.finish();
     ctx.gs.areaLight = true;
-    ctx.gs.areaL = L * scale;
+    ctx.gs.areaL = scaledEmission(L, scale, "L", params, at);
     ctx.gs.areaTwoSided = twoSided;
 }
 
@@ -29,8 +44,10 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         glm::vec3 I = colorParam(ctx, params, "I", glm::vec3(1.0f), at);
         glm::vec3 from = params.getPoint("from").value_or(glm::vec3(0.0f));
         float scale = params.getFloat("scale", 1.0f);
-        light.radiance = I * scale;
+        light.radiance = scaledEmission(I, scale, "I", params, at);
         light.position = glm::vec3(m * glm::vec4(from, 1.0f));
+        if (!std::isfinite(light.position.x) || !std::isfinite(light.position.y) || !std::isfinite(light.position.z))
+            fail(at, params.context() + ": the light's position overflows single precision under the current transform");
     } else if (type == "distant") {
         light.kind = LightKind::Distant;
         glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);
@@ -40,7 +57,7 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         glm::vec3 d = glm::vec3(m * glm::vec4(to - from, 0.0f));
         float len = std::sqrt(glm::dot(d, d));
         if (!(len > 0.0f)) fail(at, params.context() + ": 'from' and 'to' must differ");
-        light.radiance = L * scale;
+        light.radiance = scaledEmission(L, scale, "L", params, at);
         light.direction = d / len;
     } else if (type == "infinite") {
         if (params.has("filename"))
@@ -49,7 +66,7 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         light.kind = LightKind::Infinite;
         glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);
         float scale = params.getFloat("scale", 1.0f);
-        light.radiance = L * scale;
+        light.radiance = scaledEmission(L, scale, "L", params, at);
     } else {
         fail(at, "unsupported light type \"" + type + "\" (kdar supports point, distant, infinite)");
     }
