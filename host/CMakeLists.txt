@@ -3,6 +3,7 @@
 # that areas can grow independently; every source is named explicitly.
 add_library(kdar_host STATIC)
 target_sources(kdar_host PRIVATE
+  bytes.cpp
   render_space.cpp
   render_job.cpp
 )

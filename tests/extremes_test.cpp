@@ -106,7 +106,7 @@ TEST(Extremes, EveryKdTreeParameterAtBothEndsOfItsRange) {
         {"tries 64 rho 0.75", [](SamplerSettings& s) { s.dartTries = 64; s.rho = 0.75; }},
         {"knn 2", [](SamplerSettings& s) { s.knn = 2; }},
         {"knn 16", [](SamplerSettings& s) { s.knn = 16; }},
-        {"mem 64 KiB", [](SamplerSettings& s) { s.memBytes = 1 << 16; }},
+        {"mem 128 KiB", [](SamplerSettings& s) { s.memBytes = 1 << 17; }},
         {"waves of 1", [](SamplerSettings& s) { s.waveSubspaces = 1; }},
         {"cells", [](SamplerSettings& s) { s.reconstruction = Reconstruction::Cells; }},
         {"no border extension", [](SamplerSettings& s) { s.borderExtension = false; }},
@@ -137,9 +137,27 @@ TEST(Extremes, EveryKdTreeParameterAtBothEndsOfItsRange) {
             EXPECT_NEAR(mean / truth, 1.0, 0.01) << what;
             EXPECT_EQ(r.stats.get("samples"), double(W) * H * 16) << what << ": every sample of the budget is taken";
             // The cases that bound the waves must have made several.
-            if (c.name == std::string("mem 64 KiB") || c.name == std::string("waves of 1"))
+            if (c.name == std::string("mem 128 KiB") || c.name == std::string("waves of 1"))
                 EXPECT_GT(r.stats.get("waves"), 1.0) << what;
+            EXPECT_LE(r.stats.peakBytes, s.memBytes) << what << ": the sampler keeps to --mem";
         }
+    }
+}
+
+// A --mem below what one wave of one subspace needs is refused, naming the
+// minimum, rather than exceeded silently.
+TEST(Extremes, MemoryBudgetBelowOneSubspaceIsRefusedNamingTheMinimum) {
+    const LinearIntegrand f(spaceD(7));
+    SamplerSettings s = settings(16, 12, 16);
+    s.u0 = 16;
+    s.memBytes = 1 << 16;
+    try {
+        renderKdTree(f, s);
+        ADD_FAILURE() << "64 KiB accepted";
+    } catch (const Error& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("--mem 64.0 KiB is too small"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("needs at least"), std::string::npos) << msg;
     }
 }
 

@@ -73,7 +73,9 @@ Config drawConfig(int index) {
     const int u0s[] = {2, 2, 3, 4, 6, 8, 64};
     s.u0 = r.pick(u0s);
     s.waveSubspaces = r.in(0, 3);
-    const std::size_t mems[] = {std::size_t(256) << 20, std::size_t(1) << 20, std::size_t(64) << 10};
+    // The tightest budget still holds one subspace of any configuration here (a
+    // budget below that is refused: Extremes.MemoryBudgetBelowOneSubspaceIsRefused...).
+    const std::size_t mems[] = {std::size_t(256) << 20, std::size_t(1) << 20, std::size_t(512) << 10};
     s.memBytes = r.pick(mems);
     s.borderExtension = r.in(0, 3) != 0;
     s.seed = std::uint32_t(r.next());

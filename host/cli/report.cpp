@@ -13,13 +13,6 @@ std::size_t peakResidentBytes() {
     return std::size_t(usage.ru_maxrss) * 1024;  // Linux reports KiB
 }
 
-std::string formatBytes(double bytes) {
-    if (bytes >= 1024.0 * 1024.0 * 1024.0) return fmt::format("{:.2f} GiB", bytes / (1024.0 * 1024.0 * 1024.0));
-    if (bytes >= 1024.0 * 1024.0) return fmt::format("{:.1f} MiB", bytes / (1024.0 * 1024.0));
-    if (bytes >= 1024.0) return fmt::format("{:.1f} KiB", bytes / 1024.0);
-    return fmt::format("{:.0f} B", bytes);
-}
-
 namespace {
 
 std::string dimList(const RenderSpace& space) {

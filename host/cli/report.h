@@ -7,12 +7,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kdar/bytes.h"
 #include "kdar/render_job.h"
 
 namespace kdar::cli {
 
 std::size_t peakResidentBytes();  // the process's peak RSS (getrusage)
-std::string formatBytes(double bytes);
 
 std::string summaryLine(const RenderJob& job, const RenderOutcome& outcome, double totalSeconds);
 nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& outcome, double totalSeconds,

@@ -17,6 +17,7 @@
 
 #include "cpu_reference/kdtree/kd_wave.h"
 #include "cpu_reference/parallel.h"
+#include "kdar/bytes.h"
 #include "kdar/error.h"
 #include "kdar/sampler.h"
 #include "kdar/wave_backend.h"
@@ -146,6 +147,18 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     const size_t accBytes = pixels * (KD_ACC_N * sizeof(double) + sizeof(uint32_t));
     const size_t fixedBytes = s1.wave.bytes() + accBytes;
     const size_t avail = s.memBytes > fixedBytes ? s.memBytes - fixedBytes : 0;
+    // A wave holds at least one subspace: a budget below the accumulators,
+    // stage 1's samples and the largest subspace cannot be kept, and is
+    // refused rather than exceeded silently.
+    size_t largestPlan = 0, largestAt = 0;
+    for (size_t i = 0; i < nsub; ++i)
+        if (plan[i].bytes > largestPlan) largestPlan = plan[i].bytes, largestAt = i;
+    if (nsub > 0 && largestPlan > avail)
+        throw Error("kd-tree sampler: --mem " + formatBytes(double(s.memBytes)) + " is too small for this render: it needs at least " +
+                    formatBytes(double(fixedBytes + largestPlan)) + " (" + formatBytes(double(accBytes)) +
+                    " of per-pixel accumulators, " + formatBytes(double(s1.wave.bytes())) + " of stage-1 samples and " +
+                    formatBytes(double(largestPlan)) + " for subspace " + std::to_string(largestAt) +
+                    ", the largest); give a larger --mem, or fewer spp or pixels");
     // Waves: consecutive subspaces while the wave fits memBytes, the subspace cap,
     // and the backend's largest buffer (no array of a wave may exceed it).
     const uint64_t bufLimit = backend.maxBufferBytes();

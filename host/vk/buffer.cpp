@@ -73,12 +73,12 @@ Buffer::Buffer(VulkanContext& ctx, VkDeviceSize size, std::string name, BufferMe
     : s_(&ctx.state()), size_(size), name_(std::move(name)), id_(gNextId++) {
     const VulkanDeviceInfo& info = s_->info;
     if (size > info.maxStorageBufferRange)
-        throw Error("buffer '" + name_ + "' of " + formatBytes(size) + " exceeds the maxStorageBufferRange of " +
-                    formatBytes(info.maxStorageBufferRange) + " of device " + info.name +
+        throw Error("buffer '" + name_ + "' of " + formatBytesExact(size) + " exceeds the maxStorageBufferRange of " +
+                    formatBytesExact(info.maxStorageBufferRange) + " of device " + info.name +
                     " for one binding: split the data over several buffers");
     if (info.maxMemoryAllocationSize && size > info.maxMemoryAllocationSize)
-        throw Error("buffer '" + name_ + "' of " + formatBytes(size) + " exceeds the maxMemoryAllocationSize of " +
-                    formatBytes(info.maxMemoryAllocationSize) + " of device " + info.name);
+        throw Error("buffer '" + name_ + "' of " + formatBytesExact(size) + " exceeds the maxMemoryAllocationSize of " +
+                    formatBytesExact(info.maxMemoryAllocationSize) + " of device " + info.name);
     // Vulkan forbids size 0; an empty buffer still gets a valid handle.
     VkDeviceSize allocSize = std::max<VkDeviceSize>(size, 4);
     const VkBufferUsageFlags usage =
@@ -87,7 +87,7 @@ Buffer::Buffer(VulkanContext& ctx, VkDeviceSize size, std::string name, BufferMe
     bool ok = memory == BufferMemory::Auto && allocate(*s_, allocSize, usage, kDirect, true, name_, a);
     if (!ok) ok = allocate(*s_, allocSize, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, false, name_, a);
     if (!ok) ok = allocate(*s_, allocSize, usage, 0, false, name_, a);  // any memory at all
-    if (!ok) throw Error("out of device memory for buffer '" + name_ + "' of " + formatBytes(size));
+    if (!ok) throw Error("out of device memory for buffer '" + name_ + "' of " + formatBytesExact(size));
     buffer_ = a.buffer;
     memory_ = a.memory;
     mapped_ = a.mapped;

@@ -41,10 +41,4 @@ void vkCheck(VkResult result, const std::string& what) {
     throw Error("Vulkan: " + what + " failed: " + resultName(result));
 }
 
-std::string formatBytes(unsigned long long bytes) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.1f MiB (%llu bytes)", double(bytes) / (1024.0 * 1024.0), bytes);
-    return buf;
-}
-
 }  // namespace kdar::vk

@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include "kdar/bytes.h"
+
 #include <volk.h>
 
 namespace kdar::vk {
@@ -16,8 +18,5 @@ std::string resultName(VkResult result);
 
 // Throws kdar::Error when result < 0 (an error); success codes return.
 void vkCheck(VkResult result, const std::string& what);
-
-// "1.5 MiB (1572864 bytes)": how sizes appear in error messages.
-std::string formatBytes(unsigned long long bytes);
 
 }  // namespace kdar::vk

@@ -162,7 +162,7 @@ std::string formatDeviceList(const std::vector<VulkanDeviceInfo>& devices) {
         std::snprintf(line, sizeof line,
                       "  subgroup size %u, max workgroup invocations %u, max storage buffer range %s, push "
                       "constants %u bytes\n",
-                      d.subgroupSize, d.maxComputeWorkGroupInvocations, formatBytes(d.maxStorageBufferRange).c_str(),
+                      d.subgroupSize, d.maxComputeWorkGroupInvocations, formatBytesExact(d.maxStorageBufferRange).c_str(),
                       d.maxPushConstantsSize);
         out += line;
         std::snprintf(line, sizeof line, "  int64 %s, int64 buffer atomics %s, float64 %s, host-mapped device memory %s\n",

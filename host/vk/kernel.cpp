@@ -175,7 +175,7 @@ void Kernel::bind(std::uint32_t binding, const Buffer& buffer, VkDeviceSize offs
                     std::to_string(info.minStorageBufferOffsetAlignment));
     if (n > info.maxStorageBufferRange)
         throw Error("kernel '" + k.name + "': binding " + std::to_string(n) + " bytes of '" + buffer.name() +
-                    "' exceeds maxStorageBufferRange " + formatBytes(info.maxStorageBufferRange));
+                    "' exceeds maxStorageBufferRange " + formatBytesExact(info.maxStorageBufferRange));
     // An empty buffer is still backed by 4 bytes (buffer.cpp): bind those.
     k.current[binding] = Slot{buffer.id(), buffer.handle(), offset, n == 0 ? 4 : n};
 }
