@@ -2,7 +2,7 @@
 // cases (kdar/analytic.h), over several seeds: relMSE, bias² and its share,
 // energy error, z-scores of the image and edge-band means, leaks and lost values.
 //
-//   kdar_analytic_bench [--res WxH] [--spp 4,16,64] [--seeds N] [--cases a,b] [--samplers kdtree,random]
+//   kdar_analytic_bench [--res WxH] [--spp 4,16,64] [--seeds N] [--cases a,b] [--samplers kdtree,random,sobol,stratified]
 //                       [--knn K] [--tries T] [--rho R] [--darts K] [--generations G] [--adaptivity A]
 //                       [--u0 N] [--u2 N] [--omega W] [--reconstruct density|cells] [--no-border-extension]
 //
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--seed", base.seed, "first seed");
     app.add_option("--cases", cases, "comma-separated cases (default: all)");
-    app.add_option("--samplers", samplerList, "comma-separated: kdtree, random")->capture_default_str();
+    app.add_option("--samplers", samplerList, "comma-separated: kdtree, random, sobol, stratified")->capture_default_str();
     app.add_option("--knn", base.knn, "kd-tree noise removal group size (0 = off)");
     app.add_option("--darts", base.darts, "kd-tree darts per round");
     app.add_option("--u0", base.u0, "kd-tree stage-1 leaf size");
@@ -69,8 +69,7 @@ int main(int argc, char** argv) {
         }
         const std::vector<std::string> caseList = cases.empty() ? analytic::caseNames() : split(cases);
         const std::vector<std::string> samplers = split(samplerList);
-        for (const std::string& s : samplers)
-            if (s != "kdtree" && s != "random") throw Error("--samplers: unknown sampler '" + s + "' (kdtree, random)");
+        for (const std::string& s : samplers) (void)samplerByName(s);  // an unknown name is an error before any work
         base.reconstruction = reconstruct == "cells" ? Reconstruction::Cells : Reconstruction::Density;
         base.borderExtension = !noExtension;
         std::vector<analytic::AnalyticIntegrand> integrands;
@@ -80,11 +79,7 @@ int main(int argc, char** argv) {
         for (const analytic::AnalyticIntegrand& c : integrands)
             for (int n : spps)
                 for (const std::string& s : samplers) {
-                    analytic::SamplerFn fn =
-                        s == "random" ? analytic::SamplerFn(renderRandom)
-                                      : analytic::SamplerFn([](const Integrand& f, const SamplerSettings& st) {
-                                            return renderKdTree(f, st);
-                                        });
+                    const analytic::SamplerFn fn(samplerByName(s));
                     const analytic::Convergence r = analytic::measure(c, s, fn, base, n, seeds);
                     std::printf("%s\n", analytic::formatRow(&r).c_str());
                     std::fflush(stdout);

@@ -29,7 +29,15 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-const char* samplerName(SamplerKind k) { return k == SamplerKind::KdTree ? "kdtree" : "random"; }
+const char* samplerName(SamplerKind k) {
+    switch (k) {
+        case SamplerKind::KdTree: return "kdtree";
+        case SamplerKind::Random: return "random";
+        case SamplerKind::Sobol: return "sobol";
+        case SamplerKind::Stratified: return "stratified";
+    }
+    return "?";
+}
 
 const char* deviceName(DeviceChoice d) {
     switch (d) {
@@ -137,8 +145,8 @@ RenderOutcome renderScene(const RenderJob& job) {
     if (job.sampler == SamplerKind::KdTree)
         out.result = device ? renderKdTree(device->stage1Integrand(), settings, device->waveBackend())
                             : renderKdTree(*cpuIntegrand, settings);
-    else
-        out.result = renderRandom(device ? device->traceIntegrand() : *cpuIntegrand, settings);
+    else  // the pixel samplers: points on the host, traced by the device's trace kernel or the CPU tracer
+        out.result = samplerByName(samplerName(job.sampler))(device ? device->traceIntegrand() : *cpuIntegrand, settings);
     // A sample of NaN or infinite radiance is a fault of the scene or a material:
     // both samplers remove it (never in the image); the user hears of it, and
     // --strict refuses the image.

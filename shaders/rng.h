@@ -17,6 +17,8 @@
 #define RNG_LIGHT_PICK   0x02000000u  // which light a sample shades with
 #define RNG_DART         0x03000000u  // + try * 8 + dim: dart candidates
 #define RNG_SEEDING      0x04000000u  // + dim: stage-1 coarse samples
+#define RNG_SCRAMBLE     0x05000000u  // + dim: per-pixel Owen scramble seeds (sobol sampler)
+#define RNG_STRATA       0x06000000u  // + 4·group (+1, +2): strata permutation, jitter (stratified sampler)
 #define RNG_MISC         0x0F000000u
 
 KDAR_FN uvec4 pcg4d(uvec4 v) {

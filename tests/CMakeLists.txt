@@ -7,6 +7,7 @@ target_sources(kdar_tests PRIVATE
   render_space_test.cpp
   rng_test.cpp
   random_sampler_test.cpp
+  baseline_samplers_test.cpp
   cli_test.cpp
   cli_limits_test.cpp
 )

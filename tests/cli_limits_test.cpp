@@ -12,6 +12,7 @@
 #include "film/exr_io.h"
 #include "job_settings.h"
 #include "kdar/error.h"
+#include "kdar/sampler.h"
 #include "run_cli.h"
 #include "temp_dir.h"
 
@@ -114,13 +115,13 @@ TEST(CliLimits, EmptyOutputPathsAreErrors) {
     EXPECT_FALSE(fs::exists("pinhole_static.exr"));
 }
 
-// Radiance overflowing to +Inf: both samplers remove those samples (the image
+// Radiance overflowing to +Inf: every sampler removes those samples (the image
 // is finite), say how many in the summary line and a warning; --strict refuses
 // and leaves the existing output untouched.
 TEST(CliLimits, NonFiniteSamplesAreRemovedReportedAndRefusedWithStrict) {
     kdar::test::TempDir dir("kdar-limits");
     std::ofstream(dir.file("hot.pbrt")) << kOverflowScene;
-    for (const std::string sampler : {"kdtree", "random"}) {
+    for (const std::string& sampler : kdar::samplerNames()) {
         const std::string out = dir.file(sampler + ".exr");
         const CliRun r = cli("render " + dir.file("hot.pbrt") + " --spp 4 --device cpu --sampler " + sampler + " -o " + out);
         ASSERT_EQ(r.exitCode, 0) << r.output;
@@ -138,7 +139,8 @@ TEST(CliLimits, NonFiniteSamplesAreRemovedReportedAndRefusedWithStrict) {
         std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
         EXPECT_TRUE(kept == "precious") << sampler << ": the existing output was replaced";
     }
-    EXPECT_EQ(dir.entries().size(), 4u);  // hot.pbrt, kdtree.exr, random.exr, keep.exr: no temp files
+    // hot.pbrt, keep.exr and one image per sampler: no temp files.
+    EXPECT_EQ(dir.entries().size(), 2u + kdar::samplerNames().size());
 }
 
 // --tracer chooses the CPU tracer: named with a Vulkan device it would be

@@ -1,4 +1,4 @@
-// sampler_truth_test.cpp — both samplers against the exact pixel means of the
+// sampler_truth_test.cpp — every sampler against the exact pixel means of the
 // analytic cases (kdar/analytic.h), over fixed seeds, like Mitsuba's z-tests:
 // the image mean and the edge-band mean within a few standard errors of the
 // truth, no leak into exactly-zero footprints, no value lost where a sample
@@ -18,7 +18,7 @@ using namespace kdar::analytic;
 
 namespace {
 
-constexpr int kW = 32, kH = 32, kSeeds = 6, kSpp = 64;
+constexpr int kW = 32, kH = 32, kSeeds = 6, kPixelSamplerSeeds = 16, kSpp = 64;
 constexpr double kZ = 5.0;  // "a few standard errors": Student's t with 5 dof exceeds 5 with p = 0.4 %
 
 SamplerFn kdTree() {
@@ -38,11 +38,13 @@ class Truth : public ::testing::TestWithParam<std::string> {};
 
 }  // namespace
 
-TEST_P(Truth, KdTreeAndRandomAreUnbiasedAndLoseNothing) {
+TEST_P(Truth, EverySamplerIsUnbiasedAndLosesNothing) {
     const AnalyticIntegrand c = makeCase(GetParam(), kW, kH);
-    for (int k = 0; k < 2; ++k) {
-        const std::string name = k == 0 ? "kdtree" : "random";
-        const Convergence r = measure(c, name, k == 0 ? kdTree() : SamplerFn(renderRandom), SamplerSettings{}, kSpp, kSeeds);
+    for (const std::string& name : samplerNames()) {
+        // The pixel samplers cost little: more seeds make their t-test sharper
+        // (with 5 degrees of freedom |t| > 5 still happens once in 250 cases).
+        const int seeds = name == "kdtree" ? kSeeds : kPixelSamplerSeeds;
+        const Convergence r = measure(c, name, SamplerFn(samplerByName(name)), SamplerSettings{}, kSpp, seeds);
         SCOPED_TRACE(formatRow(nullptr) + "\n" + formatRow(&r));
         EXPECT_LT(std::abs(r.meanZ()), kZ) << "image mean off the truth";
         EXPECT_LT(std::abs(r.bandZ()), kZ) << "edge-band mean off the truth";

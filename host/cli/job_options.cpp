@@ -9,6 +9,7 @@
 #include "cli/commands.h"
 #include "kdar/error.h"
 #include "kdar/limits.h"
+#include "kdar/sampler.h"
 
 namespace kdar::cli {
 
@@ -36,7 +37,10 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("--device", o.device, "auto|gpu|lavapipe|cpu")
         ->check(CLI::IsMember({"auto", "gpu", "lavapipe", "cpu"}));
     if (withSampler)
-        cmd.add_option("--sampler", o.sampler, "kdtree|random")->check(CLI::IsMember({"kdtree", "random"}));
+        cmd.add_option("--sampler", o.sampler,
+                       "kdtree (adaptive) | random | sobol (Owen-scrambled) | stratified (jittered, padded): the same "
+                       "spp, tracer and film for all")
+            ->check(CLI::IsMember(samplerNames()));
     cmd.add_flag("--strict", o.strict, "approximated scene features and non-finite radiance samples are errors");
     cmd.add_option("--omega", o.settings.omega, "ω of Eq. 1: more, smaller subspaces")->check(CLI::Range(0.0, 1.0));
     cmd.add_option("--rho", o.settings.rho, "Poisson radius factor ρ")->check(CLI::Range(0.5, 0.75));
@@ -76,7 +80,10 @@ RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
     RenderJob job;
     job.scenePath = o.scene.empty() ? defaultScenePath() : o.scene;
     job.strict = o.strict;
-    job.sampler = o.sampler == "random" ? SamplerKind::Random : SamplerKind::KdTree;
+    job.sampler = o.sampler == "random"   ? SamplerKind::Random
+                  : o.sampler == "sobol"  ? SamplerKind::Sobol
+                  : o.sampler == "stratified" ? SamplerKind::Stratified
+                                          : SamplerKind::KdTree;
     job.device = o.device == "gpu"        ? DeviceChoice::Gpu
                  : o.device == "lavapipe" ? DeviceChoice::Lavapipe
                  : o.device == "cpu"      ? DeviceChoice::Cpu

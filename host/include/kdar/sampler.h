@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "kdar/image.h"
 #include "kdar/integrand.h"
@@ -61,9 +62,15 @@ struct RenderResult {
     RenderStats stats;
 };
 
-// Independent uniform samples, spp per pixel, box filter. The baseline and the
-// reference renderer.
+// The pixel samplers: spp samples per pixel, each pixel the box-filtered mean of
+// its finite samples; they differ only in where the samples lie.
+// Independent uniform samples: the baseline and the reference renderer.
 RenderResult renderRandom(const Integrand& f, const SamplerSettings& settings);
+// Owen-scrambled Sobol over all D dimensions (a (0,m,2)-net in x y at spp = 2^m).
+RenderResult renderSobol(const Integrand& f, const SamplerSettings& settings);
+// Jittered strata per dimension group (x y, t, u v, ls lt), padded by a random
+// permutation per pixel and group.
+RenderResult renderStratified(const Integrand& f, const SamplerSettings& settings);
 
 class WaveBackend;  // wave_backend.h
 
@@ -72,5 +79,12 @@ class WaveBackend;  // wave_backend.h
 // (default: the CPU reference, darts evaluated by `f`).
 RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings);
 RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings, WaveBackend& backend);
+
+// Every sampler by its command-line name, and its CPU-reference render
+// function (the kd-tree one on the CPU backend). samplerByName throws an Error
+// listing the names for an unknown one.
+using SamplerRenderFn = RenderResult (*)(const Integrand&, const SamplerSettings&);
+const std::vector<std::string>& samplerNames();  // "kdtree", "random", "sobol", "stratified"
+SamplerRenderFn samplerByName(const std::string& name);
 
 }  // namespace kdar

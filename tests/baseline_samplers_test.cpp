@@ -1,0 +1,216 @@
+// baseline_samplers_test.cpp — the sobol and stratified baselines against
+// their defining properties, measured on the points they actually hand to the
+// integrand: Sobol dimensions 0 and 1 a (0, m, 2)-net and every dimension
+// stratified at spp = 2^m, with and without the per-pixel Owen scramble;
+// stratified's cells filled once per group; both unbiased and both far below
+// random's error on a smooth integrand, as quasi-Monte Carlo theory says.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <vector>
+
+#include "analytic_integrands.h"
+#include "kdar/error.h"
+#include "kdar/sampler.h"
+#include "sampler/sobol.h"
+#include "sampler/stratified.h"
+
+using namespace kdar;
+
+namespace {
+
+// Records every point it is asked to evaluate (value 0).
+class RecordingIntegrand : public Integrand {
+public:
+    explicit RecordingIntegrand(RenderSpace space) : space_(std::move(space)) {}
+    const RenderSpace& space() const override { return space_; }
+    void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+        std::lock_guard<std::mutex> lock(m_);
+        points_.insert(points_.end(), p, p + n * space_.D());
+        for (std::size_t i = 0; i < n; ++i) out[i] = SampleValue{{0.0f, 0.0f, 0.0f}, 1.0f, {0.0f, 0.0f}};
+    }
+    // Point i's coordinates; order is the driver's (rows may interleave).
+    const std::vector<float>& points() const { return points_; }
+
+private:
+    RenderSpace space_;
+    mutable std::mutex m_;
+    mutable std::vector<float> points_;
+};
+
+RenderSpace space7() { return makeRenderSpace(true, true, true); }
+
+// Whether the n points (coordinates a, b in [0,1)) put exactly one point in
+// every elementary interval [i/2^k, (i+1)/2^k) × [j/2^(m-k), (j+1)/2^(m-k)).
+bool isZeroNet(const std::vector<double>& a, const std::vector<double>& b, int m) {
+    const size_t n = size_t(1) << m;
+    for (int k = 0; k <= m; ++k) {
+        std::vector<int> count(n, 0);
+        for (size_t i = 0; i < n; ++i) {
+            const size_t ia = size_t(a[i] * double(size_t(1) << k)), ib = size_t(b[i] * double(size_t(1) << (m - k)));
+            if (++count[(ia << (m - k)) | ib] > 1) return false;
+        }
+    }
+    return true;
+}
+
+bool isStratified(const std::vector<double>& a, size_t cells) {
+    std::vector<int> count(cells, 0);
+    for (double v : a)
+        if (++count[size_t(v * double(cells))] > 1) return false;
+    return a.size() == cells;
+}
+
+// The points of a 1×1 render (x and y are then the in-pixel offsets, exactly),
+// one vector per dimension.
+std::vector<std::vector<double>> onePixelPoints(SamplerRenderFn render, int spp, uint32_t seed) {
+    RecordingIntegrand f(space7());
+    SamplerSettings s;
+    s.width = s.height = 1;
+    s.spp = spp;
+    s.seed = seed;
+    s.threads = 1;
+    render(f, s);
+    std::vector<std::vector<double>> dims(7);
+    for (size_t i = 0; i < f.points().size(); ++i) dims[i % 7].push_back(f.points()[i]);
+    return dims;
+}
+
+}  // namespace
+
+TEST(SobolSequence, DimensionsZeroAndOneAreAZeroNetAndEveryDimensionIsStratified) {
+    for (int m = 0; m <= 12; ++m) {
+        std::vector<std::vector<double>> d(sobol::kDims);
+        for (uint32_t i = 0; i < (1u << m); ++i)
+            for (int k = 0; k < sobol::kDims; ++k) d[k].push_back(double(sobol::sample(i, k)) / 4294967296.0);
+        EXPECT_TRUE(isZeroNet(d[0], d[1], m)) << "m " << m;
+        for (int k = 0; k < sobol::kDims; ++k) EXPECT_TRUE(isStratified(d[k], size_t(1) << m)) << "dim " << k << " m " << m;
+    }
+    // Dimension 0 is van der Corput: the bit-reversed index.
+    for (uint32_t i : {1u, 2u, 3u, 6u, 1000u, 0x80000001u}) EXPECT_EQ(sobol::sample(i, 0), sobol::reverseBits(i));
+}
+
+TEST(SobolSequence, OwenScrambleIsANestedPermutationOfTheDigits) {
+    // Nested: points sharing their first k digits still share them after the
+    // scramble (and the scramble is a bijection of the 2^k prefixes).
+    for (uint32_t seed : {1u, 0xdeadbeefu, 12345u}) {
+        for (int k : {1, 4, 8}) {
+            std::set<uint32_t> images;
+            for (uint32_t prefix = 0; prefix < (1u << k); ++prefix) {
+                const uint32_t a = prefix << (32 - k), b = a | ((1u << (32 - k)) - 1u);
+                const uint32_t sa = sobol::owenScramble(a, seed) >> (32 - k), sb = sobol::owenScramble(b, seed) >> (32 - k);
+                EXPECT_EQ(sa, sb) << "seed " << seed << " k " << k << " prefix " << prefix;
+                images.insert(sa);
+            }
+            EXPECT_EQ(images.size(), size_t(1) << k);
+        }
+        EXPECT_NE(sobol::owenScramble(0u, seed), sobol::owenScramble(0u, seed + 1u)) << "the seed changes the points";
+    }
+}
+
+TEST(SobolSampler, EachPixelsPointsAreAScrambledZeroNetAndStratified) {
+    for (uint32_t seed : {0u, 7u, 123456u})
+        for (int m : {0, 2, 5, 8}) {
+            const auto d = onePixelPoints(renderSobol, 1 << m, seed);
+            ASSERT_EQ(d[0].size(), size_t(1) << m);
+            EXPECT_TRUE(isZeroNet(d[0], d[1], m)) << "x y, seed " << seed << " m " << m;
+            for (int k = 0; k < 7; ++k) EXPECT_TRUE(isStratified(d[k], size_t(1) << m)) << "dim " << k << " m " << m;
+            if (m >= 2) EXPECT_NE(d[0][1], 0.5) << "scrambled: point 1 is not van der Corput's 1/2";
+        }
+    // Seeds give different point sets.
+    EXPECT_NE(onePixelPoints(renderSobol, 4, 1)[0], onePixelPoints(renderSobol, 4, 2)[0]);
+}
+
+TEST(StratifiedSampler, LayoutAndPermutation) {
+    EXPECT_EQ(stratified::columnsFor(1), 1u);
+    EXPECT_EQ(stratified::columnsFor(12), 3u);
+    EXPECT_EQ(stratified::columnsFor(16), 4u);
+    EXPECT_EQ(stratified::columnsFor(7), 1u);
+    EXPECT_EQ(stratified::columnsFor(4096), 64u);
+    for (uint32_t n : {1u, 2u, 3u, 7u, 16u, 100u, 1000u})
+        for (uint32_t key : {0u, 1u, 0x9e3779b9u}) {
+            std::set<uint32_t> seen;
+            for (uint32_t i = 0; i < n; ++i) seen.insert(stratified::permute(i, n, key));
+            EXPECT_EQ(seen.size(), n) << "a bijection of 0.." << n - 1 << ", key " << key;
+            EXPECT_LT(*seen.rbegin(), n);
+        }
+    // The jittered coordinate stays in its cell and below 1.
+    EXPECT_EQ(stratified::inCell(3, 0.0f, 4), 0.75f);
+    EXPECT_LT(stratified::inCell((1u << 24) - 1u, 0.99999994f, 1u << 24), 1.0f);
+}
+
+TEST(StratifiedSampler, EveryGroupFillsItsCellsOncePerPixel) {
+    for (int spp : {1, 4, 6, 7, 16, 64})
+        for (uint32_t seed : {0u, 99u}) {
+            const auto d = onePixelPoints(renderStratified, spp, seed);
+            const uint32_t nx = stratified::columnsFor(uint32_t(spp)), ny = uint32_t(spp) / nx;
+            // Groups of the 7-D space: (x, y), t, (u, v), (ls, lt).
+            for (auto [a, b] : {std::pair{0, 1}, std::pair{3, 4}, std::pair{5, 6}}) {
+                std::set<std::pair<int, int>> cells;
+                for (int i = 0; i < spp; ++i) cells.insert({int(d[a][i] * nx), int(d[b][i] * ny)});
+                EXPECT_EQ(cells.size(), size_t(spp)) << "group " << a << " spp " << spp;
+            }
+            EXPECT_TRUE(isStratified(d[2], size_t(spp))) << "t, spp " << spp;
+            // Padding: the groups are permuted independently (not the same cell order).
+            if (spp >= 16) {
+                int same = 0;
+                for (int i = 0; i < spp; ++i) same += int(d[0][i] * nx) == int(d[3][i] * nx);
+                EXPECT_LT(same, spp) << "x and u strata in lock step";
+            }
+        }
+}
+
+// Both baselines are unbiased (image mean of the linear integrand within a few
+// standard errors over seeds), and on this smooth integrand their error is far
+// below random's at equal spp: stratification removes the linear part's
+// variance (random's per-pixel variance is that of x + 2y + ...).
+TEST(BaselineSamplers, UnbiasedAndFarBelowRandomOnASmoothIntegrand) {
+    const test::LinearIntegrand f(space7());
+    const int W = 8, H = 8, spp = 64, seeds = 6;
+    auto relMse = [&](SamplerRenderFn render, double& meanZ) {
+        double mse = 0.0;
+        std::vector<double> means;
+        for (int k = 0; k < seeds; ++k) {
+            SamplerSettings s;
+            s.width = W;
+            s.height = H;
+            s.spp = spp;
+            s.seed = uint32_t(1000 + k);
+            const RenderResult r = render(f, s);
+            double mean = 0.0;
+            for (int y = 0; y < H; ++y)
+                for (int x = 0; x < W; ++x) {
+                    const double t = f.pixelIntegral(x, y, W, H), v = r.image.rgb[size_t(y * W + x) * 3];
+                    mse += (v - t) * (v - t) / (t * t);
+                    mean += v - t;
+                }
+            means.push_back(mean / (W * H));
+        }
+        double m = 0.0, var = 0.0;
+        for (double v : means) m += v / seeds;
+        for (double v : means) var += (v - m) * (v - m) / (seeds - 1);
+        meanZ = var > 0.0 ? m / std::sqrt(var / seeds) : (m == 0.0 ? 0.0 : 1e9);
+        return mse / (seeds * W * H);
+    };
+    double zr = 0, zs = 0, zt = 0;
+    const double random = relMse(renderRandom, zr), sobol = relMse(renderSobol, zs), strat = relMse(renderStratified, zt);
+    EXPECT_LT(std::abs(zr), 5.0);
+    EXPECT_LT(std::abs(zs), 5.0);
+    EXPECT_LT(std::abs(zt), 5.0);
+    EXPECT_LT(sobol, 0.1 * random) << "sobol " << sobol << " random " << random;
+    EXPECT_LT(strat, 0.5 * random) << "stratified " << strat << " random " << random;
+}
+
+TEST(BaselineSamplers, AreFoundByName) {
+    for (const std::string& n : samplerNames()) EXPECT_NE(samplerByName(n), nullptr) << n;
+    EXPECT_EQ(samplerByName("sobol"), &renderSobol);
+    try {
+        samplerByName("halton");
+        ADD_FAILURE() << "an unknown sampler was found";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("stratified"), std::string::npos) << e.what();
+    }
+}
