@@ -7,8 +7,8 @@
 #   bench/scenes_vs_reference.sh [RES] [SPP_LIST] [SEEDS] [REF_SPP] [SCENES...]
 #   defaults: 160x120  "4 16 64"  4  4096  default pinhole_static motion_balls pool_dof soft_shadows
 #
-# References (sobol, seed 999999, independent of every measured render) are
-# cached in build/bench-cache (never committed). Prints one row per scene × spp
+# References come from `kdar reference` (sobol, seed 999999, independent of
+# every measured render), cached in build/bench-cache (never committed). Prints one row per scene × spp
 # × sampler: mean relMSE over the seeds, mean wall time, and two ratios against
 # random: relMSE at equal spp, and relMSE at equal time (random's error at this
 # sampler's time = relMSE · t_random / t_sampler, the 1/N law of an unbiased
@@ -34,11 +34,7 @@ relmse() { "$kdar" compare "$1" "$2" | awk '/^relMSE/ {print $2}' | sed 's/e/*10
 
 echo "scene,res,spp,sampler,seeds,relmse,seconds,relmse/random_equal_spp,relmse/random_equal_time"
 for scene in "${scenes[@]}"; do
-  ref="$cache/$scene-$res-sobol-$ref_spp.exr"
-  if [ ! -f "$ref" ]; then
-    "$kdar" render "$here/scenes/$scene.pbrt" --device cpu --sampler sobol --res "$res" --spp "$ref_spp" \
-        --seed 999999 -o "$ref" >/dev/null 2>&1
-  fi
+  ref=$("$kdar" reference "$here/scenes/$scene.pbrt" --res "$res" --spp "$ref_spp" --cache "$cache" 2>/dev/null)
   for spp in $spps; do
     : > "$tmp/rows"
     for sampler in $samplers random; do

@@ -10,6 +10,7 @@ target_sources(kdar_tests PRIVATE
   baseline_samplers_test.cpp
   cli_test.cpp
   cli_limits_test.cpp
+  cli_reference_test.cpp
 )
 include(scene_tests.cmake)
 include(tracer_tests.cmake)

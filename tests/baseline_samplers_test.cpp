@@ -214,3 +214,48 @@ TEST(BaselineSamplers, AreFoundByName) {
         EXPECT_NE(std::string(e.what()).find("stratified"), std::string::npos) << e.what();
     }
 }
+
+namespace {
+
+// White (luminance 1) where the sample's x offset in its pixel is below 1/2,
+// black elsewhere: a Bernoulli(1/2) sample per draw for the random sampler.
+class CoinIntegrand : public Integrand {
+public:
+    CoinIntegrand(RenderSpace space, int W) : space_(std::move(space)), W_(W) {}
+    const RenderSpace& space() const override { return space_; }
+    void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+        for (std::size_t i = 0; i < n; ++i) {
+            const double u = double(p[i * space_.D()]) * W_;
+            const float v = u - std::floor(u) < 0.5 ? 1.0f : 0.0f;
+            out[i] = SampleValue{{v, v, v}, 1.0f, {0.0f, 0.0f}};
+        }
+    }
+
+private:
+    RenderSpace space_;
+    int W_;
+};
+
+}  // namespace
+
+// The "variance" AOV is s²/n of the pixel's luminance: for Bernoulli(1/2)
+// draws its expectation is exactly 1/(4n); a constant has none.
+TEST(PixelSamplers, VarianceAovEstimatesTheVarianceOfThePixelMean) {
+    const int W = 32, H = 32, spp = 16;
+    SamplerSettings s;
+    s.width = W;
+    s.height = H;
+    s.spp = spp;
+    const CoinIntegrand coin(makeRenderSpace(false, false, false), W);
+    const RenderResult r = renderRandom(coin, s);
+    double mean = 0.0;
+    for (float v : r.image.aovs.at("variance")) mean += v / (W * H);
+    EXPECT_NEAR(mean, 0.25 / spp, 0.15 * 0.25 / spp);
+    const test::ConstantIntegrand flat(makeRenderSpace(false, false, false), 0.7f);
+    for (SamplerRenderFn render : {SamplerRenderFn(renderRandom), SamplerRenderFn(renderSobol), SamplerRenderFn(renderStratified)}) {
+        for (float v : render(flat, s).image.aovs.at("variance")) ASSERT_EQ(v, 0.0f);
+        s.spp = 1;
+        for (float v : render(coin, s).image.aovs.at("variance")) ASSERT_EQ(v, 0.0f) << "one sample: no estimate";
+        s.spp = spp;
+    }
+}

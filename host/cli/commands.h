@@ -15,6 +15,7 @@ Runner addInfoCommand(CLI::App& app);
 Runner addCompareCommand(CLI::App& app);
 Runner addCrosscheckCommand(CLI::App& app);
 Runner addBenchCommand(CLI::App& app);
+Runner addReferenceCommand(CLI::App& app);
 
 // The scene `kdar render` and `kdar info` use when given none.
 std::string defaultScenePath();

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     kdar::cli::Runner compare = kdar::cli::addCompareCommand(app);
     kdar::cli::Runner crosscheck = kdar::cli::addCrosscheckCommand(app);
     kdar::cli::Runner bench = kdar::cli::addBenchCommand(app);
+    kdar::cli::Runner reference = kdar::cli::addReferenceCommand(app);
 
     try {
         app.parse(argc, argv);
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
             if (name == "compare") return compare();
             if (name == "crosscheck") return crosscheck();
             if (name == "bench") return bench();
+            if (name == "reference") return reference();
         }
     } catch (const kdar::Error& e) {
         fmt::print(stderr, "kdar: error: {}\n", kdar::abbreviated(e.what()));

@@ -6,6 +6,7 @@ target_sources(kdar PRIVATE
   cli/cmd_compare.cpp
   cli/cmd_crosscheck.cpp
   cli/cmd_bench.cpp
+  cli/cmd_reference.cpp
   cli/default_scene.cpp
   cli/progress.cpp
   cli/report.cpp

@@ -40,6 +40,7 @@ RenderResult renderPixelSampler(const Integrand& f, const SamplerSettings& s, co
     result.image = Image(W, H);
     std::vector<float>& sppAov = result.image.aov("spp");
     std::vector<float>& weightAov = result.image.aov("weight");
+    std::vector<float>& varianceAov = result.image.aov("variance");
     WorkerLimit limit(s.threads);
     std::atomic<size_t> rowsDone{0};
     // Non-finite samples: counted, and the first in (row, pixel, sample) order
@@ -58,9 +59,14 @@ RenderResult renderPixelSampler(const Integrand& f, const SamplerSettings& s, co
         std::vector<SampleValue> values(batch);
         std::vector<double> sum(size_t(W) * 3);
         std::vector<uint32_t> kept(static_cast<size_t>(W));
+        // Luminance moments about the pixel's first finite sample (a shift keeps
+        // Σ(Y−K)² − (Σ(Y−K))²/n free of cancellation when the variance is tiny).
+        std::vector<double> shift(static_cast<size_t>(W)), sumY(static_cast<size_t>(W)), sumY2(static_cast<size_t>(W));
         for (size_t y = rowBegin; y < rowEnd; ++y) {
             std::fill(sum.begin(), sum.end(), 0.0);
             std::fill(kept.begin(), kept.end(), 0u);
+            std::fill(sumY.begin(), sumY.end(), 0.0);
+            std::fill(sumY2.begin(), sumY2.end(), 0.0);
             uint64_t rowNonFinite = 0, rowFirst = UINT64_MAX;
             for (uint64_t b = 0; b < rowSamples; b += batch) {
                 const size_t n = size_t(std::min<uint64_t>(batch, rowSamples - b));
@@ -85,6 +91,10 @@ RenderResult renderPixelSampler(const Integrand& f, const SamplerSettings& s, co
                         continue;
                     }
                     for (int k = 0; k < 3; ++k) sum[x * 3 + k] += double(c[k]);
+                    const double lum = 0.2126 * double(c[0]) + 0.7152 * double(c[1]) + 0.0722 * double(c[2]);
+                    if (kept[x] == 0) shift[x] = lum;
+                    sumY[x] += lum - shift[x];
+                    sumY2[x] += (lum - shift[x]) * (lum - shift[x]);
                     kept[x]++;
                 }
             }
@@ -93,6 +103,12 @@ RenderResult renderPixelSampler(const Integrand& f, const SamplerSettings& s, co
                 for (int c = 0; c < 3; ++c)
                     result.image.rgb[pixel * 3 + c] = kept[x] ? float(sum[size_t(x) * 3 + c] / double(kept[x])) : 0.0f;
                 sppAov[pixel] = float(kept[x]);
+                // The variance of the pixel's mean luminance, estimated as for
+                // independent samples: s²/n (an upper bound for sobol and
+                // stratified, whose means vary less); 0 below two samples.
+                const double n = double(kept[x]);
+                varianceAov[pixel] =
+                    kept[x] > 1 ? float(std::max(0.0, (sumY2[x] - sumY[x] * sumY[x] / n) / (n - 1.0)) / n) : 0.0f;
                 weightAov[pixel] = kept[x] ? 1.0f : 0.0f;
             }
             if (rowNonFinite) {

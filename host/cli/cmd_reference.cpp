@@ -1,0 +1,140 @@
+// cmd_reference.cpp — `kdar reference [SCENE]`: the image other renders are
+// measured against. A Sobol render (the baseline with the lowest error per
+// sample on every bundled scene, docs/benchmarks.md) at 4096 spp by default,
+// on the CPU with Embree, with the per-pixel "variance" channel (s²/n of the
+// luminance) that says how far the reference itself can be trusted.
+//
+// Without -o the image goes to a cache beside the kdar binary (the build
+// tree: never committed) under a name keyed by the scene file's bytes, the
+// resolution, spp, seed and kdar's version; a second call with the same key
+// renders nothing and prints the cached path. stdout is only the path, so
+// scripts can write `ref=$(kdar reference scene.pbrt --res 160x120)`.
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "cli/job_options.h"
+#include "cli/report.h"
+#include "film/exr_io.h"
+#include "film/output_file.h"
+#include "kdar/error.h"
+#include "kdar/render_job.h"
+
+namespace kdar::cli {
+
+namespace {
+
+struct ReferenceOptions {
+    std::string scene;
+    std::string resolution;
+    int spp = 4096;
+    uint32_t seed = 999999;
+    int threads = 0;
+    std::string output;
+    std::string cacheDir;
+    bool force = false;
+};
+
+uint64_t fnv1a(const std::string& bytes, uint64_t h = 1469598103934665603ull) {
+    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+    return h;
+}
+
+std::string readWhole(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(fmt::format("{}: cannot read the scene file", path));
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string defaultCacheDir() {
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ((ec ? std::filesystem::current_path() : exe.parent_path()) / "references").string();
+}
+
+// <stem>-<res>-<spp>spp-s<seed>-<key>.exr. The key covers what decides the
+// pixels. Files the scene includes are not hashed: --force after editing one.
+std::string cachePath(const ReferenceOptions& o) {
+    const std::string res = o.resolution.empty() ? "film" : o.resolution;
+    uint64_t h = fnv1a(readWhole(o.scene));
+    h = fnv1a(fmt::format("|{}|{}|{}|{}", res, o.spp, o.seed, KDAR_VERSION), h);
+    const std::string dir = o.cacheDir.empty() ? defaultCacheDir() : o.cacheDir;
+    return (std::filesystem::path(dir) /
+            fmt::format("{}-{}-{}spp-s{}-{:016x}.exr", std::filesystem::path(o.scene).stem().string(), res, o.spp,
+                        o.seed, h))
+        .string();
+}
+
+int runReference(ReferenceOptions& o) {
+    if (o.scene.empty()) o.scene = defaultScenePath();
+    if (o.spp < 1) throw Error(fmt::format("--spp {}: must be at least 1", o.spp));
+    const bool cached = o.output.empty();
+    const std::string path = cached ? cachePath(o) : o.output;
+    std::error_code ec;
+    if (cached && !o.force && std::filesystem::is_regular_file(path, ec)) {
+        fmt::print(stderr, "kdar: reference cached: {}\n", path);
+        fmt::print("{}\n", path);
+        return 0;
+    }
+    if (cached) std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+    if (ec) throw Error(fmt::format("cannot create the reference cache {}: {}", std::filesystem::path(path).parent_path().string(), ec.message()));
+
+    RenderJob job;
+    job.scenePath = o.scene;
+    job.sampler = SamplerKind::Sobol;
+    job.device = DeviceChoice::Cpu;
+    job.tracer = TracerChoice::Embree;
+    job.spp = o.spp;
+    if (!o.resolution.empty()) {
+        const auto [w, h] = parseResolution(o.resolution, "--res");
+        job.width = w;
+        job.height = h;
+    }
+    job.settings.seed = o.seed;
+    job.settings.threads = o.threads;
+    job.onSceneLoaded = [&](const std::string&) { checkOutputWritable(path); };
+    const auto t0 = std::chrono::steady_clock::now();
+    RenderOutcome outcome = renderScene(job);
+    for (const std::string& a : outcome.approximations) fmt::print(stderr, "kdar: warning: approximated: {}\n", a);
+    const SamplerSettings& st = outcome.settings;
+    writeExr(path, outcome.result.image, ExrPixelType::Float,
+             {{"kdar:sampler", "sobol"},
+              {"kdar:reference", "yes"},
+              {"kdar:spp", std::to_string(st.spp)},
+              {"kdar:resolution", fmt::format("{}x{}", st.width, st.height)},
+              {"kdar:scene", o.scene},
+              {"kdar:seed", std::to_string(o.seed)},
+              {"kdar:device", outcome.deviceUsed}});
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    fmt::print(stderr, "{}\n", summaryLine(job, outcome, total));
+    for (const std::string& w : outcome.warnings) fmt::print(stderr, "kdar: warning: {}\n", w);
+    fmt::print("{}\n", path);
+    return 0;
+}
+
+}  // namespace
+
+Runner addReferenceCommand(CLI::App& app) {
+    auto o = std::make_shared<ReferenceOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "reference", "Render (or find in the cache) a Sobol reference image of a scene, with a variance channel");
+    cmd->add_option("scene", o->scene, "pbrt-v4 scene (default: scenes/default.pbrt)");
+    cmd->add_option("--res", o->resolution, "WIDTHxHEIGHT (default: the scene's Film)");
+    cmd->add_option("--spp", o->spp, "samples per pixel")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "scramble seed, 0..4294967295 (keep it apart from the measured renders' seeds)")
+        ->capture_default_str();
+    cmd->add_option("--threads", o->threads, "CPU worker threads (0 = all cores)");
+    cmd->add_option("-o,--output", o->output, "write here instead of the cache");
+    cmd->add_option("--cache", o->cacheDir, "cache directory (default: references/ beside the kdar binary)");
+    cmd->add_flag("--force", o->force, "render even when the cache has the image");
+    return [o] { return runReference(*o); };
+}
+
+}  // namespace kdar::cli
