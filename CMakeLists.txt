@@ -15,6 +15,15 @@ add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
 # The CLI lands at build/kdar.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# A fuzz build (clang, docs/fuzzing.md) holds only the libFuzzer targets: its
+# sanitizer and coverage flags are not meant for the renderer, and it needs
+# none of the Vulkan stack.
+option(KDAR_FUZZ "Build only the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(KDAR_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 find_package(Threads REQUIRED)          # before glslang (VULKAN-FACTS.md)
 find_package(Vulkan REQUIRED)
 find_package(glslang CONFIG REQUIRED)

@@ -1,13 +1,20 @@
-target_sources(kdar_host PRIVATE
-  scene/derive_space.cpp
-  scene/input_file.cpp
-  scene/pbrt_lexer.cpp
-  scene/pbrt_params.cpp
-  scene/pbrt_spectra.cpp
-  scene/pbrt_parser.cpp
-  scene/pbrt_shapes.cpp
-  scene/pbrt_materials.cpp
-  scene/pbrt_lights.cpp
-  scene/ply_reader.cpp
-  scene/transform.cpp
+# The scene parser's sources, as absolute paths (CMAKE_CURRENT_LIST_DIR) so that
+# fuzz/CMakeLists.txt compiles exactly this list too (a new file here cannot be
+# forgotten there). kdar_host exists in the normal build only; the fuzz-only
+# build (-DKDAR_FUZZ=ON) reads the list without it.
+set(KDAR_SCENE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/derive_space.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/input_file.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pbrt_lexer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pbrt_params.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pbrt_spectra.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pbrt_parser.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pbrt_shapes.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pbrt_materials.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pbrt_lights.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ply_reader.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/transform.cpp
 )
+if(TARGET kdar_host)
+  target_sources(kdar_host PRIVATE ${KDAR_SCENE_SOURCES})
+endif()
