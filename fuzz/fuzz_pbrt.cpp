@@ -42,13 +42,15 @@ std::string binaryPly() {
     return s;
 }
 
-std::string g_scene;  // <privateDir>/fuzz.pbrt (never written: the text is in memory)
-std::string g_include;
+// The files an error may name: the scene (never written: its text is in
+// memory) and the fixtures, which an input may Include whatever they hold.
+const char* const kFiles[] = {"fuzz.pbrt", "inc.pbrt", "mesh.ply", "bin.ply"};
+std::string g_scene;  // <privateDir>/fuzz.pbrt
 
 void checkMessage(const std::string& m) {
     const char* rule = "a scene error begins FILE:LINE:COLUMN: (docs/scene-format.md, Errors)";
-    for (const std::string* file : {&g_scene, &g_include}) {
-        const std::string prefix = *file + ":";
+    for (const char* file : kFiles) {
+        const std::string prefix = kdar::fuzz::privateDir() + "/" + file + ":";
         if (m.compare(0, prefix.size(), prefix) != 0) continue;
         const std::string rest = m.substr(prefix.size());
         if (kdar::fuzz::startsWithLineColumn(rest) || rest == " the scene has no WorldBegin") return;
@@ -62,8 +64,7 @@ void checkMessage(const std::string& m) {
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     const std::string& dir = kdar::fuzz::privateDir();
     g_scene = dir + "/fuzz.pbrt";
-    g_include = dir + "/inc.pbrt";
-    kdar::fuzz::writeFile(g_include, kInclude);
+    kdar::fuzz::writeFile(dir + "/inc.pbrt", kInclude);
     kdar::fuzz::writeFile(dir + "/mesh.ply", kAsciiPly);
     kdar::fuzz::writeFile(dir + "/bin.ply", binaryPly());
     return 0;

@@ -8,4 +8,5 @@ target_sources(kdar_tests PRIVATE
   ply_reader_test.cpp
   scene_input_files_test.cpp
   scene_float_range_test.cpp
+  fuzz_regressions_test.cpp
 )

@@ -78,6 +78,13 @@ public:
         return ascii_ ? readAscii(t, what) : readBinary(t, what);
     }
 
+    // For a value that was read but is not allowed (a face of 5 vertices, a
+    // negative index): names where that value is, as every PLY data error does.
+    [[noreturn]] void failAtLastValue(const std::string& msg) const {
+        if (ascii_) throw Error(file_ + ":" + std::to_string(tokLine_) + ":" + std::to_string(tokCol_) + ": " + msg);
+        throw Error(file_ + ": byte " + std::to_string(lastStart_) + ": " + msg);
+    }
+
 private:
     [[noreturn]] void failHere(const std::string& msg) const {
         if (ascii_) throw Error(file_ + ":" + std::to_string(tokLine_) + ":" + std::to_string(tokCol_) + ": " + msg);
@@ -116,6 +123,7 @@ private:
         if (pos_ + n > b_.size())
             failHere("truncated data: the file ends in " + what + " (" + std::to_string(b_.size()) + " bytes)");
         const char* p = b_.data() + pos_;
+        lastStart_ = pos_;
         pos_ += n;
         switch (t) {
             case PType::Int8: { int8_t v; std::memcpy(&v, p, 1); return v; }
@@ -135,7 +143,8 @@ private:
     bool ascii_;
     int line_;
     size_t lineStart_ = 0;
-    int tokLine_ = 0, tokCol_ = 0;
+    int tokLine_ = 0, tokCol_ = 0;  // of the last ASCII value
+    size_t lastStart_ = 0;          // first byte of the last binary value
     const std::string& file_;
 
 public:
@@ -295,17 +304,18 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
                     continue;
                 }
                 double nd = in.read(pr.countType, what);
-                if (nd < 0) throw Error(file + ": negative list length in " + what);
+                if (nd < 0) in.failAtLastValue("negative list length in " + what);
                 size_t n = size_t(nd);
                 bool indices = isFace && int(k) == indexProp;
                 if (indices && n != 3 && n != 4)
-                    throw Error(file + ": " + what + " has " + std::to_string(n) +
-                                " vertices; kdar reads triangles and quads only");
+                    in.failAtLastValue(what + " has " + std::to_string(n) +
+                                       " vertices; kdar reads triangles and quads only");
                 long long idx[4] = {0, 0, 0, 0};
                 for (size_t j = 0; j < n; ++j) {
                     double v = in.read(pr.valueType, what);
                     if (indices) {
-                        if (v < 0) throw Error(file + ": " + what + " has a negative vertex index " +
+                        if (v < 0)
+                            in.failAtLastValue(what + " has a negative vertex index " +
                                                std::to_string((long long)v));
                         idx[j] = (long long)v;
                     }

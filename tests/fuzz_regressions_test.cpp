@@ -1,0 +1,79 @@
+// fuzz_regressions_test.cpp — inputs the libFuzzer targets in fuzz/ found
+// (docs/fuzzing.md), reduced to what each one needs, with the behaviour now
+// promised: a kdar::Error whose message says where the input is wrong.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+#include "kdar/error.h"
+#include "scene/ply_reader.h"
+
+using namespace kdar;
+
+namespace {
+
+// The message of the kdar::Error that parsePly throws, or "" if it succeeds.
+std::string plyError(const std::string& bytes) {
+    try {
+        parsePly(bytes, "m.ply");
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+template <typename T>
+void put(std::string& out, T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out.append(b, sizeof(T));
+}
+
+const std::string kAsciiHeader =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 1\nproperty list char int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+
+std::string binaryFaceHeader(const char* countType, const char* indexType) {
+    return std::string("ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
+                       "property float y\nproperty float z\nelement face 1\nproperty list ") +
+           countType + " " + indexType + " vertex_indices\nend_header\n";
+}
+
+}  // namespace
+
+// fuzz_ply found faces whose list length or indices are refused with only
+// "m.ply: face 0 of 1 has 32 vertices" — no line:column, no byte — although
+// docs/scene-format.md promises a position for every PLY data error.
+TEST(FuzzRegressions, PlyFaceWithTooManyVerticesNamesTheLineAndColumnOfItsCount) {
+    EXPECT_EQ(plyError(kAsciiHeader + "\n  32 0 1 2\n"),
+              "m.ply:14:3: face 0 of 1 has 32 vertices; kdar reads triangles and quads only");
+}
+
+TEST(FuzzRegressions, PlyNegativeAsciiListLengthNamesItsPosition) {
+    EXPECT_EQ(plyError(kAsciiHeader + "-3 0 1 2\n"), "m.ply:13:1: negative list length in face 0 of 1");
+}
+
+TEST(FuzzRegressions, PlyNegativeVertexIndexNamesItsPosition) {
+    EXPECT_EQ(plyError(kAsciiHeader + "3 0 -1 2\n"), "m.ply:13:5: face 0 of 1 has a negative vertex index -1");
+}
+
+TEST(FuzzRegressions, PlyBinaryFaceErrorsNameTheByteOfTheOffendingValue) {
+    const std::string head = binaryFaceHeader("char", "int");
+    std::string wrongCount = head;
+    put<std::int8_t>(wrongCount, 32);
+    EXPECT_EQ(plyError(wrongCount), "m.ply: byte " + std::to_string(head.size()) +
+                                        ": face 0 of 1 has 32 vertices; kdar reads triangles and quads only");
+    std::string negativeCount = head;
+    put<std::int8_t>(negativeCount, -1);
+    EXPECT_EQ(plyError(negativeCount),
+              "m.ply: byte " + std::to_string(head.size()) + ": negative list length in face 0 of 1");
+    std::string negativeIndex = head;
+    put<std::int8_t>(negativeIndex, 3);
+    put<std::int32_t>(negativeIndex, 0);
+    put<std::int32_t>(negativeIndex, -7);
+    put<std::int32_t>(negativeIndex, 1);
+    EXPECT_EQ(plyError(negativeIndex), "m.ply: byte " + std::to_string(head.size() + 5) +
+                                           ": face 0 of 1 has a negative vertex index -7");
+}
