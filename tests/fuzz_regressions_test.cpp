@@ -5,10 +5,14 @@
 
 #include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
 
+#include "film/exr_io.h"
 #include "kdar/error.h"
 #include "scene/ply_reader.h"
+#include "temp_dir.h"
 
 using namespace kdar;
 
@@ -76,4 +80,34 @@ TEST(FuzzRegressions, PlyBinaryFaceErrorsNameTheByteOfTheOffendingValue) {
     put<std::int32_t>(negativeIndex, 1);
     EXPECT_EQ(plyError(negativeIndex), "m.ply: byte " + std::to_string(head.size() + 5) +
                                            ": face 0 of 1 has a negative vertex index -7");
+}
+
+// fuzz_exr found a 412-byte file with an attribute declaring 1852727656 bytes:
+// OpenEXR allocated all of it before reading (over 5 s under ASan) and then
+// reported an early end of file. With a known type, as this float, OpenEXR
+// instead read 4 bytes and accepted the corrupt header. kdar now checks every
+// attribute's size against the file before OpenEXR sees it.
+TEST(FuzzRegressions, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesIt) {
+    test::TempDir dir;
+    const std::string path = dir.file("big_attribute.exr");
+    writeExr(path, Image(2, 2));
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::string attr = std::string("pixelAspectRatio") + '\0' + "float" + '\0';
+    const std::size_t at = bytes.find(attr);
+    ASSERT_NE(at, std::string::npos);
+    const std::uint32_t declared = 1852727656u;
+    std::memcpy(&bytes[at + attr.size()], &declared, 4);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+        readExr(path);
+        FAIL() << "a header attribute larger than the file was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "cannot read '" + path +
+                                             "': attribute 'pixelAspectRatio' declares 1852727656 bytes, but the "
+                                             "file has " + std::to_string(bytes.size()));
+    }
 }

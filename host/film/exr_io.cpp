@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "film/exr_header_scan.h"
 #include "film/image_check.h"
 #include "film/output_file.h"
 #include "kdar/error.h"
@@ -142,6 +143,8 @@ Image readExr(const std::string& path, ExrMetadata* metadata) {
     if (fs::is_directory(st)) cannotRead(path, "it is a directory");
     if (::access(path.c_str(), R_OK) != 0) cannotRead(path, std::strerror(errno));
     if (!Imf::isOpenExrFile(path.c_str())) cannotRead(path, "not an OpenEXR file");
+    // OpenEXR sizes allocations from the header before reading (exr_header_scan.h).
+    if (std::string why = scanExrHeader(path); !why.empty()) cannotRead(path, why);
 
     try {
         Imf::InputFile file(path.c_str());

@@ -1,0 +1,104 @@
+// exr_header_scan.cpp — see exr_header_scan.h. The layout walked here is
+// OpenEXR's: magic (4 bytes), version and flags (4), then per part a header of
+// attributes "name\0type\0" + int32 size + value, ended by an empty name; a
+// multi-part file ends its list of headers with one more empty name.
+#include "film/exr_header_scan.h"
+
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+#include "kdar/limits.h"
+
+namespace kdar {
+
+namespace {
+
+constexpr std::uint32_t kMultiPartFlag = 0x1000;
+// Longer than any header kdar or a renderer writes; a header is never read
+// further than this (nor further than the file).
+constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 24;
+
+std::uint32_t le32(const unsigned char* p) {
+    return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
+}
+
+class Walker {
+public:
+    Walker(std::vector<unsigned char> bytes, std::uint64_t fileSize) : b_(std::move(bytes)), fileSize_(fileSize) {}
+
+    // One NUL-terminated string of at most 255 characters (OpenEXR's limit).
+    bool cstring(std::string& out) {
+        for (std::size_t i = pos_; i < b_.size() && i - pos_ <= 255; ++i)
+            if (b_[i] == 0) {
+                out.assign(reinterpret_cast<const char*>(&b_[pos_]), i - pos_);
+                pos_ = i + 1;
+                return true;
+            }
+        return false;
+    }
+    bool u32(std::uint32_t& v) {
+        if (b_.size() - pos_ < 4) return false;
+        v = le32(&b_[pos_]);
+        pos_ += 4;
+        return true;
+    }
+    bool atEndOfList() {
+        if (pos_ < b_.size() && b_[pos_] == 0) {
+            ++pos_;
+            return true;
+        }
+        return false;
+    }
+
+    std::string headers(bool multiPart) {
+        while (true) {
+            if (multiPart && atEndOfList()) return "";
+            if (std::string why = header(); !why.empty()) return why;
+            if (!multiPart) return "";
+        }
+    }
+
+private:
+    std::string header() {
+        while (!atEndOfList()) {
+            std::string name, type;
+            std::uint32_t size = 0;
+            if (!cstring(name) || !cstring(type) || !u32(size)) return "the header is truncated or malformed";
+            if (std::uint64_t(size) > fileSize_ - pos_)
+                return "attribute '" + name + "' declares " + std::to_string(size) + " bytes, but the file has " +
+                       std::to_string(fileSize_);
+            if (size > b_.size() - pos_) return "the header is longer than kdar reads";
+            if (name == "dataWindow" && type == "box2i" && size == 16) {
+                const std::int64_t x0 = std::int32_t(le32(&b_[pos_])), y0 = std::int32_t(le32(&b_[pos_ + 4]));
+                const std::int64_t x1 = std::int32_t(le32(&b_[pos_ + 8])), y1 = std::int32_t(le32(&b_[pos_ + 12]));
+                const std::int64_t w = x1 - x0 + 1, h = y1 - y0 + 1;
+                if (w <= 0 || h <= 0 || w * h > kMaxImagePixels)
+                    return "unsupported data window " + std::to_string(w) + "x" + std::to_string(h);
+            }
+            pos_ += size;
+        }
+        return "";
+    }
+
+    std::vector<unsigned char> b_;
+    std::uint64_t fileSize_;
+    std::size_t pos_ = 8;
+};
+
+}  // namespace
+
+std::string scanExrHeader(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(0, std::ios::end);
+    const std::uint64_t fileSize = std::uint64_t(in.tellg());
+    in.seekg(0);
+    std::vector<unsigned char> bytes(std::size_t(std::min<std::uint64_t>(fileSize, kMaxHeaderBytes)));
+    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (!in || bytes.size() < 8) return "the header is truncated";
+    const bool multiPart = (le32(&bytes[4]) & kMultiPartFlag) != 0;
+    return Walker(std::move(bytes), fileSize).headers(multiPart);
+}
+
+}  // namespace kdar

@@ -1,0 +1,21 @@
+// exr_header_scan.h — a check of an EXR file's header before OpenEXR opens it.
+//
+// Why: OpenEXR 3.1 allocates what a header declares before it reads it — an
+// attribute of a declared 1.8 GB in a 400-byte file is a 1.8 GB allocation
+// (kdar_fuzz_exr found it; under ASan it took over 5 s), and the line-offset
+// table is sized from the data window. So kdar walks the header itself first:
+// every attribute's size must fit in the file, and the data window must be one
+// kdar reads (at most kMaxImagePixels) before anything is sized from it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace kdar {
+
+// Returns "" when the header of the EXR file at `path` can be handed to
+// OpenEXR, else what is wrong ("attribute 'x' declares 1852727656 bytes, but
+// the file has 412"). `path` must already be known to be a readable file.
+std::string scanExrHeader(const std::string& path);
+
+}  // namespace kdar
