@@ -11,6 +11,7 @@
 
 #include "film/exr_io.h"
 #include "kdar/error.h"
+#include "scene/pbrt_parser.h"
 #include "scene/ply_reader.h"
 #include "temp_dir.h"
 
@@ -109,5 +110,28 @@ TEST(FuzzRegressions, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocat
         EXPECT_EQ(std::string(e.what()), "cannot read '" + path +
                                              "': attribute 'pixelAspectRatio' declares 1852727656 bytes, but the "
                                              "file has " + std::to_string(bytes.size()));
+    }
+}
+
+// fuzz_pbrt found Include "inc.pbrt<NUL>...": open() stopped at the NUL and
+// read inc.pbrt, and errors inside it were then named "inc.pbrt<NUL>...:3:1",
+// a file that does not exist, cut short on any terminal. A file name with a
+// NUL byte is refused at the name, for Include and for plymesh alike.
+TEST(FuzzRegressions, FileNamesWithANulByteAreRefusedAtTheName) {
+    test::TempDir dir;
+    std::ofstream(dir.file("inc.pbrt")) << "WorldBegin\n";
+    const std::string scene = dir.file("s.pbrt");
+    for (const std::string& text : {std::string("Include \"inc.pbrt") + '\0' + "x\"\n",
+                                    std::string("WorldBegin\nShape \"plymesh\" \"string filename\" \"m.ply") +
+                                        '\0' + "\"\n"}) {
+        try {
+            parseSceneString(text, scene);
+            FAIL() << "a file name with a NUL byte was accepted";
+        } catch (const Error& e) {
+            const std::string m = e.what();
+            EXPECT_EQ(m.find('\0'), std::string::npos) << "the message carries the NUL";
+            EXPECT_NE(m.find("contains a NUL byte"), std::string::npos) << m;
+            EXPECT_EQ(m.rfind(scene + ":", 0), 0u) << m;
+        }
     }
 }

@@ -54,7 +54,9 @@ struct Context {
     // Records "file:line: what", or throws with strict loading.
     void approximate(const SourceLoc& at, const std::string& what);
     AnimatedTransform currentTransform() const;
-    std::string resolve(const std::string& file) const;
+    // `file` relative to baseDir. A name with a NUL byte is refused at `at`
+    // (`what` names it): open() would stop at the NUL and read another file.
+    std::string resolve(const std::string& file, const SourceLoc& at, const std::string& what) const;
 };
 
 // Directive handlers beyond the parser core. `at` is the directive's location.

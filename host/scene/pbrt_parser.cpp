@@ -30,7 +30,8 @@ AnimatedTransform Context::currentTransform() const {
     return t;
 }
 
-std::string Context::resolve(const std::string& file) const {
+std::string Context::resolve(const std::string& file, const SourceLoc& at, const std::string& what) const {
+    if (file.find('\0') != std::string::npos) fail(at, what + ": the file name contains a NUL byte");
     std::filesystem::path p(file);
     if (p.is_absolute() || baseDir.empty()) return file;
     return (std::filesystem::path(baseDir) / p).string();
@@ -310,8 +311,9 @@ private:
     }
 
     void include(Lexer& lex, const Token& d) {
+        const SourceLoc nameAt = lex.peek().loc;
         std::string name = stringArg(lex, d, "file name");
-        std::string path = ctx_.resolve(name);
+        std::string path = ctx_.resolve(name, nameAt, d.text);
         if (ctx_.includeDepth + 1 > 32) fail(d.loc, d.text + " \"" + name + "\": nested too deeply (an Include cycle?)");
         std::string text, why;
         if (!readSceneText(ctx_, path, text, why))

@@ -104,7 +104,7 @@ void plyMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     SourceLoc fAt = params.where("filename", at);
     std::string name = params.getString("filename", "");
     params.finish();
-    std::string path = ctx.resolve(name);
+    std::string path = ctx.resolve(name, fAt, context);
     PlyMesh ply;
     try {
         ply = readPly(path);
