@@ -1,0 +1,137 @@
+// fuzz_regressions_test.cpp — inputs the libFuzzer targets in fuzz/ found
+// (docs/fuzzing.md), reduced to what each one needs, with the behaviour now
+// promised: a kdar::Error whose message says where the input is wrong.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "film/exr_io.h"
+#include "kdar/error.h"
+#include "scene/pbrt_parser.h"
+#include "scene/ply_reader.h"
+#include "temp_dir.h"
+
+using namespace kdar;
+
+namespace {
+
+// The message of the kdar::Error that parsePly throws, or "" if it succeeds.
+std::string plyError(const std::string& bytes) {
+    try {
+        parsePly(bytes, "m.ply");
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+template <typename T>
+void put(std::string& out, T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out.append(b, sizeof(T));
+}
+
+const std::string kAsciiHeader =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 1\nproperty list char int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+
+std::string binaryFaceHeader(const char* countType, const char* indexType) {
+    return std::string("ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
+                       "property float y\nproperty float z\nelement face 1\nproperty list ") +
+           countType + " " + indexType + " vertex_indices\nend_header\n";
+}
+
+}  // namespace
+
+// fuzz_ply found faces whose list length or indices are refused with only
+// "m.ply: face 0 of 1 has 32 vertices" — no line:column, no byte — although
+// docs/scene-format.md promises a position for every PLY data error.
+TEST(FuzzRegressions, PlyFaceWithTooManyVerticesNamesTheLineAndColumnOfItsCount) {
+    EXPECT_EQ(plyError(kAsciiHeader + "\n  32 0 1 2\n"),
+              "m.ply:14:3: face 0 of 1 has 32 vertices; kdar reads triangles and quads only");
+}
+
+TEST(FuzzRegressions, PlyNegativeAsciiListLengthNamesItsPosition) {
+    EXPECT_EQ(plyError(kAsciiHeader + "-3 0 1 2\n"), "m.ply:13:1: negative list length in face 0 of 1");
+}
+
+TEST(FuzzRegressions, PlyNegativeVertexIndexNamesItsPosition) {
+    EXPECT_EQ(plyError(kAsciiHeader + "3 0 -1 2\n"), "m.ply:13:5: face 0 of 1 has a negative vertex index -1");
+}
+
+TEST(FuzzRegressions, PlyBinaryFaceErrorsNameTheByteOfTheOffendingValue) {
+    const std::string head = binaryFaceHeader("char", "int");
+    std::string wrongCount = head;
+    put<std::int8_t>(wrongCount, 32);
+    EXPECT_EQ(plyError(wrongCount), "m.ply: byte " + std::to_string(head.size()) +
+                                        ": face 0 of 1 has 32 vertices; kdar reads triangles and quads only");
+    std::string negativeCount = head;
+    put<std::int8_t>(negativeCount, -1);
+    EXPECT_EQ(plyError(negativeCount),
+              "m.ply: byte " + std::to_string(head.size()) + ": negative list length in face 0 of 1");
+    std::string negativeIndex = head;
+    put<std::int8_t>(negativeIndex, 3);
+    put<std::int32_t>(negativeIndex, 0);
+    put<std::int32_t>(negativeIndex, -7);
+    put<std::int32_t>(negativeIndex, 1);
+    EXPECT_EQ(plyError(negativeIndex), "m.ply: byte " + std::to_string(head.size() + 5) +
+                                           ": face 0 of 1 has a negative vertex index -7");
+}
+
+// fuzz_exr found a 412-byte file with an attribute declaring 1852727656 bytes:
+// OpenEXR allocated all of it before reading (over 5 s under ASan) and then
+// reported an early end of file. With a known type, as this float, OpenEXR
+// instead read 4 bytes and accepted the corrupt header. kdar now checks every
+// attribute's size against the file before OpenEXR sees it.
+TEST(FuzzRegressions, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesIt) {
+    test::TempDir dir;
+    const std::string path = dir.file("big_attribute.exr");
+    writeExr(path, Image(2, 2));
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::string attr = std::string("pixelAspectRatio") + '\0' + "float" + '\0';
+    const std::size_t at = bytes.find(attr);
+    ASSERT_NE(at, std::string::npos);
+    const std::uint32_t declared = 1852727656u;
+    std::memcpy(&bytes[at + attr.size()], &declared, 4);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+        readExr(path);
+        FAIL() << "a header attribute larger than the file was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "cannot read '" + path +
+                                             "': attribute 'pixelAspectRatio' declares 1852727656 bytes, but the "
+                                             "file has " + std::to_string(bytes.size()));
+    }
+}
+
+// fuzz_pbrt found Include "inc.pbrt<NUL>...": open() stopped at the NUL and
+// read inc.pbrt, and errors inside it were then named "inc.pbrt<NUL>...:3:1",
+// a file that does not exist, cut short on any terminal. A file name with a
+// NUL byte is refused at the name, for Include and for plymesh alike.
+TEST(FuzzRegressions, FileNamesWithANulByteAreRefusedAtTheName) {
+    test::TempDir dir;
+    std::ofstream(dir.file("inc.pbrt")) << "WorldBegin\n";
+    const std::string scene = dir.file("s.pbrt");
+    for (const std::string& text : {std::string("Include \"inc.pbrt") + '\0' + "x\"\n",
+                                    std::string("WorldBegin\nShape \"plymesh\" \"string filename\" \"m.ply") +
+                                        '\0' + "\"\n"}) {
+        try {
+            parseSceneString(text, scene);
+            FAIL() << "a file name with a NUL byte was accepted";
+        } catch (const Error& e) {
+            const std::string m = e.what();
+            EXPECT_EQ(m.find('\0'), std::string::npos) << "the message carries the NUL";
+            EXPECT_NE(m.find("contains a NUL byte"), std::string::npos) << m;
+            EXPECT_EQ(m.rfind(scene + ":", 0), 0u) << m;
+        }
+    }
+}
