@@ -17,6 +17,7 @@
 
 namespace {
 std::string g_path;
+constexpr std::uint64_t kMaxFuzzPixels = std::uint64_t(1) << 16;
 }
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
@@ -28,7 +29,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     kdar::fuzz::writeFile(g_path, std::string(reinterpret_cast<const char*>(data), size));
     try {
         kdar::ExrMetadata metadata;
-        const kdar::Image img = kdar::readExr(g_path, &metadata);
+        // A few hundred bytes may declare a 2^28-pixel data window, which
+        // readExr allocates before reading a pixel (3 GiB: over libFuzzer's
+        // memory limit). The check is the same below a smaller bound.
+        const kdar::Image img = kdar::readExr(g_path, &metadata, kMaxFuzzPixels);
         if (img.rgb.size() != img.pixelCount() * 3) kdar::fuzz::reject("rgb size mismatch", "Image is consistent");
     } catch (const kdar::Error& e) {
         kdar::fuzz::requirePrefix(e.what(), "cannot read '" + g_path + "': ", "an EXR error names the file");

@@ -26,7 +26,8 @@ std::uint32_t le32(const unsigned char* p) {
 
 class Walker {
 public:
-    Walker(std::vector<unsigned char> bytes, std::uint64_t fileSize) : b_(std::move(bytes)), fileSize_(fileSize) {}
+    Walker(std::vector<unsigned char> bytes, std::uint64_t fileSize, std::uint64_t maxPixels)
+        : b_(std::move(bytes)), fileSize_(fileSize), maxPixels_(maxPixels) {}
 
     // One NUL-terminated string of at most 255 characters (OpenEXR's limit).
     bool cstring(std::string& out) {
@@ -74,7 +75,7 @@ private:
                 const std::int64_t x0 = std::int32_t(le32(&b_[pos_])), y0 = std::int32_t(le32(&b_[pos_ + 4]));
                 const std::int64_t x1 = std::int32_t(le32(&b_[pos_ + 8])), y1 = std::int32_t(le32(&b_[pos_ + 12]));
                 const std::int64_t w = x1 - x0 + 1, h = y1 - y0 + 1;
-                if (w <= 0 || h <= 0 || w * h > kMaxImagePixels)
+                if (w <= 0 || h <= 0 || std::uint64_t(w * h) > maxPixels_)
                     return "unsupported data window " + std::to_string(w) + "x" + std::to_string(h);
             }
             pos_ += size;
@@ -84,12 +85,13 @@ private:
 
     std::vector<unsigned char> b_;
     std::uint64_t fileSize_;
+    std::uint64_t maxPixels_;
     std::size_t pos_ = 8;
 };
 
 }  // namespace
 
-std::string scanExrHeader(const std::string& path) {
+std::string scanExrHeader(const std::string& path, std::uint64_t maxPixels) {
     std::ifstream in(path, std::ios::binary);
     in.seekg(0, std::ios::end);
     const std::uint64_t fileSize = std::uint64_t(in.tellg());
@@ -98,7 +100,7 @@ std::string scanExrHeader(const std::string& path) {
     in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
     if (!in || bytes.size() < 8) return "the header is truncated";
     const bool multiPart = (le32(&bytes[4]) & kMultiPartFlag) != 0;
-    return Walker(std::move(bytes), fileSize).headers(multiPart);
+    return Walker(std::move(bytes), fileSize, maxPixels).headers(multiPart);
 }
 
 }  // namespace kdar

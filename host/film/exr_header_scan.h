@@ -15,7 +15,8 @@ namespace kdar {
 
 // Returns "" when the header of the EXR file at `path` can be handed to
 // OpenEXR, else what is wrong ("attribute 'x' declares 1852727656 bytes, but
-// the file has 412"). `path` must already be known to be a readable file.
-std::string scanExrHeader(const std::string& path);
+// the file has 412"), a data window beyond maxPixels included. `path` must
+// already be known to be a readable file.
+std::string scanExrHeader(const std::string& path, std::uint64_t maxPixels);
 
 }  // namespace kdar

@@ -135,7 +135,7 @@ void writeExr(AtomicOutput& out, const Image& img, ExrPixelType type, const ExrM
     if (!os.error().empty()) out.fail("write failed: " + os.error());
 }
 
-Image readExr(const std::string& path, ExrMetadata* metadata) {
+Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxPixels) {
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::file_status st = fs::status(path, ec);
@@ -144,7 +144,7 @@ Image readExr(const std::string& path, ExrMetadata* metadata) {
     if (::access(path.c_str(), R_OK) != 0) cannotRead(path, std::strerror(errno));
     if (!Imf::isOpenExrFile(path.c_str())) cannotRead(path, "not an OpenEXR file");
     // OpenEXR sizes allocations from the header before reading (exr_header_scan.h).
-    if (std::string why = scanExrHeader(path); !why.empty()) cannotRead(path, why);
+    if (std::string why = scanExrHeader(path, maxPixels); !why.empty()) cannotRead(path, why);
 
     try {
         Imf::InputFile file(path.c_str());
@@ -152,7 +152,7 @@ Image readExr(const std::string& path, ExrMetadata* metadata) {
         const Imath::Box2i dw = header.dataWindow();
         const int64_t w = int64_t(dw.max.x) - dw.min.x + 1;
         const int64_t h = int64_t(dw.max.y) - dw.min.y + 1;
-        if (w <= 0 || h <= 0 || w * h > kMaxImagePixels) {
+        if (w <= 0 || h <= 0 || uint64_t(w * h) > maxPixels) {
             cannotRead(path, "unsupported data window " + std::to_string(w) + "x" +
                                  std::to_string(h));
         }

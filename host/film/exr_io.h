@@ -6,10 +6,12 @@
 // (0,0)-(w-1,h-1), top row first. Writes are atomic (film/output_file.h).
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 
 #include "kdar/image.h"
+#include "kdar/limits.h"
 
 namespace kdar {
 
@@ -35,6 +37,8 @@ void writeExr(AtomicOutput& out, const Image& img, ExrPixelType type = ExrPixelT
 // stored type). When `metadata` is given it receives every string attribute.
 // Throws kdar::Error naming `path` for a missing, unreadable, non-EXR or
 // truncated file, a file without R, G or B, or subsampled channels.
-Image readExr(const std::string& path, ExrMetadata* metadata = nullptr);
+// maxPixels bounds the data window (the image is allocated from it before any
+// pixel is read): kdar's own limit by default; the fuzz target passes less.
+Image readExr(const std::string& path, ExrMetadata* metadata = nullptr, std::uint64_t maxPixels = kMaxImagePixels);
 
 }  // namespace kdar
