@@ -84,6 +84,17 @@ TEST(CliReference, IsTheSobolRenderWithAVarianceChannelAndIsCached) {
     ASSERT_EQ(edited.exitCode, 0) << edited.output;
     EXPECT_NE(printedPath(edited.output), printedPath(plain.output)) << "an edited scene reused the old reference";
     EXPECT_EQ(edited.output.find("cached"), std::string::npos) << edited.output;
+
+    // An edit in an included file is another key too.
+    std::ofstream(dir.file("light.pbrt")) << "LightSource \"point\" \"rgb I\" [10 10 10] \"point3 from\" [0 2 5]\n";
+    std::ofstream(scene) << "LookAt 0 0 5  0 0 0  0 1 0\nCamera \"perspective\"\nWorldBegin\nInclude \"light.pbrt\"\n"
+                            "Shape \"sphere\"\n";
+    const CliRun included = cli("reference " + scene + " --res 8x8 --spp 4 --cache " + cache);
+    ASSERT_EQ(included.exitCode, 0) << included.output;
+    std::ofstream(dir.file("light.pbrt")) << "LightSource \"point\" \"rgb I\" [20 20 20] \"point3 from\" [0 2 5]\n";
+    const CliRun brighter = cli("reference " + scene + " --res 8x8 --spp 4 --cache " + cache);
+    ASSERT_EQ(brighter.exitCode, 0) << brighter.output;
+    EXPECT_NE(printedPath(brighter.output), printedPath(included.output)) << "an edited Include reused the old reference";
 }
 
 TEST(CliReference, ABadSceneLeavesNoOutput) {

@@ -167,3 +167,20 @@ TEST(SceneInputFiles, RegularFilesWithinTheLimitReadInFull) {
     EXPECT_NE(why.find("over the limit"), std::string::npos) << why;
     EXPECT_EQ(loadScene(dir.file("s.pbrt")).shapes.size(), 1u);
 }
+
+// Scene::inputFiles lists every file read, in reading order (the key of
+// `kdar reference`'s cache): the scene, then each Include and PLY mesh where
+// the parser reaches it.
+TEST(SceneInputFiles, TheSceneListsEveryFileItWasReadFrom) {
+    TempDir dir("kdar-inputs");
+    std::ofstream(dir.file("mesh.ply")) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                           "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                           "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    std::ofstream(dir.file("part.pbrt")) << "Shape \"plymesh\" \"string filename\" \"mesh.ply\"\n";
+    std::ofstream(dir.file("main.pbrt")) << "WorldBegin\nInclude \"part.pbrt\"\nShape \"sphere\"\n";
+    const Scene s = loadScene(dir.file("main.pbrt"));
+    ASSERT_EQ(s.inputFiles.size(), 3u);
+    EXPECT_EQ(std::filesystem::path(s.inputFiles[0]).filename(), "main.pbrt");
+    EXPECT_EQ(std::filesystem::path(s.inputFiles[1]).filename(), "part.pbrt");
+    EXPECT_EQ(std::filesystem::path(s.inputFiles[2]).filename(), "mesh.ply");
+}

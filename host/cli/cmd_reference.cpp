@@ -5,8 +5,8 @@
 // luminance) that says how far the reference itself can be trusted.
 //
 // Without -o the image goes to a cache beside the kdar binary (the build
-// tree: never committed) under a name keyed by the scene file's bytes, the
-// resolution, spp, seed and kdar's version; a second call with the same key
+// tree: never committed) under a name keyed by the bytes of every file the
+// scene reads, the resolution, spp, seed and kdar's version; a second call with the same key
 // renders nothing and prints the cached path. stdout is only the path, so
 // scripts can write `ref=$(kdar reference scene.pbrt --res 160x120)`.
 #include <chrono>
@@ -24,6 +24,7 @@
 #include "film/output_file.h"
 #include "kdar/error.h"
 #include "kdar/render_job.h"
+#include "scene/pbrt_parser.h"
 
 namespace kdar::cli {
 
@@ -60,10 +61,12 @@ std::string defaultCacheDir() {
 }
 
 // <stem>-<res>-<spp>spp-s<seed>-<key>.exr. The key covers what decides the
-// pixels. Files the scene includes are not hashed: --force after editing one.
+// pixels: the bytes of every file the scene reads (the scene, its Includes and
+// PLY meshes, found by parsing it), the options and kdar's version.
 std::string cachePath(const ReferenceOptions& o) {
     const std::string res = o.resolution.empty() ? "film" : o.resolution;
-    uint64_t h = fnv1a(readWhole(o.scene));
+    uint64_t h = 1469598103934665603ull;
+    for (const std::string& file : loadScene(o.scene).inputFiles) h = fnv1a(file + "|" + readWhole(file), h);
     h = fnv1a(fmt::format("|{}|{}|{}|{}", res, o.spp, o.seed, KDAR_VERSION), h);
     const std::string dir = o.cacheDir.empty() ? defaultCacheDir() : o.cacheDir;
     return (std::filesystem::path(dir) /

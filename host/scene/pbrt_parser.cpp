@@ -46,6 +46,7 @@ const std::string kTextLimitName = "kdar's limit of " + formatByteLimit(kMaxScen
 bool readSceneText(Context& ctx, const std::string& path, std::string& out, std::string& why) {
     if (!readInputFile(path, kMaxSceneTextBytes - ctx.textBytes, kTextLimitName, out, why)) return false;
     ctx.textBytes += out.size();
+    ctx.scene.inputFiles.push_back(path);
     return true;
 }
 

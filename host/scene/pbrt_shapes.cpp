@@ -108,6 +108,7 @@ void plyMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     PlyMesh ply;
     try {
         ply = readPly(path);
+        ctx.scene.inputFiles.push_back(path);
     } catch (const Error& e) {
         fail(fAt, "plymesh \"" + name + "\": " + e.what());
     }

@@ -104,6 +104,9 @@ struct Scene {
     std::vector<Light> lights;        // point, distant, infinite (area lights live on shapes)
     std::vector<std::string> approximations;  // "file:line: what was approximated"
     std::string sourcePath;
+    // Every file the scene was read from, in reading order: the scene file, its
+    // Includes, PLY meshes (what a cache of its renders must key on).
+    std::vector<std::string> inputFiles;
 
     int areaLightCount() const {
         int n = 0;
