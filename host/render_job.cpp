@@ -35,6 +35,7 @@ const char* samplerName(SamplerKind k) {
         case SamplerKind::Random: return "random";
         case SamplerKind::Sobol: return "sobol";
         case SamplerKind::Stratified: return "stratified";
+        case SamplerKind::Mitchell: return "mitchell";
     }
     return "?";
 }

@@ -253,9 +253,76 @@ TEST(PixelSamplers, VarianceAovEstimatesTheVarianceOfThePixelMean) {
     EXPECT_NEAR(mean, 0.25 / spp, 0.15 * 0.25 / spp);
     const test::ConstantIntegrand flat(makeRenderSpace(false, false, false), 0.7f);
     for (SamplerRenderFn render : {SamplerRenderFn(renderRandom), SamplerRenderFn(renderSobol), SamplerRenderFn(renderStratified)}) {
-        for (float v : render(flat, s).image.aovs.at("variance")) ASSERT_EQ(v, 0.0f);
+        const RenderResult constant = render(flat, s);
+        for (float v : constant.image.aovs.at("variance")) ASSERT_EQ(v, 0.0f);
         s.spp = 1;
-        for (float v : render(coin, s).image.aovs.at("variance")) ASSERT_EQ(v, 0.0f) << "one sample: no estimate";
+        const RenderResult single = render(coin, s);
+        for (float v : single.image.aovs.at("variance")) ASSERT_EQ(v, 0.0f) << "one sample: no estimate";
         s.spp = spp;
     }
+}
+
+// mitchell spends exactly W·H·spp samples, puts its extra samples where the
+// contrast is (an edge's pixels take more than the flat ones), gives every
+// pixel exactly spp on a flat image (none flagged: the rest is spread evenly,
+// and the image is then the sobol one, bit for bit), and shows the bias of
+// image-plane adaptivity: a line thinner than its base rate resolves is lost.
+TEST(BaselineSamplers, MitchellSpendsTheBudgetOnContrastAndIsBiasedOnThinFeatures) {
+    const int W = 16, H = 16, spp = 16;
+    SamplerSettings s;
+    s.width = W;
+    s.height = H;
+    s.spp = spp;
+    // An edge at x = 1/2: contrast in columns 7 and 8 (and their neighbours).
+    struct Edge : Integrand {
+        RenderSpace sp = makeRenderSpace(false, false, false);
+        const RenderSpace& space() const override { return sp; }
+        void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+            for (std::size_t i = 0; i < n; ++i) {
+                const float v = p[i * 2] < 0.5f ? 1.0f : 0.0f;
+                out[i] = SampleValue{{v, v, v}, 1.0f, {0.0f, 0.0f}};
+            }
+        }
+    } edge;
+    const RenderResult r = renderMitchell(edge, s);
+    const std::vector<float>& n = r.image.aovs.at("spp");
+    double total = 0.0;
+    for (float v : n) total += v;
+    EXPECT_EQ(total, double(W) * H * spp) << "every sample of the budget, no more";
+    EXPECT_EQ(r.stats.get("NT"), double(W) * H * spp);
+    EXPECT_GT(n[8 * W + 7], float(spp)) << "the edge pixel gets more";
+    EXPECT_EQ(n[8 * W + 0], float(spp / 4)) << "a flat pixel keeps the base rate";
+
+    const test::ConstantIntegrand flat(makeRenderSpace(false, false, false), 0.3f);
+    const RenderResult m = renderMitchell(flat, s), sob = renderSobol(flat, s);
+    for (float v : m.image.aovs.at("spp")) ASSERT_EQ(v, float(spp));
+    EXPECT_EQ(m.image.rgb, sob.image.rgb);
+    EXPECT_EQ(m.stats.get("flagged_pixels"), 0.0);
+
+    // A vertical line 1/64 px wide in every fourth column, value 64 (pixel mean
+    // 1 in those columns): the base rate of 1 sample mostly misses it, so most
+    // of its pixels are never flagged and stay 0.
+    s.spp = 4;
+    struct Line : Integrand {
+        RenderSpace sp = makeRenderSpace(false, false, false);
+        const RenderSpace& space() const override { return sp; }
+        void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+            for (std::size_t i = 0; i < n; ++i) {
+                const double u = double(p[i * 2]) * 16.0;
+                const bool on = int(u) % 4 == 0 && u - std::floor(u) < 1.0 / 64.0;
+                const float v = on ? 64.0f : 0.0f;
+                out[i] = SampleValue{{v, v, v}, 1.0f, {0.0f, 0.0f}};
+            }
+        }
+    } line;
+    double mitchellEnergy = 0.0, sobolEnergy = 0.0;
+    for (uint32_t seed = 0; seed < 8; ++seed) {
+        s.seed = seed;
+        const RenderResult m = renderMitchell(line, s), q = renderSobol(line, s);
+        for (float v : m.image.rgb) mitchellEnergy += v;
+        for (float v : q.image.rgb) sobolEnergy += v;
+    }
+    const double truth = 8.0 * 3 * (W / 4) * H;  // 8 seeds × 3 channels × lit pixels × mean 1
+    EXPECT_NEAR(sobolEnergy / truth, 1.0, 0.25) << "unbiased";
+    EXPECT_LT(mitchellEnergy / truth, 0.9) << "image-plane adaptivity loses the thin line";
 }

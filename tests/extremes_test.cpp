@@ -137,8 +137,9 @@ TEST(Extremes, EveryKdTreeParameterAtBothEndsOfItsRange) {
             EXPECT_NEAR(mean / truth, 1.0, 0.01) << what;
             EXPECT_EQ(r.stats.get("samples"), double(W) * H * 16) << what << ": every sample of the budget is taken";
             // The cases that bound the waves must have made several.
-            if (c.name == std::string("mem 128 KiB") || c.name == std::string("waves of 1"))
+            if (c.name == std::string("mem 128 KiB") || c.name == std::string("waves of 1")) {
                 EXPECT_GT(r.stats.get("waves"), 1.0) << what;
+            }
             EXPECT_LE(r.stats.peakBytes, s.memBytes) << what << ": the sampler keeps to --mem";
         }
     }

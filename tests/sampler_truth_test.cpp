@@ -38,7 +38,7 @@ class Truth : public ::testing::TestWithParam<std::string> {};
 
 }  // namespace
 
-TEST_P(Truth, EverySamplerIsUnbiasedAndLosesNothing) {
+TEST_P(Truth, EveryUnbiasedSamplerIsAndNoSamplerLeaksOrLoses) {
     const AnalyticIntegrand c = makeCase(GetParam(), kW, kH);
     for (const std::string& name : samplerNames()) {
         // The pixel samplers cost little: more seeds make their t-test sharper
@@ -46,13 +46,16 @@ TEST_P(Truth, EverySamplerIsUnbiasedAndLosesNothing) {
         const int seeds = name == "kdtree" ? kSeeds : kPixelSamplerSeeds;
         const Convergence r = measure(c, name, SamplerFn(samplerByName(name)), SamplerSettings{}, kSpp, seeds);
         SCOPED_TRACE(formatRow(nullptr) + "\n" + formatRow(&r));
+        EXPECT_EQ(r.zeroLeaks, 0) << "pixels whose truth is exactly 0 are not";
+        EXPECT_EQ(r.lostPositives, 0) << "pixels left 0 where a sample of positive value landed";
+        // mitchell steers by the samples it then averages and is biased by design
+        // where its base rate misses a feature (BaselineSamplers.MitchellIsBiased...).
+        if (name == "mitchell") continue;
         EXPECT_LT(std::abs(r.meanZ()), kZ) << "image mean off the truth";
         EXPECT_LT(std::abs(r.bandZ()), kZ) << "edge-band mean off the truth";
         // The target is bias² <= 10 % of the MSE at 64 spp; estimated from 6
         // seeds the bias² carries about ±10 % of the MSE itself, so the test allows 25 %.
         EXPECT_LT(r.bias2, 0.25 * r.relMSE) << "bias² is too large a part of the error";
-        EXPECT_EQ(r.zeroLeaks, 0) << "pixels whose truth is exactly 0 are not";
-        EXPECT_EQ(r.lostPositives, 0) << "pixels left 0 where a sample of positive value landed";
     }
 }
 

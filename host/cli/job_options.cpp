@@ -38,7 +38,8 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
         ->check(CLI::IsMember({"auto", "gpu", "lavapipe", "cpu"}));
     if (withSampler)
         cmd.add_option("--sampler", o.sampler,
-                       "kdtree (adaptive) | random | sobol (Owen-scrambled) | stratified (jittered, padded): the same "
+                       "kdtree (adaptive) | random | sobol (Owen-scrambled) | stratified (jittered, padded) | mitchell "
+                       "(image-plane adaptive): the same "
                        "spp, tracer and film for all")
             ->check(CLI::IsMember(samplerNames()));
     cmd.add_flag("--strict", o.strict, "approximated scene features and non-finite radiance samples are errors");
@@ -83,6 +84,7 @@ RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
     job.sampler = o.sampler == "random"   ? SamplerKind::Random
                   : o.sampler == "sobol"  ? SamplerKind::Sobol
                   : o.sampler == "stratified" ? SamplerKind::Stratified
+                  : o.sampler == "mitchell" ? SamplerKind::Mitchell
                                           : SamplerKind::KdTree;
     job.device = o.device == "gpu"        ? DeviceChoice::Gpu
                  : o.device == "lavapipe" ? DeviceChoice::Lavapipe

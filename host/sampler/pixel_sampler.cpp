@@ -1,19 +1,18 @@
 // pixel_sampler.cpp — see pixel_sampler.h.
 //
-// Pixel p takes samples j = 0..spp-1 at PixelPoints::point(p, j), x and y
-// offset into the pixel. Each pixel is evaluated and summed by one worker in
-// sample order, so the image is bitwise the same for any thread count. Samples
-// of non-finite radiance are removed and counted (stats "nonfinite", the first
-// one's pixel).
+// Pixel p takes its samples at PixelPoints::point(p, j), x and y offset into
+// the pixel. Each row is evaluated in bounded batches and reduced by one
+// worker, pixel by pixel in sample order, so the image is bitwise the same for
+// any thread count. Samples of non-finite radiance are removed and counted
+// (stats "nonfinite", the first one's pixel).
+#include "sampler/pixel_sampler.h"
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <string>
-#include <vector>
-
-#include "sampler/pixel_sampler.h"
 
 #include "cpu_reference/parallel.h"
 #include "kdar/error.h"
@@ -26,114 +25,131 @@ namespace {
 constexpr uint64_t kBatch = uint64_t(1) << 16;
 }  // namespace
 
-RenderResult renderPixelSampler(const Integrand& f, const SamplerSettings& s, const char* name,
-                                const PixelPoints& where) {
+PixelSums::PixelSums(int w, int h)
+    : width(w), height(h), rgb(size_t(w) * h * 3, 0.0), kept(size_t(w) * h, 0u), shift(size_t(w) * h, 0.0),
+      sumY(size_t(w) * h, 0.0), sumY2(size_t(w) * h, 0.0) {}
+
+void checkPixelSettings(const SamplerSettings& s, const char* name) {
     if (s.width <= 0 || s.height <= 0) throw Error(std::string(name) + " sampler: resolution must be positive");
     if (s.spp <= 0) throw Error(std::string(name) + " sampler: spp must be at least 1");
-    const auto start = std::chrono::steady_clock::now();
+}
+
+void accumulatePixels(const Integrand& f, const SamplerSettings& s, const PixelPoints& where,
+                      const SampleRange& range, PixelSums& sums, double progressFrom, double progressTo) {
     const RenderSpace& space = f.space();
     const int D = space.D();
     const int ix = space.indexOf(Dim::X), iy = space.indexOf(Dim::Y);
-    const int W = s.width, H = s.height, spp = s.spp;
-
-    RenderResult result;
-    result.image = Image(W, H);
-    std::vector<float>& sppAov = result.image.aov("spp");
-    std::vector<float>& weightAov = result.image.aov("weight");
-    std::vector<float>& varianceAov = result.image.aov("variance");
+    const int W = sums.width, H = sums.height;
     WorkerLimit limit(s.threads);
     std::atomic<size_t> rowsDone{0};
-    // Non-finite samples: counted, and the first in (row, pixel, sample) order
-    // remembered, whatever the scheduling.
-    std::mutex nonFiniteMutex;
-    uint64_t nonFinite = 0, firstNonFinite = UINT64_MAX;
-
-    // One image row per task, evaluated in batches of at most kBatch samples (as a
-    // trace dispatch would; the batch bounds the memory at any spp) and reduced
-    // per pixel in sample order, in double: the sum of 2^24 samples of 1 would
-    // stall in float.
-    const uint64_t rowSamples = uint64_t(W) * uint64_t(spp);
-    const size_t batch = size_t(std::min<uint64_t>(rowSamples, kBatch));
+    std::mutex merge;
     parallelFor(size_t(H), [&](size_t rowBegin, size_t rowEnd) {
-        std::vector<float> points(batch * D);
-        std::vector<SampleValue> values(batch);
-        std::vector<double> sum(size_t(W) * 3);
-        std::vector<uint32_t> kept(static_cast<size_t>(W));
-        // Luminance moments about the pixel's first finite sample (a shift keeps
-        // Σ(Y−K)² − (Σ(Y−K))²/n free of cancellation when the variance is tiny).
-        std::vector<double> shift(static_cast<size_t>(W)), sumY(static_cast<size_t>(W)), sumY2(static_cast<size_t>(W));
+        std::vector<float> points(kBatch * D);
+        std::vector<SampleValue> values(kBatch);
+        std::vector<uint32_t> owner(kBatch), index(kBatch);
+        uint64_t evaluated = 0, nonFinite = 0, firstNonFinite = UINT64_MAX;
         for (size_t y = rowBegin; y < rowEnd; ++y) {
-            std::fill(sum.begin(), sum.end(), 0.0);
-            std::fill(kept.begin(), kept.end(), 0u);
-            std::fill(sumY.begin(), sumY.end(), 0.0);
-            std::fill(sumY2.begin(), sumY2.end(), 0.0);
-            uint64_t rowNonFinite = 0, rowFirst = UINT64_MAX;
-            for (uint64_t b = 0; b < rowSamples; b += batch) {
-                const size_t n = size_t(std::min<uint64_t>(batch, rowSamples - b));
-                for (size_t i = 0; i < n; ++i) {
-                    const uint32_t x = uint32_t((b + i) / uint64_t(spp)), j = uint32_t((b + i) % uint64_t(spp));
+            // A cursor over (pixel x, sample j) fills each batch; a batch may span pixels.
+            uint32_t x = 0, j = 0, end = 0;
+            auto settle = [&] {  // move the cursor to the next pixel with samples left
+                while (x < uint32_t(W)) {
                     const uint32_t pixel = uint32_t(y * W + x);
-                    float* p = &points[i * D];
+                    if (j == 0 && end == 0) {
+                        j = range.first(pixel);
+                        end = j + range.count(pixel);
+                    }
+                    if (j < end) return;
+                    ++x;
+                    j = end = 0;
+                }
+            };
+            settle();
+            while (x < uint32_t(W)) {
+                size_t n = 0;
+                for (; n < kBatch && x < uint32_t(W); ++n) {
+                    const uint32_t pixel = uint32_t(y * W + x);
+                    float* p = &points[n * D];
                     where.point(pixel, j, p);
                     // Map the pixel-relative offset into [0,1) image coordinates.
                     // (x + u) / W rounds below 1 for u < 1 with W < 2^24.
                     p[ix] = (float(x) + p[ix]) / float(W);
                     p[iy] = (float(y) + p[iy]) / float(H);
+                    owner[n] = pixel;
+                    index[n] = j;
+                    ++j;
+                    settle();
                 }
                 f.evaluate(points.data(), n, values.data());
+                evaluated += n;
                 for (size_t i = 0; i < n; ++i) {
-                    const size_t x = size_t((b + i) / uint64_t(spp));
+                    const size_t pixel = owner[i];
                     const float* c = values[i].rgb;
                     // A non-finite sample is removed (as the kd-tree sampler does):
                     // the pixel is the mean of its finite samples.
                     if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2])) {
-                        if (rowNonFinite++ == 0) rowFirst = y * rowSamples + b + i;
+                        ++nonFinite;
+                        firstNonFinite = std::min(firstNonFinite, uint64_t(pixel) << 32 | index[i]);
                         continue;
                     }
-                    for (int k = 0; k < 3; ++k) sum[x * 3 + k] += double(c[k]);
+                    for (int k = 0; k < 3; ++k) sums.rgb[pixel * 3 + k] += double(c[k]);
                     const double lum = 0.2126 * double(c[0]) + 0.7152 * double(c[1]) + 0.0722 * double(c[2]);
-                    if (kept[x] == 0) shift[x] = lum;
-                    sumY[x] += lum - shift[x];
-                    sumY2[x] += (lum - shift[x]) * (lum - shift[x]);
-                    kept[x]++;
+                    if (sums.kept[pixel] == 0) sums.shift[pixel] = lum;
+                    sums.sumY[pixel] += lum - sums.shift[pixel];
+                    sums.sumY2[pixel] += (lum - sums.shift[pixel]) * (lum - sums.shift[pixel]);
+                    sums.kept[pixel]++;
                 }
             }
-            for (int x = 0; x < W; ++x) {
-                const size_t pixel = y * W + x;
-                for (int c = 0; c < 3; ++c)
-                    result.image.rgb[pixel * 3 + c] = kept[x] ? float(sum[size_t(x) * 3 + c] / double(kept[x])) : 0.0f;
-                sppAov[pixel] = float(kept[x]);
-                // The variance of the pixel's mean luminance, estimated as for
-                // independent samples: s²/n (an upper bound for sobol and
-                // stratified, whose means vary less); 0 below two samples.
-                const double n = double(kept[x]);
-                varianceAov[pixel] =
-                    kept[x] > 1 ? float(std::max(0.0, (sumY2[x] - sumY[x] * sumY[x] / n) / (n - 1.0)) / n) : 0.0f;
-                weightAov[pixel] = kept[x] ? 1.0f : 0.0f;
-            }
-            if (rowNonFinite) {
-                std::lock_guard<std::mutex> lock(nonFiniteMutex);
-                nonFinite += rowNonFinite;
-                firstNonFinite = std::min(firstNonFinite, rowFirst);
-            }
-            size_t done = rowsDone.fetch_add(1) + 1;
-            if (s.progress) s.progress(double(done) / double(H));
+            const size_t done = rowsDone.fetch_add(1) + 1;
+            if (s.progress) s.progress(progressFrom + (progressTo - progressFrom) * double(done) / double(H));
         }
+        std::lock_guard<std::mutex> lock(merge);
+        sums.evaluated += evaluated;
+        sums.nonFinite += nonFinite;
+        sums.firstNonFinite = std::min(sums.firstNonFinite, firstNonFinite);
     }, 1);
+}
 
-    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+RenderResult finishPixels(const Integrand& f, const PixelSums& sums, double seconds) {
+    const int W = sums.width, H = sums.height, D = f.space().D();
+    RenderResult result;
+    result.image = Image(W, H);
+    std::vector<float>& sppAov = result.image.aov("spp");
+    std::vector<float>& weightAov = result.image.aov("weight");
+    std::vector<float>& varianceAov = result.image.aov("variance");
+    for (size_t pixel = 0; pixel < size_t(W) * H; ++pixel) {
+        const uint32_t kept = sums.kept[pixel];
+        const double n = double(kept);
+        for (int c = 0; c < 3; ++c) result.image.rgb[pixel * 3 + c] = kept ? float(sums.rgb[pixel * 3 + c] / n) : 0.0f;
+        sppAov[pixel] = float(kept);
+        weightAov[pixel] = kept ? 1.0f : 0.0f;
+        // The variance of the pixel's mean luminance, estimated as for
+        // independent samples: s²/n (an upper bound for sobol and stratified,
+        // whose means vary less); 0 below two samples.
+        const double ss = sums.sumY2[pixel] - sums.sumY[pixel] * sums.sumY[pixel] / std::max(n, 1.0);
+        varianceAov[pixel] = kept > 1 ? float(std::max(0.0, ss / (n - 1.0)) / n) : 0.0f;
+    }
     result.stats.set("D", D);
-    result.stats.set("NT", double(W) * H * spp);
-    result.stats.set("nonfinite", double(nonFinite));
-    if (nonFinite) {
-        result.stats.set("nonfinite_first_x", double((firstNonFinite % rowSamples) / uint64_t(spp)));
-        result.stats.set("nonfinite_first_y", double(firstNonFinite / rowSamples));
+    result.stats.set("NT", double(sums.evaluated));
+    result.stats.set("nonfinite", double(sums.nonFinite));
+    if (sums.nonFinite) {
+        const uint64_t pixel = sums.firstNonFinite >> 32;
+        result.stats.set("nonfinite_first_x", double(pixel % uint64_t(W)));
+        result.stats.set("nonfinite_first_y", double(pixel / uint64_t(W)));
     }
     result.stats.addStage("sample+trace+film", seconds);
-    result.stats.peakBytes = (batch * (D * sizeof(float) + sizeof(SampleValue)) + size_t(W) * 28) *
-                                 size_t(hardwareThreads()) +
-                             result.image.rgb.size() * sizeof(float) * 3;
+    result.stats.peakBytes = kBatch * (D * sizeof(float) + sizeof(SampleValue) + 8) * size_t(hardwareThreads()) +
+                             size_t(W) * H * (3 * sizeof(float) * 2 + 6 * sizeof(double));
     return result;
+}
+
+RenderResult renderPixelSampler(const Integrand& f, const SamplerSettings& s, const char* name,
+                                const PixelPoints& where) {
+    checkPixelSettings(s, name);
+    const auto start = std::chrono::steady_clock::now();
+    PixelSums sums(s.width, s.height);
+    const uint32_t spp = uint32_t(s.spp);
+    accumulatePixels(f, s, where, {[](uint32_t) { return 0u; }, [spp](uint32_t) { return spp; }}, sums);
+    return finishPixels(f, sums, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
 }  // namespace kdar

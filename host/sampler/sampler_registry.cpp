@@ -6,7 +6,7 @@
 namespace kdar {
 
 const std::vector<std::string>& samplerNames() {
-    static const std::vector<std::string> names = {"kdtree", "random", "sobol", "stratified"};
+    static const std::vector<std::string> names = {"kdtree", "random", "sobol", "stratified", "mitchell"};
     return names;
 }
 
@@ -15,6 +15,7 @@ SamplerRenderFn samplerByName(const std::string& name) {
     if (name == "random") return renderRandom;
     if (name == "sobol") return renderSobol;
     if (name == "stratified") return renderStratified;
+    if (name == "mitchell") return renderMitchell;
     std::string list;
     for (const std::string& n : samplerNames()) list += (list.empty() ? "" : ", ") + n;
     throw Error("unknown sampler '" + name + "' (" + list + ")");

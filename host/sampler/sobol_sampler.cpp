@@ -5,36 +5,11 @@
 // are independent randomisations of one net: the estimator is unbiased and its
 // variance is measured over seeds as for the random sampler. At spp = 2^m the
 // x y offsets of a pixel are a (0, m, 2)-net and every dimension is stratified
-// into spp intervals (tests/sobol_sampler_test.cpp).
-#include "cpu_reference/glsl_shim.h"
+// into spp intervals (tests/baseline_samplers_test.cpp).
 #include "kdar/error.h"
-#include "sampler/pixel_sampler.h"
-#include "sampler/sobol.h"
+#include "sampler/sobol_points.h"
 
 namespace kdar {
-namespace shader {
-using namespace kdar::glsl;
-#include "shaders/rng.h"
-}  // namespace shader
-
-namespace {
-
-class SobolPoints final : public PixelPoints {
-public:
-    SobolPoints(uint32_t seed, int D) : seed_(seed), D_(D) {}
-    void point(uint32_t pixel, uint32_t j, float* p) const override {
-        for (int d = 0; d < D_; ++d) {
-            const uint32_t scramble = shader::rngUint(seed_, pixel, 0u, RNG_SCRAMBLE + uint32_t(d));
-            p[d] = shader::rngToUnitFloat(sobol::owenScramble(sobol::sample(j, d), scramble));
-        }
-    }
-
-private:
-    uint32_t seed_;
-    int D_;
-};
-
-}  // namespace
 
 RenderResult renderSobol(const Integrand& f, const SamplerSettings& s) {
     if (f.space().D() > sobol::kDims) throw Error("sobol sampler: at most 7 dimensions");

@@ -3,6 +3,7 @@ target_sources(kdar_host PRIVATE
   sampler/random_sampler.cpp
   sampler/sobol_sampler.cpp
   sampler/stratified_sampler.cpp
+  sampler/mitchell_sampler.cpp
   sampler/sampler_registry.cpp
   sampler/kd_config.cpp
   sampler/budget.cpp

@@ -13,7 +13,7 @@
 
 namespace kdar {
 
-enum class SamplerKind { KdTree, Random, Sobol, Stratified };
+enum class SamplerKind { KdTree, Random, Sobol, Stratified, Mitchell };
 enum class TracerChoice { Shared, Embree };
 enum class DeviceChoice { Auto, Gpu, Lavapipe, Cpu };
 

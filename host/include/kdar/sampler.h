@@ -71,6 +71,10 @@ RenderResult renderSobol(const Integrand& f, const SamplerSettings& settings);
 // Jittered strata per dimension group (x y, t, u v, ls lt), padded by a random
 // permutation per pixel and group.
 RenderResult renderStratified(const Integrand& f, const SamplerSettings& settings);
+// Image-plane adaptive (Mitchell 1987): spp/4 Sobol samples per pixel, the
+// rest on pixels of high neighbourhood contrast. Biased where the base rate
+// misses a feature (docs/baselines.md).
+RenderResult renderMitchell(const Integrand& f, const SamplerSettings& settings);
 
 class WaveBackend;  // wave_backend.h
 
@@ -84,7 +88,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings, W
 // function (the kd-tree one on the CPU backend). samplerByName throws an Error
 // listing the names for an unknown one.
 using SamplerRenderFn = RenderResult (*)(const Integrand&, const SamplerSettings&);
-const std::vector<std::string>& samplerNames();  // "kdtree", "random", "sobol", "stratified"
+const std::vector<std::string>& samplerNames();  // "kdtree", "random", "sobol", "stratified", "mitchell"
 SamplerRenderFn samplerByName(const std::string& name);
 
 }  // namespace kdar
