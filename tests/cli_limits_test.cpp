@@ -135,9 +135,7 @@ TEST(CliLimits, NonFiniteSamplesAreRemovedReportedAndRefusedWithStrict) {
                                   sampler + " -o " + dir.file("keep.exr"));
         EXPECT_EQ(strict.exitCode, 1) << strict.output;
         EXPECT_TRUE(contains(strict.output, "non-finite radiance")) << strict.output;
-        std::ifstream in(dir.file("keep.exr"));
-        std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        EXPECT_TRUE(kept == "precious") << sampler << ": the existing output was replaced";
+        EXPECT_TRUE(kdar::test::readBytes(dir.file("keep.exr")) == "precious") << sampler << ": the existing output was replaced";
     }
     // hot.pbrt, keep.exr and one image per sampler: no temp files.
     EXPECT_EQ(dir.entries().size(), 2u + kdar::samplerNames().size());

@@ -15,15 +15,11 @@
 #include "temp_dir.h"
 
 using namespace kdar;
+using kdar::test::readBytes;
 using kdar::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string readBytes(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 void writeBytes(const std::string& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
 

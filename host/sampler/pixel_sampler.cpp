@@ -43,10 +43,20 @@ void accumulatePixels(const Integrand& f, const SamplerSettings& s, const PixelP
     WorkerLimit limit(s.threads);
     std::atomic<size_t> rowsDone{0};
     std::mutex merge;
+    // The batch: at most a row's samples (the buffers are allocated per task, and
+    // a 640-pixel row at 4 spp must not pay for 2^16 samples of page faults).
+    uint64_t widestRow = 0;
+    for (size_t y = 0; y < size_t(H); ++y) {
+        uint64_t row = 0;
+        for (size_t x = 0; x < size_t(W); ++x) row += range.count(uint32_t(y * W + x));
+        widestRow = std::max(widestRow, row);
+    }
+    const size_t batch = size_t(std::clamp<uint64_t>(widestRow, 1, kBatch));
+    sums.batch = std::max(sums.batch, batch);
     parallelFor(size_t(H), [&](size_t rowBegin, size_t rowEnd) {
-        std::vector<float> points(kBatch * D);
-        std::vector<SampleValue> values(kBatch);
-        std::vector<uint32_t> owner(kBatch), index(kBatch);
+        std::vector<float> points(batch * D);
+        std::vector<SampleValue> values(batch);
+        std::vector<uint32_t> owner(batch), index(batch);
         uint64_t evaluated = 0, nonFinite = 0, firstNonFinite = UINT64_MAX;
         for (size_t y = rowBegin; y < rowEnd; ++y) {
             // A cursor over (pixel x, sample j) fills each batch; a batch may span pixels.
@@ -66,7 +76,7 @@ void accumulatePixels(const Integrand& f, const SamplerSettings& s, const PixelP
             settle();
             while (x < uint32_t(W)) {
                 size_t n = 0;
-                for (; n < kBatch && x < uint32_t(W); ++n) {
+                for (; n < batch && x < uint32_t(W); ++n) {
                     const uint32_t pixel = uint32_t(y * W + x);
                     float* p = &points[n * D];
                     where.point(pixel, j, p);
@@ -137,7 +147,7 @@ RenderResult finishPixels(const Integrand& f, const PixelSums& sums, double seco
         result.stats.set("nonfinite_first_y", double(pixel / uint64_t(W)));
     }
     result.stats.addStage("sample+trace+film", seconds);
-    result.stats.peakBytes = kBatch * (D * sizeof(float) + sizeof(SampleValue) + 8) * size_t(hardwareThreads()) +
+    result.stats.peakBytes = sums.batch * (D * sizeof(float) + sizeof(SampleValue) + 8) * size_t(hardwareThreads()) +
                              size_t(W) * H * (3 * sizeof(float) * 2 + 6 * sizeof(double));
     return result;
 }

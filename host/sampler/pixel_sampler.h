@@ -6,6 +6,7 @@
 // stats are here once, so the baselines differ in their points and nothing else.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -34,6 +35,7 @@ struct PixelSums {
     std::vector<uint32_t> kept;  // finite samples per pixel
     std::vector<double> shift, sumY, sumY2;
     uint64_t evaluated = 0;      // samples evaluated, finite or not
+    std::size_t batch = 0;       // the largest evaluation batch of a pass (for the memory stat)
     uint64_t nonFinite = 0;
     uint64_t firstNonFinite = UINT64_MAX;  // pixel · 2^32 + j of the first, in (pixel, j) order
 };
