@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "job_settings.h"
+#include "kdar/bytes.h"
 #include "kdar/error.h"
 #include "kdar/limits.h"
 #include "scene/derive_space.h"
@@ -94,8 +95,28 @@ std::uint64_t availableMemoryBytes() {
     return bytes;
 }
 
+int sppForTimeBudget(double budgetSeconds, double elapsedSeconds, double pilotSeconds, int pilotSpp, double margin,
+                     double nLogNPixels) {
+    const double perSpp = std::max(pilotSeconds, 1e-9) / double(std::max(pilotSpp, 1));
+    const double linear = std::clamp((budgetSeconds - elapsedSeconds) * margin / perSpp, 1.0, 2147483647.0);
+    double spp = linear;
+    if (nLogNPixels >= 1.0) {
+        // Fixed point of s = S·log2(2P)/log2(s·P): s·log2(sP) is increasing, so
+        // the iteration from S decreases to it (a few steps to an integer).
+        const double ref = std::log2(2.0 * nLogNPixels);
+        for (int i = 0; i < 32; ++i) spp = linear * ref / std::log2(std::max(spp, 1.0) * nLogNPixels + 1.0);
+        spp = std::min(spp, linear);
+    }
+    return int(std::clamp(std::floor(spp), 1.0, 2147483647.0));
+}
+
 RenderOutcome renderScene(const RenderJob& job) {
     RenderOutcome out;
+    const auto jobStart = std::chrono::steady_clock::now();
+    if (job.timeBudgetSeconds && job.spp)
+        throw Error("--time-budget and --spp both set the sample count: give one of them");
+    if (job.timeBudgetSeconds && !(*job.timeBudgetSeconds > 0.0 && *job.timeBudgetSeconds <= 1e7))
+        throw Error(fmt::format("--time-budget {}: must be a number of seconds in (0, 1e7]", *job.timeBudgetSeconds));
     auto t0 = std::chrono::steady_clock::now();
     Scene scene = loadScene(job.scenePath, LoadOptions{job.strict});
     double loadSeconds = secondsSince(t0);
@@ -142,12 +163,66 @@ RenderOutcome renderScene(const RenderJob& job) {
     }
     double buildSeconds = secondsSince(t0);
 
-    out.settings = settings;
-    if (job.sampler == SamplerKind::KdTree)
-        out.result = device ? renderKdTree(device->stage1Integrand(), settings, device->waveBackend())
-                            : renderKdTree(*cpuIntegrand, settings);
-    else  // the pixel samplers: points on the host, traced by the device's trace kernel or the CPU tracer
-        out.result = samplerByName(samplerName(job.sampler))(device ? device->traceIntegrand() : *cpuIntegrand, settings);
+    auto sample = [&](const SamplerSettings& st) {
+        if (job.sampler == SamplerKind::KdTree)
+            return device ? renderKdTree(device->stage1Integrand(), st, device->waveBackend())
+                          : renderKdTree(*cpuIntegrand, st);
+        // the pixel samplers: points on the host, traced by the device's trace kernel or the CPU tracer
+        return samplerByName(samplerName(job.sampler))(device ? device->traceIntegrand() : *cpuIntegrand, st);
+    };
+    SamplerSettings chosen = settings;
+    double pilotSeconds = 0.0;
+    int pilotSpp = 0;
+    if (job.timeBudgetSeconds) {
+        // Two pilots of the same sampler on the whole image, at 1 and 3 spp: the
+        // difference is the cost of 2 spp without the fixed cost of a render
+        // (thread start-up, first touch of the film, cold caches), which made a
+        // single 1-spp pilot overestimate the cost per spp twofold
+        // (bench/time_budget.sh). Then the spp that cost leaves room for.
+        auto timed = [&](int spp) {
+            SamplerSettings pilot = settings;
+            pilot.spp = spp;
+            pilot.progress = nullptr;
+            const auto tp = std::chrono::steady_clock::now();
+            (void)sample(pilot);
+            return secondsSince(tp);
+        };
+        const double one = timed(1), three = timed(3);
+        // A difference lost in timer noise (tiny images) falls back to the
+        // 3-spp pilot's own rate, which includes the fixed cost: fewer spp, never
+        // the 2^31 a zero difference would give.
+        const bool resolved = three - one > 0.25 * three;
+        pilotSpp = resolved ? 2 : 3;
+        pilotSeconds = resolved ? three - one : three;
+        // The kd-tree's cost per sample grows with log N (tree depth): its spp
+        // solves s·log2(s·P) = S·log2(2·P) for the linear estimate S at P pixels.
+        const double pixels = double(settings.width) * settings.height;
+        chosen.spp = sppForTimeBudget(*job.timeBudgetSeconds, secondsSince(jobStart), pilotSeconds, pilotSpp, 0.9,
+                                      job.sampler == SamplerKind::KdTree ? pixels : 0.0);
+        checkMemoryEstimate(chosen, availableMemoryBytes());
+    }
+    bool reduced = false;
+    for (;;) {
+        try {
+            out.result = sample(chosen);
+            break;
+        } catch (const MemoryBudgetError&) {
+            // The budget's spp does not fit --mem: half as many, said in a warning.
+            if (!job.timeBudgetSeconds || chosen.spp <= 1) throw;
+            chosen.spp = std::max(1, chosen.spp / 2);
+            reduced = true;
+        }
+    }
+    out.settings = chosen;
+    if (reduced)
+        out.warnings.push_back(fmt::format("--time-budget: spp reduced to {} to fit --mem {} (a larger --mem would "
+                                           "use the whole budget)",
+                                           chosen.spp, formatBytes(double(chosen.memBytes))));
+    if (job.timeBudgetSeconds) {
+        out.result.stats.set("time_budget_seconds", *job.timeBudgetSeconds);
+        out.result.stats.set("pilot_spp", pilotSpp);
+        out.result.stats.set("pilot_seconds", pilotSeconds);
+    }
     // A sample of NaN or infinite radiance is a fault of the scene or a material:
     // both samplers remove it (never in the image); the user hears of it, and
     // --strict refuses the image.

@@ -11,6 +11,7 @@ target_sources(kdar_tests PRIVATE
   cli_test.cpp
   cli_limits_test.cpp
   cli_reference_test.cpp
+  time_budget_test.cpp
 )
 include(scene_tests.cmake)
 include(tracer_tests.cmake)

@@ -118,7 +118,9 @@ TEST(SobolSampler, EachPixelsPointsAreAScrambledZeroNetAndStratified) {
             ASSERT_EQ(d[0].size(), size_t(1) << m);
             EXPECT_TRUE(isZeroNet(d[0], d[1], m)) << "x y, seed " << seed << " m " << m;
             for (int k = 0; k < 7; ++k) EXPECT_TRUE(isStratified(d[k], size_t(1) << m)) << "dim " << k << " m " << m;
-            if (m >= 2) EXPECT_NE(d[0][1], 0.5) << "scrambled: point 1 is not van der Corput's 1/2";
+            if (m >= 2) {
+                EXPECT_NE(d[0][1], 0.5) << "scrambled: point 1 is not van der Corput's 1/2";
+            }
         }
     // Seeds give different point sets.
     EXPECT_NE(onePixelPoints(renderSobol, 4, 1)[0], onePixelPoints(renderSobol, 4, 2)[0]);

@@ -42,6 +42,10 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
                        "(image-plane adaptive): the same "
                        "spp, tracer and film for all")
             ->check(CLI::IsMember(samplerNames()));
+    if (withSampler)  // render only: crosscheck compares fixed work
+        cmd.add_option("--time-budget", o.timeBudget,
+                       "seconds the render should take: spp is chosen from a pilot (instead of --spp)")
+            ->check(CLI::Range(1e-3, 1e7));
     cmd.add_flag("--strict", o.strict, "approximated scene features and non-finite radiance samples are errors");
     cmd.add_option("--omega", o.settings.omega, "ω of Eq. 1: more, smaller subspaces")->check(CLI::Range(0.0, 1.0));
     cmd.add_option("--rho", o.settings.rho, "Poisson radius factor ρ")->check(CLI::Range(0.5, 0.75));
@@ -95,6 +99,7 @@ RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
         if (o.spp <= 0) throw Error(fmt::format("--spp {}: must be at least 1", o.spp));
         job.spp = o.spp;
     }
+    if (cmd.get_option_no_throw("--time-budget") && cmd.count("--time-budget")) job.timeBudgetSeconds = o.timeBudget;
     job.settings = o.settings;
     job.settings.reconstruction = o.reconstruct == "cells" ? Reconstruction::Cells : Reconstruction::Density;
     if (o.noBorderExtension) job.settings.borderExtension = false;

@@ -16,6 +16,7 @@ struct JobOptions {
     std::string scene;
     std::string resolution;
     int spp = 0;
+    double timeBudget = 0.0;
     std::string sampler = "kdtree";
     std::string device = "auto";
     bool strict = false;

@@ -32,10 +32,15 @@ std::string summaryLine(const RenderJob& job, const RenderOutcome& o, double tot
         stages += fmt::format("{}{} {:.3f}", stages.empty() ? "" : ", ", name, sec);
     double nt = o.result.stats.get("NT");
     const double nonFinite = o.result.stats.get("nonfinite");
-    return fmt::format("kdar: {}x{} {} spp, D={} ({}), {} on {}: {:.3f} s [{}], {:.2f} Msamples/s, peak {}{}",
+    const double budget = o.result.stats.get("time_budget_seconds", 0.0);
+    const std::string budgetNote =
+        budget > 0.0 ? fmt::format(", time budget {:g} s (pilot {:g} spp: {:.3f} s)", budget,
+                                   o.result.stats.get("pilot_spp"), o.result.stats.get("pilot_seconds"))
+                     : "";
+    return fmt::format("kdar: {}x{} {} spp, D={} ({}), {} on {}: {:.3f} s [{}]{}, {:.2f} Msamples/s, peak {}{}",
                        img.width, img.height, img.pixelCount() ? nt / double(img.pixelCount()) : 0.0,
                        o.space.D(), dimList(o.space), samplerName(job.sampler), o.deviceUsed,
-                       totalSeconds, stages, totalSeconds > 0 ? nt / totalSeconds * 1e-6 : 0.0,
+                       totalSeconds, stages, budgetNote, totalSeconds > 0 ? nt / totalSeconds * 1e-6 : 0.0,
                        formatBytes(double(peakResidentBytes())),
                        nonFinite > 0 ? fmt::format(", WARNING {} non-finite samples removed", nonFinite) : "");
 }
@@ -49,6 +54,7 @@ nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& o, double to
     j["device"] = o.deviceUsed;
     j["width"] = o.result.image.width;
     j["height"] = o.result.image.height;
+    j["spp"] = o.settings.spp;
     j["D"] = o.space.D();
     std::vector<std::string> dims;
     for (Dim d : o.space.dims) dims.push_back(dimName(d));

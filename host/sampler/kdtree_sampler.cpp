@@ -154,7 +154,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     for (size_t i = 0; i < nsub; ++i)
         if (plan[i].bytes > largestPlan) largestPlan = plan[i].bytes, largestAt = i;
     if (nsub > 0 && largestPlan > avail)
-        throw Error("kd-tree sampler: --mem " + formatBytes(double(s.memBytes)) + " is too small for this render: it needs at least " +
+        throw MemoryBudgetError("kd-tree sampler: --mem " + formatBytes(double(s.memBytes)) + " is too small for this render: it needs at least " +
                     formatBytes(double(fixedBytes + largestPlan)) + " (" + formatBytes(double(accBytes)) +
                     " of per-pixel accumulators, " + formatBytes(double(s1.wave.bytes())) + " of stage-1 samples and " +
                     formatBytes(double(largestPlan)) + " for subspace " + std::to_string(largestAt) +

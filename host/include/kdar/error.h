@@ -15,6 +15,14 @@ public:
     explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+// The sampler's memory budget (--mem) cannot hold the render as asked: fewer
+// samples would fit. Thrown before any sampling work that would be lost; a
+// caller choosing the sample count itself (--time-budget) may retry with fewer.
+class MemoryBudgetError : public Error {
+public:
+    using Error::Error;
+};
+
 // A message for a terminal: text longer than maxChars keeps its head (where the
 // file:line and the option are) and its tail, and says how much was cut, so a
 // 10 MB token in a scene or on the command line is not echoed whole.

@@ -25,6 +25,10 @@ struct RenderJob {
     DeviceChoice device = DeviceChoice::Auto;
     // Overrides of the scene file; unset = the scene's value.
     std::optional<int> width, height, spp;
+    // The whole render (load to image, writing aside) should take about this
+    // long: spp is then chosen from a pilot render (docs/time-budget.md), and
+    // `spp` must be unset.
+    std::optional<double> timeBudgetSeconds;
     SamplerSettings settings;            // width/height/spp are filled from scene + overrides
     // Called after the scene is parsed, before any sampling, with the scene's
     // Film "filename": the CLI checks the output path here so that a bad path
@@ -46,6 +50,14 @@ struct RenderOutcome {
 
 // Throws kdar::Error for bad input; nothing is written to disk here.
 RenderOutcome renderScene(const RenderJob& job);
+
+// The spp that fits what is left of a time budget: a pilot took pilotSeconds
+// of sampling at pilotSpp, `elapsed` seconds of the budget are spent; the
+// sampling time is taken as linear in spp (or, with nLogNPixels = P > 0, as
+// spp·log2(spp·P), the kd-tree's) and `margin` of the rest is used. At least
+// 1, at most 2^31 − 1.
+int sppForTimeBudget(double budgetSeconds, double elapsedSeconds, double pilotSeconds, int pilotSpp,
+                     double margin = 0.9, double nLogNPixels = 0.0);
 
 const char* samplerName(SamplerKind k);
 const char* deviceName(DeviceChoice d);

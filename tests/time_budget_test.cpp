@@ -1,0 +1,62 @@
+// time_budget_test.cpp — --time-budget: the spp chosen from the pilot follows
+// the linear cost model the docs state (docs/time-budget.md), within its
+// bounds, and a budgeted render is an ordinary render at the chosen spp.
+// Whether renders end near their budget is a benchmark's question
+// (bench/time_budget.sh), never a timed unit test's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "kdar/render_job.h"
+#include "run_cli.h"
+#include "temp_dir.h"
+
+using kdar::sppForTimeBudget;
+
+TEST(TimeBudget, SppFollowsTheLinearModelWithinItsBounds) {
+    // 10 s budget, 1 s spent, the pilot took 1/8 s for 1 spp: 3/4 of the 9 s
+    // left holds 6.75 / 0.125 = 54 spp (binary fractions: exact in double).
+    EXPECT_EQ(sppForTimeBudget(10.0, 1.0, 0.125, 1, 0.75), 54);
+    // The same cost per spp measured at 2 spp.
+    EXPECT_EQ(sppForTimeBudget(10.0, 1.0, 0.25, 2, 0.75), 54);
+    EXPECT_EQ(sppForTimeBudget(10.0, 1.0, 0.125, 1, 1.0), 72);
+    // The default margin, 0.9: 8.1 / 0.125 = 64.8, rounded down.
+    EXPECT_EQ(sppForTimeBudget(10.0, 1.0, 0.125, 1), 64);
+    // Spent already, or no room for one spp: one spp, never zero or negative.
+    EXPECT_EQ(sppForTimeBudget(1.0, 2.0, 0.1, 1), 1);
+    EXPECT_EQ(sppForTimeBudget(1.0, 0.0, 5.0, 1), 1);
+    // A pilot too fast to time, or an enormous budget: the spp limit.
+    EXPECT_EQ(sppForTimeBudget(1e7, 0.0, 0.0, 1), 2147483647);
+    EXPECT_EQ(sppForTimeBudget(1e7, 0.0, 1e-6, 1), 2147483647);
+    // The kd-tree's s·log2(s·P) model at P = 76800 pixels: fewer spp than the
+    // linear estimate, s·log2(sP) within one spp of S·log2(2P).
+    const double P = 76800.0, S = 40.0;
+    const int s = sppForTimeBudget(10.0, 1.0, 9.0 * 0.9 / S, 1, 0.9, P);
+    EXPECT_LT(s, int(S));
+    EXPECT_LE(s * std::log2(s * P), S * std::log2(2.0 * P));
+    EXPECT_GT((s + 1) * std::log2((s + 1) * P), S * std::log2(2.0 * P));
+}
+
+TEST(TimeBudget, ABudgetedRenderReportsItsPilotAndSppAndRefusesSppWithIt) {
+    kdar::test::TempDir dir("kdar-budget");
+    const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt";
+    for (const std::string sampler : {"kdtree", "sobol"}) {
+        const std::string stats = dir.file(sampler + ".json");
+        const kdar::test::CliRun r = kdar::test::runKdar("render " + scene + " --res 32x24 --device cpu --sampler " +
+                                                         sampler + " --time-budget 2 --stats " + stats + " -o " +
+                                                         dir.file(sampler + ".exr"));
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        const std::string json = kdar::test::readBytes(stats);
+        EXPECT_NE(json.find("\"time_budget_seconds\": 2"), std::string::npos) << json;
+        // The 3-spp pilot less the 1-spp one, or the 3-spp one alone where timer noise hides the difference.
+        EXPECT_TRUE(json.find("\"pilot_spp\": 2") != std::string::npos || json.find("\"pilot_spp\": 3") != std::string::npos) << json;
+        EXPECT_NE(r.output.find("time budget 2"), std::string::npos) << r.output;
+    }
+    const kdar::test::CliRun both =
+        kdar::test::runKdar("render " + scene + " --spp 4 --time-budget 1 -o " + dir.file("x.exr"));
+    EXPECT_EQ(both.exitCode, 1) << both.output;
+    EXPECT_NE(both.output.find("give one of them"), std::string::npos) << both.output;
+    const kdar::test::CliRun zero = kdar::test::runKdar("render " + scene + " --time-budget 0 -o " + dir.file("y.exr"));
+    EXPECT_EQ(zero.exitCode, 1) << zero.output;
+}
