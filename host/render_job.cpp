@@ -187,18 +187,32 @@ RenderOutcome renderScene(const RenderJob& job) {
             (void)sample(pilot);
             return secondsSince(tp);
         };
-        const double one = timed(1), three = timed(3);
+        // Pilots of a few milliseconds are at the mercy of one scheduling hiccup:
+        // k grows ×4 (up to 64) until the 3k-spp pilot takes 3 % of the budget.
+        double one = 0.0, three = 0.0;
+        int k = 1;
+        for (;;) {
+            one = timed(k);
+            three = timed(3 * k);
+            if (three >= 0.03 * *job.timeBudgetSeconds || k >= 64) break;
+            k *= 4;
+        }
         // A difference lost in timer noise (tiny images) falls back to the
-        // 3-spp pilot's own rate, which includes the fixed cost: fewer spp, never
+        // 3k-spp pilot's own rate, which includes the fixed cost: fewer spp, never
         // the 2^31 a zero difference would give.
         const bool resolved = three - one > 0.25 * three;
-        pilotSpp = resolved ? 2 : 3;
+        pilotSpp = resolved ? 2 * k : 3 * k;
         pilotSeconds = resolved ? three - one : three;
         // The kd-tree's cost per sample grows with log N (tree depth): its spp
         // solves s·log2(s·P) = S·log2(2·P) for the linear estimate S at P pixels.
         const double pixels = double(settings.width) * settings.height;
-        chosen.spp = sppForTimeBudget(*job.timeBudgetSeconds, secondsSince(jobStart), pilotSeconds, pilotSpp, 0.9,
+        const double spent = secondsSince(jobStart);
+        chosen.spp = sppForTimeBudget(*job.timeBudgetSeconds, spent, pilotSeconds, pilotSpp, 0.9,
                                       job.sampler == SamplerKind::KdTree ? pixels : 0.0);
+        if (spent + pilotSeconds / pilotSpp > *job.timeBudgetSeconds)
+            out.warnings.push_back(fmt::format("--time-budget {:g} s: loading, building and the pilots took {:.3f} s, "
+                                               "so the budget cannot be met; rendered {} spp",
+                                               *job.timeBudgetSeconds, spent, chosen.spp));
         checkMemoryEstimate(chosen, availableMemoryBytes());
     }
     bool reduced = false;

@@ -68,6 +68,13 @@ TEST(CliReference, IsTheSobolRenderWithAVarianceChannelAndIsCached) {
     EXPECT_NE(again.output.find("cached"), std::string::npos) << again.output;
     EXPECT_EQ(fs::last_write_time(path), written);
 
+    // The same scene named another way is the same key (the bytes decide).
+    const CliRun viaDotDot =
+        cli("reference " + std::string(KDAR_SOURCE_DIR) + "/scenes/../scenes/motion_balls.pbrt --res 24x16 --spp 64 --cache " + cache);
+    ASSERT_EQ(viaDotDot.exitCode, 0) << viaDotDot.output;
+    EXPECT_EQ(printedPath(viaDotDot.output), path);
+    EXPECT_NE(viaDotDot.output.find("cached"), std::string::npos) << viaDotDot.output;
+
     // Another spp or an edited scene is another key.
     const CliRun other = cli("reference " + kScene + " --res 24x16 --spp 32 --cache " + cache);
     ASSERT_EQ(other.exitCode, 0) << other.output;

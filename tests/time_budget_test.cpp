@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "kdar/render_job.h"
@@ -50,7 +51,14 @@ TEST(TimeBudget, ABudgetedRenderReportsItsPilotAndSppAndRefusesSppWithIt) {
         const std::string json = kdar::test::readBytes(stats);
         EXPECT_NE(json.find("\"time_budget_seconds\": 2"), std::string::npos) << json;
         // The 3-spp pilot less the 1-spp one, or the 3-spp one alone where timer noise hides the difference.
-        EXPECT_TRUE(json.find("\"pilot_spp\": 2") != std::string::npos || json.find("\"pilot_spp\": 3") != std::string::npos) << json;
+        // 2k (the 3k-spp pilot less the k-spp one) or 3k (timer noise hid the
+        // difference), k = 1, 4, 16 or 64.
+        const size_t at = json.find("\"pilot_spp\": ");
+        ASSERT_NE(at, std::string::npos) << json;
+        const int pilot = std::atoi(json.c_str() + at + 13);
+        EXPECT_TRUE(pilot == 2 || pilot == 3 || pilot == 8 || pilot == 12 || pilot == 32 || pilot == 48 ||
+                    pilot == 128 || pilot == 192)
+            << json;
         EXPECT_NE(r.output.find("time budget 2"), std::string::npos) << r.output;
     }
     const kdar::test::CliRun both =

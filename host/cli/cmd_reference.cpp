@@ -66,7 +66,12 @@ std::string defaultCacheDir() {
 std::string cachePath(const ReferenceOptions& o) {
     const std::string res = o.resolution.empty() ? "film" : o.resolution;
     uint64_t h = 1469598103934665603ull;
-    for (const std::string& file : loadScene(o.scene).inputFiles) h = fnv1a(file + "|" + readWhole(file), h);
+    // Bytes only, in reading order: the same scene named from another directory
+    // (./s.pbrt, /abs/s.pbrt) is the same reference.
+    for (const std::string& file : loadScene(o.scene).inputFiles) {
+        const std::string bytes = readWhole(file);
+        h = fnv1a(std::to_string(bytes.size()) + "|" + bytes, h);
+    }
     h = fnv1a(fmt::format("|{}|{}|{}|{}", res, o.spp, o.seed, KDAR_VERSION), h);
     const std::string dir = o.cacheDir.empty() ? defaultCacheDir() : o.cacheDir;
     return (std::filesystem::path(dir) /
