@@ -32,15 +32,42 @@ TEST(SceneFiles, BundledScenesHaveTheirDimensions) {
     const Expect all[] = {
         {"default.pbrt", "x y t u v ls lt"}, {"motion_balls.pbrt", "x y t"},   {"pool_dof.pbrt", "x y u v ls lt"},
         {"soft_shadows.pbrt", "x y ls lt"},  {"pinhole_static.pbrt", "x y"},
+        {"street.pbrt", "x y t u v"},        {"detailed_dof.pbrt", "x y u v"},
     };
     for (const Expect& e : all) {
         SCOPED_TRACE(e.file);
         Scene s = load(e.file);
         EXPECT_EQ(dimList(deriveRenderSpace(s)), e.dims);
-        EXPECT_LT(s.triangleCount(), 5000u);
+        // Small scenes, except the detailed mesh that stands in for the paper's dragon.
+        if (std::string(e.file) == "detailed_dof.pbrt") {
+            EXPECT_GE(s.triangleCount(), 20000u);
+        } else {
+            EXPECT_LT(s.triangleCount(), 5000u);
+        }
         EXPECT_GT(s.shapes.size(), 0u);
-        EXPECT_LE(size_t(s.film.width) * size_t(s.film.height), size_t(320 * 240));
+        EXPECT_LE(size_t(s.film.width) * size_t(s.film.height), size_t(300 * 300));
     }
+}
+
+// street.pbrt: the car (the shapes nearest the camera, above the road) is
+// static and in focus; the buildings move. Nothing else moves.
+TEST(SceneFiles, StreetHasAStaticCarInFocusAndAMovingBackground) {
+    Scene s = load("street.pbrt");
+    glm::mat4 w2c = glm::inverse(s.camera.cameraToWorld.start);
+    int moving = 0, staticNear = 0;
+    for (const Shape& sh : s.shapes) {
+        const float z = (w2c * interpolate(sh.objectToWorld, 0.0f) * glm::vec4(0, 0, 0, 1)).z;
+        if (sh.objectToWorld.animated()) {
+            ++moving;
+            EXPECT_GT(z, s.camera.focalDistance + 5.0f) << "only the background moves";
+        } else if (sh.mesh.triangles.size() != 2) {
+            ++staticNear;
+            EXPECT_NEAR(z, s.camera.focalDistance + 0.8f, 1.0f) << "the car is near the focal plane";
+        }
+    }
+    EXPECT_EQ(moving, 4);
+    EXPECT_EQ(staticNear, 4);  // body, cabin, two wheels
+    EXPECT_FALSE(s.camera.cameraToWorld.animated());
 }
 
 TEST(SceneFiles, DefaultSceneShowsAllThreeEffects) {
@@ -80,7 +107,8 @@ TEST(SceneFiles, DefaultSceneShowsAllThreeEffects) {
 TEST(SceneFiles, OnlyTheDefaultSceneApproximatesAnything) {
     // default.pbrt uses pbrt's named gold spectra (an approximation, by design);
     // the others stay inside the exact subset and load with strict checking.
-    for (const char* file : {"motion_balls.pbrt", "pool_dof.pbrt", "soft_shadows.pbrt", "pinhole_static.pbrt"}) {
+    for (const char* file : {"motion_balls.pbrt", "pool_dof.pbrt", "soft_shadows.pbrt", "pinhole_static.pbrt",
+                             "street.pbrt", "detailed_dof.pbrt"}) {
         SCOPED_TRACE(file);
         EXPECT_NO_THROW(loadScene(std::string(KDAR_SOURCE_DIR) + "/scenes/" + file, LoadOptions{true}));
     }

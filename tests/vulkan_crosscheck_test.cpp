@@ -29,7 +29,8 @@ CliRun kdarCli(const std::string& args) { return kdar::test::runKdar(args); }
 }  // namespace
 
 TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
-    for (const char* scene : {"default", "motion_balls", "pool_dof", "soft_shadows", "pinhole_static"}) {
+    for (const char* scene :
+         {"default", "motion_balls", "pool_dof", "soft_shadows", "pinhole_static", "street", "detailed_dof"}) {
         CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/" + scene + ".pbrt --res 24x16 " +
                            "--spp 4 --seed 3 --darts 3 --u0 4 --waves 2 --trace-samples 512 --device " +
                            testDeviceName());
