@@ -15,6 +15,17 @@ add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
 # The CLI lands at build/kdar.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# The whole renderer and its tests under AddressSanitizer and
+# UndefinedBehaviorSanitizer (docs/fuzzing.md, "Sanitizers"): any report fails
+# the test that caused it. Not in .ci/run (a second full build); run it with
+#   cmake -S . -B build-asan -G Ninja -DKDAR_SANITIZE=ON && cmake --build build-asan
+#   ctest --test-dir build-asan -L cpu
+option(KDAR_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(KDAR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # A fuzz build (clang, docs/fuzzing.md) holds only the libFuzzer targets: its
 # sanitizer and coverage flags are not meant for the renderer, and it needs
 # none of the Vulkan stack.

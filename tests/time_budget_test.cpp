@@ -68,3 +68,27 @@ TEST(TimeBudget, ABudgetedRenderReportsItsPilotAndSppAndRefusesSppWithIt) {
     const kdar::test::CliRun zero = kdar::test::runKdar("render " + scene + " --time-budget 0 -o " + dir.file("y.exr"));
     EXPECT_EQ(zero.exitCode, 1) << zero.output;
 }
+
+// --quality presets pick sobol and a sample count; an explicit --sampler or
+// --spp overrides its part, --time-budget the count.
+TEST(QualityPresets, PickSobolAndASampleCountUnlessTold) {
+    kdar::test::TempDir dir("kdar-quality");
+    const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt";
+    auto run = [&](const std::string& args) {
+        const std::string stats = dir.file("s.json");
+        const kdar::test::CliRun r =
+            kdar::test::runKdar("render " + scene + " --res 16x12 --device cpu " + args + " --stats " + stats + " -o " +
+                                dir.file("q.exr"));
+        EXPECT_EQ(r.exitCode, 0) << r.output;
+        return kdar::test::readBytes(stats);
+    };
+    const std::string draft = run("--quality draft");
+    EXPECT_NE(draft.find("\"sampler\": \"sobol\""), std::string::npos) << draft;
+    EXPECT_NE(draft.find("\"spp\": 4,"), std::string::npos) << draft;
+    EXPECT_NE(run("--quality final").find("\"spp\": 64,"), std::string::npos);
+    const std::string kd = run("--quality balanced --sampler kdtree");
+    EXPECT_NE(kd.find("\"sampler\": \"kdtree\""), std::string::npos) << kd;
+    EXPECT_NE(kd.find("\"spp\": 16,"), std::string::npos) << kd;
+    EXPECT_NE(run("--quality final --spp 2").find("\"spp\": 2,"), std::string::npos);
+    EXPECT_EQ(kdar::test::runKdar("render " + scene + " --quality best -o " + dir.file("x.exr")).exitCode, 1);
+}

@@ -42,6 +42,11 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
                        "(image-plane adaptive): the same "
                        "spp, tracer and film for all")
             ->check(CLI::IsMember(samplerNames()));
+    if (withSampler)
+        cmd.add_option("--quality", o.quality,
+                       "draft (sobol 4 spp) | balanced (sobol 16) | final (sobol 64): presets from the measured "
+                       "equal-time results; --sampler, --spp or --time-budget override their part")
+            ->check(CLI::IsMember({"draft", "balanced", "final"}));
     if (withSampler)  // render only: crosscheck compares fixed work
         cmd.add_option("--time-budget", o.timeBudget,
                        "seconds the render should take: spp is chosen from a pilot (instead of --spp)")
@@ -100,6 +105,13 @@ RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
         job.spp = o.spp;
     }
     if (cmd.get_option_no_throw("--time-budget") && cmd.count("--time-budget")) job.timeBudgetSeconds = o.timeBudget;
+    // --quality: the measured best at equal time (docs/RESULTS.md) is sobol on
+    // every bundled scene, so each preset is sobol at a sample count; an explicit
+    // --sampler, --spp or --time-budget wins over the preset's choice.
+    if (!o.quality.empty()) {
+        if (!cmd.count("--sampler")) job.sampler = SamplerKind::Sobol;
+        if (!job.spp && !job.timeBudgetSeconds) job.spp = o.quality == "draft" ? 4 : o.quality == "balanced" ? 16 : 64;
+    }
     job.settings = o.settings;
     job.settings.reconstruction = o.reconstruct == "cells" ? Reconstruction::Cells : Reconstruction::Density;
     if (o.noBorderExtension) job.settings.borderExtension = false;

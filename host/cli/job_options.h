@@ -17,6 +17,7 @@ struct JobOptions {
     std::string resolution;
     int spp = 0;
     double timeBudget = 0.0;
+    std::string quality;  // "" = no preset
     std::string sampler = "kdtree";
     std::string device = "auto";
     bool strict = false;
