@@ -110,6 +110,8 @@ TEST(Extremes, EveryKdTreeParameterAtBothEndsOfItsRange) {
         {"waves of 1", [](SamplerSettings& s) { s.waveSubspaces = 1; }},
         {"cells", [](SamplerSettings& s) { s.reconstruction = Reconstruction::Cells; }},
         {"no border extension", [](SamplerSettings& s) { s.borderExtension = false; }},
+        {"image scale 1/1024", [](SamplerSettings& s) { s.imageScale = kMinImageScale; }},
+        {"image scale 1024", [](SamplerSettings& s) { s.imageScale = kMaxImageScale; }},
     };
     for (int D : {2, 7}) {
         const LinearIntegrand f(spaceD(D));
@@ -178,4 +180,15 @@ TEST(Extremes, SamplesPerPixelAtBothEnds) {
                                                      f.pixelIntegral(x, y, W, H)));
             EXPECT_LT(worst, spp == 1 ? 1.0 : 0.02) << (kd ? "kdtree" : "random") << " spp " << spp;
         }
+}
+
+// --image-scale beyond 2^±10 is refused by the sampler (and by the CLI):
+// 1e30 made every dart accepted, 1e-19 made denormal distances.
+TEST(Extremes, ImageScaleBeyondItsRangeIsRefused) {
+    const LinearIntegrand f(spaceD(3));
+    for (float bad : {1e-19f, 1.0f / 2048.0f, 2048.0f, 1e30f, -1.0f}) {
+        SamplerSettings s = settings(8, 8, 4);
+        s.imageScale = bad;
+        EXPECT_THROW(renderKdTree(f, s), Error) << bad;
+    }
 }

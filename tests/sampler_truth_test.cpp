@@ -21,10 +21,6 @@ namespace {
 constexpr int kW = 32, kH = 32, kSeeds = 6, kPixelSamplerSeeds = 16, kSpp = 64;
 constexpr double kZ = 5.0;  // "a few standard errors": Student's t with 5 dof exceeds 5 with p = 0.4 %
 
-SamplerFn kdTree() {
-    return [](const Integrand& f, const SamplerSettings& s) { return renderKdTree(f, s); };
-}
-
 // Settings for one kW × kH render at spp samples per pixel.
 SamplerSettings settingsAt(int spp) {
     SamplerSettings s;

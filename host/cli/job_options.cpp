@@ -1,6 +1,7 @@
 // job_options.cpp — see job_options.h.
 #include "cli/job_options.h"
 
+#include <cstdlib>
 #include <regex>
 #include <tuple>
 
@@ -81,8 +82,12 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
         ->check(CLI::IsMember({"density", "cells"}));
     cmd.add_flag("--no-border-extension", o.noBorderExtension, "subspaces do not borrow their neighbours' samples");
     cmd.add_option("--outlier-tau", o.settings.outlierTau, "noise removal threshold τ")->check(CLI::PositiveNumber);
-    cmd.add_option("--image-scale", o.settings.imageScale, "scale s of the image dims (0 = by scene)")
-        ->check(CLI::NonNegativeNumber);
+    cmd.add_option("--image-scale", o.settings.imageScale, "scale s of the image dims: 0 = by scene, else 1/1024..1024")
+        ->check([](const std::string& v) -> std::string {
+            const float s = std::strtof(v.c_str(), nullptr);
+            if (s == 0.0f || (s >= kMinImageScale && s <= kMaxImageScale)) return "";
+            return v + " must be 0 (chosen by the scene) or in [1/1024, 1024]";
+        });
     cmd.add_flag("--validate", o.settings.validate, "check kd-tree invariants between stages");
 }
 

@@ -28,7 +28,10 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     if (s.dartTries < 1 || s.dartTries > 4096) bad("dartTries must be in 1..4096");
     if (s.knn < 0 || s.knn > 16) bad("knn must be in 0..16");
     if (!(s.outlierTau > 0.0f)) bad("outlierTau must be positive");
-    if (!(s.imageScale >= 0.0f)) bad("imageScale must be >= 0");
+    // Beyond 2^±10 the scaled squared distances leave float's normal range at
+    // 2^24-pixel sides (every dart accepted at 1e30, denormals at 1e-19).
+    if (!(s.imageScale == 0.0f || (s.imageScale >= kMinImageScale && s.imageScale <= kMaxImageScale)))
+        bad("imageScale must be 0 (chosen by the scene) or in [1/1024, 1024]");
     if (s.generations < 1 || s.generations > 8) bad("generations must be in 1..8");
     if (!(s.adaptivity >= 0.0f && s.adaptivity <= 1.0f)) bad("adaptivity must be in [0, 1]");
     const int D = space.D();

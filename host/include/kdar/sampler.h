@@ -57,6 +57,9 @@ struct SamplerSettings {
     float pixelsPerTangent = 0.0f;  // image pixels per unit of tan(angle) on the image plane, W / (2 tan(fov_x/2))
 };
 
+// The range of SamplerSettings::imageScale besides 0 (docs/limits.md).
+constexpr float kMinImageScale = 1.0f / 1024.0f, kMaxImageScale = 1024.0f;
+
 struct RenderResult {
     Image image;   // RGB + AOVs ("spp", "weight", and per sampler: "subspace", "error")
     RenderStats stats;
