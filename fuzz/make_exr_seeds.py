@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""make_exr_seeds.py — writes the tiny EXR seeds of fuzz/corpus/exr/.
+"""make_exr_seeds.py — writes the tiny EXR seeds of the EXR fuzz target (not
+committed: fuzz/ci.sh generates them into its temporary corpus).
 
 Each file is a few hundred bytes, built here byte by byte from the OpenEXR
 file layout (magic, version, header attributes, offset table, scan-line
 chunks) so that the seeds need no image library and can be regenerated:
-    python3 fuzz/make_exr_seeds.py fuzz/corpus/exr
+    python3 fuzz/make_exr_seeds.py DIR
 """
 import struct
 import sys
@@ -84,4 +85,6 @@ def main(out):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "fuzz/corpus/exr")
+    if len(sys.argv) != 2:
+        sys.exit("usage: make_exr_seeds.py DIR")
+    main(sys.argv[1])
