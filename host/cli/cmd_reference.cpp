@@ -12,8 +12,6 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -24,6 +22,7 @@
 #include "film/output_file.h"
 #include "kdar/error.h"
 #include "kdar/render_job.h"
+#include "scene/input_file.h"
 #include "scene/pbrt_parser.h"
 
 namespace kdar::cli {
@@ -46,12 +45,13 @@ uint64_t fnv1a(const std::string& bytes, uint64_t h = 1469598103934665603ull) {
     return h;
 }
 
+// A file the scene was read from, read again for the key with the same checks
+// and limit as the parser's (scene/input_file.h; a PLY's 2 GiB is the larger).
 std::string readWhole(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(fmt::format("{}: cannot read the scene file", path));
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    std::string bytes, why;
+    if (!readInputFile(path, kMaxPlyBytes, formatByteLimit(kMaxPlyBytes), bytes, why))
+        throw Error(fmt::format("{}: {}", path, why));
+    return bytes;
 }
 
 std::string defaultCacheDir() {

@@ -3,15 +3,10 @@
 //
 // Coordinate d of sample j of pixel p is rngFloat(seed, p, j, RNG_SAMPLE_DIM + d):
 // counter-based, so any sample can be regenerated alone.
-#include "cpu_reference/glsl_shim.h"
 #include "sampler/pixel_sampler.h"
+#include "sampler/sampler_rng.h"
 
 namespace kdar {
-namespace shader {
-using namespace kdar::glsl;
-#include "shaders/rng.h"
-}  // namespace shader
-
 namespace {
 
 class RandomPoints final : public PixelPoints {

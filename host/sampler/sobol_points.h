@@ -2,15 +2,11 @@
 // the mitchell sampler, whose pixels continue the same sequences.
 #pragma once
 
-#include "cpu_reference/glsl_shim.h"
 #include "sampler/pixel_sampler.h"
+#include "sampler/sampler_rng.h"
 #include "sampler/sobol.h"
 
 namespace kdar {
-namespace shader {
-using namespace kdar::glsl;
-#include "shaders/rng.h"
-}  // namespace shader
 
 // Sample j of pixel p: Sobol point j, coordinate d Owen-scrambled by
 // rngUint(seed, p, 0, RNG_SCRAMBLE + d).

@@ -14,17 +14,12 @@
 #include <algorithm>
 #include <vector>
 
-#include "cpu_reference/glsl_shim.h"
 #include "kdar/error.h"
 #include "sampler/pixel_sampler.h"
+#include "sampler/sampler_rng.h"
 #include "sampler/stratified.h"
 
 namespace kdar {
-namespace shader {
-using namespace kdar::glsl;
-#include "shaders/rng.h"
-}  // namespace shader
-
 namespace {
 
 struct Group {
