@@ -95,11 +95,10 @@ RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
     RenderJob job;
     job.scenePath = o.scene.empty() ? defaultScenePath() : o.scene;
     job.strict = o.strict;
-    job.sampler = o.sampler == "random"   ? SamplerKind::Random
-                  : o.sampler == "sobol"  ? SamplerKind::Sobol
-                  : o.sampler == "stratified" ? SamplerKind::Stratified
-                  : o.sampler == "mitchell" ? SamplerKind::Mitchell
-                                          : SamplerKind::KdTree;
+    // The names are samplerName's (--sampler checked them against samplerNames()).
+    for (SamplerKind k : {SamplerKind::KdTree, SamplerKind::Random, SamplerKind::Sobol, SamplerKind::Stratified,
+                          SamplerKind::Mitchell})
+        if (o.sampler == samplerName(k)) job.sampler = k;
     job.device = o.device == "gpu"        ? DeviceChoice::Gpu
                  : o.device == "lavapipe" ? DeviceChoice::Lavapipe
                  : o.device == "cpu"      ? DeviceChoice::Cpu
