@@ -4,7 +4,7 @@
 // cpu_reference/kdtree/kd_rounds.cpp calls the Integrand (shared tracer in the
 // crosscheck) on the same points; test: the crosscheck tests.
 // Invocation j = one dart slot: reads dpos[j] and ddat[j], writes dval[j], daux[j]
-// (r, g, b / depth, velocity x, y). An evaluation depends on its point only, so
+// (r, g, b / depth, velocity x, y; denormals flushed). An evaluation depends on its point only, so
 // slot order and work-group size do not matter.
 #version 460
 #extension GL_GOOGLE_include_directive : require
@@ -47,11 +47,13 @@ void main() {
     s.ls = coord(base, pc.dimsB.y);
     s.lt = coord(base, pc.dimsB.z);
     TrResult r = trShadeSample(s);
-    dval[j * 4u + 0u] = r.rgb.x;
-    dval[j * 4u + 1u] = r.rgb.y;
-    dval[j * 4u + 2u] = r.rgb.z;
-    daux[j * 4u + 0u] = r.depth;
-    daux[j * 4u + 1u] = r.velocity.x;
-    daux[j * 4u + 2u] = r.velocity.y;
+    // Stored as the kd kernels store every outside value (smath.h), like the
+    // CPU loop in kd_rounds.cpp: no denormal enters a buffer.
+    dval[j * 4u + 0u] = kdFlushDenormal(r.rgb.x);
+    dval[j * 4u + 1u] = kdFlushDenormal(r.rgb.y);
+    dval[j * 4u + 2u] = kdFlushDenormal(r.rgb.z);
+    daux[j * 4u + 0u] = kdFlushDenormal(r.depth);
+    daux[j * 4u + 1u] = kdFlushDenormal(r.velocity.x);
+    daux[j * 4u + 2u] = kdFlushDenormal(r.velocity.y);
     kdCheckLoopLimit(j / pc.run.z, KD_K_TRACE);  // run.z = K
 }

@@ -70,6 +70,21 @@ TEST(Extremes, ConstantRadianceAcrossTheFloatRangeIsTheImage) {
             }
 }
 
+// Radiance below FLT_MIN (denormal, 1e-40; and 2^-149, the smallest) is
+// flushed to 0 by every sampler (DESIGN.md §5: no denormals, a GPU may flush
+// them where the CPU keeps them): the image is exactly 0, and with the
+// validator on no float array of any kd-tree wave holds a denormal.
+TEST(Extremes, DenormalRadianceIsFlushedToZeroEverywhere) {
+    for (float c : {1e-40f, std::nextafter(0.0f, 1.0f)})
+        for (int D : {2, 7})
+            for (bool kd : {true, false}) {
+                const std::string what = std::string(kd ? "kdtree" : "random") + " D " + std::to_string(D);
+                const ConstantIntegrand f(spaceD(D), c);
+                const RenderResult r = render(kd, f, settings(12, 8, 8));
+                for (float v : r.image.rgb) ASSERT_EQ(v, 0.0f) << what << " c " << c;
+            }
+}
+
 // Images one pixel wide or high, and one pixel: a constant is still the image.
 TEST(Extremes, OnePixelWideHighAndSingleImages) {
     const ConstantIntegrand f(spaceD(7), 0.5f);

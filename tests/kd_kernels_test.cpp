@@ -5,7 +5,8 @@
 //
 // Each test builds one input wave, runs the stage on both sides from the same
 // input (CrosscheckBackend) and fails with the first differing array, record and
-// field (formatWaveDifference) when any bit differs.
+// field (formatWaveDifference) when any bit differs, or when a stage leaves a
+// denormal in any float array of a wave whose inputs held none (DESIGN.md §5).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +17,7 @@
 
 #include "cpu_reference/kdtree/kd_wave.h"
 #include "crosscheck/wave_crosscheck.h"
+#include "sampler/validate_tree.h"
 #include "kdar/error.h"
 #include "vk_kdtree/vulkan_render_device.h"
 #include "tracer/synthetic_scene.h"
@@ -94,11 +96,24 @@ protected:
                                                  w.params.ip.y, options);
         CpuWaveBackend cpu(dev->stage1Integrand());
         CrosscheckBackend cross(cpu, dev->waveBackend());
+        // Inputs may be denormal on purpose (positions of 1e-40); only a wave
+        // that starts clean must stay clean.
+        const bool cleanInput = sampler::denormalsIn(w, 1).empty();
+        auto denormalAfter = [&](const char* stage) -> std::string {
+            if (!cleanInput) return "";
+            for (const sampler::DenormalAt& d : sampler::denormalsIn(w, 1)) return std::string(stage) + ": " + d.describe();
+            return "";
+        };
         try {
+            std::string bad;
             cross.build(w);
+            if (!(bad = denormalAfter("build")).empty()) return bad;
             cross.rounds(w);
+            if (!(bad = denormalAfter("rounds")).empty()) return bad;
             cross.noise(w);
+            if (!(bad = denormalAfter("noise")).empty()) return bad;
             cross.splat(w);
+            if (!(bad = denormalAfter("splat")).empty()) return bad;
         } catch (const WaveDivergence& d) {
             return d.what();
         }

@@ -60,8 +60,9 @@ RoundStats runRounds(Wave& w, const EvalFn& eval) {
                     if (n > 0) eval(points.data(), n, out.data());
                     for (size_t q = 0; q < n; ++q) {
                         const uint32_t j = slotOf[q];
-                        for (int c = 0; c < 3; ++c) w.dval[size_t(j) * 4 + c] = out[q * 8 + c];
-                        for (int c = 0; c < 3; ++c) w.daux[size_t(j) * 4 + c] = out[q * 8 + 3 + c];
+                        // As kd_trace.comp stores them: no denormal enters a buffer.
+                        for (int c = 0; c < 3; ++c) w.dval[size_t(j) * 4 + c] = kdFlushDenormal(out[q * 8 + c]);
+                        for (int c = 0; c < 3; ++c) w.daux[size_t(j) * 4 + c] = kdFlushDenormal(out[q * 8 + 3 + c]);
                     }
                     k.kdInsertRound(t);
                 }

@@ -237,10 +237,12 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
 
         auto t3 = Clock::now();
         backend.noise(w);
+        if (s.validate) sampler::validateWave(w, "stage 2 noise", false);
         st.addStage("reconstruct", since(t3));
 
         auto t4 = Clock::now();
         backend.splat(w);
+        if (s.validate) sampler::validateWave(w, "stage 2 splat", false);
         parallelFor(size_t(H), [&](size_t yb, size_t ye) {
             for (size_t y = yb; y < ye; ++y)
                 for (uint32_t t = 0; t < w.treeCount(); ++t) {
@@ -318,6 +320,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
                 subAov[p] = float(subOfNode[sampler::locateLeaf(s1.wave, c)]);
             }
     }, 1);
+    result.image.flushDenormals();
     st.addStage("splat", since(t5));
 
     uint64_t fallbackPixels = 0;

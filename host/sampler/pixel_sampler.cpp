@@ -138,6 +138,7 @@ RenderResult finishPixels(const Integrand& f, const PixelSums& sums, double seco
         const double ss = sums.sumY2[pixel] - sums.sumY[pixel] * sums.sumY[pixel] / std::max(n, 1.0);
         varianceAov[pixel] = kept > 1 ? float(std::max(0.0, ss / (n - 1.0)) / n) : 0.0f;
     }
+    result.image.flushDenormals();
     result.stats.set("D", D);
     result.stats.set("NT", double(sums.evaluated));
     result.stats.set("nonfinite", double(sums.nonFinite));

@@ -2,6 +2,7 @@
 #include "sampler/validate_tree.h"
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include <fmt/format.h>
@@ -10,7 +11,37 @@
 
 namespace kdar::sampler {
 
+// No float a kernel stored may be denormal (DESIGN.md §5): GPUs may flush them
+// where the CPU keeps them, so one would break bit-identity, and the kernels
+// flush explicitly where a result could fall below FLT_MIN. Every float array
+// of the wave is scanned, and the mantissa words of the sub-image records
+// (pairs of float mantissa and int exponent, splat.h).
+std::vector<DenormalAt> denormalsIn(const kd::Wave& w, std::size_t limit) {
+    std::vector<DenormalAt> found;
+    // arrays() only describes the buffers (it is non-const for the device
+    // copies that write them); nothing is written here.
+    for (const kd::WaveArray& a : const_cast<kd::Wave&>(w).arrays()) {
+        const bool mantissas = std::string(a.name) == "simg";
+        if (a.type != kd::ElemType::F32 && !mantissas) continue;
+        const auto* words = static_cast<const uint32_t*>(a.data);
+        for (std::size_t i = 0; i < a.count && found.size() < limit; ++i) {
+            if (mantissas && ((i % KD_IMG_WORDS) >= 2 * KD_ACC_N || (i % 2) != 0)) continue;
+            float v;
+            std::memcpy(&v, &words[i], 4);
+            if (std::fpclassify(v) == FP_SUBNORMAL) found.push_back({a.name, i, a.stride, v});
+        }
+    }
+    return found;
+}
+
+std::string DenormalAt::describe() const {
+    return fmt::format("array {} holds the denormal {:a} at element {} (record {}, field {})", array, double(value), index,
+                       index / stride, index % stride);
+}
+
 void validateWave(const kd::Wave& w, const std::string& stage, bool unitRoot) {
+    for (const DenormalAt& d : denormalsIn(w, 1))
+        throw Error(fmt::format("kd-tree validation failed ({}): {}", stage, d.describe()));
     const uint32_t D = w.params.ip.x;
     auto fail = [&](uint32_t t, const std::string& what) {
         throw Error(fmt::format("kd-tree validation failed ({}, tree {}): {}", stage, t, what));

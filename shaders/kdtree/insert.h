@@ -16,10 +16,6 @@
 #ifndef KDAR_KDTREE_INSERT_H
 #define KDAR_KDTREE_INSERT_H
 
-// A channel as stored: denormals flushed to 0 (DESIGN.md §5; the accumulators keep
-// every normal float, accum.h).
-KDAR_FN float kdFlushDenormal(float v) { return abs(v) < 1.17549435e-38f ? 0.0f : v; }
-
 // Value of sample s from an evaluation; flags NONFINITE (value zeroed) when any
 // channel is NaN or Inf.
 KDAR_FN void kdWriteValue(uint s, float r, float g, float b, float dep, float vx, float vy) {
@@ -30,9 +26,9 @@ KDAR_FN void kdWriteValue(uint s, float r, float g, float b, float dep, float vx
     sval[s * 4u + 1u] = fg;
     sval[s * 4u + 2u] = fb;
     sval[s * 4u + 3u] = kdFlushDenormal(kdLuminance(fr, fg, fb));
-    saux[s * 4u] = isnan(dep) ? 0.0f : dep;
-    saux[s * 4u + 1u] = kdFinite(vx) ? vx : 0.0f;
-    saux[s * 4u + 2u] = kdFinite(vy) ? vy : 0.0f;
+    saux[s * 4u] = isnan(dep) ? 0.0f : kdFlushDenormal(dep);
+    saux[s * 4u + 1u] = kdFinite(vx) ? kdFlushDenormal(vx) : 0.0f;
+    saux[s * 4u + 2u] = kdFinite(vy) ? kdFlushDenormal(vy) : 0.0f;
     saux[s * 4u + 3u] = 0.0f;
     if (!ok) sflag[s] = sflag[s] | KD_S_NONFINITE;
 }

@@ -61,6 +61,12 @@ KDAR_FN PRECISE float kdExp2(float x) {
     return r;
 }
 
+// A value as the kd kernels store it: denormals flushed to 0 (DESIGN.md §5: a
+// GPU may flush them where the CPU keeps them; the accumulators keep every
+// normal float, accum.h). Used wherever an outside value (the integrand's
+// radiance, depth, velocity) enters a buffer.
+KDAR_FN float kdFlushDenormal(float v) { return abs(v) < 1.17549435e-38f ? 0.0f : v; }
+
 // Γ(D/2 + 1) by the recurrence of Eq. 3: Γ(1) = 1, Γ(1/2) = sqrt(pi).
 KDAR_FN PRECISE float kdGammaHalfPlus1(uint D) {
     PRECISE float g = ((D & 1u) == 1u) ? 1.77245385f : 1.0f;  // Γ(1/2) or Γ(1)

@@ -1,6 +1,7 @@
 // image.h — a rendered image: RGB plus named AOV channels, row-major, top row first.
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -20,6 +21,16 @@ struct Image {
         auto& v = aovs[name];
         v.resize(pixelCount(), 0.0f);
         return v;
+    }
+    // Values below FLT_MIN become 0 in every channel (DESIGN.md §5: no
+    // denormals; a mean of denormal radiance, say). Every sampler ends with it.
+    void flushDenormals() {
+        auto flush = [](std::vector<float>& v) {
+            for (float& x : v)
+                if (std::fpclassify(x) == FP_SUBNORMAL) x = 0.0f;
+        };
+        flush(rgb);
+        for (auto& [name, v] : aovs) flush(v);
     }
 };
 
