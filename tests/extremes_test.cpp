@@ -119,6 +119,9 @@ TEST(Extremes, EveryKdTreeParameterAtBothEndsOfItsRange) {
         {"adaptivity 1", [](SamplerSettings& s) { s.adaptivity = 1.0; }},
         {"tries 8 rho 0.5", [](SamplerSettings& s) { s.dartTries = 8; s.rho = 0.5; }},
         {"tries 64 rho 0.75", [](SamplerSettings& s) { s.dartTries = 64; s.rho = 0.75; }},
+        // ρ = 1 (the library's bound; the CLI keeps the paper's 0.5–0.75):
+        // discs this large reject most darts, and the try limit ends the loop.
+        {"tries 64 rho 1", [](SamplerSettings& s) { s.dartTries = 64; s.rho = 1.0; }},
         {"knn 2", [](SamplerSettings& s) { s.knn = 2; }},
         {"knn 16", [](SamplerSettings& s) { s.knn = 16; }},
         {"mem 128 KiB", [](SamplerSettings& s) { s.memBytes = 1 << 17; }},
@@ -159,6 +162,52 @@ TEST(Extremes, EveryKdTreeParameterAtBothEndsOfItsRange) {
             }
             EXPECT_LE(r.stats.peakBytes, s.memBytes) << what << ": the sampler keeps to --mem";
         }
+    }
+}
+
+// ρ beyond 1 is refused by the library (and beyond 0.75 by the CLI).
+TEST(Extremes, PoissonRadiusFactorAboveOneIsRefused) {
+    const LinearIntegrand f(spaceD(2));
+    SamplerSettings s = settings(8, 8, 4);
+    s.rho = 1.5f;
+    s.dartTries = 8;
+    EXPECT_THROW(renderKdTree(f, s), Error);
+}
+
+// The two ends of the subspace count: one subspace for the whole space (u0
+// above NI) and over 100 000 (u0 = 2, ω = 1 puts NI at 5 % of NT = 157 286
+// stage-1 samples, leaves of at most 2): the validator passes every wave, no
+// sample of the budget is lost, and the image mean of the linear integrand is
+// its closed form.
+TEST(Extremes, OneSubspaceAndMoreThanAHundredThousand) {
+    struct Case {
+        int W, H, spp, u0;
+        double omega;
+        bool many;
+    };
+    for (const Case c : {Case{16, 12, 16, 1 << 20, 0.5, false}, Case{256, 256, 48, 2, 1.0, true}}) {
+        const LinearIntegrand f(spaceD(2));
+        double truth = 0.0;
+        for (int y = 0; y < c.H; ++y)
+            for (int x = 0; x < c.W; ++x) truth += f.pixelIntegral(x, y, c.W, c.H);
+        truth /= double(c.W) * c.H;
+        SamplerSettings s = settings(c.W, c.H, c.spp);
+        s.u0 = c.u0;
+        s.omega = c.omega;
+        const RenderResult r = renderKdTree(f, s);
+        const double subspaces = r.stats.get("NDelta");
+        if (c.many) {
+            EXPECT_GE(subspaces, 100000.0);
+            EXPECT_GT(r.stats.get("waves"), 1.0);
+        } else {
+            EXPECT_EQ(subspaces, 1.0);
+        }
+        expectNormalNumbers(r.image, "subspaces " + std::to_string(subspaces));
+        EXPECT_EQ(r.stats.get("samples"), double(c.W) * c.H * c.spp);
+        double mean = 0.0;
+        for (size_t p = 0; p < size_t(c.W) * c.H; ++p) mean += r.image.rgb[p * 3];
+        mean /= double(c.W) * c.H;
+        EXPECT_NEAR(mean / truth, 1.0, 0.01) << subspaces << " subspaces";
     }
 }
 

@@ -49,3 +49,13 @@ add_test(NAME vulkan_gpu_assisted_validation COMMAND kdar_vulkan_tests
   "--gtest_filter=*GpuAssisted*:*BufferRoundTripDirect:*RebindingBetweenDispatches*:*ManyDispatches*")
 set_tests_properties(vulkan_gpu_assisted_validation PROPERTIES LABELS "vulkan" TIMEOUT 600
   ENVIRONMENT "VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_GPU_ASSISTED_EXT;${KDAR_MESA_CACHE}")
+
+# kdar_vulkan_extremes_tests: the Vulkan path at the device's own limits
+# (labels "vulkan;extremes"; tens of seconds on lavapipe, skipped on GPUs whose
+# buffer range would make the image minutes long).
+add_executable(kdar_vulkan_extremes_tests vulkan_extremes_test.cpp)
+set_source_files_properties(vulkan_extremes_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+target_link_libraries(kdar_vulkan_extremes_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main)
+target_include_directories(kdar_vulkan_extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(kdar_vulkan_extremes_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "vulkan;extremes" TIMEOUT 600 ENVIRONMENT "${KDAR_MESA_CACHE}")
