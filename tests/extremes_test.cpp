@@ -15,12 +15,15 @@
 #include <vector>
 
 #include "analytic_integrands.h"
+#include "kd_parameter_extremes.h"
 #include "kdar/error.h"
 #include "kdar/sampler.h"
 
 using namespace kdar;
 using kdar::test::ConstantIntegrand;
 using kdar::test::LinearIntegrand;
+using kdar::test::KdParameterExtreme;
+using kdar::test::kdParameterExtremes;
 
 namespace {
 
@@ -100,37 +103,7 @@ TEST(Extremes, OnePixelWideHighAndSingleImages) {
 // the render completes, every value is a normal number, and the image mean of
 // the linear integrand is its closed form within the noise of 16 spp.
 TEST(Extremes, EveryKdTreeParameterAtBothEndsOfItsRange) {
-    struct Case {
-        const char* name;
-        std::function<void(SamplerSettings&)> set;
-    };
-    const std::vector<Case> cases = {
-        {"omega 0", [](SamplerSettings& s) { s.omega = 0.0; }},
-        {"omega 1", [](SamplerSettings& s) { s.omega = 1.0; }},
-        {"u0 2", [](SamplerSettings& s) { s.u0 = 2; }},
-        {"u0 2^20", [](SamplerSettings& s) { s.u0 = 1 << 20; }},
-        {"u2 1", [](SamplerSettings& s) { s.u2 = 1; }},
-        {"u2 16", [](SamplerSettings& s) { s.u2 = 16; }},
-        {"darts 1", [](SamplerSettings& s) { s.darts = 1; }},
-        {"darts 1024", [](SamplerSettings& s) { s.darts = 1024; }},
-        {"generations 1", [](SamplerSettings& s) { s.generations = 1; }},
-        {"generations 8", [](SamplerSettings& s) { s.generations = 8; }},
-        {"adaptivity 0", [](SamplerSettings& s) { s.adaptivity = 0.0; }},
-        {"adaptivity 1", [](SamplerSettings& s) { s.adaptivity = 1.0; }},
-        {"tries 8 rho 0.5", [](SamplerSettings& s) { s.dartTries = 8; s.rho = 0.5; }},
-        {"tries 64 rho 0.75", [](SamplerSettings& s) { s.dartTries = 64; s.rho = 0.75; }},
-        // ρ = 1 (the library's bound; the CLI keeps the paper's 0.5–0.75):
-        // discs this large reject most darts, and the try limit ends the loop.
-        {"tries 64 rho 1", [](SamplerSettings& s) { s.dartTries = 64; s.rho = 1.0; }},
-        {"knn 2", [](SamplerSettings& s) { s.knn = 2; }},
-        {"knn 16", [](SamplerSettings& s) { s.knn = 16; }},
-        {"mem 128 KiB", [](SamplerSettings& s) { s.memBytes = 1 << 17; }},
-        {"waves of 1", [](SamplerSettings& s) { s.waveSubspaces = 1; }},
-        {"cells", [](SamplerSettings& s) { s.reconstruction = Reconstruction::Cells; }},
-        {"no border extension", [](SamplerSettings& s) { s.borderExtension = false; }},
-        {"image scale 1/1024", [](SamplerSettings& s) { s.imageScale = kMinImageScale; }},
-        {"image scale 1024", [](SamplerSettings& s) { s.imageScale = kMaxImageScale; }},
-    };
+    const std::vector<KdParameterExtreme> cases = kdParameterExtremes();
     for (int D : {2, 7}) {
         const LinearIntegrand f(spaceD(D));
         const int W = 16, H = 12;
@@ -138,7 +111,7 @@ TEST(Extremes, EveryKdTreeParameterAtBothEndsOfItsRange) {
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) truth += f.pixelIntegral(x, y, W, H);
         truth /= W * H;
-        for (const Case& c : cases) {
+        for (const KdParameterExtreme& c : cases) {
             const std::string what = std::string(c.name) + " D " + std::to_string(D);
             SamplerSettings s = settings(W, H, 16);
             s.u0 = 16;  // several subspaces, so that waves and borders are exercised

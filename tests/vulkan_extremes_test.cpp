@@ -3,7 +3,9 @@
 // one past what one binding of maxStorageBufferRange (128 MiB on lavapipe) can
 // hold in sub-image records renders in several waves, on the real limit, not
 // a lowered test limit (kd_random_crosscheck_test.cpp covers that cheaply),
-// and gives the CPU reference's image bit for bit.
+// and gives the CPU reference's image bit for bit; and every kd-tree parameter
+// at both ends of its range (kd_parameter_extremes.h) at D = 7, bit-identical
+// to the CPU reference.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +17,7 @@
 #include "scene/derive_space.h"
 #include "tracer/synthetic_scene.h"
 #include "vk_kdtree/vulkan_render_device.h"
+#include "kd_parameter_extremes.h"
 #include "vulkan_fixture.h"
 
 using namespace kdar;
@@ -49,4 +52,29 @@ TEST_F(VulkanExtremes, ImageBeyondOneBindingRendersInWavesBitIdenticalToTheCpu) 
     EXPECT_GE(gpu.stats.get("waves"), 2.0);
     EXPECT_EQ(gpu.stats.get("samples"), double(side) * side);
     EXPECT_FALSE(firstImageDifference(cpu.image, gpu.image).has_value());
+}
+
+TEST_F(VulkanExtremes, EveryKdTreeParameterAtBothEndsIsBitIdenticalToTheCpuAtD7) {
+    SyntheticSceneOptions so;
+    so.triangles = 60;
+    so.spheres = 6;
+    so.moving = true;
+    Scene scene = makeSyntheticScene(so);
+    scene.camera.lensRadius = 0.2f;
+    const RenderSpace space = deriveRenderSpace(scene);
+    ASSERT_EQ(space.D(), 7);
+    for (const kdar::test::KdParameterExtreme& c : kdar::test::kdParameterExtremes()) {
+        SamplerSettings s;
+        s.width = 16;
+        s.height = 12;
+        s.spp = 4;
+        s.u0 = 16;  // several subspaces, so that waves and borders are exercised
+        c.set(s);
+        auto dev = VulkanRenderDevice::onContext(*ctx, scene, space, s.width, s.height, s.seed);
+        const RenderResult gpu = renderKdTree(dev->stage1Integrand(), s, dev->waveBackend());
+        const RenderResult cpu = renderKdTree(dev->stage1Integrand(), s);
+        EXPECT_EQ(gpu.stats.get("samples"), double(s.width) * s.height * s.spp) << c.name;
+        const auto diff = firstImageDifference(cpu.image, gpu.image);
+        EXPECT_FALSE(diff.has_value()) << c.name << ": the Vulkan image differs from the CPU reference's";
+    }
 }
