@@ -51,6 +51,19 @@ const char* deviceName(DeviceChoice d) {
     return "?";
 }
 
+std::optional<SamplerKind> samplerKindByName(const std::string& name) {
+    for (SamplerKind k : {SamplerKind::KdTree, SamplerKind::Random, SamplerKind::Sobol, SamplerKind::Stratified,
+                          SamplerKind::Mitchell})
+        if (name == samplerName(k)) return k;
+    return std::nullopt;
+}
+
+DeviceChoice deviceByName(const std::string& name) {
+    for (DeviceChoice d : {DeviceChoice::Gpu, DeviceChoice::Lavapipe, DeviceChoice::Cpu})
+        if (name == deviceName(d)) return d;
+    return DeviceChoice::Auto;
+}
+
 SamplerSettings resolveSettings(const RenderJob& job, const Scene& scene) {
     SamplerSettings settings = job.settings;
     settings.width = job.width.value_or(scene.film.width);

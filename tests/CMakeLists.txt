@@ -12,6 +12,7 @@ target_sources(kdar_tests PRIVATE
   cli_limits_test.cpp
   cli_reference_test.cpp
   time_budget_test.cpp
+  bench_grid_cli_test.cpp
 )
 include(scene_tests.cmake)
 include(tracer_tests.cmake)

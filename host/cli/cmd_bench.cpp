@@ -4,7 +4,7 @@
 // kd-tree sampler costs next to the random sampler on the CPU (Embree), same
 // scene, size, spp and threads: its own time per sample (its total minus the
 // random sampler's, which is tracing, shading and film only) and its memory per
-// sample.
+// sample. `kdar bench --grid`: cmd_bench_grid.cpp.
 //
 // What it measures, per size and device: wall time of renderKdTree (the whole
 // sampler: stage 1, stage 2, reconstruction, splat — not scene loading or
@@ -36,6 +36,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/bench_grid.h"
 #include "cli/commands.h"
 #include "cli/job_options.h"
 #include "cli/report.h"
@@ -62,6 +63,8 @@ const char* const kDeviceStages[] = {"rounds", "generations", "noise", "splat"};
 struct BenchOptions {
     bool devices = false;
     bool samplers = false;
+    bool grid = false;
+    GridOptions gridOptions;
     std::string scene;
     std::string sizes = "160x120,320x240";
     int spp = 0;
@@ -330,10 +333,16 @@ int runSamplerBench(const BenchOptions& o, const std::vector<Size>& sizes, const
 }
 
 int runBench(BenchOptions& o) {
-    if (o.devices == o.samplers)
-        throw Error(fmt::format("bench: {}: --devices (the CPU reference against a Vulkan device) or --samplers (the "
-                                "kd-tree sampler against the random sampler on the CPU)",
-                                o.devices ? "choose one mode" : "say what to benchmark"));
+    const int modes = int(o.devices) + int(o.samplers) + int(o.grid);
+    if (modes != 1)
+        throw Error(fmt::format("bench: {}: --devices (the CPU reference against a Vulkan device), --samplers (the "
+                                "kd-tree sampler against the random sampler on the CPU) or --grid (scenes x samplers "
+                                "x spp x parameters against a reference, as CSV)",
+                                modes > 1 ? "choose one mode" : "say what to benchmark"));
+    if (o.grid) {
+        o.gridOptions.threads = o.threads;
+        return runGrid(o.gridOptions);
+    }
     const std::vector<Size> sizes = parseSizes(o.sizes);
     const std::string scenePath = o.scene.empty() ? defaultScenePath() : o.scene;
     if (!o.json.empty()) checkOutputWritable(o.json);  // fail before minutes of rendering
@@ -401,6 +410,8 @@ Runner addBenchCommand(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("bench", "Benchmark the kd-tree sampler: --devices (CPU vs Vulkan) or --samplers (vs random)");
     cmd->add_flag("--devices", o->devices, "time the CPU reference and a Vulkan device side by side");
     cmd->add_flag("--samplers", o->samplers, "time the kd-tree sampler against the random sampler on the CPU");
+    cmd->add_flag("--grid", o->grid, "scenes x samplers x spp x kd-tree parameters against a reference: one CSV row each");
+    addGridOptions(*cmd, o->gridOptions);
     cmd->add_option("scene", o->scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
     cmd->add_option("--sizes", o->sizes, "comma-separated image sizes WIDTHxHEIGHT")->capture_default_str();
     cmd->add_option("--spp", o->spp, "samples per pixel (default: the scene's)")->check(CLI::PositiveNumber);

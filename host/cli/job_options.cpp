@@ -96,13 +96,8 @@ RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
     job.scenePath = o.scene.empty() ? defaultScenePath() : o.scene;
     job.strict = o.strict;
     // The names are samplerName's (--sampler checked them against samplerNames()).
-    for (SamplerKind k : {SamplerKind::KdTree, SamplerKind::Random, SamplerKind::Sobol, SamplerKind::Stratified,
-                          SamplerKind::Mitchell})
-        if (o.sampler == samplerName(k)) job.sampler = k;
-    job.device = o.device == "gpu"        ? DeviceChoice::Gpu
-                 : o.device == "lavapipe" ? DeviceChoice::Lavapipe
-                 : o.device == "cpu"      ? DeviceChoice::Cpu
-                                          : DeviceChoice::Auto;
+    if (auto k = samplerKindByName(o.sampler)) job.sampler = *k;
+    job.device = deviceByName(o.device);
     if (!o.resolution.empty()) std::tie(job.width, job.height) = parseResolution(o.resolution, "--res");
     if (cmd.count("--spp")) {
         if (o.spp <= 0) throw Error(fmt::format("--spp {}: must be at least 1", o.spp));

@@ -6,7 +6,9 @@ target_sources(kdar PRIVATE
   cli/cmd_compare.cpp
   cli/cmd_crosscheck.cpp
   cli/cmd_bench.cpp
+  cli/cmd_bench_grid.cpp
   cli/cmd_reference.cpp
+  cli/reference_cache.cpp
   cli/default_scene.cpp
   cli/progress.cpp
   cli/report.cpp

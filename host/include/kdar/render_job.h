@@ -61,5 +61,9 @@ int sppForTimeBudget(double budgetSeconds, double elapsedSeconds, double pilotSe
 
 const char* samplerName(SamplerKind k);
 const char* deviceName(DeviceChoice d);
+// The inverses of the two names: nullopt for a name that is no sampler; Auto
+// for "auto" and anything that is not another device's name.
+std::optional<SamplerKind> samplerKindByName(const std::string& name);
+DeviceChoice deviceByName(const std::string& name);
 
 }  // namespace kdar
