@@ -17,12 +17,15 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The whole renderer and its tests under AddressSanitizer and
 # UndefinedBehaviorSanitizer (docs/fuzzing.md, "Sanitizers"): any report fails
-# the test that caused it. Not in .ci/run (a second full build); run it with
+# the test that caused it. .ci/run runs the "cpu" label this way
+# (tools/ci-sanitize.sh); by hand:
 #   cmake -S . -B build-asan -G Ninja -DKDAR_SANITIZE=ON && cmake --build build-asan
 #   ctest --test-dir build-asan -L cpu
+# At -O1: it builds in much less time than -O2 and the reports are as exact.
 option(KDAR_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(KDAR_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
