@@ -4,16 +4,19 @@
 // Tests: tests/kd_kernels_test.cpp, tests/sampler_truth_test.cpp.
 // One call runs both GPU steps over one tree in order; a tree's pass reads and
 // writes only that tree's ranges, so running trees one by one (kd_rounds.cpp,
-// kd_build.cpp) gives the bits of the GPU's wave-wide dispatches.
+// kd_build.cpp) gives the bits of the GPU's wave-wide dispatches. An observer
+// (the accuracy shadow, Wave::observer) only reads the buffers around the pass.
 #include "cpu_reference/kdtree/kd_wave.h"
 
 namespace kdar::kd {
 
 void generationPass(Wave& w, uint32_t t) {
+    if (w.observer) w.observer->beforeGenerationPass(w, t);
     Kernels k = w.kernels();
     const uint32_t base = w.field(t, KT_NODE_BASE), end = base + w.field(t, KT_NODE_COUNT);
     for (uint32_t n = base; n < end; ++n) k.kdGenLeafError(t, n);
     k.kdGenPlan(t);
+    if (w.observer) w.observer->afterGenerationPass(w, t);
 }
 
 }  // namespace kdar::kd

@@ -50,6 +50,21 @@ std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::siz
 // depth, velocity x, velocity y, 0, 0). Called once per round: the trace dispatch.
 using EvalFn = std::function<void(const float* points, std::size_t count, float* out)>;
 
+class Wave;
+
+// Watches the CPU reference's loops without changing them (the accuracy shadow,
+// host/sampler/accuracy_shadow.h): generationPass calls it for tree t right before
+// and right after the pass that opens the next generation (generation.h), while
+// the buffers still hold the finished generation's plan (before) and the new
+// plan with the errors it was made from (after). Called from worker threads,
+// one tree per call, so an observer must be thread-safe; it only reads.
+class WaveObserver {
+public:
+    virtual ~WaveObserver() = default;
+    virtual void beforeGenerationPass(const Wave& w, uint32_t t) = 0;
+    virtual void afterGenerationPass(const Wave& w, uint32_t t) = 0;
+};
+
 // One array of a wave, as the kernels see it (binding = KD_B_* of kdtree_abi.h).
 enum class ElemType { F32, U32 };
 struct WaveArray {
@@ -72,6 +87,8 @@ public:
     std::vector<TreeSpec> specs;
     WaveVector<float> spos, sval, saux, nlo, nhi, naniso, nstat, heapKey, treeF, dpos, dval, daux;
     WaveVector<uint32_t> sflag, snext, sout, nlink, heapNode, tree, ddat, simg, sspp, nplan;
+    // Not part of the kernels' state: null unless an observer watches the CPU loops.
+    WaveObserver* observer = nullptr;
 
     // Allocates all buffers for these trees (K dart slots each).
     void allocate(const KdParams& p, const std::vector<TreeSpec>& trees);
