@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <memory>
 
 #include "cpu_reference/kdtree/kd_wave.h"
 #include "cpu_reference/parallel.h"
@@ -21,6 +22,7 @@
 #include "kdar/error.h"
 #include "kdar/sampler.h"
 #include "kdar/wave_backend.h"
+#include "sampler/accuracy_shadow.h"
 #include "sampler/kd_config.h"
 #include "sampler/stage1.h"
 #include "sampler/validate_tree.h"
@@ -86,17 +88,28 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     const RenderSpace& space = f.space();
     const sampler::KdConfig cfg = sampler::makeConfig(space, s);
     if (s.waveSubspaces < 0) throw Error("kd-tree sampler: waveSubspaces must be >= 0");
+    if (s.accuracyShadow && !backend.runsCpuReference())
+        throw Error("kd-tree sampler: the accuracy shadow watches the CPU reference's loops; backend " +
+                    backend.name() + " runs them elsewhere (render on the CPU: --device cpu)");
     WorkerLimit limit(s.threads);
     backend.setSyncEveryStage(s.validate);  // the validator reads the host copy
     const int D = cfg.D, W = s.width, H = s.height;
     const uint32_t K = uint32_t(s.darts);
     RenderResult result;
     RenderStats& st = result.stats;
+    // The accuracy shadow (accuracy_shadow.h): reads the buffers after each stage
+    // and around each generation pass; changes nothing.
+    std::unique_ptr<sampler::AccuracyShadow> shadow;
+    if (s.accuracyShadow) {
+        shadow = std::make_unique<sampler::AccuracyShadow>(W, H, uint32_t(D), s.reconstruction == Reconstruction::Cells);
+        shadow->checkSetup();
+    }
 
     // ---- stage 1
     auto t0 = Clock::now();
     sampler::Stage1 s1 = sampler::runStage1(f, s, cfg);
     if (s.validate) sampler::validateWave(s1.wave, "stage 1", true);
+    if (shadow) shadow->checkStage1(s1.wave);
     st.addStage("stage1", since(t0));
     const uint64_t NT = s1.sizing.NT;
     const size_t nsub = s1.subspaces.size();
@@ -110,9 +123,13 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
         sp.subspace = uint32_t(i);
         sp.budget = uint32_t(sub.budget);
         float ext = 0.0f;
-        if (s.borderExtension)
+        if (s.borderExtension) {
             ext = kd::kdExp2(kd::kdLog2Radius(sub.log2vol, float(std::max<uint64_t>(sub.budget, 1)),
                                               uint32_t(D), s.rho));
+            if (shadow)
+                shadow->checkBorderRadius(uint32_t(i), sub.log2vol, float(std::max<uint64_t>(sub.budget, 1)), s.rho,
+                                          ext);
+        }
         for (int d = 0; d < 8; ++d) {
             sp.coreLo[d] = sp.rootLo[d] = sub.lo[d];
             sp.coreHi[d] = sp.rootHi[d] = sub.hi[d];
@@ -199,6 +216,8 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
              dropped = 0, own = 0;
     uint64_t hash = 1469598103934665603ull, positionHash = 1469598103934665603ull;
     kd::Wave w;  // one set of buffers for every wave: the later ones reuse the memory
+    w.observer = shadow.get();  // the CPU loops call it around each generation pass
+    uint32_t waveIndex = 0;
     for (const auto& [wb, we] : waves) {
         auto t2 = Clock::now();
         std::vector<kd::TreeSpec> specs;
@@ -206,6 +225,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
         kd::KdParams params = cfg.params;
         params.fp.w = s1.levelScale;
         w.allocate(params, specs);
+        if (shadow) shadow->beginWave(waveIndex++, w);
         const std::size_t waveBytes = fixedBytes + w.bytes() + size_t(w.treeCount()) * K * (D + 8) * sizeof(float);
         if (waveBytes > peak) {
             peak = waveBytes;
@@ -230,6 +250,10 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
         if (s.validate) sampler::validateWave(w, "stage 2 build", false);
         kd::RoundStats rs = backend.rounds(w);
         if (s.validate) sampler::validateWave(w, "stage 2 rounds", false);
+        if (shadow) {
+            shadow->checkFinishedGenerations(w);  // each tree's last generation (no pass follows it)
+            shadow->checkTreeVolumes(w);
+        }
         st.addStage("stage2", since(t2));
         rounds += rs.rounds;
         darts += rs.darts;
@@ -243,6 +267,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
         auto t4 = Clock::now();
         backend.splat(w);
         if (s.validate) sampler::validateWave(w, "stage 2 splat", false);
+        if (shadow) shadow->checkSplat(w);
         parallelFor(size_t(H), [&](size_t yb, size_t ye) {
             for (size_t y = yb; y < ye; ++y)
                 for (uint32_t t = 0; t < w.treeCount(); ++t) {
@@ -322,6 +347,11 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& s, WaveBack
     }, 1);
     result.image.flushDenormals();
     st.addStage("splat", since(t5));
+    if (shadow) {
+        shadow->checkImage(result.image);
+        st.accuracy = shadow->report();
+        st.set("accuracy_over_bound", double(st.accuracy.overBound()));
+    }
 
     uint64_t fallbackPixels = 0;
     for (uint32_t c : fallbackCount) fallbackPixels += c;

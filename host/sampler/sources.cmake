@@ -9,6 +9,7 @@ target_sources(kdar_host PRIVATE
   sampler/budget.cpp
   sampler/stage1.cpp
   sampler/validate_tree.cpp
+  sampler/accuracy_shadow.cpp
   sampler/kdtree_sampler.cpp
   sampler/cpu_wave_backend.cpp
 )

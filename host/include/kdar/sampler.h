@@ -45,6 +45,11 @@ struct SamplerSettings {
     int generations = 4;          // G: stage-2 dart generations (generation.h; 1 = adapt to stage 1 only)
     float adaptivity = 0.75f;     // share of each generation's darts placed by error, the rest by volume (0: stratified)
     bool validate = false;        // run the tree validator between stages
+    // Accuracy shadow (kdar/accuracy.h): recompute each stage's key quantities in
+    // double and report the float path's error per stage in RenderStats::accuracy.
+    // CPU reference only (renderKdTree refuses another backend); the image and
+    // every sample stay bit-identical to a render without it.
+    bool accuracyShadow = false;
     int waveSubspaces = 0;        // most subspaces per stage-2 wave, 0 = from memBytes only
 
     // Called from worker threads with the fraction done (0..1), monotone per

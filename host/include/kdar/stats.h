@@ -7,12 +7,15 @@
 #include <utility>
 #include <vector>
 
+#include "kdar/accuracy.h"
+
 namespace kdar {
 
 struct RenderStats {
     std::vector<std::pair<std::string, double>> figures;   // e.g. {"NT", 1e6}
     std::vector<std::pair<std::string, double>> stageSeconds;  // e.g. {"stage1", 0.12}
     std::size_t peakBytes = 0;                              // sampler's own peak memory
+    AccuracyReport accuracy;  // the accuracy shadow's table (SamplerSettings::accuracyShadow), else empty
 
     void set(const std::string& name, double value) {
         for (auto& f : figures)

@@ -47,6 +47,10 @@ public:
 
     // Device time of the stages so far, seconds (0 where not measured).
     virtual double deviceSeconds(const char* /*stage*/) const { return 0.0; }
+
+    // True when build, rounds, noise and splat run cpu_reference/'s loops on the
+    // wave in place (they call Wave::observer): the accuracy shadow needs that.
+    virtual bool runsCpuReference() const { return false; }
 };
 
 // The CPU reference: the kernels of shaders/kdtree/ as C++ (cpu_reference/kdtree/),
@@ -61,6 +65,7 @@ public:
     kd::RoundStats rounds(kd::Wave& w) override;
     void noise(kd::Wave& w) override;
     void splat(kd::Wave& w) override;
+    bool runsCpuReference() const override { return true; }
 
 private:
     const Integrand& f_;
