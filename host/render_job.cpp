@@ -149,9 +149,26 @@ RenderOutcome renderScene(const RenderJob& job) {
     // (it has the CPU's cores and runs the kd kernels several times slower). On a Vulkan device the random sampler traces every
     // sample there; the kd-tree sampler runs stage 1 on the CPU (shared tracer,
     // bit-identical to the trace kernel) and stage 2 + reconstruction there.
+    // The accuracy shadow (SamplerSettings::accuracyShadow) watches the kd-tree
+    // kernels on the CPU reference: another sampler has none, a Vulkan device runs
+    // them where it cannot look, and auto means the CPU then.
+    DeviceChoice deviceChoice = job.device;
+    if (settings.accuracyShadow) {
+        if (job.sampler != SamplerKind::KdTree)
+            throw Error(fmt::format("--accuracy-shadow checks the kd-tree sampler's kernels; --sampler {} has none",
+                                    samplerName(job.sampler)));
+        if (job.device == DeviceChoice::Gpu || job.device == DeviceChoice::Lavapipe)
+            throw Error(fmt::format("--accuracy-shadow runs on the CPU reference only (it recomputes each stage of "
+                                    "its loops in double); --device {} runs the kernels on Vulkan: use --device cpu",
+                                    deviceName(job.device)));
+        if (job.device == DeviceChoice::Auto) {
+            deviceChoice = DeviceChoice::Cpu;
+            out.notice = "device auto: the accuracy shadow runs on the CPU reference";
+        }
+    }
     t0 = std::chrono::steady_clock::now();
     std::unique_ptr<VulkanRenderDevice> device;
-    if (job.device != DeviceChoice::Cpu) {
+    if (deviceChoice != DeviceChoice::Cpu) {
         const vk::DevicePreference pref = job.device == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
                                                                                : vk::DevicePreference::Gpu;
         std::string why;

@@ -29,6 +29,7 @@ struct RenderOptions {
     bool pngRequested = false;
     std::string statsPath;
     bool half = false;
+    bool accuracyShadow = false;
 };
 
 std::string pngPathFor(const RenderOptions& o) {
@@ -39,6 +40,7 @@ std::string pngPathFor(const RenderOptions& o) {
 
 int runRender(RenderOptions& o, CLI::App& cmd) {
     RenderJob job = makeJob(o.job, cmd);
+    job.settings.accuracyShadow = o.accuracyShadow;
     job.tracer = o.tracer == "shared" ? TracerChoice::Shared : TracerChoice::Embree;
     // On a Vulkan device the trace kernel traces every ray: a tracer named for
     // such a render would be ignored, so it is refused rather than accepted.
@@ -114,6 +116,14 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
     outputs.commit();
 
     fmt::print(stderr, "{}\n", summaryLine(job, outcome, total));
+    const AccuracyReport& acc = outcome.result.stats.accuracy;
+    if (acc.enabled) {
+        fmt::print(stderr, "kdar: accuracy shadow: the float path against double, per stage (docs/limits.md):\n{}",
+                   formatAccuracyTable(acc));
+        if (acc.overBound() > 0)
+            fmt::print(stderr, "kdar: warning: accuracy shadow: {} items over their float-error bound (see 'over')\n",
+                       acc.overBound());
+    }
     for (const std::string& w : outcome.warnings) fmt::print(stderr, "kdar: warning: {}\n", w);
     fmt::print("{}\n", o.output);
     return 0;
@@ -132,6 +142,9 @@ Runner addRenderCommand(CLI::App& app) {
         ->expected(0, 1);
     cmd->add_option("--stats", o->statsPath, "write time per stage, memory and sampler figures as JSON");
     cmd->add_flag("--half", o->half, "store RGB as half floats (AOVs stay float)");
+    cmd->add_flag("--accuracy-shadow", o->accuracyShadow,
+                  "kd-tree on the CPU: recompute every stage in double and print the float path's error per stage "
+                  "(also in --stats)");
     return [o, cmd] { return runRender(*o, *cmd); };
 }
 

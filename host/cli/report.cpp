@@ -69,6 +69,16 @@ nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& o, double to
     j["figures"] = figures;
     j["sampler_peak_bytes"] = o.result.stats.peakBytes;
     j["peak_rss_bytes"] = peakResidentBytes();
+    if (o.result.stats.accuracy.enabled) {
+        nlohmann::json rows = nlohmann::json::array();
+        for (const AccuracyRow& r : o.result.stats.accuracy.rows)
+            rows.push_back({{"stage", r.stage}, {"quantity", r.quantity}, {"count", r.count},
+                            {"max_rel", r.maxRel}, {"where", r.whereRel}, {"near_zero", r.nearZero},
+                            {"max_abs", r.maxAbs}, {"where_abs", r.whereAbs}, {"bound", r.bound},
+                            {"worst_error_over_bound", r.worstRatio}, {"where_worst", r.whereRatio},
+                            {"over_bound", r.overBound}, {"not_compared", r.skipped}});
+        j["accuracy_shadow"] = rows;
+    }
     j["approximations"] = o.approximations;
     j["warnings"] = o.warnings;
     return j;
