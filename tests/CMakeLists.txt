@@ -31,4 +31,12 @@ add_executable(kdar_extremes_tests extremes_test.cpp)
 target_link_libraries(kdar_extremes_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main)
 gtest_discover_tests(kdar_extremes_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "extremes;cpu")
 
+# kdar_accuracy_shadow_tests: the accuracy shadow bounds the float error of each
+# stage at the extremes (docs/limits.md); labels "extremes" and "cpu".
+add_executable(kdar_accuracy_shadow_tests accuracy_shadow_test.cpp)
+target_link_libraries(kdar_accuracy_shadow_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(kdar_accuracy_shadow_tests PRIVATE KDAR_CLI="$<TARGET_FILE:kdar>")
+add_dependencies(kdar_accuracy_shadow_tests kdar)
+gtest_discover_tests(kdar_accuracy_shadow_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "extremes;cpu")
+
 include(vulkan_tests.cmake)
