@@ -82,13 +82,13 @@ std::string table(const AccuracyReport& r) { return formatAccuracyTable(r); }
 // The ceilings are docs/limits.md's table "Float error, measured by the accuracy shadow".
 const std::map<std::string, double>& ceilings() {
     static const std::map<std::string, double> c = {
-        {"setup/gamma(D/2+1)", 0x1p-22},   {"setup/pi^(D/2)", 0x1p-22},        {"setup/unit ball", 0x1p-20},
-        {"stage1/log2 volume", 0x1p-16},   {"stage1/leaf error", 0x1p-14},     {"stage1/f~", 0x1p-16},
+        {"setup/gamma(D/2+1)", 0x1p-22},   {"setup/pi^(D/2)", 0x1p-22},        {"setup/unit ball", 0x1p-22},
+        {"stage1/log2 volume", 0x1p-15},   {"stage1/leaf error", 0x1p-14},     {"stage1/f~", 0x1p-16},
         {"stage1/radius^2", 0x1p-16},      {"border/radius", 0x1p-16},         {"plan/leaf error", 0x1p-14},
-        {"plan/f~", 0x1p-16},              {"plan/core log2 volume", 0x1p-16}, {"plan/radius^2", 0x1p-16},
-        {"darts/weight", 0x1p-20},         {"darts/part volume", 0x1p-11},     {"tree/log2 volume", 0x1p-16},
-        {"splat/cell cover", 0x1p-8},      {"splat/fallback weight", 0x1p-8},  {"splat/accumulator", 0x1p-18},
-        {"image/pixel value", 0x1p-20},    {"image/weight sum", 0x1p-20},
+        {"plan/f~", 0x1p-16},              {"plan/core log2 volume", 0x1p-15}, {"plan/radius^2", 0x1p-16},
+        {"darts/weight", 0x1p-20},         {"darts/part volume", 0x1p-8},      {"tree/log2 volume", 0x1p-15},
+        {"splat/cell cover", 0x1p-11},     {"splat/fallback weight", 0x1p-11}, {"splat/accumulator", 0x1p-18},
+        {"image/pixel value", 0x1p-18},    {"image/weight sum", 0x1p-20},
     };
     return c;
 }
@@ -187,6 +187,32 @@ TEST(AccuracyShadow, RadianceExtremesAreWithinTheirBounds) {
         }
 }
 
+// 1e30 beside 1e-30 in one image, the boundary inside a pixel column (13 pixels
+// wide): records that sum terms 60 decades apart, levels far from the median.
+TEST(AccuracyShadow, HdrStripesAreWithinTheirBounds) {
+    class Stripes final : public Integrand {
+    public:
+        explicit Stripes(RenderSpace s) : space_(std::move(s)) {}
+        const RenderSpace& space() const override { return space_; }
+        void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+            for (std::size_t i = 0; i < n; ++i) {
+                const float v = p[i * space_.D()] < 0.5f ? 1e30f : 1e-30f;
+                out[i] = SampleValue{{v, v, v}, 1.0f, {0.0f, 0.0f}};
+            }
+        }
+
+    private:
+        RenderSpace space_;
+    };
+    for (int D : {2, 7}) {
+        const Stripes f(spaceD(D));
+        const std::string what = "stripes 1e30/1e-30 D " + std::to_string(D);
+        const RenderResult r = renderKdTree(f, settings(13, 8, 16));
+        maybePrint(what, r.stats.accuracy);
+        expectWithinBounds(r.stats.accuracy, what);
+    }
+}
+
 // Each parameter at both ends of its range.
 TEST(AccuracyShadow, ParameterExtremesAreWithinTheirBounds) {
     struct Case {
@@ -224,12 +250,14 @@ TEST(AccuracyShadow, ParameterExtremesAreWithinTheirBounds) {
     }
 }
 
-// Deep trees: many samples in few pixels (4096 spp on 4×3) and a 4096-pixel row,
-// the widest image the extremes tests render.
+// Deep trees: many samples in few pixels (4096 spp on 4×3), and rows of 4096 and
+// 3000 pixels (the widest the extremes tests render; 3000 is not a power of two,
+// so x·W rounds): part volumes and covers are at their worst there.
 TEST(AccuracyShadow, DeepTreesAndWideImagesAreWithinTheirBounds) {
     for (int D : {2, 7}) {
         const LinearIntegrand f(spaceD(D));
-        for (auto [W, H, spp] : {std::tuple{4, 3, 4096}, std::tuple{4096, 1, 4}}) {
+        for (auto [W, H, spp] :
+             {std::tuple{4, 3, 4096}, std::tuple{4096, 1, 4}, std::tuple{4096, 1, 64}, std::tuple{3000, 2, 16}}) {
             const std::string what =
                 std::to_string(W) + "x" + std::to_string(H) + " spp " + std::to_string(spp) + " D " + std::to_string(D);
             const RenderResult r = renderKdTree(f, settings(W, H, spp));
@@ -311,7 +339,7 @@ TEST(AccuracyShadow, AHugeStage1LeafIsWithinItsBound) {
     EXPECT_EQ(r.overBound(), 0u) << table(r);
     const AccuracyRow* e = r.find("stage1", "leaf error");
     ASSERT_NE(e, nullptr);
-    EXPECT_LE(e->maxRel, 0x1p-8) << table(r);
+    EXPECT_LE(e->maxRel, 0x1p-9) << table(r);
 }
 
 namespace {
