@@ -145,7 +145,7 @@ std::vector<std::vector<std::pair<const GridParameter*, std::string>>> combinati
 }
 
 std::string sceneFile(const std::string& s) {
-    if (s.find('/') != std::string::npos || s.size() > 5 && s.substr(s.size() - 5) == ".pbrt") return s;
+    if (s.find('/') != std::string::npos || (s.size() > 5 && s.substr(s.size() - 5) == ".pbrt")) return s;
     return (std::filesystem::path(KDAR_SOURCE_DIR) / "scenes" / (s + ".pbrt")).string();
 }
 
