@@ -39,4 +39,8 @@ target_compile_definitions(kdar_accuracy_shadow_tests PRIVATE KDAR_CLI="$<TARGET
 add_dependencies(kdar_accuracy_shadow_tests kdar)
 gtest_discover_tests(kdar_accuracy_shadow_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "extremes;cpu")
 
+# Every executable whose tests carry the "cpu" label: tools/ci-sanitize.sh
+# builds this target (not the Vulkan tests) in its sanitized tree.
+add_custom_target(kdar_cpu_tests DEPENDS kdar kdar_tests kdar_extremes_tests kdar_accuracy_shadow_tests)
+
 include(vulkan_tests.cmake)

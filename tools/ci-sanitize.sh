@@ -5,7 +5,7 @@
 # .ci/run after the plain tests; any report fails the test that caused it.
 #
 # The sanitized build is -O1 (CMakeLists.txt), so it stays short on two cores;
-# only the targets the label needs are built. One test leaves LeakSanitizer an
+# only the targets the label needs are built (kdar_cpu_tests, tests/CMakeLists.txt). One test leaves LeakSanitizer an
 # 18-byte report with no kdar frame, from Mesa's lavapipe driver (allocated at
 # load, unloaded before the leak check): it runs with leak detection off, and
 # every other check on.
@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=0:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 cmake -S . -B build-asan -G Ninja -DKDAR_SANITIZE=ON >/dev/null
-cmake --build build-asan --target kdar kdar_tests kdar_extremes_tests
+cmake --build build-asan --target kdar_cpu_tests
 lavapipe_leak='Cli.LavapipeTraceGivesTheCpuSharedTracersImageBitForBit'
 ctest --test-dir build-asan -L cpu -E "$lavapipe_leak" --output-on-failure -j2
 ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --test-dir build-asan -R "$lavapipe_leak" --output-on-failure
