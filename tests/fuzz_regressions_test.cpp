@@ -113,6 +113,62 @@ TEST(FuzzRegressions, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocat
     }
 }
 
+// fuzz_exr (a longer run, issue 12) found files that passed that check and
+// still made OpenEXR allocate up to 1.9 GB from a 132-byte file: OpenEXR reads
+// a chlist until its empty name, and a float, box2i, ... as their fields,
+// whatever size the attribute declares. A declared size larger than that left
+// OpenEXR reading the rest of the header out of step with the file, so that
+// bytes inside a value became an attribute "size" it allocated. kdar now
+// requires every attribute of a type OpenEXR knows to be exactly as long as
+// OpenEXR reads it. Here the padding after each value holds the attribute
+// OpenEXR would have read: name "x", type "y", 1879048192 bytes.
+TEST(FuzzRegressions, ExrAttributeLongerThanOpenExrReadsItIsRefused) {
+    const std::string hidden = std::string("x") + '\0' + "y" + '\0' + std::string("\0\0\0\x70", 4);
+    struct Case {
+        std::string name, type, value, message;
+    };
+    std::string chlist;
+    for (const char* c : {"B", "G", "R"}) {
+        chlist += std::string(c) + '\0';
+        put<std::int32_t>(chlist, 2);  // FLOAT
+        put<std::int32_t>(chlist, 0);  // pLinear, reserved
+        put<std::int32_t>(chlist, 1);
+        put<std::int32_t>(chlist, 1);
+    }
+    chlist += '\0';
+    std::string one;
+    put<float>(one, 1.0f);
+    const Case cases[] = {
+        {"channels", "chlist", chlist + hidden,
+         "attribute 'channels' has 63 bytes, but its channel list ends after 55"},
+        {"pixelAspectRatio", "float", one + hidden, "attribute 'pixelAspectRatio' has 12 bytes, but OpenEXR reads a "
+                                                    "float as 4"},
+    };
+    for (const Case& c : cases) {
+        test::TempDir dir;
+        const std::string path = dir.file("desync.exr");
+        writeExr(path, Image(2, 2));
+        std::string bytes = test::readBytes(path);
+        // Replace the attribute's value (and size) with the padded one.
+        const std::string key = c.name + '\0' + c.type + '\0';
+        const std::size_t at = bytes.find(key);
+        ASSERT_NE(at, std::string::npos) << c.name;
+        std::int32_t size = 0;
+        std::memcpy(&size, &bytes[at + key.size()], 4);
+        std::string attr = key;
+        put<std::int32_t>(attr, std::int32_t(c.value.size()));
+        attr += c.value;
+        bytes.replace(at, key.size() + 4 + std::size_t(size), attr);
+        std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+        try {
+            readExr(path);
+            FAIL() << c.name << ": a value longer than OpenEXR reads was accepted";
+        } catch (const Error& e) {
+            EXPECT_EQ(std::string(e.what()), "cannot read '" + path + "': " + c.message);
+        }
+    }
+}
+
 // fuzz_pbrt found Include "inc.pbrt<NUL>...": open() stopped at the NUL and
 // read inc.pbrt, and errors inside it were then named "inc.pbrt<NUL>...:3:1",
 // a file that does not exist, cut short on any terminal. A file name with a

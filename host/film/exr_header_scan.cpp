@@ -24,6 +24,60 @@ std::uint32_t le32(const unsigned char* p) {
     return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24;
 }
 
+// What OpenEXR 3.1's reader of each fixed-size attribute type consumes,
+// whatever size the attribute declares (TypedAttribute<T>::readValueFrom reads
+// its value's fields, not `size` bytes). A declared size that differs leaves
+// OpenEXR reading the rest of the header out of step with the file: the next
+// "attribute" it reads begins inside a value, and its "size" is whatever four
+// bytes lie there, up to 2 GiB, which OpenEXR allocates before reading
+// (kdar_fuzz_exr, docs/fuzzing.md).
+struct FixedType {
+    const char* name;
+    std::uint32_t size;
+};
+constexpr FixedType kFixedTypes[] = {
+    {"box2f", 16},  {"box2i", 16},  {"chromaticities", 32}, {"compression", 1}, {"deepImageState", 1},
+    {"double", 8},  {"envmap", 1},  {"float", 4},           {"int", 4},         {"keycode", 28},
+    {"lineOrder", 1}, {"m33d", 72}, {"m33f", 36},           {"m44d", 128},      {"m44f", 64},
+    {"rational", 8}, {"tiledesc", 9}, {"timecode", 8},      {"v2d", 16},        {"v2f", 8},
+    {"v2i", 8},     {"v3d", 24},    {"v3f", 12},            {"v3i", 12},
+};
+
+// "" when OpenEXR reads exactly `size` bytes for a value of `type` starting at
+// `v` (the walk has checked that they are in memory), else what is wrong.
+std::string valueMismatch(const std::string& type, const unsigned char* v, std::uint32_t size) {
+    for (const FixedType& t : kFixedTypes) {
+        if (type == t.name) {
+            if (size == t.size) return "";
+            return "has " + std::to_string(size) + " bytes, but OpenEXR reads a " + type + " as " +
+                   std::to_string(t.size);
+        }
+    }
+    if (type == "chlist") {
+        // Channels until an empty name: name (at most 255 characters and a
+        // NUL), pixel type, pLinear and 3 reserved bytes, x and y sampling.
+        std::uint64_t i = 0;
+        while (true) {
+            std::uint64_t n = 0;
+            while (i + n < size && n <= 255 && v[i + n] != 0) ++n;
+            if (i + n >= size || v[i + n] != 0)
+                return "has a channel list that does not end within its " + std::to_string(size) + " bytes";
+            if (n == 0) break;
+            i += n + 1 + 16;
+        }
+        if (i + 1 != size)
+            return "has " + std::to_string(size) + " bytes, but its channel list ends after " + std::to_string(i + 1);
+        return "";
+    }
+    if (type == "floatvector" && size % 4 != 0)
+        return "has " + std::to_string(size) + " bytes, not a whole number of floats";
+    // OpenEXR 3.1 reads an idmanifest as 8 bytes and then size - 4 more.
+    if (type == "idmanifest") return "is an idmanifest, which OpenEXR 3.1 reads 4 bytes past its end";
+    // string: `size` bytes; stringvector and preview: OpenEXR checks their
+    // contents against `size`; any other type is read as `size` opaque bytes.
+    return "";
+}
+
 class Walker {
 public:
     Walker(std::vector<unsigned char> bytes, std::uint64_t fileSize, std::uint64_t maxPixels)
@@ -71,6 +125,8 @@ private:
                 return "attribute '" + name + "' declares " + std::to_string(size) + " bytes, but the file has " +
                        std::to_string(fileSize_);
             if (size > b_.size() - pos_) return "the header is longer than kdar reads";
+            if (std::string why = valueMismatch(type, b_.data() + pos_, size); !why.empty())
+                return "attribute '" + name + "' " + why;
             if (name == "dataWindow" && type == "box2i" && size == 16) {
                 const std::int64_t x0 = std::int32_t(le32(&b_[pos_])), y0 = std::int32_t(le32(&b_[pos_ + 4]));
                 const std::int64_t x1 = std::int32_t(le32(&b_[pos_ + 8])), y1 = std::int32_t(le32(&b_[pos_ + 12]));

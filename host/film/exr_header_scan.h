@@ -6,6 +6,13 @@
 // table is sized from the data window. So kdar walks the header itself first:
 // every attribute's size must fit in the file, and the data window must be one
 // kdar reads (at most kMaxImagePixels) before anything is sized from it.
+//
+// OpenEXR reads most attribute types by their fields, not by the size they
+// declare (a float as 4 bytes, a chlist up to its empty name), so an attribute
+// of a type it knows must be exactly as long as OpenEXR reads it: otherwise
+// OpenEXR reads the rest of the header out of step with the file and takes
+// bytes inside a value for the next attribute's size (up to 2 GiB, allocated
+// before reading; kdar_fuzz_exr found 1.9 GB from 132 bytes).
 #pragma once
 
 #include <cstdint>
