@@ -32,7 +32,7 @@ target_link_libraries(kdar_fuzz_scene PUBLIC kdar_fuzz_flags glm::glm fmt::fmt)
 set(film ${PROJECT_SOURCE_DIR}/host/film)
 add_library(kdar_fuzz_exr_io STATIC
   ${film}/exr_header_scan.cpp ${film}/exr_io.cpp ${film}/image_check.cpp ${film}/output_file.cpp ${film}/temp_registry.cpp)
-target_link_libraries(kdar_fuzz_exr_io PUBLIC kdar_fuzz_flags OpenEXR::OpenEXR)
+target_link_libraries(kdar_fuzz_exr_io PUBLIC kdar_fuzz_flags OpenEXR::OpenEXR OpenEXR::OpenEXRCore)
 
 add_library(kdar_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(kdar_fuzz_support PUBLIC kdar_fuzz_flags)

@@ -24,7 +24,7 @@ target_include_directories(kdar_host
 target_include_directories(kdar_host INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdar_host
   PUBLIC kdar_shaders kdar_cpu_reference kdar_spirv glm::glm
-  PRIVATE embree OpenEXR::OpenEXR TBB::tbb fmt::fmt PNG::PNG nlohmann_json::nlohmann_json
+  PRIVATE embree OpenEXR::OpenEXR OpenEXR::OpenEXRCore TBB::tbb fmt::fmt PNG::PNG nlohmann_json::nlohmann_json
           Vulkan::Headers ${CMAKE_DL_LIBS} Threads::Threads)
 
 add_executable(kdar)

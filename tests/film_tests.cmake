@@ -2,6 +2,7 @@
 target_sources(kdar_tests PRIVATE
   compare_metrics_test.cpp
   exr_atomic_test.cpp
+  exr_bounds_test.cpp
   exr_roundtrip_test.cpp
   output_set_test.cpp
   png_preview_test.cpp

@@ -1,10 +1,14 @@
 // exr_header_scan.cpp — see exr_header_scan.h. The layout walked here is
 // OpenEXR's: magic (4 bytes), version and flags (4), then per part a header of
 // attributes "name\0type\0" + int32 size + value, ended by an empty name; a
-// multi-part file ends its list of headers with one more empty name.
+// multi-part file ends its list of headers with one more empty name. The
+// offset table follows: one uint64 per chunk of every part, then the chunks.
 #include "film/exr_header_scan.h"
 
+#include <openexr.h>
+
 #include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -80,8 +84,8 @@ std::string valueMismatch(const std::string& type, const unsigned char* v, std::
 
 class Walker {
 public:
-    Walker(std::vector<unsigned char> bytes, std::uint64_t fileSize, std::uint64_t maxPixels)
-        : b_(std::move(bytes)), fileSize_(fileSize), maxPixels_(maxPixels) {}
+    Walker(const std::vector<unsigned char>& bytes, std::uint64_t fileSize, std::uint64_t maxPixels)
+        : b_(bytes), fileSize_(fileSize), maxPixels_(maxPixels) {}
 
     // One NUL-terminated string of at most 255 characters (OpenEXR's limit).
     bool cstring(std::string& out) {
@@ -106,6 +110,9 @@ public:
         }
         return false;
     }
+
+    // Where the offset table begins once headers() has accepted them all.
+    std::size_t end() const { return pos_; }
 
     std::string headers(bool multiPart) {
         while (true) {
@@ -139,15 +146,108 @@ private:
         return "";
     }
 
-    std::vector<unsigned char> b_;
+    const std::vector<unsigned char>& b_;
     std::uint64_t fileSize_;
     std::uint64_t maxPixels_;
     std::size_t pos_ = 8;
 };
 
+// OpenEXRCore reads the header from the bytes already in memory (the walk has
+// shown that every header lies within them) and reports its errors here.
+struct CoreSource {
+    const std::vector<unsigned char>* bytes;
+    std::uint64_t fileSize;
+    std::string error;
+};
+
+std::int64_t coreRead(exr_const_context_t, void* user, void* buffer, std::uint64_t size, std::uint64_t offset,
+                      exr_stream_error_func_ptr_t) {
+    const std::vector<unsigned char>& b = *static_cast<CoreSource*>(user)->bytes;
+    if (offset >= b.size()) return 0;
+    const std::uint64_t n = std::min<std::uint64_t>(size, b.size() - offset);
+    std::memcpy(buffer, b.data() + offset, std::size_t(n));
+    return std::int64_t(n);
+}
+
+std::int64_t coreSize(exr_const_context_t, void* user) {
+    return std::int64_t(static_cast<CoreSource*>(user)->fileSize);
+}
+
+void coreError(exr_const_context_t ctxt, exr_result_t code, const char* msg) {
+    void* user = nullptr;
+    if (exr_get_user_data(ctxt, &user) != EXR_ERR_SUCCESS || !user) return;
+    std::string& error = static_cast<CoreSource*>(user)->error;
+    if (error.empty()) error = msg && *msg ? msg : exr_get_error_code_as_string(code);
+}
+
+// The smallest chunk of each storage: its header (part number in a multi-part
+// file; y, or tile x, y and levels; the packed size, and for deep data the
+// packed sample-count table and unpacked sizes) plus its 8-byte table entry.
+std::uint64_t minChunkBytes(exr_storage_t storage, bool multiPart) {
+    std::uint64_t header = 8;
+    if (storage == EXR_STORAGE_TILED) header = 20;
+    if (storage == EXR_STORAGE_DEEP_SCANLINE) header = 28;
+    if (storage == EXR_STORAGE_DEEP_TILED) header = 40;
+    return 8 + header + (multiPart ? 4 : 0);
+}
+
+// Counts the chunks every part declares and checks that the bytes after the
+// headers can hold them.
+std::string checkChunks(const std::string& path, const std::vector<unsigned char>& bytes, std::uint64_t fileSize, std::size_t headerEnd,
+                        bool multiPart, ExrHeaderFacts* facts) {
+    CoreSource source{&bytes, fileSize, {}};
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = coreError;
+    init.user_data = &source;
+    init.read_fn = coreRead;
+    init.size_fn = coreSize;
+    exr_context_t ctxt = nullptr;
+    const auto coreFailed = [&](exr_result_t rc) {
+        std::string why = source.error.empty() ? exr_get_error_code_as_string(rc) : source.error;
+        if (ctxt) exr_finish(&ctxt);
+        return "OpenEXR: " + why;
+    };
+    if (exr_result_t rc = exr_start_read(&ctxt, path.c_str(), &init); rc != EXR_ERR_SUCCESS) return coreFailed(rc);
+    int parts = 0;
+    if (exr_result_t rc = exr_get_count(ctxt, &parts); rc != EXR_ERR_SUCCESS) return coreFailed(rc);
+    std::uint64_t chunks = 0, need = 0;
+    for (int p = 0; p < parts; ++p) {
+        exr_storage_t storage = EXR_STORAGE_SCANLINE;
+        std::int32_t count = 0;
+        if (exr_result_t rc = exr_get_storage(ctxt, p, &storage); rc != EXR_ERR_SUCCESS) return coreFailed(rc);
+        if (exr_result_t rc = exr_get_chunk_count(ctxt, p, &count); rc != EXR_ERR_SUCCESS) return coreFailed(rc);
+        if (count <= 0) {
+            exr_finish(&ctxt);
+            return "part " + std::to_string(p) + " declares no chunks of pixel data";
+        }
+        chunks += std::uint64_t(count);
+        need += std::uint64_t(count) * minChunkBytes(storage, multiPart);
+        if (p == 0 && facts) {
+            std::int32_t lines = 1;
+            std::uint32_t tileW = 0, tileH = 0;
+            exr_tile_level_mode_t level;
+            exr_tile_round_mode_t round;
+            if (storage == EXR_STORAGE_SCANLINE || storage == EXR_STORAGE_DEEP_SCANLINE) {
+                if (exr_get_scanlines_per_chunk(ctxt, p, &lines) == EXR_ERR_SUCCESS && lines > 0)
+                    facts->rowsPerChunk = lines;
+            } else if (exr_get_tile_descriptor(ctxt, p, &tileW, &tileH, &level, &round) == EXR_ERR_SUCCESS &&
+                       tileH > 0) {
+                facts->rowsPerChunk = tileH;
+            }
+        }
+    }
+    exr_finish(&ctxt);
+    const std::uint64_t left = fileSize - headerEnd;
+    if (need > left)
+        return "the header declares " + std::to_string(chunks) + " chunk" + (chunks == 1 ? "" : "s") +
+               " of pixel data, at least " + std::to_string(need) + " bytes with the offset table, but " +
+               std::to_string(left) + " follow it: the file is truncated or its header is wrong";
+    return "";
+}
+
 }  // namespace
 
-std::string scanExrHeader(const std::string& path, std::uint64_t maxPixels) {
+std::string scanExrHeader(const std::string& path, std::uint64_t maxPixels, ExrHeaderFacts* facts) {
     std::ifstream in(path, std::ios::binary);
     in.seekg(0, std::ios::end);
     const std::uint64_t fileSize = std::uint64_t(in.tellg());
@@ -156,7 +256,9 @@ std::string scanExrHeader(const std::string& path, std::uint64_t maxPixels) {
     in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
     if (!in || bytes.size() < 8) return "the header is truncated";
     const bool multiPart = (le32(&bytes[4]) & kMultiPartFlag) != 0;
-    return Walker(std::move(bytes), fileSize, maxPixels).headers(multiPart);
+    Walker walker(bytes, fileSize, maxPixels);
+    if (std::string why = walker.headers(multiPart); !why.empty()) return why;
+    return checkChunks(path, bytes, fileSize, walker.end(), multiPart, facts);
 }
 
 }  // namespace kdar

@@ -15,6 +15,7 @@
 #include <ImfTestFile.h>
 #include <half.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <exception>
@@ -101,6 +102,16 @@ Imf::FrameBuffer makeFrameBuffer(const Image& img, const std::vector<Imath::half
     return fb;
 }
 
+// readExr decodes this many pixels (rounded to whole chunks) at a time.
+constexpr int64_t kReadStripPixels = int64_t(1) << 18;
+
+// Grows `v` to `n` values on the way to `total`: capacity doubles (so that the
+// copies stay linear) but never beyond `total`, which is reached exactly.
+void growTo(std::vector<float>& v, size_t n, size_t total) {
+    if (n > v.capacity()) v.reserve(std::min(total, std::max(n, 2 * v.capacity())));
+    v.resize(n, 0.0f);
+}
+
 [[noreturn]] void cannotRead(const std::string& path, const std::string& what) {
     throw Error("cannot read '" + path + "': " + what);
 }
@@ -144,7 +155,8 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
     if (::access(path.c_str(), R_OK) != 0) cannotRead(path, std::strerror(errno));
     if (!Imf::isOpenExrFile(path.c_str())) cannotRead(path, "not an OpenEXR file");
     // OpenEXR sizes allocations from the header before reading (exr_header_scan.h).
-    if (std::string why = scanExrHeader(path, maxPixels); !why.empty()) cannotRead(path, why);
+    ExrHeaderFacts facts;
+    if (std::string why = scanExrHeader(path, maxPixels, &facts); !why.empty()) cannotRead(path, why);
 
     try {
         Imf::InputFile file(path.c_str());
@@ -156,9 +168,16 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
             cannotRead(path, "unsupported data window " + std::to_string(w) + "x" +
                                  std::to_string(h));
         }
-        Image img(static_cast<int>(w), static_cast<int>(h));
-        const size_t rowRgb = 3 * sizeof(float) * size_t(w);
-        Imf::FrameBuffer fb;
+        // The channels kdar stores, each a destination of `stride` floats per pixel.
+        struct Target {
+            std::string name;
+            std::vector<float>* values;
+            size_t offset, stride;
+        };
+        Image img;
+        img.width = static_cast<int>(w);
+        img.height = static_cast<int>(h);
+        std::vector<Target> targets;
         bool found[3] = {false, false, false};
         for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
             const std::string name = it.name();
@@ -171,12 +190,9 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
             }
             if (rgbIndex >= 0) {
                 found[rgbIndex] = true;
-                fb.insert(name, Imf::Slice::Make(Imf::FLOAT, img.rgb.data() + rgbIndex, dw,
-                                                 3 * sizeof(float), rowRgb));
+                targets.push_back({name, &img.rgb, size_t(rgbIndex), 3});
             } else {
-                std::vector<float>& v = img.aov(name);
-                fb.insert(name, Imf::Slice::Make(Imf::FLOAT, v.data(), dw, sizeof(float),
-                                                 sizeof(float) * size_t(w)));
+                targets.push_back({name, &img.aovs[name], 0, 1});
             }
         }
         for (int c = 0; c < 3; ++c) {
@@ -185,8 +201,34 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
                                      "' channel (kdar needs R, G and B)");
             }
         }
-        file.setFrameBuffer(fb);
-        file.readPixels(dw.min.y, dw.max.y);
+        // The header alone does not show that the pixel data is there: a few
+        // hundred bytes may declare 2^28 pixels. So the image grows by strips
+        // of whole chunks as they decode, and a file that ends early or lies
+        // costs memory for what it holds, not for what its header declares.
+        const int64_t chunk = std::max<int64_t>(1, facts.rowsPerChunk);
+        int64_t strip = std::max<int64_t>(1, kReadStripPixels / w);
+        if (chunk <= strip) strip -= strip % chunk;  // whole chunks: each is decoded once
+        for (int64_t y = 0; y < h; y += strip) {
+            const int64_t rows = std::min(strip, h - y);
+            Imf::FrameBuffer fb;
+            for (const Target& t : targets) {
+                growTo(*t.values, size_t((y + rows) * w) * t.stride, size_t(h * w) * t.stride);
+                // The slice's origin is this strip's first row: it addresses rows y.. only.
+                float* first = t.values->data() + size_t(y * w) * t.stride + t.offset;
+                fb.insert(t.name, Imf::Slice::Make(Imf::FLOAT, first, Imath::V2i(dw.min.x, dw.min.y + int(y)), w,
+                                                   rows, t.stride * sizeof(float),
+                                                   t.stride * sizeof(float) * size_t(w)));
+            }
+            file.setFrameBuffer(fb);
+            try {
+                file.readPixels(dw.min.y + int(y), dw.min.y + int(y + rows - 1));
+            } catch (const std::exception& e) {
+                cannotRead(path, "the pixel data of scan lines " + std::to_string(dw.min.y + y) + ".." +
+                                     std::to_string(dw.min.y + y + rows - 1) + " (of " +
+                                     std::to_string(dw.min.y) + ".." + std::to_string(dw.max.y) +
+                                     ") is missing or corrupt: OpenEXR: " + e.what());
+            }
+        }
         if (metadata) {
             metadata->clear();
             for (auto it = header.begin(); it != header.end(); ++it) {

@@ -36,9 +36,12 @@ void writeExr(AtomicOutput& out, const Image& img, ExrPixelType type = ExrPixelT
 // Reads R, G, B into rgb and every other channel into aovs (as float, any
 // stored type). When `metadata` is given it receives every string attribute.
 // Throws kdar::Error naming `path` for a missing, unreadable, non-EXR or
-// truncated file, a file without R, G or B, or subsampled channels.
-// maxPixels bounds the data window (the image is allocated from it before any
-// pixel is read): kdar's own limit by default; the fuzz target passes less.
+// truncated file, a file without R, G or B, or subsampled channels; for pixel
+// data that is missing or corrupt the message names the scan lines.
+// maxPixels bounds the data window: kdar's own limit by default. The image
+// grows in strips of about 2^18 pixels as they decode, so a file whose header
+// declares more than it holds costs memory for what it holds (at most the
+// compression's expansion of it), not for the declared window.
 Image readExr(const std::string& path, ExrMetadata* metadata = nullptr, std::uint64_t maxPixels = kMaxImagePixels);
 
 }  // namespace kdar
