@@ -5,12 +5,14 @@
 // offset table follows: one uint64 per chunk of every part, then the chunks.
 #include "film/exr_header_scan.h"
 
+#include <fcntl.h>
 #include <openexr.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <vector>
 
 #include "kdar/limits.h"
@@ -19,7 +21,10 @@ namespace kdar {
 
 namespace {
 
+constexpr std::uint32_t kMagic = 20000630;  // 76 2f 31 01
 constexpr std::uint32_t kMultiPartFlag = 0x1000;
+// What a header is first read as (most are a few hundred bytes).
+constexpr std::size_t kFirstReadBytes = std::size_t(1) << 16;
 // Longer than any header kdar or a renderer writes; a header is never read
 // further than this (nor further than the file).
 constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 24;
@@ -248,17 +253,48 @@ std::string checkChunks(const std::string& path, const std::vector<unsigned char
 }  // namespace
 
 std::string scanExrHeader(const std::string& path, std::uint64_t maxPixels, ExrHeaderFacts* facts) {
-    std::ifstream in(path, std::ios::binary);
-    in.seekg(0, std::ios::end);
-    const std::uint64_t fileSize = std::uint64_t(in.tellg());
-    in.seekg(0);
-    std::vector<unsigned char> bytes(std::size_t(std::min<std::uint64_t>(fileSize, kMaxHeaderBytes)));
-    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (!in || bytes.size() < 8) return "the header is truncated";
-    const bool multiPart = (le32(&bytes[4]) & kMultiPartFlag) != 0;
-    Walker walker(bytes, fileSize, maxPixels);
-    if (std::string why = walker.headers(multiPart); !why.empty()) return why;
-    return checkChunks(path, bytes, fileSize, walker.end(), multiPart, facts);
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return std::strerror(errno);
+    struct stat st {};
+    const bool sized = ::fstat(fd, &st) == 0;
+    const std::uint64_t fileSize = sized && st.st_size > 0 ? std::uint64_t(st.st_size) : 0;
+    // The first 64 KiB hold any ordinary header; only a header that does not
+    // pass within them is read again, up to kMaxHeaderBytes.
+    std::vector<unsigned char> bytes;
+    std::string why;
+    for (std::size_t want : {kFirstReadBytes, kMaxHeaderBytes}) {
+        want = std::size_t(std::min<std::uint64_t>(fileSize, want));
+        if (want <= bytes.size()) break;
+        bytes.resize(want);
+        std::size_t got = 0;
+        while (got < want) {
+            const ssize_t n = ::pread(fd, bytes.data() + got, want - got, off_t(got));
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) break;
+            got += std::size_t(n);
+        }
+        if (got < want) {
+            ::close(fd);
+            return "the header is truncated";
+        }
+        if (bytes.size() < 4 || le32(&bytes[0]) != kMagic) {
+            ::close(fd);
+            return "not an OpenEXR file";
+        }
+        if (bytes.size() < 8) {
+            ::close(fd);
+            return "the header is truncated";
+        }
+        const bool multiPart = (le32(&bytes[4]) & kMultiPartFlag) != 0;
+        Walker walker(bytes, fileSize, maxPixels);
+        why = walker.headers(multiPart);
+        if (why.empty()) {
+            ::close(fd);
+            return checkChunks(path, bytes, fileSize, walker.end(), multiPart, facts);
+        }
+    }
+    ::close(fd);
+    return why.empty() ? "not an OpenEXR file" : why;
 }
 
 }  // namespace kdar

@@ -33,9 +33,11 @@ struct ExrHeaderFacts {
 };
 
 // Returns "" when the header of the EXR file at `path` can be handed to
-// OpenEXR, else what is wrong ("attribute 'x' declares 1852727656 bytes, but
-// the file has 412"), a data window beyond maxPixels included, or more chunks
-// declared than the rest of the file can hold. `path` must already be known to
+// OpenEXR, else what is wrong: "not an OpenEXR file" (its magic number),
+// "attribute 'x' declares 1852727656 bytes, but the file has 412", a data
+// window beyond maxPixels, more chunks declared than the rest of the file can
+// hold. The file is opened once and its first 64 KiB read (up to 16 MiB where
+// the header is longer). `path` must already be known to
 // be a readable file. When `facts` is given and the header is accepted, it
 // receives the first part's layout.
 std::string scanExrHeader(const std::string& path, std::uint64_t maxPixels, ExrHeaderFacts* facts = nullptr);

@@ -12,7 +12,6 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
-#include <ImfTestFile.h>
 #include <half.h>
 
 #include <algorithm>
@@ -153,8 +152,8 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
     if (!fs::exists(st)) cannotRead(path, "no such file");
     if (fs::is_directory(st)) cannotRead(path, "it is a directory");
     if (::access(path.c_str(), R_OK) != 0) cannotRead(path, std::strerror(errno));
-    if (!Imf::isOpenExrFile(path.c_str())) cannotRead(path, "not an OpenEXR file");
-    // OpenEXR sizes allocations from the header before reading (exr_header_scan.h).
+    // "not an OpenEXR file" by its magic number; then the header, because
+    // OpenEXR sizes allocations from it before reading (exr_header_scan.h).
     ExrHeaderFacts facts;
     if (std::string why = scanExrHeader(path, maxPixels, &facts); !why.empty()) cannotRead(path, why);
 
