@@ -169,6 +169,29 @@ TEST(FuzzRegressions, ExrAttributeLongerThanOpenExrReadsItIsRefused) {
     }
 }
 
+// fuzz_exr found a data window from (-2^31, -2^31) to (2^31 - 1, 2^31 - 1):
+// the header walk multiplied its sides (2^32 each) in int64, which overflows
+// (UBSan: "signed integer overflow"); the product wrapped to 0 and the window
+// passed the bound. The sides are now compared with the bound by division.
+TEST(FuzzRegressions, ExrDataWindowWhoseAreaOverflowsIsRefused) {
+    test::TempDir dir;
+    const std::string path = dir.file("huge_window.exr");
+    writeExr(path, Image(2, 2));
+    std::string bytes = test::readBytes(path);
+    const std::string key = std::string("dataWindow") + '\0' + "box2i" + '\0';
+    const std::size_t at = bytes.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const std::int32_t box[4] = {INT32_MIN, INT32_MIN, INT32_MAX, INT32_MAX};
+    std::memcpy(&bytes[at + key.size() + 4], box, sizeof box);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+        readExr(path);
+        FAIL() << "a data window of 2^64 pixels was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "cannot read '" + path + "': unsupported data window 4294967296x4294967296");
+    }
+}
+
 // fuzz_pbrt found Include "inc.pbrt<NUL>...": open() stopped at the NUL and
 // read inc.pbrt, and errors inside it were then named "inc.pbrt<NUL>...:3:1",
 // a file that does not exist, cut short on any terminal. A file name with a

@@ -143,7 +143,7 @@ private:
                 const std::int64_t x0 = std::int32_t(le32(&b_[pos_])), y0 = std::int32_t(le32(&b_[pos_ + 4]));
                 const std::int64_t x1 = std::int32_t(le32(&b_[pos_ + 8])), y1 = std::int32_t(le32(&b_[pos_ + 12]));
                 const std::int64_t w = x1 - x0 + 1, h = y1 - y0 + 1;
-                if (w <= 0 || h <= 0 || std::uint64_t(w * h) > maxPixels_)
+                if (w <= 0 || h <= 0 || std::uint64_t(w) > maxPixels_ / std::uint64_t(h))  // w * h may pass 2^63
                     return "unsupported data window " + std::to_string(w) + "x" + std::to_string(h);
             }
             pos_ += size;

@@ -163,7 +163,7 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
         const Imath::Box2i dw = header.dataWindow();
         const int64_t w = int64_t(dw.max.x) - dw.min.x + 1;
         const int64_t h = int64_t(dw.max.y) - dw.min.y + 1;
-        if (w <= 0 || h <= 0 || uint64_t(w * h) > maxPixels) {
+        if (w <= 0 || h <= 0 || uint64_t(w) > maxPixels / uint64_t(h)) {
             cannotRead(path, "unsupported data window " + std::to_string(w) + "x" +
                                  std::to_string(h));
         }
