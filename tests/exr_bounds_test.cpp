@@ -14,6 +14,8 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfIDManifest.h>
+#include <ImfIDManifestAttribute.h>
 #include <ImfInputFile.h>
 #include <ImfMultiPartOutputFile.h>
 #include <ImfOutputPart.h>
@@ -409,5 +411,42 @@ TEST(ExrBounds, MultiPartFilesPassTheChunkCheckAndReadTheirFirstPart) {
         } catch (const Error& e) {
             EXPECT_EQ(std::string(e.what()).rfind("cannot read '" + path + "': " + message, 0), 0u) << e.what();
         }
+    }
+}
+
+// OpenEXR 3.1 reads an idmanifest attribute as 8 bytes and then size - 4 more,
+// 4 past its end: the rest of the header is then read out of step (here the
+// next attribute, lineOrder, comes back as "Order" and the real lineOrder
+// keeps its default). kdar refuses the attribute instead of misreading it.
+TEST(ExrBounds, IdManifestAttributesAreRefusedBecauseOpenExrReadsPastThem) {
+    TempDir dir("kdar-exr-bounds");
+    const std::string path = dir.file("manifest.exr");
+    {
+        Imf::Header header(2, 2);
+        for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+        header.lineOrder() = Imf::DECREASING_Y;
+        Imf::IDManifest manifest;
+        Imf::IDManifest::ChannelGroupManifest& group = manifest.add("id");
+        group.setComponent("name");
+        group.insert(1, "thing");
+        header.insert("idManifest", Imf::IDManifestAttribute(Imf::CompressedIDManifest(manifest)));
+        std::vector<float> px(4 * 3, 0.5f);
+        Imf::FrameBuffer fb;
+        for (const char* c : {"R", "G", "B"})
+            fb.insert(c, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data()), sizeof(float), 2 * sizeof(float)));
+        Imf::OutputFile out(path.c_str(), header);
+        out.setFrameBuffer(fb);
+        out.writePixels(2);
+    }
+    {
+        Imf::InputFile in(path.c_str());
+        EXPECT_NE(in.header().find("Order"), in.header().end()) << "OpenEXR now reads idmanifest right: kdar may too";
+    }
+    try {
+        readExr(path);
+        FAIL() << "an idmanifest attribute was accepted";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "cannot read '" + path + "': attribute 'idManifest' is an idmanifest, which "
+                                         "OpenEXR 3.1 reads 4 bytes past its end");
     }
 }
