@@ -29,8 +29,12 @@ KDAR_FN void trCameraSpaceRay(GpuCamera cam, float sx, float sy, float su, float
         PRECISE vec2 disk = trConcentricDisk(su, sv);
         PRECISE vec3 lensP = vec3(cam.lens.w * disk.x, cam.lens.w * disk.y, 0.0f);
         PRECISE vec3 focus = pimg * cam.shutter.x;  // pimg.z == 1: the focal plane point
+        PRECISE vec3 toFocus = focus - lensP;
+        // A focal point beyond FLT_MAX (focal distance near 3.4e38, a wide view):
+        // the same direction divided by the focal distance.
+        if (!(trMaxAbs3(toFocus) <= 3.40282347e38f)) toFocus = pimg - trDivided(lensP, cam.shutter.x);
         o = lensP;
-        d = trNormalize(focus - lensP);
+        d = trNormalize(toFocus);  // exact also where |toFocus|^2 overflows (focus beyond 1.8e19)
         return;
     }
     o = vec3(0.0f, 0.0f, 0.0f);

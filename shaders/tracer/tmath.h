@@ -19,13 +19,47 @@ KDAR_FN PRECISE vec3 trCross(vec3 a, vec3 b) {
     return vec3(x, y, z);
 }
 
-KDAR_FN PRECISE float trLength(vec3 v) { return sqrt(trDot(v, v)); }
+KDAR_FN float trMaxAbs3(vec3 v) { return max(max(abs(v.x), abs(v.y)), abs(v.z)); }
 
-// v / |v|; the zero vector stays zero (never NaN).
+// v / m (m > 0, finite), quotients below FLT_MIN flushed to 0 (no denormals).
+// With m = the largest |component|: components in [-1, 1], one of them +-1.
+KDAR_FN PRECISE vec3 trDivided(vec3 v, float m) {
+    PRECISE float x = v.x / m;
+    PRECISE float y = v.y / m;
+    PRECISE float z = v.z / m;
+    if (abs(x) < 1.17549435e-38f) x = 0.0f;
+    if (abs(y) < 1.17549435e-38f) y = 0.0f;
+    if (abs(z) < 1.17549435e-38f) z = 0.0f;
+    return vec3(x, y, z);
+}
+
+// |v| and v / |v| from |v|^2 where that is a normal finite float (the common
+// case: the same bits as sqrt(dot)); where |v|^2 overflows (|v| > 1.8e19: the
+// cross product of two edges 5e9 long, a focal point at 1e20) or falls below
+// FLT_MIN (|v| < 1.1e-19), v is first divided by its largest component, so the
+// result is as exact there as elsewhere. NaN, +-inf and the zero vector give 0.
+KDAR_FN PRECISE float trLength(vec3 v) {
+    PRECISE float len2 = trDot(v, v);
+    if (len2 >= 1.17549435e-38f && len2 <= 3.40282347e38f) return sqrt(len2);
+    if (!(len2 >= 0.0f)) return 0.0f;
+    PRECISE float m = trMaxAbs3(v);
+    if (!(m > 0.0f && m <= 3.40282347e38f)) return 0.0f;
+    PRECISE vec3 w = trDivided(v, m);
+    return m * sqrt(trDot(w, w));  // inf where |v| itself overflows
+}
+
 KDAR_FN PRECISE vec3 trNormalize(vec3 v) {
-    PRECISE float len = sqrt(trDot(v, v));
-    if (!(len > 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
-    return vec3(v.x / len, v.y / len, v.z / len);
+    PRECISE float len2 = trDot(v, v);
+    if (len2 >= 1.17549435e-38f && len2 <= 3.40282347e38f) {
+        PRECISE float len = sqrt(len2);
+        return vec3(v.x / len, v.y / len, v.z / len);
+    }
+    if (!(len2 >= 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
+    PRECISE float m = trMaxAbs3(v);
+    if (!(m > 0.0f && m <= 3.40282347e38f)) return vec3(0.0f, 0.0f, 0.0f);
+    PRECISE vec3 w = trDivided(v, m);
+    PRECISE float len = sqrt(trDot(w, w));
+    return vec3(w.x / len, w.y / len, w.z / len);
 }
 
 KDAR_FN PRECISE float trLerp(float a, float b, float t) { return a * (1.0f - t) + b * t; }
@@ -38,8 +72,6 @@ KDAR_FN PRECISE vec4 trLerp4(vec4 a, vec4 b, float t) {
     PRECISE float w = a.w * s + b.w * t;
     return vec4(x, y, z, w);
 }
-
-KDAR_FN float trMaxAbs3(vec3 v) { return max(max(abs(v.x), abs(v.y)), abs(v.z)); }
 
 KDAR_FN float trAxis(vec3 v, uint axis) { return axis == 0u ? v.x : (axis == 1u ? v.y : v.z); }
 
