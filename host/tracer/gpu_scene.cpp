@@ -56,7 +56,8 @@ struct Box {
 // World bound of an object box over the motion: the 8 corners at 65 times; a
 // rotating motion's corners travel on arcs, so that bound is padded by 0.2 % of
 // the largest corner radius (the sagitta of 1/64 of a half turn is 0.03 %).
-Box worldBoundOverMotion(const shader::GpuMotion& g, const glm::vec3& lo, const glm::vec3& hi) {
+// `farthest`: the largest |coordinate| of the corners, before the padding.
+Box worldBoundOverMotion(const shader::GpuMotion& g, const glm::vec3& lo, const glm::vec3& hi, float& farthest) {
     Box b;
     bool animated = g.times.w != 0.0f;
     int steps = animated ? 65 : 1;
@@ -74,6 +75,7 @@ Box worldBoundOverMotion(const shader::GpuMotion& g, const glm::vec3& lo, const 
     float pad = (animated && g.q0 != g.q1) ? 2e-3f * radius : 0.0f;
     float m = std::max({std::fabs(b.lo.x), std::fabs(b.lo.y), std::fabs(b.lo.z), std::fabs(b.hi.x),
                         std::fabs(b.hi.y), std::fabs(b.hi.z)});
+    farthest = m;
     pad += 1e-5f * m + 1e-6f;
     b.lo -= pad;
     b.hi += pad;
@@ -122,6 +124,14 @@ shader::GpuMotion toGpuMotion(const AnimatedTransform& at) {
 
 GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, int height, std::uint32_t seed) {
     GpuScene out;
+    // The scene's extent: its largest |world coordinate| (shapes over their
+    // motion, point lights, the camera). Shadow rays start 1e-4 of min(1, it)
+    // (plus 1e-4 of |p|) off the surface: the same offset as ever for scenes of
+    // size 1 and more, one that shrinks with a smaller scene.
+    float extent = 0.0f;
+    auto grow = [&extent](const glm::vec3& v) {
+        extent = std::max(extent, std::max(std::max(std::fabs(v.x), std::fabs(v.y)), std::fabs(v.z)));
+    };
     for (const Material& m : scene.materials) out.materials.push_back(toGpuMaterial(m));
     if (out.materials.empty()) out.materials.push_back(toGpuMaterial(Material{}));
 
@@ -185,7 +195,9 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                                 uint32_t(mesh.triangles.size()));
             if (mesh.triangles.empty()) obj.lo = obj.hi = glm::vec3(0.0f);
         }
-        Box world = worldBoundOverMotion(g.motion, obj.lo, obj.hi);
+        float farthest = 0.0f;
+        Box world = worldBoundOverMotion(g.motion, obj.lo, obj.hi, farthest);
+        extent = std::max(extent, farthest);
         g.boundsLo = glm::vec4(world.lo, s.kind == ShapeKind::Sphere ? s.radius : 0.0f);
         g.boundsHi = glm::vec4(world.hi, 0.0f);
         g.emission = glm::vec4(s.emission, s.twoSided ? 1.0f : 0.0f);
@@ -250,6 +262,11 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
     out.info.counts = glm::uvec4(uint32_t(out.instances.size()), uint32_t(out.lights.size()),
                                  uint32_t(out.areaLights.size()), seed);
     out.info.env = glm::vec4(env, hasEnv ? 1.0f : 0.0f);
+    for (const Light& l : scene.lights)
+        if (l.kind == LightKind::Point) grow(l.position);
+    grow(glm::vec3(cam.cameraToWorld.start[3]));
+    grow(glm::vec3(cam.cameraToWorld.end[3]));
+    out.info.scale = glm::vec4(extent > 0.0f && extent < 1.0f ? extent : 1.0f, 0.0f, 0.0f, 0.0f);
 
     const Dim order[7] = {Dim::X, Dim::Y, Dim::Time, Dim::LensU, Dim::LensV, Dim::LightS, Dim::LightT};
     for (int k = 0; k < 7; ++k) out.dimIndex[k] = space.indexOf(order[k]);

@@ -148,10 +148,23 @@ KDAR_FN vec3 trIfVisible(vec3 po, vec3 dir, float tmax, float time, vec3 value) 
     return value;
 }
 
+// value if the segment from po to TR_SHADOW_END of the way to `target` is
+// unoccluded. The shadow ray's direction is a unit vector (t in world units):
+// with the unnormalised po→target, a scene 1e10 across squared it twice in
+// the ray–sphere and ray–triangle tests and overflowed (no shadows).
+KDAR_FN vec3 trIfVisibleTo(vec3 po, vec3 target, float time, vec3 value) {
+    PRECISE vec3 v = target - po;
+    PRECISE float len = trLength(v);
+    if (!(len > 0.0f)) return value;
+    return trIfVisible(po, trNormalize(v), TR_SHADOW_END * len, time, value);
+}
+
 // Radiance reflected at p (viewer-facing normal ns) from all lights.
 KDAR_FN vec3 trDirectLight(TrSample s, uint key, uint m, vec3 p, vec3 ns, vec3 wo, float time) {
     PRECISE vec3 sum = vec3(0.0f, 0.0f, 0.0f);
-    PRECISE vec3 po = p + ns * (1.0e-4f * (1.0f + trMaxAbs3(p)));  // shadow-ray origin
+    // Shadow-ray origin: off the surface by 1e-4 of |p|, and of the scene's
+    // extent up to 1 (a scene 1e-5 across keeps its contact shadows).
+    PRECISE vec3 po = p + ns * (1.0e-4f * (kdarInfo.scale.x + trMaxAbs3(p)));
     uint seed = kdarInfo.counts.w;
     for (uint l = 0u; l < kdarInfo.counts.y; l = l + 1u) {
         uint kind = kdarLights[l].kind.x;
@@ -160,13 +173,13 @@ KDAR_FN vec3 trDirectLight(TrSample s, uint key, uint m, vec3 p, vec3 ns, vec3 w
         if (kind == TR_LIGHT_POINT) {
             PRECISE vec3 wi = lv - p;
             PRECISE float d2 = trDot(wi, wi);
-            if (!(d2 > 1.0e-20f)) continue;
+            if (!(d2 > 1.0e-36f)) continue;  // a light on the surface (and no denormal d2)
             PRECISE float dist = sqrt(d2);
             PRECISE vec3 wn = wi / dist;
             PRECISE vec3 f = trBrdf(m, ns, wo, wn);
             if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
             PRECISE vec3 val = f * L * (trDot(ns, wn) / d2);
-            sum = sum + trIfVisible(po, lv - po, TR_SHADOW_END, time, val);
+            sum = sum + trIfVisibleTo(po, lv, time, val);
         } else if (kind == TR_LIGHT_DISTANT) {
             PRECISE vec3 f = trBrdf(m, ns, wo, lv);
             if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
@@ -194,7 +207,7 @@ KDAR_FN vec3 trDirectLight(TrSample s, uint key, uint m, vec3 p, vec3 ns, vec3 w
         if (trSampleAreaLight(j, s.ls, s.lt, time, pl, nl, pdfA)) {
             PRECISE vec3 wi = pl - p;
             PRECISE float d2 = trDot(wi, wi);
-            if (d2 > 1.0e-20f) {
+            if (d2 > 1.0e-36f) {
                 PRECISE float dist = sqrt(d2);
                 PRECISE vec3 wn = wi / dist;
                 uint inst = kdarAreaLights[j].info.x;
@@ -204,7 +217,7 @@ KDAR_FN vec3 trDirectLight(TrSample s, uint key, uint m, vec3 p, vec3 ns, vec3 w
                 if (cl > 0.0f && !(f.x == 0.0f && f.y == 0.0f && f.z == 0.0f)) {
                     PRECISE vec3 Le = trXyz(kdarInstances[inst].emission);
                     PRECISE float g = trDot(ns, wn) * cl / (d2 * pdfA) * float(nArea);
-                    sum = sum + trIfVisible(po, pl - po, TR_SHADOW_END, time, Le * f * g);
+                    sum = sum + trIfVisibleTo(po, pl, time, Le * f * g);
                 }
             }
         }
