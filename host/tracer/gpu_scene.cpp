@@ -184,6 +184,13 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                 tri.p0 = glm::vec4(p0, 0.0f);
                 tri.e1 = glm::vec4(p1 - p0, 0.0f);
                 tri.e2 = glm::vec4(p2 - p0, 0.0f);
+                // A triangle of zero area (repeated vertices, collinear ones) is
+                // stored with zero edges: Moller-Trumbore's det is then exactly 0
+                // and the triangle is never hit. With its edges as they are, det
+                // was rounding noise (parallel edges, det ~ 1e-8) and rays along
+                // the line hit it.
+                if (shader::trCross(glm::vec3(tri.e1), glm::vec3(tri.e2)) == glm::vec3(0.0f))
+                    tri.e1 = tri.e2 = glm::vec4(0.0f);
                 tri.id = glm::uvec4(bvh.order[k], 0u, 0u, 0u);
                 out.triangleSlot[firstTri + bvh.order[k]] = firstTri + k;
                 out.triangles.push_back(tri);
