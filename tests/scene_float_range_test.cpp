@@ -50,8 +50,9 @@ TEST(SceneFloatRange, ParameterValuesBeyondFloatAreRefusedAtTheValue) {
     // A wavelength of 1e39 nm used to pass: the spectrum just ended there.
     expectError(W + "Material \"diffuse\" \"spectrum reflectance\" [300 0.5 1e39 0.5]\n",
                 {"bad.pbrt:2:52:", "\"spectrum reflectance\"", "'1e39'"});
-    // The largest float itself is a finite number.
-    EXPECT_NO_THROW(parseSceneString(W + "Shape \"sphere\" \"float radius\" 3.4e38\n", "ok.pbrt"));
+    // The largest float itself is a finite number (a radius of 3.4e38 is too,
+    // but beyond the 1e18 of world coordinates: docs/limits.md).
+    EXPECT_NO_THROW(parseSceneString(W + "LightSource \"point\" \"float scale\" 3.4e38\n", "ok.pbrt"));
 }
 
 TEST(SceneFloatRange, ATransformWhoseProductOverflowsIsRefusedAtTheDirective) {

@@ -1,6 +1,11 @@
 // pbrt_lights.cpp — AreaLightSource "diffuse" (attached to following shapes in the
 // attribute scope) and LightSource point / distant / infinite (constant).
+#include <algorithm>
 #include <cmath>
+
+#include <fmt/format.h>
+
+#include "kdar/limits.h"
 
 #include "scene/pbrt_context.h"
 
@@ -48,6 +53,12 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         light.position = glm::vec3(m * glm::vec4(from, 1.0f));
         if (!std::isfinite(light.position.x) || !std::isfinite(light.position.y) || !std::isfinite(light.position.z))
             fail(at, params.context() + ": the light's position overflows single precision under the current transform");
+        const float far = std::max({std::fabs(light.position.x), std::fabs(light.position.y), std::fabs(light.position.z)});
+        if (far > kMaxSceneCoordinate)
+            fail(params.where("from", at), params.context() + ": the light's position reaches the world coordinate " +
+                                               fmt::format("{:g}", double(far)) +
+                                               "; kdar traces coordinates up to 1e18 (Embree's limit is 1.8e18): "
+                                               "scale the scene down");
     } else if (type == "distant") {
         light.kind = LightKind::Distant;
         glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);

@@ -3,11 +3,15 @@
 // Film, Sampler, Integrator). Shapes, materials and lights are in their own files.
 #include "scene/pbrt_parser.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
 
+#include <fmt/format.h>
+
 #include "kdar/error.h"
+#include "kdar/limits.h"
 #include "scene/input_file.h"
 #include "scene/pbrt_context.h"
 #include "scene/transform.h"
@@ -262,6 +266,7 @@ private:
             std::string why = whyNotPlaceable(ctx_.currentTransform());
             if (!why.empty()) fail(d.loc, "Shape \"" + type + "\": " + why);
             addShape(ctx_, type, p, d.loc);
+            checkCoordinates(ctx_.scene.shapes.back(), d.loc, "Shape \"" + type + "\"");
             return;
         }
         if (w == "Material") {
@@ -325,6 +330,54 @@ private:
         --ctx_.includeDepth;
     }
 
+    // The ranges of docs/limits.md ("Scene numbers and geometry", limits.h) for
+    // the shape just added: world coordinates over its motion up to
+    // kMaxSceneCoordinate, mesh coordinates up to kMaxMeshCoordinate, and a
+    // size (the largest side of its world box) of 0 or at least kMinShapeSize.
+    static void checkCoordinates(const Shape& s, const SourceLoc& at, const std::string& what) {
+        glm::vec3 lo(-s.radius), hi(s.radius);
+        if (s.kind != ShapeKind::Sphere) {
+            if (s.mesh.triangles.empty()) return;
+            lo = hi = s.mesh.positions[s.mesh.triangles[0].x];
+            for (const glm::uvec3& t : s.mesh.triangles)
+                for (int k = 0; k < 3; ++k) {
+                    lo = glm::min(lo, s.mesh.positions[t[k]]);
+                    hi = glm::max(hi, s.mesh.positions[t[k]]);
+                }
+            const float objFar = std::max({-lo.x, -lo.y, -lo.z, hi.x, hi.y, hi.z});
+            if (objFar > kMaxMeshCoordinate)
+                fail(at, fmt::format("{}: a vertex has the coordinate {:g}; kdar's ray-triangle test multiplies three "
+                                     "lengths in single precision and holds mesh coordinates up to 1e12: give the "
+                                     "vertices at a smaller scale and a Scale transform",
+                                     what, double(objFar)));
+        }
+        int step = 0;
+        const float far = farthestCoordinate(s.objectToWorld, lo, hi, &step);
+        if (far > kMaxSceneCoordinate) {
+            const char* when = s.objectToWorld.start == s.objectToWorld.end ? ""
+                               : step == 0                                  ? " at the start time"
+                               : step == 64                                 ? " at the end time"
+                                                                            : " during its motion";
+            fail(at, fmt::format("{}: the shape reaches the world coordinate {:g}{}; kdar traces coordinates up to "
+                                 "1e18 (Embree's limit is 1.8e18; single precision has no room beyond): scale the "
+                                 "scene down",
+                                 what, double(far), when));
+        }
+        glm::dvec3 wlo(INFINITY), whi(-INFINITY);
+        for (int c = 0; c < 8; ++c) {
+            const glm::dvec4 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0);
+            const glm::dvec3 w(glm::dmat4(s.objectToWorld.start) * corner);
+            wlo = glm::min(wlo, w);
+            whi = glm::max(whi, w);
+        }
+        const double size = std::max({whi.x - wlo.x, whi.y - wlo.y, whi.z - wlo.z});
+        if (size > 0.0 && size < double(kMinShapeSize))
+            fail(at, fmt::format("{}: the shape is {:g} across; kdar traces shapes from 1e-12 across up (its "
+                                 "squared lengths and products of three lengths stay normal floats): scale the scene "
+                                 "up",
+                                 what, size));
+    }
+
     void camera(Lexer& lex, const Token& d) {
         requireWorld(d, false);
         std::string type = stringArg(lex, d, "camera type");
@@ -338,7 +391,7 @@ private:
         c.lensRadius = p.getFloat("lensradius", 0.0f);
         if (c.lensRadius < 0.0f) fail(p.where("lensradius", d.loc), "Camera: lensradius must be >= 0");
         // Rays start on the lens; Embree traces coordinates up to 1.8e18 only.
-        if (c.lensRadius > 1e18f)
+        if (c.lensRadius > kMaxSceneCoordinate)
             fail(p.where("lensradius", d.loc), "Camera: lensradius must be <= 1e18 (rays start on the lens, and single "
                                                "precision ray origins beyond 1.8e18 cannot be traced)");
         c.focalDistance = p.getFloat("focaldistance", 1e6f);
@@ -360,6 +413,17 @@ private:
             for (int k = 0; k < 16; ++k)
                 if (!std::isfinite((*m)[k / 4][k % 4]))
                     fail(d.loc, "Camera: the inverse of the current transform overflows single precision");
+        // Camera rays start on the lens: its position plus the lens radius within kMaxSceneCoordinate.
+        for (const glm::mat4* m : {&c.cameraToWorld.start, &c.cameraToWorld.end}) {
+            const glm::vec3 pos((*m)[3]);
+            const double reach = double(std::max({std::fabs(pos.x), std::fabs(pos.y), std::fabs(pos.z)})) +
+                                 double(c.lensRadius);
+            if (reach > double(kMaxSceneCoordinate))
+                fail(d.loc, fmt::format("Camera: the camera's lens reaches the world coordinate {:g} (its position "
+                                        "plus lensradius); kdar traces coordinates up to 1e18 (Embree's limit is "
+                                        "1.8e18): scale the scene down",
+                                        reach));
+        }
         c.cameraToWorld.startTime = ctx_.transformStart;
         c.cameraToWorld.endTime = ctx_.transformEnd;
         ctx_.coordSys["camera"] = {c.cameraToWorld.start, c.cameraToWorld.end};

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -108,19 +109,22 @@ glm::mat4 pbrtRotate(float degrees, const glm::vec3& axis) {
 }
 
 bool pbrtLookAt(const glm::vec3& eye, const glm::vec3& look, const glm::vec3& up, glm::mat4& m) {
-    glm::vec3 d = look - eye;
-    float dl = std::sqrt(glm::dot(d, d));
-    float ul = std::sqrt(glm::dot(up, up));
-    if (!(dl > 0.0f) || !(ul > 0.0f)) return false;
-    glm::vec3 dir = d / dl;
-    glm::vec3 right = glm::cross(up / ul, dir);
-    float rl = std::sqrt(glm::dot(right, right));
-    if (!(rl > 1e-6f)) return false;
+    // In double: |look - eye|^2 overflows float for an eye 2e19 away (and is
+    // denormal 1e-20 away), which made the view direction 0 and LookAt refused
+    // as if eye == look.
+    const glm::dvec3 d = glm::dvec3(look) - glm::dvec3(eye);
+    const double dl = std::sqrt(glm::dot(d, d));
+    const double ul = std::sqrt(glm::dot(glm::dvec3(up), glm::dvec3(up)));
+    if (!(dl > 0.0) || !(ul > 0.0)) return false;
+    const glm::dvec3 dir = d / dl;
+    glm::dvec3 right = glm::cross(glm::dvec3(up) / ul, dir);
+    const double rl = std::sqrt(glm::dot(right, right));
+    if (!(rl > 1e-6)) return false;
     right /= rl;
-    glm::vec3 newUp = glm::cross(dir, right);
+    const glm::dvec3 newUp = glm::cross(dir, right);
     // worldFromCamera has columns right, newUp, dir, eye; LookAt returns its inverse.
-    glm::mat4 worldFromCamera(glm::vec4(right, 0.0f), glm::vec4(newUp, 0.0f), glm::vec4(dir, 0.0f),
-                              glm::vec4(eye, 1.0f));
+    glm::mat4 worldFromCamera(glm::vec4(glm::vec3(right), 0.0f), glm::vec4(glm::vec3(newUp), 0.0f),
+                              glm::vec4(glm::vec3(dir), 0.0f), glm::vec4(eye, 1.0f));
     m = glm::inverse(worldFromCamera);
     return true;
 }
@@ -148,15 +152,24 @@ std::string whyNotPlaceable(const AnimatedTransform& at) {
     const char* singular = "the current transform is singular (it flattens the shape onto a plane, line or point; "
                            "a Scale with a 0 factor does this) or its inverse overflows single precision";
     bool moving = at.start != at.end;
-    if (!moving) return linearDeterminant(at.start) != 0.0 && floatInverseFinite(at.start) ? "" : singular;
-    DecomposedTransform a = decompose(at.start), b = decompose(at.end);
+
     constexpr int kSteps = 64;
+    DecomposedTransform a, b;
+    if (moving) a = decompose(at.start), b = decompose(at.end);
     double firstSign = 0.0;
-    for (int k = 0; k <= kSteps; ++k) {
+    for (int k = 0; k <= (moving ? kSteps : 0); ++k) {
         glm::mat4 m = k == 0 ? at.start : k == kSteps ? at.end : compose(lerpDecomposed(a, b, float(k) / kSteps));
         double det = linearDeterminant(m);
+        const char* when = !moving ? "" : k == 0 ? " at the start time" : k == kSteps ? " at the end time" : " during the motion";
+        if (std::fabs(det) > 3.4028234663852886e38) {
+            char num[32];
+            std::snprintf(num, sizeof num, "%g", det);
+            return std::string("the current transform's determinant ") + num + when +
+                   " overflows single precision, so tracers cannot invert it (a Scale beyond about 7e12: give the "
+                   "geometry in larger numbers and a smaller Scale)";
+        }
         if (det == 0.0 || !floatInverseFinite(m))
-            return k == 0 || k == kSteps ? std::string(singular) + (k == 0 ? " at the start time" : " at the end time")
+            return k == 0 || k == kSteps ? std::string(singular) + when
                                          : "the motion passes through a singular transform between the start and end "
                                            "times (a scale factor crosses 0)";
         double sign = det > 0.0 ? 1.0 : -1.0;
@@ -166,6 +179,28 @@ std::string whyNotPlaceable(const AnimatedTransform& at) {
                    "transforms differ in handedness, so a scale factor crosses 0)";
     }
     return "";
+}
+
+float farthestCoordinate(const AnimatedTransform& at, const glm::vec3& lo, const glm::vec3& hi, int* step) {
+    constexpr int kSteps = 64;
+    const bool moving = at.start != at.end;
+    DecomposedTransform a, b;
+    if (moving) a = decompose(at.start), b = decompose(at.end);
+    float far = 0.0f;
+    if (step) *step = 0;
+    for (int k = 0; k <= (moving ? kSteps : 0); ++k) {
+        const glm::mat4 m = k == 0 ? at.start : k == kSteps ? at.end : compose(lerpDecomposed(a, b, float(k) / kSteps));
+        for (int c = 0; c < 8; ++c) {
+            const glm::vec4 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0f);
+            const glm::dvec3 w = glm::dmat4(m) * glm::dvec4(corner);  // double: no overflow on the way
+            const double f = std::max({std::fabs(w.x), std::fabs(w.y), std::fabs(w.z)});
+            if (f > far) {
+                far = f > 3.4e38 ? INFINITY : float(f);
+                if (step) *step = k;
+            }
+        }
+    }
+    return far;
 }
 
 }  // namespace kdar

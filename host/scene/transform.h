@@ -37,4 +37,9 @@ bool pbrtLookAt(const glm::vec3& eye, const glm::vec3& look, const glm::vec3& up
 // Embree aborts on. Checked at the ends and at 64 steps between them.
 std::string whyNotPlaceable(const AnimatedTransform& at);
 
+// The largest |world coordinate| of the object-space box [lo, hi] under `at`,
+// over its motion (its corners at the ends and at 64 steps between them), and
+// the time step where it is reached (0 start, 64 end).
+float farthestCoordinate(const AnimatedTransform& at, const glm::vec3& lo, const glm::vec3& hi, int* step = nullptr);
+
 }  // namespace kdar
