@@ -31,4 +31,17 @@ add_executable(kdar_extremes_tests extremes_test.cpp)
 target_link_libraries(kdar_extremes_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main)
 gtest_discover_tests(kdar_extremes_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "extremes;cpu")
 
+# kdar_scene_extremes_tests: scenes and cameras at the edges (degenerate and
+# needle triangles, scaled scenes, a camera inside an object, focus and lens,
+# shutter and motion) through both CPU tracers and both samplers, and the
+# kdar binary where the error must name file:line; label "extremes" and "cpu".
+add_executable(kdar_scene_extremes_tests scene_extremes_test.cpp)
+target_link_libraries(kdar_scene_extremes_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main fmt::fmt)
+target_compile_definitions(kdar_scene_extremes_tests PRIVATE KDAR_CLI="$<TARGET_FILE:kdar>")
+add_dependencies(kdar_scene_extremes_tests kdar)
+# LavapipeCrosscheckStaysBitIdentical runs `kdar crosscheck --device lavapipe`
+# (skipped without it), with the build tree's Mesa shader cache as the vulkan tests.
+gtest_discover_tests(kdar_scene_extremes_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "extremes;cpu"
+  ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+
 include(vulkan_tests.cmake)
