@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analytic_integrands.h"
+#include "kd_parameter_extremes.h"
 #include "cpu_reference/kdtree/kd_wave.h"
 #include "kdar/error.h"
 #include "kdar/sampler.h"
@@ -213,33 +214,11 @@ TEST(AccuracyShadow, HdrStripesAreWithinTheirBounds) {
     }
 }
 
-// Each parameter at both ends of its range.
+// Each parameter at both ends of its range (the one list, kd_parameter_extremes.h).
 TEST(AccuracyShadow, ParameterExtremesAreWithinTheirBounds) {
-    struct Case {
-        const char* name;
-        std::function<void(SamplerSettings&)> set;
-    };
-    const std::vector<Case> cases = {
-        {"rho 0.5 tries 8", [](SamplerSettings& s) { s.rho = 0.5f; s.dartTries = 8; }},
-        {"rho 0.75 tries 64", [](SamplerSettings& s) { s.rho = 0.75f; s.dartTries = 64; }},
-        {"omega 0", [](SamplerSettings& s) { s.omega = 0.0; }},
-        {"omega 1", [](SamplerSettings& s) { s.omega = 1.0; }},
-        {"u0 2", [](SamplerSettings& s) { s.u0 = 2; }},
-        {"u0 2^20", [](SamplerSettings& s) { s.u0 = 1 << 20; }},
-        {"u2 1", [](SamplerSettings& s) { s.u2 = 1; }},
-        {"u2 16", [](SamplerSettings& s) { s.u2 = 16; }},
-        {"generations 8", [](SamplerSettings& s) { s.generations = 8; }},
-        {"adaptivity 0", [](SamplerSettings& s) { s.adaptivity = 0.0f; }},
-        {"adaptivity 1", [](SamplerSettings& s) { s.adaptivity = 1.0f; }},
-        {"image scale 1/1024", [](SamplerSettings& s) { s.imageScale = kMinImageScale; }},
-        {"image scale 1024", [](SamplerSettings& s) { s.imageScale = kMaxImageScale; }},
-        {"cells", [](SamplerSettings& s) { s.reconstruction = Reconstruction::Cells; }},
-        {"knn 8", [](SamplerSettings& s) { s.knn = 8; }},
-        {"waves of 1", [](SamplerSettings& s) { s.waveSubspaces = 1; }},
-    };
     for (int D : {2, 7}) {
         const LinearIntegrand f(spaceD(D));
-        for (const Case& c : cases) {
+        for (const kdar::test::KdParameterExtreme& c : kdar::test::kdParameterExtremes()) {
             const std::string what = std::string(c.name) + " D " + std::to_string(D);
             SamplerSettings s = settings(16, 12, 16);
             c.set(s);
