@@ -2,6 +2,18 @@
 # kdar_vulkan_tests: everything that needs a Vulkan device (ctest label "vulkan").
 # Each area adds its files in a fragment; the CLI binary is passed to tests that run it.
 include(GoogleTest)
+
+# Several labels on every test gtest_discover_tests finds in `target`:
+# its PROPERTIES argument flattens a list value, so LABELS "a;b" kept only "a"
+# (and swallowed the next property). The discovered names are known only when
+# ctest reads the generated file, so a second file, included after it, labels
+# them from the TEST_LIST variable it sets.
+function(kdar_discover_tests target labels)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_LIST ${target}_TESTS ${ARGN})
+  set(file "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake")
+  file(WRITE "${file}" "set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${labels}\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
+endfunction()
 add_executable(kdar_tests)
 target_sources(kdar_tests PRIVATE
   render_space_test.cpp
@@ -29,7 +41,7 @@ gtest_discover_tests(kdar_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cpu")
 # (docs/limits.md); label "extremes" (and "cpu": they need no device).
 add_executable(kdar_extremes_tests extremes_test.cpp)
 target_link_libraries(kdar_extremes_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main)
-gtest_discover_tests(kdar_extremes_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "extremes;cpu")
+kdar_discover_tests(kdar_extremes_tests "extremes;cpu")
 
 # kdar_accuracy_shadow_tests: the accuracy shadow bounds the float error of each
 # stage at the extremes (docs/limits.md); labels "extremes" and "cpu".
@@ -37,7 +49,7 @@ add_executable(kdar_accuracy_shadow_tests accuracy_shadow_test.cpp)
 target_link_libraries(kdar_accuracy_shadow_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(kdar_accuracy_shadow_tests PRIVATE KDAR_CLI="$<TARGET_FILE:kdar>")
 add_dependencies(kdar_accuracy_shadow_tests kdar)
-gtest_discover_tests(kdar_accuracy_shadow_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "extremes;cpu")
+kdar_discover_tests(kdar_accuracy_shadow_tests "extremes;cpu")
 
 # kdar_scene_extremes_tests: scenes and cameras at the edges (degenerate and
 # needle triangles, scaled scenes, a camera inside an object, focus and lens,
@@ -49,8 +61,8 @@ target_compile_definitions(kdar_scene_extremes_tests PRIVATE KDAR_CLI="$<TARGET_
 add_dependencies(kdar_scene_extremes_tests kdar)
 # LavapipeCrosscheckStaysBitIdentical runs `kdar crosscheck --device lavapipe`
 # (skipped without it), with the build tree's Mesa shader cache as the vulkan tests.
-gtest_discover_tests(kdar_scene_extremes_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "extremes;cpu"
-  ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+kdar_discover_tests(kdar_scene_extremes_tests "extremes;cpu"
+  PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
 
 # Every executable whose tests carry the "cpu" label: tools/ci-sanitize.sh
 # builds this target (not the Vulkan tests) in its sanitized tree.

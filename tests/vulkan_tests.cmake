@@ -57,5 +57,4 @@ add_executable(kdar_vulkan_extremes_tests vulkan_extremes_test.cpp)
 set_source_files_properties(vulkan_extremes_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 target_link_libraries(kdar_vulkan_extremes_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main)
 target_include_directories(kdar_vulkan_extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(kdar_vulkan_extremes_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "vulkan;extremes" TIMEOUT 600 ENVIRONMENT "${KDAR_MESA_CACHE}")
+kdar_discover_tests(kdar_vulkan_extremes_tests "vulkan;extremes" PROPERTIES TIMEOUT 600 ENVIRONMENT "${KDAR_MESA_CACHE}")
