@@ -55,7 +55,7 @@ kdar_discover_tests(kdar_accuracy_shadow_tests "extremes;cpu")
 # needle triangles, scaled scenes, a camera inside an object, focus and lens,
 # shutter and motion) through both CPU tracers and both samplers, and the
 # kdar binary where the error must name file:line; label "extremes" and "cpu".
-add_executable(kdar_scene_extremes_tests scene_extremes_test.cpp)
+add_executable(kdar_scene_extremes_tests scene_geometry_extremes_test.cpp scene_camera_extremes_test.cpp)
 target_link_libraries(kdar_scene_extremes_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main fmt::fmt)
 target_compile_definitions(kdar_scene_extremes_tests PRIVATE KDAR_CLI="$<TARGET_FILE:kdar>")
 add_dependencies(kdar_scene_extremes_tests kdar)
