@@ -16,6 +16,7 @@ include(vk_trace/sources.cmake)
 include(vk_kdtree/sources.cmake)
 include(crosscheck/sources.cmake)
 include(analytic/sources.cmake)
+include(scaleout/sources.cmake)
 
 target_include_directories(kdar_host
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

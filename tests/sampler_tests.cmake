@@ -7,4 +7,5 @@ target_sources(kdar_tests PRIVATE
   sampler_kdtree_test.cpp
   sampler_truth_test.cpp
   analytic_test.cpp
+  scaleout_test.cpp
 )

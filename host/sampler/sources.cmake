@@ -10,6 +10,11 @@ target_sources(kdar_host PRIVATE
   sampler/stage1.cpp
   sampler/validate_tree.cpp
   sampler/accuracy_shadow.cpp
+  sampler/kd_plan.cpp
+  sampler/kd_waves.cpp
+  sampler/kd_image.cpp
+  sampler/subspace_image.cpp
+  sampler/balance.cpp
   sampler/kdtree_sampler.cpp
   sampler/cpu_wave_backend.cpp
 )

@@ -84,13 +84,20 @@ RenderResult renderStratified(const Integrand& f, const SamplerSettings& setting
 // misses a feature (docs/baselines.md).
 RenderResult renderMitchell(const Integrand& f, const SamplerSettings& settings);
 
-class WaveBackend;  // wave_backend.h
+class WaveBackend;       // wave_backend.h
+class SubspaceExchange;  // subspace_exchange.h
 
 // The kd-tree parallel adaptive sampler of Liu, Wu and Zheng (2012). Stage 1 and
 // the plan run on the CPU with `f`; stage 2 and reconstruction on `backend`
 // (default: the CPU reference, darts evaluated by `f`).
 RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings);
 RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings, WaveBackend& backend);
+// The same spread over the workers of `exchange`: every worker calls it with the
+// same inputs and runs its share of the subspaces on its own backend; worker 0
+// returns the image (bitwise the single-worker one) and the figures of all,
+// every other worker an empty image and its own figures (stat "worker").
+RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings, WaveBackend& backend,
+                          SubspaceExchange& exchange);
 
 // Every sampler by its command-line name, and its CPU-reference render
 // function (the kd-tree one on the CPU backend). samplerByName throws an Error

@@ -1,0 +1,145 @@
+// kd_plan.cpp — see kd_plan.h. Moved out of kdtree_sampler.cpp unchanged in
+// substance: the waves are now planned over any ascending list of subspace ids
+// (one worker's share), not only over all of them.
+#include "sampler/kd_plan.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "cpu_reference/kdtree/kd_wave.h"
+#include "kdar/bytes.h"
+#include "kdar/error.h"
+#include "sampler/accuracy_shadow.h"
+#include "sampler/validate_tree.h"
+
+namespace kdar::sampler {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::size_t pixelsSpanned(float lo, float hi, int res) {
+    return std::size_t(std::ceil(hi * float(res)) - std::floor(lo * float(res)));
+}
+
+PlannedSubspace planSubspace(const KdPlan& plan, const SamplerSettings& s, size_t i, AccuracyShadow* shadow) {
+    const int D = plan.cfg.D, W = s.width, H = s.height;
+    const uint32_t K = uint32_t(s.darts);
+    const Subspace& sub = plan.s1.subspaces[i];
+    PlannedSubspace out;
+    kd::TreeSpec& sp = out.spec;
+    sp.subspace = uint32_t(i);
+    sp.budget = uint32_t(sub.budget);
+    float ext = 0.0f;
+    if (s.borderExtension) {
+        ext = kd::kdExp2(kd::kdLog2Radius(sub.log2vol, float(std::max<uint64_t>(sub.budget, 1)), uint32_t(D), s.rho));
+        if (shadow)
+            shadow->checkBorderRadius(uint32_t(i), sub.log2vol, float(std::max<uint64_t>(sub.budget, 1)), s.rho, ext);
+    }
+    for (int d = 0; d < 8; ++d) {
+        sp.coreLo[d] = sp.rootLo[d] = sub.lo[d];
+        sp.coreHi[d] = sp.rootHi[d] = sub.hi[d];
+        if (d < D && ext > 0.0f) {
+            float e = ext / plan.cfg.scale[d];
+            if (sub.lo[d] > 0.0f) sp.rootLo[d] = std::max(0.0f, sub.lo[d] - e);
+            if (sub.hi[d] < 1.0f) sp.rootHi[d] = std::min(1.0f, sub.hi[d] + e);
+        }
+    }
+    out.initial = samplesInBox(plan.s1.wave, sp.rootLo, sp.rootHi);
+    sp.sampleCap = uint32_t(out.initial.size()) + sp.budget + K;
+    // Splits by count, plus the cuts at pixel boundaries of the extended box (kdPixelSplit).
+    const std::size_t cuts = pixelsSpanned(sp.rootLo[0], sp.rootHi[0], W) * pixelsSpanned(sp.rootLo[1], sp.rootHi[1], H);
+    sp.nodeCap = uint32_t(kd::nodeCapacity(sp.sampleCap, uint32_t(s.u2)) + 2 * cuts);
+    int px0 = std::clamp(int(std::floor(sub.lo[0] * float(W))), 0, W - 1);
+    int px1 = std::clamp(int(std::ceil(sub.hi[0] * float(W))), px0 + 1, W);
+    int py0 = std::clamp(int(std::floor(sub.lo[1] * float(H))), 0, H - 1);
+    int py1 = std::clamp(int(std::ceil(sub.hi[1] * float(H))), py0 + 1, H);
+    sp.px0 = uint32_t(px0);
+    sp.py0 = uint32_t(py0);
+    sp.pw = uint32_t(px1 - px0);
+    sp.ph = uint32_t(py1 - py0);
+    // The tree's arrays, and its share of the round scratch (K points and values
+    // of the evaluation batch) that the peak counts too.
+    out.bytes = kd::treeBytes(sp.sampleCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph, s.dartTries > 1) +
+                size_t(K) * (D + 8) * sizeof(float);
+    return out;
+}
+
+}  // namespace
+
+KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBackend& backend, AccuracyShadow* shadow) {
+    const std::uint64_t maxBufferBytes = backend.maxBufferBytes();
+    KdPlan plan;
+    plan.cfg = makeConfig(f.space(), s);
+    const uint32_t K = uint32_t(s.darts);
+    auto t0 = Clock::now();
+    plan.s1 = runStage1(f, s, plan.cfg);
+    plan.stage1Seconds = since(t0);
+    if (s.validate) validateWave(plan.s1.wave, "stage 1", true);
+    if (shadow) shadow->checkStage1(plan.s1.wave);
+
+    auto t1 = Clock::now();
+    const size_t nsub = plan.s1.subspaces.size();
+    plan.subspaces.reserve(nsub);
+    for (size_t i = 0; i < nsub; ++i) plan.subspaces.push_back(planSubspace(plan, s, i, shadow));
+    const size_t pixels = size_t(s.width) * size_t(s.height);
+    plan.accBytes = pixels * (KD_ACC_N * sizeof(double) + sizeof(uint32_t));
+    plan.fixedBytes = plan.s1.wave.bytes() + plan.accBytes;
+    plan.avail = s.memBytes > plan.fixedBytes ? s.memBytes - plan.fixedBytes : 0;
+    // A wave holds at least one subspace: a budget below the accumulators,
+    // stage 1's samples and the largest subspace cannot be kept, and is
+    // refused rather than exceeded silently.
+    size_t largestPlan = 0, largestAt = 0;
+    for (size_t i = 0; i < nsub; ++i)
+        if (plan.subspaces[i].bytes > largestPlan) largestPlan = plan.subspaces[i].bytes, largestAt = i;
+    if (nsub > 0 && largestPlan > plan.avail)
+        throw MemoryBudgetError(
+            "kd-tree sampler: --mem " + formatBytes(double(s.memBytes)) + " is too small for this render: it needs at least " +
+            formatBytes(double(plan.fixedBytes + largestPlan)) + " (" + formatBytes(double(plan.accBytes)) +
+            " of per-pixel accumulators, " + formatBytes(double(plan.s1.wave.bytes())) + " of stage-1 samples and " +
+            formatBytes(double(largestPlan)) + " for subspace " + std::to_string(largestAt) +
+            ", the largest); give a larger --mem, or fewer spp or pixels");
+    for (size_t i = 0; i < nsub; ++i) {
+        const std::size_t need = kd::largestBufferBytes(kd::countsOf(plan.subspaces[i].spec), K);
+        if (need > maxBufferBytes)
+            throw Error("kd-tree sampler: subspace " + std::to_string(i) + " needs a buffer of " + std::to_string(need) +
+                        " bytes, more than the " + std::to_string(maxBufferBytes) +
+                        " bytes one buffer of device " + backend.name() + " may hold: use smaller subspaces (a smaller --u0, a larger "
+                        "--omega) or fewer spp");
+    }
+    plan.planSeconds = since(t1);
+    return plan;
+}
+
+std::vector<std::vector<uint32_t>> planWaves(const KdPlan& plan, const SamplerSettings& s,
+                                              const std::vector<uint32_t>& ids, std::uint64_t maxBufferBytes) {
+    const uint32_t K = uint32_t(s.darts);
+    std::vector<std::vector<uint32_t>> waves;
+    std::vector<uint32_t> current;
+    size_t bytes = 0;
+    kd::WaveCounts counts;
+    for (uint32_t id : ids) {
+        const PlannedSubspace& p = plan.subspaces[id];
+        const kd::WaveCounts one = kd::countsOf(p.spec);
+        const bool full = !current.empty() &&
+                          (bytes + p.bytes > plan.avail ||
+                           (s.waveSubspaces > 0 && current.size() >= size_t(s.waveSubspaces)) ||
+                           kd::largestBufferBytes(counts + one, K) > maxBufferBytes);
+        if (full) {
+            waves.push_back(std::move(current));
+            current.clear();
+            bytes = 0;
+            counts = kd::WaveCounts{};
+        }
+        current.push_back(id);
+        bytes += p.bytes;
+        counts = counts + one;
+    }
+    if (!current.empty()) waves.push_back(std::move(current));
+    return waves;
+}
+
+}  // namespace kdar::sampler

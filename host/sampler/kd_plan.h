@@ -1,0 +1,51 @@
+// kd_plan.h — what the kd-tree sampler decides before stage 2 (paper §4–§5;
+// DESIGN.md §3): stage 1, then for every subspace its tree spec (extended box,
+// pixel rectangle, capacities), the stage-1 samples it starts from and the
+// bytes it needs; and the grouping of subspaces into waves that fit --mem and
+// the backend's largest buffer.
+//
+// The plan is a pure function of the integrand and the settings, so every
+// worker of a distributed render (subspace_exchange.h) computes the same plan.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "kdar/integrand.h"
+#include "kdar/sampler.h"
+#include "kdar/wave_backend.h"
+#include "sampler/kd_config.h"
+#include "sampler/stage1.h"
+
+namespace kdar::sampler {
+
+class AccuracyShadow;
+
+struct PlannedSubspace {
+    kd::TreeSpec spec;
+    std::vector<uint32_t> initial;  // stage-1 sample indices in the extended box
+    std::size_t bytes = 0;          // the tree's arrays and its share of the round scratch
+};
+
+struct KdPlan {
+    KdConfig cfg;
+    Stage1 s1;
+    std::vector<PlannedSubspace> subspaces;  // id = index = stage-1 leaf order
+    std::size_t accBytes = 0;    // the per-pixel accumulators of the image
+    std::size_t fixedBytes = 0;  // accumulators + stage-1 samples: held for the whole render
+    std::size_t avail = 0;       // what --mem leaves for a wave
+    double stage1Seconds = 0.0, planSeconds = 0.0;
+};
+
+// Stage 1 and the per-subspace plan. Throws MemoryBudgetError when --mem cannot
+// hold the largest subspace, and kdar::Error when one subspace needs a buffer
+// larger than the backend's largest buffer. `shadow` may be null.
+KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBackend& backend, AccuracyShadow* shadow);
+
+// The subspaces `ids` (ascending) as waves: consecutive ids while a wave fits
+// the plan's memory, s.waveSubspaces and the largest buffer.
+std::vector<std::vector<uint32_t>> planWaves(const KdPlan& plan, const SamplerSettings& s,
+                                              const std::vector<uint32_t>& ids, std::uint64_t maxBufferBytes);
+
+}  // namespace kdar::sampler
