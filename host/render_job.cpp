@@ -14,6 +14,8 @@
 #include "kdar/bytes.h"
 #include "kdar/error.h"
 #include "kdar/limits.h"
+#include "kdar/subspace_exchange.h"
+#include "kdar/wave_backend.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "tracer/scene_integrand.h"
@@ -130,6 +132,13 @@ RenderOutcome renderScene(const RenderJob& job) {
         throw Error("--time-budget and --spp both set the sample count: give one of them");
     if (job.timeBudgetSeconds && !(*job.timeBudgetSeconds > 0.0 && *job.timeBudgetSeconds <= 1e7))
         throw Error(fmt::format("--time-budget {}: must be a number of seconds in (0, 1e7]", *job.timeBudgetSeconds));
+    if (job.exchange && job.sampler != SamplerKind::KdTree)
+        throw Error(fmt::format("--sampler {} under mpirun: only the kd-tree sampler's subspaces are spread over "
+                                "ranks; run it as one process",
+                                samplerName(job.sampler)));
+    if (job.exchange && job.timeBudgetSeconds)
+        throw Error("--time-budget under mpirun: the ranks would time their pilots apart and may choose different spp; "
+                    "give --spp");
     auto t0 = std::chrono::steady_clock::now();
     Scene scene = loadScene(job.scenePath, LoadOptions{job.strict});
     double loadSeconds = secondsSince(t0);
@@ -192,8 +201,14 @@ RenderOutcome renderScene(const RenderJob& job) {
                                           settings.width, settings.height, settings.seed);
     }
     double buildSeconds = secondsSince(t0);
+    if (job.exchange) job.exchange->setDevice(out.deviceUsed);
+    std::unique_ptr<CpuWaveBackend> cpuBackend;
+    if (job.exchange && !device) cpuBackend = std::make_unique<CpuWaveBackend>(*cpuIntegrand);
 
     auto sample = [&](const SamplerSettings& st) {
+        if (job.sampler == SamplerKind::KdTree && job.exchange)
+            return device ? renderKdTree(device->stage1Integrand(), st, device->waveBackend(), *job.exchange)
+                          : renderKdTree(*cpuIntegrand, st, *cpuBackend, *job.exchange);
         if (job.sampler == SamplerKind::KdTree)
             return device ? renderKdTree(device->stage1Integrand(), st, device->waveBackend())
                           : renderKdTree(*cpuIntegrand, st);

@@ -70,3 +70,4 @@ add_custom_target(kdar_cpu_tests DEPENDS kdar kdar_tests kdar_extremes_tests kda
   kdar_scene_extremes_tests)
 
 include(vulkan_tests.cmake)
+include(mpi_tests.cmake)

@@ -37,6 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/bench_grid.h"
+#include "cli/bench_ranks.h"
 #include "cli/commands.h"
 #include "cli/job_options.h"
 #include "cli/report.h"
@@ -65,6 +66,8 @@ struct BenchOptions {
     bool samplers = false;
     bool grid = false;
     GridOptions gridOptions;
+    bool ranks = false;
+    RanksOptions ranksOptions;
     std::string scene;
     std::string sizes = "160x120,320x240";
     int spp = 0;
@@ -333,12 +336,15 @@ int runSamplerBench(const BenchOptions& o, const std::vector<Size>& sizes, const
 }
 
 int runBench(BenchOptions& o) {
-    const int modes = int(o.devices) + int(o.samplers) + int(o.grid);
+    const int modes = int(o.devices) + int(o.samplers) + int(o.grid) + int(o.ranks);
     if (modes != 1)
         throw Error(fmt::format("bench: {}: --devices (the CPU reference against a Vulkan device), --samplers (the "
-                                "kd-tree sampler against the random sampler on the CPU) or --grid (scenes x samplers "
-                                "x spp x parameters against a reference, as CSV)",
+                                "kd-tree sampler against the random sampler on the CPU), --grid (scenes x samplers "
+                                "x spp x parameters against a reference, as CSV) or --ranks (one render over 1, 2, ... "
+                                "MPI ranks)",
                                 modes > 1 ? "choose one mode" : "say what to benchmark"));
+    if (o.ranks)
+        return runRanks(o.ranksOptions, o.scene.empty() ? defaultScenePath() : o.scene, o.sizes, o.spp, o.seed, o.json);
     if (o.grid) {
         o.gridOptions.threads = o.threads;
         return runGrid(o.gridOptions);
@@ -412,6 +418,8 @@ Runner addBenchCommand(CLI::App& app) {
     cmd->add_flag("--samplers", o->samplers, "time the kd-tree sampler against the random sampler on the CPU");
     cmd->add_flag("--grid", o->grid, "scenes x samplers x spp x kd-tree parameters against a reference: one CSV row each");
     addGridOptions(*cmd, o->gridOptions);
+    cmd->add_flag("--ranks", o->ranks, "strong scaling: the same render under mpirun over --rank-list ranks");
+    addRanksOptions(*cmd, o->ranksOptions);
     cmd->add_option("scene", o->scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
     cmd->add_option("--sizes", o->sizes, "comma-separated image sizes WIDTHxHEIGHT")->capture_default_str();
     cmd->add_option("--spp", o->spp, "samples per pixel (default: the scene's)")->check(CLI::PositiveNumber);

@@ -2,6 +2,7 @@
 // EXR (and optionally a PNG preview and a stats file). Paths are checked
 // before sampling, and the outputs are committed together (OutputSet), so a
 // failure never leaves a partial file or touches a file the user already had.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
@@ -16,6 +17,8 @@
 #include "film/png_preview.h"
 #include "kdar/error.h"
 #include "kdar/render_job.h"
+#include "cpu_reference/parallel.h"
+#include "scaleout/mpi_session.h"
 
 namespace kdar::cli {
 
@@ -41,6 +44,16 @@ std::string pngPathFor(const RenderOptions& o) {
 int runRender(RenderOptions& o, CLI::App& cmd) {
     RenderJob job = makeJob(o.job, cmd);
     job.settings.accuracyShadow = o.accuracyShadow;
+    // Under mpirun every rank runs this; rank 0 checks and writes the outputs,
+    // prints, and shows progress (docs/scale-out.md). Ranks on one machine share
+    // its cores unless --threads says otherwise.
+    scaleout::MpiSession* mpi = scaleout::MpiSession::current();
+    const bool distributed = mpi && mpi->distributed();
+    const bool root = !distributed || mpi->rank() == 0;
+    if (distributed) {
+        job.exchange = &mpi->exchange();
+        if (!cmd.count("--threads")) job.settings.threads = std::max(1, hardwareThreads() / mpi->localSize());
+    }
     job.tracer = o.tracer == "shared" ? TracerChoice::Shared : TracerChoice::Embree;
     // On a Vulkan device the trace kernel traces every ray: a tracer named for
     // such a render would be ignored, so it is refused rather than accepted.
@@ -55,8 +68,9 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
     if (cmd.count("--stats") && o.statsPath.empty()) throw Error("--stats '': the stats path is empty");
 
     ProgressBar progress;
-    job.settings.progress = [&progress](double f) { progress.update(f); };
+    if (root) job.settings.progress = [&progress](double f) { progress.update(f); };
     job.onSceneLoaded = [&](const std::string& filmFilename) {
+        if (!root) return;
         if (o.output.empty()) o.output = filmFilename.empty() ? "kdar.exr" : filmFilename;
         // No output may replace the scene or another output (a `--png scene.pbrt`
         // typed for `--png scene.pbrt` would otherwise overwrite the scene).
@@ -84,6 +98,7 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
 
     auto t0 = std::chrono::steady_clock::now();
     RenderOutcome outcome = renderScene(job);
+    if (!root) return 0;  // its share went to rank 0
     for (const std::string& a : outcome.approximations) fmt::print(stderr, "kdar: warning: approximated: {}\n", a);
     if (!outcome.notice.empty()) fmt::print(stderr, "kdar: {}\n", outcome.notice);
 

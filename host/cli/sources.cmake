@@ -7,6 +7,7 @@ target_sources(kdar PRIVATE
   cli/cmd_crosscheck.cpp
   cli/cmd_bench.cpp
   cli/cmd_bench_grid.cpp
+  cli/cmd_bench_ranks.cpp
   cli/cmd_reference.cpp
   cli/reference_cache.cpp
   cli/default_scene.cpp

@@ -118,12 +118,12 @@ RenderResult renderKdTreeOn(const Integrand& f, const SamplerSettings& s, WaveBa
     const size_t nsub = plan.subspaces.size();
     std::vector<std::vector<uint32_t>> shares(1);
     for (uint32_t i = 0; i < nsub; ++i) shares[0].push_back(i);
+    // A subspace's work grows with the samples its tree holds: its stage-1
+    // samples and its budget.
     std::vector<double> cost(nsub);
+    for (size_t i = 0; i < nsub; ++i)
+        cost[i] = double(plan.subspaces[i].initial.size()) + double(plan.subspaces[i].spec.budget);
     if (distributed) {
-        // A subspace's work grows with the samples its tree holds: its stage-1
-        // samples and its budget.
-        for (size_t i = 0; i < nsub; ++i)
-            cost[i] = double(plan.subspaces[i].initial.size()) + double(plan.subspaces[i].spec.budget);
         shares = sampler::balanceSubspaces(cost, exchange->workers());
         exchange->ready(shares, stage1Fingerprint(plan, s));
     }
@@ -200,6 +200,16 @@ RenderResult renderKdTreeOn(const Integrand& f, const SamplerSettings& s, WaveBa
         st.set("planned_imbalance", sampler::loadImbalance(shareCost));
         st.set("bytes_gathered", double(exchange->bytesReceived()));
         st.set("worker_peak_bytes_max", double(workerPeakMax));
+    }
+    // What this plan would give on more workers, by the balancer's cost model
+    // (docs/scale-out.md extrapolates from these).
+    for (int w : {8, 64}) {
+        std::vector<double> loads;
+        for (const auto& share : sampler::balanceSubspaces(cost, w)) {
+            loads.push_back(0.0);
+            for (uint32_t id : share) loads.back() += cost[id];
+        }
+        st.set("planned_imbalance_" + std::to_string(w), sampler::loadImbalance(loads));
     }
     if (shadow) {
         shadow->checkImage(result.image);

@@ -13,6 +13,8 @@
 
 namespace kdar {
 
+class SubspaceExchange;  // subspace_exchange.h
+
 enum class SamplerKind { KdTree, Random, Sobol, Stratified, Mitchell };
 enum class TracerChoice { Shared, Embree };
 enum class DeviceChoice { Auto, Gpu, Lavapipe, Cpu };
@@ -34,6 +36,10 @@ struct RenderJob {
     // Film "filename": the CLI checks the output path here so that a bad path
     // fails before minutes of rendering.
     std::function<void(const std::string& filmFilename)> onSceneLoaded;
+    // A distributed render (mpirun; docs/scale-out.md): the kd-tree sampler's
+    // subspaces spread over the exchange's workers; only worker 0's outcome
+    // holds the image. Other samplers and --time-budget are refused with it.
+    SubspaceExchange* exchange = nullptr;
 };
 
 struct RenderOutcome {

@@ -1,0 +1,164 @@
+// mpi_render_test.cpp — `mpirun -n N kdar render` end to end (label mpi;
+// docs/scale-out.md): 1–4 ranks write the EXR of one process byte for byte,
+// on the CPU reference for every bundled scene and on lavapipe; a rank that
+// dies or whose device fails ends the render with a message naming it and
+// what had completed, and no output; bad input is reported once; what cannot
+// be distributed is refused. Ranks oversubscribe the machine's cores.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "run_cli.h"
+#include "temp_dir.h"
+
+using kdar::test::readBytes;
+using kdar::test::TempDir;
+
+namespace {
+
+const std::string kMpirun = std::string(KDAR_MPIEXEC) + " --oversubscribe --allow-run-as-root";
+
+struct MpiRun {
+    int exitCode;
+    std::string output;
+};
+
+MpiRun shell(const std::string& cmd) {
+    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+MpiRun mpirun(int ranks, const std::string& args, const std::string& env = "") {
+    return shell(kMpirun + " -n " + std::to_string(ranks) + (env.empty() ? "" : " env " + env) + " " + KDAR_CLI + " " +
+                 args);
+}
+
+std::string scene(const std::string& name) { return std::string(KDAR_SOURCE_DIR) + "/scenes/" + name; }
+
+size_t count(const std::string& text, const std::string& part) {
+    size_t n = 0;
+    for (size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+    return n;
+}
+
+}  // namespace
+
+class MpiEveryScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MpiEveryScene, OneToFourRanksWriteTheBytesOfOneProcess) {
+    TempDir dir("kdar-mpi");
+    const std::string common = scene(GetParam()) + " --device cpu --res 48x36 --spp 4 -o ";
+    const kdar::test::CliRun one = kdar::test::runKdar("render " + common + dir.file("one.exr"));
+    ASSERT_EQ(one.exitCode, 0) << one.output;
+    const std::string expected = readBytes(dir.file("one.exr"));
+    ASSERT_GT(expected.size(), 1000u);
+    for (int n = 1; n <= 4; ++n) {
+        const std::string out = dir.file("n" + std::to_string(n) + ".exr");
+        const MpiRun r = mpirun(n, "render " + common + out + " --stats " + out + ".json");
+        ASSERT_EQ(r.exitCode, 0) << n << " ranks:\n" << r.output;
+        EXPECT_TRUE(readBytes(out) == expected) << GetParam() << ": " << n << " ranks changed the EXR";
+        if (n > 1) {
+            EXPECT_NE(readBytes(out + ".json").find("\"workers\": " + std::to_string(n)), std::string::npos);
+            // One summary line and one output path: only rank 0 speaks.
+            EXPECT_EQ(count(r.output, "Msamples/s"), 1u) << r.output;
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, MpiEveryScene,
+                         ::testing::Values("default.pbrt", "motion_balls.pbrt", "pinhole_static.pbrt", "pool_dof.pbrt",
+                                           "soft_shadows.pbrt", "street.pbrt", "detailed_dof.pbrt"),
+                         [](const auto& info) {
+                             std::string n = info.param;
+                             return n.substr(0, n.find('.'));
+                         });
+
+TEST(MpiRender, RanksOnLavapipeWriteTheBytesOfOneProcess) {
+    TempDir dir("kdar-mpi");
+    for (const char* name : {"default.pbrt", "motion_balls.pbrt"}) {
+        const std::string common = scene(name) + " --device lavapipe --res 40x30 --spp 4 -o ";
+        const kdar::test::CliRun one = kdar::test::runKdar("render " + common + dir.file("one.exr"));
+        if (one.exitCode != 0 && one.output.find("--device lavapipe") != std::string::npos)
+            GTEST_SKIP() << "no lavapipe: " << one.output;
+        ASSERT_EQ(one.exitCode, 0) << one.output;
+        for (int n : {2, 3}) {
+            const MpiRun r = mpirun(n, "render " + common + dir.file("n.exr"));
+            ASSERT_EQ(r.exitCode, 0) << r.output;
+            EXPECT_TRUE(readBytes(dir.file("n.exr")) == readBytes(dir.file("one.exr"))) << name << ", " << n << " ranks";
+        }
+    }
+}
+
+TEST(MpiRender, ADeadRankEndsTheRenderWithoutOutput) {
+    TempDir dir("kdar-mpi");
+    const std::string out = dir.file("out.exr");
+    std::ofstream(out) << "the user's file\n";
+    const MpiRun r = mpirun(2, "render " + scene("default.pbrt") + " --device cpu --res 64x48 --spp 8 -o " + out,
+                         "KDAR_FAULT_INJECT=kill:1");
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.output.find("no output was written"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("Not complete: rank 1 ("), std::string::npos) << r.output;
+    EXPECT_EQ(readBytes(out), "the user's file\n");
+    EXPECT_EQ(dir.entries().size(), 1u) << "a temporary file was left behind";
+}
+
+TEST(MpiRender, AFailingDeviceIsNamedWithItsRankAndSubspaces) {
+    TempDir dir("kdar-mpi");
+    // 11 subspaces: every rank has some.
+    const MpiRun r = mpirun(3, "render " + scene("default.pbrt") + " --device cpu --res 128x96 --spp 8 -o " +
+                                dir.file("out.exr"),
+                         "KDAR_FAULT_INJECT=error:2");
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.output.find("kdar: error: rank 2 of 3 (device cpu, "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(" subspaces: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("device lost (injected"), std::string::npos) << r.output;
+    // Rank 0's account ("Not complete: ... rank 2") follows when mpirun's SIGTERM
+    // reaches it before its SIGKILL; mpirun does not always leave that time.
+    EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(MpiRender, BadInputIsReportedOnce) {
+    TempDir dir("kdar-mpi");
+    const MpiRun r = mpirun(3, "render " + dir.file("missing.pbrt") + " -o " + dir.file("out.exr"));
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_EQ(count(r.output, "kdar: error:"), 1u) << r.output;
+    EXPECT_NE(r.output.find("missing.pbrt"), std::string::npos) << r.output;
+    EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(MpiRender, RefusesWhatItCannotDistribute) {
+    TempDir dir("kdar-mpi");
+    const std::string base = "render " + scene("default.pbrt") + " --res 16x16 -o " + dir.file("out.exr");
+    const struct {
+        std::string args, says;
+    } cases[] = {
+        {base + " --sampler random --spp 2", "only the kd-tree sampler"},
+        {base + " --time-budget 2", "--time-budget under mpirun"},
+        {"info " + scene("default.pbrt"), "only `kdar render` is distributed"},
+        {base + " --spp 2 --accuracy-shadow --device cpu", "run it without mpirun"},
+    };
+    for (const auto& c : cases) {
+        const MpiRun r = mpirun(2, c.args);
+        EXPECT_EQ(r.exitCode, 1) << c.args << "\n" << r.output;
+        EXPECT_EQ(count(r.output, c.says), 1u) << c.args << "\n" << r.output;
+    }
+    EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(MpiRender, RanksWithDifferentPlansAreRefused) {
+    TempDir dir("kdar-mpi");
+    const std::string args = "render " + scene("default.pbrt") + " --device cpu --res 32x24 --spp 4 -o " +
+                             dir.file("out.exr");
+    const MpiRun r = shell(kMpirun + " -n 1 " + KDAR_CLI + " " + args + " --seed 1 : -n 1 " + KDAR_CLI + " " + args +
+                        " --seed 2");
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_EQ(count(r.output, "the ranks computed different plans"), 1u) << r.output;
+    EXPECT_TRUE(dir.entries().empty());
+}

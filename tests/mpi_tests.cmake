@@ -1,0 +1,18 @@
+# kdar_mpi_tests: `mpirun -n N kdar render` end to end (ctest label "mpi";
+# docs/scale-out.md). Built only where CMake found MPI and mpirun; otherwise
+# one test of the label says so and is skipped.
+if(KDAR_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(kdar_mpi_tests mpi_render_test.cpp)
+  target_link_libraries(kdar_mpi_tests PRIVATE GTest::gtest GTest::gtest_main)
+  target_compile_definitions(kdar_mpi_tests PRIVATE
+    KDAR_CLI="$<TARGET_FILE:kdar>"
+    KDAR_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+    KDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(kdar_mpi_tests kdar)
+  kdar_discover_tests(kdar_mpi_tests "mpi"
+    PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+else()
+  add_test(NAME mpi_not_built COMMAND sh -c
+    "echo 'kdar was built without MPI (install libopenmpi-dev openmpi-bin and reconfigure): the mpi tests are skipped'; exit 77")
+  set_tests_properties(mpi_not_built PROPERTIES LABELS "mpi" SKIP_RETURN_CODE 77)
+endif()
