@@ -6,6 +6,7 @@ target_sources(kdar_host PRIVATE
   bytes.cpp
   render_space.cpp
   render_job.cpp
+  multi_device.cpp
 )
 include(scene/sources.cmake)
 include(tracer/sources.cmake)

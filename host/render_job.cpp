@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "job_settings.h"
+#include "multi_device.h"
 #include "kdar/bytes.h"
 #include "kdar/error.h"
 #include "kdar/limits.h"
@@ -177,7 +178,24 @@ RenderOutcome renderScene(const RenderJob& job) {
     }
     t0 = std::chrono::steady_clock::now();
     std::unique_ptr<VulkanRenderDevice> device;
-    if (deviceChoice != DeviceChoice::Cpu) {
+    std::optional<DeviceSet> devices;  // several: multi_device.h
+    if (job.devices.size() > 1) {
+        const char* why = job.sampler != SamplerKind::KdTree ? "only the kd-tree sampler's subspaces are spread over devices"
+                          : job.exchange                     ? "under mpirun each rank has one device"
+                          : job.timeBudgetSeconds            ? "--time-budget's pilots run on one device: give --spp"
+                          : settings.accuracyShadow          ? "the accuracy shadow runs on the CPU reference"
+                                                             : nullptr;
+        if (why) throw Error(fmt::format("--device with {} devices: {}", job.devices.size(), why));
+        devices = openDevices(scene, out.space, settings, job.devices);
+    } else if (job.devices.size() == 1) {
+        const DeviceSlot& slot = job.devices[0];
+        std::string why;
+        device = VulkanRenderDevice::create(scene, out.space, settings.width, settings.height, settings.seed,
+                                            slot.kind == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
+                                                                                : vk::DevicePreference::Gpu,
+                                            &why, {}, slot.ordinal);
+        if (!device) throw Error(fmt::format("--device: {}", why));
+    } else if (deviceChoice != DeviceChoice::Cpu) {
         const vk::DevicePreference pref = job.device == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
                                                                                : vk::DevicePreference::Gpu;
         std::string why;
@@ -192,7 +210,9 @@ RenderOutcome renderScene(const RenderJob& job) {
                 why);
     }
     std::unique_ptr<Integrand> cpuIntegrand;
-    if (device) {
+    if (devices) {
+        out.deviceUsed = devices->names;
+    } else if (device) {
         out.deviceUsed = device->context().info().name;
     } else {
         out.deviceUsed = "cpu";
@@ -206,6 +226,7 @@ RenderOutcome renderScene(const RenderJob& job) {
     if (job.exchange && !device) cpuBackend = std::make_unique<CpuWaveBackend>(*cpuIntegrand);
 
     auto sample = [&](const SamplerSettings& st) {
+        if (devices) return renderKdTreeOnDevices(*devices, st);
         if (job.sampler == SamplerKind::KdTree && job.exchange)
             return device ? renderKdTree(device->stage1Integrand(), st, device->waveBackend(), *job.exchange)
                           : renderKdTree(*cpuIntegrand, st, *cpuBackend, *job.exchange);

@@ -19,6 +19,7 @@ set(KDAR_VULKAN_TEST_SOURCES
   kd_kernels_test.cpp
   kd_random_crosscheck_test.cpp
   vulkan_bench_cli_test.cpp
+  vulkan_multi_device_test.cpp
 )
 target_sources(kdar_vulkan_tests PRIVATE ${KDAR_VULKAN_TEST_SOURCES})
 set_source_files_properties(${KDAR_VULKAN_TEST_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)

@@ -27,6 +27,8 @@ struct CrosscheckCliOptions {
 int runCrosscheck(CrosscheckCliOptions& o, const CLI::App& cmd) {
     if (o.job.device == "cpu") throw Error("crosscheck compares a Vulkan device with the CPU: --device cpu has nothing to compare");
     RenderJob job = makeJob(o.job, cmd);
+    if (!job.devices.empty())
+        throw Error("crosscheck compares one Vulkan device with the CPU reference: give --device gpu or lavapipe");
     Scene scene = loadScene(job.scenePath, LoadOptions{job.strict});
     const SamplerSettings s = resolveSettings(job, scene);
     checkMemoryEstimate(s, availableMemoryBytes());

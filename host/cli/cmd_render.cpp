@@ -57,7 +57,8 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
     job.tracer = o.tracer == "shared" ? TracerChoice::Shared : TracerChoice::Embree;
     // On a Vulkan device the trace kernel traces every ray: a tracer named for
     // such a render would be ignored, so it is refused rather than accepted.
-    if (cmd.count("--tracer") && (job.device == DeviceChoice::Gpu || job.device == DeviceChoice::Lavapipe))
+    if (cmd.count("--tracer") &&
+        (job.device == DeviceChoice::Gpu || job.device == DeviceChoice::Lavapipe || !job.devices.empty()))
         throw Error(fmt::format("--tracer {} applies to --device cpu (and auto without a GPU); on --device {} the "
                                 "trace kernel traces every ray",
                                 o.tracer, deviceName(job.device)));

@@ -11,6 +11,7 @@
 #include "kdar/error.h"
 #include "kdar/limits.h"
 #include "kdar/sampler.h"
+#include "multi_device.h"
 
 namespace kdar::cli {
 
@@ -35,8 +36,9 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("--seed", o.settings.seed, "random seed, 0..4294967295")->type_name("UINT32");
     cmd.add_option("--threads", o.settings.threads, "CPU worker threads (0 = all cores)")
         ->check(CLI::NonNegativeNumber);
-    cmd.add_option("--device", o.device, "auto|gpu|lavapipe|cpu")
-        ->check(CLI::IsMember({"auto", "gpu", "lavapipe", "cpu"}));
+    cmd.add_option("--device", o.device,
+                   "auto|gpu|lavapipe|cpu; render also takes several Vulkan devices: all (every GPU) or a list such as "
+                   "gpu,gpu or gpu:1,gpu:3 (docs/scale-out.md)");
     if (withSampler)
         cmd.add_option("--sampler", o.sampler,
                        "kdtree (adaptive) | random | sobol (Owen-scrambled) | stratified (jittered, padded) | mitchell "
@@ -97,7 +99,16 @@ RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {
     job.strict = o.strict;
     // The names are samplerName's (--sampler checked them against samplerNames()).
     if (auto k = samplerKindByName(o.sampler)) job.sampler = *k;
-    job.device = deviceByName(o.device);
+    // One device by name, or several (render only: its renderScene spreads the
+    // kd-tree's subspaces over them; other commands refuse a list).
+    if (o.device == "all" || o.device.find(',') != std::string::npos || o.device.rfind("gpu:", 0) == 0)
+        job.devices = parseDeviceList(o.device);
+    else if (o.device == "auto" || o.device == "gpu" || o.device == "lavapipe" || o.device == "cpu")
+        job.device = deviceByName(o.device);
+    else
+        throw Error(fmt::format("--device {}: not a device: auto, gpu, lavapipe, cpu, or for render several: all, "
+                                "gpu,gpu, gpu:N,...",
+                                o.device));
     if (!o.resolution.empty()) std::tie(job.width, job.height) = parseResolution(o.resolution, "--res");
     if (cmd.count("--spp")) {
         if (o.spp <= 0) throw Error(fmt::format("--spp {}: must be at least 1", o.spp));

@@ -2,6 +2,8 @@
 // DeviceState helpers (names, memory types, one-shot submissions).
 #include "vk/context.h"
 
+#include <algorithm>
+
 #include <chrono>
 #include <utility>
 
@@ -24,7 +26,10 @@ std::string foundList(const std::vector<VulkanDeviceInfo>& all) {
 }
 
 // Index into `all` of the device to use, or -1 with *why set.
-int chooseDevice(const std::vector<VulkanDeviceInfo>& all, DevicePreference pref, std::string* why) {
+// The `ordinal`-th usable device of the preference, best kind first and in
+// enumeration order within a kind (Lavapipe: every ordinal is the first one:
+// several contexts on the CPU's one device, for tests of multi-device renders).
+int chooseDevice(const std::vector<VulkanDeviceInfo>& all, DevicePreference pref, std::string* why, unsigned ordinal) {
     if (all.empty()) {
         *why = "no Vulkan device";
         return -1;
@@ -43,7 +48,7 @@ int chooseDevice(const std::vector<VulkanDeviceInfo>& all, DevicePreference pref
         }
         return -1;
     };
-    int best = -1, bestRank = 1 << 30;
+    std::vector<std::pair<int, size_t>> ranked;  // (rank, index) of the usable candidates
     std::string unusable;
     bool anyCandidate = false;
     for (size_t i = 0; i < all.size(); ++i) {
@@ -54,12 +59,17 @@ int chooseDevice(const std::vector<VulkanDeviceInfo>& all, DevicePreference pref
             unusable += (unusable.empty() ? "" : "; ") + ("device " + all[i].name + " " + all[i].whyUnusable);
             continue;
         }
-        if (r < bestRank) {
-            best = int(i);
-            bestRank = r;
-        }
+        ranked.emplace_back(r, i);
     }
-    if (best >= 0) return best;
+    std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (pref == DevicePreference::Lavapipe) ordinal = 0;
+    if (ordinal < ranked.size()) return int(ranked[ordinal].second);
+    if (!ranked.empty()) {
+        *why = "device " + std::to_string(ordinal) + " of kind " + devicePreferenceName(pref) + " was asked for, and " +
+               std::to_string(ranked.size()) + " usable one" + (ranked.size() == 1 ? " is" : "s are") +
+               " present (found: " + foundList(all) + ")";
+        return -1;
+    }
     if (anyCandidate) *why = unusable;
     else if (pref == DevicePreference::Gpu) *why = "no GPU device (found: " + foundList(all) + ")";
     else if (pref == DevicePreference::Lavapipe) *why = "no lavapipe device (found: " + foundList(all) + ")";
@@ -186,7 +196,8 @@ std::optional<DevicePreference> parseDevicePreference(std::string_view t) {
     return std::nullopt;
 }
 
-std::optional<VulkanContext> VulkanContext::create(DevicePreference preference, std::string* whyNot) {
+std::optional<VulkanContext> VulkanContext::create(DevicePreference preference, std::string* whyNot,
+                                                  unsigned ordinal) {
     std::string why;
     auto fail = [&](std::string w) -> std::optional<VulkanContext> {
         if (whyNot) *whyNot = std::move(w);
@@ -205,7 +216,7 @@ std::optional<VulkanContext> VulkanContext::create(DevicePreference preference, 
         vkCheck(vkEnumeratePhysicalDevices(s->instance.handle(), &n, handles.data()), "vkEnumeratePhysicalDevices");
         std::vector<VulkanDeviceInfo> all;
         for (uint32_t i = 0; i < n; ++i) all.push_back(detail::describeDevice(handles[i]));
-        int chosen = chooseDevice(all, preference, &why);
+        int chosen = chooseDevice(all, preference, &why, ordinal);
         if (chosen < 0) return fail(why);
         s->physical = handles[size_t(chosen)];
         s->info = all[size_t(chosen)];

@@ -41,8 +41,11 @@ struct DeviceState;
 class VulkanContext {
 public:
     // nullopt when no device fits; *whyNot (if given) then says why, e.g.
-    // "no GPU device (found: llvmpipe (LLVM 15.0.6, 256 bits))".
-    static std::optional<VulkanContext> create(DevicePreference preference, std::string* whyNot = nullptr);
+    // "no GPU device (found: llvmpipe (LLVM 15.0.6, 256 bits))". `ordinal` picks
+    // the n-th usable device of the preference (several GPUs: one context each);
+    // for Lavapipe every ordinal is the one CPU device.
+    static std::optional<VulkanContext> create(DevicePreference preference, std::string* whyNot = nullptr,
+                                               unsigned ordinal = 0);
     // The same, throwing kdar::Error with that message.
     static VulkanContext createOrThrow(DevicePreference preference);
 

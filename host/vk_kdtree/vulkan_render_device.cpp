@@ -53,8 +53,8 @@ struct VulkanRenderDevice::State {
 std::unique_ptr<VulkanRenderDevice> VulkanRenderDevice::create(const Scene& scene, const RenderSpace& space,
                                                                int width, int height, std::uint32_t seed,
                                                                vk::DevicePreference preference, std::string* why,
-                                                               const VulkanWaveOptions& options) {
-    std::optional<vk::VulkanContext> ctx = vk::VulkanContext::create(preference, why);
+                                                               const VulkanWaveOptions& options, unsigned ordinal) {
+    std::optional<vk::VulkanContext> ctx = vk::VulkanContext::create(preference, why, ordinal);
     if (!ctx) return nullptr;
     auto s = std::make_unique<State>();
     s->owned.emplace(std::move(*ctx));

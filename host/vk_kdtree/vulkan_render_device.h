@@ -26,7 +26,8 @@ public:
     // for a scene the device cannot hold.
     static std::unique_ptr<VulkanRenderDevice> create(const Scene& scene, const RenderSpace& space, int width,
                                                       int height, std::uint32_t seed, vk::DevicePreference preference,
-                                                      std::string* why, const VulkanWaveOptions& options = {});
+                                                      std::string* why, const VulkanWaveOptions& options = {},
+                                                      unsigned ordinal = 0);
     // The same on a context the caller owns (tests: the fixture's, whose
     // validation messages they check); ctx must outlive the device.
     static std::unique_ptr<VulkanRenderDevice> onContext(vk::VulkanContext& ctx, const Scene& scene,

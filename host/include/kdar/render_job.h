@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "kdar/render_space.h"
 #include "kdar/sampler.h"
@@ -19,12 +20,22 @@ enum class SamplerKind { KdTree, Random, Sobol, Stratified, Mitchell };
 enum class TracerChoice { Shared, Embree };
 enum class DeviceChoice { Auto, Gpu, Lavapipe, Cpu };
 
+// One of several Vulkan devices of a render (--device gpu,gpu / all /
+// lavapipe,lavapipe): its kind and which of that kind (docs/scale-out.md).
+struct DeviceSlot {
+    DeviceChoice kind = DeviceChoice::Gpu;
+    unsigned ordinal = 0;
+};
+
 struct RenderJob {
     std::string scenePath;
     bool strict = false;                 // approximated scene features and non-finite samples become errors
     SamplerKind sampler = SamplerKind::KdTree;
     TracerChoice tracer = TracerChoice::Embree;
     DeviceChoice device = DeviceChoice::Auto;
+    // Several Vulkan devices in one process: the kd-tree sampler's subspaces
+    // spread over them (`device` is then ignored). Empty: `device` alone.
+    std::vector<DeviceSlot> devices;
     // Overrides of the scene file; unset = the scene's value.
     std::optional<int> width, height, spp;
     // The whole render (load to image, writing aside) should take about this
