@@ -1,6 +1,6 @@
 // mpi_render_test.cpp — `mpirun -n N kdar render` end to end (label mpi;
 // docs/scale-out.md): 1–4 ranks write the EXR of one process byte for byte,
-// on the CPU reference for every bundled scene and on lavapipe; a rank that
+// for every bundled scene on the CPU reference and on lavapipe; a rank that
 // dies or whose device fails ends the render with a message naming it and
 // what had completed, and no output; bad input is reported once; what cannot
 // be distributed is refused. Ranks oversubscribe the machine's cores.
@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -50,12 +51,22 @@ size_t count(const std::string& text, const std::string& part) {
 
 }  // namespace
 
-class MpiEveryScene : public ::testing::TestWithParam<const char*> {};
+struct SceneOnDevice {
+    const char* scene;
+    const char* device;
+};
+
+void PrintTo(const SceneOnDevice& p, std::ostream* os) { *os << p.scene << " on " << p.device; }
+
+class MpiEveryScene : public ::testing::TestWithParam<SceneOnDevice> {};
 
 TEST_P(MpiEveryScene, OneToFourRanksWriteTheBytesOfOneProcess) {
     TempDir dir("kdar-mpi");
-    const std::string common = scene(GetParam()) + " --device cpu --res 48x36 --spp 4 -o ";
+    const std::string device = GetParam().device;
+    const std::string common = scene(GetParam().scene) + " --device " + device + " --res 40x30 --spp 4 -o ";
     const kdar::test::CliRun one = kdar::test::runKdar("render " + common + dir.file("one.exr"));
+    if (device == "lavapipe" && one.exitCode != 0 && one.output.find("--device lavapipe") != std::string::npos)
+        GTEST_SKIP() << "no lavapipe: " << one.output;
     ASSERT_EQ(one.exitCode, 0) << one.output;
     const std::string expected = readBytes(dir.file("one.exr"));
     ASSERT_GT(expected.size(), 1000u);
@@ -63,7 +74,7 @@ TEST_P(MpiEveryScene, OneToFourRanksWriteTheBytesOfOneProcess) {
         const std::string out = dir.file("n" + std::to_string(n) + ".exr");
         const MpiRun r = mpirun(n, "render " + common + out + " --stats " + out + ".json");
         ASSERT_EQ(r.exitCode, 0) << n << " ranks:\n" << r.output;
-        EXPECT_TRUE(readBytes(out) == expected) << GetParam() << ": " << n << " ranks changed the EXR";
+        EXPECT_TRUE(readBytes(out) == expected) << GetParam().scene << ": " << n << " ranks changed the EXR";
         if (n > 1) {
             EXPECT_NE(readBytes(out + ".json").find("\"workers\": " + std::to_string(n)), std::string::npos);
             // One summary line and one output path: only rank 0 speaks.
@@ -72,29 +83,20 @@ TEST_P(MpiEveryScene, OneToFourRanksWriteTheBytesOfOneProcess) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, MpiEveryScene,
-                         ::testing::Values("default.pbrt", "motion_balls.pbrt", "pinhole_static.pbrt", "pool_dof.pbrt",
-                                           "soft_shadows.pbrt", "street.pbrt", "detailed_dof.pbrt"),
-                         [](const auto& info) {
-                             std::string n = info.param;
-                             return n.substr(0, n.find('.'));
-                         });
-
-TEST(MpiRender, RanksOnLavapipeWriteTheBytesOfOneProcess) {
-    TempDir dir("kdar-mpi");
-    for (const char* name : {"default.pbrt", "motion_balls.pbrt"}) {
-        const std::string common = scene(name) + " --device lavapipe --res 40x30 --spp 4 -o ";
-        const kdar::test::CliRun one = kdar::test::runKdar("render " + common + dir.file("one.exr"));
-        if (one.exitCode != 0 && one.output.find("--device lavapipe") != std::string::npos)
-            GTEST_SKIP() << "no lavapipe: " << one.output;
-        ASSERT_EQ(one.exitCode, 0) << one.output;
-        for (int n : {2, 3}) {
-            const MpiRun r = mpirun(n, "render " + common + dir.file("n.exr"));
-            ASSERT_EQ(r.exitCode, 0) << r.output;
-            EXPECT_TRUE(readBytes(dir.file("n.exr")) == readBytes(dir.file("one.exr"))) << name << ", " << n << " ranks";
-        }
-    }
+std::vector<SceneOnDevice> everySceneOnBothDevices() {
+    std::vector<SceneOnDevice> out;
+    for (const char* device : {"cpu", "lavapipe"})
+        for (const char* s : {"default.pbrt", "motion_balls.pbrt", "pinhole_static.pbrt", "pool_dof.pbrt",
+                              "soft_shadows.pbrt", "street.pbrt", "detailed_dof.pbrt"})
+            out.push_back({s, device});
+    return out;
 }
+
+INSTANTIATE_TEST_SUITE_P(Scenes, MpiEveryScene, ::testing::ValuesIn(everySceneOnBothDevices()),
+                         [](const auto& info) {
+                             const std::string n = info.param.scene;
+                             return n.substr(0, n.find('.')) + "_" + info.param.device;
+                         });
 
 TEST(MpiRender, ADeadRankEndsTheRenderWithoutOutput) {
     TempDir dir("kdar-mpi");
