@@ -20,7 +20,10 @@ using kdar::test::TempDir;
 
 namespace {
 
-const std::string kMpirun = std::string(KDAR_MPIEXEC) + " --oversubscribe --allow-run-as-root";
+// Containers that restrict ptrace break Open MPI's single-copy shared-memory
+// transfers (CMA); copying through the shared segment works everywhere.
+const std::string kMpirun = std::string(KDAR_MPIEXEC) +
+                            " --oversubscribe --allow-run-as-root --mca btl_vader_single_copy_mechanism none";
 
 struct MpiRun {
     int exitCode;
