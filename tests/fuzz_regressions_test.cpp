@@ -195,7 +195,9 @@ TEST(FuzzRegressions, ExrDataWindowWhoseAreaOverflowsIsRefused) {
 // fuzz_pbrt found Include "inc.pbrt<NUL>...": open() stopped at the NUL and
 // read inc.pbrt, and errors inside it were then named "inc.pbrt<NUL>...:3:1",
 // a file that does not exist, cut short on any terminal. A file name with a
-// NUL byte is refused at the name, for Include and for plymesh alike.
+// NUL byte is refused, for Include and for plymesh alike: since scene text is
+// checked to be text before lexing (scene_sniff.h), at the NUL's byte offset
+// (Context::resolve keeps its own check for names that do not come from text).
 TEST(FuzzRegressions, FileNamesWithANulByteAreRefusedAtTheName) {
     test::TempDir dir;
     std::ofstream(dir.file("inc.pbrt")) << "WorldBegin\n";
@@ -209,7 +211,9 @@ TEST(FuzzRegressions, FileNamesWithANulByteAreRefusedAtTheName) {
         } catch (const Error& e) {
             const std::string m = e.what();
             EXPECT_EQ(m.find('\0'), std::string::npos) << "the message carries the NUL";
-            EXPECT_NE(m.find("contains a NUL byte"), std::string::npos) << m;
+            const size_t nul = text.find('\0');
+            EXPECT_NE(m.find("byte " + std::to_string(nul) + " "), std::string::npos) << m;
+            EXPECT_NE(m.find("is 0x00: binary data"), std::string::npos) << m;
             EXPECT_EQ(m.rfind(scene + ":", 0), 0u) << m;
         }
     }

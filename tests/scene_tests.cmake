@@ -10,3 +10,8 @@ target_sources(kdar_tests PRIVATE
   scene_float_range_test.cpp
   fuzz_regressions_test.cpp
 )
+
+# The gzip tests write their inputs with zlib itself (an independent encoder).
+find_package(ZLIB REQUIRED)
+target_sources(kdar_tests PRIVATE scene_gzip_test.cpp)
+target_link_libraries(kdar_tests PRIVATE ZLIB::ZLIB)

@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "scene/gzip_input.h"
+
 namespace kdar {
 
 namespace {
@@ -73,6 +75,19 @@ bool readInputFile(const std::string& path, std::uint64_t limit, const std::stri
     }
     // A file that grew since fstat is read only up to the size checked.
     out.resize(got);
+    return true;
+}
+
+bool readInput(const std::string& path, std::uint64_t limit, const std::string& limitName, std::string& out,
+               std::string& why) {
+    if (!readInputFile(path, limit, limitName, out, why)) return false;
+    if (!isGzip(out)) return true;
+    std::string plain;
+    if (!gunzip(out, limit, limitName, plain, why)) {
+        why = "the file is gzip-compressed, but " + why;
+        return false;
+    }
+    out = std::move(plain);
     return true;
 }
 

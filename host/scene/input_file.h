@@ -1,5 +1,6 @@
 // input_file.h — reads one whole scene input (scene text, an Include, a PLY
-// file) with a size limit, refusing anything that is not a regular file.
+// file) with a size limit, refusing anything that is not a regular file;
+// readInput also inflates gzip-compressed inputs.
 //
 // Why: a FIFO or a terminal given as a scene blocks forever, /dev/zero never
 // ends, and an unbounded read lets a hostile scene exhaust memory before any
@@ -25,6 +26,12 @@ constexpr std::uint64_t kMaxPlyBytes = std::uint64_t(2) << 30;  // 2 GiB
 // "it is 2147483650 bytes, over <limitName>"; `out` is then unspecified.
 bool readInputFile(const std::string& path, std::uint64_t limit, const std::string& limitName, std::string& out,
                    std::string& why);
+
+// readInputFile, then gzip data (magic bytes 1f 8b, whatever the name) is
+// inflated within the same `limit` (gzip_input.h). `why` then says e.g. "the
+// file is gzip-compressed, but the compressed data is truncated ...".
+bool readInput(const std::string& path, std::uint64_t limit, const std::string& limitName, std::string& out,
+               std::string& why);
 
 // "1 GiB", "2 GiB", or a byte count: how messages and docs name a limit.
 std::string formatByteLimit(std::uint64_t bytes);

@@ -14,6 +14,7 @@
 #include "kdar/limits.h"
 #include "scene/input_file.h"
 #include "scene/pbrt_context.h"
+#include "scene/scene_sniff.h"
 #include "scene/transform.h"
 
 namespace kdar {
@@ -48,7 +49,7 @@ const std::string kTextLimitName = "kdar's limit of " + formatByteLimit(kMaxScen
 
 // Reads one scene text file within what is left of the scene-text budget.
 bool readSceneText(Context& ctx, const std::string& path, std::string& out, std::string& why) {
-    if (!readInputFile(path, kMaxSceneTextBytes - ctx.textBytes, kTextLimitName, out, why)) return false;
+    if (!readInput(path, kMaxSceneTextBytes - ctx.textBytes, kTextLimitName, out, why)) return false;
     ctx.textBytes += out.size();
     ctx.scene.inputFiles.push_back(path);
     return true;
@@ -324,6 +325,8 @@ private:
         std::string text, why;
         if (!readSceneText(ctx_, path, text, why))
             fail(d.loc, d.text + " \"" + name + "\": cannot open " + path + ": " + why);
+        const std::string notText = whyNotSceneText(text, path);
+        if (!notText.empty()) fail(d.loc, d.text + " \"" + name + "\": " + notText);
         ++ctx_.includeDepth;
         Lexer sub(std::move(text), path);
         run(sub);
@@ -500,6 +503,8 @@ Scene parseWith(Context& ctx, std::string text, const std::string& path) {
     Material def;
     def.name = "default";
     ctx.scene.materials.push_back(def);
+    const std::string notText = whyNotSceneText(text, path);
+    if (!notText.empty()) throw Error(notText);
     Lexer lex(std::move(text), path);
     Parser(ctx).run(lex);
     return finishScene(ctx, path);

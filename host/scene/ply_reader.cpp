@@ -12,6 +12,7 @@
 
 #include "kdar/error.h"
 #include "scene/input_file.h"
+#include "scene/scene_sniff.h"
 
 namespace kdar {
 
@@ -188,6 +189,8 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
         std::string key;
         in >> key;
         if (line == 1) {
+            if (firstBinaryByte(text) != std::string::npos)  // never echo binary bytes to a terminal
+                failAt(1, 1, "not a PLY file: it starts with binary data, not the line 'ply'");
             if (key != "ply" || text.find_first_not_of(" \t", 3) != std::string::npos)
                 failAt(1, 1, "not a PLY file: the first line must be 'ply', got '" + text.substr(0, 40) + "'");
             continue;
@@ -338,7 +341,7 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
 PlyMesh readPly(const std::string& path, const std::string& shownPath) {
     const std::string& shown = shownPath.empty() ? path : shownPath;
     std::string bytes, why;
-    if (!readInputFile(path, kMaxPlyBytes, "kdar's limit of " + formatByteLimit(kMaxPlyBytes) + " for a PLY file",
+    if (!readInput(path, kMaxPlyBytes, "kdar's limit of " + formatByteLimit(kMaxPlyBytes) + " for a PLY file",
                        bytes, why))
         throw Error(shown + ": cannot open PLY file: " + why);
     return parsePly(bytes, shown);

@@ -2,8 +2,11 @@
 # fuzz/CMakeLists.txt compiles exactly this list too (a new file here cannot be
 # forgotten there). kdar_host exists in the normal build only; the fuzz-only
 # build (-DKDAR_FUZZ=ON) reads the list without it.
+# zlib inflates gzip-compressed scene inputs (gzip_input.cpp; Debian: zlib1g-dev).
+find_package(ZLIB REQUIRED)
 set(KDAR_SCENE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/derive_space.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/gzip_input.cpp
   ${CMAKE_CURRENT_LIST_DIR}/input_file.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_lexer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_params.cpp
@@ -13,8 +16,10 @@ set(KDAR_SCENE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_materials.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_lights.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ply_reader.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene_sniff.cpp
   ${CMAKE_CURRENT_LIST_DIR}/transform.cpp
 )
 if(TARGET kdar_host)
   target_sources(kdar_host PRIVATE ${KDAR_SCENE_SOURCES})
+  target_link_libraries(kdar_host PRIVATE ZLIB::ZLIB)
 endif()
