@@ -1,7 +1,8 @@
-// ply_reader_test.cpp — PLY ASCII and binary_little_endian round trips (files
+// ply_reader_test.cpp — PLY ASCII and binary (little- and big-endian) round trips (files
 // written here into a temp dir), plymesh in a scene, and malformed files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -38,10 +39,15 @@ protected:
     std::filesystem::path dir;
 };
 
+// Big-endian files are written by reversing each value's bytes here, so the
+// reader's byte order is checked against an independent writer.
+bool gBigEndian = false;
+
 template <typename T>
 void put(std::string& out, T v) {
     char b[sizeof(T)];
     std::memcpy(b, &v, sizeof(T));
+    if (gBigEndian) std::reverse(b, b + sizeof(T));
     out.append(b, sizeof(T));
 }
 
@@ -58,8 +64,10 @@ std::string asciiPly() {
 }
 
 // double coordinates, an extra element with a list before the faces, uint indices.
-std::string binaryPly(size_t dropBytes = 0, float nanAt = 0.0f) {
-    std::string h = "ply\r\nformat binary_little_endian 1.0\r\n"
+std::string binaryPly(size_t dropBytes = 0, float nanAt = 0.0f, bool bigEndian = false) {
+    gBigEndian = bigEndian;
+    std::string h = std::string("ply\r\nformat ") + (bigEndian ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\r\n"
                     "element vertex 5\r\nproperty double x\r\nproperty double y\r\nproperty double z\r\n"
                     "element extra 1\r\nproperty list int short stuff\r\n"
                     "element face 2\r\nproperty list uchar uint vertex_indices\r\n"
@@ -75,6 +83,7 @@ std::string binaryPly(size_t dropBytes = 0, float nanAt = 0.0f) {
     put<uint8_t>(d, 3);
     for (uint32_t v : {0u, 1u, 4u}) put<uint32_t>(d, v);
     d.resize(d.size() - dropBytes);
+    gBigEndian = false;
     return h + d;
 }
 
@@ -104,6 +113,30 @@ TEST_F(PlyTest, AsciiRoundTrip) { expectMesh(readPly(write("a.ply", asciiPly()))
 
 TEST_F(PlyTest, BinaryLittleEndianRoundTrip) { expectMesh(readPly(write("b.ply", binaryPly()))); }
 
+TEST_F(PlyTest, BinaryBigEndianRoundTrip) {
+    const std::string big = binaryPly(0, 0.0f, true);
+    // The data really differs from the little-endian file's (not the same bytes relabelled).
+    const std::string little = binaryPly();
+    ASSERT_EQ(big.size() + 3, little.size());  // "big" vs "little" in the header
+    EXPECT_NE(big.substr(big.size() - 40), little.substr(little.size() - 40));
+    const PlyMesh b = readPly(write("be.ply", big));
+    expectMesh(b);
+    const PlyMesh l = readPly(write("le.ply", little));
+    const PlyMesh a = readPly(write("a.ply", asciiPly()));
+    EXPECT_EQ(b.positions, l.positions);
+    EXPECT_EQ(b.positions, a.positions);
+    EXPECT_EQ(b.triangles, l.triangles);
+    EXPECT_EQ(b.triangles, a.triangles);
+    // Truncated big-endian data names the byte where it ends, like little-endian.
+    expectThrowsWith([&] { readPly(write("cut.ply", binaryPly(2, 0.0f, true))); },
+                     {"cut.ply: byte", "truncated data", "face 1 of 2"});
+    // A NaN written big-endian is read as one (checked where the scene uses the mesh).
+    std::ofstream(dir / "nan.ply", std::ios::binary) << binaryPly(0, std::numeric_limits<float>::quiet_NaN(), true);
+    expectThrowsWith([&] { parseSceneString("WorldBegin\nShape \"plymesh\" \"string filename\" \"nan.ply\"\n",
+                                            (dir / "s.pbrt").string()); },
+                     {"nan.ply", "vertex 2"});
+}
+
 TEST_F(PlyTest, PlymeshInASceneResolvesRelativeToTheScene) {
     write("b.ply", binaryPly());
     std::filesystem::create_directories(dir / "meshes");
@@ -125,8 +158,8 @@ TEST_F(PlyTest, BadHeader) {
                      {"x.ply:1:1:", "not a PLY file", "plx"});
     expectThrowsWith([&] { readPly(write("x.ply", "ply\nformat ascii 1.0\nelemnt vertex 3\nend_header\n")); },
                      {"x.ply:3:1:", "'elemnt'"});
-    expectThrowsWith([&] { readPly(write("x.ply", "ply\nformat binary_big_endian 1.0\nend_header\n")); },
-                     {"x.ply:2:", "binary_big_endian"});
+    expectThrowsWith([&] { readPly(write("x.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n")); },
+                     {"x.ply:2:", "unknown PLY format 'binary_middle_endian'"});
     expectThrowsWith([&] { readPly(write("x.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n")); },
                      {"x.ply:", "end_header"});
     expectThrowsWith([&] {

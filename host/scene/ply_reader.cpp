@@ -1,4 +1,4 @@
-// ply_reader.cpp — PLY header parsing and ASCII / binary_little_endian data reading.
+// ply_reader.cpp — PLY header parsing and ASCII / binary (little- and big-endian) data reading.
 #include "scene/ply_reader.h"
 
 #include <algorithm>
@@ -18,7 +18,11 @@ namespace kdar {
 
 namespace {
 
+// Binary values are copied as they are (little-endian files) or byte-reversed
+// (big-endian files); both assume a little-endian host.
 static_assert(std::endian::native == std::endian::little, "the binary PLY reader assumes a little-endian host");
+
+enum class Encoding { Ascii, LittleEndian, BigEndian };
 
 enum class PType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
@@ -71,8 +75,9 @@ struct Element {
 // Reads values one at a time from either encoding, with positions for messages.
 class DataReader {
 public:
-    DataReader(const std::string& bytes, size_t pos, bool ascii, int line, const std::string& file)
-        : b_(bytes), pos_(pos), ascii_(ascii), line_(line), file_(file) {}
+    DataReader(const std::string& bytes, size_t pos, Encoding enc, int line, const std::string& file)
+        : b_(bytes), pos_(pos), ascii_(enc == Encoding::Ascii), bigEndian_(enc == Encoding::BigEndian), line_(line),
+          file_(file) {}
 
     // `what` describes the value for messages, e.g. "vertex 3".
     double read(PType t, const std::string& what) {
@@ -123,7 +128,10 @@ private:
         size_t n = typeSize(t);
         if (pos_ + n > b_.size())
             failHere("truncated data: the file ends in " + what + " (" + std::to_string(b_.size()) + " bytes)");
-        const char* p = b_.data() + pos_;
+        char raw[8];
+        std::memcpy(raw, b_.data() + pos_, n);
+        if (bigEndian_) std::reverse(raw, raw + n);
+        const char* p = raw;
         lastStart_ = pos_;
         pos_ += n;
         switch (t) {
@@ -142,6 +150,7 @@ private:
     const std::string& b_;
     size_t pos_;
     bool ascii_;
+    bool bigEndian_;
     int line_;
     size_t lineStart_ = 0;
     int tokLine_ = 0, tokCol_ = 0;  // of the last ASCII value
@@ -177,6 +186,7 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
     size_t pos = 0;
     int line = 0;
     bool ascii = false, sawFormat = false, sawEnd = false;
+    Encoding encoding = Encoding::LittleEndian;
     std::vector<Element> elements;
     while (pos < bytes.size() && !sawEnd) {
         size_t eol = bytes.find('\n', pos);
@@ -199,11 +209,11 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
         if (key == "format") {
             std::string fmt, version;
             in >> fmt >> version;
-            if (fmt == "ascii") ascii = true;
-            else if (fmt == "binary_little_endian") ascii = false;
-            else if (fmt == "binary_big_endian")
-                failAt(line, 8, "PLY format 'binary_big_endian' is not supported (use ascii or binary_little_endian)");
+            if (fmt == "ascii") encoding = Encoding::Ascii;
+            else if (fmt == "binary_little_endian") encoding = Encoding::LittleEndian;
+            else if (fmt == "binary_big_endian") encoding = Encoding::BigEndian;
             else failAt(line, 8, "unknown PLY format '" + fmt + "'");
+            ascii = encoding == Encoding::Ascii;
             if (version != "1.0") failAt(line, 1, "unsupported PLY version '" + version + "'");
             sawFormat = true;
         } else if (key == "element") {
@@ -282,7 +292,7 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
     const size_t dataBytes = bytes.size() - pos;
 
     // --- data ---
-    DataReader in(bytes, pos, ascii, line + 1, file);
+    DataReader in(bytes, pos, encoding, line + 1, file);
     in.setLineStart(pos);
     PlyMesh mesh;
     for (const Element& e : elements) {

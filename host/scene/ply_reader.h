@@ -1,7 +1,7 @@
 // ply_reader.h — a small PLY reader for pbrt's "plymesh" shape (Debian 12 ships
 // no PLY library).
 //
-// Reads ASCII and binary_little_endian files: vertex x y z (float or double) and
+// Reads ASCII, binary_little_endian and binary_big_endian files: vertex x y z (float or double) and
 // face vertex_indices (or vertex_index) lists of any integer type with 3 or 4
 // entries; quads are split into two triangles (0 1 2, 0 2 3). Other elements and
 // properties are skipped. Errors are kdar::Error naming the file and, for the
