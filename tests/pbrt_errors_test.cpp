@@ -94,7 +94,7 @@ TEST(PbrtErrors, UnknownAndUnsupportedDirectives) {
 TEST(PbrtErrors, UnknownParameter) {
     expectError(W + "Shape \"sphere\" \"float radius\" 1 \"float zmin\" 0\n",
                 {"bad.pbrt:2:33:", "unknown parameter \"float zmin\"", "Shape \"sphere\""});
-    expectError("Film \"rgb\" \"float iso\" 100\n" + W, {"bad.pbrt:1:12:", "\"float iso\""});
+    expectError("Film \"rgb\" \"float exposure\" 100\n" + W, {"bad.pbrt:1:12:", "\"float exposure\""});
 }
 
 TEST(PbrtErrors, UnsupportedTypes) {
@@ -103,7 +103,7 @@ TEST(PbrtErrors, UnsupportedTypes) {
     expectError(W + "LightSource \"spot\"\n", {"bad.pbrt:2:1:", "unsupported light type \"spot\""});
     expectError(W + "AreaLightSource \"fancy\"\n", {"bad.pbrt:2:1:", "\"fancy\""});
     expectError("Camera \"orthographic\"\n" + W, {"bad.pbrt:1:1:", "unsupported camera type \"orthographic\""});
-    expectError("Film \"gbuffer\"\n" + W, {"bad.pbrt:1:1:", "unsupported film type \"gbuffer\""});
+    expectError("Film \"spectral\"\n" + W, {"bad.pbrt:1:1:", "unsupported film type \"spectral\""});
     expectError("Sampler \"magic\"\n" + W, {"bad.pbrt:1:1:", "\"magic\""});
     expectError(W + "LightSource \"infinite\" \"string filename\" \"sky.exr\"\n",
                 {"bad.pbrt:2:24:", "filename", "not supported"});

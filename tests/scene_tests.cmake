@@ -13,5 +13,5 @@ target_sources(kdar_tests PRIVATE
 
 # The gzip tests write their inputs with zlib itself (an independent encoder).
 find_package(ZLIB REQUIRED)
-target_sources(kdar_tests PRIVATE scene_gzip_test.cpp)
+target_sources(kdar_tests PRIVATE scene_gzip_test.cpp pbrt_real_scenes_test.cpp)
 target_link_libraries(kdar_tests PRIVATE ZLIB::ZLIB)

@@ -65,6 +65,10 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
                 const std::string& name);
 void setAreaLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
 void addLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
+// The options block (pbrt_options.cpp).
+void setFilm(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
+void setSampler(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
+void setIntegrator(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
 
 // A colour parameter, recording its approximation (if any) at the parameter.
 glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,

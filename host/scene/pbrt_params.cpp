@@ -270,6 +270,11 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name) {
     return c;
 }
 
+std::vector<double> ParamList::getFloats(const std::string& name) {
+    Param* p = find(name, {"float"});
+    return p ? p->numbers : std::vector<double>{};
+}
+
 const Param* ParamList::consume(const std::string& name) {
     for (Param& p : params_)
         if (p.name == name) {

@@ -53,6 +53,7 @@ public:
     std::optional<glm::vec3> getPoint(const std::string& name);  // one point3
     std::vector<glm::vec3> getPoints(const std::string& name);   // point3 array (any count)
     std::vector<long long> getInts(const std::string& name);     // integer array
+    std::vector<double> getFloats(const std::string& name);      // float array (any count)
     // rgb, spectrum (named, or wavelength/value pairs) or float (grey).
     std::optional<ColorValue> getColor(const std::string& name);
     // Marks a parameter used without reading it; returns its location when present.

@@ -250,9 +250,9 @@ private:
             return;
         }
         if (w == "Camera") return camera(lex, d);
-        if (w == "Film") return film(lex, d);
-        if (w == "Sampler") return sampler(lex, d);
-        if (w == "Integrator") return integrator(lex, d);
+        if (w == "Film") return option(lex, d, "film type", setFilm);
+        if (w == "Sampler") return option(lex, d, "sampler type", setSampler);
+        if (w == "Integrator") return option(lex, d, "integrator type", setIntegrator);
         if (w == "PixelFilter") {
             requireWorld(d, false);
             std::string type = stringArg(lex, d, "filter type");
@@ -432,58 +432,13 @@ private:
         ctx_.coordSys["camera"] = {c.cameraToWorld.start, c.cameraToWorld.end};
     }
 
-    void film(Lexer& lex, const Token& d) {
+    // Film, Sampler, Integrator: pbrt_options.cpp.
+    void option(Lexer& lex, const Token& d, const char* what,
+                void (*handler)(Context&, const std::string&, ParamList&, const SourceLoc&)) {
         requireWorld(d, false);
-        std::string type = stringArg(lex, d, "film type");
-        ParamList p = parseParams(lex, "Film \"" + type + "\"");
-        if (type != "rgb") fail(d.loc, "unsupported film type \"" + type + "\" (kdar supports \"rgb\")");
-        Film& f = ctx_.scene.film;
-        f.width = p.getInt("xresolution", 1280);
-        f.height = p.getInt("yresolution", 720);
-        if (f.width <= 0 || f.width > 65536)
-            fail(p.where("xresolution", d.loc), "Film: xresolution must lie in 1..65536, got " + std::to_string(f.width));
-        if (f.height <= 0 || f.height > 65536)
-            fail(p.where("yresolution", d.loc), "Film: yresolution must lie in 1..65536, got " + std::to_string(f.height));
-        f.filename = p.getString("filename", f.filename);
-        p.finish();
-    }
-
-    void sampler(Lexer& lex, const Token& d) {
-        requireWorld(d, false);
-        std::string type = stringArg(lex, d, "sampler type");
-        ParamList p = parseParams(lex, "Sampler \"" + type + "\"");
-        static const char* const known[] = {"halton", "independent", "paddedsobol", "pmj02bn",
-                                            "sobol",  "stratified",  "zsobol"};
-        bool ok = false;
-        for (const char* k : known) ok = ok || type == k;
-        if (!ok) fail(d.loc, "unknown sampler type \"" + type + "\"");
-        ctx_.scene.samplerName = type;
-        int spp = p.getInt("pixelsamples", 16);
-        if (spp <= 0) fail(p.where("pixelsamples", d.loc), "Sampler: pixelsamples must be positive, got " + std::to_string(spp));
-        ctx_.scene.samplesPerPixel = spp;
-        for (const char* ignored : {"seed", "randomization", "jitter", "xsamples", "ysamples"})
-            if (const Param* q = p.consume(ignored))
-                ctx_.approximate(q->loc, "Sampler parameter '" + std::string(ignored) + "' ignored (kdar places samples itself)");
-        p.finish();
-    }
-
-    void integrator(Lexer& lex, const Token& d) {
-        requireWorld(d, false);
-        std::string type = stringArg(lex, d, "integrator type");
-        ParamList p = parseParams(lex, "Integrator \"" + type + "\"");
-        static const char* const known[] = {"volpath", "path", "bdpt", "mlt", "sppm", "ambientocclusion",
-                                            "aov", "lightpath", "randomwalk", "simplepath", "simplevolpath"};
-        bool ok = false;
-        for (const char* k : known) ok = ok || type == k;
-        if (!ok) fail(d.loc, "unknown integrator type \"" + type + "\"");
-        ctx_.scene.integratorName = type;
-        for (const char* name : {"maxdepth", "regularize", "lightsampler", "samplelights", "samplebsdf",
-                                 "cossample", "maxdistance", "visualizestrategies", "visualizeweights",
-                                 "bootstrapsamples", "chains", "mutationsperpixel", "largestepprobability",
-                                 "sigma", "photonsperiteration", "radius", "iterations", "seed"})
-            if (const Param* q = p.consume(name))
-                ctx_.approximate(q->loc, "Integrator parameter '" + std::string(name) + "' ignored (kdar uses its own integrator)");
-        p.finish();
+        std::string type = stringArg(lex, d, what);
+        ParamList p = parseParams(lex, d.text + " \"" + type + "\"");
+        handler(ctx_, type, p, d.loc);
     }
 
     Context& ctx_;

@@ -1,0 +1,133 @@
+// pbrt_options.cpp — the options-block directives that only set values: Film,
+// Sampler and Integrator. What kdar cannot apply is recorded as an
+// approximation at the parameter, never dropped silently.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "scene/pbrt_context.h"
+
+namespace kdar::pbrt {
+
+namespace {
+
+// iso, whitebalance and sensor form pbrt-v4's PixelSensor. Their defaults
+// (iso 100, whitebalance 0, sensor "cie1931") are its pass-through sensor: the
+// image is the radiance unchanged, which is what kdar writes. Any other value
+// changes the image in a way kdar does not reproduce, so it is recorded.
+void sensorParams(Context& ctx, ParamList& p, const std::string& context, const SourceLoc& at) {
+    const SourceLoc isoAt = p.where("iso", at);
+    const float iso = p.getFloat("iso", 100.0f);
+    if (!(iso > 0.0f)) fail(isoAt, context + ": iso must be > 0");
+    if (iso != 100.0f)
+        ctx.approximate(isoAt, fmt::format("Film parameter 'iso' {:g} ignored: pbrt scales the image by iso/100 "
+                                           "(times the shutter time); kdar writes the unscaled radiance",
+                                           iso));
+    const SourceLoc wbAt = p.where("whitebalance", at);
+    const float wb = p.getFloat("whitebalance", 0.0f);
+    if (wb < 0.0f) fail(wbAt, context + ": whitebalance must be >= 0 (0: none)");
+    if (wb != 0.0f)
+        ctx.approximate(wbAt, fmt::format("Film parameter 'whitebalance' {:g} ignored: kdar applies no white "
+                                          "balance",
+                                          wb));
+    const SourceLoc sensorAt = p.where("sensor", at);
+    const std::string sensor = p.getString("sensor", "cie1931");
+    if (sensor != "cie1931")
+        ctx.approximate(sensorAt, "Film parameter 'sensor' \"" + sensor + "\" ignored: kdar writes CIE 1931 "
+                                  "(linear RGB) values, not a camera sensor's response (nor its default white "
+                                  "balance)");
+}
+
+// pbrt clamps each sample so that its largest RGB component is at most
+// maxcomponentvalue (default: no clamp). kdar's samples feed the kd-tree's
+// error estimate unclamped, so the clamp is not applied.
+void maxComponentParam(Context& ctx, ParamList& p, const std::string& context, const SourceLoc& at) {
+    const SourceLoc mAt = p.where("maxcomponentvalue", at);
+    if (!p.has("maxcomponentvalue")) return;
+    const float m = p.getFloat("maxcomponentvalue", 0.0f);
+    if (!(m > 0.0f)) fail(mAt, context + ": maxcomponentvalue must be > 0");
+    ctx.approximate(mAt, fmt::format("Film parameter 'maxcomponentvalue' {:g} ignored: kdar does not clamp "
+                                     "sample values",
+                                     m));
+}
+
+// cropwindow [x0 x1 y0 y1] in NDC. [0 1 0 1] is the whole image (exact); a real
+// crop is not applied: kdar renders and writes the whole image.
+void cropWindowParam(Context& ctx, ParamList& p, const std::string& context, const SourceLoc& at,
+                     const Film& f) {
+    const SourceLoc cAt = p.where("cropwindow", at);
+    if (!p.has("cropwindow")) return;
+    const std::vector<double> c = p.getFloats("cropwindow");
+    if (c.size() != 4) fail(cAt, context + ": cropwindow takes 4 numbers [x0 x1 y0 y1], got " + std::to_string(c.size()));
+    for (double v : c)
+        if (v < 0.0 || v > 1.0) fail(cAt, context + ": cropwindow values must lie in [0, 1]");
+    if (!(c[0] < c[1]) || !(c[2] < c[3]))
+        fail(cAt, context + ": cropwindow must have x0 < x1 and y0 < y1 (an empty crop)");
+    if (c[0] == 0.0 && c[1] == 1.0 && c[2] == 0.0 && c[3] == 1.0) return;
+    // pbrt's pixel bounds of the crop: ceil of the NDC corners times the resolution.
+    const int w = int(std::ceil(c[1] * f.width) - std::ceil(c[0] * f.width));
+    const int h = int(std::ceil(c[3] * f.height) - std::ceil(c[2] * f.height));
+    ctx.approximate(cAt, fmt::format("Film parameter 'cropwindow' [{:g} {:g} {:g} {:g}] ignored: kdar renders and "
+                                     "writes the whole {}x{} image (pbrt writes only the {}x{} crop)",
+                                     c[0], c[1], c[2], c[3], f.width, f.height, w, h));
+}
+
+}  // namespace
+
+void setFilm(Context& ctx, const std::string& type, ParamList& p, const SourceLoc& at) {
+    if (type != "rgb" && type != "gbuffer")
+        fail(at, "unsupported film type \"" + type + "\" (kdar supports \"rgb\", and \"gbuffer\" as rgb)");
+    const std::string context = "Film \"" + type + "\"";
+    if (type == "gbuffer") {
+        // The geometric channels are extra EXR layers in pbrt; the colour is the same film.
+        p.consume("coordinatesystem");
+        ctx.approximate(at, "Film \"gbuffer\" rendered as \"rgb\": only the colour image is written, not the "
+                            "albedo, position, normal and variance channels");
+    }
+    Film& f = ctx.scene.film;
+    f.width = p.getInt("xresolution", 1280);
+    f.height = p.getInt("yresolution", 720);
+    if (f.width <= 0 || f.width > 65536)
+        fail(p.where("xresolution", at), "Film: xresolution must lie in 1..65536, got " + std::to_string(f.width));
+    if (f.height <= 0 || f.height > 65536)
+        fail(p.where("yresolution", at), "Film: yresolution must lie in 1..65536, got " + std::to_string(f.height));
+    f.filename = p.getString("filename", f.filename);
+    sensorParams(ctx, p, context, at);
+    maxComponentParam(ctx, p, context, at);
+    cropWindowParam(ctx, p, context, at, f);
+    p.finish();
+}
+
+void setSampler(Context& ctx, const std::string& type, ParamList& p, const SourceLoc& at) {
+    static const char* const known[] = {"halton", "independent", "paddedsobol", "pmj02bn",
+                                        "sobol",  "stratified",  "zsobol"};
+    bool ok = false;
+    for (const char* k : known) ok = ok || type == k;
+    if (!ok) fail(at, "unknown sampler type \"" + type + "\"");
+    ctx.scene.samplerName = type;
+    int spp = p.getInt("pixelsamples", 16);
+    if (spp <= 0) fail(p.where("pixelsamples", at), "Sampler: pixelsamples must be positive, got " + std::to_string(spp));
+    ctx.scene.samplesPerPixel = spp;
+    for (const char* ignored : {"seed", "randomization", "jitter", "xsamples", "ysamples"})
+        if (const Param* q = p.consume(ignored))
+            ctx.approximate(q->loc, "Sampler parameter '" + std::string(ignored) + "' ignored (kdar places samples itself)");
+    p.finish();
+}
+
+void setIntegrator(Context& ctx, const std::string& type, ParamList& p, const SourceLoc& at) {
+    static const char* const known[] = {"volpath", "path", "bdpt", "mlt", "sppm", "ambientocclusion",
+                                        "aov", "lightpath", "randomwalk", "simplepath", "simplevolpath"};
+    bool ok = false;
+    for (const char* k : known) ok = ok || type == k;
+    if (!ok) fail(at, "unknown integrator type \"" + type + "\"");
+    ctx.scene.integratorName = type;
+    for (const char* name : {"maxdepth", "regularize", "lightsampler", "samplelights", "samplebsdf",
+                             "cossample", "maxdistance", "visualizestrategies", "visualizeweights",
+                             "bootstrapsamples", "chains", "mutationsperpixel", "largestepprobability",
+                             "sigma", "photonsperiteration", "radius", "iterations", "seed"})
+        if (const Param* q = p.consume(name))
+            ctx.approximate(q->loc, "Integrator parameter '" + std::string(name) + "' ignored (kdar uses its own integrator)");
+    p.finish();
+}
+
+}  // namespace kdar::pbrt
