@@ -38,6 +38,15 @@ struct PushedState {
     SourceLoc at;
 };
 
+// A NamedMaterial used before its MakeNamedMaterial (pbrt-v4 resolves names
+// after parsing): shapes get the placeholder `slot`, filled when the name is
+// defined; still undefined at the end, it is an error at `at`.
+struct PendingMaterial {
+    int slot = 0;
+    SourceLoc at;
+    std::string includeChain;  // Context::includeChain() at the use
+};
+
 struct Context {
     Scene scene;
     LoadOptions options;
@@ -46,6 +55,8 @@ struct Context {
     std::vector<PushedState> stack;
     std::map<std::string, std::array<glm::mat4, 2>> coordSys;
     std::map<std::string, int> namedMaterials;
+    std::map<std::string, PendingMaterial> pendingMaterials;
+    std::vector<SourceLoc> includedFrom;  // the Include directives being read, outermost first
     float transformStart = 0.0f, transformEnd = 1.0f;
     bool inWorld = false;
     int includeDepth = 0;
@@ -53,6 +64,8 @@ struct Context {
 
     // Records "file:line: what", or throws with strict loading.
     void approximate(const SourceLoc& at, const std::string& what);
+    // "\n  in file included from a.pbrt:56" for each Include being read, innermost first.
+    std::string includeChain() const;
     AnimatedTransform currentTransform() const;
     // `file` relative to baseDir. A name with a NUL byte is refused at `at`
     // (`what` names it): open() would stop at the NUL and read another file.
@@ -69,6 +82,12 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
 void setFilm(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
 void setSampler(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
 void setIntegrator(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
+
+// NamedMaterial and MakeNamedMaterial (pbrt_materials.cpp), with forward references.
+void useNamedMaterial(Context& ctx, const std::string& name, const SourceLoc& at);
+void defineNamedMaterial(Context& ctx, const std::string& name, ParamList& params, const SourceLoc& at);
+// At the end of parsing: a name used but never defined is an error.
+void checkNamedMaterialsDefined(const Context& ctx);
 
 // A colour parameter, recording its approximation (if any) at the parameter.
 glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,

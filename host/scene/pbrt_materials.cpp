@@ -1,10 +1,13 @@
 // pbrt_materials.cpp — Material / MakeNamedMaterial bodies: diffuse, conductor,
-// coateddiffuse and (approximated) dielectric, reduced to kdar's Material.
+// coateddiffuse and (approximated) dielectric, reduced to kdar's Material; named
+// materials with forward references.
 #include <algorithm>
 #include <cmath>
 
+#include "kdar/error.h"
 #include "scene/pbrt_context.h"
 #include "scene/pbrt_spectra.h"
+#include "scene/suggest.h"
 
 namespace kdar::pbrt {
 
@@ -107,6 +110,56 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
     params.finish();
     ctx.scene.materials.push_back(m);
     return int(ctx.scene.materials.size()) - 1;
+}
+
+void defineNamedMaterial(Context& ctx, const std::string& name, ParamList& params, const SourceLoc& at) {
+    if (!params.has("type")) fail(at, "MakeNamedMaterial \"" + name + "\" needs a \"string type\" parameter");
+    const std::string type = params.getString("type", "");
+    if (ctx.namedMaterials.count(name)) fail(at, "MakeNamedMaterial: \"" + name + "\" is already defined");
+    const int index = addMaterial(ctx, type, params, params.where("type", at), name);
+    auto pending = ctx.pendingMaterials.find(name);
+    if (pending == ctx.pendingMaterials.end()) {
+        ctx.namedMaterials[name] = index;
+        return;
+    }
+    // Fill the placeholder that earlier shapes already point at.
+    const int slot = pending->second.slot;
+    ctx.scene.materials[size_t(slot)] = std::move(ctx.scene.materials.back());
+    ctx.scene.materials.pop_back();
+    ctx.namedMaterials[name] = slot;
+    ctx.pendingMaterials.erase(pending);
+}
+
+void useNamedMaterial(Context& ctx, const std::string& name, const SourceLoc& at) {
+    auto it = ctx.namedMaterials.find(name);
+    if (it != ctx.namedMaterials.end()) {
+        ctx.gs.material = it->second;
+        return;
+    }
+    auto pending = ctx.pendingMaterials.find(name);
+    if (pending == ctx.pendingMaterials.end()) {
+        Material placeholder;
+        placeholder.name = name;
+        ctx.scene.materials.push_back(placeholder);
+        pending = ctx.pendingMaterials
+                      .emplace(name, PendingMaterial{int(ctx.scene.materials.size()) - 1, at, ctx.includeChain()})
+                      .first;
+    }
+    ctx.gs.material = pending->second.slot;
+}
+
+void checkNamedMaterialsDefined(const Context& ctx) {
+    // The earliest use in the file order is reported (std::map orders by name).
+    const PendingMaterial* first = nullptr;
+    std::string firstName;
+    for (const auto& [name, p] : ctx.pendingMaterials)
+        if (!first || p.slot < first->slot) first = &p, firstName = name;
+    if (!first) return;
+    std::vector<std::string> known;
+    for (const auto& [name, index] : ctx.namedMaterials) known.push_back(name);
+    throw Error(first->at.str() + ": NamedMaterial: unknown material \"" + firstName +
+                "\" (no MakeNamedMaterial defines it in the scene)" + didYouMean(firstName, known) +
+                first->includeChain);
 }
 
 }  // namespace kdar::pbrt

@@ -1,10 +1,12 @@
 // pbrt_params.cpp — parsing and typed access of "type name" [values] lists.
 #include "scene/pbrt_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "scene/pbrt_spectra.h"
+#include "scene/suggest.h"
 
 namespace kdar::pbrt {
 
@@ -152,13 +154,19 @@ ParamList parseParams(Lexer& lex, const std::string& context) {
     return ParamList(std::move(params), context);
 }
 
+void ParamList::ask(const std::string& name) const {
+    if (std::find(asked_.begin(), asked_.end(), name) == asked_.end()) asked_.push_back(name);
+}
+
 const Param* ParamList::findConst(const std::string& name) const {
+    ask(name);
     for (const Param& p : params_)
         if (p.name == name) return &p;
     return nullptr;
 }
 
 Param* ParamList::find(const std::string& name, std::initializer_list<const char*> types) {
+    ask(name);
     for (Param& p : params_) {
         if (p.name != name) continue;
         std::string allowed;
@@ -276,6 +284,7 @@ std::vector<double> ParamList::getFloats(const std::string& name) {
 }
 
 const Param* ParamList::consume(const std::string& name) {
+    ask(name);
     for (Param& p : params_)
         if (p.name == name) {
             p.used = true;
@@ -286,7 +295,7 @@ const Param* ParamList::consume(const std::string& name) {
 
 void ParamList::finish() const {
     for (const Param& p : params_)
-        if (!p.used) fail(p.loc, "unknown parameter " + quoted(p) + " for " + context_);
+        if (!p.used) fail(p.loc, "unknown parameter " + quoted(p) + " for " + context_ + didYouMean(p.name, asked_));
 }
 
 SourceLoc ParamList::where(const std::string& name, const SourceLoc& fallback) const {

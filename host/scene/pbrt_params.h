@@ -59,7 +59,8 @@ public:
     // Marks a parameter used without reading it; returns its location when present.
     const Param* consume(const std::string& name);
 
-    // Throws for the first parameter nobody read.
+    // Throws for the first parameter nobody read, suggesting the closest name
+    // that was asked for ("did you mean 'radius'?") when one is close.
     void finish() const;
     // Location to blame for a parameter's value, or `fallback` when it is absent.
     SourceLoc where(const std::string& name, const SourceLoc& fallback) const;
@@ -68,6 +69,10 @@ private:
     Param* find(const std::string& name, std::initializer_list<const char*> types);
     std::vector<Param> params_;
     std::string context_;
+    // Every name a handler asked for (read, consumed or tested): what the
+    // directive understands, for the suggestion in finish().
+    mutable std::vector<std::string> asked_;
+    void ask(const std::string& name) const;
 };
 
 // Reads parameters while the next token is a quoted string. `context` names the

@@ -15,6 +15,7 @@
 #include "scene/input_file.h"
 #include "scene/pbrt_context.h"
 #include "scene/scene_sniff.h"
+#include "scene/suggest.h"
 #include "scene/transform.h"
 
 namespace kdar {
@@ -24,6 +25,13 @@ namespace pbrt {
 void Context::approximate(const SourceLoc& at, const std::string& what) {
     if (options.strict) fail(at, what + " (an approximation; not allowed with strict loading)");
     scene.approximations.push_back(at.fileLine() + ": " + what);
+}
+
+std::string Context::includeChain() const {
+    std::string out;
+    for (auto it = includedFrom.rbegin(); it != includedFrom.rend(); ++it)
+        out += "\n  in file included from " + it->fileLine();
+    return out;
 }
 
 AnimatedTransform Context::currentTransform() const {
@@ -281,18 +289,12 @@ private:
             requireWorld(d, true);
             std::string name = stringArg(lex, d, "material name");
             ParamList p = parseParams(lex, "MakeNamedMaterial \"" + name + "\"");
-            if (!p.has("type")) fail(d.loc, "MakeNamedMaterial \"" + name + "\" needs a \"string type\" parameter");
-            std::string type = p.getString("type", "");
-            if (ctx_.namedMaterials.count(name)) fail(d.loc, "MakeNamedMaterial: \"" + name + "\" is already defined");
-            ctx_.namedMaterials[name] = addMaterial(ctx_, type, p, p.where("type", d.loc), name);
+            defineNamedMaterial(ctx_, name, p, d.loc);
             return;
         }
         if (w == "NamedMaterial") {
             requireWorld(d, true);
-            std::string name = stringArg(lex, d, "material name");
-            auto it = ctx_.namedMaterials.find(name);
-            if (it == ctx_.namedMaterials.end()) fail(d.loc, "NamedMaterial: unknown material \"" + name + "\"");
-            ctx_.gs.material = it->second;
+            useNamedMaterial(ctx_, stringArg(lex, d, "material name"), d.loc);
             return;
         }
         if (w == "AreaLightSource") {
@@ -314,8 +316,18 @@ private:
             "Attribute", "Option", "ColorSpace", "Accelerator"};
         for (const char* u : unsupported)
             if (w == u) fail(d.loc, "unsupported directive '" + w + "' (see docs/scene-format.md for kdar's subset)");
-        fail(d.loc, "unknown directive '" + w + "'");
+        fail(d.loc, "unknown directive '" + w + "'" + didYouMean(w, kDirectives));
     }
+
+    // Every directive kdar knows (supported or refused), for "did you mean".
+    inline static const std::vector<std::string> kDirectives = {
+        "Include", "Import", "Identity", "Translate", "Scale", "Rotate", "LookAt", "Transform",
+        "ConcatTransform", "CoordinateSystem", "CoordSysTransform", "ActiveTransform", "TransformTimes",
+        "ReverseOrientation", "AttributeBegin", "AttributeEnd", "TransformBegin", "TransformEnd", "WorldBegin",
+        "WorldEnd", "Camera", "Film", "Sampler", "Integrator", "PixelFilter", "Shape", "Material",
+        "MakeNamedMaterial", "NamedMaterial", "AreaLightSource", "LightSource", "Texture", "ObjectBegin",
+        "ObjectEnd", "ObjectInstance", "MakeNamedMedium", "MediumInterface", "Attribute", "Option", "ColorSpace",
+        "Accelerator"};
 
     void include(Lexer& lex, const Token& d) {
         const SourceLoc nameAt = lex.peek().loc;
@@ -328,8 +340,15 @@ private:
         const std::string notText = whyNotSceneText(text, path);
         if (!notText.empty()) fail(d.loc, d.text + " \"" + name + "\": " + notText);
         ++ctx_.includeDepth;
+        ctx_.includedFrom.push_back(d.loc);
         Lexer sub(std::move(text), path);
-        run(sub);
+        try {
+            run(sub);
+        } catch (const Error& e) {
+            // Each Include level adds its line, so the message ends with the whole chain.
+            throw Error(std::string(e.what()) + "\n  in file included from " + d.loc.fileLine());
+        }
+        ctx_.includedFrom.pop_back();
         --ctx_.includeDepth;
     }
 
@@ -449,6 +468,7 @@ Scene finishScene(Context& ctx, const std::string& path) {
         fail(ctx.stack.back().at, std::string("missing ") + (ctx.stack.back().transformOnly ? "TransformEnd" : "AttributeEnd") +
                                       " for this " + (ctx.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin"));
     if (!ctx.inWorld) throw Error(path + ": the scene has no WorldBegin");
+    checkNamedMaterialsDefined(ctx);
     ctx.scene.sourcePath = path;
     return std::move(ctx.scene);
 }

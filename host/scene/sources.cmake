@@ -18,6 +18,7 @@ set(KDAR_SCENE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_lights.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ply_reader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_sniff.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/suggest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/transform.cpp
 )
 if(TARGET kdar_host)
