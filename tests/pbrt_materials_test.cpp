@@ -13,7 +13,8 @@ Scene parse(const std::string& text, const LoadOptions& o = {}) { return parseSc
 
 // The material of the only shape in "WorldBegin <material line> Shape sphere".
 Material materialOf(const std::string& line, Scene* keep = nullptr) {
-    Scene s = parse("WorldBegin\n" + line + "\nShape \"sphere\"\n");
+    // The light keeps the no-lights record out of the approximations checked here.
+    Scene s = parse("WorldBegin\n" + line + "\nShape \"sphere\"\nLightSource \"point\"\n");
     EXPECT_EQ(s.shapes.size(), 1u);
     Material m = s.materials.at(s.shapes.at(0).material);
     if (keep) *keep = s;

@@ -53,7 +53,9 @@ TEST(PbrtParser, EmptyWorldHasPbrtDefaults) {
     EXPECT_EQ(s.materials[0].kind, MaterialKind::Diffuse);
     EXPECT_FLOAT_EQ(s.materials[0].reflectance.y, 0.5f);
     EXPECT_TRUE(s.shapes.empty());
-    EXPECT_TRUE(s.approximations.empty());
+    // The only record: the world has no lights (it renders black).
+    ASSERT_EQ(s.approximations.size(), 1u);
+    EXPECT_NE(s.approximations[0].find("no lights"), std::string::npos) << s.approximations[0];
     EXPECT_EQ(s.sourcePath, "test.pbrt");
 }
 
@@ -215,6 +217,7 @@ TEST(PbrtParser, IncludeResolvesAgainstTheSceneDirectory) {
 
 TEST(PbrtParser, TriangleMeshKeepsIndicesAndIgnoresUv) {
     Scene s = parse(R"(WorldBegin
+LightSource "point"
 Shape "trianglemesh" "point3 P" [0 0 0  1 0 0  1 1 0  0 1 0] "integer indices" [0 1 2  0 2 3]
     "point2 uv" [0 0 1 0 1 1 0 1]
 Shape "trianglemesh" "point P" [0 0 0  1 0 0  0 1 0]

@@ -1,14 +1,18 @@
 // pbrt_real_scenes_test.cpp — what real pbrt-v4 scenes use and kdar's parser
 // now accepts or words better: Film "rgb" sensor/crop parameters, Film
 // "gbuffer", NamedMaterial before MakeNamedMaterial, the include chain in
-// errors and "did you mean" for typos.
+// errors, "did you mean" for typos, the no-lights warning, and a record for
+// every clamped material value, listed alike by `kdar info` and `kdar render`.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <vector>
 
 #include "kdar/error.h"
+#include "run_cli.h"
 #include "scene/pbrt_parser.h"
 #include "temp_dir.h"
 
@@ -47,6 +51,11 @@ std::string approximation(const Scene& s, const std::vector<std::string>& needle
     }
     EXPECT_EQ(n, 1) << "approximations mentioning " << needles.front() << ": " << n;
     return found;
+}
+
+bool anyApproximation(const Scene& s, const std::string& needle) {
+    return std::any_of(s.approximations.begin(), s.approximations.end(),
+                       [&](const std::string& a) { return a.find(needle) != std::string::npos; });
 }
 
 void writeFile(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
@@ -177,4 +186,68 @@ TEST(PbrtRealScenes, TyposOfDirectivesAndParametersGetASuggestion) {
         EXPECT_FALSE(msg.empty());
         EXPECT_EQ(msg.find("did you mean"), std::string::npos) << msg;
     }
+}
+
+// ---- lights ----
+
+TEST(PbrtRealScenes, ASceneWithoutLightsIsRecorded) {
+    const Scene dark = parse("Camera \"perspective\"\nWorldBegin\nShape \"sphere\"\n");
+    EXPECT_EQ(approximation(dark, {"no lights"}).rfind("real.pbrt:2: ", 0), 0u);
+    EXPECT_FALSE(anyApproximation(parse(W + "Shape \"sphere\"\n"), "no lights"));
+    EXPECT_FALSE(anyApproximation(
+        parse("WorldBegin\nAreaLightSource \"diffuse\" \"rgb L\" [1 1 1]\nShape \"sphere\"\n"), "no lights"));
+}
+
+// ---- clamped values ----
+
+TEST(PbrtRealScenes, EveryClampedMaterialValueIsRecorded) {
+    // roughness 0.001 → alpha sqrt(0.001) = 0.0316, below the tracer's 0.05.
+    const Scene s = parse(W + "Material \"conductor\" \"float roughness\" 0.001\nShape \"sphere\"\n");
+    expectMentions(approximation(s, {"roughness alpha 0.0316228 clamped to 0.05"}), {"real.pbrt:3: "});
+    // pbrt's default roughness 0 (a mirror) is clamped too; 0.05 itself is not.
+    EXPECT_TRUE(anyApproximation(parse(W + "Material \"dielectric\"\nShape \"sphere\"\n"), "roughness alpha 0 clamped"));
+    EXPECT_FALSE(anyApproximation(
+        parse(W + "Material \"conductor\" \"float roughness\" 0.05 \"bool remaproughness\" false\nShape \"sphere\"\n"),
+        "clamped"));
+    EXPECT_FALSE(anyApproximation(parse(W + "Material \"conductor\" \"float roughness\" 0.01\nShape \"sphere\"\n"),
+                                  "clamped"));  // alpha sqrt(0.01) = 0.1
+    EXPECT_TRUE(anyApproximation(
+        parse(W + "Material \"coateddiffuse\" \"float roughness\" 2 \"bool remaproughness\" false\nShape \"sphere\"\n"),
+        "roughness alpha 2 clamped to 1"));
+    // eta 1: a coat reflecting nothing is replaced by the tracer's F0 0.04.
+    EXPECT_TRUE(anyApproximation(
+        parse(W + "Material \"coateddiffuse\" \"float eta\" 1 \"float roughness\" 0.1\nShape \"sphere\"\n"),
+        "eta 1 gives a coat that reflects nothing"));
+    // Diffuse has no lobe to clamp.
+    EXPECT_TRUE(parse(W + "Material \"diffuse\"\nShape \"sphere\"\n").approximations.empty());
+}
+
+// `kdar info` lists exactly the approximations `kdar render` warns about.
+TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
+    TempDir dir;
+    writeFile(dir.file("s.pbrt"),
+              "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4 \"float iso\" 200\n"
+              "Sampler \"halton\" \"integer pixelsamples\" 1\nCamera \"perspective\"\nWorldBegin\n"
+              "Material \"conductor\"\nTranslate 0 0 5\nShape \"sphere\"\n");
+    const auto lines = [](const std::string& out, const std::string& prefix) {
+        std::set<std::string> got;
+        std::istringstream in(out);
+        std::string l;
+        while (std::getline(in, l))
+            if (l.rfind(prefix, 0) == 0) got.insert(l.substr(prefix.size()));
+        return got;
+    };
+    const kdar::test::CliRun info = kdar::test::runKdar("info --no-devices " + dir.file("s.pbrt"));
+    ASSERT_EQ(info.exitCode, 0) << info.output;
+    const kdar::test::CliRun render = kdar::test::runKdar("render " + dir.file("s.pbrt") +
+                                                          " --sampler random --device cpu --tracer shared -o " +
+                                                          dir.file("s.exr"));
+    ASSERT_EQ(render.exitCode, 0) << render.output;
+    const std::set<std::string> fromInfo = lines(info.output, "approximated: ");
+    const std::set<std::string> fromRender = lines(render.output, "kdar: warning: approximated: ");
+    EXPECT_EQ(fromInfo, fromRender);
+    // ... and they include the ones this test is about, from load time.
+    std::string all;
+    for (const std::string& a : fromInfo) all += a + "\n";
+    expectMentions(all, {"'iso' 200 ignored", "roughness alpha 0 clamped", "no lights"});
 }

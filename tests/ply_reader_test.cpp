@@ -142,7 +142,8 @@ TEST_F(PlyTest, PlymeshInASceneResolvesRelativeToTheScene) {
     std::filesystem::create_directories(dir / "meshes");
     std::ofstream(dir / "meshes" / "a.ply", std::ios::binary) << asciiPly();
     std::ofstream(dir / "s.pbrt") << "WorldBegin\nTranslate 0 0 10\nShape \"plymesh\" \"string filename\" \"b.ply\"\n"
-                                     "Shape \"plymesh\" \"string filename\" \"meshes/a.ply\"\n";
+                                     "Shape \"plymesh\" \"string filename\" \"meshes/a.ply\"\n"
+                                     "LightSource \"point\"\n";
     Scene s = loadScene((dir / "s.pbrt").string());
     ASSERT_EQ(s.shapes.size(), 2u);
     EXPECT_EQ(s.shapes[0].mesh.triangles.size(), 3u);

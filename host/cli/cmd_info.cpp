@@ -1,6 +1,8 @@
 // cmd_info.cpp — `kdar info [SCENE]`: the scene's render space (each dimension
 // with the reason it is present), resolution, spp, triangle and light counts,
-// and the Vulkan devices kdar can see with the features it uses.
+// and the Vulkan devices kdar can see with the features it uses. The
+// "approximated:" lines are Scene::approximations, all recorded while loading
+// (material clamps included), so they are exactly the warnings `kdar render` prints.
 #include <fmt/format.h>
 
 #include "cli/commands.h"

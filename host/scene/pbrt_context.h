@@ -57,6 +57,7 @@ struct Context {
     std::map<std::string, int> namedMaterials;
     std::map<std::string, PendingMaterial> pendingMaterials;
     std::vector<SourceLoc> includedFrom;  // the Include directives being read, outermost first
+    SourceLoc worldBeginAt;
     float transformStart = 0.0f, transformEnd = 1.0f;
     bool inWorld = false;
     int includeDepth = 0;

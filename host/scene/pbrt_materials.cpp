@@ -1,8 +1,11 @@
 // pbrt_materials.cpp — Material / MakeNamedMaterial bodies: diffuse, conductor,
 // coateddiffuse and (approximated) dielectric, reduced to kdar's Material; named
-// materials with forward references.
+// materials with forward references. Every value the tracer will clamp is
+// recorded here, at load time, so that `kdar info` lists what `kdar render` does.
 #include <algorithm>
 #include <cmath>
+
+#include <fmt/format.h>
 
 #include "kdar/error.h"
 #include "scene/pbrt_context.h"
@@ -46,7 +49,17 @@ float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at) {
     float rough = 0.5f * (u + v);
     if (rough < 0.0f) fail(params.where("roughness", at), params.context() + ": roughness must be >= 0");
     bool remap = params.getBool("remaproughness", true);
-    return remap ? std::sqrt(rough) : rough;
+    const float alpha = remap ? std::sqrt(rough) : rough;
+    // The tracer's lobe clamps alpha to [kMinRoughnessAlpha, 1] (toGpuMaterial):
+    // a mirror (0, pbrt's default) becomes glossy, and beyond 1 is no rougher.
+    const SourceLoc rAt = params.where(params.has("roughness") ? "roughness" : "uroughness", at);
+    if (alpha < kMinRoughnessAlpha)
+        ctx.approximate(rAt, fmt::format("{}: roughness alpha {:g} clamped to {:g} (kdar has no perfectly specular "
+                                         "lobe)",
+                                         params.context(), alpha, kMinRoughnessAlpha));
+    else if (alpha > 1.0f)
+        ctx.approximate(rAt, fmt::format("{}: roughness alpha {:g} clamped to 1", params.context(), alpha));
+    return alpha;
 }
 
 // An interface IOR (float or spectrum) as its normal-incidence reflectance.
@@ -54,7 +67,12 @@ glm::vec3 dielectricF0(Context& ctx, ParamList& params, const SourceLoc& at) {
     glm::vec3 eta = colorParam(ctx, params, "eta", glm::vec3(1.5f), at);
     if (eta.x <= 0.0f || eta.y <= 0.0f || eta.z <= 0.0f)
         fail(params.where("eta", at), params.context() + ": eta must be > 0");
-    return fresnelNormalIncidence(eta, glm::vec3(0.0f));
+    const glm::vec3 f0 = fresnelNormalIncidence(eta, glm::vec3(0.0f));
+    // eta 1 reflects nothing; the tracer then uses the coat of an index-1.5 dielectric.
+    if (f0 == glm::vec3(0.0f))
+        ctx.approximate(params.where("eta", at), params.context() + ": eta 1 gives a coat that reflects nothing; kdar "
+                                                 "uses the reflectance 0.04 of eta 1.5");
+    return f0;
 }
 
 void ignoreParams(Context& ctx, ParamList& params, std::initializer_list<const char*> names, const std::string& why) {

@@ -247,6 +247,7 @@ private:
             if (ctx_.inWorld) fail(d.loc, "WorldBegin given twice");
             if (!ctx_.stack.empty()) fail(ctx_.stack.back().at, "unclosed " + std::string(ctx_.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin") + " before WorldBegin");
             ctx_.inWorld = true;
+            ctx_.worldBeginAt = d.loc;
             ctx_.gs.ctm[0] = ctx_.gs.ctm[1] = glm::mat4(1.0f);
             ctx_.coordSys["world"] = {glm::mat4(1.0f), glm::mat4(1.0f)};
             return;
@@ -469,6 +470,10 @@ Scene finishScene(Context& ctx, const std::string& path) {
                                       " for this " + (ctx.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin"));
     if (!ctx.inWorld) throw Error(path + ": the scene has no WorldBegin");
     checkNamedMaterialsDefined(ctx);
+    // Not an error (pbrt renders it), but almost always a mistake worth a warning.
+    if (ctx.scene.lights.empty() && ctx.scene.areaLightCount() == 0)
+        ctx.approximate(ctx.worldBeginAt, "the scene has no lights (no LightSource, no AreaLightSource on a shape): "
+                                          "it renders black");
     ctx.scene.sourcePath = path;
     return std::move(ctx.scene);
 }

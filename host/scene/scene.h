@@ -55,6 +55,10 @@ enum class MaterialKind {
     Dielectric,     // approximated: rendered as a glossy coat over black (warned)
 };
 
+// The smallest roughness alpha the tracer's microfacet lobe takes (toGpuMaterial
+// clamps to [this, 1]); the parser records every clamp as an approximation.
+constexpr float kMinRoughnessAlpha = 0.05f;
+
 struct Material {
     MaterialKind kind = MaterialKind::Diffuse;
     glm::vec3 reflectance{0.5f};  // diffuse albedo (Diffuse, CoatedDiffuse)

@@ -94,7 +94,7 @@ shader::GpuMaterial toGpuMaterial(const Material& m) {
     }
     // A coat without a specular colour: F0 of an index-1.5 dielectric.
     if ((kind == TR_MAT_COATED || kind == TR_MAT_DIELECTRIC) && spec == glm::vec3(0.0f)) spec = glm::vec3(0.04f);
-    float alpha = std::clamp(m.roughness, 0.05f, 1.0f);
+    float alpha = std::clamp(m.roughness, kMinRoughnessAlpha, 1.0f);  // recorded by the parser
     g.diffuse = glm::vec4(kind == TR_MAT_DIELECTRIC ? glm::vec3(0.0f) : m.reflectance, 0.0f);
     g.specular = glm::vec4(spec, alpha);
     g.kind = glm::uvec4(kind, 0u, 0u, 0u);
