@@ -212,8 +212,7 @@ TEST(FuzzRegressions, FileNamesWithANulByteAreRefusedAtTheName) {
             const std::string m = e.what();
             EXPECT_EQ(m.find('\0'), std::string::npos) << "the message carries the NUL";
             const size_t nul = text.find('\0');
-            EXPECT_NE(m.find("byte " + std::to_string(nul) + " "), std::string::npos) << m;
-            EXPECT_NE(m.find("is 0x00: binary data"), std::string::npos) << m;
+            EXPECT_NE(m.find("byte 0x00 (offset " + std::to_string(nul) + "): binary data"), std::string::npos) << m;
             EXPECT_EQ(m.rfind(scene + ":", 0), 0u) << m;
         }
     }

@@ -154,11 +154,13 @@ TEST(SceneNotText, BinaryDataGivesAClearMessageWithoutRawBytes) {
     TempDir dir;
     writeFile(dir.file("noise.pbrt"), std::string("WorldBegin\n\x01\x02\xff\xfe\x00junk", 20));
     const std::string msg = loadError(dir.file("noise.pbrt"));
-    expectMentions(msg, {"noise.pbrt", "byte 11 (line 2)", "0x01", "binary data, not pbrt-v4 scene text"});
+    // file:line:column first, as every scene error (the fuzz oracle's rule).
+    EXPECT_EQ(msg.rfind(dir.file("noise.pbrt") + ":2:1: byte 0x01 (offset 11): binary data, not pbrt-v4 scene text", 0),
+              0u) << msg;
     expectPrintable(msg);
     // Invalid UTF-8 (a lone continuation byte) is binary too; valid UTF-8 in a comment is text.
     writeFile(dir.file("latin1.pbrt"), "# caf\xe9\n" + kWorld);
-    expectMentions(loadError(dir.file("latin1.pbrt")), {"byte 5", "0xE9", "binary data"});
+    expectMentions(loadError(dir.file("latin1.pbrt")), {"latin1.pbrt:1:6: byte 0xE9 (offset 5): binary data"});
     writeFile(dir.file("utf8.pbrt"), "# caf\xc3\xa9 \xe2\x82\xac\n" + kWorld);
     EXPECT_EQ(loadError(dir.file("utf8.pbrt")), "");
     // The same through an Include, after the Include's location.
@@ -177,16 +179,20 @@ TEST(SceneNotText, BinaryDataGivesAClearMessageWithoutRawBytes) {
 TEST(SceneNotText, ObjGltfAndPlyGivenAsTheSceneAreNamed) {
     TempDir dir;
     writeFile(dir.file("cube.obj"), "# Blender OBJ\nmtllib cube.mtl\no Cube\nv 1 1 1\nf 1 2 3\n");
-    expectMentions(loadError(dir.file("cube.obj")),
-                   {"kdar reads pbrt-v4 scenes; " + dir.file("cube.obj") + " looks like an OBJ file"});
+    const std::string obj = loadError(dir.file("cube.obj"));  // at its first keyword, "mtllib" on line 2
+    EXPECT_EQ(obj.rfind(dir.file("cube.obj") + ":2:1: kdar reads pbrt-v4 scenes; " + dir.file("cube.obj") +
+                            " looks like an OBJ file",
+                        0),
+              0u) << obj;
     writeFile(dir.file("tri.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     expectMentions(loadError(dir.file("tri.obj")), {"looks like an OBJ file"});
     writeFile(dir.file("scene.gltf"), "{\n  \"asset\": {\"version\": \"2.0\"},\n  \"scenes\": []\n}\n");
     expectMentions(loadError(dir.file("scene.gltf")),
-                   {"kdar reads pbrt-v4 scenes; " + dir.file("scene.gltf") + " looks like a glTF (JSON) file"});
+                   {dir.file("scene.gltf") + ":1:1: kdar reads pbrt-v4 scenes; " + dir.file("scene.gltf") +
+                    " looks like a glTF (JSON) file"});
     writeFile(dir.file("scene.glb"), std::string("glTF\x02\x00\x00\x00", 8));
     const std::string glb = loadError(dir.file("scene.glb"));
-    expectMentions(glb, {"looks like a binary glTF (.glb) file"});
+    expectMentions(glb, {"scene.glb:1:1: kdar reads pbrt-v4 scenes;", "looks like a binary glTF (.glb) file"});
     expectPrintable(glb);
     writeFile(dir.file("mesh.ply"), kPly);
     expectMentions(loadError(dir.file("mesh.ply")), {"looks like a PLY mesh", "Shape \"plymesh\""});

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <sstream>
+#include <cctype>
 
 namespace kdar {
 
@@ -23,17 +23,33 @@ size_t utf8Length(const std::string& s, size_t i) {
     return n;
 }
 
-// The first word of the first line that is neither blank nor a '#' comment.
-std::string firstKeyword(const std::string& bytes) {
-    std::istringstream in(bytes.substr(0, 1 << 16));
-    std::string line;
-    while (std::getline(in, line)) {
-        std::istringstream words(line);
-        std::string w;
-        if (!(words >> w) || w[0] == '#') continue;
-        return w;
+// The first word of the first line that is neither blank nor a '#' comment
+// (looked for in the first 64 KiB), and its offset.
+std::string firstKeyword(const std::string& bytes, size_t& at) {
+    const size_t end = std::min<size_t>(bytes.size(), 1 << 16);
+    size_t i = 0;
+    while (i < end) {
+        const char c = bytes[i];
+        if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v') {
+            ++i;
+        } else if (c == '#') {
+            while (i < end && bytes[i] != '\n') ++i;
+        } else {
+            at = i;
+            while (i < end && !std::isspace(static_cast<unsigned char>(bytes[i]))) ++i;
+            return bytes.substr(at, i - at);
+        }
     }
     return "";
+}
+
+// "file:line:column" of a byte offset, counted as the lexer counts (bytes).
+std::string where(const std::string& bytes, const std::string& shown, size_t at) {
+    const auto begin = bytes.begin(), stop = bytes.begin() + long(at);
+    const long line = 1 + long(std::count(begin, stop, '\n'));
+    const size_t lineStart = at == 0 ? 0 : bytes.rfind('\n', at - 1);
+    const size_t column = lineStart == std::string::npos || at == 0 ? at + 1 : at - lineStart;
+    return shown + ":" + std::to_string(line) + ":" + std::to_string(column);
 }
 
 }  // namespace
@@ -55,27 +71,31 @@ size_t firstBinaryByte(const std::string& bytes) {
 }
 
 std::string whyNotSceneText(const std::string& bytes, const std::string& shown) {
-    const std::string lead = "kdar reads pbrt-v4 scenes; " + shown + " looks like ";
+    // Every message begins file:line:column, as every scene error does.
+    const std::string lead = ": kdar reads pbrt-v4 scenes; " + shown + " looks like ";
     if (bytes.compare(0, 4, "glTF") == 0)
-        return lead + "a binary glTF (.glb) file: convert it to pbrt-v4 (e.g. with a glTF-to-pbrt exporter)";
+        return where(bytes, shown, 0) + lead +
+               "a binary glTF (.glb) file: convert it to pbrt-v4 (e.g. with a glTF-to-pbrt exporter)";
     // OBJ's and PLY's own keywords never start a pbrt scene (pbrt has no such directives).
-    const std::string key = firstKeyword(bytes);
+    size_t keyAt = 0;
+    const std::string key = firstKeyword(bytes, keyAt);
     if (key == "ply")
-        return lead + "a PLY mesh: reference it from a scene with Shape \"plymesh\" \"string filename\" \"" + shown + "\"";
+        return where(bytes, shown, keyAt) + lead +
+               "a PLY mesh: reference it from a scene with Shape \"plymesh\" \"string filename\" \"...\"";
     static const char* const objKeys[] = {"v", "vt", "vn", "vp", "f", "o", "g", "s", "mtllib", "usemtl"};
     for (const char* k : objKeys)
-        if (key == k) return lead + "an OBJ file: convert it to pbrt-v4 (a Shape \"trianglemesh\" or \"plymesh\")";
-    const size_t first = bytes.find_first_not_of(" \t\r\n");
-    if (first != std::string::npos && bytes[first] == '{' &&
-        bytes.find("\"asset\"", first) != std::string::npos)
-        return lead + "a glTF (JSON) file: convert it to pbrt-v4 (e.g. with a glTF-to-pbrt exporter)";
+        if (key == k)
+            return where(bytes, shown, keyAt) + lead +
+                   "an OBJ file: convert it to pbrt-v4 (a Shape \"trianglemesh\" or \"plymesh\")";
+    if (key.compare(0, 1, "{") == 0 && bytes.find("\"asset\"", keyAt) != std::string::npos)
+        return where(bytes, shown, keyAt) + lead +
+               "a glTF (JSON) file: convert it to pbrt-v4 (e.g. with a glTF-to-pbrt exporter)";
     const size_t bad = firstBinaryByte(bytes);
     if (bad == std::string::npos) return "";
-    const long line = 1 + long(std::count(bytes.begin(), bytes.begin() + long(bad), '\n'));
     char hex[8];
     std::snprintf(hex, sizeof hex, "0x%02X", unsigned(static_cast<unsigned char>(bytes[bad])));
-    return shown + ": byte " + std::to_string(bad) + " (line " + std::to_string(line) + ") is " + hex +
-           ": binary data, not pbrt-v4 scene text (kdar reads pbrt-v4 scenes as text, or gzip-compressed text)";
+    return where(bytes, shown, bad) + ": byte " + hex + " (offset " + std::to_string(bad) +
+           "): binary data, not pbrt-v4 scene text (kdar reads pbrt-v4 scenes as text, or gzip-compressed text)";
 }
 
 }  // namespace kdar

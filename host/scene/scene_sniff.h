@@ -17,9 +17,10 @@ namespace kdar {
 // byte that is not part of valid UTF-8. `npos` when there is none.
 size_t firstBinaryByte(const std::string& bytes);
 
-// "" when `bytes` may be pbrt scene text; otherwise the complete message, e.g.
-// "kdar reads pbrt-v4 scenes; mesh.obj looks like an OBJ file (...)" or
-// "scene.pbrt: byte 12 (line 1) is 0x00: binary data, not pbrt-v4 scene text".
+// "" when `bytes` may be pbrt scene text; otherwise the complete message,
+// beginning file:line:column like every scene error, e.g.
+// "mesh.obj:1:1: kdar reads pbrt-v4 scenes; mesh.obj looks like an OBJ file: ..." or
+// "scene.pbrt:2:1: byte 0x00 (offset 11): binary data, not pbrt-v4 scene text ...".
 // `shown` names the file.
 std::string whyNotSceneText(const std::string& bytes, const std::string& shown);
 
