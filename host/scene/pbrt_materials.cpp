@@ -1,10 +1,16 @@
 // pbrt_materials.cpp — Material / MakeNamedMaterial bodies: diffuse, conductor,
-// coateddiffuse and (approximated) dielectric, reduced to kdar's Material.
+// coateddiffuse and (approximated) dielectric, reduced to kdar's Material; named
+// materials with forward references. Every value the tracer will clamp is
+// recorded here, at load time, so that `kdar info` lists what `kdar render` does.
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "kdar/error.h"
 #include "scene/pbrt_context.h"
 #include "scene/pbrt_spectra.h"
+#include "scene/suggest.h"
 
 namespace kdar::pbrt {
 
@@ -43,7 +49,17 @@ float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at) {
     float rough = 0.5f * (u + v);
     if (rough < 0.0f) fail(params.where("roughness", at), params.context() + ": roughness must be >= 0");
     bool remap = params.getBool("remaproughness", true);
-    return remap ? std::sqrt(rough) : rough;
+    const float alpha = remap ? std::sqrt(rough) : rough;
+    // The tracer's lobe clamps alpha to [kMinRoughnessAlpha, 1] (toGpuMaterial):
+    // a mirror (0, pbrt's default) becomes glossy, and beyond 1 is no rougher.
+    const SourceLoc rAt = params.where(params.has("roughness") ? "roughness" : "uroughness", at);
+    if (alpha < kMinRoughnessAlpha)
+        ctx.approximate(rAt, fmt::format("{}: roughness alpha {:g} clamped to {:g} (kdar has no perfectly specular "
+                                         "lobe)",
+                                         params.context(), alpha, kMinRoughnessAlpha));
+    else if (alpha > 1.0f)
+        ctx.approximate(rAt, fmt::format("{}: roughness alpha {:g} clamped to 1", params.context(), alpha));
+    return alpha;
 }
 
 // An interface IOR (float or spectrum) as its normal-incidence reflectance.
@@ -51,7 +67,12 @@ glm::vec3 dielectricF0(Context& ctx, ParamList& params, const SourceLoc& at) {
     glm::vec3 eta = colorParam(ctx, params, "eta", glm::vec3(1.5f), at);
     if (eta.x <= 0.0f || eta.y <= 0.0f || eta.z <= 0.0f)
         fail(params.where("eta", at), params.context() + ": eta must be > 0");
-    return fresnelNormalIncidence(eta, glm::vec3(0.0f));
+    const glm::vec3 f0 = fresnelNormalIncidence(eta, glm::vec3(0.0f));
+    // eta 1 reflects nothing; the tracer then uses the coat of an index-1.5 dielectric.
+    if (f0 == glm::vec3(0.0f))
+        ctx.approximate(params.where("eta", at), params.context() + ": eta 1 gives a coat that reflects nothing; kdar "
+                                                 "uses the reflectance 0.04 of eta 1.5");
+    return f0;
 }
 
 void ignoreParams(Context& ctx, ParamList& params, std::initializer_list<const char*> names, const std::string& why) {
@@ -107,6 +128,56 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
     params.finish();
     ctx.scene.materials.push_back(m);
     return int(ctx.scene.materials.size()) - 1;
+}
+
+void defineNamedMaterial(Context& ctx, const std::string& name, ParamList& params, const SourceLoc& at) {
+    if (!params.has("type")) fail(at, "MakeNamedMaterial \"" + name + "\" needs a \"string type\" parameter");
+    const std::string type = params.getString("type", "");
+    if (ctx.namedMaterials.count(name)) fail(at, "MakeNamedMaterial: \"" + name + "\" is already defined");
+    const int index = addMaterial(ctx, type, params, params.where("type", at), name);
+    auto pending = ctx.pendingMaterials.find(name);
+    if (pending == ctx.pendingMaterials.end()) {
+        ctx.namedMaterials[name] = index;
+        return;
+    }
+    // Fill the placeholder that earlier shapes already point at.
+    const int slot = pending->second.slot;
+    ctx.scene.materials[size_t(slot)] = std::move(ctx.scene.materials.back());
+    ctx.scene.materials.pop_back();
+    ctx.namedMaterials[name] = slot;
+    ctx.pendingMaterials.erase(pending);
+}
+
+void useNamedMaterial(Context& ctx, const std::string& name, const SourceLoc& at) {
+    auto it = ctx.namedMaterials.find(name);
+    if (it != ctx.namedMaterials.end()) {
+        ctx.gs.material = it->second;
+        return;
+    }
+    auto pending = ctx.pendingMaterials.find(name);
+    if (pending == ctx.pendingMaterials.end()) {
+        Material placeholder;
+        placeholder.name = name;
+        ctx.scene.materials.push_back(placeholder);
+        pending = ctx.pendingMaterials
+                      .emplace(name, PendingMaterial{int(ctx.scene.materials.size()) - 1, at, ctx.includeChain()})
+                      .first;
+    }
+    ctx.gs.material = pending->second.slot;
+}
+
+void checkNamedMaterialsDefined(const Context& ctx) {
+    // The earliest use in the file order is reported (std::map orders by name).
+    const PendingMaterial* first = nullptr;
+    std::string firstName;
+    for (const auto& [name, p] : ctx.pendingMaterials)
+        if (!first || p.slot < first->slot) first = &p, firstName = name;
+    if (!first) return;
+    std::vector<std::string> known;
+    for (const auto& [name, index] : ctx.namedMaterials) known.push_back(name);
+    throw Error(first->at.str() + ": NamedMaterial: unknown material \"" + firstName +
+                "\" (no MakeNamedMaterial defines it in the scene)" + didYouMean(firstName, known) +
+                first->includeChain);
 }
 
 }  // namespace kdar::pbrt

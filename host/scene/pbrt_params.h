@@ -53,12 +53,14 @@ public:
     std::optional<glm::vec3> getPoint(const std::string& name);  // one point3
     std::vector<glm::vec3> getPoints(const std::string& name);   // point3 array (any count)
     std::vector<long long> getInts(const std::string& name);     // integer array
+    std::vector<double> getFloats(const std::string& name);      // float array (any count)
     // rgb, spectrum (named, or wavelength/value pairs) or float (grey).
     std::optional<ColorValue> getColor(const std::string& name);
     // Marks a parameter used without reading it; returns its location when present.
     const Param* consume(const std::string& name);
 
-    // Throws for the first parameter nobody read.
+    // Throws for the first parameter nobody read, suggesting the closest name
+    // that was asked for ("did you mean 'radius'?") when one is close.
     void finish() const;
     // Location to blame for a parameter's value, or `fallback` when it is absent.
     SourceLoc where(const std::string& name, const SourceLoc& fallback) const;
@@ -67,6 +69,10 @@ private:
     Param* find(const std::string& name, std::initializer_list<const char*> types);
     std::vector<Param> params_;
     std::string context_;
+    // Every name a handler asked for (read, consumed or tested): what the
+    // directive understands, for the suggestion in finish().
+    mutable std::vector<std::string> asked_;
+    void ask(const std::string& name) const;
 };
 
 // Reads parameters while the next token is a quoted string. `context` names the

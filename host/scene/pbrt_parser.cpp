@@ -14,6 +14,8 @@
 #include "kdar/limits.h"
 #include "scene/input_file.h"
 #include "scene/pbrt_context.h"
+#include "scene/scene_sniff.h"
+#include "scene/suggest.h"
 #include "scene/transform.h"
 
 namespace kdar {
@@ -23,6 +25,13 @@ namespace pbrt {
 void Context::approximate(const SourceLoc& at, const std::string& what) {
     if (options.strict) fail(at, what + " (an approximation; not allowed with strict loading)");
     scene.approximations.push_back(at.fileLine() + ": " + what);
+}
+
+std::string Context::includeChain() const {
+    std::string out;
+    for (auto it = includedFrom.rbegin(); it != includedFrom.rend(); ++it)
+        out += "\n  in file included from " + it->fileLine();
+    return out;
 }
 
 AnimatedTransform Context::currentTransform() const {
@@ -48,7 +57,7 @@ const std::string kTextLimitName = "kdar's limit of " + formatByteLimit(kMaxScen
 
 // Reads one scene text file within what is left of the scene-text budget.
 bool readSceneText(Context& ctx, const std::string& path, std::string& out, std::string& why) {
-    if (!readInputFile(path, kMaxSceneTextBytes - ctx.textBytes, kTextLimitName, out, why)) return false;
+    if (!readInput(path, kMaxSceneTextBytes - ctx.textBytes, kTextLimitName, out, why)) return false;
     ctx.textBytes += out.size();
     ctx.scene.inputFiles.push_back(path);
     return true;
@@ -238,6 +247,7 @@ private:
             if (ctx_.inWorld) fail(d.loc, "WorldBegin given twice");
             if (!ctx_.stack.empty()) fail(ctx_.stack.back().at, "unclosed " + std::string(ctx_.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin") + " before WorldBegin");
             ctx_.inWorld = true;
+            ctx_.worldBeginAt = d.loc;
             ctx_.gs.ctm[0] = ctx_.gs.ctm[1] = glm::mat4(1.0f);
             ctx_.coordSys["world"] = {glm::mat4(1.0f), glm::mat4(1.0f)};
             return;
@@ -249,9 +259,9 @@ private:
             return;
         }
         if (w == "Camera") return camera(lex, d);
-        if (w == "Film") return film(lex, d);
-        if (w == "Sampler") return sampler(lex, d);
-        if (w == "Integrator") return integrator(lex, d);
+        if (w == "Film") return option(lex, d, "film type", setFilm);
+        if (w == "Sampler") return option(lex, d, "sampler type", setSampler);
+        if (w == "Integrator") return option(lex, d, "integrator type", setIntegrator);
         if (w == "PixelFilter") {
             requireWorld(d, false);
             std::string type = stringArg(lex, d, "filter type");
@@ -280,18 +290,12 @@ private:
             requireWorld(d, true);
             std::string name = stringArg(lex, d, "material name");
             ParamList p = parseParams(lex, "MakeNamedMaterial \"" + name + "\"");
-            if (!p.has("type")) fail(d.loc, "MakeNamedMaterial \"" + name + "\" needs a \"string type\" parameter");
-            std::string type = p.getString("type", "");
-            if (ctx_.namedMaterials.count(name)) fail(d.loc, "MakeNamedMaterial: \"" + name + "\" is already defined");
-            ctx_.namedMaterials[name] = addMaterial(ctx_, type, p, p.where("type", d.loc), name);
+            defineNamedMaterial(ctx_, name, p, d.loc);
             return;
         }
         if (w == "NamedMaterial") {
             requireWorld(d, true);
-            std::string name = stringArg(lex, d, "material name");
-            auto it = ctx_.namedMaterials.find(name);
-            if (it == ctx_.namedMaterials.end()) fail(d.loc, "NamedMaterial: unknown material \"" + name + "\"");
-            ctx_.gs.material = it->second;
+            useNamedMaterial(ctx_, stringArg(lex, d, "material name"), d.loc);
             return;
         }
         if (w == "AreaLightSource") {
@@ -313,8 +317,18 @@ private:
             "Attribute", "Option", "ColorSpace", "Accelerator"};
         for (const char* u : unsupported)
             if (w == u) fail(d.loc, "unsupported directive '" + w + "' (see docs/scene-format.md for kdar's subset)");
-        fail(d.loc, "unknown directive '" + w + "'");
+        fail(d.loc, "unknown directive '" + w + "'" + didYouMean(w, kDirectives));
     }
+
+    // Every directive kdar knows (supported or refused), for "did you mean".
+    inline static const std::vector<std::string> kDirectives = {
+        "Include", "Import", "Identity", "Translate", "Scale", "Rotate", "LookAt", "Transform",
+        "ConcatTransform", "CoordinateSystem", "CoordSysTransform", "ActiveTransform", "TransformTimes",
+        "ReverseOrientation", "AttributeBegin", "AttributeEnd", "TransformBegin", "TransformEnd", "WorldBegin",
+        "WorldEnd", "Camera", "Film", "Sampler", "Integrator", "PixelFilter", "Shape", "Material",
+        "MakeNamedMaterial", "NamedMaterial", "AreaLightSource", "LightSource", "Texture", "ObjectBegin",
+        "ObjectEnd", "ObjectInstance", "MakeNamedMedium", "MediumInterface", "Attribute", "Option", "ColorSpace",
+        "Accelerator"};
 
     void include(Lexer& lex, const Token& d) {
         const SourceLoc nameAt = lex.peek().loc;
@@ -324,9 +338,18 @@ private:
         std::string text, why;
         if (!readSceneText(ctx_, path, text, why))
             fail(d.loc, d.text + " \"" + name + "\": cannot open " + path + ": " + why);
+        const std::string notText = whyNotSceneText(text, path);
+        if (!notText.empty()) fail(d.loc, d.text + " \"" + name + "\": " + notText);
         ++ctx_.includeDepth;
+        ctx_.includedFrom.push_back(d.loc);
         Lexer sub(std::move(text), path);
-        run(sub);
+        try {
+            run(sub);
+        } catch (const Error& e) {
+            // Each Include level adds its line, so the message ends with the whole chain.
+            throw Error(std::string(e.what()) + "\n  in file included from " + d.loc.fileLine());
+        }
+        ctx_.includedFrom.pop_back();
         --ctx_.includeDepth;
     }
 
@@ -429,58 +452,13 @@ private:
         ctx_.coordSys["camera"] = {c.cameraToWorld.start, c.cameraToWorld.end};
     }
 
-    void film(Lexer& lex, const Token& d) {
+    // Film, Sampler, Integrator: pbrt_options.cpp.
+    void option(Lexer& lex, const Token& d, const char* what,
+                void (*handler)(Context&, const std::string&, ParamList&, const SourceLoc&)) {
         requireWorld(d, false);
-        std::string type = stringArg(lex, d, "film type");
-        ParamList p = parseParams(lex, "Film \"" + type + "\"");
-        if (type != "rgb") fail(d.loc, "unsupported film type \"" + type + "\" (kdar supports \"rgb\")");
-        Film& f = ctx_.scene.film;
-        f.width = p.getInt("xresolution", 1280);
-        f.height = p.getInt("yresolution", 720);
-        if (f.width <= 0 || f.width > 65536)
-            fail(p.where("xresolution", d.loc), "Film: xresolution must lie in 1..65536, got " + std::to_string(f.width));
-        if (f.height <= 0 || f.height > 65536)
-            fail(p.where("yresolution", d.loc), "Film: yresolution must lie in 1..65536, got " + std::to_string(f.height));
-        f.filename = p.getString("filename", f.filename);
-        p.finish();
-    }
-
-    void sampler(Lexer& lex, const Token& d) {
-        requireWorld(d, false);
-        std::string type = stringArg(lex, d, "sampler type");
-        ParamList p = parseParams(lex, "Sampler \"" + type + "\"");
-        static const char* const known[] = {"halton", "independent", "paddedsobol", "pmj02bn",
-                                            "sobol",  "stratified",  "zsobol"};
-        bool ok = false;
-        for (const char* k : known) ok = ok || type == k;
-        if (!ok) fail(d.loc, "unknown sampler type \"" + type + "\"");
-        ctx_.scene.samplerName = type;
-        int spp = p.getInt("pixelsamples", 16);
-        if (spp <= 0) fail(p.where("pixelsamples", d.loc), "Sampler: pixelsamples must be positive, got " + std::to_string(spp));
-        ctx_.scene.samplesPerPixel = spp;
-        for (const char* ignored : {"seed", "randomization", "jitter", "xsamples", "ysamples"})
-            if (const Param* q = p.consume(ignored))
-                ctx_.approximate(q->loc, "Sampler parameter '" + std::string(ignored) + "' ignored (kdar places samples itself)");
-        p.finish();
-    }
-
-    void integrator(Lexer& lex, const Token& d) {
-        requireWorld(d, false);
-        std::string type = stringArg(lex, d, "integrator type");
-        ParamList p = parseParams(lex, "Integrator \"" + type + "\"");
-        static const char* const known[] = {"volpath", "path", "bdpt", "mlt", "sppm", "ambientocclusion",
-                                            "aov", "lightpath", "randomwalk", "simplepath", "simplevolpath"};
-        bool ok = false;
-        for (const char* k : known) ok = ok || type == k;
-        if (!ok) fail(d.loc, "unknown integrator type \"" + type + "\"");
-        ctx_.scene.integratorName = type;
-        for (const char* name : {"maxdepth", "regularize", "lightsampler", "samplelights", "samplebsdf",
-                                 "cossample", "maxdistance", "visualizestrategies", "visualizeweights",
-                                 "bootstrapsamples", "chains", "mutationsperpixel", "largestepprobability",
-                                 "sigma", "photonsperiteration", "radius", "iterations", "seed"})
-            if (const Param* q = p.consume(name))
-                ctx_.approximate(q->loc, "Integrator parameter '" + std::string(name) + "' ignored (kdar uses its own integrator)");
-        p.finish();
+        std::string type = stringArg(lex, d, what);
+        ParamList p = parseParams(lex, d.text + " \"" + type + "\"");
+        handler(ctx_, type, p, d.loc);
     }
 
     Context& ctx_;
@@ -491,6 +469,11 @@ Scene finishScene(Context& ctx, const std::string& path) {
         fail(ctx.stack.back().at, std::string("missing ") + (ctx.stack.back().transformOnly ? "TransformEnd" : "AttributeEnd") +
                                       " for this " + (ctx.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin"));
     if (!ctx.inWorld) throw Error(path + ": the scene has no WorldBegin");
+    checkNamedMaterialsDefined(ctx);
+    // Not an error (pbrt renders it), but almost always a mistake worth a warning.
+    if (ctx.scene.lights.empty() && ctx.scene.areaLightCount() == 0)
+        ctx.approximate(ctx.worldBeginAt, "the scene has no lights (no LightSource, no AreaLightSource on a shape): "
+                                          "it renders black");
     ctx.scene.sourcePath = path;
     return std::move(ctx.scene);
 }
@@ -500,6 +483,8 @@ Scene parseWith(Context& ctx, std::string text, const std::string& path) {
     Material def;
     def.name = "default";
     ctx.scene.materials.push_back(def);
+    const std::string notText = whyNotSceneText(text, path);
+    if (!notText.empty()) throw Error(notText);
     Lexer lex(std::move(text), path);
     Parser(ctx).run(lex);
     return finishScene(ctx, path);

@@ -1,0 +1,253 @@
+// pbrt_real_scenes_test.cpp — what real pbrt-v4 scenes use and kdar's parser
+// now accepts or words better: Film "rgb" sensor/crop parameters, Film
+// "gbuffer", NamedMaterial before MakeNamedMaterial, the include chain in
+// errors, "did you mean" for typos, the no-lights warning, and a record for
+// every clamped material value, listed alike by `kdar info` and `kdar render`.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "kdar/error.h"
+#include "run_cli.h"
+#include "scene/pbrt_parser.h"
+#include "temp_dir.h"
+
+using namespace kdar;
+using kdar::test::TempDir;
+
+namespace {
+
+const std::string kLight = "LightSource \"point\" \"rgb I\" [1 1 1]\n";
+const std::string W = "WorldBegin\n" + kLight;  // lines 1-2 of a world block with a light
+
+Scene parse(const std::string& text, const LoadOptions& o = {}) { return parseSceneString(text, "real.pbrt", o); }
+
+std::string parseError(const std::string& text, const std::string& path = "real.pbrt", const LoadOptions& o = {}) {
+    try {
+        parseSceneString(text, path, o);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+void expectMentions(const std::string& msg, const std::vector<std::string>& needles) {
+    EXPECT_FALSE(msg.empty()) << "no error";
+    for (const std::string& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
+}
+
+// The one approximation mentioning every needle (and how many there were).
+std::string approximation(const Scene& s, const std::vector<std::string>& needles) {
+    std::string found;
+    int n = 0;
+    for (const std::string& a : s.approximations) {
+        bool all = true;
+        for (const std::string& x : needles) all = all && a.find(x) != std::string::npos;
+        if (all) found = a, ++n;
+    }
+    EXPECT_EQ(n, 1) << "approximations mentioning " << needles.front() << ": " << n;
+    return found;
+}
+
+bool anyApproximation(const Scene& s, const std::string& needle) {
+    return std::any_of(s.approximations.begin(), s.approximations.end(),
+                       [&](const std::string& a) { return a.find(needle) != std::string::npos; });
+}
+
+void writeFile(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+}  // namespace
+
+// ---- Film ----
+
+TEST(PbrtRealScenes, FilmSensorDefaultsArePassThroughAndExact) {
+    const Scene s = parse("Film \"rgb\" \"float iso\" 100 \"float whitebalance\" 0 \"string sensor\" \"cie1931\"\n"
+                          "  \"float cropwindow\" [0 1 0 1] \"integer xresolution\" 64\n" + W);
+    EXPECT_EQ(s.film.width, 64);
+    EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
+}
+
+TEST(PbrtRealScenes, FilmSensorValuesKdarCannotApplyAreRecordedAtTheParameter) {
+    const Scene s = parse("Film \"rgb\" \"integer xresolution\" 200 \"integer yresolution\" 100\n"
+                          "  \"float iso\" 400\n"
+                          "  \"float whitebalance\" 5000\n"
+                          "  \"string sensor\" \"canon_eos_5d_mkiv\"\n"
+                          "  \"float maxcomponentvalue\" 10\n"
+                          "  \"float cropwindow\" [0.25 0.75 0 0.5]\n" + W);
+    EXPECT_EQ(approximation(s, {"'iso' 400 ignored"}).rfind("real.pbrt:2: ", 0), 0u);
+    EXPECT_EQ(approximation(s, {"'whitebalance' 5000 ignored"}).rfind("real.pbrt:3: ", 0), 0u);
+    EXPECT_EQ(approximation(s, {"'sensor' \"canon_eos_5d_mkiv\" ignored"}).rfind("real.pbrt:4: ", 0), 0u);
+    EXPECT_EQ(approximation(s, {"'maxcomponentvalue' 10 ignored"}).rfind("real.pbrt:5: ", 0), 0u);
+    // pbrt's crop of 200x100 by [0.25 0.75 0 0.5]: x 50..150, y 0..50 → 100x50.
+    const std::string crop = approximation(s, {"'cropwindow' [0.25 0.75 0 0.5] ignored"});
+    EXPECT_EQ(crop.rfind("real.pbrt:6: ", 0), 0u) << crop;
+    expectMentions(crop, {"whole 200x100 image", "100x50 crop"});
+    EXPECT_EQ(s.approximations.size(), 5u);
+    // With strict loading, the first is an error at its parameter.
+    expectMentions(parseError("Film \"rgb\" \"float iso\" 400\n" + W, "real.pbrt", LoadOptions{true}),
+                   {"real.pbrt:1:12:", "iso", "strict"});
+}
+
+TEST(PbrtRealScenes, FilmParameterValuesAreChecked) {
+    expectMentions(parseError("Film \"rgb\" \"float iso\" 0\n" + W), {"real.pbrt:1:12:", "iso must be > 0"});
+    expectMentions(parseError("Film \"rgb\" \"float whitebalance\" -1\n" + W), {"real.pbrt:1:12:", "whitebalance"});
+    expectMentions(parseError("Film \"rgb\" \"float maxcomponentvalue\" 0\n" + W), {"maxcomponentvalue must be > 0"});
+    expectMentions(parseError("Film \"rgb\" \"float cropwindow\" [0 1 0]\n" + W), {"cropwindow takes 4 numbers"});
+    expectMentions(parseError("Film \"rgb\" \"float cropwindow\" [0 1.5 0 1]\n" + W), {"in [0, 1]"});
+    expectMentions(parseError("Film \"rgb\" \"float cropwindow\" [0.5 0.5 0 1]\n" + W), {"x0 < x1"});
+    expectMentions(parseError("Film \"rgb\" \"string sensor\" 5\n" + W), {"expected a quoted string"});
+}
+
+TEST(PbrtRealScenes, GbufferFilmRendersAsRgbWithARecord) {
+    const Scene s = parse("Film \"gbuffer\" \"integer xresolution\" 32 \"integer yresolution\" 16\n"
+                          "  \"string coordinatesystem\" \"world\" \"string filename\" \"g.exr\"\n" + W);
+    EXPECT_EQ(s.film.width, 32);
+    EXPECT_EQ(s.film.height, 16);
+    EXPECT_EQ(s.film.filename, "g.exr");
+    EXPECT_EQ(approximation(s, {"Film \"gbuffer\" rendered as \"rgb\""}).rfind("real.pbrt:1: ", 0), 0u);
+    expectMentions(parseError("Film \"spectral\"\n" + W), {"real.pbrt:1:1:", "unsupported film type \"spectral\""});
+}
+
+// ---- named materials ----
+
+TEST(PbrtRealScenes, NamedMaterialMayComeBeforeItsDefinition) {
+    const Scene s = parse(W +
+                          "NamedMaterial \"gold\"\n"
+                          "Shape \"sphere\"\n"
+                          "AttributeBegin\n"
+                          "  NamedMaterial \"gold\"\n"
+                          "  Shape \"sphere\" \"float radius\" 2\n"
+                          "AttributeEnd\n"
+                          "MakeNamedMaterial \"gold\" \"string type\" \"diffuse\" \"rgb reflectance\" [0.8 0.6 0.2]\n"
+                          "NamedMaterial \"gold\"\n"
+                          "Shape \"sphere\" \"float radius\" 3\n");
+    ASSERT_EQ(s.shapes.size(), 3u);
+    for (const Shape& sh : s.shapes) {
+        const Material& m = s.materials.at(size_t(sh.material));
+        EXPECT_EQ(m.name, "gold");
+        EXPECT_EQ(m.kind, MaterialKind::Diffuse);
+        EXPECT_EQ(m.reflectance, glm::vec3(0.8f, 0.6f, 0.2f));
+    }
+    EXPECT_EQ(s.shapes[0].material, s.shapes[2].material);  // one material, not a copy
+}
+
+TEST(PbrtRealScenes, UndefinedNamedMaterialIsStillAnErrorAtItsUse) {
+    const std::string msg = parseError(W + "MakeNamedMaterial \"gold\" \"string type\" \"diffuse\"\n"
+                                       "Shape \"sphere\"\nNamedMaterial \"glod\"\nShape \"sphere\"\n"
+                                       "NamedMaterial \"never\"\n");
+    expectMentions(msg, {"real.pbrt:5:1:", "unknown material \"glod\"", "did you mean 'gold'"});
+    // Redefinition stays an error, also of a name used before its definition.
+    expectMentions(parseError(W + "NamedMaterial \"a\"\nMakeNamedMaterial \"a\" \"string type\" \"diffuse\"\n"
+                              "MakeNamedMaterial \"a\" \"string type\" \"diffuse\"\n"),
+                   {"real.pbrt:5:1:", "\"a\" is already defined"});
+}
+
+// ---- includes ----
+
+TEST(PbrtRealScenes, ErrorsInIncludedFilesCarryTheIncludeChain) {
+    TempDir dir;
+    writeFile(dir.file("inner.pbrt"), "# inner\nShape \"sphere\" \"float radius\" \"big\"\n");
+    writeFile(dir.file("middle.pbrt"), "# middle\n\nInclude \"inner.pbrt\"\n");
+    const std::string msg = parseError(W + "Include \"middle.pbrt\"\n", dir.file("main.pbrt"));
+    const std::string expectedTail = "\n  in file included from " + dir.file("middle.pbrt") + ":3" +
+                                     "\n  in file included from " + dir.file("main.pbrt") + ":3";
+    EXPECT_EQ(msg.rfind(dir.file("inner.pbrt") + ":2:31: ", 0), 0u) << msg;
+    ASSERT_GE(msg.size(), expectedTail.size());
+    EXPECT_EQ(msg.substr(msg.size() - expectedTail.size()), expectedTail) << msg;
+    // A forward NamedMaterial never defined, reported after parsing, keeps the chain of its use.
+    writeFile(dir.file("uses.pbrt"), "NamedMaterial \"missing\"\n");
+    const std::string late = parseError(W + "Include \"uses.pbrt\"\nShape \"sphere\"\n", dir.file("main.pbrt"));
+    expectMentions(late, {dir.file("uses.pbrt") + ":1:1:", "\"missing\"",
+                          "\n  in file included from " + dir.file("main.pbrt") + ":3"});
+    // A PLY error inside an included file too.
+    writeFile(dir.file("mesh.pbrt"), "Shape \"plymesh\" \"string filename\" \"none.ply\"\n");
+    expectMentions(parseError(W + "Include \"mesh.pbrt\"\n", dir.file("main.pbrt")),
+                   {"none.ply", "in file included from " + dir.file("main.pbrt") + ":3"});
+}
+
+// ---- did you mean ----
+
+TEST(PbrtRealScenes, TyposOfDirectivesAndParametersGetASuggestion) {
+    expectMentions(parseError(W + "Shpae \"sphere\"\n"), {"real.pbrt:3:1:", "unknown directive 'Shpae'",
+                                                          "(did you mean 'Shape'?)"});
+    expectMentions(parseError("worldbegin\n"), {"(did you mean 'WorldBegin'?)"});
+    expectMentions(parseError(W + "AtributeBegin\n"), {"(did you mean 'AttributeBegin'?)"});
+    expectMentions(parseError(W + "Shape \"sphere\" \"float radious\" 2\n"),
+                   {"real.pbrt:3:16:", "unknown parameter \"float radious\"", "(did you mean 'radius'?)"});
+    expectMentions(parseError("Camera \"perspective\" \"float fvo\" 30\n" + W), {"(did you mean 'fov'?)"});
+    expectMentions(parseError("Film \"rgb\" \"integer xresolutoin\" 30\n" + W), {"(did you mean 'xresolution'?)"});
+    // Nothing close: no guess.
+    for (const std::string& far : {W + "Frobnicate\n", W + "Shape \"sphere\" \"float zzz\" 2\n"}) {
+        const std::string msg = parseError(far);
+        EXPECT_FALSE(msg.empty());
+        EXPECT_EQ(msg.find("did you mean"), std::string::npos) << msg;
+    }
+}
+
+// ---- lights ----
+
+TEST(PbrtRealScenes, ASceneWithoutLightsIsRecorded) {
+    const Scene dark = parse("Camera \"perspective\"\nWorldBegin\nShape \"sphere\"\n");
+    EXPECT_EQ(approximation(dark, {"no lights"}).rfind("real.pbrt:2: ", 0), 0u);
+    EXPECT_FALSE(anyApproximation(parse(W + "Shape \"sphere\"\n"), "no lights"));
+    EXPECT_FALSE(anyApproximation(
+        parse("WorldBegin\nAreaLightSource \"diffuse\" \"rgb L\" [1 1 1]\nShape \"sphere\"\n"), "no lights"));
+}
+
+// ---- clamped values ----
+
+TEST(PbrtRealScenes, EveryClampedMaterialValueIsRecorded) {
+    // roughness 0.001 → alpha sqrt(0.001) = 0.0316, below the tracer's 0.05.
+    const Scene s = parse(W + "Material \"conductor\" \"float roughness\" 0.001\nShape \"sphere\"\n");
+    expectMentions(approximation(s, {"roughness alpha 0.0316228 clamped to 0.05"}), {"real.pbrt:3: "});
+    // pbrt's default roughness 0 (a mirror) is clamped too; 0.05 itself is not.
+    EXPECT_TRUE(anyApproximation(parse(W + "Material \"dielectric\"\nShape \"sphere\"\n"), "roughness alpha 0 clamped"));
+    EXPECT_FALSE(anyApproximation(
+        parse(W + "Material \"conductor\" \"float roughness\" 0.05 \"bool remaproughness\" false\nShape \"sphere\"\n"),
+        "clamped"));
+    EXPECT_FALSE(anyApproximation(parse(W + "Material \"conductor\" \"float roughness\" 0.01\nShape \"sphere\"\n"),
+                                  "clamped"));  // alpha sqrt(0.01) = 0.1
+    EXPECT_TRUE(anyApproximation(
+        parse(W + "Material \"coateddiffuse\" \"float roughness\" 2 \"bool remaproughness\" false\nShape \"sphere\"\n"),
+        "roughness alpha 2 clamped to 1"));
+    // eta 1: a coat reflecting nothing is replaced by the tracer's F0 0.04.
+    EXPECT_TRUE(anyApproximation(
+        parse(W + "Material \"coateddiffuse\" \"float eta\" 1 \"float roughness\" 0.1\nShape \"sphere\"\n"),
+        "eta 1 gives a coat that reflects nothing"));
+    // Diffuse has no lobe to clamp.
+    EXPECT_TRUE(parse(W + "Material \"diffuse\"\nShape \"sphere\"\n").approximations.empty());
+}
+
+// `kdar info` lists exactly the approximations `kdar render` warns about.
+TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
+    TempDir dir;
+    writeFile(dir.file("s.pbrt"),
+              "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4 \"float iso\" 200\n"
+              "Sampler \"halton\" \"integer pixelsamples\" 1\nCamera \"perspective\"\nWorldBegin\n"
+              "Material \"conductor\"\nTranslate 0 0 5\nShape \"sphere\"\n");
+    const auto lines = [](const std::string& out, const std::string& prefix) {
+        std::set<std::string> got;
+        std::istringstream in(out);
+        std::string l;
+        while (std::getline(in, l))
+            if (l.rfind(prefix, 0) == 0) got.insert(l.substr(prefix.size()));
+        return got;
+    };
+    const kdar::test::CliRun info = kdar::test::runKdar("info --no-devices " + dir.file("s.pbrt"));
+    ASSERT_EQ(info.exitCode, 0) << info.output;
+    const kdar::test::CliRun render = kdar::test::runKdar("render " + dir.file("s.pbrt") +
+                                                          " --sampler random --device cpu --tracer shared -o " +
+                                                          dir.file("s.exr"));
+    ASSERT_EQ(render.exitCode, 0) << render.output;
+    const std::set<std::string> fromInfo = lines(info.output, "approximated: ");
+    const std::set<std::string> fromRender = lines(render.output, "kdar: warning: approximated: ");
+    EXPECT_EQ(fromInfo, fromRender);
+    // ... and they include the ones this test is about, from load time.
+    std::string all;
+    for (const std::string& a : fromInfo) all += a + "\n";
+    expectMentions(all, {"'iso' 200 ignored", "roughness alpha 0 clamped", "no lights"});
+}
