@@ -10,7 +10,7 @@ packages=(
   glslang-tools glslang-dev spirv-tools vulkan-validationlayers
   libembree-dev libopenexr-dev python3-imath libtbb-dev
   libgtest-dev libgmock-dev
-  libcli11-dev libfmt-dev libglm-dev libtinyobjloader-dev libpng-dev
+  libcli11-dev libfmt-dev libglm-dev libtinyobjloader-dev libpng-dev zlib1g-dev
   nlohmann-json3-dev
   libopenmpi-dev openmpi-bin  # mpirun renders (docs/scale-out.md) and the ctest label mpi
   clang libclang-rt-14-dev  # the fuzz step of .ci/run: clang and its libFuzzer/ASan/UBSan runtimes
