@@ -14,9 +14,11 @@
 #include "kdar/error.h"
 #include "run_cli.h"
 #include "scene/pbrt_parser.h"
+#include "scene_errors.h"
 #include "temp_dir.h"
 
 using namespace kdar;
+using kdar::test::expectMentions;
 using kdar::test::TempDir;
 
 namespace {
@@ -27,18 +29,9 @@ const std::string W = "WorldBegin\n" + kLight;  // lines 1-2 of a world block wi
 Scene parse(const std::string& text, const LoadOptions& o = {}) { return parseSceneString(text, "real.pbrt", o); }
 
 std::string parseError(const std::string& text, const std::string& path = "real.pbrt", const LoadOptions& o = {}) {
-    try {
-        parseSceneString(text, path, o);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    return kdar::test::parseError(text, path, o);
 }
 
-void expectMentions(const std::string& msg, const std::vector<std::string>& needles) {
-    EXPECT_FALSE(msg.empty()) << "no error";
-    for (const std::string& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
-}
 
 // The one approximation mentioning every needle (and how many there were).
 std::string approximation(const Scene& s, const std::vector<std::string>& needles) {

@@ -13,9 +13,12 @@
 #include "scene/gzip_input.h"
 #include "scene/input_file.h"
 #include "scene/pbrt_parser.h"
+#include "scene_errors.h"
 #include "temp_dir.h"
 
 using namespace kdar;
+using kdar::test::expectMentions;
+using kdar::test::loadError;
 using kdar::test::TempDir;
 
 namespace {
@@ -40,19 +43,7 @@ void writeFile(const std::string& path, const std::string& bytes) {
     std::ofstream(path, std::ios::binary) << bytes;
 }
 
-std::string loadError(const std::string& path) {
-    try {
-        loadScene(path);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
 
-void expectMentions(const std::string& msg, const std::vector<std::string>& needles) {
-    EXPECT_FALSE(msg.empty()) << "no error";
-    for (const std::string& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
-}
 
 // No byte of a message is a control character or DEL (binary data echoed raw).
 void expectPrintable(const std::string& msg) {

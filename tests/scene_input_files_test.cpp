@@ -18,27 +18,17 @@
 #include "kdar/error.h"
 #include "scene/input_file.h"
 #include "scene/pbrt_parser.h"
+#include "scene_errors.h"
 #include "temp_dir.h"
 
 using namespace kdar;
+using kdar::test::expectMentions;
+using kdar::test::loadError;
 using kdar::test::TempDir;
 
 namespace {
 
-// The message of the kdar::Error that loading `path` throws ("" if none).
-std::string loadError(const std::string& path) {
-    try {
-        loadScene(path);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
 
-void expectMentions(const std::string& msg, const std::vector<std::string>& needles) {
-    EXPECT_FALSE(msg.empty()) << "no error";
-    for (const std::string& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
-}
 
 // Without the fix a reader blocks in open() until a writer comes. This opens
 // the FIFO for writing after a grace period and closes it, so that such a
