@@ -186,15 +186,13 @@ RenderOutcome renderScene(const RenderJob& job) {
                           : settings.accuracyShadow          ? "the accuracy shadow runs on the CPU reference"
                                                              : nullptr;
         if (why) throw Error(fmt::format("--device with {} devices: {}", job.devices.size(), why));
+    }
+    if (!job.devices.empty()) {
         devices = openDevices(scene, out.space, settings, job.devices);
-    } else if (job.devices.size() == 1) {
-        const DeviceSlot& slot = job.devices[0];
-        std::string why;
-        device = VulkanRenderDevice::create(scene, out.space, settings.width, settings.height, settings.seed,
-                                            slot.kind == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
-                                                                                : vk::DevicePreference::Gpu,
-                                            &why, {}, slot.ordinal);
-        if (!device) throw Error(fmt::format("--device: {}", why));
+        if (devices->devices.size() == 1) {  // `all` with one GPU, or gpu:N: a plain one-device render
+            device = std::move(devices->devices[0]);
+            devices.reset();
+        }
     } else if (deviceChoice != DeviceChoice::Cpu) {
         const vk::DevicePreference pref = job.device == DeviceChoice::Lavapipe ? vk::DevicePreference::Lavapipe
                                                                                : vk::DevicePreference::Gpu;

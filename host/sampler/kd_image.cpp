@@ -10,13 +10,9 @@
 #include "cpu_reference/kdtree/kd_wave.h"
 #include "cpu_reference/parallel.h"
 #include "kdar/error.h"
+#include "sampler/fnv.h"
 
 namespace kdar::sampler {
-
-namespace {
-constexpr uint64_t kFnvBasis = 1469598103934665603ull;
-uint64_t fnv(uint64_t h, uint32_t v) { return (h ^ v) * 1099511628211ull; }
-}  // namespace
 
 SubspaceAssembler::SubspaceAssembler(int width, int height, size_t subspaces)
     : W_(width), H_(height), subspaces_(subspaces),
@@ -75,9 +71,9 @@ void SubspaceAssembler::fold(const SubspaceImage& im) {
     generations_ = std::max(generations_, im.generations);
     holes_ += im.holes;
     own_ += im.own;
-    for (uint32_t v : {im.subspace, uint32_t(im.hash), uint32_t(im.hash >> 32)}) hash_ = fnv(hash_, v);
+    for (uint32_t v : {im.subspace, uint32_t(im.hash), uint32_t(im.hash >> 32)}) hash_ = fnvWord(hash_, v);
     for (uint32_t v : {im.subspace, uint32_t(im.positionHash), uint32_t(im.positionHash >> 32)})
-        positionHash_ = fnv(positionHash_, v);
+        positionHash_ = fnvWord(positionHash_, v);
 }
 
 RenderResult SubspaceAssembler::finish(const KdPlan& plan, const WaveTotals& tot) {

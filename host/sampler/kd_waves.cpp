@@ -5,10 +5,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 
 #include "cpu_reference/kdtree/kd_wave.h"
 #include "sampler/accuracy_shadow.h"
+#include "sampler/fnv.h"
 #include "sampler/validate_tree.h"
 
 namespace kdar::sampler {
@@ -18,14 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-constexpr uint64_t kFnvBasis = 1469598103934665603ull;
-// FNV-1a over 32-bit words (a word per step: the hashes run over every sample).
-uint64_t fnv(uint64_t h, uint32_t v) { return (h ^ v) * 1099511628211ull; }
-uint32_t bitsOf(float f) {
-    uint32_t u;
-    std::memcpy(&u, &f, 4);
-    return u;
-}
 
 // Tree t's sub-image and counters, as the splat kernel and the rounds left them.
 SubspaceImage takeSubspace(const kd::Wave& w, uint32_t t, int D) {
@@ -50,13 +42,13 @@ SubspaceImage takeSubspace(const kd::Wave& w, uint32_t t, int D) {
     const uint32_t sb = w.field(t, KT_SAMPLE_BASE), se = sb + w.field(t, KT_SAMPLE_COUNT);
     for (uint32_t i = sb; i < se; ++i) {
         if ((w.sflag[i] & (KD_S_OWN | KD_S_EVAL)) == (KD_S_OWN | KD_S_EVAL)) im.own++;
-        hash = fnv(hash, w.sflag[i]);
-        positionHash = fnv(positionHash, w.sflag[i] & ~uint32_t(KD_S_NONFINITE));
+        hash = fnvWord(hash, w.sflag[i]);
+        positionHash = fnvWord(positionHash, w.sflag[i] & ~uint32_t(KD_S_NONFINITE));
         for (int d = 0; d < D; ++d) {
-            hash = fnv(hash, bitsOf(w.spos[size_t(i) * KD_MAXD + d]));
-            positionHash = fnv(positionHash, bitsOf(w.spos[size_t(i) * KD_MAXD + d]));
+            hash = fnvWord(hash, floatBits(w.spos[size_t(i) * KD_MAXD + d]));
+            positionHash = fnvWord(positionHash, floatBits(w.spos[size_t(i) * KD_MAXD + d]));
         }
-        for (int c = 0; c < 4; ++c) hash = fnv(hash, bitsOf(w.sval[size_t(i) * 4 + c]));
+        for (int c = 0; c < 4; ++c) hash = fnvWord(hash, floatBits(w.sval[size_t(i) * 4 + c]));
     }
     im.hash = hash;
     im.positionHash = positionHash;

@@ -13,7 +13,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <memory>
 
 #include <optional>
@@ -25,6 +24,7 @@
 #include "kdar/wave_backend.h"
 #include "sampler/accuracy_shadow.h"
 #include "sampler/balance.h"
+#include "sampler/fnv.h"
 #include "sampler/kd_image.h"
 #include "sampler/kd_plan.h"
 #include "sampler/kd_waves.h"
@@ -40,19 +40,11 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // image size and sample count, and stage 1's samples (positions and values:
 // two tracers that disagree give different values).
 uint64_t stage1Fingerprint(const sampler::KdPlan& plan, const SamplerSettings& s) {
-    uint64_t h = 1469598103934665603ull;
-    const auto mix = [&h](uint32_t v) { h = (h ^ v) * 1099511628211ull; };
-    for (int v : {s.width, s.height, s.spp, plan.cfg.D}) mix(uint32_t(v));
-    mix(uint32_t(plan.subspaces.size()));
-    const auto words = [&](const auto& a) {
-        for (float f : a) {
-            uint32_t u;
-            std::memcpy(&u, &f, 4);
-            mix(u);
-        }
-    };
-    words(plan.s1.wave.spos);
-    words(plan.s1.wave.sval);
+    uint64_t h = sampler::kFnvBasis;
+    for (int v : {s.width, s.height, s.spp, plan.cfg.D}) h = sampler::fnvWord(h, uint32_t(v));
+    h = sampler::fnvWord(h, uint32_t(plan.subspaces.size()));
+    for (float f : plan.s1.wave.spos) h = sampler::fnvWord(h, sampler::floatBits(f));
+    for (float f : plan.s1.wave.sval) h = sampler::fnvWord(h, sampler::floatBits(f));
     return h;
 }
 
