@@ -28,6 +28,9 @@
 // the same calls one after another.
 #define ATOMIC_ADD(ref, v) ((ref) += (v))
 #define ATOMIC_MAX(ref, v) ((ref) = (ref) > (v) ? (ref) : (v))
+// A constant table: KDAR_TABLE(uint, NAME, 3) 1u, 2u, 3u KDAR_TABLE_END
+#define KDAR_TABLE(T, name, n) inline constexpr T name[n] = {
+#define KDAR_TABLE_END };
 #else
 #define KDAR_FN
 #define INOUT(T) inout T
@@ -38,6 +41,8 @@
 #define KDAR_STATIC_ASSERT(cond, msg)
 #define ATOMIC_ADD(ref, v) atomicAdd(ref, v)
 #define ATOMIC_MAX(ref, v) atomicMax(ref, v)
+#define KDAR_TABLE(T, name, n) const T name[n] = T[n](
+#define KDAR_TABLE_END );
 #endif
 
 #endif

@@ -19,6 +19,7 @@
 #define RNG_SEEDING      0x04000000u  // + dim: stage-1 coarse samples
 #define RNG_SCRAMBLE     0x05000000u  // + dim: per-pixel Owen scramble seeds (sobol sampler)
 #define RNG_STRATA       0x06000000u  // + 4·group (+1, +2): strata permutation, jitter (stratified sampler)
+#define RNG_LDS          0x07000000u  // + generation·8 (+1): Owen scramble seeds of a stratum's Sobol darts (kd-tree, 4 per hash)
 #define RNG_MISC         0x0F000000u
 
 KDAR_FN uvec4 pcg4d(uvec4 v) {

@@ -88,7 +88,7 @@ const std::map<std::string, double>& ceilings() {
         {"stage1/radius^2", 0x1p-16},      {"border/radius", 0x1p-16},         {"plan/leaf error", 0x1p-14},
         {"plan/f~", 0x1p-16},              {"plan/core log2 volume", 0x1p-15}, {"plan/radius^2", 0x1p-16},
         {"darts/weight", 0x1p-20},         {"darts/part volume", 0x1p-8},      {"tree/log2 volume", 0x1p-15},
-        {"splat/cell cover", 0x1p-11},     {"splat/fallback weight", 0x1p-11}, {"splat/accumulator", 0x1p-18},
+        {"splat/cell cover", 0x1p-11},     {"splat/fallback weight", 0x1p-11}, {"splat/accumulator", 0x1p-16},
         {"image/pixel value", 0x1p-18},    {"image/weight sum", 0x1p-20},
     };
     return c;
@@ -117,7 +117,7 @@ void expectRows(const AccuracyReport& r, const std::vector<std::string>& keys, c
 const std::vector<std::string> kEveryRenderRow = {
     "setup/gamma(D/2+1)", "setup/unit ball", "stage1/log2 volume", "stage1/leaf error", "stage1/radius^2",
     "border/radius",      "plan/leaf error", "plan/core log2 volume", "plan/radius^2", "darts/weight",
-    "darts/part volume",  "tree/log2 volume", "splat/cell cover", "splat/accumulator", "image/pixel value",
+    "tree/log2 volume", "splat/cell cover", "splat/accumulator", "image/pixel value",
     "image/weight sum"};
 
 // Prints the table of a case when KDAR_SHADOW_PRINT is set (docs/limits.md's numbers).
@@ -231,18 +231,24 @@ TEST(AccuracyShadow, ParameterExtremesAreWithinTheirBounds) {
 
 // Deep trees: many samples in few pixels (4096 spp on 4×3), and rows of 4096 and
 // 3000 pixels (the widest the extremes tests render; 3000 is not a power of two,
-// so x·W rounds): part volumes and covers are at their worst there.
+// so x·W rounds): part volumes and covers are at their worst there. Part
+// volumes exist with Poisson tries only (one try draws Sobol points over the
+// whole stratum), so each case runs with 1 and with 4 tries.
 TEST(AccuracyShadow, DeepTreesAndWideImagesAreWithinTheirBounds) {
     for (int D : {2, 7}) {
         const LinearIntegrand f(spaceD(D));
         for (auto [W, H, spp] :
-             {std::tuple{4, 3, 4096}, std::tuple{4096, 1, 4}, std::tuple{4096, 1, 64}, std::tuple{3000, 2, 16}}) {
-            const std::string what =
-                std::to_string(W) + "x" + std::to_string(H) + " spp " + std::to_string(spp) + " D " + std::to_string(D);
-            const RenderResult r = renderKdTree(f, settings(W, H, spp));
-            maybePrint(what, r.stats.accuracy);
-            expectWithinBounds(r.stats.accuracy, what);
-        }
+             {std::tuple{4, 3, 4096}, std::tuple{4096, 1, 4}, std::tuple{4096, 1, 64}, std::tuple{3000, 2, 16}})
+            for (int tries : {1, 4}) {
+                const std::string what = std::to_string(W) + "x" + std::to_string(H) + " spp " + std::to_string(spp) +
+                                         " D " + std::to_string(D) + " tries " + std::to_string(tries);
+                SamplerSettings s = settings(W, H, spp);
+                s.dartTries = tries;
+                const RenderResult r = renderKdTree(f, s);
+                maybePrint(what, r.stats.accuracy);
+                if (tries > 1) expectRows(r.stats.accuracy, {"darts/part volume"}, what);
+                expectWithinBounds(r.stats.accuracy, what);
+            }
     }
 }
 

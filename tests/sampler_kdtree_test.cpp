@@ -147,14 +147,16 @@ TEST(KdSampler, NaNsAreAlwaysRemovedAndCounted) {
 }
 
 TEST(KdSampler, OutlierRemovalRemovesAHotSampleEverywhereItLands) {
-    // 1 sample in ~300 is hot (hash of its coordinates): all of them must go.
+    // 1 sample in 10000 is hot (a hash of its x coordinate's bits): all of them
+    // must go. Rare enough that two hot samples share a kNN group (where they
+    // hide each other: not what this tests) in about 1 % of renders; 13 expected.
     FnIntegrand f(spaceD(3), [](const float* p) {
         uint32_t h;
         std::memcpy(&h, &p[0], 4);
         h = h * 2654435761u;
-        return (h >> 20) % 300 == 0 ? 50.0f : 0.25f + 0.1f * p[1];
+        return (h >> 8) % 10000 == 0 ? 50.0f : 0.25f + 0.1f * p[1];
     });
-    SamplerSettings s = small(24, 24, 8);
+    SamplerSettings s = small(128, 128, 8);
     s.knn = 8;  // noise removal is off by default (docs/sampler.md)
     RenderResult r = renderKdTree(f, s);
     EXPECT_GT(r.stats.get("outliers"), 5.0);
@@ -174,6 +176,7 @@ TEST(KdSampler, TinySubspacesSpendExactlyTheirBudgetInGenerations) {
     SamplerSettings s = small(16, 16, 4);
     s.u0 = 4;
     s.darts = 4;
+    s.generations = 4;
     s.validate = true;
     RenderResult r = renderKdTree(f, s);
     EXPECT_EQ(r.stats.get("samples"), 16.0 * 16 * 4);

@@ -4,6 +4,7 @@ target_sources(kdar_tests PRIVATE
   kdtree_budget_test.cpp
   kdtree_tree_test.cpp
   kdtree_metric_test.cpp
+  kd_dart_test.cpp
   sampler_kdtree_test.cpp
   sampler_truth_test.cpp
   analytic_test.cpp

@@ -122,21 +122,26 @@ TEST(TruthScale, RadianceTimesPowerOfTwoGivesTheSameSamplesAndAScaledImage) {
 }
 
 // An exactly-zero flat region gets no more samples than its share: the pixels
-// far from the lit block of zero-beside-lit get at most spp on average.
+// far from the lit block of zero-beside-lit get at most spp on average. At
+// 64 × 64 (at 32 × 32 and 16 spp stage 1's 160–820 samples cannot tell the
+// regions apart, so every region gets its share to ±0.5 %).
 TEST(TruthShare, ZeroRegionsGetNoMoreThanTheirShare) {
-    const AnalyticIntegrand c = makeCase("zero-beside-lit", kW, kH);
+    const int W = 64, H = 64;
+    const AnalyticIntegrand c = makeCase("zero-beside-lit", W, H);
     const std::vector<double> truth = c.exactImage();
-    const SamplerSettings s = settingsAt(16);
+    SamplerSettings s = settingsAt(16);
+    s.width = W;
+    s.height = H;
     const RenderResult r = renderKdTree(c, s);
     double spp = 0;
     int n = 0;
-    for (int y = 2; y < kH - 2; ++y)
-        for (int x = 2; x < kW - 2; ++x) {
+    for (int y = 2; y < H - 2; ++y)
+        for (int x = 2; x < W - 2; ++x) {
             bool zero = true;
             for (int dy = -2; dy <= 2; ++dy)
-                for (int dx = -2; dx <= 2; ++dx) zero = zero && truth[(size_t(y + dy) * kW + x + dx) * 3] == 0.0;
+                for (int dx = -2; dx <= 2; ++dx) zero = zero && truth[(size_t(y + dy) * W + x + dx) * 3] == 0.0;
             if (!zero) continue;
-            spp += r.image.aovs.at("spp")[size_t(y) * kW + x];
+            spp += r.image.aovs.at("spp")[size_t(y) * W + x];
             n++;
         }
     ASSERT_GT(n, 50);

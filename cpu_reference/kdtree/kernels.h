@@ -14,6 +14,7 @@
 namespace kdar::kd {
 using namespace kdar::glsl;
 #include "shaders/rng.h"
+#include "shaders/lds.h"
 #include "shaders/kdtree/smath.h"
 #include "shaders/kdtree/kdtree_abi.h"
 

@@ -271,7 +271,10 @@ void AccuracyShadow::checkGeneration(const kd::Wave& w, uint32_t t, Tallies& out
         // Weight (insert.h): (kdCorePixelVolume / n) · share: per dimension a
         // difference, a scaling by W or H and a product; then / n, · share, share itself.
         out[DartWeight].add(w.saux[size_t(s) * 4 + 3], share * vol / double(darts), 3.0 * D + 5.0, kFlush, at);
-        // The part it was drawn in (dart.h kdStratumPart): its true volume against vol / n.
+        // With Poisson tries, the part it was drawn in (dart.h kdStratumPart): its
+        // true volume against vol / n. One try places scrambled Sobol points over
+        // the whole stratum (lds.h): no part to check.
+        if (P.iq.x <= 1u) continue;
         kd::vec4 lo0(0.0f), lo1(0.0f), hi0(0.0f), hi1(0.0f);
         for (uint32_t d = 0; d < D; ++d) {
             k.kdSet(lo0, lo1, d, blo[d]);

@@ -1,6 +1,8 @@
 // sobol.h — the Sobol sequence in up to 7 dimensions and its Owen scrambling,
 // for the sobol baseline sampler (the sampler a pbrt-v4 or Cycles user starts
-// from). Integer operations only, so every device gives the same points.
+// from). The points and the scramble are shaders/lds.h's, the kd-tree darts'
+// too; this header derives the direction numbers once more from the primitive
+// polynomials and checks the shared table against them.
 //
 // Generator matrices: Joe & Kuo's direction numbers ("Constructing Sobol
 // sequences with better two-dimensional projections", SIAM J. Sci. Comput.
@@ -8,16 +10,13 @@
 // Points are in natural (not Gray-code) order: sample i is the XOR of the
 // direction numbers of the set bits of i, so the first 2^m points of every
 // dimension fall one in each interval of width 2^-m, and dimensions 0 and 1
-// form a (0, m, 2)-net.
-//
-// Scrambling: pbrt-v4's FastOwenScrambler (after Vegdahl's hash on the
-// bit-reversed value): every operation carries information only from more
-// significant digits to less significant ones, so it is a nested (Owen-type)
-// scramble and keeps the net and stratification properties above.
+// form a (0, m, 2)-net. The scramble is described in shaders/lds.h.
 #pragma once
 
 #include <array>
 #include <cstdint>
+
+#include "sampler/sampler_rng.h"
 
 namespace kdar::sobol {
 
@@ -59,31 +58,22 @@ constexpr std::array<std::array<uint32_t, 32>, kDims> directionNumbers() {
 
 inline constexpr std::array<std::array<uint32_t, 32>, kDims> kDirections = detail::directionNumbers();
 
-// Coordinate `dim` of point `index`, as 32 fraction bits.
-constexpr uint32_t sample(uint32_t index, int dim) {
-    uint32_t x = 0;
-    for (int k = 0; index != 0; ++k, index >>= 1)
-        if (index & 1u) x ^= kDirections[dim][k];
-    return x;
+// The shared table (shaders/lds.h) is the one the kd-tree's darts use on every
+// device; it must be the one the polynomials above give.
+constexpr bool sharedTableMatches() {
+    for (int d = 0; d < kDims; ++d)
+        for (int k = 0; k < 32; ++k)
+            if (shader::KD_SOBOL_DIRECTIONS[d * 32 + k] != kDirections[d][k]) return false;
+    return true;
 }
+static_assert(sharedTableMatches(), "shaders/lds.h's direction numbers differ from Joe-Kuo's recurrence");
 
-constexpr uint32_t reverseBits(uint32_t v) {
-    v = ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
-    v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
-    v = ((v >> 4) & 0x0F0F0F0Fu) | ((v & 0x0F0F0F0Fu) << 4);
-    v = ((v >> 8) & 0x00FF00FFu) | ((v & 0x00FF00FFu) << 8);
-    return (v >> 16) | (v << 16);
-}
+// Coordinate `dim` of point `index`, as 32 fraction bits (shaders/lds.h).
+inline uint32_t sample(uint32_t index, int dim) { return shader::kdSobol(index, uint32_t(dim)); }
 
-// A nested uniform-like scramble of the 32 fraction bits v, keyed by seed.
-constexpr uint32_t owenScramble(uint32_t v, uint32_t seed) {
-    v = reverseBits(v);
-    v ^= v * 0x3d20adeau;
-    v += seed;
-    v *= (seed >> 16) | 1u;
-    v ^= v * 0x05526c56u;
-    v ^= v * 0x53a22864u;
-    return reverseBits(v);
-}
+inline uint32_t reverseBits(uint32_t v) { return shader::kdReverseBits(v); }
+
+// A nested uniform-like scramble of the 32 fraction bits v, keyed by seed (shaders/lds.h).
+inline uint32_t owenScramble(uint32_t v, uint32_t seed) { return shader::kdOwenScramble(v, seed); }
 
 }  // namespace kdar::sobol

@@ -7,7 +7,10 @@
 // darts of one round are tested against the tree, not against each other, so
 // the result does not depend on the order in which slots run.
 //
-// Candidates are uniform in leaf ∩ core (the stratum's, stage 2), keyed (seed, subspace, dart counter + k, RNG_DART + try·8 + dim).
+// One try (the default): stage 2's darts are scrambled Sobol points of their stratum
+// (lds.h), stage 1's uniform in leaf ∩ core. Poisson tries (T > 1): candidates are
+// uniform in the dart's part of its stratum, keyed (seed, subspace, dart counter + k,
+// RNG_DART + try·8 + dim).
 // Distance: d² = |Δ|² + (s² - 1)(â·Δ)², Δ in scaled units, s = 1 + min(|a|, a_max)
 // with a the leaf's anisotropic vector. Accept at d² >= r² for every sample of
 // the dart's generation (generation.h says why the others do not count); after T
@@ -168,18 +171,33 @@ KDAR_FN void kdThrowDart(uint j) {
     // Eq. 4: stage 1 spaces UΩ samples over the leaf; stage 2 the darts its plan
     // gives the stratum (generation.h), over stratum ∩ core.
     uint planned = ddat[j * 4u + 3u];
-    // Stage 2: the stratum (leaf ∩ core) is cut into `planned` equal parts and the
-    // dart lies in part ddat[j].z (kdStratumPart): jittered, every part gets one.
-    if (planned > 0u) kdStratumPart(lo0, lo1, hi0, hi1, ddat[j * 4u + 2u], planned);
     uint idx = tree[tb + KT_DART_COUNTER] + k;
     uint stream = tree[tb + KT_SUBSPACE];
-    // One try (the default, docs/sampler.md "Generations"): the candidate is the
-    // dart, uniform in its part; no radius, no distance search.
+    // Stage 2 with one try (the default, docs/sampler.md "Darts"): the stratum's
+    // `planned` darts are its first `planned` Owen-scrambled Sobol points (lds.h),
+    // this dart point ddat[j].z, the scramble keyed by (subspace, stratum node
+    // within its tree, generation, dimension). Each point alone is uniform in the stratum, so
+    // the weight vol/n stays unbiased; together they stratify every dimension
+    // and the pair (x, y) as a (0, m, 2)-net. No radius, no distance search.
+    // Stage 1 (planned = 0): uniform in the leaf ∩ core.
     if (P.iq.x == 1u) {
+        uint part = ddat[j * 4u + 2u];
+        uint local = leaf - tree[tb + KT_NODE_BASE];  // the stratum's node within its tree: the same in any wave
+        // The stratum's 7 scramble seeds: two hashes of 4 words each.
+        uvec4 sA = uvec4(0u), sB = uvec4(0u);
+        if (planned > 0u) {
+            uint key = RNG_LDS + tree[tb + KT_GEN] * 8u;
+            sA = pcg4d(uvec4(P.ip.y, stream, local, key));
+            sB = pcg4d(uvec4(P.ip.y, stream, local, key + 1u));
+        }
         for (uint d = 0u; d < KD_MAXD; ++d) {
             float c = 0.0f;
             if (d < D) {
-                float u = rngFloat(P.ip.y, stream, idx, RNG_DART + d);
+                uvec4 sv = d < 4u ? sA : sB;
+                uint e = d & 3u;
+                uint seedD = e == 0u ? sv.x : (e == 1u ? sv.y : (e == 2u ? sv.z : sv.w));
+                float u = planned == 0u ? rngFloat(P.ip.y, stream, idx, RNG_DART + d)
+                                        : rngToUnitFloat(kdOwenScramble(kdSobol(part, d), seedD));
                 float lo = kdGet(lo0, lo1, d), hi = kdGet(hi0, hi1, d);
                 PRECISE float x = lo + u * (hi - lo);
                 if (!(x < hi)) x = uintBitsToFloat(floatBitsToUint(hi) - 1u);
@@ -191,6 +209,9 @@ KDAR_FN void kdThrowDart(uint j) {
         ddat[j * 4u + 2u] = 0u;
         return;
     }
+    // Poisson tries (T > 1): the stratum is cut into `planned` equal parts and the
+    // dart's candidates lie in part ddat[j].z (kdStratumPart): jittered, every part gets one.
+    if (planned > 0u) kdStratumPart(lo0, lo1, hi0, hi1, ddat[j * 4u + 2u], planned);
     PRECISE float l2r = planned == 0u ? kdLog2Radius(nstat[leaf * 4u + 2u], float(P.ip.z), D, P.fp.x)
                                       : kdLog2Radius(kdCoreLog2Vol(t, leaf), float(planned), D, P.fp.x);
     PRECISE float r2 = kdExp2(2.0f * l2r);

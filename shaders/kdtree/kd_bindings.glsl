@@ -7,6 +7,7 @@
 // ranges its header comment names. The parameters are push constants (KdPush).
 
 #include "../rng.h"
+#include "../lds.h"
 #include "smath.h"
 #include "kdtree_abi.h"
 

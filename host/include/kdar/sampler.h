@@ -42,8 +42,8 @@ struct SamplerSettings {
     float outlierTau = 8.0f;      // noise removal threshold τ
     bool borderExtension = true;  // DESIGN §3 stage 2.1
     Reconstruction reconstruction = Reconstruction::Density;
-    int generations = 4;          // G: stage-2 dart generations (generation.h; 1 = adapt to stage 1 only)
-    float adaptivity = 0.75f;     // share of each generation's darts placed by error, the rest by volume (0: stratified)
+    int generations = 1;          // G: stage-2 dart generations (generation.h; 1 = adapt to stage 1 only, the default: docs/sampler.md)
+    float adaptivity = 0.5f;      // share of each generation's darts placed by error, the rest by volume (0: stratified)
     bool validate = false;        // run the tree validator between stages
     // Accuracy shadow (kdar/accuracy.h): recompute each stage's key quantities in
     // double and report the float path's error per stage in RenderStats::accuracy.
