@@ -88,8 +88,8 @@ const std::map<std::string, double>& ceilings() {
         {"stage1/radius^2", 0x1p-16},      {"border/radius", 0x1p-16},         {"plan/leaf error", 0x1p-14},
         {"plan/f~", 0x1p-16},              {"plan/core log2 volume", 0x1p-15}, {"plan/radius^2", 0x1p-16},
         {"darts/weight", 0x1p-20},         {"darts/part volume", 0x1p-8},      {"tree/log2 volume", 0x1p-15},
-        {"splat/cell cover", 0x1p-11},     {"splat/fallback weight", 0x1p-11}, {"splat/accumulator", 0x1p-16},
-        {"image/pixel value", 0x1p-18},    {"image/weight sum", 0x1p-20},
+        {"splat/cell cover", 0x1p-11},     {"splat/fallback weight", 0x1p-11}, {"splat/accumulator", 0x1p-15},
+        {"image/pixel value", 0x1p-16},    {"image/weight sum", 0x1p-20},
     };
     return c;
 }

@@ -36,7 +36,9 @@ inline std::vector<KdParameterExtreme> kdParameterExtremes() {
         {"tries 64 rho 1", [](SamplerSettings& s) { s.dartTries = 64; s.rho = 1.0; }},
         {"knn 2", [](SamplerSettings& s) { s.knn = 2; }},
         {"knn 16", [](SamplerSettings& s) { s.knn = 16; }},
-        {"mem 128 KiB", [](SamplerSettings& s) { s.memBytes = 1 << 17; }},
+        // Eq. 1's memory term: ω = 1 makes the subspaces small enough for 128 KiB
+        // (at the default ω = 0 the largest needs about 230 KiB: refused, naming it).
+        {"mem 128 KiB omega 1", [](SamplerSettings& s) { s.memBytes = 1 << 17; s.omega = 1.0; }},
         {"waves of 1", [](SamplerSettings& s) { s.waveSubspaces = 1; }},
         {"cells", [](SamplerSettings& s) { s.reconstruction = Reconstruction::Cells; }},
         {"no border extension", [](SamplerSettings& s) { s.borderExtension = false; }},

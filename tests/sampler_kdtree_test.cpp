@@ -118,7 +118,10 @@ TEST(KdSampler, ErrorFallsWithBudgetAndBeatsRandomOnASmoothIntegrand) {
 TEST(KdSampler, MoreSamplesAtMovingEdgeThanInFlatRegion) {
     // D=3 (x, y, t): an edge moving from x=0.4 to 0.6 over the shutter.
     FnIntegrand f(spaceD(3), [](const float* p) { return p[0] < 0.4f + 0.2f * p[2] ? 1.0f : 0.0f; });
+    // The adaptive plan needs stage-1 samples to see the edge: ω = 1 gives a 32 × 32
+    // image 5 % of its samples there (the default ω = 0, 1 %, is 82 samples).
     SamplerSettings s = small(32, 32, 8);
+    s.omega = 1.0;
     RenderResult r = renderKdTree(f, s);
     const auto& spp = r.image.aovs.at("spp");
     double edge = 0, flat = 0;

@@ -101,7 +101,9 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
             formatBytes(double(plan.fixedBytes + largestPlan)) + " (" + formatBytes(double(plan.accBytes)) +
             " of per-pixel accumulators, " + formatBytes(double(plan.s1.wave.bytes())) + " of stage-1 samples and " +
             formatBytes(double(largestPlan)) + " for subspace " + std::to_string(largestAt) +
-            ", the largest); give a larger --mem, or fewer spp or pixels");
+            ", the largest); give a larger --mem" +
+            (s.omega < 1.0 ? std::string(", a larger --omega (Eq. 1: more, smaller subspaces for the same --mem)") : std::string()) +
+            ", or fewer spp or pixels");
     for (size_t i = 0; i < nsub; ++i) {
         const std::size_t need = kd::largestBufferBytes(kd::countsOf(plan.subspaces[i].spec), K);
         if (need > maxBufferBytes)

@@ -30,7 +30,7 @@ struct SamplerSettings {
     int threads = 0;              // CPU workers, 0 = all cores
 
     // kd-tree sampler (DESIGN.md §3–§4); ignored by the random sampler.
-    double omega = 0.5;           // ω of Eq. 1
+    double omega = 0.0;           // ω of Eq. 1 (0: NI = 1 % of NT, the measured best: docs/sampler.md)
     int u0 = 512;                 // UΩ: max samples per stage-1 leaf
     int u2 = 8;                   // UΩ₂: max samples per stage-2 leaf
     int darts = 64;               // K darts per subspace per round (with one try the image does not depend on K)
