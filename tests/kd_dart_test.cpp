@@ -4,7 +4,9 @@
 // first Owen-scrambled Sobol points, so every dimension is stratified into n
 // equal intervals and (x, y) is a (0, m, 2)-net for n = 2^m; each dart alone is
 // uniform over the stratum (what makes the weight vol/n unbiased); the
-// scramble is keyed by subspace, stratum and generation.
+// scramble is keyed by subspace, stratum and generation. And where the darts
+// go in the tree: with one generation, the density estimator and no kNN
+// (KD_FLAG_KEEP_LEAVES) a stratum's leaf keeps them unsplit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -140,4 +142,34 @@ TEST(KdDarts, TheScrambleIsKeyedBySubspaceStratumAndGeneration) {
     EXPECT_EQ(first(2, 1), first(2, 1)) << "the same stratum gives the same darts";
     EXPECT_NE(first(2, 1), first(3, 1)) << "another subspace";
     EXPECT_NE(first(2, 1), first(2, 2)) << "another generation";
+}
+
+TEST(KdDarts, OneGenerationKeepsItsStrataUnsplitAndOthersSplit) {
+    // A 2 × 2-pixel tree over [0,1)^3 with a budget of 64 darts and leaves of at
+    // most 8: the build cuts it into its 4 pixels (7 nodes); the darts then split
+    // those leaves unless the flag says no split is read.
+    for (bool keep : {true, false}) {
+        KdParams p = params(3);
+        p.ip = uvec4(3u, 5u, 8u, 16u);  // seed 5, u2 = 8, K = 16
+        p.ir = uvec4(2u, 2u, 0u, keep ? 1u : 4u);
+        p.scale[0] = p.scale[1] = 2.0f;
+        if (keep) p.iq.w |= KD_FLAG_KEEP_LEAVES;
+        TreeSpec sp;
+        sp.budget = 64;
+        sp.sampleCap = 64 + 16;
+        sp.nodeCap = 256;
+        for (int d = 0; d < 8; ++d) sp.rootHi[d] = sp.coreHi[d] = 1.0f;
+        sp.pw = sp.ph = 2;
+        Wave w;
+        w.allocate(p, {sp});
+        buildAll(w);
+        const uint32_t built = w.field(0, KT_NODE_COUNT);
+        EXPECT_EQ(built, 7u) << "the pixel cuts of a 2 x 2 image";
+        runRounds(w, [](const float*, std::size_t n, float* out) {
+            for (std::size_t i = 0; i < n * 8; ++i) out[i] = (i % 8) < 3 ? 0.5f : 0.0f;
+        });
+        EXPECT_EQ(w.field(0, KT_OWN_DONE), 64u);
+        if (keep) EXPECT_EQ(w.field(0, KT_NODE_COUNT), built) << "no stage-2 split";
+        else EXPECT_GT(w.field(0, KT_NODE_COUNT), built) << "16 darts per pixel split leaves of 8";
+    }
 }

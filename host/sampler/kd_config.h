@@ -27,4 +27,10 @@ float defaultImageScale(const RenderSpace& space);
 // lensRadius, focalDistance > 0, Fmot only with t.
 KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s);
 
+// Whether stage 2 leaves its strata unsplit (KD_FLAG_KEEP_LEAVES): one generation,
+// the density estimator and no noise removal, where nothing reads a split.
+inline bool keepsStage2Leaves(const SamplerSettings& s) {
+    return s.generations == 1 && s.reconstruction == Reconstruction::Density && s.knn == 0;
+}
+
 }  // namespace kdar::sampler

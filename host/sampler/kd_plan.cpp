@@ -50,9 +50,11 @@ PlannedSubspace planSubspace(const KdPlan& plan, const SamplerSettings& s, size_
     }
     out.initial = samplesInBox(plan.s1.wave, sp.rootLo, sp.rootHi);
     sp.sampleCap = uint32_t(out.initial.size()) + sp.budget + K;
-    // Splits by count, plus the cuts at pixel boundaries of the extended box (kdPixelSplit).
+    // Splits by count (of the initial samples only when stage 2 keeps its leaves),
+    // plus the cuts at pixel boundaries of the extended box (kdPixelSplit).
     const std::size_t cuts = pixelsSpanned(sp.rootLo[0], sp.rootHi[0], W) * pixelsSpanned(sp.rootLo[1], sp.rootHi[1], H);
-    sp.nodeCap = uint32_t(kd::nodeCapacity(sp.sampleCap, uint32_t(s.u2)) + 2 * cuts);
+    const uint32_t splitting = keepsStage2Leaves(s) ? uint32_t(out.initial.size()) + 1u : sp.sampleCap;
+    sp.nodeCap = uint32_t(kd::nodeCapacity(splitting, uint32_t(s.u2)) + 2 * cuts);
     int px0 = std::clamp(int(std::floor(sub.lo[0] * float(W))), 0, W - 1);
     int px1 = std::clamp(int(std::ceil(sub.hi[0] * float(W))), px0 + 1, W);
     int py0 = std::clamp(int(std::floor(sub.lo[1] * float(H))), 0, H - 1);

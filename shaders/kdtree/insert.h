@@ -103,7 +103,10 @@ KDAR_FN void kdInsertDart(uint t, uint k) {
         while (!kdIsLeaf(leaf)) leaf = kdChildToward(leaf, q0, q1);
     }
     kdLinkSample(leaf, s);
-    bool split = kdSplit(t, leaf);
+    // With one generation, the density estimator and no noise removal nothing
+    // reads a stage-2 split (no later plan, no cells, no kNN): the stratum's leaf
+    // keeps its darts, which saves the nodes and the work (docs/sampler.md).
+    bool split = (P.iq.w & KD_FLAG_KEEP_LEAVES) != 0u ? false : kdSplit(t, leaf);
     if (P.ir.w != 0u) return;  // stage 2 needs no heap: the plan decides
     if (split) {
         uint c0 = nlink[leaf * 4u];

@@ -128,6 +128,7 @@ KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
 #define KD_FLAG_FDEP 1u
 #define KD_FLAG_FMOT 2u
 #define KD_FLAG_CELLS 4u     // reconstruct with the paper's cells (Eq. 10), not the density estimator
+#define KD_FLAG_KEEP_LEAVES 8u  // stage 2 does not split leaves: one generation, density estimator, no kNN (nothing reads the splits)
 
 // ---- Vulkan side (shaders/kd_*.comp, host/vk_kdtree/): binding numbers of the
 // buffers above, in set 0, the same for every kd kernel (each declares all of
