@@ -190,6 +190,7 @@ TEST(Extremes, MemoryBudgetBelowOneSubspaceIsRefusedNamingTheMinimum) {
     const LinearIntegrand f(spaceD(7));
     SamplerSettings s = settings(16, 12, 16);
     s.u0 = 16;
+    s.generations = 2;  // stored darts: a subspace holds its samples (direct ones fit in 64 KiB here)
     s.memBytes = 1 << 16;
     try {
         renderKdTree(f, s);

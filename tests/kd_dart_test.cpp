@@ -5,11 +5,12 @@
 // equal intervals and (x, y) is a (0, m, 2)-net for n = 2^m; each dart alone is
 // uniform over the stratum (what makes the weight vol/n unbiased); the
 // scramble is keyed by subspace, stratum and generation. And where the darts
-// go in the tree: with one generation, the density estimator and no kNN
-// (KD_FLAG_KEEP_LEAVES) a stratum's leaf keeps them unsplit.
+// go: with one generation, the density estimator and no kNN (KD_FLAG_DIRECT)
+// straight to their pixels, never into the tree.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <set>
 #include <vector>
 
@@ -144,16 +145,17 @@ TEST(KdDarts, TheScrambleIsKeyedBySubspaceStratumAndGeneration) {
     EXPECT_NE(first(2, 1), first(2, 2)) << "another generation";
 }
 
-TEST(KdDarts, OneGenerationKeepsItsStrataUnsplitAndOthersSplit) {
+TEST(KdDarts, DirectDartsGoToTheirPixelsAndNotIntoTheTree) {
     // A 2 × 2-pixel tree over [0,1)^3 with a budget of 64 darts and leaves of at
-    // most 8: the build cuts it into its 4 pixels (7 nodes); the darts then split
-    // those leaves unless the flag says no split is read.
+    // most 8: the build cuts it into its 4 pixels (7 nodes). Stored darts split
+    // those leaves; direct ones add exactly their weight, v·w and a count to their
+    // pixel's record and leave the tree and the sample arrays as built.
     for (bool keep : {true, false}) {
         KdParams p = params(3);
         p.ip = uvec4(3u, 5u, 8u, 16u);  // seed 5, u2 = 8, K = 16
         p.ir = uvec4(2u, 2u, 0u, keep ? 1u : 4u);
         p.scale[0] = p.scale[1] = 2.0f;
-        if (keep) p.iq.w |= KD_FLAG_KEEP_LEAVES;
+        if (keep) p.iq.w |= KD_FLAG_DIRECT;
         TreeSpec sp;
         sp.budget = 64;
         sp.sampleCap = 64 + 16;
@@ -169,7 +171,24 @@ TEST(KdDarts, OneGenerationKeepsItsStrataUnsplitAndOthersSplit) {
             for (std::size_t i = 0; i < n * 8; ++i) out[i] = (i % 8) < 3 ? 0.5f : 0.0f;
         });
         EXPECT_EQ(w.field(0, KT_OWN_DONE), 64u);
-        if (keep) EXPECT_EQ(w.field(0, KT_NODE_COUNT), built) << "no stage-2 split";
-        else EXPECT_GT(w.field(0, KT_NODE_COUNT), built) << "16 darts per pixel split leaves of 8";
+        if (!keep) {
+            EXPECT_GT(w.field(0, KT_NODE_COUNT), built) << "16 darts per pixel split leaves of 8";
+            EXPECT_EQ(w.field(0, KT_SAMPLE_COUNT), 64u);
+            continue;
+        }
+        EXPECT_EQ(w.field(0, KT_NODE_COUNT), built) << "no dart in the tree";
+        EXPECT_EQ(w.field(0, KT_SAMPLE_COUNT), 0u) << "no dart stored";
+        EXPECT_NE(w.field(0, KT_HASH), KD_FNV_BASIS) << "the darts are hashed";
+        // Each pixel: 16 darts (the plan gives the 4 equal strata 16 each) of value
+        // 0.5 whose weights are its volume, 1 pixel: Σw = 1 and Σ v·w = 0.5.
+        for (uint32_t p = 0; p < 4; ++p) {
+            EXPECT_EQ(w.sspp[p], 16u) << "pixel " << p;
+            const uint32_t* rec = &w.simg[size_t(p) * KD_IMG_WORDS];
+            float m;
+            std::memcpy(&m, &rec[2 * KD_ACC_DEN], 4);
+            EXPECT_NEAR(std::ldexp(double(m), int32_t(rec[2 * KD_ACC_DEN + 1])), 1.0, 1e-6) << "pixel " << p;
+            std::memcpy(&m, &rec[2 * KD_ACC_NUM], 4);
+            EXPECT_NEAR(std::ldexp(double(m), int32_t(rec[2 * KD_ACC_NUM + 1])), 0.5, 1e-6) << "pixel " << p;
+        }
     }
 }

@@ -116,8 +116,9 @@ TEST(MpiRender, ADeadRankEndsTheRenderWithoutOutput) {
 
 TEST(MpiRender, AFailingDeviceIsNamedWithItsRankAndSubspaces) {
     TempDir dir("kdar-mpi");
-    // 11 subspaces: every rank has some.
-    const MpiRun r = mpirun(3, "render " + scene("default.pbrt") + " --device cpu --res 128x96 --spp 8 -o " +
+    // ω = 1 (Eq. 1: 5 % of the samples in stage 1) gives tens of subspaces: every
+    // rank has several (at the default ω = 0 this image has 3, one per rank).
+    const MpiRun r = mpirun(3, "render " + scene("default.pbrt") + " --device cpu --res 128x96 --spp 8 --omega 1 -o " +
                                 dir.file("out.exr"),
                          "KDAR_FAULT_INJECT=error:2");
     EXPECT_NE(r.exitCode, 0);

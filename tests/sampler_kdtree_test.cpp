@@ -212,12 +212,17 @@ TEST(KdSampler, DeterministicAcrossThreadsAndWaves) {
 }
 
 TEST(KdSampler, MemoryBudgetIsRespected) {
+    // Stored darts (two generations) need 1 MiB in several waves; direct ones
+    // (the default) hold no samples, and need several waves at 160 KiB.
     FnIntegrand f(spaceD(3), [](const float* p) { return p[0]; });
-    SamplerSettings s = small(32, 32, 8);
-    s.memBytes = 1 << 20;
-    RenderResult r = renderKdTree(f, s);
-    EXPECT_LE(r.stats.peakBytes, s.memBytes);
-    EXPECT_GT(r.stats.get("waves"), 1.0);
+    for (int G : {2, 1}) {
+        SamplerSettings s = small(32, 32, 8);
+        s.generations = G;
+        s.memBytes = G == 2 ? std::size_t(1) << 20 : std::size_t(160) << 10;
+        RenderResult r = renderKdTree(f, s);
+        EXPECT_LE(r.stats.peakBytes, s.memBytes) << "generations " << G;
+        EXPECT_GT(r.stats.get("waves"), 1.0) << "generations " << G;
+    }
 }
 
 // Measurement (not part of the suite): --gtest_also_run_disabled_tests --gtest_filter=*Measure*

@@ -86,6 +86,8 @@ void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
         // Generations (generation.h): stage 1 (G = 0) throws generation 0 and sees
         // every value; a stage-2 tree sees its stage-1 samples (generation 0) and
         // plans generation 1 after its build.
+        d[KT_HASH] = KD_FNV_BASIS;  // KD_FLAG_DIRECT's hashes of the darts (insert.h)
+        d[KT_PHASH] = KD_FNV_BASIS;
         d[KT_GEN] = 0;
         d[KT_VIS] = p.ir.w == 0 ? KD_NONE : 1u;
         d[KT_GEN_END] = p.ir.w == 0 ? sp.budget : 0u;

@@ -395,6 +395,16 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
                         }
                     }
             }
+            // KD_FLAG_DIRECT_KEEP: the darts in no leaf added v·w and w at their insert.
+            for (uint32_t s = w.field(t, KT_SAMPLE_BASE), se = s + w.field(t, KT_SAMPLE_COUNT); s < se; ++s) {
+                if ((w.sflag[s] & KD_S_DIRECT) == 0u || (w.sflag[s] & KD_S_NONFINITE) != 0u) continue;
+                const uint32_t rx = k.kdPixelX(s) - px0, ry = k.kdPixelY(s) - py0;
+                if (rx >= pw || ry >= ph) continue;
+                ExactSum* rec = &exact[(img + ry * pw + rx) * KD_ACC_N];
+                const float wt = w.saux[size_t(s) * 4 + 3];
+                for (uint32_t c = 0; c < 3; ++c) rec[KD_ACC_NUM + c].term(w.sval[size_t(s) * 4 + c], wt);
+                rec[KD_ACC_DEN].term(1.0f, wt);
+            }
             // Each record against the exact sum of its terms (the accumulator's own
             // rounding: one per product, one per addition, each ≤ u·Σ|terms|).
             for (uint32_t p = 0; p < pw * ph; ++p) {

@@ -27,10 +27,15 @@ float defaultImageScale(const RenderSpace& space);
 // lensRadius, focalDistance > 0, Fmot only with t.
 KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s);
 
-// Whether stage 2 leaves its strata unsplit (KD_FLAG_KEEP_LEAVES): one generation,
-// the density estimator and no noise removal, where nothing reads a split.
-inline bool keepsStage2Leaves(const SamplerSettings& s) {
-    return s.generations == 1 && s.reconstruction == Reconstruction::Density && s.knn == 0;
+// Whether stage-2 darts go straight to their pixels (KD_FLAG_DIRECT, insert.h):
+// one generation, the density estimator and no noise removal, where nothing
+// but its pixel reads a stage-2 sample, and at least 2 spp, where every pixel
+// gets a dart (below, the fallback of a pixel without one spreads its leaves'
+// samples, stage 2's included). Their records are kept (unlinked) only for the
+// accuracy shadow.
+inline bool directStage2(const SamplerSettings& s) {
+    return s.generations == 1 && s.reconstruction == Reconstruction::Density && s.knn == 0 && s.spp >= 2;
 }
+inline bool storesStage2Samples(const SamplerSettings& s) { return !directStage2(s) || s.accuracyShadow; }
 
 }  // namespace kdar::sampler

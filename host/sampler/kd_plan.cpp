@@ -49,11 +49,12 @@ PlannedSubspace planSubspace(const KdPlan& plan, const SamplerSettings& s, size_
         }
     }
     out.initial = samplesInBox(plan.s1.wave, sp.rootLo, sp.rootHi);
-    sp.sampleCap = uint32_t(out.initial.size()) + sp.budget + K;
-    // Splits by count (of the initial samples only when stage 2 keeps its leaves),
+    // Stage-2 darts are stored unless they go straight to their pixels (kd_config.h).
+    sp.sampleCap = uint32_t(out.initial.size()) + (storesStage2Samples(s) ? sp.budget + K : 1u);
+    // Splits by count (of the initial samples only when the darts are not linked),
     // plus the cuts at pixel boundaries of the extended box (kdPixelSplit).
     const std::size_t cuts = pixelsSpanned(sp.rootLo[0], sp.rootHi[0], W) * pixelsSpanned(sp.rootLo[1], sp.rootHi[1], H);
-    const uint32_t splitting = keepsStage2Leaves(s) ? uint32_t(out.initial.size()) + 1u : sp.sampleCap;
+    const uint32_t splitting = directStage2(s) ? uint32_t(out.initial.size()) + 1u : sp.sampleCap;
     sp.nodeCap = uint32_t(kd::nodeCapacity(splitting, uint32_t(s.u2)) + 2 * cuts);
     int px0 = std::clamp(int(std::floor(sub.lo[0] * float(W))), 0, W - 1);
     int px1 = std::clamp(int(std::ceil(sub.hi[0] * float(W))), px0 + 1, W);
@@ -104,7 +105,7 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
             " of per-pixel accumulators, " + formatBytes(double(plan.s1.wave.bytes())) + " of stage-1 samples and " +
             formatBytes(double(largestPlan)) + " for subspace " + std::to_string(largestAt) +
             ", the largest); give a larger --mem" +
-            (s.omega < 1.0 ? std::string(", a larger --omega (Eq. 1: more, smaller subspaces for the same --mem)") : std::string()) +
+            (s.omega < 1.0 && plan.fixedBytes < s.memBytes ? std::string(", a larger --omega (Eq. 1: more, smaller subspaces for the same --mem)") : std::string()) +
             ", or fewer spp or pixels");
     for (size_t i = 0; i < nsub; ++i) {
         const std::size_t need = kd::largestBufferBytes(kd::countsOf(plan.subspaces[i].spec), K);

@@ -41,6 +41,7 @@ SubspaceImage takeSubspace(const kd::Wave& w, uint32_t t, int D) {
     uint64_t hash = kFnvBasis, positionHash = kFnvBasis;
     const uint32_t sb = w.field(t, KT_SAMPLE_BASE), se = sb + w.field(t, KT_SAMPLE_COUNT);
     for (uint32_t i = sb; i < se; ++i) {
+        if ((w.sflag[i] & KD_S_DIRECT) != 0u) continue;  // in the kernel's hashes below, as unkept darts are
         if ((w.sflag[i] & (KD_S_OWN | KD_S_EVAL)) == (KD_S_OWN | KD_S_EVAL)) im.own++;
         hash = fnvWord(hash, w.sflag[i]);
         positionHash = fnvWord(positionHash, w.sflag[i] & ~uint32_t(KD_S_NONFINITE));
@@ -50,8 +51,11 @@ SubspaceImage takeSubspace(const kd::Wave& w, uint32_t t, int D) {
         }
         for (int c = 0; c < 4; ++c) hash = fnvWord(hash, floatBits(w.sval[size_t(i) * 4 + c]));
     }
-    im.hash = hash;
-    im.positionHash = positionHash;
+    // KD_FLAG_DIRECT: the darts went to their pixels (insert.h); the tree counted
+    // and hashed them in dart order (both words stay at the basis otherwise).
+    if ((w.params.iq.w & KD_FLAG_DIRECT) != 0u) im.own += w.field(t, KT_OWN_DONE);
+    im.hash = fnvWord(hash, w.field(t, KT_HASH));
+    im.positionHash = fnvWord(positionHash, w.field(t, KT_PHASH));
     return im;
 }
 
@@ -84,8 +88,11 @@ WaveTotals runKdWaves(const KdPlan& plan, const SamplerSettings& s, const std::v
         const std::size_t waveBytes = plan.fixedBytes + w.bytes() + size_t(w.treeCount()) * K * (D + 8) * sizeof(float);
         if (waveBytes > tot.peakBytes) {
             tot.peakBytes = waveBytes;
-            // The samples the sampler holds at that peak: the wave's slots and stage 1's.
+            // The samples the sampler holds at that peak: the wave's slots and stage 1's,
+            // and with KD_FLAG_DIRECT the darts its pixels take in (never stored).
             tot.heldAtPeak = w.sflag.size() + s1.wave.sflag.size();
+            if ((params.iq.w & KD_FLAG_DIRECT) != 0u && (params.iq.w & KD_FLAG_DIRECT_KEEP) == 0u)
+                for (const kd::TreeSpec& sp : specs) tot.heldAtPeak += sp.budget;
         }
         for (uint32_t t = 0; t < w.treeCount(); ++t) {
             const kd::TreeSpec& sp = w.specs[t];

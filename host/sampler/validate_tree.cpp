@@ -101,7 +101,7 @@ void validateWave(const kd::Wave& w, const std::string& stage, bool unitRoot) {
             if (len != w.nlink[n * 4 + 2]) fail(t, fmt::format("leaf {} counts {} samples, lists {}", n - nb, w.nlink[n * 4 + 2], len));
         }
         for (uint32_t i = 0; i < sc; ++i) {
-            if (!seen[i]) fail(t, fmt::format("sample {} is in no leaf", i));
+            if (!seen[i] && (w.sflag[sb + i] & KD_S_DIRECT) == 0u) fail(t, fmt::format("sample {} is in no leaf", i));
             const uint32_t s = sb + i;
             bool inCore = true;
             for (uint32_t d = 0; d < D; ++d) {

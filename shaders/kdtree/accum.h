@@ -18,6 +18,19 @@
 
 #define KD_ACC_DROP (-60)  // a part below 2^-60 of the sum's scale is dropped
 
+// Accumulators of one pixel record (KD_IMG_WORDS words at (imgBase + p)·KD_IMG_WORDS:
+// word 2i = float bits of m, 2i+1 = int bits of e, for accumulator i). The splat
+// (splat.h) writes them; with KD_FLAG_DIRECT the darts' inserts (insert.h) have
+// added KD_ACC_NUM and KD_ACC_DEN before it.
+#define KD_ACC_NUM 0u      // 0..2: Σ v·w over the pixel's survivors (r, g, b)
+#define KD_ACC_DEN 3u      // Σ w
+#define KD_ACC_FB 4u       // 4..6: fallback, Σ leaf mean · overlap
+#define KD_ACC_COVER 7u    // Σ overlap of the cells with the pixel slab (1 when they tile it)
+#define KD_ACC_ERR 8u      // Σ log2 error · overlap
+#define KD_ACC_N 9u
+#define KD_IMG_DROPPED 18u // word: survivors not reconstructed here (coincident cells, stack)
+#define KD_IMG_WORDS 20u
+
 // v·2^k for -126 < k <= 0 (exact unless the result falls below FLT_MIN: then 0).
 KDAR_FN PRECISE float kdScale2(float v, int k) {
     if (k <= KD_ACC_DROP) return 0.0f;

@@ -15,6 +15,7 @@
 // border extension brings the neighbours' stage-1 samples, for the error metric.
 #ifndef KDAR_KDTREE_INSERT_H
 #define KDAR_KDTREE_INSERT_H
+#include "accum.h"
 
 // Value of sample s from an evaluation; flags NONFINITE (value zeroed) when any
 // channel is NaN or Inf.
@@ -69,6 +70,71 @@ KDAR_FN void kdSelect(uint t) {
     tree[tb + KT_ROUND_DARTS] = got;
 }
 
+KDAR_FN uint kdFnv(uint h, uint word) { return (h ^ word) * KD_FNV_PRIME; }
+
+// KD_FLAG_DIRECT (one generation, density estimator, no kNN: nothing reads a
+// stage-2 sample after its pixel has it): dart j of tree t adds v·w and w to its
+// pixel's accumulators (splat.h's KD_ACC_NUM, KD_ACC_DEN), counts in its pixel's
+// spp and in the tree's hashes, and is not stored (KD_FLAG_DIRECT_KEEP: stored,
+// unlinked, for the accuracy shadow). One invocation per tree inserts its darts
+// in slot order and a tree's pixels are its own, so the sums do not depend on
+// scheduling; the splat then adds the rest of each pixel in its fixed order.
+KDAR_FN void kdInsertDirect(uint t, uint j) {
+    uint tb = t * KD_TREE_U;
+    uint leaf = ddat[j * 4u];
+    uint D = P.ip.x;
+    tree[tb + KT_OWN_DONE] = tree[tb + KT_OWN_DONE] + 1u;
+    float r = dval[j * 4u], g = dval[j * 4u + 1u], b = dval[j * 4u + 2u];
+    bool ok = kdFinite(r) && kdFinite(g) && kdFinite(b);
+    float fr = ok ? kdFlushDenormal(r) : 0.0f, fg = ok ? kdFlushDenormal(g) : 0.0f;
+    float fb = ok ? kdFlushDenormal(b) : 0.0f;
+    float fy = kdFlushDenormal(kdLuminance(fr, fg, fb));
+    PRECISE float share = float(tree[tb + KT_GEN_SIZE]) / float(tree[tb + KT_BUDGET]);
+    PRECISE float w = (kdCorePixelVolume(t, leaf) / float(ddat[j * 4u + 3u])) * share;
+    if (w < 1.17549435e-38f) w = 0.0f;
+    uint flags = KD_S_OWN | KD_S_EVAL | KD_S_NEW | (tree[tb + KT_GEN] << KD_S_GEN_SHIFT);
+    uint h = kdFnv(tree[tb + KT_HASH], flags | (ok ? 0u : KD_S_NONFINITE));
+    uint ph = kdFnv(tree[tb + KT_PHASH], flags);
+    for (uint d = 0u; d < D; ++d) {
+        h = kdFnv(h, floatBitsToUint(dpos[j * KD_MAXD + d]));
+        ph = kdFnv(ph, floatBitsToUint(dpos[j * KD_MAXD + d]));
+    }
+    h = kdFnv(kdFnv(kdFnv(kdFnv(h, floatBitsToUint(fr)), floatBitsToUint(fg)), floatBitsToUint(fb)), floatBitsToUint(fy));
+    tree[tb + KT_HASH] = h;
+    tree[tb + KT_PHASH] = ph;
+    // Its pixel (the splat's rule, kdPixelX/Y): inside the tree's sub-image, since
+    // the dart lies in its stratum ∩ core.
+    uint px = min(uint(dpos[j * KD_MAXD] * float(P.ir.x)), P.ir.x - 1u);
+    uint py = min(uint(dpos[j * KD_MAXD + 1u] * float(P.ir.y)), P.ir.y - 1u);
+    uint rx = px - tree[tb + KT_PX0], ry = py - tree[tb + KT_PY0];
+    if (rx < tree[tb + KT_PW] && ry < tree[tb + KT_PH]) {
+        uint p = tree[tb + KT_IMG_BASE] + ry * tree[tb + KT_PW] + rx;
+        sspp[p] = sspp[p] + 1u;
+        if (ok) {
+            uint o = p * KD_IMG_WORDS;
+            for (uint c = 0u; c < 4u; ++c) {  // r, g, b into KD_ACC_NUM + c, then 1 into KD_ACC_DEN
+                uint a = c < 3u ? KD_ACC_NUM + c : KD_ACC_DEN;
+                float m = uintBitsToFloat(simg[o + 2u * a]);
+                int e = int(simg[o + 2u * a + 1u]);
+                kdAccAdd(m, e, c == 0u ? fr : (c == 1u ? fg : (c == 2u ? fb : 1.0f)), w);
+                simg[o + 2u * a] = floatBitsToUint(m);
+                simg[o + 2u * a + 1u] = uint(e);
+            }
+        }
+    }
+    if (!ok) tree[tb + KT_NONFINITE] = tree[tb + KT_NONFINITE] + 1u;
+    if ((P.iq.w & KD_FLAG_DIRECT_KEEP) != 0u && tree[tb + KT_SAMPLE_COUNT] < tree[tb + KT_SAMPLE_CAP]) {
+        uint s = tree[tb + KT_SAMPLE_BASE] + tree[tb + KT_SAMPLE_COUNT];
+        tree[tb + KT_SAMPLE_COUNT] = tree[tb + KT_SAMPLE_COUNT] + 1u;
+        for (uint d = 0u; d < KD_MAXD; ++d) spos[s * KD_MAXD + d] = dpos[j * KD_MAXD + d];
+        sflag[s] = flags | KD_S_DIRECT;
+        kdWriteValue(s, r, g, b, daux[j * 4u], daux[j * 4u + 1u], daux[j * 4u + 2u]);
+        saux[s * 4u + 3u] = w;
+        sout[s] = 0u;
+        snext[s] = KD_NONE;
+    }
+}
+
 // Insert dart k of tree t's round (its value in dval/daux); a no-op for k >= the
 // round's darts. Stage 2: the dart goes down from its stratum to the leaf that
 // holds it and weighs c_g · vol(stratum ∩ core) / n (generation.h). The GPU runs
@@ -82,6 +148,10 @@ KDAR_FN void kdInsertDart(uint t, uint k) {
     uint j = t * K + k;
     uint leaf = ddat[j * 4u];
     tree[tb + KT_REJECTED] = tree[tb + KT_REJECTED] + ddat[j * 4u + 2u];
+    if (P.ir.w != 0u && (P.iq.w & KD_FLAG_DIRECT) != 0u) {
+        kdInsertDirect(t, j);
+        return;
+    }
     if (tree[tb + KT_SAMPLE_COUNT] >= tree[tb + KT_SAMPLE_CAP]) {  // unreachable by sizing
         if (P.ir.w == 0u) kdHeapPush(t, leaf);
         return;
@@ -103,10 +173,7 @@ KDAR_FN void kdInsertDart(uint t, uint k) {
         while (!kdIsLeaf(leaf)) leaf = kdChildToward(leaf, q0, q1);
     }
     kdLinkSample(leaf, s);
-    // With one generation, the density estimator and no noise removal nothing
-    // reads a stage-2 split (no later plan, no cells, no kNN): the stratum's leaf
-    // keeps its darts, which saves the nodes and the work (docs/sampler.md).
-    bool split = (P.iq.w & KD_FLAG_KEEP_LEAVES) != 0u ? false : kdSplit(t, leaf);
+    bool split = kdSplit(t, leaf);
     if (P.ir.w != 0u) return;  // stage 2 needs no heap: the plan decides
     if (split) {
         uint c0 = nlink[leaf * 4u];

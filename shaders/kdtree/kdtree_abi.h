@@ -45,6 +45,7 @@
 #define KD_S_EVAL 2u       // has a value (not a fake)
 #define KD_S_NEW 4u        // thrown in stage 2 (counts toward the budget)
 #define KD_S_NONFINITE 8u  // NaN or Inf value: always removed
+#define KD_S_DIRECT 16u    // a KD_FLAG_DIRECT_KEEP record: already in its pixel's accumulators, in no leaf
 #define KD_S_GEN_SHIFT 8u  // bits 8..15: the generation the sample was thrown in (generation.h)
 #define KD_S_GEN_MASK 0xFF00u
 
@@ -52,7 +53,7 @@
 #define KD_D_VALID 1u
 
 // Tree descriptor fields.
-#define KD_TREE_U 32u
+#define KD_TREE_U 36u
 #define KT_NODE_BASE 0u
 #define KT_SAMPLE_BASE 1u
 #define KT_NODE_CAP 2u
@@ -84,6 +85,10 @@
 #define KT_PLAN_COUNT 29u    // strata of the current generation (nplan entries at KT_NODE_BASE)
 #define KT_PLAN_NEXT 30u     // darts of the current generation handed out so far
 #define KT_GEN_SIZE 31u      // darts of the current generation
+#define KT_HASH 32u          // KD_FLAG_DIRECT: FNV-1a of the darts' flags, positions and values, in dart order
+#define KT_PHASH 33u         // KD_FLAG_DIRECT: the same of flags and positions only (34, 35: spare, 0)
+#define KD_FNV_BASIS 2166136261u
+#define KD_FNV_PRIME 16777619u
 
 // Kernel bits of KT_LOOP_LIMIT.
 #define KD_K_SELECT 1u
@@ -128,7 +133,9 @@ KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
 #define KD_FLAG_FDEP 1u
 #define KD_FLAG_FMOT 2u
 #define KD_FLAG_CELLS 4u     // reconstruct with the paper's cells (Eq. 10), not the density estimator
-#define KD_FLAG_KEEP_LEAVES 8u  // stage 2 does not split leaves: one generation, density estimator, no kNN (nothing reads the splits)
+#define KD_FLAG_DIRECT 8u       // stage-2 darts go straight to their pixel's accumulators, not into the tree
+                                // (one generation, density estimator, no kNN: nothing else reads them)
+#define KD_FLAG_DIRECT_KEEP 16u // with KD_FLAG_DIRECT: also write each dart's record, unlinked (the accuracy shadow reads them)
 
 // ---- Vulkan side (shaders/kd_*.comp, host/vk_kdtree/): binding numbers of the
 // buffers above, in set 0, the same for every kd kernel (each declares all of

@@ -26,6 +26,7 @@ KDAR_FN void kdNoise(uint t, uint s) {
     sout[s] = 0u;
     uint f = sflag[s];
     if ((f & (KD_S_OWN | KD_S_EVAL)) != (KD_S_OWN | KD_S_EVAL)) return;
+    if ((f & KD_S_DIRECT) != 0u) return;  // already in its pixel (insert.h kdInsertDirect): no verdict
     if ((f & KD_S_NONFINITE) != 0u) {
         sout[s] = 2u;
         return;

@@ -37,17 +37,6 @@
 #define KDAR_KDTREE_SPLAT_H
 #include "accum.h"
 
-// Accumulators of one pixel record (KD_IMG_WORDS words at (imgBase + p)·KD_IMG_WORDS:
-// word 2i = float bits of m, 2i+1 = int bits of e, for accumulator i).
-#define KD_ACC_NUM 0u      // 0..2: Σ v·w over the pixel's survivors (r, g, b)
-#define KD_ACC_DEN 3u      // Σ w
-#define KD_ACC_FB 4u       // 4..6: fallback, Σ leaf mean · overlap
-#define KD_ACC_COVER 7u    // Σ overlap of the cells with the pixel slab (1 when they tile it)
-#define KD_ACC_ERR 8u      // Σ log2 error · overlap
-#define KD_ACC_N 9u
-#define KD_IMG_DROPPED 18u // word: survivors not reconstructed here (coincident cells, stack)
-#define KD_IMG_WORDS 20u
-
 struct KdPixelAcc {
     float m[KD_ACC_N];
     int e[KD_ACC_N];
@@ -254,6 +243,7 @@ KDAR_FN uint kdFinalSplit(INOUT(KdPixelAcc) a, uint n, vec4 lo0, vec4 lo1, vec4 
 KDAR_FN void kdSplatSample(uint t, uint s) {
     uint tb = t * KD_TREE_U;
     if ((sflag[s] & (KD_S_OWN | KD_S_EVAL)) != (KD_S_OWN | KD_S_EVAL)) return;
+    if ((sflag[s] & KD_S_DIRECT) != 0u) return;  // counted at its insert (insert.h kdInsertDirect)
     if (sout[s] == 1u) ATOMIC_ADD(tree[tb + KT_OUTLIERS], 1u);
     if (sout[s] == 2u) ATOMIC_ADD(tree[tb + KT_NONFINITE], 1u);
     uint rx = kdPixelX(s) - tree[tb + KT_PX0], ry = kdPixelY(s) - tree[tb + KT_PY0];
@@ -315,6 +305,13 @@ KDAR_FN void kdSplatPixel(uint t, uint p) {
         a.m[i] = 0.0f;
         a.e[i] = 0;
     }
+    uint o = (tree[tb + KT_IMG_BASE] + p) * KD_IMG_WORDS;
+    if ((P.iq.w & KD_FLAG_DIRECT) != 0u) {  // the darts' sums, added at their insert (insert.h)
+        for (uint i = KD_ACC_NUM; i <= KD_ACC_DEN; ++i) {
+            a.m[i] = uintBitsToFloat(simg[o + 2u * i]);
+            a.e[i] = int(simg[o + 2u * i + 1u]);
+        }
+    }
     uint dropped = 0u;
     uint root = tree[tb + KT_NODE_BASE];
     if (heapNode[root] == 0u) {
@@ -371,7 +368,6 @@ KDAR_FN void kdSplatPixel(uint t, uint p) {
             }
         }
     }
-    uint o = (tree[tb + KT_IMG_BASE] + p) * KD_IMG_WORDS;
     for (uint i = 0u; i < KD_ACC_N; ++i) {
         simg[o + 2u * i] = floatBitsToUint(a.m[i]);
         simg[o + 2u * i + 1u] = uint(a.e[i]);
