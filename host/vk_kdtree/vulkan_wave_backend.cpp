@@ -28,6 +28,14 @@ constexpr std::uint32_t kDispatchesPerSubmit = 4096;
 // KD_LEAF_MAX coordinates per dimension tried, so 16 inserts stay far below
 // lavapipe's 65535 loop iterations per invocation (the probe checks).
 constexpr std::uint32_t kInsertChunk = 16;
+// Direct darts (KD_FLAG_DIRECT, insert.h kdInsertDirect) neither descend nor
+// split: a few dozen straight-line operations each, so one invocation takes a
+// tree's whole round (up to 1024 darts: under 7 loop iterations each).
+constexpr std::uint32_t kDirectInsertChunk = 1024;
+
+std::uint32_t insertChunk(const kd::KdParams& p) {
+    return (p.iq.w & KD_FLAG_DIRECT) != 0u && p.ir.w != 0u ? kDirectInsertChunk : kInsertChunk;
+}
 
 // KT_LOOP_LIMIT bit b ↔ kernel name; the order of the KD_K_* bits in kdtree_abi.h.
 constexpr const char* kKernelOfBit[] = {"kd_select", "kd_throw",         "kd_trace",        "kd_insert",
@@ -236,7 +244,7 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
         const std::uint32_t T = w.treeCount(), K = w.params.ip.w;
         const std::uint32_t perSubmit =
             std::max(1u, std::min(s.options.maxRoundsPerSubmit,
-                                  kDispatchesPerSubmit / (3u + (K + kInsertChunk - 1) / kInsertChunk)));
+                                  kDispatchesPerSubmit / (3u + (K + insertChunk(w.params) - 1) / insertChunk(w.params))));
         const kd::KdPush push = s.pushFor(w);
         s.tracePush.run.z = K;  // kd_trace maps slot → tree for its loop-limit probe
         for (;;) {  // generations (generation.h): rounds until none throws, then the pass
@@ -253,8 +261,8 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
                     s.rec->barrier("kd_throw wrote dart positions and flags -> kd_trace reads them");
                     s.dispatchTrace(T * K);
                     s.rec->barrier("kd_trace wrote dart values -> kd_insert reads them");
-                    for (std::uint32_t k = 0; k < K; k += kInsertChunk) {
-                        const std::uint32_t n = std::min(kInsertChunk, K - k);
+                    for (std::uint32_t k = 0; k < K; k += insertChunk(w.params)) {
+                        const std::uint32_t n = std::min(insertChunk(w.params), K - k);
                         kd::KdPush pk = push;
                         pk.run.w = k | (n << 16);  // darts k .. k+n-1 of every tree
                         s.dispatchRange(*s.insert, pk, T, s.treeLocal);
