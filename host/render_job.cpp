@@ -17,6 +17,7 @@
 #include "kdar/limits.h"
 #include "kdar/subspace_exchange.h"
 #include "kdar/wave_backend.h"
+#include "sampler/kd_config.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "tracer/scene_integrand.h"
@@ -267,12 +268,17 @@ RenderOutcome renderScene(const RenderJob& job) {
         const bool resolved = three - one > 0.25 * three;
         pilotSpp = resolved ? 2 * k : 3 * k;
         pilotSeconds = resolved ? three - one : three;
-        // The kd-tree's cost per sample grows with log N (tree depth): its spp
-        // solves s·log2(s·P) = S·log2(2·P) for the linear estimate S at P pixels.
+        // The kd-tree's cost per sample grows with log N where its darts go into
+        // the tree (tree depth): its spp solves s·log2(s·P) = S·log2(2·P) for the
+        // linear estimate S at P pixels. Direct darts (the default: one generation,
+        // density, no kNN; docs/sampler.md) cost the same at any N: linear
+        // (measured: 16 → 64 spp took 4.0× at 320×240 and at 640×480).
+        SamplerSettings at2 = settings;
+        at2.spp = std::max(settings.spp, 2);
+        const bool nLogN = job.sampler == SamplerKind::KdTree && !sampler::directStage2(at2);
         const double pixels = double(settings.width) * settings.height;
         const double spent = secondsSince(jobStart);
-        chosen.spp = sppForTimeBudget(*job.timeBudgetSeconds, spent, pilotSeconds, pilotSpp, 0.9,
-                                      job.sampler == SamplerKind::KdTree ? pixels : 0.0);
+        chosen.spp = sppForTimeBudget(*job.timeBudgetSeconds, spent, pilotSeconds, pilotSpp, 0.9, nLogN ? pixels : 0.0);
         if (spent + pilotSeconds / pilotSpp > *job.timeBudgetSeconds)
             out.warnings.push_back(fmt::format("--time-budget {:g} s: loading, building and the pilots took {:.3f} s, "
                                                "so the budget cannot be met; rendered {} spp",
