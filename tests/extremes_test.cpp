@@ -199,7 +199,7 @@ TEST(Extremes, MemoryBudgetBelowOneSubspaceIsRefusedNamingTheMinimum) {
         const std::string msg = e.what();
         EXPECT_NE(msg.find("--mem 64.0 KiB is too small"), std::string::npos) << msg;
         EXPECT_NE(msg.find("needs at least"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("a larger --omega"), std::string::npos) << "the default ω = 0 leaves Eq. 1's memory term off: " << msg;
+        EXPECT_NE(msg.find("a smaller --u0"), std::string::npos) << "the remedy when the largest subspace is the problem: " << msg;
     }
 }
 

@@ -211,6 +211,26 @@ TEST(KdSampler, DeterministicAcrossThreadsAndWaves) {
         }
 }
 
+// Where the darts go does not depend on how the image is reconstructed: with
+// Poisson tries a dart is spaced against the darts in the tree, so the tries
+// must see the same darts whether the estimator is density (where one try
+// would send darts straight to their pixels) or cells.
+TEST(KdSampler, DartsDoNotDependOnTheEstimator) {
+    FnIntegrand f(spaceD(3), [](const float* p) { return p[0] < 0.4f + 0.2f * p[2] ? 1.0f : 0.1f; });
+    for (int tries : {1, 4}) {
+        SamplerSettings s = small(24, 16, 6);
+        s.dartTries = tries;
+        const RenderResult density = renderKdTree(f, s);
+        s.reconstruction = Reconstruction::Cells;
+        const RenderResult cells = renderKdTree(f, s);
+        EXPECT_EQ(density.stats.get("rejected"), cells.stats.get("rejected")) << "tries " << tries;
+        if (tries > 1) EXPECT_GT(density.stats.get("rejected"), 0.0) << "the tries reject darts too close";
+        // The positions themselves (the hash orders direct darts differently, so
+        // compare the spp AOV: where the darts landed, per pixel).
+        EXPECT_EQ(density.image.aovs.at("spp"), cells.image.aovs.at("spp")) << "tries " << tries;
+    }
+}
+
 TEST(KdSampler, MemoryBudgetIsRespected) {
     // Stored darts (two generations) need 1 MiB in several waves; direct ones
     // (the default) hold no samples, and need several waves at 160 KiB.

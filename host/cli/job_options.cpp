@@ -70,7 +70,7 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
         ->check(CLI::IsMember({0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}))
         ->capture_default_str();
     cmd.add_option("--tries", o.settings.dartTries,
-                   "Poisson tries per dart (1 = uniform in its part of the stratum: no radius, --rho unused)")
+                   "Poisson tries per dart (1 = the stratum's scrambled Sobol points: no radius, --rho unused)")
         ->check(CLI::Range(1, 4096))
         ->capture_default_str();
     cmd.add_option("--generations", o.settings.generations, "stage-2 dart generations G (1..8)")

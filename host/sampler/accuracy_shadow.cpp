@@ -482,7 +482,11 @@ void AccuracyShadow::checkImage(const Image& img) {
                     const double scale = byV > 0.0 ? abs_[q + num + c] / byV : 0.0;
                     // Σ over subspaces of the records (each (n_i + 2)u), one division, one rounding.
                     const double boundU = double(terms_[q + num + c]) + double(terms_[q + by]) + 6.0;
-                    t[ImagePixel].add(img.rgb[p * 3 + c], d, boundU, 0.5 * double(kFltMin),
+                    // Near 0 below FLT_MIN (less the float error a pixel may carry, so a
+                    // value of FLT_MIN itself is compared relatively): the image flushes
+                    // such values to 0 (DESIGN.md §5, Image::flushDenormals), so only
+                    // their absolute error is compared.
+                    t[ImagePixel].add(img.rgb[p * 3 + c], d, boundU, double(kFltMin) * (1.0 - 0x1p-16),
                                       Where{Where::Pixel, {uint32_t(x), uint32_t(y), c}}, scale);
                 }
             }

@@ -28,13 +28,15 @@ float defaultImageScale(const RenderSpace& space);
 KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s);
 
 // Whether stage-2 darts go straight to their pixels (KD_FLAG_DIRECT, insert.h):
-// one generation, the density estimator and no noise removal, where nothing
-// but its pixel reads a stage-2 sample, and at least 2 spp, where every pixel
-// gets a dart (below, the fallback of a pixel without one spreads its leaves'
+// one generation, the density estimator, no noise removal and one try, where
+// nothing but its pixel reads a stage-2 sample (Poisson tries space a dart
+// against the darts in the tree), and at least 2 spp, where every pixel gets a
+// dart (below, the fallback of a pixel without one spreads its leaves'
 // samples, stage 2's included). Their records are kept (unlinked) only for the
-// accuracy shadow.
+// accuracy shadow, outside --mem.
 inline bool directStage2(const SamplerSettings& s) {
-    return s.generations == 1 && s.reconstruction == Reconstruction::Density && s.knn == 0 && s.spp >= 2;
+    return s.generations == 1 && s.reconstruction == Reconstruction::Density && s.knn == 0 && s.dartTries == 1 &&
+           s.spp >= 2;
 }
 inline bool storesStage2Samples(const SamplerSettings& s) { return !directStage2(s) || s.accuracyShadow; }
 

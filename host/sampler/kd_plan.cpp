@@ -49,7 +49,10 @@ PlannedSubspace planSubspace(const KdPlan& plan, const SamplerSettings& s, size_
         }
     }
     out.initial = samplesInBox(plan.s1.wave, sp.rootLo, sp.rootHi);
-    // Stage-2 darts are stored unless they go straight to their pixels (kd_config.h).
+    // Stage-2 darts are stored unless they go straight to their pixels (kd_config.h);
+    // --mem pays for what the render needs, the accuracy shadow's kept records
+    // come on top (so the waves, and the refusals, are the same with it).
+    const uint32_t paidCap = uint32_t(out.initial.size()) + (directStage2(s) ? 1u : sp.budget + K);
     sp.sampleCap = uint32_t(out.initial.size()) + (storesStage2Samples(s) ? sp.budget + K : 1u);
     // Splits by count (of the initial samples only when the darts are not linked),
     // plus the cuts at pixel boundaries of the extended box (kdPixelSplit).
@@ -66,7 +69,7 @@ PlannedSubspace planSubspace(const KdPlan& plan, const SamplerSettings& s, size_
     sp.ph = uint32_t(py1 - py0);
     // The tree's arrays, and its share of the round scratch (K points and values
     // of the evaluation batch) that the peak counts too.
-    out.bytes = kd::treeBytes(sp.sampleCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph, s.dartTries > 1) +
+    out.bytes = kd::treeBytes(paidCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph, s.dartTries > 1) +
                 size_t(K) * (D + 8) * sizeof(float);
     return out;
 }
@@ -105,8 +108,11 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
             " of per-pixel accumulators, " + formatBytes(double(plan.s1.wave.bytes())) + " of stage-1 samples and " +
             formatBytes(double(largestPlan)) + " for subspace " + std::to_string(largestAt) +
             ", the largest); give a larger --mem" +
-            (s.omega < 1.0 && plan.fixedBytes < s.memBytes ? std::string(", a larger --omega (Eq. 1: more, smaller subspaces for the same --mem)") : std::string()) +
-            ", or fewer spp or pixels");
+            (plan.fixedBytes < s.memBytes ? std::string(", a smaller --u0 (more, smaller subspaces: stage 1's leaves hold at most --u0 samples)")
+                                          : std::string()) +
+            (s.spp == 1 && directStage2([&] { SamplerSettings t = s; t.spp = 2; return t; }())
+                 ? std::string(", --spp 2 (from 2 spp on, stage-2 samples are not stored)")
+                 : std::string(", or fewer spp or pixels")));
     for (size_t i = 0; i < nsub; ++i) {
         const std::size_t need = kd::largestBufferBytes(kd::countsOf(plan.subspaces[i].spec), K);
         if (need > maxBufferBytes)
