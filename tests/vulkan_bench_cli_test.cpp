@@ -81,6 +81,7 @@ TEST(VulkanBenchCli, DevicesSideBySideAndBitIdentical) {
     EXPECT_EQ(count(r.output, "bit-identical"), 2u) << r.output;
     EXPECT_TRUE(contains(r.output, "stage1 s")) << r.output;
     EXPECT_TRUE(contains(r.output, "GPU timestamps: rounds")) << r.output;
+    EXPECT_TRUE(contains(r.output, "invocations per dispatch: median")) << r.output;
 
     EXPECT_EQ(j["identical"], true);
     EXPECT_FALSE(j["vulkan_device"].get<std::string>().empty());
@@ -98,6 +99,14 @@ TEST(VulkanBenchCli, DevicesSideBySideAndBitIdentical) {
             EXPECT_GT(s[side]["samples"].get<double>(), 0.0) << side;
         }
         EXPECT_EQ(s["cpu"]["samples"], s["vulkan"]["samples"]);
+        // Every round records at least a select, a throw, a trace and an insert
+        // dispatch; the p10 of invocations per dispatch is at most its median.
+        ASSERT_TRUE(s["vulkan"].contains("dispatches")) << s.dump(2);
+        EXPECT_GT(s["vulkan"]["rounds"].get<double>(), 0.0);
+        EXPECT_GE(s["vulkan"]["dispatches"].get<double>(), 4.0 * s["vulkan"]["rounds"].get<double>());
+        EXPECT_GE(s["vulkan"]["invocations_per_dispatch_median"].get<double>(),
+                  s["vulkan"]["invocations_per_dispatch_p10"].get<double>());
+        EXPECT_GE(s["vulkan"]["invocations_per_dispatch_p10"].get<double>(), 1.0);
         EXPECT_TRUE(s["vulkan"]["device_seconds"].contains("rounds"));
         EXPECT_TRUE(s["vulkan_over_cpu"].contains("total"));
     }

@@ -32,6 +32,8 @@
 #include <memory>
 #include <sstream>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -88,7 +90,17 @@ struct SideRun {
     double totalSeconds = 0.0;
     RenderResult result;
     std::map<std::string, double> deviceSeconds;  // Vulkan only: GPU timestamps per stage
+    std::vector<std::uint32_t> invocations;       // Vulkan only: of each kd dispatch of the render
 };
+
+// Median and 10th percentile of the invocations per dispatch.
+std::pair<std::uint32_t, std::uint32_t> medianAndP10(std::vector<std::uint32_t> v) {
+    if (v.empty()) return {0, 0};
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    const std::uint32_t median = v[v.size() / 2];
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 10), v.end());
+    return {median, v[v.size() / 10]};
+}
 
 struct SizeRun {
     Size size;
@@ -170,12 +182,15 @@ SideRun runVulkan(const BenchOptions& o, VulkanRenderDevice& device, const Sampl
     // deviceSeconds accumulates over the backend's life: keep only this render's.
     std::map<std::string, double> before;
     for (const char* st : kDeviceStages) before[st] = backend.deviceSeconds(st);
+    const std::size_t dispatchesBefore = backend.dispatchInvocations().size();
     SideRun r;
     r.label = device.context().info().isLavapipe() ? "lavapipe" : "gpu";
     auto t0 = std::chrono::steady_clock::now();
     r.result = renderKdTree(device.stage1Integrand(), s, backend);
     r.totalSeconds = secondsSince(t0);
     for (const char* st : kDeviceStages) r.deviceSeconds[st] = backend.deviceSeconds(st) - before[st];
+    const std::vector<std::uint32_t>& all = backend.dispatchInvocations();
+    r.invocations.assign(all.begin() + std::ptrdiff_t(dispatchesBefore), all.end());
     return r;
 }
 
@@ -228,6 +243,9 @@ void printSize(const SizeRun& run) {
     for (const char* st : kDeviceStages)
         dev += fmt::format("{}{} {:.3f} s", dev.empty() ? "" : ", ", st, run.vulkan.deviceSeconds.at(st));
     fmt::print("{:<10} {} GPU timestamps: {}\n", "", run.vulkan.label, dev);
+    const auto [median, p10] = medianAndP10(run.vulkan.invocations);
+    fmt::print("{:<10} {} kd dispatches, invocations per dispatch: median {}, p10 {}\n", "",
+               run.vulkan.invocations.size(), median, p10);
     fmt::print("{:<10} {:.0f} samples, image: {}\n", "", run.cpu.result.stats.get("samples"),
                run.identical ? "bit-identical (" + run.imageNote + ")" : "DIFFERENT: " + run.imageNote);
     std::fflush(stdout);
@@ -241,9 +259,16 @@ nlohmann::json sideJson(const SideRun& r) {
     for (const auto& [name, sec] : r.result.stats.stageSeconds) stages[name] = sec;
     j["seconds"] = stages;
     j["samples"] = r.result.stats.get("samples");
+    j["rounds"] = r.result.stats.get("rounds");
     j["samples_per_second"] = samplesPerSecond(r);
     j["sampler_peak_bytes"] = r.result.stats.peakBytes;
     if (!r.deviceSeconds.empty()) j["device_seconds"] = r.deviceSeconds;
+    if (!r.invocations.empty()) {
+        const auto [median, p10] = medianAndP10(r.invocations);
+        j["dispatches"] = r.invocations.size();
+        j["invocations_per_dispatch_median"] = median;
+        j["invocations_per_dispatch_p10"] = p10;
+    }
     return j;
 }
 

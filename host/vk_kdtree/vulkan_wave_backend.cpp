@@ -82,6 +82,7 @@ struct VulkanWaveBackend::State {
     DeviceWave wave;
     const kd::Wave* resident = nullptr;  // the host wave whose arrays the device holds
     std::map<std::string, double> deviceMs;
+    std::vector<std::uint32_t> invocations;  // of every dispatch, in order (kdar bench)
 
     State(vk::VulkanContext& c, const GpuScene& g, std::uint64_t limit)
         : ctx(&c), bindingLimit(limit), scene(c, g, limit), wave(c) {}
@@ -95,6 +96,7 @@ struct VulkanWaveBackend::State {
             push.run.x = n;
             push.run.y = std::uint32_t(first);
             rec->dispatch(kernel, &push, sizeof push, (n + local - 1) / local);
+            invocations.push_back(n);
         }
     }
     void dispatchTrace(std::uint32_t slots) {
@@ -104,6 +106,7 @@ struct VulkanWaveBackend::State {
             p.run.x = std::uint32_t(std::min<std::uint64_t>(perDispatch, slots - first));
             p.run.y = std::uint32_t(first);
             rec->dispatch(*trace, &p, sizeof p, (p.run.x + traceLocal - 1) / traceLocal);
+            invocations.push_back(p.run.x);
         }
     }
 
@@ -217,6 +220,7 @@ VulkanWaveBackend::~VulkanWaveBackend() = default;
 
 std::string VulkanWaveBackend::name() const { return s_->ctx->info().name; }
 std::uint64_t VulkanWaveBackend::maxBufferBytes() const { return s_->bindingLimit; }
+const std::vector<std::uint32_t>& VulkanWaveBackend::dispatchInvocations() const { return s_->invocations; }
 void VulkanWaveBackend::setSyncEveryStage(bool on) { s_->options.syncEveryStage = on; }
 
 double VulkanWaveBackend::deviceSeconds(const char* stage) const {

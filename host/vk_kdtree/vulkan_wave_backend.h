@@ -19,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "kdar/wave_backend.h"
 #include "vk/context.h"
@@ -47,6 +48,9 @@ public:
     void noise(kd::Wave& w) override;
     void splat(kd::Wave& w) override;
     double deviceSeconds(const char* stage) const override;
+    // Invocations of every kd dispatch recorded so far, in order (kdar bench
+    // --devices: how full a dispatch keeps a GPU).
+    const std::vector<std::uint32_t>& dispatchInvocations() const;
 
     void setSyncEveryStage(bool on) override;
 
