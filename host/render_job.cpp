@@ -273,9 +273,7 @@ RenderOutcome renderScene(const RenderJob& job) {
         // linear estimate S at P pixels. Direct darts (the default: one generation,
         // density, no kNN; docs/sampler.md) cost the same at any N: linear
         // (measured: 16 → 64 spp took 4.0× at 320×240 and at 640×480).
-        SamplerSettings at2 = settings;
-        at2.spp = std::max(settings.spp, 2);
-        const bool nLogN = job.sampler == SamplerKind::KdTree && !sampler::directStage2(at2);
+        const bool nLogN = job.sampler == SamplerKind::KdTree && !sampler::directStage2AtTwoSpp(settings);
         const double pixels = double(settings.width) * settings.height;
         const double spent = secondsSince(jobStart);
         chosen.spp = sppForTimeBudget(*job.timeBudgetSeconds, spent, pilotSeconds, pilotSpp, 0.9, nLogN ? pixels : 0.0);

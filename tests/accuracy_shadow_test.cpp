@@ -132,33 +132,35 @@ void maybePrint(const std::string& what, const AccuracyReport& r) {
 TEST(AccuracyShadow, OnOrOffTheRenderIsBitIdentical) {
     // Also at a --mem that needs several waves: the records the shadow keeps come
     // on top of --mem, so the waves (and any refusal) are the same with it.
-    for (bool tight : {false, true})
-    for (int D : {2, 7}) {
-        const LinearIntegrand f(spaceD(D));
-        SamplerSettings s = settings(48, 32, 8);
-        s.accuracyShadow = false;
-        std::size_t mem = s.memBytes;
-        if (tight)  // the largest --mem (in steps of 16 KiB) that needs two waves or more
-            for (s.memBytes = std::size_t(1) << 20; s.memBytes > (std::size_t(64) << 10); s.memBytes -= 16 << 10) {
-                try {
-                    if (renderKdTree(f, s).stats.get("waves") > 1.0) break;
-                } catch (const MemoryBudgetError&) {
-                    break;
+    for (bool tight : {false, true}) {
+        for (int D : {2, 7}) {
+            const LinearIntegrand f(spaceD(D));
+            SamplerSettings s = settings(48, 32, 8);
+            s.accuracyShadow = false;
+            if (tight) {  // the largest --mem (in steps of 16 KiB) that needs two waves or more
+                for (s.memBytes = std::size_t(1) << 20; s.memBytes > (std::size_t(64) << 10); s.memBytes -= 16 << 10) {
+                    try {
+                        if (renderKdTree(f, s).stats.get("waves") > 1.0) break;
+                    } catch (const MemoryBudgetError&) {
+                        break;
+                    }
                 }
             }
-        mem = s.memBytes;
-        const RenderResult off = renderKdTree(f, s);
-        s.accuracyShadow = true;
-        const RenderResult on = renderKdTree(f, s);
-        EXPECT_FALSE(off.stats.accuracy.enabled);
-        EXPECT_TRUE(on.stats.accuracy.enabled);
-        ASSERT_EQ(off.image.rgb.size(), on.image.rgb.size());
-        EXPECT_EQ(std::memcmp(off.image.rgb.data(), on.image.rgb.data(), off.image.rgb.size() * sizeof(float)), 0);
-        for (const char* aov : {"weight", "spp", "error", "subspace"})
-            EXPECT_EQ(off.image.aovs.at(aov), on.image.aovs.at(aov)) << aov;
-        EXPECT_EQ(off.stats.get("sample_hash"), on.stats.get("sample_hash"));
-        EXPECT_EQ(off.stats.get("waves"), on.stats.get("waves")) << "--mem " << mem;
-        if (tight) EXPECT_GT(off.stats.get("waves"), 1.0) << "D " << D;
+            const RenderResult off = renderKdTree(f, s);
+            s.accuracyShadow = true;
+            const RenderResult on = renderKdTree(f, s);
+            EXPECT_FALSE(off.stats.accuracy.enabled);
+            EXPECT_TRUE(on.stats.accuracy.enabled);
+            ASSERT_EQ(off.image.rgb.size(), on.image.rgb.size());
+            EXPECT_EQ(std::memcmp(off.image.rgb.data(), on.image.rgb.data(), off.image.rgb.size() * sizeof(float)), 0);
+            for (const char* aov : {"weight", "spp", "error", "subspace"})
+                EXPECT_EQ(off.image.aovs.at(aov), on.image.aovs.at(aov)) << aov;
+            EXPECT_EQ(off.stats.get("sample_hash"), on.stats.get("sample_hash"));
+            EXPECT_EQ(off.stats.get("waves"), on.stats.get("waves")) << "--mem " << s.memBytes;
+            if (tight) {
+                EXPECT_GT(off.stats.get("waves"), 1.0) << "D " << D;
+            }
+        }
     }
 }
 

@@ -34,10 +34,11 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s);
 // dart (below, the fallback of a pixel without one spreads its leaves'
 // samples, stage 2's included). Their records are kept (unlinked) only for the
 // accuracy shadow, outside --mem.
-inline bool directStage2(const SamplerSettings& s) {
-    return s.generations == 1 && s.reconstruction == Reconstruction::Density && s.knn == 0 && s.dartTries == 1 &&
-           s.spp >= 2;
+// The same question at 2 spp or more (every condition but the spp).
+inline bool directStage2AtTwoSpp(const SamplerSettings& s) {
+    return s.generations == 1 && s.reconstruction == Reconstruction::Density && s.knn == 0 && s.dartTries == 1;
 }
+inline bool directStage2(const SamplerSettings& s) { return directStage2AtTwoSpp(s) && s.spp >= 2; }
 inline bool storesStage2Samples(const SamplerSettings& s) { return !directStage2(s) || s.accuracyShadow; }
 
 }  // namespace kdar::sampler

@@ -110,7 +110,7 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
             ", the largest); give a larger --mem" +
             (plan.fixedBytes < s.memBytes ? std::string(", a smaller --u0 (more, smaller subspaces: stage 1's leaves hold at most --u0 samples)")
                                           : std::string()) +
-            (s.spp == 1 && directStage2([&] { SamplerSettings t = s; t.spp = 2; return t; }())
+            (s.spp == 1 && directStage2AtTwoSpp(s)
                  ? std::string(", --spp 2 (from 2 spp on, stage-2 samples are not stored)")
                  : std::string(", or fewer spp or pixels")));
     for (size_t i = 0; i < nsub; ++i) {

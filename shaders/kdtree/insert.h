@@ -17,16 +17,26 @@
 #define KDAR_KDTREE_INSERT_H
 #include "accum.h"
 
+// An evaluation's radiance as the sampler keeps it: all 0 when any channel is
+// NaN or Inf (returns false), denormals flushed; fy its luminance.
+KDAR_FN bool kdCleanValue(float r, float g, float b, OUT(float) fr, OUT(float) fg, OUT(float) fb, OUT(float) fy) {
+    bool ok = kdFinite(r) && kdFinite(g) && kdFinite(b);
+    fr = ok ? kdFlushDenormal(r) : 0.0f;
+    fg = ok ? kdFlushDenormal(g) : 0.0f;
+    fb = ok ? kdFlushDenormal(b) : 0.0f;
+    fy = kdFlushDenormal(kdLuminance(fr, fg, fb));
+    return ok;
+}
+
 // Value of sample s from an evaluation; flags NONFINITE (value zeroed) when any
 // channel is NaN or Inf.
 KDAR_FN void kdWriteValue(uint s, float r, float g, float b, float dep, float vx, float vy) {
-    bool ok = kdFinite(r) && kdFinite(g) && kdFinite(b);
-    float fr = ok ? kdFlushDenormal(r) : 0.0f, fg = ok ? kdFlushDenormal(g) : 0.0f;
-    float fb = ok ? kdFlushDenormal(b) : 0.0f;
+    float fr, fg, fb, fy;
+    bool ok = kdCleanValue(r, g, b, fr, fg, fb, fy);
     sval[s * 4u] = fr;
     sval[s * 4u + 1u] = fg;
     sval[s * 4u + 2u] = fb;
-    sval[s * 4u + 3u] = kdFlushDenormal(kdLuminance(fr, fg, fb));
+    sval[s * 4u + 3u] = fy;
     saux[s * 4u] = isnan(dep) ? 0.0f : kdFlushDenormal(dep);
     saux[s * 4u + 1u] = kdFinite(vx) ? kdFlushDenormal(vx) : 0.0f;
     saux[s * 4u + 2u] = kdFinite(vy) ? kdFlushDenormal(vy) : 0.0f;
@@ -72,6 +82,15 @@ KDAR_FN void kdSelect(uint t) {
 
 KDAR_FN uint kdFnv(uint h, uint word) { return (h ^ word) * KD_FNV_PRIME; }
 
+// Weight of stage-2 dart j of tree t thrown in `stratum`: c_g · vol(stratum ∩
+// core) / n in pixel units (generation.h), 0 below FLT_MIN (no denormals).
+KDAR_FN PRECISE float kdDartWeight(uint t, uint j, uint stratum) {
+    uint tb = t * KD_TREE_U;
+    PRECISE float share = float(tree[tb + KT_GEN_SIZE]) / float(tree[tb + KT_BUDGET]);
+    PRECISE float w = (kdCorePixelVolume(t, stratum) / float(ddat[j * 4u + 3u])) * share;
+    return w < 1.17549435e-38f ? 0.0f : w;
+}
+
 // KD_FLAG_DIRECT (one generation, density estimator, no kNN: nothing reads a
 // stage-2 sample after its pixel has it): dart j of tree t adds v·w and w to its
 // pixel's accumulators (splat.h's KD_ACC_NUM, KD_ACC_DEN), counts in its pixel's
@@ -85,13 +104,9 @@ KDAR_FN void kdInsertDirect(uint t, uint j) {
     uint D = P.ip.x;
     tree[tb + KT_OWN_DONE] = tree[tb + KT_OWN_DONE] + 1u;
     float r = dval[j * 4u], g = dval[j * 4u + 1u], b = dval[j * 4u + 2u];
-    bool ok = kdFinite(r) && kdFinite(g) && kdFinite(b);
-    float fr = ok ? kdFlushDenormal(r) : 0.0f, fg = ok ? kdFlushDenormal(g) : 0.0f;
-    float fb = ok ? kdFlushDenormal(b) : 0.0f;
-    float fy = kdFlushDenormal(kdLuminance(fr, fg, fb));
-    PRECISE float share = float(tree[tb + KT_GEN_SIZE]) / float(tree[tb + KT_BUDGET]);
-    PRECISE float w = (kdCorePixelVolume(t, leaf) / float(ddat[j * 4u + 3u])) * share;
-    if (w < 1.17549435e-38f) w = 0.0f;
+    float fr, fg, fb, fy;
+    bool ok = kdCleanValue(r, g, b, fr, fg, fb, fy);
+    PRECISE float w = kdDartWeight(t, j, leaf);
     uint flags = KD_S_OWN | KD_S_EVAL | KD_S_NEW | (tree[tb + KT_GEN] << KD_S_GEN_SHIFT);
     uint h = kdFnv(tree[tb + KT_HASH], flags | (ok ? 0u : KD_S_NONFINITE));
     uint ph = kdFnv(tree[tb + KT_PHASH], flags);
@@ -102,10 +117,10 @@ KDAR_FN void kdInsertDirect(uint t, uint j) {
     h = kdFnv(kdFnv(kdFnv(kdFnv(h, floatBitsToUint(fr)), floatBitsToUint(fg)), floatBitsToUint(fb)), floatBitsToUint(fy));
     tree[tb + KT_HASH] = h;
     tree[tb + KT_PHASH] = ph;
-    // Its pixel (the splat's rule, kdPixelX/Y): inside the tree's sub-image, since
+    // Its pixel (kdPixelOf, the splat's rule): inside the tree's sub-image, since
     // the dart lies in its stratum ∩ core.
-    uint px = min(uint(dpos[j * KD_MAXD] * float(P.ir.x)), P.ir.x - 1u);
-    uint py = min(uint(dpos[j * KD_MAXD + 1u] * float(P.ir.y)), P.ir.y - 1u);
+    uint px = kdPixelOf(dpos[j * KD_MAXD], P.ir.x);
+    uint py = kdPixelOf(dpos[j * KD_MAXD + 1u], P.ir.y);
     uint rx = px - tree[tb + KT_PX0], ry = py - tree[tb + KT_PY0];
     if (rx < tree[tb + KT_PW] && ry < tree[tb + KT_PH]) {
         uint p = tree[tb + KT_IMG_BASE] + ry * tree[tb + KT_PW] + rx;
@@ -165,9 +180,7 @@ KDAR_FN void kdInsertDart(uint t, uint k) {
     tree[tb + KT_OWN_DONE] = tree[tb + KT_OWN_DONE] + 1u;
     sout[s] = 0u;
     if (P.ir.w != 0u) {
-        PRECISE float share = float(tree[tb + KT_GEN_SIZE]) / float(tree[tb + KT_BUDGET]);
-        PRECISE float w = (kdCorePixelVolume(t, leaf) / float(ddat[j * 4u + 3u])) * share;
-        saux[s * 4u + 3u] = w < 1.17549435e-38f ? 0.0f : w;
+        saux[s * 4u + 3u] = kdDartWeight(t, j, leaf);
         vec4 q0 = vec4(0.0f), q1 = vec4(0.0f);
         for (uint d = 0u; d < P.ip.x; ++d) kdSet(q0, q1, d, spos[s * KD_MAXD + d]);
         while (!kdIsLeaf(leaf)) leaf = kdChildToward(leaf, q0, q1);

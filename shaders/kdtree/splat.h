@@ -45,8 +45,8 @@ struct KdPixelAcc {
 KDAR_FN void kdAcc(INOUT(KdPixelAcc) a, uint i, float x, float y) { kdAccAdd(a.m[i], a.e[i], x, y); }
 
 // Pixel column / row of a sample (the same rule as the spp count).
-KDAR_FN uint kdPixelX(uint s) { return min(uint(spos[s * KD_MAXD] * float(P.ir.x)), P.ir.x - 1u); }
-KDAR_FN uint kdPixelY(uint s) { return min(uint(spos[s * KD_MAXD + 1u] * float(P.ir.y)), P.ir.y - 1u); }
+KDAR_FN uint kdPixelX(uint s) { return kdPixelOf(spos[s * KD_MAXD], P.ir.x); }
+KDAR_FN uint kdPixelY(uint s) { return kdPixelOf(spos[s * KD_MAXD + 1u], P.ir.y); }
 
 // Leaf n adds its survivors to itself and every ancestor (heapNode); returns them.
 KDAR_FN uint kdCountLeaf(uint n) {

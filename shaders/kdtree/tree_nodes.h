@@ -20,6 +20,9 @@ KDAR_FN float kdLuminance(float r, float g, float b) {
     return y;
 }
 KDAR_FN bool kdFinite(float x) { return !isnan(x) && !isinf(x); }
+// Pixel column (res = W) or row (res = H) of a unit coordinate: the one rule of
+// the splat, the spp count and direct darts (kdPixelSplit cuts leaves to match it).
+KDAR_FN uint kdPixelOf(float x, uint res) { return min(uint(x * float(res)), res - 1u); }
 
 // log2 of the node's volume in scaled units (sum of per-dimension log2s: no underflow).
 KDAR_FN PRECISE float kdNodeLog2Vol(uint n) {
