@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--seed", base.seed, "first seed");
     app.add_option("--cases", cases, "comma-separated cases (default: all)");
-    app.add_option("--samplers", samplerList, "comma-separated: kdtree, random, sobol, stratified")->capture_default_str();
+    app.add_option("--samplers", samplerList, "comma-separated: kdtree, random, sobol, stratified, mitchell, mdas")->capture_default_str();
     app.add_option("--knn", base.knn, "kd-tree noise removal group size (0 = off)");
     app.add_option("--darts", base.darts, "kd-tree darts per round");
     app.add_option("--u0", base.u0, "kd-tree stage-1 leaf size");

@@ -41,6 +41,7 @@ const char* samplerName(SamplerKind k) {
         case SamplerKind::Sobol: return "sobol";
         case SamplerKind::Stratified: return "stratified";
         case SamplerKind::Mitchell: return "mitchell";
+        case SamplerKind::Mdas: return "mdas";
     }
     return "?";
 }
@@ -57,7 +58,7 @@ const char* deviceName(DeviceChoice d) {
 
 std::optional<SamplerKind> samplerKindByName(const std::string& name) {
     for (SamplerKind k : {SamplerKind::KdTree, SamplerKind::Random, SamplerKind::Sobol, SamplerKind::Stratified,
-                          SamplerKind::Mitchell})
+                          SamplerKind::Mitchell, SamplerKind::Mdas})
         if (name == samplerName(k)) return k;
     return std::nullopt;
 }

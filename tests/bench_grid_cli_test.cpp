@@ -52,8 +52,8 @@ TEST(BenchGridCli, QuickGridWritesOneRowPerConfigurationWithItsFigures) {
     const auto run = kdar::test::runKdar("bench --grid --quick --ref-cache " + dir.file("refs") + " --csv " + csv);
     ASSERT_EQ(run.exitCode, 0) << run.output;
     const Csv rows = readCsv(kdar::test::readBytes(csv));
-    // 2 scenes × 2 spp × (4 baselines + the kd-tree at omega 0 and 1).
-    ASSERT_EQ(rows.size(), 2u * 2u * 6u);
+    // 2 scenes × 2 spp × (5 baselines + the kd-tree at omega 0 and 1).
+    ASSERT_EQ(rows.size(), 2u * 2u * 7u);
     std::map<std::string, const std::map<std::string, std::string>*> randomOf;
     for (const auto& r : rows)
         if (r.at("sampler") == "random") randomOf[r.at("scene") + r.at("spp")] = &r;

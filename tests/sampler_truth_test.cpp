@@ -39,11 +39,15 @@ TEST_P(Truth, EveryUnbiasedSamplerIsAndNoSamplerLeaksOrLoses) {
     for (const std::string& name : samplerNames()) {
         // The pixel samplers cost little: more seeds make their t-test sharper
         // (with 5 degrees of freedom |t| > 5 still happens once in 250 cases).
-        const int seeds = name == "kdtree" ? kSeeds : kPixelSamplerSeeds;
+        const int seeds = name == "kdtree" || name == "mdas" ? kSeeds : kPixelSamplerSeeds;
         const Convergence r = measure(c, name, SamplerFn(samplerByName(name)), SamplerSettings{}, kSpp, seeds);
         SCOPED_TRACE(formatRow(nullptr) + "\n" + formatRow(&r));
-        EXPECT_EQ(r.zeroLeaks, 0) << "pixels whose truth is exactly 0 are not";
         EXPECT_EQ(r.lostPositives, 0) << "pixels left 0 where a sample of positive value landed";
+        // mdas reconstructs each leaf's mean over its whole box, into pixels whose
+        // footprint is zero, and from the values that steered it: biased and
+        // leaking by definition (docs/baselines.md gives the measured size).
+        if (name == "mdas") continue;
+        EXPECT_EQ(r.zeroLeaks, 0) << "pixels whose truth is exactly 0 are not";
         // mitchell steers by the samples it then averages and is biased by design
         // where its base rate misses a feature (BaselineSamplers.MitchellIsBiased...).
         if (name == "mitchell") continue;

@@ -42,7 +42,7 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     if (withSampler)
         cmd.add_option("--sampler", o.sampler,
                        "kdtree (adaptive) | random | sobol (Owen-scrambled) | stratified (jittered, padded) | mitchell "
-                       "(image-plane adaptive): the same "
+                       "(image-plane adaptive) | mdas (Hachisuka 2008, sequential): the same "
                        "spp, tracer and film for all")
             ->check(CLI::IsMember(samplerNames()));
     if (withSampler)

@@ -7,6 +7,7 @@
 #include "cpu_reference/kdtree/kd_wave.h"
 #include "kdar/integrand.h"
 #include "kdar/sampler.h"
+#include "sampler/image_scale.h"
 
 namespace kdar::sampler {
 
@@ -17,9 +18,6 @@ struct KdConfig {
     kd::KdParams params{};     // stage-2 parameters (split threshold u2, K darts)
     kd::KdParams stage1{};     // stage-1 parameters (split threshold u0, K = 1)
 };
-
-// Default s (DESIGN §2, MDAS): 1/16 when the space has t, else 1.
-float defaultImageScale(const RenderSpace& space);
 
 // Validates settings (kdar::Error on impossible values) and fills the parameters:
 // phi = 16 pixels (scaled) × full extent of the other dims, delta = phi/2, a_max = 3,

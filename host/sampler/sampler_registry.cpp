@@ -6,7 +6,7 @@
 namespace kdar {
 
 const std::vector<std::string>& samplerNames() {
-    static const std::vector<std::string> names = {"kdtree", "random", "sobol", "stratified", "mitchell"};
+    static const std::vector<std::string> names = {"kdtree", "random", "sobol", "stratified", "mitchell", "mdas"};
     return names;
 }
 
@@ -16,6 +16,7 @@ SamplerRenderFn samplerByName(const std::string& name) {
     if (name == "sobol") return renderSobol;
     if (name == "stratified") return renderStratified;
     if (name == "mitchell") return renderMitchell;
+    if (name == "mdas") return renderMdas;
     std::string list;
     for (const std::string& n : samplerNames()) list += (list.empty() ? "" : ", ") + n;
     throw Error("unknown sampler '" + name + "' (" + list + ")");

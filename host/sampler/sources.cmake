@@ -4,6 +4,8 @@ target_sources(kdar_host PRIVATE
   sampler/sobol_sampler.cpp
   sampler/stratified_sampler.cpp
   sampler/mitchell_sampler.cpp
+  sampler/mdas_tree.cpp
+  sampler/mdas_sampler.cpp
   sampler/sampler_registry.cpp
   sampler/kd_config.cpp
   sampler/budget.cpp

@@ -16,7 +16,7 @@ namespace kdar {
 
 class SubspaceExchange;  // subspace_exchange.h
 
-enum class SamplerKind { KdTree, Random, Sobol, Stratified, Mitchell };
+enum class SamplerKind { KdTree, Random, Sobol, Stratified, Mitchell, Mdas };
 enum class TracerChoice { Shared, Embree };
 enum class DeviceChoice { Auto, Gpu, Lavapipe, Cpu };
 

@@ -83,6 +83,11 @@ RenderResult renderStratified(const Integrand& f, const SamplerSettings& setting
 // rest on pixels of high neighbourhood contrast. Biased where the base rate
 // misses a feature (docs/baselines.md).
 RenderResult renderMitchell(const Integrand& f, const SamplerSettings& settings);
+// Multidimensional adaptive sampling (Hachisuka et al. 2008): one kd-tree over
+// the whole space, contrast × volume error, best-candidate samples, median
+// splits, box reconstruction; sequential tree work. Biased by design
+// (docs/baselines.md).
+RenderResult renderMdas(const Integrand& f, const SamplerSettings& settings);
 
 class WaveBackend;       // wave_backend.h
 class SubspaceExchange;  // subspace_exchange.h
@@ -103,7 +108,7 @@ RenderResult renderKdTree(const Integrand& f, const SamplerSettings& settings, W
 // function (the kd-tree one on the CPU backend). samplerByName throws an Error
 // listing the names for an unknown one.
 using SamplerRenderFn = RenderResult (*)(const Integrand&, const SamplerSettings&);
-const std::vector<std::string>& samplerNames();  // "kdtree", "random", "sobol", "stratified", "mitchell"
+const std::vector<std::string>& samplerNames();  // "kdtree", "random", "sobol", "stratified", "mitchell", "mdas"
 SamplerRenderFn samplerByName(const std::string& name);
 
 }  // namespace kdar
