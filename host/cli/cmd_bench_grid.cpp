@@ -35,6 +35,7 @@
 #include "film/exr_io.h"
 #include "film/output_file.h"
 #include "kdar/error.h"
+#include "job_settings.h"
 #include "kdar/render_job.h"
 
 namespace kdar::cli {
@@ -158,7 +159,7 @@ struct Row {
     std::map<std::string, double> stages;
 };
 
-const char* const kStageColumns[] = {"stage1", "stage2", "reconstruct", "splat", "sample+trace+film"};
+const char* const kStageColumns[] = {"stage1", "stage2", "reconstruct", "splat", "sample+trace+film", "initial", "adaptive"};
 
 std::string csvHeader() {
     std::string h = "scene,res,device,sampler,params,spp,seeds,samples,wall_s";
@@ -202,6 +203,9 @@ Row runConfiguration(const GridOptions& o, const std::string& scene, SamplerKind
         job.settings.seed = uint32_t(seed);
         job.settings.threads = o.threads;
         for (const auto& [p, v] : params) p->set(job.settings, v);
+        // mdas keeps every sample and refuses a tree above --mem; the grid measures
+        // it wherever it fits in half the machine (its peak is in the row).
+        if (sampler == SamplerKind::Mdas) job.settings.memBytes = std::size_t(availableMemoryBytes() / 2);
         const auto t0 = std::chrono::steady_clock::now();
         const RenderOutcome out = renderScene(job);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
