@@ -3,4 +3,5 @@ target_sources(kdar_tests PRIVATE
   tracer_closed_form_test.cpp
   tracer_compare_test.cpp
   tracer_shading_test.cpp
+  tracer_path_test.cpp
 )

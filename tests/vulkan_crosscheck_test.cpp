@@ -42,6 +42,40 @@ TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
     }
 }
 
+// Path tracing (Integrator "path"): every lobe's bounce, both MIS strategies,
+// the infinite light on a miss and Russian roulette, bit for bit on the device.
+TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
+    kdar::test::TempDir dir("kdar-path-xc");
+    std::FILE* f = std::fopen(dir.file("path.pbrt").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("LookAt 0 1.5 -4  0 0.5 0  0 1 0\n"
+               "Camera \"perspective\" \"float fov\" 45 \"float lensradius\" 0.05 \"float focaldistance\" 4\n"
+               "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 16 \"string filename\" \"p.exr\"\n"
+               "Integrator \"path\" \"integer maxdepth\" 6\n"
+               "WorldBegin\n"
+               "LightSource \"infinite\" \"rgb L\" [0.2 0.25 0.3]\n"
+               "AttributeBegin\n"
+               "AreaLightSource \"diffuse\" \"rgb L\" [6 6 6]\n"
+               "Shape \"trianglemesh\" \"point3 P\" [-0.5 3 -0.5  0.5 3 -0.5  0.5 3 0.5  -0.5 3 0.5] "
+               "\"integer indices\" [0 1 2 0 2 3]\n"
+               "AttributeEnd\n"
+               "Material \"diffuse\" \"rgb reflectance\" [0.7 0.7 0.7]\n"
+               "Shape \"trianglemesh\" \"point3 P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5] \"integer indices\" [0 2 1 0 3 2]\n"
+               "AttributeBegin\n Translate -0.6 0.5 0\n"
+               " Material \"conductor\" \"rgb reflectance\" [0.9 0.7 0.4] \"float roughness\" 0.1\n"
+               " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n"
+               "AttributeBegin\n Translate 0.6 0.5 0.5\n"
+               " Material \"coateddiffuse\" \"rgb reflectance\" [0.2 0.3 0.8] \"float roughness\" 0.05\n"
+               " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n",
+               f);
+    std::fclose(f);
+    CliRun r = kdarCli("crosscheck " + dir.file("path.pbrt") + " --spp 4 --seed 5 --darts 3 --u0 4 --waves 2 --device " +
+                       testDeviceName());
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    for (const char* stage : {"trace:  bit-identical", "stage1: bit-identical", "waves:  bit-identical", "image:  bit-identical"})
+        EXPECT_TRUE(contains(r.output, stage)) << "no '" << stage << "'\n" << r.output;
+}
+
 TEST(VulkanCrosscheckCli, TraceSamplesCapsTheTraceCheck) {
     CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/soft_shadows.pbrt --res 20x10 " +
                        "--spp 2 --trace-samples 123 --device " + testDeviceName());

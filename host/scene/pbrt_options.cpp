@@ -114,14 +114,34 @@ void setSampler(Context& ctx, const std::string& type, ParamList& p, const Sourc
     p.finish();
 }
 
+// Integrator: "path" is pbrt-v4's PathIntegrator (shaders/tracer/shading.h);
+// the volumetric and simple path tracers render as it (kdar has no media), the
+// others by path tracing too, recorded; "directlighting" (pbrt-v3) is maxdepth 1.
 void setIntegrator(Context& ctx, const std::string& type, ParamList& p, const SourceLoc& at) {
     static const char* const known[] = {"volpath", "path", "bdpt", "mlt", "sppm", "ambientocclusion",
-                                        "aov", "lightpath", "randomwalk", "simplepath", "simplevolpath"};
+                                        "aov", "lightpath", "randomwalk", "simplepath", "simplevolpath",
+                                        "directlighting"};
     bool ok = false;
     for (const char* k : known) ok = ok || type == k;
     if (!ok) fail(at, "unknown integrator type \"" + type + "\"");
     ctx.scene.integratorName = type;
-    for (const char* name : {"maxdepth", "regularize", "lightsampler", "samplelights", "samplebsdf",
+    if (type == "directlighting")  // pbrt-v3's: its maxdepth counted specular bounces only
+        if (const Param* q = p.consume("maxdepth"))
+            ctx.approximate(q->loc, "Integrator \"directlighting\" parameter 'maxdepth' ignored (direct light only)");
+    const int maxDepth = type == "directlighting" ? 1 : p.getInt("maxdepth", 5);
+    if (maxDepth < 0) fail(p.where("maxdepth", at), "Integrator: maxdepth must be 0 or more, got " + std::to_string(maxDepth));
+    ctx.scene.maxDepth = std::min(maxDepth, kMaxPathDepth);
+    if (maxDepth > kMaxPathDepth)
+        ctx.approximate(p.where("maxdepth", at), "Integrator maxdepth " + std::to_string(maxDepth) + " clamped to " +
+                                                     std::to_string(kMaxPathDepth));
+    if (type == "volpath" || type == "simplevolpath")
+        ctx.approximate(at, "Integrator \"" + type + "\" rendered as \"path\" (kdar has no participating media)");
+    else if (type == "ambientocclusion" || type == "aov")
+        ctx.approximate(at, "Integrator \"" + type + "\" is not supported: rendered by direct lighting");
+    else if (type != "path" && type != "simplepath" && type != "directlighting")
+        ctx.approximate(at, "Integrator \"" + type + "\" rendered by path tracing (\"path\")");
+    if (type == "ambientocclusion" || type == "aov") ctx.scene.maxDepth = 1;
+    for (const char* name : {"regularize", "lightsampler", "samplelights", "samplebsdf",
                              "cossample", "maxdistance", "visualizestrategies", "visualizeweights",
                              "bootstrapsamples", "chains", "mutationsperpixel", "largestepprobability",
                              "sigma", "photonsperiteration", "radius", "iterations", "seed"})

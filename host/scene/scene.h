@@ -97,12 +97,20 @@ struct Light {
     std::string where;
 };
 
+// The deepest path kdar traces (pbrt's maxdepth above it is clamped, recorded):
+// bounded so that a path stays within lavapipe's loop budget (docs/vulkan.md).
+constexpr int kMaxPathDepth = 100;
+
 struct Scene {
     Camera camera;
     Film film;
     int samplesPerPixel = 16;
     std::string samplerName;       // pbrt Sampler type, informational
-    std::string integratorName;    // pbrt Integrator type, informational
+    std::string integratorName;    // pbrt Integrator type as written
+    // Path vertices shaded (pbrt's maxdepth): 1 = direct lighting, the
+    // behaviour without an Integrator directive (docs/scene-format.md); 0 =
+    // emission only; path-tracing integrators default to pbrt's 5.
+    int maxDepth = 1;
     std::vector<Material> materials;  // [0] is the default diffuse 0.5
     std::vector<Shape> shapes;
     std::vector<Light> lights;        // point, distant, infinite (area lights live on shapes)

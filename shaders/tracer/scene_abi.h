@@ -95,6 +95,7 @@ struct GpuSceneInfo {
     uvec4 counts;  // x instances, y lights, z area lights, w seed
     vec4 env;      // rgb: summed radiance of the infinite lights, w: 1 if any
     vec4 scale;    // x: min(1, the scene's extent), the absolute part of shadow-ray offsets; yzw unused
+    uvec4 path;    // x: most path vertices shaded (pbrt's maxdepth; 1 = direct lighting, 0 = emission only); yzw unused
 };
 
 #ifdef __cplusplus
@@ -106,7 +107,7 @@ static_assert(sizeof(GpuMaterial) == 48, "GpuMaterial std430 size");
 static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
 static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");
 static_assert(sizeof(GpuCamera) == 20 * 16, "GpuCamera std430 size");
-static_assert(sizeof(GpuSceneInfo) == 48, "GpuSceneInfo std430 size");
+static_assert(sizeof(GpuSceneInfo) == 64, "GpuSceneInfo std430 size");
 #endif
 
 #endif
