@@ -34,3 +34,22 @@ include(cli/sources.cmake)
 target_include_directories(kdar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdar PRIVATE kdar_host CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(kdar PRIVATE KDAR_VERSION="${PROJECT_VERSION}")
+
+# The reference cache's key (cli/reference_cache.cpp) covers the code that
+# decides a reference's pixels: the shared tracer and shading, the parser, the
+# CPU tracers and the sobol sampler. An edit to any of them re-runs configure
+# (CMAKE_CONFIGURE_DEPENDS) and gives new keys, so no stale reference is reused.
+file(GLOB KDAR_PIXEL_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/shaders/*.h ${PROJECT_SOURCE_DIR}/shaders/tracer/*.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tracer/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/sampler/sobol*.* ${CMAKE_CURRENT_SOURCE_DIR}/sampler/pixel_sampler.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/film/*.cpp)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${KDAR_PIXEL_SOURCES})
+set(kdar_pixel_hashes "")
+foreach(f IN LISTS KDAR_PIXEL_SOURCES)
+  file(SHA256 ${f} h)
+  string(APPEND kdar_pixel_hashes "${h}")
+endforeach()
+string(SHA256 kdar_pixel_hash "${kdar_pixel_hashes}")
+string(SUBSTRING "${kdar_pixel_hash}" 0 16 kdar_pixel_hash)
+target_compile_definitions(kdar PRIVATE KDAR_PIXEL_CODE_HASH="${kdar_pixel_hash}")

@@ -60,14 +60,29 @@ TEST(PbrtMaterials, ConductorWithReflectanceAndRemappedRoughness) {
     EXPECT_NEAR(raw.roughness, 0.09f, 1e-6f);
 }
 
-TEST(PbrtMaterials, ConductorEtaKGiveNormalIncidenceFresnel) {
+TEST(PbrtMaterials, ConductorEtaKAreKeptWithTheirNormalIncidenceColour) {
     // F0 = ((n-1)^2 + k^2) / ((n+1)^2 + k^2): n=2,k=0 → 1/9; n=2,k=1 → 2/10; n=1,k=0 → 0.
     Scene s;
     Material m = materialOf("Material \"conductor\" \"rgb eta\" [2 2 1] \"rgb k\" [0 1 0]", &s);
     expectNear(m.specular, {1.0f / 9.0f, 0.2f, 0.0f});
-    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: conductor Fresnel"));
-    EXPECT_THROW(parse("WorldBegin\nMaterial \"conductor\" \"rgb eta\" [2 2 1] \"rgb k\" [0 1 0]\n", LoadOptions{true}),
-                 Error);
+    expectNear(m.eta, {2.0f, 2.0f, 1.0f});
+    expectNear(m.k, {0.0f, 1.0f, 0.0f});
+    // The tracer evaluates the full Fresnel term of (eta, k): no approximation,
+    // so a strict load accepts it.
+    EXPECT_FALSE(hasApproximation(s, "mat.pbrt:2: conductor Fresnel"));
+    EXPECT_NO_THROW(parse("WorldBegin\nLightSource \"point\"\nMaterial \"conductor\" \"rgb eta\" [2 2 1] \"rgb k\" [0 1 0] "
+                          "\"float roughness\" 0.2\n"
+                          "Shape \"sphere\"\n",
+                          LoadOptions{true}));
+    EXPECT_THROW(parse("WorldBegin\nMaterial \"conductor\" \"rgb eta\" [0 2 1] \"rgb k\" [0 1 0]\n"), Error);
+    EXPECT_THROW(parse("WorldBegin\nMaterial \"conductor\" \"rgb eta\" [1 2 1] \"rgb k\" [0 -1 0]\n"), Error);
+    // "reflectance" r: pbrt's eta 1, k = 2√r/√(1 − r), whose normal incidence is r again.
+    Material r = materialOf("Material \"conductor\" \"rgb reflectance\" [0.5 0.25 0.04]");
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_FLOAT_EQ(r.eta[c], 1.0f);
+        const float k2 = r.k[c] * r.k[c];
+        EXPECT_NEAR(k2 / (4.0f + k2), r.specular[c], 1e-6f) << c;
+    }
 }
 
 TEST(PbrtMaterials, NamedMetalSpectraAndTheCopperDefault) {

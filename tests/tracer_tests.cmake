@@ -4,4 +4,5 @@ target_sources(kdar_tests PRIVATE
   tracer_compare_test.cpp
   tracer_shading_test.cpp
   tracer_path_test.cpp
+  tracer_fresnel_test.cpp
 )

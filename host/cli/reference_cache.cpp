@@ -44,7 +44,8 @@ std::string defaultCacheDir() {
 
 // <stem>-<res>-<spp>spp-s<seed>-<key>.exr. The key covers what decides the
 // pixels: the bytes of every file the scene reads (the scene, its Includes and
-// PLY meshes, found by parsing it), the options and kdar's version.
+// PLY meshes, found by parsing it), the options, kdar's version and a hash of
+// the sources that decide pixels (KDAR_PIXEL_CODE_HASH, host/CMakeLists.txt).
 std::string referenceCachePath(const ReferenceOptions& o) {
     const std::string res = o.resolution.empty() ? "film" : o.resolution;
     uint64_t h = 1469598103934665603ull;
@@ -54,7 +55,7 @@ std::string referenceCachePath(const ReferenceOptions& o) {
         const std::string bytes = readWhole(file);
         h = fnv1a(std::to_string(bytes.size()) + "|" + bytes, h);
     }
-    h = fnv1a(fmt::format("|{}|{}|{}|{}", res, o.spp, o.seed, KDAR_VERSION), h);
+    h = fnv1a(fmt::format("|{}|{}|{}|{}|{}", res, o.spp, o.seed, KDAR_VERSION, KDAR_PIXEL_CODE_HASH), h);
     const std::string dir = o.cacheDir.empty() ? defaultCacheDir() : o.cacheDir;
     return (std::filesystem::path(dir) /
             fmt::format("{}-{}-{}spp-s{}-{:016x}.exr", std::filesystem::path(o.scene).stem().string(), res, o.spp,

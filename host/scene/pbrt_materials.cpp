@@ -98,14 +98,21 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
             fail(params.where("reflectance", at), params.context() + ": give either \"reflectance\" or \"eta\"/\"k\", not both");
         if (hasR) {
             m.specular = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.0f), at);
+            // pbrt-v4's ConductorMaterial: eta 1, k = 2√r / √(1 − r) (r < 1 here: k stays finite).
+            const glm::vec3 r = glm::min(m.specular, glm::vec3(0.9999f));
+            m.eta = glm::vec3(1.0f);
+            m.k = 2.0f * glm::sqrt(r) / glm::sqrt(glm::vec3(1.0f) - r);
         } else {
             glm::vec3 cuEta, cuK;
             namedSpectrumRgb("metal-Cu-eta", cuEta);
             namedSpectrumRgb("metal-Cu-k", cuK);
-            glm::vec3 eta = colorParam(ctx, params, "eta", cuEta, at);
-            glm::vec3 k = colorParam(ctx, params, "k", cuK, at);
-            m.specular = fresnelNormalIncidence(eta, k);
-            ctx.approximate(at, "conductor Fresnel term (eta, k) reduced to its normal-incidence colour");
+            m.eta = colorParam(ctx, params, "eta", cuEta, at);
+            m.k = colorParam(ctx, params, "k", cuK, at);
+            if (m.eta.x <= 0.0f || m.eta.y <= 0.0f || m.eta.z <= 0.0f)
+                fail(params.where("eta", at), params.context() + ": eta must be > 0");
+            if (m.k.x < 0.0f || m.k.y < 0.0f || m.k.z < 0.0f)
+                fail(params.where("k", at), params.context() + ": k must be >= 0");
+            m.specular = fresnelNormalIncidence(m.eta, m.k);
         }
         m.roughness = roughnessParam(ctx, params, at);
     } else if (type == "coateddiffuse") {

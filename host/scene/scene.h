@@ -63,6 +63,10 @@ struct Material {
     MaterialKind kind = MaterialKind::Diffuse;
     glm::vec3 reflectance{0.5f};  // diffuse albedo (Diffuse, CoatedDiffuse)
     glm::vec3 specular{0.0f};     // specular colour at normal incidence (Conductor, coats)
+    // Conductor: the complex index eta + i·k per channel, whose Fresnel term the
+    // tracer evaluates at every angle (pbrt-v4's FrComplex). A conductor given
+    // by "reflectance" r has eta 1 and k = 2√r / √(1 − r), pbrt's conversion.
+    glm::vec3 eta{1.0f}, k{0.0f};
     float roughness = 0.0f;       // pbrt "roughness" (alpha), 0 = mirror-like → clamped glossy
     std::string name;             // for messages
 };

@@ -98,6 +98,8 @@ shader::GpuMaterial toGpuMaterial(const Material& m) {
     g.diffuse = glm::vec4(kind == TR_MAT_DIELECTRIC ? glm::vec3(0.0f) : m.reflectance, 0.0f);
     g.specular = glm::vec4(spec, alpha);
     g.kind = glm::uvec4(kind, 0u, 0u, 0u);
+    g.eta = glm::vec4(m.eta, 0.0f);
+    g.k = glm::vec4(m.k, 0.0f);
     return g;
 }
 

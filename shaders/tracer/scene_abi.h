@@ -72,6 +72,8 @@ struct GpuMaterial {
     vec4 diffuse;   // rgb reflectance
     vec4 specular;  // rgb F0 (Schlick), w: GGX alpha (clamped on the host)
     uvec4 kind;     // x: TR_MAT_*
+    vec4 eta;       // conductor: rgb real part of the complex index (w unused)
+    vec4 k;         // conductor: rgb imaginary part (absorption)
 };
 
 struct GpuLight {
@@ -103,7 +105,7 @@ static_assert(sizeof(GpuMotion) == 17 * 16, "GpuMotion std430 size");
 static_assert(sizeof(GpuInstance) == 22 * 16, "GpuInstance std430 size");
 static_assert(sizeof(GpuBvhNode) == 48, "GpuBvhNode std430 size");
 static_assert(sizeof(GpuTriangle) == 64, "GpuTriangle std430 size");
-static_assert(sizeof(GpuMaterial) == 48, "GpuMaterial std430 size");
+static_assert(sizeof(GpuMaterial) == 80, "GpuMaterial std430 size");
 static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
 static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");
 static_assert(sizeof(GpuCamera) == 20 * 16, "GpuCamera std430 size");

@@ -2,7 +2,8 @@
 // light, and with Integrator "path" (kdarInfo.path.x > 1) the later bounces.
 //
 // Materials: Lambert; conductor = GGX (Trowbridge–Reitz) lobe with Smith G and
-// Schlick Fresnel (F0 = specular colour); coated diffuse = that lobe plus
+// the conductor Fresnel of (eta, k) (trFrComplex); coated diffuse = the lobe
+// with Schlick Fresnel (F0 = specular colour) plus
 // Lambert weighted by (1 - F(cos_i))(1 - F(cos_o)); dielectric = the lobe only.
 // Lights: every point / distant light (one shadow ray each), every infinite
 // constant light (one cosine-weighted direction from a counter-based hash —
@@ -96,7 +97,14 @@ KDAR_FN vec3 trBrdf(uint m, vec3 n, vec3 wo, vec3 wi) {
     PRECISE float hi = max(trDot(h, wi), 0.0f);
     PRECISE float D = trGgxD(a2, nh);
     PRECISE float G = trSmithG1(a2, co) * trSmithG1(a2, ci);
-    PRECISE vec3 spec = trSchlick(f0, hi) * (D * G / (4.0f * co * ci));
+    PRECISE vec3 F;
+    if (kind == TR_MAT_CONDUCTOR)
+        F = vec3(trFrComplex(hi, kdarMaterials[m].eta.x, kdarMaterials[m].k.x),
+                 trFrComplex(hi, kdarMaterials[m].eta.y, kdarMaterials[m].k.y),
+                 trFrComplex(hi, kdarMaterials[m].eta.z, kdarMaterials[m].k.z));
+    else
+        F = trSchlick(f0, hi);
+    PRECISE vec3 spec = F * (D * G / (4.0f * co * ci));
     if (kind != TR_MAT_COATED) return spec;
     PRECISE vec3 one = vec3(1.0f, 1.0f, 1.0f);
     return spec + diffuse * ((one - trSchlick(f0, ci)) * (one - trSchlick(f0, co)));

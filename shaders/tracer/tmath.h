@@ -129,6 +129,36 @@ KDAR_FN PRECISE vec3 trCosineHemisphere(float u, float v) {
     return vec3(d.x, d.y, z);
 }
 
+// Fresnel reflectance of a conductor of complex index eta + i·k at incidence
+// cosine cosI (pbrt-v4's FrComplex), complex arithmetic spelled out in reals:
+// sin²θt = sin²θi / (eta + ik)², cosθt its principal square root of 1 − sin²θt,
+// R = (|r∥|² + |r⊥|²) / 2. Square roots only (no transcendental built-in).
+KDAR_FN PRECISE float trFrComplex(float cosI, float eta, float k) {
+    PRECISE float c = min(max(cosI, 0.0f), 1.0f);
+    if (!(c > 0.0f)) return 1.0f;  // grazing: the limit (0/0 for an index-matched eta 1, k 0)
+    PRECISE float sin2I = 1.0f - c * c;
+    PRECISE float e2r = eta * eta - k * k;  // (eta + ik)² = e2r + i e2i
+    PRECISE float e2i = 2.0f * eta * k;
+    PRECISE float n2 = e2r * e2r + e2i * e2i;
+    PRECISE float wr = 1.0f - sin2I * e2r / n2;  // 1 − sin²θt = wr + i wi
+    PRECISE float wi = sin2I * e2i / n2;
+    PRECISE float m = sqrt(wr * wr + wi * wi);
+    PRECISE float tr = sqrt(max(0.5f * (m + wr), 0.0f));  // cosθt = tr + i ti
+    PRECISE float ti = sqrt(max(0.5f * (m - wr), 0.0f));
+    if (wi < 0.0f) ti = -ti;
+    PRECISE float ar = eta * c - tr;  // r∥ = (η cosθi − cosθt) / (η cosθi + cosθt)
+    PRECISE float ai = k * c - ti;
+    PRECISE float br = eta * c + tr;
+    PRECISE float bi = k * c + ti;
+    PRECISE float pr = eta * tr - k * ti;  // η cosθt
+    PRECISE float pi = eta * ti + k * tr;
+    PRECISE float cr = c - pr;  // r⊥ = (cosθi − η cosθt) / (cosθi + η cosθt)
+    PRECISE float dr = c + pr;
+    PRECISE float parl = (ar * ar + ai * ai) / (br * br + bi * bi);
+    PRECISE float perp = (cr * cr + pi * pi) / (dr * dr + pi * pi);
+    return 0.5f * (parl + perp);
+}
+
 // Orthonormal tangents of a unit normal (Duff et al. 2017), division by >= 1 only.
 KDAR_FN void trTangents(vec3 n, OUT(vec3) t1, OUT(vec3) t2) {
     PRECISE float sgn = n.z >= 0.0f ? 1.0f : -1.0f;
