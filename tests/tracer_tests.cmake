@@ -5,4 +5,5 @@ target_sources(kdar_tests PRIVATE
   tracer_shading_test.cpp
   tracer_path_test.cpp
   tracer_fresnel_test.cpp
+  tracer_envmap_test.cpp
 )

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "crosscheck/crosscheck.h"
+#include "film/exr_io.h"
 #include "run_cli.h"
 #include "temp_dir.h"
 #include "vulkan_fixture.h"
@@ -43,9 +44,14 @@ TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
 }
 
 // Path tracing (Integrator "path"): every lobe's bounce, both MIS strategies,
-// the infinite light on a miss and Russian roulette, bit for bit on the device.
+// a constant and an image infinite light (its importance sampling and its
+// lookup on a miss) and Russian roulette, bit for bit on the device.
 TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     kdar::test::TempDir dir("kdar-path-xc");
+    kdar::Image sky(16, 16);
+    for (int t = 0; t < 256; ++t)
+        for (int c = 0; c < 3; ++c) sky.rgb[size_t(t) * 3 + c] = t == 100 ? 50.0f : 0.1f * float(1 + (t + c) % 5);
+    kdar::writeExr(dir.file("sky.exr"), sky);
     std::FILE* f = std::fopen(dir.file("path.pbrt").c_str(), "w");
     ASSERT_NE(f, nullptr);
     std::fputs("LookAt 0 1.5 -4  0 0.5 0  0 1 0\n"
@@ -54,6 +60,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "Integrator \"path\" \"integer maxdepth\" 6\n"
                "WorldBegin\n"
                "LightSource \"infinite\" \"rgb L\" [0.2 0.25 0.3]\n"
+               "AttributeBegin\n Rotate -90 1 0 0\n LightSource \"infinite\" \"string filename\" \"sky.exr\"\nAttributeEnd\n"
                "AttributeBegin\n"
                "AreaLightSource \"diffuse\" \"rgb L\" [6 6 6]\n"
                "Shape \"trianglemesh\" \"point3 P\" [-0.5 3 -0.5  0.5 3 -0.5  0.5 3 0.5  -0.5 3 0.5] "

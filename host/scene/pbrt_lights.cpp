@@ -1,7 +1,9 @@
 // pbrt_lights.cpp — AreaLightSource "diffuse" (attached to following shapes in the
 // attribute scope) and LightSource point / distant / infinite (constant).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include <fmt/format.h>
 
@@ -70,10 +72,28 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         if (!(len > 0.0f)) fail(at, params.context() + ": 'from' and 'to' must differ");
         light.radiance = scaledEmission(L, scale, "L", params, at);
         light.direction = d / len;
+    } else if (type == "infinite" && params.has("filename")) {
+        light.kind = LightKind::ImageInfinite;
+        const SourceLoc fAt = params.where("filename", at);
+        if (params.has("L")) fail(params.where("L", at), params.context() + ": give either \"L\" or \"filename\", not both");
+        if (params.has("portal"))
+            fail(params.where("portal", at), params.context() + ": portal infinite lights are not supported");
+        const std::string name = params.getString("filename", "");
+        const float scale = params.getFloat("scale", 1.0f);
+        if (const Param* q = params.consume("illuminance"))
+            ctx.approximate(q->loc, params.context() + ": 'illuminance' ignored (the map is used at its own scale)");
+        light.filename = ctx.resolve(name, fAt, params.context());
+        std::string ext = std::filesystem::path(name).extension().string();
+        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        if (ext != ".exr")
+            fail(fAt, params.context() + ": \"" + name + "\": kdar reads environment maps in OpenEXR (.exr)");
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(light.filename, ec))
+            fail(fAt, params.context() + ": cannot open \"" + light.filename + "\"");
+        ctx.scene.inputFiles.push_back(light.filename);
+        light.radiance = glm::vec3(scale);
+        light.lightToWorld = m;
     } else if (type == "infinite") {
-        if (params.has("filename"))
-            fail(params.where("filename", at),
-                 params.context() + ": image-based lighting (\"filename\") is not supported; give a constant \"rgb L\"");
         light.kind = LightKind::Infinite;
         glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);
         float scale = params.getFloat("scale", 1.0f);

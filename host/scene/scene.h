@@ -91,13 +91,18 @@ struct Shape {
     bool isAreaLight() const { return emission != glm::vec3(0.0f); }
 };
 
-enum class LightKind { Point, Distant, Infinite };
+enum class LightKind { Point, Distant, Infinite, ImageInfinite };
 
 struct Light {
     LightKind kind = LightKind::Point;
     glm::vec3 radiance{1.0f};    // I (point), L (distant, infinite), "scale" applied
     glm::vec3 position{0.0f};    // Point: world position
     glm::vec3 direction{0.0f, 0.0f, 1.0f};  // Distant: world direction the light travels
+    // ImageInfinite (pbrt-v4's ImageInfiniteLight): an equal-area square
+    // environment map (OpenEXR), read when the scene is flattened for the
+    // tracers (gpu_scene.cpp); radiance holds pbrt's "scale".
+    std::string filename;                  // resolved path
+    glm::mat4 lightToWorld{1.0f};          // the CTM at the LightSource
     std::string where;
 };
 

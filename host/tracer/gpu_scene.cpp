@@ -7,6 +7,9 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include <fmt/format.h>
+
+#include "film/exr_io.h"
 #include "kdar/error.h"
 #include "tracer/bvh_build.h"
 
@@ -80,6 +83,70 @@ Box worldBoundOverMotion(const shader::GpuMotion& g, const glm::vec3& lo, const 
     b.lo -= pad;
     b.hi += pad;
     return b;
+}
+
+// An image infinite light's map and sampling tables appended to `data` in the
+// layout of scene_abi.h (kdarEnvMap); its GpuLight points at them.
+shader::GpuLight appendEnvironmentMap(const Light& l, std::vector<float>& data) {
+    Image img;
+    try {
+        img = readExr(l.filename);
+    } catch (const Error& e) {
+        throw Error(l.where + ": LightSource \"infinite\": " + e.what());
+    }
+    if (img.width != img.height)
+        throw Error(fmt::format("{}: LightSource \"infinite\": {} is {}x{}, not square: pbrt-v4's image infinite "
+                                "lights take an equal-area (square) environment map",
+                                l.where, l.filename, img.width, img.height));
+    const size_t n = size_t(img.width), texels = n * n;
+    const size_t o = data.size();
+    if (o + 18 + texels * 7 + n > size_t(UINT32_MAX))
+        throw Error(l.where + ": LightSource \"infinite\": the environment maps exceed 2^32 floats");
+    const glm::mat3 toLight = glm::mat3(glm::inverse(l.lightToWorld)), toWorld = glm::mat3(l.lightToWorld);
+    data.resize(o + 18 + texels * 4 + n + texels);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+            data[o + size_t(r) * 3 + c] = toLight[c][r];  // rows: glm is column-major
+            data[o + 9 + size_t(r) * 3 + c] = toWorld[c][r];
+        }
+    // Radiance × scale (refused where it overflows), the channel mean f per texel.
+    std::vector<double> f(texels);
+    double total = 0.0, sum[3] = {0.0, 0.0, 0.0};
+    for (size_t t = 0; t < texels; ++t) {
+        for (int c = 0; c < 3; ++c) {
+            const float v = img.rgb[t * 3 + c] * l.radiance[c];
+            if (!std::isfinite(v) || v < 0.0f)
+                throw Error(fmt::format("{}: LightSource \"infinite\": {} texel ({}, {}) is {} times scale: the map "
+                                        "must be finite and non-negative",
+                                        l.where, l.filename, t % n, t / n, double(img.rgb[t * 3 + c])));
+            data[o + 18 + t * 3 + c] = v;
+            sum[c] += v;
+        }
+        f[t] = (double(data[o + 18 + t * 3]) + data[o + 19 + t * 3] + data[o + 20 + t * 3]) / 3.0;
+        total += f[t];
+    }
+    const size_t pdf = o + 18 + texels * 3, marginal = pdf + texels, conditional = marginal + n;
+    for (size_t j = 0; j < n; ++j) {
+        double row = 0.0;
+        for (size_t i = 0; i < n; ++i) row += f[j * n + i];
+        double run = 0.0;
+        for (size_t i = 0; i < n; ++i) {
+            run += f[j * n + i];
+            data[conditional + j * n + i] = row > 0.0 ? float(run / row) : float(i + 1) / float(n);
+            data[pdf + j * n + i] = total > 0.0 ? float(f[j * n + i] * double(texels) / total) : 0.0f;
+        }
+        data[conditional + j * n + n - 1] = 1.0f;
+    }
+    double run = 0.0;
+    for (size_t j = 0; j < n; ++j) {
+        for (size_t i = 0; i < n; ++i) run += f[j * n + i];
+        data[marginal + j] = total > 0.0 ? float(run / total) : float(j + 1) / float(n);
+    }
+    data[marginal + n - 1] = 1.0f;
+    shader::GpuLight g{};
+    g.radiance = glm::vec4(float(sum[0] / texels), float(sum[1] / texels), float(sum[2] / texels), 0.0f);
+    g.kind = glm::uvec4(TR_LIGHT_IMAGE, uint32_t(o), uint32_t(n), total > 0.0 ? 0u : 1u);
+    return g;
 }
 
 shader::GpuMaterial toGpuMaterial(const Material& m) {
@@ -263,6 +330,10 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
             case LightKind::Infinite:
                 g.kind = glm::uvec4(TR_LIGHT_INFINITE, 0u, 0u, 0u);
                 env += l.radiance;
+                hasEnv = true;
+                break;
+            case LightKind::ImageInfinite:
+                g = appendEnvironmentMap(l, out.envMap);
                 hasEnv = true;
                 break;
         }

@@ -23,6 +23,7 @@ struct GpuScene {
     std::vector<shader::GpuLight> lights;
     std::vector<shader::GpuAreaLight> areaLights;
     std::vector<float> lightCdf;
+    std::vector<float> envMap;  // the image infinite lights' maps and tables (scene_abi.h)
     // Host only: kdarTriangles index of triangle k of instance i is
     // triangleSlot[instances[i].geom.z + k] (Embree reports mesh indices).
     std::vector<std::uint32_t> triangleSlot;

@@ -21,6 +21,7 @@ using namespace kdar::glsl;
 #include "shaders/tracer/ray.h"
 #include "shaders/tracer/intersect.h"
 #include "shaders/tracer/camera.h"
+#include "shaders/tracer/envmap.h"
 
 struct BvhKernel {
     GpuSceneInfo kdarInfo{};
@@ -41,6 +42,7 @@ struct ShadingKernel {
     const GpuLight* kdarLights = nullptr;
     const GpuAreaLight* kdarAreaLights = nullptr;
     const float* kdarLightCdf = nullptr;
+    const float* kdarEnvMap = nullptr;
     bool traceClosest(TrRay ray, TrHit& hit) const { return tracer->closest(ray, hit); }
     bool traceOccluded(TrRay ray) const { return tracer->occluded(ray); }
 #include "shaders/tracer/shading.h"

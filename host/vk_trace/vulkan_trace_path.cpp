@@ -24,7 +24,7 @@ namespace {
 constexpr std::uint32_t kLocalSize = 64;        // trace_check.comp's local_size_x
 constexpr std::uint32_t kResultFloats = 8;      // r g b depth vx vy 0 0 per sample
 constexpr std::size_t kDefaultMaxBatch = 1u << 20;
-constexpr std::uint32_t kBindings = 10;
+constexpr std::uint32_t kBindings = 11;
 
 // trace_check.comp's push-constant block (std430: two uvec4, two uint).
 struct TracePush {
@@ -49,8 +49,8 @@ struct VulkanTracePath::State {
     std::size_t maxBatch = 0;
     int D = 2;
     TracePush push{};
-    std::optional<SceneBuffers> scene;           // bindings 0..7
-    std::optional<vk::Buffer> samples, results;  // bindings 8, 9; grown on demand
+    std::optional<SceneBuffers> scene;           // bindings 0..8
+    std::optional<vk::Buffer> samples, results;  // bindings 9, 10; grown on demand
     std::size_t capacity = 0;                    // samples the two buffers hold now
     std::optional<vk::Kernel> kernel;
     std::optional<vk::Recorder> recorder;
@@ -64,8 +64,8 @@ struct VulkanTracePath::State {
         results.reset();
         samples.emplace(*ctx, std::uint64_t(n) * std::uint64_t(D) * sizeof(float), "trace samples");
         results.emplace(*ctx, std::uint64_t(n) * kResultFloats * sizeof(float), "trace results");
-        kernel->bind(8, *samples);
-        kernel->bind(9, *results);
+        kernel->bind(9, *samples);
+        kernel->bind(10, *results);
         capacity = n;
     }
 };

@@ -11,6 +11,13 @@
 //   GpuTriangle kdarTriangles[];   object space, each instance's in BVH-leaf order
 //   GpuMaterial kdarMaterials[];   GpuLight kdarLights[];
 //   GpuAreaLight kdarAreaLights[]; float kdarLightCdf[];  (triangle area CDFs)
+//   float kdarEnvMap[];            environment maps of TR_LIGHT_IMAGE lights, each at
+//                                  GpuLight::kind.y, N = kind.z texels a side:
+//                                  [0, 9) world→light rows, [9, 18) light→world rows,
+//                                  then N²·3 radiance texels (scale applied, row-major,
+//                                  row = v·N), N² texel densities over the square
+//                                  (N²·f/Σf, f the channel mean), N row CDFs (the
+//                                  marginal), N² column CDFs (one row of N per row)
 #ifndef KDAR_TRACER_SCENE_ABI_H
 #define KDAR_TRACER_SCENE_ABI_H
 #include "../prelude.h"
@@ -25,6 +32,7 @@
 #define TR_LIGHT_POINT 0u
 #define TR_LIGHT_DISTANT 1u
 #define TR_LIGHT_INFINITE 2u
+#define TR_LIGHT_IMAGE 3u  // equal-area environment map in kdarEnvMap (envmap.h, shading.h)
 #define TR_BVH_STACK 64
 #define TR_INF_T 3.0e38f
 #define TR_PI 3.14159265358979f
@@ -77,9 +85,9 @@ struct GpuMaterial {
 };
 
 struct GpuLight {
-    vec4 radiance;  // rgb: I (point) or L (distant, infinite)
+    vec4 radiance;  // rgb: I (point) or L (distant, infinite); image: the map's mean
     vec4 vec;       // point: world position; distant: unit direction TOWARD the light
-    uvec4 kind;     // x: TR_LIGHT_*
+    uvec4 kind;     // x: TR_LIGHT_*; image: y offset in kdarEnvMap, z N, w 1 if the map is black
 };
 
 struct GpuAreaLight {

@@ -38,6 +38,7 @@
 #include "motion.h"
 #include "ray.h"
 #include "camera.h"
+#include "envmap.h"
 
 #define TR_RNG_ENV (RNG_MISC + 0x100u)  // + 2·light, + 2·light + 1: infinite-light directions
 #define TR_SHADOW_END 0.9999f            // shadow rays to a point stop at this fraction
@@ -228,6 +229,85 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
     return true;
 }
 
+// Image infinite lights (kdarEnvMap, scene_abi.h). A direction's texel: the
+// map looked up nearest, as pbrt-v4's ImageInfiniteLight does.
+KDAR_FN uint trEnvTexel(uint l, vec3 dir) {
+    uint o = kdarLights[l].kind.y;
+    uint n = kdarLights[l].kind.z;
+    PRECISE float lx = (kdarEnvMap[o + 0u] * dir.x + kdarEnvMap[o + 1u] * dir.y) + kdarEnvMap[o + 2u] * dir.z;
+    PRECISE float ly = (kdarEnvMap[o + 3u] * dir.x + kdarEnvMap[o + 4u] * dir.y) + kdarEnvMap[o + 5u] * dir.z;
+    PRECISE float lz = (kdarEnvMap[o + 6u] * dir.x + kdarEnvMap[o + 7u] * dir.y) + kdarEnvMap[o + 8u] * dir.z;
+    PRECISE vec2 uv = trEqualAreaSphereToSquare(trNormalize(vec3(lx, ly, lz)));
+    uint i = min(uint(uv.x * float(n)), n - 1u);
+    uint j = min(uint(uv.y * float(n)), n - 1u);
+    return j * n + i;
+}
+
+// Radiance arriving along -dir... from direction dir (world, any length).
+KDAR_FN vec3 trEnvRadiance(uint l, vec3 dir) {
+    uint t = kdarLights[l].kind.y + 18u + 3u * trEnvTexel(l, dir);
+    return vec3(kdarEnvMap[t], kdarEnvMap[t + 1u], kdarEnvMap[t + 2u]);
+}
+
+// Solid-angle density with which trSampleEnv picks direction dir.
+KDAR_FN PRECISE float trEnvPdf(uint l, vec3 dir) {
+    if (kdarLights[l].kind.w != 0u) return 0.0f;
+    uint n = kdarLights[l].kind.z;
+    return kdarEnvMap[kdarLights[l].kind.y + 18u + 3u * n * n + trEnvTexel(l, dir)] * (0.25f * TR_INV_PI);
+}
+
+// The first entry of cdf[first, first + count) above u (a zero-width bucket is
+// never chosen), and u's place inside it in [0, 1).
+KDAR_FN uint trEnvSearch(uint first, uint count, float u, OUT(float) frac) {
+    uint lo = 0u;
+    uint hi = count - 1u;
+    while (lo < hi) {
+        uint mid = (lo + hi) / 2u;
+        if (kdarEnvMap[first + mid] > u) hi = mid;
+        else lo = mid + 1u;
+    }
+    PRECISE float c0 = lo > 0u ? kdarEnvMap[first + lo - 1u] : 0.0f;
+    PRECISE float w = kdarEnvMap[first + lo] - c0;
+    frac = 0.0f;
+    if (w > 0.0f) frac = min((u - c0) / w, 0.99999994f);
+    return lo;
+}
+
+// A world direction toward image light l, by its piecewise-constant density
+// over the square (row by the marginal, column by the row's conditional).
+KDAR_FN bool trSampleEnv(uint l, float u1, float u2, OUT(vec3) dir, OUT(float) pdf) {
+    if (kdarLights[l].kind.w != 0u) return false;
+    uint o = kdarLights[l].kind.y;
+    uint n = kdarLights[l].kind.z;
+    uint marginal = o + 18u + 4u * n * n;
+    float fy;
+    float fx;
+    uint j = trEnvSearch(marginal, n, u1, fy);
+    uint i = trEnvSearch(marginal + n + j * n, n, u2, fx);
+    PRECISE vec2 uv = vec2((float(i) + fx) / float(n), (float(j) + fy) / float(n));
+    PRECISE vec3 w = trEqualAreaSquareToSphere(uv);
+    PRECISE float wx = (kdarEnvMap[o + 9u] * w.x + kdarEnvMap[o + 10u] * w.y) + kdarEnvMap[o + 11u] * w.z;
+    PRECISE float wy = (kdarEnvMap[o + 12u] * w.x + kdarEnvMap[o + 13u] * w.y) + kdarEnvMap[o + 14u] * w.z;
+    PRECISE float wz = (kdarEnvMap[o + 15u] * w.x + kdarEnvMap[o + 16u] * w.y) + kdarEnvMap[o + 17u] * w.z;
+    dir = trNormalize(vec3(wx, wy, wz));
+    pdf = kdarEnvMap[o + 18u + 3u * n * n + j * n + i] * (0.25f * TR_INV_PI);
+    return pdf > 0.0f;
+}
+
+// What a ray escaping along dir sees: the constant infinite lights, and the
+// image lights, each weighted against its own sampling by the power heuristic
+// when bsdfPdf > 0 (a BSDF-sampled bounce; 0: a camera ray, weight 1).
+KDAR_FN vec3 trEscaped(vec3 dir, float bsdfPdf) {
+    PRECISE vec3 sum = trXyz(kdarInfo.env);
+    for (uint l = 0u; l < kdarInfo.counts.y; l = l + 1u) {
+        if (kdarLights[l].kind.x != TR_LIGHT_IMAGE) continue;
+        PRECISE vec3 Le = trEnvRadiance(l, dir);
+        if (bsdfPdf > 0.0f) Le = Le * trPowerHeuristic(bsdfPdf, trEnvPdf(l, dir));
+        sum = sum + Le;
+    }
+    return sum;
+}
+
 // Area density (per world area) with which trSampleAreaLight picks the point p
 // of area light j that a ray hit on triangle `tri` (TR_NONE: the sphere).
 KDAR_FN PRECISE float trAreaLightPdfA(uint j, uint tri, vec3 p, float time) {
@@ -307,6 +387,17 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, uint m, vec
             if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
             PRECISE vec3 val = f * L * trDot(ns, lv);
             sum = sum + trIfVisible(po, lv, TR_INF_T, time, val);
+        } else if (kind == TR_LIGHT_IMAGE) {
+            vec3 wi;
+            float pdfL;
+            if (!trSampleEnv(l, rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l),
+                             rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u), wi, pdfL))
+                continue;
+            PRECISE vec3 f = trBrdf(m, ns, wo, wi);
+            if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
+            PRECISE vec3 val = f * trEnvRadiance(l, wi) * (trDot(ns, wi) / pdfL);
+            if (bounces) val = val * trPowerHeuristic(pdfL, trBsdfPdf(m, ns, wo, wi));
+            sum = sum + trIfVisible(po, wi, TR_INF_T, time, val);
         } else if (!bounces) {
             vec3 t1;
             vec3 t2;
@@ -383,7 +474,7 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
     TrRay ray = trCameraRay(kdarCamera, s.x, s.y, s.u, s.v, time, dirCam);
     TrHit hit;
     if (!traceClosest(ray, hit)) {
-        res.rgb = trXyz(kdarInfo.env);
+        res.rgb = trEscaped(ray.d, 0.0f);
         return res;
     }
     res.depth = hit.t * dirCam.z;
@@ -430,7 +521,7 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
         next.tmax = TR_INF_T;
         next.time = time;
         if (!traceClosest(next, hit)) {
-            rgb = rgb + beta * trXyz(kdarInfo.env);
+            rgb = rgb + beta * trEscaped(wi, pdf);
             break;
         }
         p = next.o + wi * hit.t;

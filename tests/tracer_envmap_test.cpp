@@ -1,0 +1,198 @@
+// tracer_envmap_test.cpp — image infinite lights (LightSource "infinite"
+// "string filename", shaders/tracer/envmap.h and shading.h): the equal-area
+// square ↔ sphere maps (inverse of each other, area-preserving: uniform in one
+// is uniform in the other), pbrt-v4's orientation (the square's centre is +z),
+// a white furnace (a diffuse sphere under a map of radiance 1 is ρ), and MIS
+// between the map's importance sampling and the BSDF bounce adding up to the
+// direct light.
+#include "tracer/shader_kernels.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <string>
+
+#include "film/exr_io.h"
+#include "kdar/error.h"
+#include "kdar/sampler.h"
+#include "scene/derive_space.h"
+#include "scene/pbrt_parser.h"
+#include "temp_dir.h"
+#include "tracer/scene_integrand.h"
+
+namespace kdar {
+namespace {
+
+using shader::trEqualAreaSphereToSquare;
+using shader::trEqualAreaSquareToSphere;
+
+// Pearson's chi² of counts against equal expectations.
+double chi2(const std::vector<int>& counts, int total) {
+    const double e = double(total) / counts.size();
+    double c = 0.0;
+    for (int n : counts) c += (n - e) * (n - e) / e;
+    return c;
+}
+
+// An n × n map whose texel (i, j) has radiance value(i, j) (grey).
+void writeMap(const std::string& path, int n, const std::function<glm::vec3(int, int)>& value) {
+    Image img(n, n);
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const glm::vec3 v = value(i, j);
+            for (int c = 0; c < 3; ++c) img.rgb[(size_t(j) * n + i) * 3 + c] = v[c];
+        }
+    writeExr(path, img);
+}
+
+std::string lit(const std::string& map, const std::string& camera, int depth, const std::string& world) {
+    return camera + "Camera \"perspective\" \"float fov\" 40\n"
+                    "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 24 \"string filename\" \"x.exr\"\n"
+                    "Integrator \"path\" \"integer maxdepth\" " +
+           std::to_string(depth) + "\nWorldBegin\nLightSource \"infinite\" \"string filename\" \"" + map + "\"\n" + world;
+}
+
+RenderResult render(const std::string& text, const std::string& dir, int spp) {
+    const Scene scene = parseSceneString(text, dir + "/scene.pbrt");
+    SamplerSettings s;
+    s.width = 24;
+    s.height = 24;
+    s.spp = spp;
+    s.seed = 7;
+    const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), TracerKind::Embree, s.width, s.height, s.seed);
+    return renderRandom(*f, s);
+}
+
+const char* kSphere = "Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5]\nShape \"sphere\" \"float radius\" 1\n";
+const char* kLookAtSphere = "LookAt 0 0 5  0 0 0  0 1 0\n";  // the side the map's sun (near +z) lights
+
+}  // namespace
+
+TEST(TracerEnvMap, EqualAreaMapsAreInversesAndPreserveArea) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+    const int bands = 16, cells = 8, n = 64000;
+    std::vector<int> zBand(bands, 0), cell(cells * cells, 0);
+    for (int k = 0; k < n; ++k) {
+        const glm::vec2 p(u01(rng), u01(rng));
+        const glm::vec3 d = trEqualAreaSquareToSphere(p);
+        ASSERT_NEAR(glm::length(d), 1.0f, 2e-6f) << p.x << "," << p.y;
+        const glm::vec2 q = trEqualAreaSphereToSquare(d);
+        ASSERT_NEAR(q.x, p.x, 2e-5f) << p.x << "," << p.y;
+        ASSERT_NEAR(q.y, p.y, 2e-5f) << p.x << "," << p.y;
+        zBand[std::min(bands - 1, int((d.z + 1.0f) * 0.5f * bands))]++;  // uniform on the sphere: z uniform
+        // Uniform directions (z and φ uniform, from the standard library's trigonometry) land uniformly.
+        const double z = 2.0 * u01(rng) - 1.0, phi = 2.0 * M_PI * u01(rng), r = std::sqrt(1.0 - z * z);
+        const glm::vec2 s = trEqualAreaSphereToSquare(glm::vec3(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z)));
+        cell[std::min(cells - 1, int(s.y * cells)) * cells + std::min(cells - 1, int(s.x * cells))]++;
+    }
+    // 99.9 % quantiles: chi²(15) 37.7, chi²(63) 103.4.
+    EXPECT_LT(chi2(zBand, n), 37.7);
+    EXPECT_LT(chi2(cell, n), 103.4);
+    // pbrt-v4's orientation: the centre of the square is +z, the corners −z, the
+    // edges' midpoints the equator (+x at (1, ½), +y at (½, 1)); halfway to an
+    // edge, r = ½: z = 1 − r² and the rest on the axis.
+    EXPECT_NEAR(trEqualAreaSquareToSphere({0.5f, 0.5f}).z, 1.0f, 1e-6f);
+    EXPECT_NEAR(trEqualAreaSquareToSphere({0.0f, 0.0f}).z, -1.0f, 1e-6f);
+    EXPECT_NEAR(trEqualAreaSquareToSphere({1.0f, 1.0f}).z, -1.0f, 1e-6f);
+    EXPECT_NEAR(trEqualAreaSquareToSphere({1.0f, 0.5f}).x, 1.0f, 1e-6f);
+    EXPECT_NEAR(trEqualAreaSquareToSphere({0.5f, 1.0f}).y, 1.0f, 1e-6f);
+    EXPECT_NEAR(trEqualAreaSquareToSphere({0.0f, 0.5f}).x, -1.0f, 1e-6f);
+    const glm::vec3 half = trEqualAreaSquareToSphere({0.75f, 0.5f});
+    EXPECT_NEAR(half.z, 0.75f, 1e-6f);
+    EXPECT_NEAR(half.x, std::sqrt(0.25f * 1.75f), 1e-6f);
+    EXPECT_NEAR(half.y, 0.0f, 1e-6f);
+}
+
+// The square's centre texels are +z: a camera looking down +z sees them, one
+// looking down −z the rest; a Rotate before the LightSource turns the map.
+TEST(TracerEnvMap, TheMapIsOrientedAsPbrtsAndFollowsItsTransform) {
+    test::TempDir dir("kdar-env");
+    const int n = 16;
+    writeMap(dir.file("map.exr"), n, [](int i, int j) {
+        return (i >= 6 && i < 10 && j >= 6 && j < 10) ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
+    });
+    auto look = [&](const std::string& lookAt, const std::string& transform) {
+        const std::string text = lookAt + "Camera \"perspective\" \"float fov\" 5\n"
+                                          "Film \"rgb\" \"integer xresolution\" 8 \"integer yresolution\" 8 \"string filename\" \"x.exr\"\n"
+                                          "WorldBegin\n" + transform + "LightSource \"infinite\" \"string filename\" \"map.exr\"\n";
+        const Scene scene = parseSceneString(text, dir.file("s.pbrt"));
+        SamplerSettings s;
+        s.width = s.height = 8;
+        s.spp = 4;
+        const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), TracerKind::Shared, 8, 8);
+        const RenderResult r = renderRandom(*f, s);
+        double red = 0.0, blue = 0.0;
+        for (int p = 0; p < 64; ++p) {
+            red += r.image.rgb[p * 3];
+            blue += r.image.rgb[p * 3 + 2];
+        }
+        return glm::dvec2(red / 64, blue / 64);
+    };
+    EXPECT_EQ(look("LookAt 0 0 0  0 0 1  0 1 0\n", ""), glm::dvec2(1.0, 0.0)) << "+z is the square's centre";
+    EXPECT_EQ(look("LookAt 0 0 0  0 0 -1  0 1 0\n", ""), glm::dvec2(0.0, 1.0));
+    // Rotate 90 about x takes the map's +z to world −y.
+    EXPECT_EQ(look("LookAt 0 0 0  0 -1 0  0 0 1\n", "Rotate 90 1 0 0\n"), glm::dvec2(1.0, 0.0));
+}
+
+// Radiance 1 from every direction: a convex diffuse sphere of reflectance ρ is
+// ρ (its light sample is the map's importance sampling), the background 1.
+TEST(TracerEnvMap, WhiteFurnace) {
+    test::TempDir dir("kdar-env");
+    writeMap(dir.file("white.exr"), 8, [](int, int) { return glm::vec3(1.0f); });
+    // Close enough that the sphere fills the view (half-angle 42° against the fov's 20°).
+    const RenderResult r = render(lit("white.exr", "LookAt 0 0 -1.5  0 0 0  0 1 0\n", 1, kSphere), dir.path.string(), 32);
+    double sphere = 0.0;
+    for (size_t p = 0; p < 24 * 24; ++p) sphere += r.image.rgb[p * 3 + 1] / (24.0 * 24.0);
+    EXPECT_NEAR(sphere, 0.5, 0.01) << "a diffuse sphere in a white furnace reflects rho";
+}
+
+// A map with a bright sun-like patch: the light sample (by the map's density)
+// and the BSDF bounce (which finds the map on a miss), each weighted by the
+// power heuristic at maxdepth 2, add up to the direct light of maxdepth 1 —
+// a convex sphere's bounce never hits the sphere again.
+TEST(TracerEnvMap, MapSamplingAndBounceWeightsAddUpToTheDirectLight) {
+    test::TempDir dir("kdar-env");
+    writeMap(dir.file("sun.exr"), 32, [](int i, int j) {
+        const bool sun = i >= 20 && i < 23 && j >= 12 && j < 15;
+        return sun ? glm::vec3(200.0f, 180.0f, 150.0f) : glm::vec3(0.2f, 0.3f, 0.5f) * float(1 + (i + j) % 3);
+    });
+    auto mean = [&](int depth) {
+        const RenderResult r = render(lit("sun.exr", kLookAtSphere, depth, kSphere), dir.path.string(), 64);
+        std::vector<double> v;
+        for (size_t p = 0; p < 24 * 24; ++p) v.push_back(r.image.rgb[p * 3]);
+        double m = 0.0, m2 = 0.0;
+        for (double x : v) m += x / v.size();
+        for (double x : v) m2 += (x - m) * (x - m) / (v.size() - 1);
+        return glm::dvec2(m, std::sqrt(m2 / v.size()));
+    };
+    const glm::dvec2 direct = mean(1), mis = mean(2);
+    EXPECT_LT(std::abs(mis.x - direct.x), 5.0 * std::hypot(mis.y, direct.y))
+        << "maxdepth 2 " << mis.x << " ± " << mis.y << ", direct " << direct.x << " ± " << direct.y;
+}
+
+TEST(TracerEnvMap, BadMapsAreRefusedNamingTheFile) {
+    test::TempDir dir("kdar-env");
+    Image wide(8, 4);
+    writeExr(dir.file("wide.exr"), wide);
+    std::ofstream(dir.file("sky.png")) << "not an image";
+    const std::string head = "WorldBegin\nLightSource \"infinite\" ";
+    auto error = [&](const std::string& light) -> std::string {
+        try {
+            const Scene scene = parseSceneString(head + light + "\n", dir.file("s.pbrt"));
+            (void)makeSceneIntegrand(scene, deriveRenderSpace(scene), TracerKind::Shared, 4, 4);
+        } catch (const Error& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_NE(error("\"string filename\" \"wide.exr\"").find("8x4, not square"), std::string::npos);
+    EXPECT_NE(error("\"string filename\" \"sky.png\"").find("OpenEXR"), std::string::npos);
+    EXPECT_NE(error("\"string filename\" \"none.exr\"").find("cannot open"), std::string::npos);
+    EXPECT_NE(error("\"string filename\" \"wide.exr\" \"rgb L\" [1 1 1]").find("not both"), std::string::npos);
+}
+
+}  // namespace kdar
