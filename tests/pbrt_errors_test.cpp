@@ -71,7 +71,8 @@ TEST(PbrtErrors, WrongParameterValueType) {
 
 TEST(PbrtErrors, ParameterDeclaredWithTheWrongType) {
     expectError("Camera \"perspective\" \"integer fov\" 30\n" + W, {"bad.pbrt:1:22:", "'fov'", "must be of type float"});
-    expectError(W + "Shape \"sphere\" \"blackbody radius\" 1\n", {"bad.pbrt:2:16:", "unknown parameter type 'blackbody'"});
+    expectError(W + "Shape \"sphere\" \"blackbody radius\" 1\n", {"bad.pbrt:2:16:", "'radius'", "must be of type float, not blackbody"});
+    expectError(W + "Shape \"sphere\" \"planck radius\" 1\n", {"bad.pbrt:2:16:", "unknown parameter type 'planck'"});
 }
 
 TEST(PbrtErrors, WrongCountOfValues) {
@@ -106,7 +107,9 @@ TEST(PbrtErrors, UnsupportedTypes) {
     expectError("Film \"spectral\"\n" + W, {"bad.pbrt:1:1:", "unsupported film type \"spectral\""});
     expectError("Sampler \"magic\"\n" + W, {"bad.pbrt:1:1:", "\"magic\""});
     expectError(W + "LightSource \"infinite\" \"string filename\" \"sky.exr\"\n",
-                {"bad.pbrt:2:24:", "filename", "not supported"});
+                {"bad.pbrt:2:24:", "cannot open", "sky.exr"});
+    expectError(W + "LightSource \"infinite\" \"string filename\" \"sky.exr\" \"point3 portal\" [0 0 0 1 0 0 1 1 0 0 1 0]\n",
+                {"bad.pbrt:2:", "portal", "not supported"});
     expectError(W + "Material \"diffuse\" \"texture reflectance\" \"checks\"\n", {"bad.pbrt:2:20:", "texture"});
 }
 
@@ -162,7 +165,7 @@ TEST(PbrtErrors, ConflictingAndUnknownMaterialParameters) {
 
 TEST(PbrtErrors, StrictModeRejectsApproximations) {
     expectError(W + "Shape \"disk\"\n", {"bad.pbrt:2:1:", "disk", "strict"}, LoadOptions{true});
-    expectError("Integrator \"path\" \"integer maxdepth\" 5\n" + W, {"bad.pbrt:1:19:", "maxdepth", "strict"},
+    expectError("Integrator \"path\" \"integer maxdepth\" 500\n" + W, {"bad.pbrt:1:19:", "maxdepth", "strict"},
                 LoadOptions{true});
     // ... and the same scene loads without strict.
     EXPECT_NO_THROW(parseSceneString(W + "Shape \"disk\"\n", "ok.pbrt"));

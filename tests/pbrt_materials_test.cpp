@@ -2,8 +2,12 @@
 // sources reduced to kdar's Scene, checked against hand-computed values.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+
 #include "kdar/error.h"
 #include "scene/pbrt_parser.h"
+#include "temp_dir.h"
 
 using namespace kdar;
 
@@ -204,4 +208,57 @@ LightSource "point"
     expectNear(s.lights[3].position, {0, 0, 0});
     expectNear(s.lights[3].radiance, {1, 1, 1});
     EXPECT_EQ(s.areaLightCount(), 0);
+}
+
+// "blackbody" (pbrt-v4: Planck's law at T kelvin, normalized to 1 at its peak)
+// sampled at 630 / 532 / 465 nm, against Planck's law evaluated here.
+TEST(PbrtMaterials, BlackbodyEmissionIsPlancksLawNormalizedToItsPeak) {
+    auto planck = [](double nm, double T) {
+        const double l = nm * 1e-9, c2 = 6.62606957e-34 * 299792458.0 / 1.3806488e-23;
+        return 1.0 / (l * l * l * l * l * (std::exp(c2 / (l * T)) - 1.0));
+    };
+    for (double T : {2700.0, 6500.0}) {
+        Scene s = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [" + std::to_string(T) + "]\n");
+        ASSERT_EQ(s.lights.size(), 1u);
+        const double peak = planck(2.8977721e-3 / T * 1e9, T);
+        expectNear(s.lights[0].radiance,
+                   {float(planck(630, T) / peak), float(planck(532, T) / peak), float(planck(465, T) / peak)}, 1e-5f);
+        EXPECT_TRUE(hasApproximation(s, "K, normalized to its peak) sampled at 630/532/465 nm"));
+    }
+    // A warm lamp is redder than daylight.
+    const glm::vec3 warm = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [2700]\n").lights[0].radiance;
+    EXPECT_GT(warm.x, warm.z);
+    EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [-5]\n"), Error);
+    EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [6500 2]\n"), Error);
+}
+
+// A spectrum file (.spd: wavelength/value pairs, '#' comments) relative to the
+// scene, sampled like inline pairs; a malformed or missing one is an error
+// naming the file and what is wrong.
+TEST(PbrtMaterials, SpectrumFilesAreReadBesideTheScene) {
+    kdar::test::TempDir dir("kdar-spd");
+    std::ofstream(dir.file("eta.spd")) << "# wavelength value\n400 0.1\n500 0.5 # green\n700 0.9\n";
+    std::ofstream(dir.file("odd.spd")) << "400 0.1 500\n";
+    std::ofstream(dir.file("down.spd")) << "500 0.1 400 0.2\n";
+    auto scene = [&](const std::string& file) {
+        return parseSceneString("WorldBegin\nLightSource \"point\"\nMaterial \"conductor\" \"spectrum eta\" \"" + file +
+                                    "\" \"rgb k\" [1 1 1]\nShape \"sphere\"\n",
+                                dir.file("s.pbrt"));
+    };
+    const Scene s = scene("eta.spd");
+    const Material& m = s.materials.at(s.shapes.at(0).material);
+    expectNear(m.eta, {0.5f + 0.4f * 0.65f, 0.5f + 0.4f * 0.16f, 0.1f + 0.4f * 0.65f});
+    EXPECT_TRUE(hasApproximation(s, "spectrum file \"eta.spd\" sampled at 630/532/465 nm"));
+    EXPECT_EQ(s.inputFiles.back(), dir.file("eta.spd")) << "the reference cache keys on it";
+    auto error = [&](const std::string& file) -> std::string {
+        try {
+            scene(file);
+        } catch (const Error& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_NE(error("odd.spd").find("odd count"), std::string::npos) << error("odd.spd");
+    EXPECT_NE(error("down.spd").find("wavelengths must increase"), std::string::npos) << error("down.spd");
+    EXPECT_NE(error("none.spd").find("none.spd"), std::string::npos) << error("none.spd");
 }

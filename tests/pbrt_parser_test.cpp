@@ -289,10 +289,14 @@ TEST(PbrtParser, StringsHonourEscapesAndCommentsEndAtNewline) {
 }
 
 TEST(PbrtParser, PixelFilterAndIntegratorParamsAreApproximations) {
-    const char* text = "PixelFilter \"gaussian\" \"float sigma\" 0.5\nIntegrator \"volpath\" \"integer maxdepth\" 5\nWorldBegin\n";
+    const char* text = "PixelFilter \"gaussian\" \"float sigma\" 0.5\nIntegrator \"volpath\" \"integer maxdepth\" 7 "
+                       "\"bool regularize\" true\nWorldBegin\n";
     Scene s = parse(text);
     EXPECT_TRUE(hasApproximation(s, "test.pbrt:1: PixelFilter"));
-    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: Integrator parameter 'maxdepth'"));
+    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: Integrator parameter 'regularize'"));
+    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: Integrator \"volpath\" rendered as \"path\""));
+    EXPECT_FALSE(hasApproximation(s, "'maxdepth'")) << "maxdepth is honoured";
+    EXPECT_EQ(s.maxDepth, 7);
     EXPECT_EQ(s.integratorName, "volpath");
     EXPECT_THROW(parse(text, LoadOptions{true}), Error);
 }

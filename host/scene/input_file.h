@@ -17,6 +17,7 @@ namespace kdar {
 
 // The scene file and all its Includes together.
 constexpr std::uint64_t kMaxSceneTextBytes = std::uint64_t(1) << 30;  // 1 GiB
+constexpr std::uint64_t kMaxSpectrumFileBytes = std::uint64_t(1) << 20;  // 1 MiB: a .spd file
 // One PLY file (its declared element counts are checked against its size too).
 constexpr std::uint64_t kMaxPlyBytes = std::uint64_t(2) << 30;  // 2 GiB
 

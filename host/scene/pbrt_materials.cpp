@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "kdar/error.h"
+#include "scene/input_file.h"
 #include "scene/pbrt_context.h"
 #include "scene/pbrt_spectra.h"
 #include "scene/suggest.h"
@@ -17,6 +18,27 @@ namespace kdar::pbrt {
 glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
                      const SourceLoc& at) {
     SourceLoc pAt = params.where(name, at);
+    // A spectrum file (pbrt's .spd: wavelength/value pairs), relative to the
+    // scene file, sampled like inline pairs.
+    if (const Param* q = params.findConst(name); q && q->type == "spectrum" && !q->strings.empty()) {
+        glm::vec3 named;
+        const std::string& file = q->strings[0];
+        if (!namedSpectrumRgb(file, named) && (file.find('.') != std::string::npos || file.find('/') != std::string::npos)) {
+            const std::string path = ctx.resolve(file, pAt, params.context());
+            std::string text, why;
+            if (!readInput(path, kMaxSpectrumFileBytes, "kdar's limit of 1 MiB for a spectrum file", text, why))
+                fail(pAt, params.context() + ": spectrum file \"" + file + "\": " + why);
+            const std::vector<double> pairs = parseSpectrumFile(text, why);
+            if (pairs.empty()) fail(pAt, params.context() + ": spectrum file \"" + file + "\": " + why);
+            ctx.scene.inputFiles.push_back(path);
+            params.consume(name);
+            ctx.approximate(pAt, "spectrum file \"" + file + "\" sampled at 630/532/465 nm to RGB");
+            const glm::vec3 rgb = sampledSpectrumRgb(pairs);
+            for (int i = 0; i < 3; ++i)
+                if (rgb[i] < 0.0f) fail(pAt, params.context() + ": '" + name + "' must not be negative");
+            return rgb;
+        }
+    }
     std::optional<ColorValue> c = params.getColor(name);
     if (!c) return fallback;
     if (!c->approximation.empty()) ctx.approximate(pAt, c->approximation);

@@ -29,7 +29,7 @@ constexpr TypeInfo kTypes[] = {
     {"vector3", "vector3", ValueKind::Number, 3},   {"vector", "vector3", ValueKind::Number, 3},
     {"point2", "point2", ValueKind::Number, 2},     {"vector2", "vector2", ValueKind::Number, 2},
     {"bool", "bool", ValueKind::Bool, 1},           {"string", "string", ValueKind::String, 1},
-    {"spectrum", "spectrum", ValueKind::Spectrum, 1},
+    {"spectrum", "spectrum", ValueKind::Spectrum, 1}, {"blackbody", "blackbody", ValueKind::Number, 1},
 };
 
 const TypeInfo* lookupType(const std::string& t) {
@@ -251,10 +251,19 @@ std::vector<long long> ParamList::getInts(const std::string& name) {
 }
 
 std::optional<ColorValue> ParamList::getColor(const std::string& name) {
-    Param* p = find(name, {"rgb", "spectrum", "float"});
+    Param* p = find(name, {"rgb", "spectrum", "float", "blackbody"});
     if (!p) return std::nullopt;
     ColorValue c;
-    if (p->type == "rgb") {
+    if (p->type == "blackbody") {
+        expectCount(*p, 1, context_);
+        const double kelvin = p->numbers[0];
+        if (!(kelvin > 0.0) || !std::isfinite(kelvin))
+            fail(p->loc, context_ + ": parameter " + quoted(*p) + ": the temperature must be positive kelvin");
+        c.rgb = blackbodyRgb(kelvin);
+        std::ostringstream k;
+        k << kelvin;
+        c.approximation = "blackbody '" + name + "' (" + k.str() + " K, normalized to its peak) sampled at 630/532/465 nm to RGB";
+    } else if (p->type == "rgb") {
         expectCount(*p, 3, context_);
         c.rgb = glm::vec3(float(p->numbers[0]), float(p->numbers[1]), float(p->numbers[2]));
     } else if (p->type == "float") {
@@ -264,8 +273,8 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name) {
         const std::string& s = p->strings[0];
         if (!namedSpectrumRgb(s, c.rgb)) {
             if (s.find('.') != std::string::npos || s.find('/') != std::string::npos)
-                fail(p->loc, context_ + ": parameter " + quoted(*p) + ": spectrum files (\"" + s +
-                                 "\") are not supported; give rgb values or wavelength/value pairs");
+                fail(p->loc, context_ + ": parameter " + quoted(*p) + ": spectrum file \"" + s +
+                                 "\" where no file can be read (a scene given as text)");
             fail(p->loc, context_ + ": parameter " + quoted(*p) + ": unknown named spectrum \"" + s + "\"");
         }
         c.approximation = "named spectrum \"" + s + "\" replaced by kdar's built-in RGB value";

@@ -1,6 +1,9 @@
 // pbrt_spectra.cpp — named-spectrum table and spectrum → RGB sampling (see pbrt_spectra.h).
 #include "scene/pbrt_spectra.h"
 
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
 
 namespace kdar::pbrt {
 
@@ -64,6 +67,53 @@ glm::vec3 sampledSpectrumRgb(const std::vector<double>& pairs) {
         out[c] = float(value);
     }
     return out;
+}
+
+glm::vec3 blackbodyRgb(double kelvin) {
+    auto planck = [kelvin](double lambdaNm) {  // spectral radiance up to a constant factor
+        const double c = 299792458.0, h = 6.62606957e-34, kb = 1.3806488e-23;
+        const double l = lambdaNm * 1e-9;
+        return (2.0 * h * c * c) / (l * l * l * l * l * (std::exp((h * c) / (l * kb * kelvin)) - 1.0));
+    };
+    const double peak = planck(2.8977721e-3 / kelvin * 1e9);
+    glm::vec3 out;
+    for (int c = 0; c < 3; ++c) out[c] = float(planck(kWavelengths[c]) / peak);
+    return out;
+}
+
+std::vector<double> parseSpectrumFile(const std::string& text, std::string& why) {
+    std::vector<double> v;
+    size_t i = 0;
+    while (i < text.size()) {
+        const char ch = text[i];
+        if (ch == '#') {
+            while (i < text.size() && text[i] != '\n') ++i;
+        } else if (std::isspace(static_cast<unsigned char>(ch))) {
+            ++i;
+        } else {
+            size_t end = i;
+            while (end < text.size() && !std::isspace(static_cast<unsigned char>(text[end])) && text[end] != '#') ++end;
+            const std::string word = text.substr(i, end - i);
+            char* stop = nullptr;
+            const double x = std::strtod(word.c_str(), &stop);
+            if (stop != word.c_str() + word.size() || !std::isfinite(x)) {
+                why = "\"" + word + "\" is not a number";
+                return {};
+            }
+            v.push_back(x);
+            i = end;
+        }
+    }
+    if (v.empty() || v.size() % 2 != 0) {
+        why = v.empty() ? "no wavelength/value pairs" : "an odd count of numbers (" + std::to_string(v.size()) + ")";
+        return {};
+    }
+    for (size_t k = 2; k < v.size(); k += 2)
+        if (!(v[k] > v[k - 2])) {
+            why = "wavelengths must increase (" + std::to_string(v[k - 2]) + " then " + std::to_string(v[k]) + ")";
+            return {};
+        }
+    return v;
 }
 
 glm::vec3 fresnelNormalIncidence(const glm::vec3& eta, const glm::vec3& k) {
