@@ -257,7 +257,9 @@ KDAR_FN PRECISE float trEnvPdf(uint l, vec3 dir) {
 }
 
 // The first entry of cdf[first, first + count) above u (a zero-width bucket is
-// never chosen), and u's place inside it in [0, 1).
+// never chosen), and u's place inside it in [0, 1). The search trSampleAreaLight
+// runs over kdarLightCdf: GLSL cannot hand a buffer to a function, so each
+// buffer has its own copy.
 KDAR_FN uint trEnvSearch(uint first, uint count, float u, OUT(float) frac) {
     uint lo = 0u;
     uint hi = count - 1u;
