@@ -153,6 +153,13 @@ RenderOutcome renderScene(const RenderJob& job) {
     out.space = deriveRenderSpace(scene);
     out.approximations = scene.approximations;
     out.triangles = scene.triangleCount();
+    out.maxDepth = scene.maxDepth;
+    if (job.sampler == SamplerKind::Mdas && scene.maxDepth > 1)
+        out.warnings.push_back(fmt::format(
+            "--sampler mdas with path tracing (maxdepth {}): the later bounces are noise outside its tree and its box "
+            "reconstruction is biased by them (about -17 % of the energy in a closed room at maxdepth 100, not "
+            "converging with spp: docs/baselines.md)",
+            scene.maxDepth));
     out.outputHint = scene.film.filename;
 
     // Device choice (docs/vulkan.md): gpu and lavapipe must exist (else an error

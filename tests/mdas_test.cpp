@@ -231,7 +231,7 @@ TEST(MdasSampler, AJobWhoseTreeDoesNotFitMemIsRefusedAndTheEstimateHolds) {
     } catch (const Error& e) {
         const std::string m = e.what();
         EXPECT_NE(m.find("64x64 at 16 spp"), std::string::npos) << m;
-        EXPECT_NE(m.find("--mem 1 MiB"), std::string::npos) << m;
+        EXPECT_NE(m.find("--mem 1.0 MiB (1048576 bytes)"), std::string::npos) << m;
     }
     s.memBytes = std::size_t(256) << 20;
     const RenderResult r = renderMdas(f, s);

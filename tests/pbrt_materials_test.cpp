@@ -220,15 +220,22 @@ TEST(PbrtMaterials, BlackbodyEmissionIsPlancksLawNormalizedToItsPeak) {
     for (double T : {2700.0, 6500.0}) {
         Scene s = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [" + std::to_string(T) + "]\n");
         ASSERT_EQ(s.lights.size(), 1u);
-        const double peak = planck(2.8977721e-3 / T * 1e9, T);
-        expectNear(s.lights[0].radiance,
-                   {float(planck(630, T) / peak), float(planck(532, T) / peak), float(planck(465, T) / peak)}, 1e-5f);
-        EXPECT_TRUE(hasApproximation(s, "K, normalized to its peak) sampled at 630/532/465 nm"));
+        // A light's spectrum emits luminance 1 × scale (pbrt-v4 divides the scale by its luminance).
+        const glm::dvec3 v(planck(630, T), planck(532, T), planck(465, T));
+        const double lum = 0.2126 * v.x + 0.7152 * v.y + 0.0722 * v.z;
+        expectNear(s.lights[0].radiance, glm::vec3(v / lum), 1e-5f);
+        EXPECT_TRUE(hasApproximation(s, " K) sampled at 630/532/465 nm"));
     }
     // A warm lamp is redder than daylight.
     const glm::vec3 warm = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [2700]\n").lights[0].radiance;
     EXPECT_GT(warm.x, warm.z);
     EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [-5]\n"), Error);
+    EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [1e20]\n"), Error);
+    // A sampled emission spectrum is normalized the same way: a constant 10 emits luminance 1.
+    const Scene ten = parse("WorldBegin\nLightSource \"infinite\" \"spectrum L\" [400 10 700 10] \"float scale\" 3\n");
+    expectNear(ten.lights[0].radiance, {3.0f, 3.0f, 3.0f});
+    // ... while rgb is used as written.
+    expectNear(parse("WorldBegin\nLightSource \"infinite\" \"rgb L\" [10 10 10]\n").lights[0].radiance, {10, 10, 10});
     EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [6500 2]\n"), Error);
 }
 

@@ -193,6 +193,35 @@ TEST(TracerEnvMap, BadMapsAreRefusedNamingTheFile) {
     EXPECT_NE(error("\"string filename\" \"sky.png\"").find("OpenEXR"), std::string::npos);
     EXPECT_NE(error("\"string filename\" \"none.exr\"").find("cannot open"), std::string::npos);
     EXPECT_NE(error("\"string filename\" \"wide.exr\" \"rgb L\" [1 1 1]").find("not both"), std::string::npos);
+    // A singular transform cannot orient a map (a Shape under it is refused too).
+    try {
+        parseSceneString("WorldBegin\nScale 0 1 1\nLightSource \"infinite\" \"string filename\" \"wide.exr\"\n",
+                         dir.file("s.pbrt"));
+        ADD_FAILURE() << "a singular transform was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
+    }
+    // NaN is refused naming the texel; a texel times scale beyond float names both.
+    Image bad(2, 2);
+    bad.rgb[4] = std::nanf("");
+    writeExr(dir.file("nan.exr"), bad);
+    EXPECT_NE(error("\"string filename\" \"nan.exr\"").find("texel (1, 0) is nan"), std::string::npos)
+        << error("\"string filename\" \"nan.exr\"");
+    Image big(2, 2);
+    big.rgb[0] = 1e38f;
+    writeExr(dir.file("big.exr"), big);
+    EXPECT_NE(error("\"string filename\" \"big.exr\" \"float scale\" 10").find("overflows"), std::string::npos);
+}
+
+// Negative texels (filtering ringing in real HDRIs) are clamped to 0, as
+// pbrt-v4's ImageInfiniteLight clamps them: the map renders as if they were 0.
+TEST(TracerEnvMap, NegativeTexelsAreClampedToZero) {
+    test::TempDir dir("kdar-env");
+    writeMap(dir.file("neg.exr"), 4, [](int i, int) { return i == 0 ? glm::vec3(-1.0f) : glm::vec3(2.0f); });
+    writeMap(dir.file("zero.exr"), 4, [](int i, int) { return i == 0 ? glm::vec3(0.0f) : glm::vec3(2.0f); });
+    const RenderResult a = render(lit("neg.exr", kLookAtSphere, 1, kSphere), dir.path.string(), 4);
+    const RenderResult b = render(lit("zero.exr", kLookAtSphere, 1, kSphere), dir.path.string(), 4);
+    EXPECT_TRUE(a.image.rgb == b.image.rgb);
 }
 
 }  // namespace kdar

@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
+#include "tracer/gpu_scene.h"
 #include "vk/device_info.h"
 
 namespace kdar::cli {
@@ -24,11 +25,13 @@ void printScene(const InfoOptions& o) {
     std::string path = o.scene.empty() ? defaultScenePath() : o.scene;
     Scene scene = loadScene(path, LoadOptions{o.strict});
     RenderSpace space = deriveRenderSpace(scene);
-    int point = 0, distant = 0, infinite = 0;
+    checkEnvironmentMaps(scene);  // the errors a render would give for its maps
+    int point = 0, distant = 0, infinite = 0, image = 0;
     for (const Light& l : scene.lights) {
         point += l.kind == LightKind::Point;
         distant += l.kind == LightKind::Distant;
-        infinite += l.kind == LightKind::Infinite;
+        infinite += l.kind == LightKind::Infinite || l.kind == LightKind::ImageInfinite;
+        image += l.kind == LightKind::ImageInfinite;
     }
     fmt::print("scene: {}\n", path);
     fmt::print("resolution: {}x{}\n", scene.film.width, scene.film.height);
@@ -37,8 +40,14 @@ void printScene(const InfoOptions& o) {
     for (int i = 0; i < space.D(); ++i) fmt::print("  {:<3} {}\n", dimName(space.dims[i]), space.reasons[i]);
     fmt::print("shapes: {}\n", scene.shapes.size());
     fmt::print("triangles: {}\n", scene.triangleCount());
-    fmt::print("lights: {} area, {} point, {} distant, {} infinite\n", scene.areaLightCount(), point,
-               distant, infinite);
+    fmt::print("lights: {} area, {} point, {} distant, {} infinite ({} image)\n", scene.areaLightCount(), point,
+               distant, infinite, image);
+    if (scene.maxDepth == 1)
+        fmt::print("integrator: direct lighting{}\n",
+                   scene.integratorName.empty() ? " (no Integrator directive; pbrt-v4 would path trace: add Integrator \"path\")"
+                                                : " (Integrator \"" + scene.integratorName + "\")");
+    else
+        fmt::print("integrator: path tracing, maxdepth {} (Integrator \"{}\")\n", scene.maxDepth, scene.integratorName);
     for (const std::string& a : scene.approximations) fmt::print("approximated: {}\n", a);
 }
 

@@ -51,6 +51,7 @@ nlohmann::json statsJson(const RenderJob& job, const RenderOutcome& o, double to
     j["scene"] = job.scenePath;
     j["output"] = outputPath;
     j["sampler"] = samplerName(job.sampler);
+    j["maxdepth"] = o.maxDepth;
     j["device"] = o.deviceUsed;
     j["width"] = o.result.image.width;
     j["height"] = o.result.image.height;

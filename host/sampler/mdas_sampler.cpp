@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "cpu_reference/parallel.h"
+#include "kdar/bytes.h"
 #include "kdar/error.h"
 #include "sampler/image_scale.h"
 #include "sampler/mdas_sampler.h"
@@ -123,18 +124,17 @@ Sampled sample(const Integrand& f, const SamplerSettings& s) {
     const int ix = space.indexOf(Dim::X), iy = space.indexOf(Dim::Y);
     const int W = s.width, H = s.height;
     const uint64_t pixels = uint64_t(W) * H, total = pixels * uint64_t(s.spp);
-    if (total >= uint64_t(UINT32_MAX)) throw Error("mdas sampler: W·H·spp must be below 2^32 (one tree holds every sample)");
+    if (total >= uint64_t(UINT32_MAX))
+        throw Error("mdas sampler: " + std::to_string(W) + "x" + std::to_string(H) + " at " + std::to_string(s.spp) +
+                    " spp is " + std::to_string(total) + " samples; W·H·spp must be below 2^32 (one tree holds every sample)");
     // mdas keeps every sample in one tree (the paper's case against it): a job
     // whose tree cannot fit --mem is refused before anything is traced.
     const double need = Tree::bytesFor(size_t(total), D);
-    if (need > double(s.memBytes)) {
-        char msg[320];
-        std::snprintf(msg, sizeof msg,
-                      "mdas sampler: %dx%d at %d spp keeps %llu samples in one tree, about %.0f MiB, more than "
-                      "--mem %.0f MiB: raise --mem or lower the resolution or spp",
-                      W, H, s.spp, (unsigned long long)total, need / 1048576.0, double(s.memBytes) / 1048576.0);
-        throw Error(msg);
-    }
+    if (need > double(s.memBytes))
+        throw Error("mdas sampler: " + std::to_string(W) + "x" + std::to_string(H) + " at " + std::to_string(s.spp) +
+                    " spp keeps " + std::to_string(total) + " samples in one tree, about " +
+                    formatBytesExact((unsigned long long)need) + ", more than --mem " + formatBytesExact(s.memBytes) +
+                    ": raise --mem or lower the resolution or spp");
     WorkerLimit limit(s.threads);
     const auto t0 = std::chrono::steady_clock::now();
     auto since = [](auto t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); };

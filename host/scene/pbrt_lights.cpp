@@ -26,11 +26,29 @@ glm::vec3 scaledEmission(const glm::vec3& colour, float scale, const char* colou
     return r;
 }
 
+// A light's colour. pbrt-v4 divides a light's scale by the luminance of its
+// spectrum (SpectrumToPhotometric; for rgb, of the colour space's illuminant,
+// which leaves the rgb as written): a blackbody or sampled spectrum of any
+// magnitude emits luminance 1 × scale. kdar's RGB stand-in of such a spectrum
+// is divided by its Rec. 709 luminance to match.
+glm::vec3 emissionParam(Context& ctx, ParamList& params, const std::string& name, const SourceLoc& at) {
+    const Param* q = params.findConst(name);
+    const bool spectral = q && (q->type == "spectrum" || q->type == "blackbody");
+    glm::vec3 c = colorParam(ctx, params, name, glm::vec3(1.0f), at);
+    if (spectral) {
+        const double lum = 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
+        if (!(lum > 0.0))
+            fail(params.where(name, at), params.context() + ": '" + name + "' has no luminance: the light would emit nothing");
+        c = glm::vec3(glm::dvec3(c) / lum);
+    }
+    return c;
+}
+
 }  // namespace
 
 void setAreaLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at) {
     if (type != "diffuse") fail(at, "unsupported area light type \"" + type + "\" (kdar supports \"diffuse\")");
-    glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);
+    glm::vec3 L = emissionParam(ctx, params, "L", at);
     bool twoSided = params.getBool("twosided", false);
     float scale = params.getFloat("scale", 1.0f);
     if (scale < 0.0f) fail(params.where("scale", at), params.context() + ": scale must be >= 0");
@@ -48,7 +66,7 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         ctx.approximate(at, "light motion ignored (the light uses the start transform)");
     if (type == "point") {
         light.kind = LightKind::Point;
-        glm::vec3 I = colorParam(ctx, params, "I", glm::vec3(1.0f), at);
+        glm::vec3 I = emissionParam(ctx, params, "I", at);
         glm::vec3 from = params.getPoint("from").value_or(glm::vec3(0.0f));
         float scale = params.getFloat("scale", 1.0f);
         light.radiance = scaledEmission(I, scale, "I", params, at);
@@ -63,7 +81,7 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
                                                "scale the scene down");
     } else if (type == "distant") {
         light.kind = LightKind::Distant;
-        glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);
+        glm::vec3 L = emissionParam(ctx, params, "L", at);
         glm::vec3 from = params.getPoint("from").value_or(glm::vec3(0.0f));
         glm::vec3 to = params.getPoint("to").value_or(glm::vec3(0.0f, 0.0f, 1.0f));
         float scale = params.getFloat("scale", 1.0f);
@@ -93,9 +111,13 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         ctx.scene.inputFiles.push_back(light.filename);
         light.radiance = glm::vec3(scale);
         light.lightToWorld = m;
+        const float det = glm::determinant(glm::mat3(m));
+        if (!(std::fabs(det) > 1e-30f) || !std::isfinite(det))
+            fail(at, params.context() + ": the current transform is singular (determinant " + fmt::format("{:g}", double(det)) +
+                         "): it cannot orient an environment map");
     } else if (type == "infinite") {
         light.kind = LightKind::Infinite;
-        glm::vec3 L = colorParam(ctx, params, "L", glm::vec3(1.0f), at);
+        glm::vec3 L = emissionParam(ctx, params, "L", at);
         float scale = params.getFloat("scale", 1.0f);
         light.radiance = scaledEmission(L, scale, "L", params, at);
     } else {

@@ -34,8 +34,12 @@ glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, c
             params.consume(name);
             ctx.approximate(pAt, "spectrum file \"" + file + "\" sampled at 630/532/465 nm to RGB");
             const glm::vec3 rgb = sampledSpectrumRgb(pairs);
-            for (int i = 0; i < 3; ++i)
-                if (rgb[i] < 0.0f) fail(pAt, params.context() + ": '" + name + "' must not be negative");
+            for (int i = 0; i < 3; ++i) {
+                if (!std::isfinite(rgb[i]))
+                    fail(pAt, params.context() + ": spectrum file \"" + file + "\": a value beyond single precision");
+                if (rgb[i] < 0.0f)
+                    fail(pAt, params.context() + ": spectrum file \"" + file + "\": '" + name + "' must not be negative");
+            }
             return rgb;
         }
     }
@@ -128,12 +132,19 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
             glm::vec3 cuEta, cuK;
             namedSpectrumRgb("metal-Cu-eta", cuEta);
             namedSpectrumRgb("metal-Cu-k", cuK);
+            if (!params.has("eta") || !params.has("k"))
+                ctx.approximate(at, params.context() + ": the default eta/k (pbrt's metal-Cu spectra) replaced by kdar's "
+                                                       "built-in RGB values");
             m.eta = colorParam(ctx, params, "eta", cuEta, at);
             m.k = colorParam(ctx, params, "k", cuK, at);
-            if (m.eta.x <= 0.0f || m.eta.y <= 0.0f || m.eta.z <= 0.0f)
-                fail(params.where("eta", at), params.context() + ": eta must be > 0");
-            if (m.k.x < 0.0f || m.k.y < 0.0f || m.k.z < 0.0f)
-                fail(params.where("k", at), params.context() + ": k must be >= 0");
+            // The Fresnel term squares and multiplies eta and k: within 1e-6 … 1e6
+            // it stays in float's range (every real metal's is within 0.01 … 20).
+            for (int c = 0; c < 3; ++c) {
+                if (!(m.eta[c] >= 1e-6f && m.eta[c] <= 1e6f))
+                    fail(params.where("eta", at), params.context() + ": eta must be in 1e-6 … 1e6");
+                if (!(m.k[c] >= 0.0f && m.k[c] <= 1e6f))
+                    fail(params.where("k", at), params.context() + ": k must be in 0 … 1e6");
+            }
             m.specular = fresnelNormalIncidence(m.eta, m.k);
         }
         m.roughness = roughnessParam(ctx, params, at);

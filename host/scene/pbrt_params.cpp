@@ -257,12 +257,13 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name) {
     if (p->type == "blackbody") {
         expectCount(*p, 1, context_);
         const double kelvin = p->numbers[0];
-        if (!(kelvin > 0.0) || !std::isfinite(kelvin))
-            fail(p->loc, context_ + ": parameter " + quoted(*p) + ": the temperature must be positive kelvin");
+        // Beyond this range the three samples of Planck's law under- or overflow.
+        if (!(kelvin >= 100.0 && kelvin <= 1.0e6))
+            fail(p->loc, context_ + ": parameter " + quoted(*p) + ": the temperature must be 100 … 1e6 kelvin");
         c.rgb = blackbodyRgb(kelvin);
         std::ostringstream k;
         k << kelvin;
-        c.approximation = "blackbody '" + name + "' (" + k.str() + " K, normalized to its peak) sampled at 630/532/465 nm to RGB";
+        c.approximation = "blackbody '" + name + "' (" + k.str() + " K) sampled at 630/532/465 nm to RGB";
     } else if (p->type == "rgb") {
         expectCount(*p, 3, context_);
         c.rgb = glm::vec3(float(p->numbers[0]), float(p->numbers[1]), float(p->numbers[2]));

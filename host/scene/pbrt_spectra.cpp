@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace kdar::pbrt {
@@ -110,7 +111,9 @@ std::vector<double> parseSpectrumFile(const std::string& text, std::string& why)
     }
     for (size_t k = 2; k < v.size(); k += 2)
         if (!(v[k] > v[k - 2])) {
-            why = "wavelengths must increase (" + std::to_string(v[k - 2]) + " then " + std::to_string(v[k]) + ")";
+            char buf[96];
+            std::snprintf(buf, sizeof buf, "wavelengths must increase (%g then %g)", v[k - 2], v[k]);
+            why = buf;
             return {};
         }
     return v;

@@ -109,16 +109,21 @@ shader::GpuLight appendEnvironmentMap(const Light& l, std::vector<float>& data) 
             data[o + size_t(r) * 3 + c] = toLight[c][r];  // rows: glm is column-major
             data[o + 9 + size_t(r) * 3 + c] = toWorld[c][r];
         }
-    // Radiance × scale (refused where it overflows), the channel mean f per texel.
+    // Radiance × scale (refused where not finite), negative texels clamped to 0
+    // as pbrt-v4 does (ClampZero), the channel mean f per texel.
     std::vector<double> f(texels);
     double total = 0.0, sum[3] = {0.0, 0.0, 0.0};
     for (size_t t = 0; t < texels; ++t) {
         for (int c = 0; c < 3; ++c) {
-            const float v = img.rgb[t * 3 + c] * l.radiance[c];
-            if (!std::isfinite(v) || v < 0.0f)
-                throw Error(fmt::format("{}: LightSource \"infinite\": {} texel ({}, {}) is {} times scale: the map "
-                                        "must be finite and non-negative",
-                                        l.where, l.filename, t % n, t / n, double(img.rgb[t * 3 + c])));
+            const float texel = img.rgb[t * 3 + c];
+            if (!std::isfinite(texel))
+                throw Error(fmt::format("{}: LightSource \"infinite\": {}: texel ({}, {}) is {}: the map must be finite",
+                                        l.where, l.filename, t % n, t / n, double(texel)));
+            const float v = std::max(texel, 0.0f) * l.radiance[c];
+            if (!std::isfinite(v))
+                throw Error(fmt::format("{}: LightSource \"infinite\": {}: texel ({}, {}) = {:g} times scale {:g} "
+                                        "overflows single precision",
+                                        l.where, l.filename, t % n, t / n, double(texel), double(l.radiance[c])));
             data[o + 18 + t * 3 + c] = v;
             sum[c] += v;
         }
@@ -148,6 +153,18 @@ shader::GpuLight appendEnvironmentMap(const Light& l, std::vector<float>& data) 
     g.kind = glm::uvec4(TR_LIGHT_IMAGE, uint32_t(o), uint32_t(n), total > 0.0 ? 0u : 1u);
     return g;
 }
+
+}  // namespace
+
+void checkEnvironmentMaps(const Scene& scene) {
+    for (const Light& l : scene.lights)
+        if (l.kind == LightKind::ImageInfinite) {
+            std::vector<float> scratch;
+            (void)appendEnvironmentMap(l, scratch);
+        }
+}
+
+namespace {
 
 shader::GpuMaterial toGpuMaterial(const Material& m) {
     shader::GpuMaterial g{};

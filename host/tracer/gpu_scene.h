@@ -33,6 +33,10 @@ struct GpuScene {
     int D = 2;
 };
 
+// Reads and checks every image infinite light's map (the errors buildGpuScene
+// would give), for `kdar info`.
+void checkEnvironmentMaps(const Scene& scene);
+
 // The motion rule's upload form of an animated transform (scene.h).
 shader::GpuMotion toGpuMotion(const AnimatedTransform& at);
 

@@ -61,6 +61,7 @@ struct RenderOutcome {
     std::vector<std::string> warnings;   // e.g. non-finite samples removed (--strict: an error instead)
     std::vector<std::string> approximations;  // from the scene parser
     size_t triangles = 0;
+    int maxDepth = 1;                      // path vertices shaded (1: direct lighting; docs/tracers.md)
     std::string outputHint;              // the scene's Film "filename"
     SamplerSettings settings;            // as rendered: the scene's values with the job's overrides
 };
