@@ -36,14 +36,28 @@ target_link_libraries(kdar PRIVATE kdar_host CLI11::CLI11 fmt::fmt nlohmann_json
 target_compile_definitions(kdar PRIVATE KDAR_VERSION="${PROJECT_VERSION}")
 
 # The reference cache's key (cli/reference_cache.cpp) covers the code that
-# decides a reference's pixels: the shared tracer and shading, the parser, the
-# CPU tracers and the sobol sampler. An edit to any of them re-runs configure
-# (CMAKE_CONFIGURE_DEPENDS) and gives new keys, so no stale reference is reused.
-file(GLOB KDAR_PIXEL_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/shaders/*.h ${PROJECT_SOURCE_DIR}/shaders/tracer/*.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tracer/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/sampler/sobol*.* ${CMAKE_CURRENT_SOURCE_DIR}/sampler/pixel_sampler.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/film/*.cpp)
+# decides a reference's pixels: the shared tracer and shading headers (named
+# here), and kdar_host's own scene, tracer and film sources and sobol sampler
+# (taken from its source list, so a file added there is covered). An edit to
+# any of them re-runs configure (CMAKE_CONFIGURE_DEPENDS) and gives new keys,
+# so no stale reference is reused.
+set(KDAR_PIXEL_SOURCES
+  ${PROJECT_SOURCE_DIR}/shaders/prelude.h ${PROJECT_SOURCE_DIR}/shaders/rng.h ${PROJECT_SOURCE_DIR}/shaders/lds.h
+  ${PROJECT_SOURCE_DIR}/shaders/tracer/bvh_traverse.h ${PROJECT_SOURCE_DIR}/shaders/tracer/camera.h
+  ${PROJECT_SOURCE_DIR}/shaders/tracer/envmap.h ${PROJECT_SOURCE_DIR}/shaders/tracer/intersect.h
+  ${PROJECT_SOURCE_DIR}/shaders/tracer/motion.h ${PROJECT_SOURCE_DIR}/shaders/tracer/ray.h
+  ${PROJECT_SOURCE_DIR}/shaders/tracer/scene_abi.h ${PROJECT_SOURCE_DIR}/shaders/tracer/shading.h
+  ${PROJECT_SOURCE_DIR}/shaders/tracer/tmath.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/sampler/sobol.h ${CMAKE_CURRENT_SOURCE_DIR}/sampler/sobol_points.h)
+get_target_property(kdar_host_sources kdar_host SOURCES)
+foreach(f IN LISTS kdar_host_sources)
+  if(f MATCHES "(^|/)(scene|tracer|film)/[^/]+\\.cpp$" OR f MATCHES "(^|/)sampler/(sobol_sampler|pixel_sampler)\\.cpp$")
+    if(NOT IS_ABSOLUTE "${f}")
+      set(f "${CMAKE_CURRENT_SOURCE_DIR}/${f}")
+    endif()
+    list(APPEND KDAR_PIXEL_SOURCES "${f}")
+  endif()
+endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${KDAR_PIXEL_SOURCES})
 set(kdar_pixel_hashes "")
 foreach(f IN LISTS KDAR_PIXEL_SOURCES)
