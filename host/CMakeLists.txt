@@ -43,11 +43,12 @@ target_compile_definitions(kdar PRIVATE KDAR_VERSION="${PROJECT_VERSION}")
 # so no stale reference is reused.
 set(KDAR_PIXEL_SOURCES
   ${PROJECT_SOURCE_DIR}/shaders/prelude.h ${PROJECT_SOURCE_DIR}/shaders/rng.h ${PROJECT_SOURCE_DIR}/shaders/lds.h
-  ${PROJECT_SOURCE_DIR}/shaders/tracer/bvh_traverse.h ${PROJECT_SOURCE_DIR}/shaders/tracer/camera.h
+  ${PROJECT_SOURCE_DIR}/shaders/tracer/bsdf.h ${PROJECT_SOURCE_DIR}/shaders/tracer/bvh_traverse.h
+  ${PROJECT_SOURCE_DIR}/shaders/tracer/camera.h
   ${PROJECT_SOURCE_DIR}/shaders/tracer/envmap.h ${PROJECT_SOURCE_DIR}/shaders/tracer/intersect.h
   ${PROJECT_SOURCE_DIR}/shaders/tracer/motion.h ${PROJECT_SOURCE_DIR}/shaders/tracer/ray.h
   ${PROJECT_SOURCE_DIR}/shaders/tracer/scene_abi.h ${PROJECT_SOURCE_DIR}/shaders/tracer/shading.h
-  ${PROJECT_SOURCE_DIR}/shaders/tracer/tmath.h
+  ${PROJECT_SOURCE_DIR}/shaders/tracer/texture.h ${PROJECT_SOURCE_DIR}/shaders/tracer/tmath.h
   ${CMAKE_CURRENT_SOURCE_DIR}/sampler/sobol.h ${CMAKE_CURRENT_SOURCE_DIR}/sampler/sobol_points.h)
 get_target_property(kdar_host_sources kdar_host SOURCES)
 foreach(f IN LISTS kdar_host_sources)

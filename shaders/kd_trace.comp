@@ -21,7 +21,8 @@ layout(std430, set = 0, binding = KD_B_SCENE + 4) readonly buffer Materials { Gp
 layout(std430, set = 0, binding = KD_B_SCENE + 5) readonly buffer Lights { GpuLight kdarLights[]; };
 layout(std430, set = 0, binding = KD_B_SCENE + 6) readonly buffer AreaLights { GpuAreaLight kdarAreaLights[]; };
 layout(std430, set = 0, binding = KD_B_SCENE + 7) readonly buffer LightCdf { float kdarLightCdf[]; };
-layout(std430, set = 0, binding = KD_B_SCENE + 8) readonly buffer EnvMap { float kdarEnvMap[]; };
+layout(std430, set = 0, binding = KD_B_SCENE + 8) readonly buffer Images { float kdarImages[]; };
+layout(std430, set = 0, binding = KD_B_SCENE + 9) readonly buffer TexOps { GpuTexOp kdarTexOps[]; };
 layout(std430, push_constant) uniform KdTracePushBlock { KdTracePush pc; };
 
 #include "tracer/bvh_traverse.h"

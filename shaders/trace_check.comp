@@ -22,9 +22,10 @@ layout(std430, set = 0, binding = 4) readonly buffer Materials { GpuMaterial kda
 layout(std430, set = 0, binding = 5) readonly buffer Lights { GpuLight kdarLights[]; };
 layout(std430, set = 0, binding = 6) readonly buffer AreaLights { GpuAreaLight kdarAreaLights[]; };
 layout(std430, set = 0, binding = 7) readonly buffer LightCdf { float kdarLightCdf[]; };
-layout(std430, set = 0, binding = 8) readonly buffer EnvMap { float kdarEnvMap[]; };
-layout(std430, set = 0, binding = 9) readonly buffer Samples { float samples[]; };
-layout(std430, set = 0, binding = 10) writeonly buffer Results { float results[]; };
+layout(std430, set = 0, binding = 8) readonly buffer Images { float kdarImages[]; };
+layout(std430, set = 0, binding = 9) readonly buffer TexOps { GpuTexOp kdarTexOps[]; };
+layout(std430, set = 0, binding = 10) readonly buffer Samples { float samples[]; };
+layout(std430, set = 0, binding = 11) writeonly buffer Results { float results[]; };
 // dimsA = index in a sample of (x, y, t, u), dimsB = (v, ls, lt, unused); TR_NONE: absent.
 layout(push_constant) uniform Push { uvec4 dimsA; uvec4 dimsB; uint count; uint D; } pc;
 

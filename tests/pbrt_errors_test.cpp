@@ -87,7 +87,11 @@ TEST(PbrtErrors, WrongCountOfValues) {
 
 TEST(PbrtErrors, UnknownAndUnsupportedDirectives) {
     expectError(W + "Frobnicate 1 2 3\n", {"bad.pbrt:2:1:", "unknown directive 'Frobnicate'"});
-    expectError(W + "Texture \"t\" \"spectrum\" \"imagemap\"\n", {"bad.pbrt:2:1:", "unsupported directive 'Texture'"});
+    expectError(W + "ObjectBegin \"o\"\n", {"bad.pbrt:2:1:", "unsupported directive 'ObjectBegin'"});
+    expectError(W + "Texture \"t\" \"spectrum\" \"imagemap\"\n", {"bad.pbrt:2:1:", "imagemap needs a \"string filename\""});
+    expectError(W + "Texture \"t\" \"spectrum\" \"fbm\"\n", {"bad.pbrt:2:1:", "unsupported texture class \"fbm\""});
+    expectError(W + "Texture \"t\" \"spectrum\" \"checkerbord\"\n", {"did you mean 'checkerboard'"});
+    expectError(W + "Texture \"t\" \"colour\" \"constant\"\n", {"bad.pbrt:2:1:", "unknown texture type \"colour\""});
     expectError(W + "Translate 1 2 3\n\"oops\" 1\n", {"bad.pbrt:3:1:", "expected a directive", "\"oops\""});
     expectError(W + "Identity \"oops\"\n", {"bad.pbrt:2:10:", "Identity takes no parameters", "\"oops\""});
 }
@@ -99,7 +103,7 @@ TEST(PbrtErrors, UnknownParameter) {
 }
 
 TEST(PbrtErrors, UnsupportedTypes) {
-    expectError(W + "Shape \"cylinder\"\n", {"bad.pbrt:2:1:", "unsupported shape type \"cylinder\""});
+    expectError(W + "Shape \"curve\"\n", {"bad.pbrt:2:1:", "unsupported shape type \"curve\""});
     expectError(W + "Material \"hair\"\n", {"bad.pbrt:2:1:", "unsupported material type \"hair\""});
     expectError(W + "LightSource \"spot\"\n", {"bad.pbrt:2:1:", "unsupported light type \"spot\""});
     expectError(W + "AreaLightSource \"fancy\"\n", {"bad.pbrt:2:1:", "\"fancy\""});

@@ -122,18 +122,109 @@ TEST(PbrtMaterials, CoatedDiffuse) {
     expectNear(e.specular, glm::vec3(1.0f / 9.0f));
 }
 
-TEST(PbrtMaterials, DielectricIsAnApproximationWithItsLine) {
+// pbrt-v4's dielectric: index "eta" (default 1.5), smooth below alpha 1e-3 or
+// at index 1, rough above; a spectral index is taken at 532 nm (recorded).
+TEST(PbrtMaterials, DielectricIsGlassOfItsIndex) {
     Scene s;
-    Material m = materialOf("Material \"dielectric\" \"float eta\" 1.5", &s);
+    Material m = materialOf("Material \"dielectric\" \"float eta\" 1.33", &s);
     EXPECT_EQ(m.kind, MaterialKind::Dielectric);
-    expectNear(m.specular, glm::vec3(0.04f));
-    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: dielectric"));
-    try {
-        parse("WorldBegin\nMaterial \"dielectric\"\n", LoadOptions{true});
-        FAIL() << "strict loading accepted a dielectric";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("mat.pbrt:2:"), std::string::npos) << e.what();
+    EXPECT_FLOAT_EQ(m.ior, 1.33f);
+    EXPECT_TRUE(m.smooth) << "pbrt's default roughness 0 is smooth glass";
+    EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
+    EXPECT_FLOAT_EQ(materialOf("Material \"dielectric\"").ior, 1.5f) << "pbrt's default";
+    m = materialOf("Material \"dielectric\" \"float roughness\" 0.09");
+    EXPECT_FALSE(m.smooth);
+    EXPECT_FLOAT_EQ(m.roughness, 0.3f) << "remapped to sqrt(0.09)";
+    EXPECT_TRUE(materialOf("Material \"dielectric\" \"float eta\" 1 \"float roughness\" 0.5").smooth)
+        << "index-matched: only passes light on";
+    m = materialOf("Material \"dielectric\" \"spectrum eta\" \"glass-BK7\"", &s);
+    EXPECT_NEAR(m.ior, 1.52f, 0.01f);
+    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: ")) << "the dispersion that is not rendered";
+    EXPECT_TRUE(hasApproximation(s, "dispersion ignored"));
+    // Strict loading accepts what kdar renders exactly.
+    EXPECT_NO_THROW(parse("WorldBegin\nMaterial \"dielectric\"\nShape \"sphere\"\nLightSource \"point\"\n",
+                          LoadOptions{true}));
+    for (const char* bad : {"0", "-1.5", "1e9"}) {
+        try {
+            parse(std::string("WorldBegin\nMaterial \"dielectric\" \"float eta\" ") + bad + "\n");
+            FAIL() << "eta " << bad << " accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("mat.pbrt:2:"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("eta"), std::string::npos) << e.what();
+        }
     }
+}
+
+// pbrt-v4's diffusetransmission: reflectance and transmittance (defaults 0.25)
+// times "scale".
+TEST(PbrtMaterials, DiffuseTransmissionHasBothAlbedos) {
+    Material m = materialOf("Material \"diffusetransmission\"");
+    EXPECT_EQ(m.kind, MaterialKind::DiffuseTransmission);
+    expectNear(m.reflectance, glm::vec3(0.25f));
+    expectNear(m.transmittance, glm::vec3(0.25f));
+    m = materialOf("Material \"diffusetransmission\" \"rgb reflectance\" [0.1 0.2 0.3] \"rgb transmittance\" "
+                   "[0.4 0.5 0.6] \"float scale\" 0.5");
+    expectNear(m.reflectance, glm::vec3(0.05f, 0.1f, 0.15f));
+    expectNear(m.transmittance, glm::vec3(0.2f, 0.25f, 0.3f));
+}
+
+// pbrt-v4's coatedconductor: the conductor's index relative to the coat's,
+// two roughnesses; recorded as kdar's layered approximation.
+TEST(PbrtMaterials, CoatedConductorHasACoatAndABase) {
+    Scene s;
+    Material m = materialOf("Material \"coatedconductor\" \"float interface.eta\" 1.25 \"rgb conductor.eta\" "
+                            "[0.2 0.4 1.5] \"rgb conductor.k\" [3 2.5 2] \"float interface.roughness\" 0.04 "
+                            "\"float conductor.roughness\" 0.25",
+                            &s);
+    EXPECT_EQ(m.kind, MaterialKind::CoatedConductor);
+    EXPECT_FLOAT_EQ(m.ior, 1.25f);
+    expectNear(m.eta, glm::vec3(0.2f, 0.4f, 1.5f) / 1.25f);
+    expectNear(m.k, glm::vec3(3.0f, 2.5f, 2.0f) / 1.25f);
+    EXPECT_FLOAT_EQ(m.roughness, 0.2f);
+    EXPECT_FLOAT_EQ(m.baseRoughness, 0.5f);
+    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: Material \"coatedconductor\": the coat's lobe plus the conductor's"));
+    m = materialOf("Material \"coatedconductor\" \"rgb reflectance\" [0.5 0.5 0.5]");
+    expectNear(m.eta, glm::vec3(1.0f / 1.5f));
+    expectNear(m.k, glm::vec3(2.0f * std::sqrt(0.5f) / std::sqrt(0.5f) / 1.5f));
+}
+
+// pbrt-v4's mix: two named materials (forward references allowed) and the
+// second's share "amount"; cycles and nesting beyond kdar's limit are refused.
+TEST(PbrtMaterials, MixNamesTwoMaterials) {
+    Scene s = parse(R"(WorldBegin
+MakeNamedMaterial "m" "string type" "mix" "string materials" ["red" "glass"] "float amount" 0.25
+MakeNamedMaterial "red" "string type" "diffuse" "rgb reflectance" [0.8 0 0]
+MakeNamedMaterial "glass" "string type" "dielectric"
+NamedMaterial "m"
+Shape "sphere"
+LightSource "point"
+)");
+    const Material& m = s.materials.at(s.shapes.at(0).material);
+    ASSERT_EQ(m.kind, MaterialKind::Mix);
+    EXPECT_FLOAT_EQ(m.mixAmount, 0.25f);
+    EXPECT_EQ(s.materials.at(m.mixA).name, "red");
+    EXPECT_EQ(s.materials.at(m.mixA).kind, MaterialKind::Diffuse);
+    EXPECT_EQ(s.materials.at(m.mixB).kind, MaterialKind::Dielectric);
+    const auto refused = [](const std::string& text, const std::string& want) {
+        try {
+            parse("WorldBegin\n" + text);
+            ADD_FAILURE() << "accepted: " << text;
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+        }
+    };
+    refused("MakeNamedMaterial \"a\" \"string type\" \"mix\" \"string materials\" [\"b\" \"b\"]\n"
+            "MakeNamedMaterial \"b\" \"string type\" \"mix\" \"string materials\" [\"a\" \"a\"]\n",
+            "mat.pbrt:3:23: mix material \"b\" contains itself");  // b's slot comes first: a names it before a is stored
+    refused("MakeNamedMaterial \"a\" \"string type\" \"mix\" \"string materials\" [\"a\" \"a\"]\n",
+            "contains itself");
+    refused("Material \"mix\" \"string materials\" [\"x\"]\n", "exactly two");
+    refused("Material \"mix\" \"string materials\" [\"x\" \"y\"]\n", "unknown material \"x\"");
+    std::string chain = "MakeNamedMaterial \"m0\" \"string type\" \"diffuse\"\n";
+    for (int i = 1; i <= kMaxMixDepth + 1; ++i)
+        chain += "MakeNamedMaterial \"m" + std::to_string(i) + "\" \"string type\" \"mix\" \"string materials\" [\"m" +
+                 std::to_string(i - 1) + "\" \"m0\"]\n";
+    refused(chain, "nests 9 mix materials");
 }
 
 TEST(PbrtMaterials, NamedMaterialsAreSharedAndSelected) {

@@ -260,6 +260,36 @@ TEST(PbrtParser, DiskIsTessellatedFacingPlusZ) {
     EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: disk"));
 }
 
+// pbrt-v4's cylinder: radius, zmin, zmax, phimax; outward front side and
+// (u, v) = (φ/phimax, (z − zmin)/(zmax − zmin)).
+TEST(PbrtParser, CylinderIsTessellatedFacingOutwardWithPbrtsUv) {
+    Scene s = parse("WorldBegin\nShape \"cylinder\" \"float radius\" 2 \"float zmin\" 1 \"float zmax\" -0.5 "
+                    "\"float phimax\" 90\n");
+    ASSERT_EQ(s.shapes.size(), 1u);
+    const TriangleMesh& m = s.shapes[0].mesh;
+    ASSERT_EQ(m.uv.size(), m.positions.size());
+    EXPECT_GE(m.triangles.size(), 16u);
+    float area = 0.0f;
+    for (const glm::uvec3& t : m.triangles) {
+        const glm::vec3 c = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0f;
+        const glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+        EXPECT_GT(glm::dot(n, glm::vec3(c.x, c.y, 0.0f)), 0.0f) << "outward";
+        area += 0.5f * glm::length(n);
+    }
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        const glm::vec3 p = m.positions[i];
+        EXPECT_NEAR(std::sqrt(p.x * p.x + p.y * p.y), 2.0f, 1e-5f);
+        EXPECT_GE(p.x, -1e-5f);
+        EXPECT_GE(p.y, -1e-5f) << "phimax 90: the first quadrant only";
+        EXPECT_NEAR(m.uv[i].x, std::atan2(p.y, p.x) / (0.5 * 3.14159265358979), 1e-5);
+        EXPECT_NEAR(m.uv[i].y, (p.z + 0.5f) / 1.5f, 1e-6) << "zmin and zmax swapped as pbrt does";
+    }
+    EXPECT_NEAR(area, 0.25f * 2.0f * 3.14159265f * 2.0f * 1.5f, 0.01f * 4.712389f);  // a quarter of 2πr·h
+    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: cylinder tessellated"));
+    for (const char* bad : {"\"float radius\" 0", "\"float zmin\" 1 \"float zmax\" 1", "\"float phimax\" 400"})
+        EXPECT_THROW(parse(std::string("WorldBegin\nShape \"cylinder\" ") + bad + "\n"), Error) << bad;
+}
+
 TEST(PbrtParser, BilinearPatchBecomesTwoTrianglesOnItsFrontSide) {
     // pbrt order p00 p10 p01 p11; front side = cross(p10 - p00, p01 - p00) = +z here.
     Scene s = parse("WorldBegin\nShape \"bilinearmesh\" \"point3 P\" [0 0 0  2 0 0  0 1 0  2 1 0]\n");

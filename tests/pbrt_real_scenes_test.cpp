@@ -66,12 +66,11 @@ TEST(PbrtRealScenes, FilmSensorDefaultsArePassThroughAndExact) {
 
 TEST(PbrtRealScenes, FilmSensorValuesKdarCannotApplyAreRecordedAtTheParameter) {
     const Scene s = parse("Film \"rgb\" \"integer xresolution\" 200 \"integer yresolution\" 100\n"
-                          "  \"float iso\" 400\n"
+                          "  \"float iso\" 400\n"  // applied (FilmIsoAndShutterScaleTheEmittersAsPbrtsSensor)
                           "  \"float whitebalance\" 5000\n"
                           "  \"string sensor\" \"canon_eos_5d_mkiv\"\n"
                           "  \"float maxcomponentvalue\" 10\n"
                           "  \"float cropwindow\" [0.25 0.75 0 0.5]\n" + W);
-    EXPECT_EQ(approximation(s, {"'iso' 400 ignored"}).rfind("real.pbrt:2: ", 0), 0u);
     EXPECT_EQ(approximation(s, {"'whitebalance' 5000 ignored"}).rfind("real.pbrt:3: ", 0), 0u);
     EXPECT_EQ(approximation(s, {"'sensor' \"canon_eos_5d_mkiv\" ignored"}).rfind("real.pbrt:4: ", 0), 0u);
     EXPECT_EQ(approximation(s, {"'maxcomponentvalue' 10 ignored"}).rfind("real.pbrt:5: ", 0), 0u);
@@ -79,14 +78,41 @@ TEST(PbrtRealScenes, FilmSensorValuesKdarCannotApplyAreRecordedAtTheParameter) {
     const std::string crop = approximation(s, {"'cropwindow' [0.25 0.75 0 0.5] ignored"});
     EXPECT_EQ(crop.rfind("real.pbrt:6: ", 0), 0u) << crop;
     expectMentions(crop, {"whole 200x100 image", "100x50 crop"});
-    EXPECT_EQ(s.approximations.size(), 5u);
+    EXPECT_EQ(s.approximations.size(), 4u);
     // With strict loading, the first is an error at its parameter.
-    expectMentions(parseError("Film \"rgb\" \"float iso\" 400\n" + W, "real.pbrt", LoadOptions{true}),
-                   {"real.pbrt:1:12:", "iso", "strict"});
+    expectMentions(parseError("Film \"rgb\" \"float whitebalance\" 400\n" + W, "real.pbrt", LoadOptions{true}),
+                   {"real.pbrt:1:12:", "whitebalance", "strict"});
+}
+
+// pbrt-v4's CIE 1931 sensor multiplies the image by its imaging ratio,
+// (shutterclose − shutteropen) × iso / 100: kdar applies it to every emitter.
+TEST(PbrtRealScenes, FilmIsoAndShutterScaleTheEmittersAsPbrtsSensor) {
+    const std::string world = "WorldBegin\nLightSource \"point\" \"rgb I\" [2 2 2]\nLightSource \"infinite\" "
+                              "\"rgb L\" [0.5 0.5 0.5]\nAreaLightSource \"diffuse\" \"rgb L\" [3 3 3]\nShape \"sphere\"\n";
+    auto scaled = [&](const std::string& film, const std::string& camera) {
+        const Scene s = parse(film + camera + world);
+        EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
+        EXPECT_EQ(s.lights.at(0).radiance / 2.0f, s.lights.at(1).radiance / 0.5f);
+        EXPECT_EQ(s.shapes.at(0).emission / 3.0f, s.lights.at(0).radiance / 2.0f);
+        return s.lights.at(0).radiance.x / 2.0f;
+    };
+    EXPECT_EQ(scaled("", ""), 1.0f) << "pbrt's defaults: iso 100, a shutter open from 0 to 1";
+    EXPECT_EQ(scaled("Film \"rgb\" \"float iso\" 400\n", ""), 4.0f);
+    EXPECT_EQ(scaled("Film \"rgb\" \"float iso\" 400\n",
+                     "Camera \"perspective\" \"float shutteropen\" 0 \"float shutterclose\" 0.5\n"),
+              2.0f);
+    EXPECT_EQ(scaled("", "Camera \"perspective\" \"float shutteropen\" 0 \"float shutterclose\" 0.25\n"), 0.25f)
+        << "a quarter of the exposure";
+    EXPECT_EQ(scaled("Film \"rgb\" \"float iso\" 200\n",
+                     "Camera \"perspective\" \"float shutteropen\" 0.5 \"float shutterclose\" 0.5\n"),
+              2.0f)
+        << "an instant (which pbrt refuses) is rendered with exposure time 1";
+    expectMentions(parseError("Film \"rgb\" \"float iso\" 1e12\nWorldBegin\nLightSource \"point\" \"rgb I\" [1e30 1 1]\n"),
+                   {"real.pbrt:3:", "imaging ratio", "overflows single precision"});
 }
 
 TEST(PbrtRealScenes, FilmParameterValuesAreChecked) {
-    expectMentions(parseError("Film \"rgb\" \"float iso\" 0\n" + W), {"real.pbrt:1:12:", "iso must be > 0"});
+    expectMentions(parseError("Film \"rgb\" \"float iso\" 0\n" + W), {"real.pbrt:1:12:", "iso must be finite and > 0"});
     expectMentions(parseError("Film \"rgb\" \"float whitebalance\" -1\n" + W), {"real.pbrt:1:12:", "whitebalance"});
     expectMentions(parseError("Film \"rgb\" \"float maxcomponentvalue\" 0\n" + W), {"maxcomponentvalue must be > 0"});
     expectMentions(parseError("Film \"rgb\" \"float cropwindow\" [0 1 0]\n" + W), {"cropwindow takes 4 numbers"});
@@ -197,8 +223,15 @@ TEST(PbrtRealScenes, EveryClampedMaterialValueIsRecorded) {
     // roughness 0.001 → alpha sqrt(0.001) = 0.0316, below the tracer's 0.05.
     const Scene s = parse(W + "Material \"conductor\" \"float roughness\" 0.001\nShape \"sphere\"\n");
     expectMentions(approximation(s, {"roughness alpha 0.0316228 clamped to 0.05"}), {"real.pbrt:3: "});
-    // pbrt's default roughness 0 (a mirror) is clamped too; 0.05 itself is not.
-    EXPECT_TRUE(anyApproximation(parse(W + "Material \"dielectric\"\nShape \"sphere\"\n"), "roughness alpha 0 clamped"));
+    // A coat of pbrt's default roughness 0 is clamped too; 0.05 itself is not; a
+    // conductor or dielectric of roughness 0 is a perfect mirror / smooth glass.
+    EXPECT_TRUE(
+        anyApproximation(parse(W + "Material \"coateddiffuse\"\nShape \"sphere\"\n"), "roughness alpha 0 clamped"));
+    for (const char* smooth : {"conductor", "dielectric"}) {
+        const Scene m = parse(W + "Material \"" + smooth + "\" \"float roughness\" 0.0000009\nShape \"sphere\"\n");
+        EXPECT_FALSE(anyApproximation(m, "clamped")) << smooth;
+        EXPECT_TRUE(m.materials.at(m.shapes.at(0).material).smooth) << smooth;
+    }
     EXPECT_FALSE(anyApproximation(
         parse(W + "Material \"conductor\" \"float roughness\" 0.05 \"bool remaproughness\" false\nShape \"sphere\"\n"),
         "clamped"));
@@ -219,9 +252,9 @@ TEST(PbrtRealScenes, EveryClampedMaterialValueIsRecorded) {
 TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
     TempDir dir;
     writeFile(dir.file("s.pbrt"),
-              "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4 \"float iso\" 200\n"
+              "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4 \"float whitebalance\" 5000\n"
               "Sampler \"halton\" \"integer pixelsamples\" 1\nCamera \"perspective\"\nWorldBegin\n"
-              "Material \"conductor\"\nTranslate 0 0 5\nShape \"sphere\"\n");
+              "Material \"coateddiffuse\"\nTranslate 0 0 5\nShape \"sphere\"\n");
     const auto lines = [](const std::string& out, const std::string& prefix) {
         std::set<std::string> got;
         std::istringstream in(out);
@@ -242,5 +275,5 @@ TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
     // ... and they include the ones this test is about, from load time.
     std::string all;
     for (const std::string& a : fromInfo) all += a + "\n";
-    expectMentions(all, {"'iso' 200 ignored", "roughness alpha 0 clamped", "no lights"});
+    expectMentions(all, {"'whitebalance' 5000 ignored", "roughness alpha 0 clamped", "no lights"});
 }

@@ -225,3 +225,29 @@ TEST_F(PlyTest, AHugeDeclaredCountIsReportedWhereTheDataEndsWithoutAllocatingFor
     ply.replace(ply.find("element vertex 5"), 16, "element vertex 1125899906842624");
     expectThrowsWith([&] { parsePly(ply, "h.ply"); }, {"h.ply: byte", "truncated", "the file ends in vertex 6 of 1125899906842624"});
 }
+
+// Texture coordinates under pbrt-v4's names (u v, s t, texture_u texture_v,
+// texture_s texture_t), interleaved with other properties; none: empty.
+TEST_F(PlyTest, TextureCoordinatesAreReadUnderEveryPbrtName) {
+    for (const std::pair<const char*, const char*> names :
+         {std::pair{"u", "v"}, std::pair{"s", "t"}, std::pair{"texture_u", "texture_v"},
+          std::pair{"texture_s", "texture_t"}}) {
+        const std::string ply = std::string("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n") +
+                                "property float " + names.first + "\nproperty float y\nproperty float z\n" +
+                                "property float " + names.second +
+                                "\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                "0 0.25 0 0 0.5\n1 0.75 0 0 0.125\n0 1 1 0 2\n3 0 1 2\n";
+        const PlyMesh m = parsePly(ply, "uv.ply");
+        ASSERT_EQ(m.uv.size(), 3u) << names.first;
+        EXPECT_EQ(m.uv[0], glm::vec2(0.25f, 0.5f)) << names.first;
+        EXPECT_EQ(m.uv[1], glm::vec2(0.75f, 0.125f)) << names.first;
+        EXPECT_EQ(m.uv[2], glm::vec2(1.0f, 2.0f)) << names.first;
+        EXPECT_EQ(m.positions[1], glm::vec3(1.0f, 0.0f, 0.0f));
+    }
+    EXPECT_TRUE(parsePly(asciiPly(), "a.ply").uv.empty());
+    // Only u without v is no pair: no texture coordinates.
+    const std::string half = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nproperty float u\nelement face 1\nproperty list uchar int "
+                             "vertex_indices\nend_header\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n";
+    EXPECT_TRUE(parsePly(half, "h.ply").uv.empty());
+}

@@ -96,7 +96,7 @@ TEST(TracerPath, RussianRouletteKeepsTheInfiniteSeriesUnbiased) {
 // Without an Integrator, and with pbrt-v3's "directlighting": one vertex, the
 // render of before path tracing existed (Le·(1 + ρ)).
 TEST(TracerPath, DirectLightingIsOneVertex) {
-    for (const std::string integrator : {std::string(), std::string("Integrator \"directlighting\"")}) {
+    for (const std::string& integrator : {std::string(), std::string("Integrator \"directlighting\"")}) {
         const Mean m = render(enclosure(integrator, 0.5f), 16);
         EXPECT_LT(std::abs(m.value - 1.5), 5.0 * m.standardError + 1e-4) << integrator << ": " << m.value;
     }
@@ -138,7 +138,7 @@ TEST(TracerPath, LightSampleAndBounceWeightsAddUpToTheDirectLight) {
 // lobes are checked at their single-scattering albedo ≤ 1: the mean stays
 // within (1, 1 + depth] and above the pure emitter.
 TEST(TracerPath, GlossyLobesConserveEnergyInAFurnace) {
-    for (const std::string mat :
+    for (const std::string& mat :
          {std::string("Material \"conductor\" \"rgb reflectance\" [0.9 0.9 0.9] \"float roughness\" 0.3"),
           std::string("Material \"coateddiffuse\" \"rgb reflectance\" [0.5 0.5 0.5] \"float roughness\" 0.2")}) {
         const int depth = 4;

@@ -6,4 +6,6 @@ target_sources(kdar_tests PRIVATE
   tracer_path_test.cpp
   tracer_fresnel_test.cpp
   tracer_envmap_test.cpp
+  tracer_materials_test.cpp
+  tracer_texture_test.cpp
 )

@@ -52,6 +52,9 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     for (int t = 0; t < 256; ++t)
         for (int c = 0; c < 3; ++c) sky.rgb[size_t(t) * 3 + c] = t == 100 ? 50.0f : 0.1f * float(1 + (t + c) % 5);
     kdar::writeExr(dir.file("sky.exr"), sky);
+    kdar::Image wood(5, 3);  // a texture, and one of its rows beyond 1 (clamped as a reflectance)
+    for (size_t t = 0; t < wood.rgb.size(); ++t) wood.rgb[t] = t < 15 ? 0.05f * float(t % 11) + 0.1f : 1.7f;
+    kdar::writeExr(dir.file("wood.exr"), wood);
     std::FILE* f = std::fopen(dir.file("path.pbrt").c_str(), "w");
     ASSERT_NE(f, nullptr);
     std::fputs("LookAt 0 1.5 -4  0 0.5 0  0 1 0\n"
@@ -66,14 +69,46 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "Shape \"trianglemesh\" \"point3 P\" [-0.5 3 -0.5  0.5 3 -0.5  0.5 3 0.5  -0.5 3 0.5] "
                "\"integer indices\" [0 1 2 0 2 3]\n"
                "AttributeEnd\n"
-               "Material \"diffuse\" \"rgb reflectance\" [0.7 0.7 0.7]\n"
-               "Shape \"trianglemesh\" \"point3 P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5] \"integer indices\" [0 2 1 0 3 2]\n"
+               // Textures: a checkerboard of an image and a constant on the floor
+               // (mesh uv), an image on a sphere (the sphere's uv), a scaled mix.
+               "Texture \"wood\" \"spectrum\" \"imagemap\" \"string filename\" \"wood.exr\" \"float uscale\" 3\n"
+               "Texture \"floor\" \"spectrum\" \"checkerboard\" \"texture tex1\" \"wood\" \"rgb tex2\" [0.7 0.7 0.7] "
+               "\"float uscale\" 8 \"float vscale\" 8\n"
+               "Texture \"amt\" \"float\" \"imagemap\" \"string filename\" \"wood.exr\" \"string wrap\" \"clamp\"\n"
+               "Texture \"blend\" \"spectrum\" \"mix\" \"texture tex1\" \"wood\" \"rgb tex2\" [0.1 0.6 0.2] "
+               "\"texture amount\" \"amt\"\n"
+               "Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
+               "Shape \"trianglemesh\" \"point3 P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5] \"point2 uv\" [0 0 1 0 1 1 0 1] "
+               "\"integer indices\" [0 2 1 0 3 2]\n"
+               "AttributeBegin\n Translate -1.6 0.4 0.8\n Material \"coateddiffuse\" \"texture reflectance\" \"blend\"\n"
+               " Shape \"sphere\" \"float radius\" 0.4\nAttributeEnd\n"
+               // A tessellated cylinder of coated conductor.
+               "AttributeBegin\n Translate 1.6 0 0.8\n Rotate -90 1 0 0\n"
+               " Material \"coatedconductor\" \"float interface.roughness\" 0.05 \"float conductor.roughness\" 0.2\n"
+               " Shape \"cylinder\" \"float radius\" 0.3 \"float zmin\" 0 \"float zmax\" 0.8\nAttributeEnd\n"
                "AttributeBegin\n Translate -0.6 0.5 0\n"
                " Material \"conductor\" \"rgb reflectance\" [0.9 0.7 0.4] \"float roughness\" 0.1\n"
                " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n"
                "AttributeBegin\n Translate 0.6 0.5 0.5\n"
                " Material \"coateddiffuse\" \"rgb reflectance\" [0.2 0.3 0.8] \"float roughness\" 0.05\n"
-               " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n",
+               " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n"
+               // Transmission, delta lobes and mixes: smooth and rough glass, a
+               // mirror, a diffuse transmitter, a mix of glass and diffuse.
+               "MakeNamedMaterial \"glass\" \"string type\" \"dielectric\"\n"
+               "MakeNamedMaterial \"frosted\" \"string type\" \"dielectric\" \"float roughness\" 0.1\n"
+               "AttributeBegin\n Translate 0 0.3 -1\n NamedMaterial \"glass\"\n"
+               " Shape \"sphere\" \"float radius\" 0.3\nAttributeEnd\n"
+               "AttributeBegin\n Translate -1.2 0.3 -1\n NamedMaterial \"frosted\"\n"
+               " Shape \"sphere\" \"float radius\" 0.3\nAttributeEnd\n"
+               "AttributeBegin\n Translate 1.2 0.3 -1\n Material \"conductor\" \"rgb reflectance\" [0.9 0.9 0.9]\n"
+               " Shape \"sphere\" \"float radius\" 0.3\nAttributeEnd\n"
+               "AttributeBegin\n Translate 0 0.2 -2\n"
+               " Material \"diffusetransmission\" \"rgb transmittance\" [0.6 0.5 0.4]\n"
+               " Shape \"trianglemesh\" \"point3 P\" [-0.4 0 0  0.4 0 0  0.4 0.6 0  -0.4 0.6 0] "
+               "\"integer indices\" [0 1 2 0 2 3]\nAttributeEnd\n"
+               "AttributeBegin\n Translate 0.6 0.2 -1.8\n"
+               " Material \"mix\" \"string materials\" [\"glass\" \"frosted\"] \"float amount\" 0.3\n"
+               " Shape \"sphere\" \"float radius\" 0.2\nAttributeEnd\n",
                f);
     std::fclose(f);
     CliRun r = kdarCli("crosscheck " + dir.file("path.pbrt") + " --spp 4 --seed 5 --darts 3 --u0 4 --waves 2 --device " +

@@ -9,6 +9,7 @@
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "tracer/gpu_scene.h"
+#include "tracer/gpu_textures.h"
 #include "vk/device_info.h"
 
 namespace kdar::cli {
@@ -26,6 +27,7 @@ void printScene(const InfoOptions& o) {
     Scene scene = loadScene(path, LoadOptions{o.strict});
     RenderSpace space = deriveRenderSpace(scene);
     checkEnvironmentMaps(scene);  // the errors a render would give for its maps
+    checkTextureImages(scene);    // ... and for its texture images
     int point = 0, distant = 0, infinite = 0, image = 0;
     for (const Light& l : scene.lights) {
         point += l.kind == LightKind::Point;

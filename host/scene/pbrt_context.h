@@ -56,6 +56,7 @@ struct Context {
     std::map<std::string, std::array<glm::mat4, 2>> coordSys;
     std::map<std::string, int> namedMaterials;
     std::map<std::string, PendingMaterial> pendingMaterials;
+    std::map<std::string, int> floatTextures, spectrumTextures;  // Texture names → Scene::textures
     std::vector<SourceLoc> includedFrom;  // the Include directives being read, outermost first
     SourceLoc worldBeginAt;
     float transformStart = 0.0f, transformEnd = 1.0f;
@@ -89,6 +90,18 @@ void useNamedMaterial(Context& ctx, const std::string& name, const SourceLoc& at
 void defineNamedMaterial(Context& ctx, const std::string& name, ParamList& params, const SourceLoc& at);
 // At the end of parsing: a name used but never defined is an error.
 void checkNamedMaterialsDefined(const Context& ctx);
+// Mix materials neither contain themselves nor nest deeper than kMaxMixDepth.
+void checkMixMaterials(const Context& ctx);
+
+// At the end of parsing: every emitter times pbrt's imaging ratio, exposure
+// time × iso / 100 (pbrt_options.cpp).
+void applyImagingRatio(Context& ctx);
+// Texture (pbrt_textures.cpp); `type` "spectrum" or "float", `cls` the class.
+void addTexture(Context& ctx, const std::string& name, const std::string& type, const std::string& cls,
+                ParamList& params, const SourceLoc& at);
+// The texture a "texture <name>" parameter names (-1: the parameter is absent
+// or not a texture): defined before, of the kind asked for, else an error.
+int textureParam(Context& ctx, ParamList& params, const std::string& name, bool isFloat, const SourceLoc& at);
 
 // A colour parameter, recording its approximation (if any) at the parameter.
 glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,

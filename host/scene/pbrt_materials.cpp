@@ -1,7 +1,8 @@
 // pbrt_materials.cpp — Material / MakeNamedMaterial bodies: diffuse, conductor,
-// coateddiffuse and (approximated) dielectric, reduced to kdar's Material; named
-// materials with forward references. Every value the tracer will clamp is
-// recorded here, at load time, so that `kdar info` lists what `kdar render` does.
+// coateddiffuse, coatedconductor, dielectric, diffusetransmission and mix,
+// reduced to kdar's Material; named materials with forward references (shapes
+// and mixes). Every value the tracer will clamp is recorded here, at load time,
+// so that `kdar info` lists what `kdar render` does.
 #include <algorithm>
 #include <cmath>
 
@@ -64,31 +65,99 @@ glm::vec3 reflectanceParam(Context& ctx, ParamList& params, const std::string& n
     return r;
 }
 
+// A reflectance (or transmittance) given as a value or as a spectrum texture
+// (then `texture` is its index, times `scale` where that is not 1).
+glm::vec3 reflectanceOrTexture(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
+                               const SourceLoc& at, int& texture, float scale = 1.0f) {
+    texture = textureParam(ctx, params, name, false, at);
+    if (texture < 0) return reflectanceParam(ctx, params, name, fallback, at) * scale;
+    if (scale != 1.0f) {
+        Texture c;
+        c.kind = TextureKind::Constant;
+        c.value = glm::vec3(scale);
+        c.isFloat = true;
+        ctx.scene.textures.push_back(c);
+        Texture product;
+        product.kind = TextureKind::Scale;
+        product.a = texture;
+        product.b = int(ctx.scene.textures.size()) - 1;
+        product.name = ctx.scene.textures[size_t(texture)].name;
+        ctx.scene.textures.push_back(product);
+        texture = int(ctx.scene.textures.size()) - 1;
+    }
+    return fallback;
+}
+
 // pbrt's roughness handling: "roughness", or "uroughness"/"vroughness" (averaged
 // when they differ: kdar's lobe is isotropic), remapped to alpha = sqrt(r) unless
-// "remaproughness" is false. kdar stores alpha.
-float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at) {
-    float r = params.getFloat("roughness", 0.0f);
-    float u = params.getFloat("uroughness", r);
-    float v = params.getFloat("vroughness", r);
-    if (u != v) ctx.approximate(params.where("uroughness", at), "anisotropic roughness averaged to an isotropic one");
+// "remaproughness" is false. kdar stores alpha. `smooth` (when given: a material
+// with a delta lobe) is set below pbrt's "effectively smooth" alpha.
+// `prefix` names a layer's parameters ("interface.", "conductor.").
+float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at, bool* smooth = nullptr,
+                     const std::string& prefix = "") {
+    float r = params.getFloat(prefix + "roughness", 0.0f);
+    float u = params.getFloat(prefix + "uroughness", r);
+    float v = params.getFloat(prefix + "vroughness", r);
+    if (u != v)
+        ctx.approximate(params.where(prefix + "uroughness", at), "anisotropic roughness averaged to an isotropic one");
     float rough = 0.5f * (u + v);
-    if (rough < 0.0f) fail(params.where("roughness", at), params.context() + ": roughness must be >= 0");
+    if (rough < 0.0f) fail(params.where(prefix + "roughness", at), params.context() + ": roughness must be >= 0");
     bool remap = params.getBool("remaproughness", true);
     const float alpha = remap ? std::sqrt(rough) : rough;
+    if (smooth) *smooth = alpha < kSmoothRoughnessAlpha;
+    if (smooth && *smooth) return alpha;
     // The tracer's lobe clamps alpha to [kMinRoughnessAlpha, 1] (toGpuMaterial):
-    // a mirror (0, pbrt's default) becomes glossy, and beyond 1 is no rougher.
-    const SourceLoc rAt = params.where(params.has("roughness") ? "roughness" : "uroughness", at);
+    // a coat of roughness 0 becomes glossy, and beyond 1 is no rougher.
+    const SourceLoc rAt = params.where(prefix + (params.has(prefix + "roughness") ? "roughness" : "uroughness"), at);
     if (alpha < kMinRoughnessAlpha)
-        ctx.approximate(rAt, fmt::format("{}: roughness alpha {:g} clamped to {:g} (kdar has no perfectly specular "
-                                         "lobe)",
-                                         params.context(), alpha, kMinRoughnessAlpha));
+        ctx.approximate(rAt, fmt::format("{}: {}roughness alpha {:g} clamped to {:g} (kdar's microfacet lobe is no "
+                                         "narrower{})",
+                                         params.context(), prefix, alpha, kMinRoughnessAlpha,
+                                         smooth ? fmt::format("; below {:g} it is a perfect specular lobe",
+                                                              kSmoothRoughnessAlpha)
+                                                : std::string()));
     else if (alpha > 1.0f)
-        ctx.approximate(rAt, fmt::format("{}: roughness alpha {:g} clamped to 1", params.context(), alpha));
+        ctx.approximate(rAt, fmt::format("{}: {}roughness alpha {:g} clamped to 1", params.context(), prefix, alpha));
     return alpha;
 }
 
-// An interface IOR (float or spectrum) as its normal-incidence reflectance.
+// A conductor's complex index from "reflectance" (pbrt-v4's conversion: eta 1,
+// k = 2√r / √(1 − r)) or "eta"/"k" (default metal-Cu); `prefix` "conductor."
+// for coatedconductor's base. Sets m.eta, m.k and m.specular (F at normal incidence).
+void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Material& m, const std::string& prefix) {
+    const std::string etaName = prefix + "eta", kName = prefix + "k";
+    bool hasR = params.has("reflectance");
+    if (hasR && (params.has(etaName) || params.has(kName)))
+        fail(params.where("reflectance", at),
+             params.context() + ": give either \"reflectance\" or \"" + etaName + "\"/\"" + kName + "\", not both");
+    if (hasR) {
+        m.specular = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.0f), at);
+        // r < 1 here: k stays finite.
+        const glm::vec3 r = glm::min(m.specular, glm::vec3(0.9999f));
+        m.eta = glm::vec3(1.0f);
+        m.k = 2.0f * glm::sqrt(r) / glm::sqrt(glm::vec3(1.0f) - r);
+        return;
+    }
+    glm::vec3 cuEta, cuK;
+    namedSpectrumRgb("metal-Cu-eta", cuEta);
+    namedSpectrumRgb("metal-Cu-k", cuK);
+    if (!params.has(etaName) || !params.has(kName))
+        ctx.approximate(at, params.context() + ": the default " + etaName + "/" + kName +
+                                " (pbrt's metal-Cu spectra) replaced by kdar's built-in RGB values");
+    m.eta = colorParam(ctx, params, etaName, cuEta, at);
+    m.k = colorParam(ctx, params, kName, cuK, at);
+    // The Fresnel term squares and multiplies eta and k: within 1e-6 … 1e6
+    // it stays in float's range (every real metal's is within 0.01 … 20).
+    for (int c = 0; c < 3; ++c) {
+        if (!(m.eta[c] >= 1e-6f && m.eta[c] <= 1e6f))
+            fail(params.where(etaName, at), params.context() + ": " + etaName + " must be in 1e-6 … 1e6");
+        if (!(m.k[c] >= 0.0f && m.k[c] <= 1e6f))
+            fail(params.where(kName, at), params.context() + ": " + kName + " must be in 0 … 1e6");
+    }
+    m.specular = fresnelNormalIncidence(m.eta, m.k);
+}
+
+// A coat's interface IOR (float or spectrum) as its normal-incidence reflectance.
 glm::vec3 dielectricF0(Context& ctx, ParamList& params, const SourceLoc& at) {
     glm::vec3 eta = colorParam(ctx, params, "eta", glm::vec3(1.5f), at);
     if (eta.x <= 0.0f || eta.y <= 0.0f || eta.z <= 0.0f)
@@ -99,6 +168,56 @@ glm::vec3 dielectricF0(Context& ctx, ParamList& params, const SourceLoc& at) {
         ctx.approximate(params.where("eta", at), params.context() + ": eta 1 gives a coat that reflects nothing; kdar "
                                                  "uses the reflectance 0.04 of eta 1.5");
     return f0;
+}
+
+// A dielectric's index: "float eta" or a spectrum (pbrt's named glasses), at
+// 532 nm where it varies (kdar renders no dispersion).
+float dielectricIor(Context& ctx, ParamList& params, const SourceLoc& at) {
+    const SourceLoc eAt = params.where("eta", at);
+    const glm::vec3 eta = colorParam(ctx, params, "eta", glm::vec3(1.5f), at);
+    if (!(eta.x > 0.0f && eta.y > 0.0f && eta.z > 0.0f) || !std::isfinite(eta.x + eta.y + eta.z))
+        fail(eAt, params.context() + ": eta must be finite and > 0");
+    // Fresnel and refraction divide by eta and its square: keep them normal floats.
+    if (!(eta.y >= 1e-6f && eta.y <= 1e6f)) fail(eAt, params.context() + ": eta must be in 1e-6 … 1e6");
+    if (eta.x != eta.y || eta.y != eta.z)
+        ctx.approximate(eAt, fmt::format("{}: dispersion ignored: the index {:g} at 532 nm for every channel",
+                                         params.context(), eta.y));
+    return eta.y;
+}
+
+// The slot of named material `name`: defined, or a placeholder that a later
+// MakeNamedMaterial fills (pbrt-v4 allows forward references).
+int namedMaterialSlot(Context& ctx, const std::string& name, const SourceLoc& at) {
+    auto it = ctx.namedMaterials.find(name);
+    if (it != ctx.namedMaterials.end()) return it->second;
+    auto pending = ctx.pendingMaterials.find(name);
+    if (pending == ctx.pendingMaterials.end()) {
+        Material placeholder;
+        placeholder.name = name;
+        ctx.scene.materials.push_back(placeholder);
+        pending = ctx.pendingMaterials
+                      .emplace(name, PendingMaterial{int(ctx.scene.materials.size()) - 1, at, ctx.includeChain()})
+                      .first;
+    }
+    return pending->second.slot;
+}
+
+// pbrt-v4's MixMaterial: "string materials" [a b], "float amount" (b's share).
+void addMixMaterial(Context& ctx, ParamList& params, const SourceLoc& at, Material& m) {
+    const SourceLoc mAt = params.where("materials", at);
+    const std::vector<std::string> names = params.getStrings("materials");
+    if (names.size() != 2)
+        fail(mAt, params.context() + ": \"string materials\" must name exactly two materials");
+    const SourceLoc aAt = params.where("amount", at);
+    float amount = params.getFloat("amount", 0.5f);
+    if (!std::isfinite(amount)) fail(aAt, params.context() + ": 'amount' must be finite");
+    if (amount < 0.0f || amount > 1.0f) {
+        ctx.approximate(aAt, fmt::format("{}: amount {:g} clamped to [0, 1] (as pbrt does)", params.context(), amount));
+        amount = std::clamp(amount, 0.0f, 1.0f);
+    }
+    m.mixAmount = amount;
+    m.mixA = namedMaterialSlot(ctx, names[0], mAt);
+    m.mixB = namedMaterialSlot(ctx, names[1], mAt);
 }
 
 void ignoreParams(Context& ctx, ParamList& params, std::initializer_list<const char*> names, const std::string& why) {
@@ -113,44 +232,18 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
                 const std::string& name) {
     Material m;
     m.name = name;
+    m.definedAt = at.str();
     if (type == "diffuse") {
         m.kind = MaterialKind::Diffuse;
-        m.reflectance = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.5f), at);
+        m.reflectance = reflectanceOrTexture(ctx, params, "reflectance", glm::vec3(0.5f), at, m.reflectanceTexture);
     } else if (type == "conductor") {
         m.kind = MaterialKind::Conductor;
         m.reflectance = glm::vec3(0.0f);
-        bool hasR = params.has("reflectance");
-        if (hasR && (params.has("eta") || params.has("k")))
-            fail(params.where("reflectance", at), params.context() + ": give either \"reflectance\" or \"eta\"/\"k\", not both");
-        if (hasR) {
-            m.specular = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.0f), at);
-            // pbrt-v4's ConductorMaterial: eta 1, k = 2√r / √(1 − r) (r < 1 here: k stays finite).
-            const glm::vec3 r = glm::min(m.specular, glm::vec3(0.9999f));
-            m.eta = glm::vec3(1.0f);
-            m.k = 2.0f * glm::sqrt(r) / glm::sqrt(glm::vec3(1.0f) - r);
-        } else {
-            glm::vec3 cuEta, cuK;
-            namedSpectrumRgb("metal-Cu-eta", cuEta);
-            namedSpectrumRgb("metal-Cu-k", cuK);
-            if (!params.has("eta") || !params.has("k"))
-                ctx.approximate(at, params.context() + ": the default eta/k (pbrt's metal-Cu spectra) replaced by kdar's "
-                                                       "built-in RGB values");
-            m.eta = colorParam(ctx, params, "eta", cuEta, at);
-            m.k = colorParam(ctx, params, "k", cuK, at);
-            // The Fresnel term squares and multiplies eta and k: within 1e-6 … 1e6
-            // it stays in float's range (every real metal's is within 0.01 … 20).
-            for (int c = 0; c < 3; ++c) {
-                if (!(m.eta[c] >= 1e-6f && m.eta[c] <= 1e6f))
-                    fail(params.where("eta", at), params.context() + ": eta must be in 1e-6 … 1e6");
-                if (!(m.k[c] >= 0.0f && m.k[c] <= 1e6f))
-                    fail(params.where("k", at), params.context() + ": k must be in 0 … 1e6");
-            }
-            m.specular = fresnelNormalIncidence(m.eta, m.k);
-        }
-        m.roughness = roughnessParam(ctx, params, at);
+        conductorIndex(ctx, params, at, m, "");
+        m.roughness = roughnessParam(ctx, params, at, &m.smooth);
     } else if (type == "coateddiffuse") {
         m.kind = MaterialKind::CoatedDiffuse;
-        m.reflectance = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.5f), at);
+        m.reflectance = reflectanceOrTexture(ctx, params, "reflectance", glm::vec3(0.5f), at, m.reflectanceTexture);
         m.roughness = roughnessParam(ctx, params, at);
         m.specular = dielectricF0(ctx, params, at);
         ignoreParams(ctx, params, {"thickness", "albedo", "g", "maxdepth", "nsamples"},
@@ -158,12 +251,48 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
     } else if (type == "dielectric") {
         m.kind = MaterialKind::Dielectric;
         m.reflectance = glm::vec3(0.0f);
-        m.roughness = roughnessParam(ctx, params, at);
-        m.specular = dielectricF0(ctx, params, at);
-        ctx.approximate(at, "dielectric approximated as a glossy coat over black (no refraction)");
+        m.ior = dielectricIor(ctx, params, at);
+        m.roughness = roughnessParam(ctx, params, at, &m.smooth);
+        // An index-matched interface only passes light on (pbrt: specular at eta 1).
+        if (m.ior == 1.0f) m.smooth = true;
+        m.specular = fresnelNormalIncidence(glm::vec3(m.ior), glm::vec3(0.0f));
+    } else if (type == "coatedconductor") {
+        // pbrt-v4's CoatedConductorMaterial: the conductor's index is relative
+        // to the coat's (eta and k divided by interface.eta).
+        m.kind = MaterialKind::CoatedConductor;
+        m.reflectance = glm::vec3(0.0f);
+        const glm::vec3 ieta = colorParam(ctx, params, "interface.eta", glm::vec3(1.5f), at);
+        if (!(ieta.y >= 1e-3f && ieta.y <= 1e3f))
+            fail(params.where("interface.eta", at), params.context() + ": interface.eta must be in 1e-3 … 1e3");
+        if (ieta.x != ieta.y || ieta.y != ieta.z)
+            ctx.approximate(params.where("interface.eta", at),
+                            params.context() + ": dispersion ignored: interface.eta at 532 nm for every channel");
+        m.ior = ieta.y;
+        conductorIndex(ctx, params, at, m, "conductor.");
+        m.eta /= m.ior;
+        m.k /= m.ior;
+        m.roughness = roughnessParam(ctx, params, at, nullptr, "interface.");
+        m.baseRoughness = roughnessParam(ctx, params, at, nullptr, "conductor.");
+        ignoreParams(ctx, params, {"thickness", "albedo", "g", "maxdepth", "nsamples"},
+                     "kdar's coated conductor is the coat's lobe plus the conductor's, without inter-reflection");
+        ctx.approximate(at, params.context() + ": the coat's lobe plus the conductor's lobe seen through it (no "
+                                               "light bouncing between the layers, pbrt's random walk)");
+    } else if (type == "diffusetransmission") {
+        m.kind = MaterialKind::DiffuseTransmission;
+        const float scale = params.getFloat("scale", 1.0f);
+        if (!(scale >= 0.0f) || !std::isfinite(scale))
+            fail(params.where("scale", at), params.context() + ": 'scale' must be finite and >= 0");
+        m.reflectance =
+            reflectanceOrTexture(ctx, params, "reflectance", glm::vec3(0.25f), at, m.reflectanceTexture, scale);
+        m.transmittance =
+            reflectanceOrTexture(ctx, params, "transmittance", glm::vec3(0.25f), at, m.transmittanceTexture, scale);
+    } else if (type == "mix") {
+        m.kind = MaterialKind::Mix;
+        addMixMaterial(ctx, params, at, m);
     } else {
         fail(at, "unsupported material type \"" + type +
-                     "\" (kdar supports diffuse, conductor, coateddiffuse, dielectric)");
+                     "\" (kdar supports diffuse, conductor, coateddiffuse, coatedconductor, dielectric, diffusetransmission, "
+                     "mix)");
     }
     params.finish();
     ctx.scene.materials.push_back(m);
@@ -189,21 +318,7 @@ void defineNamedMaterial(Context& ctx, const std::string& name, ParamList& param
 }
 
 void useNamedMaterial(Context& ctx, const std::string& name, const SourceLoc& at) {
-    auto it = ctx.namedMaterials.find(name);
-    if (it != ctx.namedMaterials.end()) {
-        ctx.gs.material = it->second;
-        return;
-    }
-    auto pending = ctx.pendingMaterials.find(name);
-    if (pending == ctx.pendingMaterials.end()) {
-        Material placeholder;
-        placeholder.name = name;
-        ctx.scene.materials.push_back(placeholder);
-        pending = ctx.pendingMaterials
-                      .emplace(name, PendingMaterial{int(ctx.scene.materials.size()) - 1, at, ctx.includeChain()})
-                      .first;
-    }
-    ctx.gs.material = pending->second.slot;
+    ctx.gs.material = namedMaterialSlot(ctx, name, at);
 }
 
 void checkNamedMaterialsDefined(const Context& ctx) {
@@ -218,6 +333,36 @@ void checkNamedMaterialsDefined(const Context& ctx) {
     throw Error(first->at.str() + ": NamedMaterial: unknown material \"" + firstName +
                 "\" (no MakeNamedMaterial defines it in the scene)" + didYouMean(firstName, known) +
                 first->includeChain);
+}
+
+namespace {
+
+std::string materialLabel(const Material& m) { return m.name.empty() ? "(unnamed)" : "\"" + m.name + "\""; }
+
+// How many mix materials deep m nests (0: not a mix); throws on a cycle.
+int mixDepth(const std::vector<Material>& materials, int m, std::vector<int>& state) {
+    const Material& mat = materials[size_t(m)];
+    if (mat.kind != MaterialKind::Mix) return 0;
+    if (state[size_t(m)] == 1)
+        throw Error(mat.definedAt + ": mix material " + materialLabel(mat) + " contains itself (a cycle of mix materials)");
+    if (state[size_t(m)] >= 2) return state[size_t(m)] - 2;
+    state[size_t(m)] = 1;
+    const int d = 1 + std::max(mixDepth(materials, mat.mixA, state), mixDepth(materials, mat.mixB, state));
+    state[size_t(m)] = 2 + d;
+    return d;
+}
+
+}  // namespace
+
+void checkMixMaterials(const Context& ctx) {
+    const std::vector<Material>& materials = ctx.scene.materials;
+    std::vector<int> state(materials.size(), 0);  // 0 unseen, 1 on the path, 2 + depth done
+    for (size_t m = 0; m < materials.size(); ++m) {
+        const int depth = mixDepth(materials, int(m), state);
+        if (depth > kMaxMixDepth)
+            throw Error(fmt::format("{}: mix material {} nests {} mix materials; kdar resolves at most {}",
+                                    materials[m].definedAt, materialLabel(materials[m]), depth, kMaxMixDepth));
+    }
 }
 
 }  // namespace kdar::pbrt

@@ -5,24 +5,22 @@
 
 #include <fmt/format.h>
 
+#include "kdar/error.h"
 #include "scene/pbrt_context.h"
 
 namespace kdar::pbrt {
 
 namespace {
 
-// iso, whitebalance and sensor form pbrt-v4's PixelSensor. Their defaults
-// (iso 100, whitebalance 0, sensor "cie1931") are its pass-through sensor: the
-// image is the radiance unchanged, which is what kdar writes. Any other value
-// changes the image in a way kdar does not reproduce, so it is recorded.
+// iso, whitebalance and sensor form pbrt-v4's PixelSensor. With the CIE 1931
+// sensor (the default) the image is the radiance times pbrt's imaging ratio,
+// exposure time × iso / 100 (applyImagingRatio: exact). A white balance or
+// another sensor changes the image in a way kdar does not reproduce: recorded.
 void sensorParams(Context& ctx, ParamList& p, const std::string& context, const SourceLoc& at) {
     const SourceLoc isoAt = p.where("iso", at);
     const float iso = p.getFloat("iso", 100.0f);
-    if (!(iso > 0.0f)) fail(isoAt, context + ": iso must be > 0");
-    if (iso != 100.0f)
-        ctx.approximate(isoAt, fmt::format("Film parameter 'iso' {:g} ignored: pbrt scales the image by iso/100 "
-                                           "(times the shutter time); kdar writes the unscaled radiance",
-                                           iso));
+    if (!(iso > 0.0f) || !std::isfinite(iso)) fail(isoAt, context + ": iso must be finite and > 0");
+    ctx.scene.film.iso = iso;
     const SourceLoc wbAt = p.where("whitebalance", at);
     const float wb = p.getFloat("whitebalance", 0.0f);
     if (wb < 0.0f) fail(wbAt, context + ": whitebalance must be >= 0 (0: none)");
@@ -73,6 +71,25 @@ void cropWindowParam(Context& ctx, ParamList& p, const std::string& context, con
 }
 
 }  // namespace
+
+void applyImagingRatio(Context& ctx) {
+    Scene& s = ctx.scene;
+    // pbrt-v4 multiplies the sensor's values by exposure time × iso / 100, the
+    // exposure time being shutterclose − shutteropen (pbrt refuses a shutter
+    // that does not open; kdar renders that instant with exposure time 1).
+    const double shutter = double(s.camera.shutterClose) - double(s.camera.shutterOpen);
+    const double ratio = (shutter > 0.0 ? shutter : 1.0) * double(s.film.iso) / 100.0;
+    if (ratio == 1.0) return;
+    const float r = float(ratio);
+    for (Light& l : s.lights) l.radiance *= r;
+    for (Shape& sh : s.shapes) sh.emission *= r;
+    const std::string why = fmt::format(" times pbrt's imaging ratio (exposure time × iso / 100 = {:g}) overflows "
+                                        "single precision", ratio);
+    for (const Light& l : s.lights)
+        if (!std::isfinite(l.radiance.x + l.radiance.y + l.radiance.z)) throw Error(l.where + ": the light" + why);
+    for (const Shape& sh : s.shapes)
+        if (!std::isfinite(sh.emission.x + sh.emission.y + sh.emission.z)) throw Error("an area light's emission" + why);
+}
 
 void setFilm(Context& ctx, const std::string& type, ParamList& p, const SourceLoc& at) {
     if (type != "rgb" && type != "gbuffer")

@@ -30,6 +30,7 @@ constexpr TypeInfo kTypes[] = {
     {"point2", "point2", ValueKind::Number, 2},     {"vector2", "vector2", ValueKind::Number, 2},
     {"bool", "bool", ValueKind::Bool, 1},           {"string", "string", ValueKind::String, 1},
     {"spectrum", "spectrum", ValueKind::Spectrum, 1}, {"blackbody", "blackbody", ValueKind::Number, 1},
+    {"texture", "texture", ValueKind::String, 1},
 };
 
 const TypeInfo* lookupType(const std::string& t) {
@@ -103,9 +104,6 @@ ParamList parseParams(Lexer& lex, const std::string& context) {
         Param p;
         p.name = name;
         p.loc = decl.loc;
-        if (type == "texture")
-            fail(decl.loc, context + ": parameter \"" + decl.text +
-                               "\" is a texture reference; kdar supports constant values only");
         const TypeInfo* ti = lookupType(type);
         if (!ti) fail(decl.loc, context + ": unknown parameter type '" + type + "' in \"" + decl.text + "\"");
         p.type = ti->normalised;
@@ -177,6 +175,10 @@ Param* ParamList::find(const std::string& name, std::initializer_list<const char
             }
             allowed += allowed.empty() ? t : std::string(" or ") + t;
         }
+        if (p.type == "texture")
+            fail(p.loc, context_ + ": parameter '" + name + "' is a texture reference; kdar takes textures for the "
+                                   "reflectance and transmittance of diffuse, coateddiffuse and diffusetransmission "
+                                   "materials only");
         fail(p.loc, context_ + ": parameter '" + name + "' must be of type " + allowed + ", not " + p.type);
     }
     return nullptr;
@@ -221,6 +223,11 @@ std::string ParamList::getString(const std::string& name, const std::string& fal
     if (!p) return fallback;
     expectCount(*p, 1, context_);
     return p->strings[0];
+}
+
+std::vector<std::string> ParamList::getStrings(const std::string& name) {
+    Param* p = find(name, {"string"});
+    return p ? p->strings : std::vector<std::string>{};
 }
 
 std::optional<glm::vec3> ParamList::getPoint(const std::string& name) {

@@ -50,6 +50,7 @@ public:
     int getInt(const std::string& name, int fallback);
     bool getBool(const std::string& name, bool fallback);
     std::string getString(const std::string& name, const std::string& fallback);
+    std::vector<std::string> getStrings(const std::string& name);  // string array (any count)
     std::optional<glm::vec3> getPoint(const std::string& name);  // one point3
     std::vector<glm::vec3> getPoints(const std::string& name);   // point3 array (any count)
     std::vector<long long> getInts(const std::string& name);     // integer array

@@ -312,8 +312,17 @@ private:
             addLight(ctx_, type, p, d.loc);
             return;
         }
+        if (w == "Texture") {
+            requireWorld(d, true);
+            std::string name = stringArg(lex, d, "texture name");
+            std::string type = stringArg(lex, d, "texture type");
+            std::string cls = stringArg(lex, d, "texture class");
+            ParamList p = parseParams(lex, "Texture \"" + name + "\"");
+            addTexture(ctx_, name, type, cls, p, d.loc);
+            return;
+        }
         static const char* const unsupported[] = {
-            "Texture", "ObjectBegin", "ObjectEnd", "ObjectInstance", "MakeNamedMedium", "MediumInterface",
+            "ObjectBegin", "ObjectEnd", "ObjectInstance", "MakeNamedMedium", "MediumInterface",
             "Attribute", "Option", "ColorSpace", "Accelerator"};
         for (const char* u : unsupported)
             if (w == u) fail(d.loc, "unsupported directive '" + w + "' (see docs/scene-format.md for kdar's subset)");
@@ -470,6 +479,8 @@ Scene finishScene(Context& ctx, const std::string& path) {
                                       " for this " + (ctx.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin"));
     if (!ctx.inWorld) throw Error(path + ": the scene has no WorldBegin");
     checkNamedMaterialsDefined(ctx);
+    checkMixMaterials(ctx);
+    applyImagingRatio(ctx);
     // Not an error (pbrt renders it), but almost always a mistake worth a warning.
     if (ctx.scene.lights.empty() && ctx.scene.areaLightCount() == 0)
         ctx.approximate(ctx.worldBeginAt, "the scene has no lights (no LightSource, no AreaLightSource on a shape): "

@@ -1,5 +1,7 @@
-// pbrt_shapes.cpp — Shape directives: sphere, trianglemesh, plymesh, disk (tessellated)
-// and bilinearmesh (two triangles per patch), with mesh validation.
+// pbrt_shapes.cpp — Shape directives: sphere, trianglemesh, plymesh, disk and
+// cylinder (tessellated) and bilinearmesh (two triangles per patch), with mesh
+// validation and texture coordinates.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@ namespace kdar::pbrt {
 namespace {
 
 constexpr int kDiskSegments = 64;
+constexpr int kCylinderSegments = 64;  // per full turn
 
 Shape baseShape(Context& ctx, const SourceLoc& at) {
     Shape s;
@@ -53,7 +56,27 @@ std::vector<long long> checkIndices(const std::vector<long long>& idx, size_t ve
 void ignoreExtras(Context& ctx, ParamList& params) {
     if (const Param* n = params.consume("N"))
         ctx.approximate(n->loc, "shading normals 'N' ignored (kdar shades with geometric normals)");
-    params.consume("uv");  // no textures in kdar's subset: texture coordinates are unused
+}
+
+// "point2 uv" (pbrt-v3: "float uv"): one finite (u, v) per vertex, or none.
+std::vector<glm::vec2> meshUv(ParamList& params, size_t vertexCount, const SourceLoc& at) {
+    const Param* p = params.findConst("uv");
+    if (!p) return {};
+    const SourceLoc uvAt = p->loc;
+    if (p->type != "point2" && p->type != "float")
+        fail(uvAt, params.context() + ": parameter 'uv' must be of type point2, not " + p->type);
+    params.consume("uv");
+    const std::vector<double>& v = p->numbers;
+    if (v.size() != 2 * vertexCount)
+        fail(uvAt, params.context() + ": 'uv' has " + std::to_string(v.size() / 2) + " (u, v) pairs for " +
+                       std::to_string(vertexCount) + " vertices");
+    std::vector<glm::vec2> uv(vertexCount);
+    for (size_t i = 0; i < vertexCount; ++i) {
+        uv[i] = glm::vec2(float(v[2 * i]), float(v[2 * i + 1]));
+        if (!std::isfinite(uv[i].x) || !std::isfinite(uv[i].y))
+            fail(uvAt, params.context() + ": 'uv' of vertex " + std::to_string(i) + " is not finite");
+    }
+    return uv;
 }
 
 void sphere(Context& ctx, ParamList& params, const SourceLoc& at) {
@@ -84,6 +107,7 @@ std::vector<long long> meshIndices(Context& ctx, ParamList& params, const Source
         fail(at, context + " needs \"integer indices\" (only a mesh of exactly " + std::to_string(arity) +
                      " vertices may omit them)");
     }
+    s.mesh.uv = meshUv(params, s.mesh.positions.size(), at);
     ignoreExtras(ctx, params);
     params.finish();
     return idx;
@@ -121,8 +145,13 @@ void plyMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
                               std::to_string(ply.triangles[t][k]) + ", out of range: there are " +
                               std::to_string(ply.positions.size()) + " vertices");
     if (ply.triangles.empty()) fail(fAt, "plymesh \"" + name + "\": the mesh has no faces");
+    for (size_t i = 0; i < ply.uv.size(); ++i)
+        if (!std::isfinite(ply.uv[i].x) || !std::isfinite(ply.uv[i].y))
+            fail(fAt, "plymesh \"" + name + "\": the texture coordinates of vertex " + std::to_string(i) +
+                          " are not finite");
     s.mesh.positions = std::move(ply.positions);
     s.mesh.triangles = std::move(ply.triangles);
+    s.mesh.uv = std::move(ply.uv);
     ctx.scene.shapes.push_back(std::move(s));
 }
 
@@ -141,6 +170,39 @@ void disk(Context& ctx, ParamList& params, const SourceLoc& at) {
     // Counter-clockwise seen from +z: the front face is +z, as pbrt's disk normal.
     for (unsigned i = 0; i < unsigned(kDiskSegments); ++i)
         s.mesh.triangles.emplace_back(0u, 1u + i, 1u + (i + 1) % unsigned(kDiskSegments));
+    ctx.scene.shapes.push_back(std::move(s));
+}
+
+// pbrt-v4's cylinder (x, y) = radius·(cos φ, sin φ), z in [zmin, zmax],
+// φ in [0, phimax], its front side outward, (u, v) = (φ/phimax, (z − zmin)/(zmax − zmin)):
+// a band of quads around it (the vertices on the surface, recorded).
+void cylinder(Context& ctx, ParamList& params, const SourceLoc& at) {
+    const float radius = params.getFloat("radius", 1.0f);
+    float zmin = params.getFloat("zmin", -1.0f), zmax = params.getFloat("zmax", 1.0f);
+    const float phimax = params.getFloat("phimax", 360.0f);
+    if (!(radius > 0.0f) || !std::isfinite(radius)) fail(params.where("radius", at), "Shape \"cylinder\": radius must be finite and > 0");
+    if (!std::isfinite(zmin) || !std::isfinite(zmax) || zmin == zmax)
+        fail(params.where("zmin", at), "Shape \"cylinder\": zmin and zmax must be finite and differ");
+    if (!(phimax > 0.0f && phimax <= 360.0f)) fail(params.where("phimax", at), "Shape \"cylinder\": phimax must be in (0, 360]");
+    if (zmin > zmax) std::swap(zmin, zmax);  // as pbrt
+    params.finish();
+    const int segments = std::max(1, int(std::ceil(kCylinderSegments * phimax / 360.0f)));
+    ctx.approximate(at, "cylinder tessellated into " + std::to_string(2 * segments) + " triangles");
+    Shape s = baseShape(ctx, at);
+    for (int i = 0; i <= segments; ++i) {
+        const double u = double(i) / segments, phi = u * double(phimax) * 3.14159265358979323846 / 180.0;
+        const float x = float(radius * std::cos(phi)), y = float(radius * std::sin(phi));
+        s.mesh.positions.emplace_back(x, y, zmin);
+        s.mesh.positions.emplace_back(x, y, zmax);
+        s.mesh.uv.emplace_back(float(u), 0.0f);
+        s.mesh.uv.emplace_back(float(u), 1.0f);
+    }
+    // (φi, zmin), (φi+1, zmin), (φi+1, zmax): cross(p1 − p0, p2 − p0) points outward.
+    for (unsigned i = 0; i < unsigned(segments); ++i) {
+        const unsigned a = 2 * i, b = 2 * i + 2, c = 2 * i + 3, d = 2 * i + 1;
+        s.mesh.triangles.emplace_back(a, b, c);
+        s.mesh.triangles.emplace_back(a, c, d);
+    }
     ctx.scene.shapes.push_back(std::move(s));
 }
 
@@ -168,8 +230,9 @@ void addShape(Context& ctx, const std::string& type, ParamList& params, const So
     if (type == "plymesh") return plyMesh(ctx, params, at);
     if (type == "disk") return disk(ctx, params, at);
     if (type == "bilinearmesh") return bilinearMesh(ctx, params, at);
+    if (type == "cylinder") return cylinder(ctx, params, at);
     fail(at, "unsupported shape type \"" + type +
-                 "\" (kdar supports sphere, trianglemesh, plymesh, disk, bilinearmesh)");
+                 "\" (kdar supports sphere, trianglemesh, plymesh, disk, cylinder, bilinearmesh)");
 }
 
 }  // namespace kdar::pbrt

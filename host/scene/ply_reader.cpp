@@ -276,6 +276,21 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
     for (int a = 0; a < 3; ++a)
         if (xyz[a] < 0)
             failAt(vertexEl->line, 1, std::string("vertex element has no '") + char('x' + a) + "' property");
+    // Texture coordinates under any of pbrt-v4's names (the first pair present).
+    int uvProp[2] = {-1, -1};
+    static const char* const kUvNames[4][2] = {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"},
+                                               {"texture_s", "texture_t"}};
+    for (const auto& pair : kUvNames) {
+        int found[2] = {-1, -1};
+        for (size_t i = 0; i < vertexEl->props.size(); ++i)
+            for (int a = 0; a < 2; ++a)
+                if (vertexEl->props[i].name == pair[a] && !vertexEl->props[i].isList) found[a] = int(i);
+        if (found[0] >= 0 && found[1] >= 0) {
+            uvProp[0] = found[0];
+            uvProp[1] = found[1];
+            break;
+        }
+    }
     int indexProp = -1;
     for (size_t i = 0; i < faceEl->props.size(); ++i)
         if (faceEl->props[i].name == "vertex_indices" || faceEl->props[i].name == "vertex_index") indexProp = int(i);
@@ -302,18 +317,23 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
         if (isVertex || isFace) {  // both have properties (checked above), so entries take bytes
             size_t fits = dataBytes / minEntryBytes(e, ascii, isFace ? indexProp : -1) + 1;
             if (isVertex) mesh.positions.reserve(std::min(e.count, fits));
+            if (isVertex && uvProp[0] >= 0) mesh.uv.reserve(std::min(e.count, fits));
             else mesh.triangles.reserve(std::min(e.count, fits));
         }
         for (size_t i = 0; i < e.count; ++i) {
             std::string what = e.name + " " + std::to_string(i) + " of " + std::to_string(e.count);
             glm::vec3 p(0.0f);
+            glm::vec2 uv(0.0f);
             for (size_t k = 0; k < e.props.size(); ++k) {
                 const Property& pr = e.props[k];
                 if (!pr.isList) {
                     double v = in.read(pr.valueType, what);
-                    if (isVertex)
+                    if (isVertex) {
                         for (int a = 0; a < 3; ++a)
                             if (int(k) == xyz[a]) p[a] = float(v);
+                        for (int a = 0; a < 2; ++a)
+                            if (int(k) == uvProp[a]) uv[a] = float(v);
+                    }
                     continue;
                 }
                 double nd = in.read(pr.countType, what);
@@ -343,6 +363,7 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
                 }
             }
             if (isVertex) mesh.positions.push_back(p);
+            if (isVertex && uvProp[0] >= 0) mesh.uv.push_back(uv);
         }
     }
     return mesh;

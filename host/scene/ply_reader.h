@@ -1,7 +1,8 @@
 // ply_reader.h — a small PLY reader for pbrt's "plymesh" shape (Debian 12 ships
 // no PLY library).
 //
-// Reads ASCII, binary_little_endian and binary_big_endian files: vertex x y z (float or double) and
+// Reads ASCII, binary_little_endian and binary_big_endian files: vertex x y z (float or double),
+// texture coordinates (u v, s t, texture_u texture_v or texture_s texture_t, as pbrt-v4) and
 // face vertex_indices (or vertex_index) lists of any integer type with 3 or 4
 // entries; quads are split into two triangles (0 1 2, 0 2 3). Other elements and
 // properties are skipped. Errors are kdar::Error naming the file and, for the
@@ -19,6 +20,7 @@ namespace kdar {
 struct PlyMesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::uvec3> triangles;  // indices as stored (range is NOT checked here)
+    std::vector<glm::vec2> uv;          // per vertex, or empty (no texture coordinates in the file)
     size_t quadCount = 0;               // faces that were split
 };
 

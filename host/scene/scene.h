@@ -46,34 +46,83 @@ struct Film {
     int width = 1280;
     int height = 720;
     std::string filename = "kdar.exr";
+    float iso = 100.0f;  // pbrt's PixelSensor: the image × exposure time × iso / 100 (applied to the emitters)
 };
 
 enum class MaterialKind {
-    Diffuse,        // Lambertian, reflectance
-    Conductor,      // glossy metal: specular colour + roughness (microfacet lobe)
-    CoatedDiffuse,  // diffuse base under a glossy dielectric coat
-    Dielectric,     // approximated: rendered as a glossy coat over black (warned)
+    Diffuse,               // Lambertian, reflectance
+    Conductor,             // metal: complex index eta + i·k, roughness (microfacet lobe or a mirror)
+    CoatedDiffuse,         // diffuse base under a glossy dielectric coat
+    Dielectric,            // glass: reflection and refraction at index ior, rough or specular
+    DiffuseTransmission,   // Lambert reflection (reflectance) and transmission (transmittance)
+    Mix,                   // one of two materials per path vertex (pbrt-v4's MixMaterial)
+    CoatedConductor,       // approximated: a dielectric coat (ior, roughness) over a conductor (eta, k, baseRoughness)
 };
 
 // The smallest roughness alpha the tracer's microfacet lobe takes (toGpuMaterial
 // clamps to [this, 1]); the parser records every clamp as an approximation.
 constexpr float kMinRoughnessAlpha = 0.05f;
+// Below this alpha a conductor or dielectric is a perfect mirror / smooth glass
+// (pbrt-v4's TrowbridgeReitzDistribution::EffectivelySmooth).
+constexpr float kSmoothRoughnessAlpha = 1e-3f;
+// The most nested mix materials (TR_MIX_DEPTH in shaders/tracer/bsdf.h).
+constexpr int kMaxMixDepth = 8;
 
 struct Material {
     MaterialKind kind = MaterialKind::Diffuse;
-    glm::vec3 reflectance{0.5f};  // diffuse albedo (Diffuse, CoatedDiffuse)
+    glm::vec3 reflectance{0.5f};  // diffuse albedo (Diffuse, CoatedDiffuse, DiffuseTransmission)
     glm::vec3 specular{0.0f};     // specular colour at normal incidence (Conductor, coats)
+    glm::vec3 transmittance{0.0f};  // DiffuseTransmission
     // Conductor: the complex index eta + i·k per channel, whose Fresnel term the
     // tracer evaluates at every angle (pbrt-v4's FrComplex). A conductor given
     // by "reflectance" r has eta 1 and k = 2√r / √(1 − r), pbrt's conversion.
     glm::vec3 eta{1.0f}, k{0.0f};
-    float roughness = 0.0f;       // pbrt "roughness" (alpha), 0 = mirror-like → clamped glossy
+    float ior = 1.5f;             // Dielectric: index inside over outside; CoatedConductor: the coat's
+    float roughness = 0.0f;       // pbrt "roughness" (alpha); see kMinRoughnessAlpha, kSmoothRoughnessAlpha
+    float baseRoughness = 0.0f;   // CoatedConductor: the conductor's alpha (the coat's is roughness)
+    bool smooth = false;          // Conductor, Dielectric: a delta lobe (alpha below kSmoothRoughnessAlpha, or ior 1)
+    // Textures (Scene::textures, -1: none) replacing reflectance / transmittance.
+    int reflectanceTexture = -1, transmittanceTexture = -1;
+    int mixA = 0, mixB = 0;       // Mix: material indices; B is chosen with probability mixAmount
+    float mixAmount = 0.5f;
     std::string name;             // for messages
+    std::string definedAt;        // "file:line:column" of its definition, for messages
 };
 
 struct TriangleMesh {
     std::vector<glm::vec3> positions;    // object space
     std::vector<glm::uvec3> triangles;   // indices into positions, validated
+    std::vector<glm::vec2> uv;           // per vertex, or empty: pbrt's (0,0), (1,0), (1,1) per triangle
+};
+
+// pbrt-v4 textures (Texture directive), evaluated by shaders/tracer/texture.h.
+// Float textures are stored as grey RGB; every texture's value is RGB.
+enum class TextureKind { Constant, Image, Checkerboard, Scale, Mix };
+// The most textures and values one material texture may combine (the
+// registers of shaders/tracer/texture.h, TR_TEX_REGISTERS).
+constexpr int kMaxTextureOps = 8;
+enum class TextureWrap { Repeat, Black, Clamp };
+
+struct Texture {
+    TextureKind kind = TextureKind::Constant;
+    glm::vec3 value{0.0f};      // Constant
+    // Operands (indices into Scene::textures, each defined before this one):
+    // Checkerboard tex1, tex2; Scale tex, scale; Mix tex1, tex2, amount.
+    int a = -1, b = -1, amount = -1;
+    // Image, Checkerboard: (s, t) = (su·u + du, sv·v + dv) (pbrt's "uv" mapping).
+    float su = 1.0f, sv = 1.0f, du = 0.0f, dv = 0.0f;
+    // Image: the file (read when the scene is flattened, tracer/texture_images.cpp),
+    // its encoding, the value's scale, then invert (1 − v). A float texture
+    // reads the image's first channel.
+    std::string filename;
+    enum class Encoding { Default, Linear, SRGB, Gamma } encoding = Encoding::Default;  // Default: sRGB for PNG
+    float gamma = 1.0f;
+    TextureWrap wrap = TextureWrap::Repeat;
+    float scale = 1.0f;
+    bool invert = false;
+    bool isFloat = false;
+    std::string name;   // for messages ("" for the constants kdar makes of plain values)
+    std::string where;  // "file:line:column" of its definition
 };
 
 enum class ShapeKind { Sphere, Triangles };
@@ -121,6 +170,7 @@ struct Scene {
     // emission only; path-tracing integrators default to pbrt's 5.
     int maxDepth = 1;
     std::vector<Material> materials;  // [0] is the default diffuse 0.5
+    std::vector<Texture> textures;
     std::vector<Shape> shapes;
     std::vector<Light> lights;        // point, distant, infinite (area lights live on shapes)
     std::vector<std::string> approximations;  // "file:line: what was approximated"

@@ -1,5 +1,6 @@
 // gpu_scene.cpp — Scene → flat buffers (see gpu_scene.h, docs/tracers.md).
 #include "tracer/gpu_scene.h"
+#include "tracer/gpu_textures.h"
 
 #include <algorithm>
 #include <cmath>
@@ -86,7 +87,7 @@ Box worldBoundOverMotion(const shader::GpuMotion& g, const glm::vec3& lo, const 
 }
 
 // An image infinite light's map and sampling tables appended to `data` in the
-// layout of scene_abi.h (kdarEnvMap); its GpuLight points at them.
+// layout of scene_abi.h (kdarImages); its GpuLight points at them.
 shader::GpuLight appendEnvironmentMap(const Light& l, std::vector<float>& data) {
     Image img;
     try {
@@ -169,20 +170,31 @@ namespace {
 shader::GpuMaterial toGpuMaterial(const Material& m) {
     shader::GpuMaterial g{};
     glm::vec3 spec = m.specular;
+    glm::vec3 diffuse = m.reflectance;
     uint32_t kind = TR_MAT_DIFFUSE;
     switch (m.kind) {
         case MaterialKind::Diffuse: kind = TR_MAT_DIFFUSE; break;
         case MaterialKind::Conductor: kind = TR_MAT_CONDUCTOR; break;
         case MaterialKind::CoatedDiffuse: kind = TR_MAT_COATED; break;
         case MaterialKind::Dielectric: kind = TR_MAT_DIELECTRIC; break;
+        case MaterialKind::DiffuseTransmission: kind = TR_MAT_DIFFUSE_TRANSMISSION; break;
+        case MaterialKind::Mix: kind = TR_MAT_MIX; break;
+        case MaterialKind::CoatedConductor: kind = TR_MAT_COATED_CONDUCTOR; break;
     }
     // A coat without a specular colour: F0 of an index-1.5 dielectric.
-    if ((kind == TR_MAT_COATED || kind == TR_MAT_DIELECTRIC) && spec == glm::vec3(0.0f)) spec = glm::vec3(0.04f);
+    if (kind == TR_MAT_COATED && spec == glm::vec3(0.0f)) spec = glm::vec3(0.04f);
+    if (kind == TR_MAT_DIELECTRIC) diffuse = glm::vec3(0.0f);
+    if (kind == TR_MAT_DIFFUSE_TRANSMISSION) spec = m.transmittance;
+    if (kind == TR_MAT_MIX) diffuse = glm::vec3(m.mixAmount, 0.0f, 0.0f);
     float alpha = std::clamp(m.roughness, kMinRoughnessAlpha, 1.0f);  // recorded by the parser
-    g.diffuse = glm::vec4(kind == TR_MAT_DIELECTRIC ? glm::vec3(0.0f) : m.reflectance, 0.0f);
+    float baseAlpha = kind == TR_MAT_COATED_CONDUCTOR ? std::clamp(m.baseRoughness, kMinRoughnessAlpha, 1.0f) : 0.0f;
+    const bool delta = m.smooth && (kind == TR_MAT_CONDUCTOR || kind == TR_MAT_DIELECTRIC);
+    g.diffuse = glm::vec4(diffuse, baseAlpha);
     g.specular = glm::vec4(spec, alpha);
-    g.kind = glm::uvec4(kind, 0u, 0u, 0u);
-    g.eta = glm::vec4(m.eta, 0.0f);
+    g.kind = glm::uvec4(kind, delta ? 1u : 0u, kind == TR_MAT_MIX ? uint32_t(m.mixA) : 0u,
+                        kind == TR_MAT_MIX ? uint32_t(m.mixB) : 0u);
+    g.eta = glm::vec4(kind == TR_MAT_DIELECTRIC ? glm::vec3(m.ior) : m.eta,
+                      kind == TR_MAT_COATED_CONDUCTOR ? m.ior : 0.0f);
     g.k = glm::vec4(m.k, 0.0f);
     return g;
 }
@@ -218,8 +230,25 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
     auto grow = [&extent](const glm::vec3& v) {
         extent = std::max(extent, std::max(std::max(std::fabs(v.x), std::fabs(v.y)), std::fabs(v.z)));
     };
-    for (const Material& m : scene.materials) out.materials.push_back(toGpuMaterial(m));
+    TextureProgramBuilder textures(scene);
+    for (const Material& m : scene.materials) {
+        shader::GpuMaterial g = toGpuMaterial(m);
+        const std::string user = m.definedAt + ": material \"" + m.name + "\"";
+        if (m.reflectanceTexture >= 0) {
+            const glm::uvec2 p = textures.program(m.reflectanceTexture, user);
+            g.tex.x = p.x;
+            g.tex.y = p.y;
+        }
+        if (m.transmittanceTexture >= 0) {
+            const glm::uvec2 p = textures.program(m.transmittanceTexture, user);
+            g.tex.z = p.x;
+            g.tex.w = p.y;
+        }
+        out.materials.push_back(g);
+    }
     if (out.materials.empty()) out.materials.push_back(toGpuMaterial(Material{}));
+    out.texOps = std::move(textures.ops);
+    std::vector<float> texels = std::move(textures.texels);
 
     const Camera& cam = scene.camera;
     out.camera.motion = toGpuMotion(cam.cameraToWorld);
@@ -278,6 +307,11 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                 if (shader::trCross(glm::vec3(tri.e1), glm::vec3(tri.e2)) == glm::vec3(0.0f))
                     tri.e1 = tri.e2 = glm::vec4(0.0f);
                 tri.id = glm::uvec4(bvh.order[k], 0u, 0u, 0u);
+                // pbrt's default texture coordinates where the mesh has none.
+                glm::vec2 uv0(0.0f, 0.0f), uv1(1.0f, 0.0f), uv2(1.0f, 1.0f);
+                if (!mesh.uv.empty()) uv0 = mesh.uv[t.x], uv1 = mesh.uv[t.y], uv2 = mesh.uv[t.z];
+                tri.uv01 = glm::vec4(uv0, uv1);
+                tri.uv2 = glm::vec4(uv2, 0.0f, 0.0f);
                 out.triangleSlot[firstTri + bvh.order[k]] = firstTri + k;
                 out.triangles.push_back(tri);
                 obj.add(p0);
@@ -350,7 +384,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                 hasEnv = true;
                 break;
             case LightKind::ImageInfinite:
-                g = appendEnvironmentMap(l, out.envMap);
+                g = appendEnvironmentMap(l, out.images);
                 hasEnv = true;
                 break;
         }
@@ -375,6 +409,13 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
     if (out.lights.empty()) out.lights.push_back(shader::GpuLight{});
     if (out.areaLights.empty()) out.areaLights.push_back(shader::GpuAreaLight{});
     if (out.lightCdf.empty()) out.lightCdf.push_back(1.0f);
+    // The textures' texels follow the environment maps in kdarImages.
+    if (out.images.size() + texels.size() > size_t(UINT32_MAX))
+        throw Error("the scene's environment maps and textures exceed 2^32 floats");
+    for (shader::GpuTexOp& op : out.texOps)
+        if (op.op.x == TR_TEX_IMAGE) op.image.x += std::uint32_t(out.images.size());
+    out.images.insert(out.images.end(), texels.begin(), texels.end());
+    if (out.texOps.empty()) out.texOps.push_back(shader::GpuTexOp{});
     if (out.instances.empty()) out.instances.push_back(shader::GpuInstance{});  // counts.x stays 0
     return out;
 }

@@ -23,7 +23,10 @@ struct GpuScene {
     std::vector<shader::GpuLight> lights;
     std::vector<shader::GpuAreaLight> areaLights;
     std::vector<float> lightCdf;
-    std::vector<float> envMap;  // the image infinite lights' maps and tables (scene_abi.h)
+    // The image infinite lights' maps and tables, then the image textures'
+    // texels (scene_abi.h, kdarImages).
+    std::vector<float> images;
+    std::vector<shader::GpuTexOp> texOps;  // texture programs (GpuMaterial::tex)
     // Host only: kdarTriangles index of triangle k of instance i is
     // triangleSlot[instances[i].geom.z + k] (Embree reports mesh indices).
     std::vector<std::uint32_t> triangleSlot;

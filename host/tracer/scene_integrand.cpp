@@ -29,7 +29,8 @@ public:
         k.kdarLights = gpu_.lights.data();
         k.kdarAreaLights = gpu_.areaLights.data();
         k.kdarLightCdf = gpu_.lightCdf.data();
-        k.kdarEnvMap = gpu_.envMap.data();
+        k.kdarImages = gpu_.images.data();
+        k.kdarTexOps = gpu_.texOps.data();
         const int D = gpu_.D;
         for (std::size_t i = 0; i < count; ++i) {
             const float* p = points + i * std::size_t(D);

@@ -1,6 +1,6 @@
 // shader_kernels.h — the shared tracer headers (shaders/tracer/) compiled as C++.
 //
-// Pure headers are included at namespace scope (kdar::shader); the two headers
+// Pure headers are included at namespace scope (kdar::shader); the headers
 // that read scene buffers are included inside structs whose members carry the
 // buffers under the names the GLSL uses:
 //   BvhKernel            — bvh_traverse.h: trBvhClosest / trBvhOccluded
@@ -22,6 +22,7 @@ using namespace kdar::glsl;
 #include "shaders/tracer/intersect.h"
 #include "shaders/tracer/camera.h"
 #include "shaders/tracer/envmap.h"
+#include "shaders/tracer/bsdf.h"
 
 struct BvhKernel {
     GpuSceneInfo kdarInfo{};
@@ -42,7 +43,8 @@ struct ShadingKernel {
     const GpuLight* kdarLights = nullptr;
     const GpuAreaLight* kdarAreaLights = nullptr;
     const float* kdarLightCdf = nullptr;
-    const float* kdarEnvMap = nullptr;
+    const float* kdarImages = nullptr;
+    const GpuTexOp* kdarTexOps = nullptr;
     bool traceClosest(TrRay ray, TrHit& hit) const { return tracer->closest(ray, hit); }
     bool traceOccluded(TrRay ray) const { return tracer->occluded(ray); }
 #include "shaders/tracer/shading.h"

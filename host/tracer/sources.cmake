@@ -4,6 +4,8 @@ target_sources(kdar_host PRIVATE
   tracer/embree_device.cpp
   tracer/embree_tracer.cpp
   tracer/gpu_scene.cpp
+  tracer/gpu_textures.cpp
   tracer/scene_integrand.cpp
   tracer/synthetic_scene.cpp
+  tracer/texture_images.cpp
 )

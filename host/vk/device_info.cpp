@@ -64,6 +64,7 @@ VulkanDeviceInfo describeDevice(VkPhysicalDevice device) {
     for (int i = 0; i < 3; ++i) d.maxComputeWorkGroupSize[i] = lim.maxComputeWorkGroupSize[i];
     for (int i = 0; i < 3; ++i) d.maxComputeWorkGroupCount[i] = lim.maxComputeWorkGroupCount[i];
     d.maxPushConstantsSize = lim.maxPushConstantsSize;
+    d.maxPerStageDescriptorStorageBuffers = lim.maxPerStageDescriptorStorageBuffers;
     d.minStorageBufferOffsetAlignment = lim.minStorageBufferOffsetAlignment;
     d.timestampPeriodNs = lim.timestampPeriod;
 

@@ -37,6 +37,7 @@ struct VulkanDeviceInfo {
     std::uint32_t maxComputeWorkGroupCount[3] = {0, 0, 0};
     std::uint32_t maxComputeWorkGroupSize[3] = {0, 0, 0};
     std::uint32_t maxPushConstantsSize = 0;
+    std::uint32_t maxPerStageDescriptorStorageBuffers = 0;  // lavapipe: 32
     std::uint64_t minStorageBufferOffsetAlignment = 0;
     float timestampPeriodNs = 0.0f;
     std::uint32_t timestampValidBits = 0;  // of the compute queue family

@@ -99,6 +99,11 @@ Kernel::Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings
     k.current.assign(bindings, Slot{});
     const VolkDeviceTable& vk = k.s->vk;
     VkDevice dev = k.s->device;
+    // Beyond this limit the last bindings are silently unusable (lavapipe: 32).
+    if (bindings > k.s->info.maxPerStageDescriptorStorageBuffers)
+        throw Error("kernel '" + k.name + "' needs " + std::to_string(bindings) + " storage buffers; device " +
+                    k.s->info.name + " allows " + std::to_string(k.s->info.maxPerStageDescriptorStorageBuffers) +
+                    " per shader stage");
     if (pushBytes > k.s->info.maxPushConstantsSize)
         throw Error("kernel '" + k.name + "' needs " + std::to_string(pushBytes) + " bytes of push constants; device " +
                     k.s->info.name + " allows " + std::to_string(k.s->info.maxPushConstantsSize));

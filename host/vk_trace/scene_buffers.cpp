@@ -36,7 +36,7 @@ SceneBuffers::SceneBuffers(vk::VulkanContext& ctx, const GpuScene& g, std::uint6
     } header{g.camera, g.info};
     static_assert(sizeof(Header) == sizeof(shader::GpuCamera) + sizeof(shader::GpuSceneInfo));
     auto bytesOf = [](const auto& v) { return v.size() * sizeof(v[0]); };
-    buffers_.reserve(9);
+    buffers_.reserve(10);
     add("scene header", &header, sizeof header);
     add("scene instances", g.instances.data(), bytesOf(g.instances));
     add("scene bvh nodes", g.nodes.data(), bytesOf(g.nodes));
@@ -45,7 +45,8 @@ SceneBuffers::SceneBuffers(vk::VulkanContext& ctx, const GpuScene& g, std::uint6
     add("scene lights", g.lights.data(), bytesOf(g.lights));
     add("scene area lights", g.areaLights.data(), bytesOf(g.areaLights));
     add("scene light cdf", g.lightCdf.data(), bytesOf(g.lightCdf));
-    add("scene environment maps", g.envMap.data(), bytesOf(g.envMap));
+    add("scene images", g.images.data(), bytesOf(g.images));
+    add("scene texture programs", g.texOps.data(), bytesOf(g.texOps));
 }
 
 void SceneBuffers::bind(vk::Kernel& kernel, std::uint32_t firstBinding) const {

@@ -1,8 +1,8 @@
-// scene_buffers.h — SceneBuffers: the nine scene arrays of a GpuScene
+// scene_buffers.h — SceneBuffers: the ten scene arrays of a GpuScene
 // (shaders/tracer/scene_abi.h) uploaded once to a Vulkan device, each its own
 // storage buffer with a debug name ("scene header", "scene instances", ...).
-// Used by the trace kernel (VulkanTracePath, bindings 0..8) and the kd round
-// kernel kd_trace (bindings KD_B_SCENE..+8).
+// Used by the trace kernel (VulkanTracePath, bindings 0..9) and the kd round
+// kernel kd_trace (bindings KD_B_SCENE..+9).
 //
 // A scene array larger than `bindingLimit` is a kdar::Error naming it: the BVH
 // and triangles are read through one binding each. Empty arrays are bound as one

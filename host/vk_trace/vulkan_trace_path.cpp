@@ -24,7 +24,7 @@ namespace {
 constexpr std::uint32_t kLocalSize = 64;        // trace_check.comp's local_size_x
 constexpr std::uint32_t kResultFloats = 8;      // r g b depth vx vy 0 0 per sample
 constexpr std::size_t kDefaultMaxBatch = 1u << 20;
-constexpr std::uint32_t kBindings = 11;
+constexpr std::uint32_t kBindings = 12;
 
 // trace_check.comp's push-constant block (std430: two uvec4, two uint).
 struct TracePush {
@@ -64,8 +64,8 @@ struct VulkanTracePath::State {
         results.reset();
         samples.emplace(*ctx, std::uint64_t(n) * std::uint64_t(D) * sizeof(float), "trace samples");
         results.emplace(*ctx, std::uint64_t(n) * kResultFloats * sizeof(float), "trace results");
-        kernel->bind(9, *samples);
-        kernel->bind(10, *results);
+        kernel->bind(10, *samples);
+        kernel->bind(11, *results);
         capacity = n;
     }
 };

@@ -162,9 +162,9 @@ KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
 #define KD_B_SIMG 19
 #define KD_B_SSPP 20
 #define KD_B_NPLAN 21
-#define KD_BINDINGS 22       // kd_trace.comp adds the 9 scene buffers at 22..30
+#define KD_BINDINGS 22       // kd_trace.comp adds the 10 scene buffers at 22..31
 #define KD_B_SCENE 22
-#define KD_TRACE_BINDINGS 31
+#define KD_TRACE_BINDINGS 32 // lavapipe's maxPerStageDescriptorStorageBuffers: no room for another
 
 // Push constants of every kd kernel but kd_trace: the parameters and the
 // invocation range (run.x = invocations, run.y = index of the first: dispatches

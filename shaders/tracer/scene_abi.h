@@ -11,13 +11,15 @@
 //   GpuTriangle kdarTriangles[];   object space, each instance's in BVH-leaf order
 //   GpuMaterial kdarMaterials[];   GpuLight kdarLights[];
 //   GpuAreaLight kdarAreaLights[]; float kdarLightCdf[];  (triangle area CDFs)
-//   float kdarEnvMap[];            environment maps of TR_LIGHT_IMAGE lights, each at
+//   GpuTexOp kdarTexOps[];         texture programs (GpuMaterial::tex)
+//   float kdarImages[];            environment maps of TR_LIGHT_IMAGE lights, each at
 //                                  GpuLight::kind.y, N = kind.z texels a side:
 //                                  [0, 9) world→light rows, [9, 18) light→world rows,
 //                                  then N²·3 radiance texels (scale applied, row-major,
 //                                  row = v·N), N² texel densities over the square
 //                                  (N²·f/Σf, f the channel mean), N row CDFs (the
-//                                  marginal), N² column CDFs (one row of N per row)
+//                                  marginal), N² column CDFs (one row of N per row);
+//                                  then the image textures' rgb texels (GpuTexOp::image)
 #ifndef KDAR_TRACER_SCENE_ABI_H
 #define KDAR_TRACER_SCENE_ABI_H
 #include "../prelude.h"
@@ -29,10 +31,22 @@
 #define TR_MAT_CONDUCTOR 1u
 #define TR_MAT_COATED 2u
 #define TR_MAT_DIELECTRIC 3u
+#define TR_MAT_DIFFUSE_TRANSMISSION 4u
+#define TR_MAT_MIX 5u  // kind.z, kind.w: the two materials; diffuse.x: the second's probability
+#define TR_MAT_COATED_CONDUCTOR 6u  // coat: specular.w alpha, eta.w index; base: eta/k rgb, diffuse.w alpha
+#define TR_TEX_CONSTANT 0u      // value
+#define TR_TEX_IMAGE 1u         // bilinear lookup in kdarTexels (texture.h)
+#define TR_TEX_CHECKERBOARD 2u  // operands y (even squares), z (odd)
+#define TR_TEX_SCALE 3u         // operands y × z
+#define TR_TEX_MIX 4u           // operands y·(1 − a) + z·a, a = operand w's first channel
+#define TR_TEX_WRAP_REPEAT 0u
+#define TR_TEX_WRAP_BLACK 1u
+#define TR_TEX_WRAP_CLAMP 2u
+#define TR_TEX_REGISTERS 8u     // the most ops in one texture program (the host refuses more)
 #define TR_LIGHT_POINT 0u
 #define TR_LIGHT_DISTANT 1u
 #define TR_LIGHT_INFINITE 2u
-#define TR_LIGHT_IMAGE 3u  // equal-area environment map in kdarEnvMap (envmap.h, shading.h)
+#define TR_LIGHT_IMAGE 3u  // equal-area environment map in kdarImages (envmap.h, shading.h)
 #define TR_BVH_STACK 64
 #define TR_INF_T 3.0e38f
 #define TR_PI 3.14159265358979f
@@ -74,20 +88,34 @@ struct GpuTriangle {
     vec4 e1;   // p1 - p0
     vec4 e2;   // p2 - p0
     uvec4 id;  // x: index of the triangle in its Shape's mesh
+    vec4 uv01; // texture coordinates of vertices 0 (xy) and 1 (zw)
+    vec4 uv2;  // of vertex 2 (xy); zw unused
 };
 
 struct GpuMaterial {
-    vec4 diffuse;   // rgb reflectance
-    vec4 specular;  // rgb F0 (Schlick), w: GGX alpha (clamped on the host)
-    uvec4 kind;     // x: TR_MAT_*
-    vec4 eta;       // conductor: rgb real part of the complex index (w unused)
+    vec4 diffuse;   // rgb reflectance (diffuse transmission: R); mix: x the amount; w: coated conductor's base alpha
+    vec4 specular;  // rgb F0 (Schlick; diffuse transmission: T), w: GGX alpha (clamped on the host)
+    uvec4 kind;     // x: TR_MAT_*, y: 1 = specular (delta) lobe; mix: z, w the two materials
+    vec4 eta;       // conductor: rgb real part of the complex index; dielectric: x the index; w: a coat's index
     vec4 k;         // conductor: rgb imaginary part (absorption)
+    uvec4 tex;      // texture programs (kdarTexOps): x first op, y op count (0: none) of the
+                    // reflectance (diffuse.rgb); z, w of the transmittance (specular.rgb)
+};
+
+// One op of a texture program: ops first .. first + count − 1 of a material's
+// texture write registers 0 .. count − 1; operands name earlier registers; the
+// last register is the texture's value (texture.h).
+struct GpuTexOp {
+    uvec4 op;     // x: TR_TEX_*, y, z, w: operand registers
+    vec4 value;   // constant: rgb; image: x the scale, y 1 = invert (1 − v)
+    vec4 map;     // image, checkerboard: (s, t) = (x·u + z, y·v + w)
+    uvec4 image;  // image: x first float in kdarImages (rgb texels, rows top first), y width, z height, w wrap
 };
 
 struct GpuLight {
     vec4 radiance;  // rgb: I (point) or L (distant, infinite); image: the map's mean
     vec4 vec;       // point: world position; distant: unit direction TOWARD the light
-    uvec4 kind;     // x: TR_LIGHT_*; image: y offset in kdarEnvMap, z N, w 1 if the map is black
+    uvec4 kind;     // x: TR_LIGHT_*; image: y offset in kdarImages, z N, w 1 if the map is black
 };
 
 struct GpuAreaLight {
@@ -112,8 +140,9 @@ struct GpuSceneInfo {
 static_assert(sizeof(GpuMotion) == 17 * 16, "GpuMotion std430 size");
 static_assert(sizeof(GpuInstance) == 22 * 16, "GpuInstance std430 size");
 static_assert(sizeof(GpuBvhNode) == 48, "GpuBvhNode std430 size");
-static_assert(sizeof(GpuTriangle) == 64, "GpuTriangle std430 size");
-static_assert(sizeof(GpuMaterial) == 80, "GpuMaterial std430 size");
+static_assert(sizeof(GpuTriangle) == 96, "GpuTriangle std430 size");
+static_assert(sizeof(GpuMaterial) == 96, "GpuMaterial std430 size");
+static_assert(sizeof(GpuTexOp) == 64, "GpuTexOp std430 size");
 static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
 static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");
 static_assert(sizeof(GpuCamera) == 20 * 16, "GpuCamera std430 size");

@@ -1,10 +1,8 @@
 // shading.h — the scene integrand's math: camera ray → first hit → direct
 // light, and with Integrator "path" (kdarInfo.path.x > 1) the later bounces.
 //
-// Materials: Lambert; conductor = GGX (Trowbridge–Reitz) lobe with Smith G and
-// the conductor Fresnel of (eta, k) (trFrComplex); coated diffuse = the lobe
-// with Schlick Fresnel (F0 = specular colour) plus
-// Lambert weighted by (1 - F(cos_i))(1 - F(cos_o)); dielectric = the lobe only.
+// Materials: bsdf.h (diffuse, conductor, coated diffuse, rough and specular
+// dielectric, diffuse transmission, mix).
 // Lights: every point / distant light (one shadow ray each), every infinite
 // constant light (one cosine-weighted direction from a counter-based hash —
 // noise, not an adaptive dimension), and ONE area light picked uniformly by a
@@ -14,9 +12,9 @@
 // two-sided (normal flipped toward the viewer). docs/tracers.md has the details.
 //
 // Path tracing (pbrt-v4's PathIntegrator): at every vertex next-event
-// estimation as above, then a BSDF-sampled bounce (cosine for Lambert, GGX
-// half vectors for the lobe, an even mixture for coated diffuse) with Russian
-// roulette from the second bounce on. Area lights are counted by both
+// estimation as above, then a BSDF-sampled bounce (trSampleBsdf) with Russian
+// roulette from the second bounce on; a specular vertex only bounces, and what
+// its bounce finds counts with weight 1. Area lights are counted by both
 // strategies with the power heuristic; infinite lights only by the bounce
 // (which finds them on a miss) when a bounce follows, by next-event
 // estimation at the last vertex. The first vertex uses the sample's (ls, lt);
@@ -39,10 +37,12 @@
 #include "ray.h"
 #include "camera.h"
 #include "envmap.h"
+#include "bsdf.h"
+#include "texture.h"
 
 #define TR_RNG_ENV (RNG_MISC + 0x100u)  // + 2·light, + 2·light + 1: infinite-light directions
 #define TR_SHADOW_END 0.9999f            // shadow rays to a point stop at this fraction
-#define TR_RNG_PATH (RNG_MISC + 0x100000u)  // + 8·depth + k: bounce k 0-1 direction, 2 lobe, 3 roulette, 4-5 light point
+#define TR_RNG_PATH (RNG_MISC + 0x100000u)  // + 8·depth + k: bounce k 0-1 direction, 2 lobe, 3 roulette, 4-5 light point, 6 mix
 
 KDAR_FN TrXform trInstanceXformAt(uint i, float time) { return trMotionAt(kdarInstances[i].motion, time); }
 
@@ -63,101 +63,6 @@ KDAR_FN vec3 trSurfaceNormal(TrHit hit, vec3 p, float time) {
     PRECISE vec3 nw = trXfNormal(x.inv, no);
     if (kdarInstances[hit.inst].shade.z != 0u) nw = -nw;
     return trNormalize(nw);
-}
-
-KDAR_FN PRECISE vec3 trSchlick(vec3 f0, float c) {
-    PRECISE float m = 1.0f - c;
-    PRECISE float m2 = m * m;
-    PRECISE float m5 = m2 * m2 * m;
-    return f0 + (vec3(1.0f, 1.0f, 1.0f) - f0) * m5;
-}
-
-KDAR_FN PRECISE float trSmithG1(float a2, float c) {
-    return 2.0f * c / (c + sqrt(a2 + (1.0f - a2) * (c * c)));
-}
-
-// GGX (Trowbridge–Reitz) density of half vectors with n·h = nh.
-KDAR_FN PRECISE float trGgxD(float a2, float nh) {
-    PRECISE float dd = nh * nh * (a2 - 1.0f) + 1.0f;
-    return a2 / (TR_PI * dd * dd);
-}
-
-// BRDF value f(wo, wi) about the (viewer-facing) normal n; 0 below the horizon.
-KDAR_FN vec3 trBrdf(uint m, vec3 n, vec3 wo, vec3 wi) {
-    PRECISE float ci = trDot(n, wi);
-    PRECISE float co = trDot(n, wo);
-    if (!(ci > 1.0e-7f) || !(co > 1.0e-7f)) return vec3(0.0f, 0.0f, 0.0f);
-    uint kind = kdarMaterials[m].kind.x;
-    PRECISE vec3 diffuse = trXyz(kdarMaterials[m].diffuse) * TR_INV_PI;
-    if (kind == TR_MAT_DIFFUSE) return diffuse;
-    PRECISE vec3 f0 = trXyz(kdarMaterials[m].specular);
-    PRECISE float alpha = kdarMaterials[m].specular.w;
-    PRECISE float a2 = alpha * alpha;
-    PRECISE vec3 h = trNormalize(wi + wo);
-    PRECISE float nh = trDot(n, h);
-    PRECISE float hi = max(trDot(h, wi), 0.0f);
-    PRECISE float D = trGgxD(a2, nh);
-    PRECISE float G = trSmithG1(a2, co) * trSmithG1(a2, ci);
-    PRECISE vec3 F;
-    if (kind == TR_MAT_CONDUCTOR)
-        F = vec3(trFrComplex(hi, kdarMaterials[m].eta.x, kdarMaterials[m].k.x),
-                 trFrComplex(hi, kdarMaterials[m].eta.y, kdarMaterials[m].k.y),
-                 trFrComplex(hi, kdarMaterials[m].eta.z, kdarMaterials[m].k.z));
-    else
-        F = trSchlick(f0, hi);
-    PRECISE vec3 spec = F * (D * G / (4.0f * co * ci));
-    if (kind != TR_MAT_COATED) return spec;
-    PRECISE vec3 one = vec3(1.0f, 1.0f, 1.0f);
-    return spec + diffuse * ((one - trSchlick(f0, ci)) * (one - trSchlick(f0, co)));
-}
-
-// Solid-angle density with which trSampleBsdf picks wi: cos/pi for Lambert,
-// D(h)·(n·h) / (4 wo·h) for the lobe, their even mixture for coated diffuse.
-KDAR_FN PRECISE float trBsdfPdf(uint m, vec3 n, vec3 wo, vec3 wi) {
-    PRECISE float ci = trDot(n, wi);
-    PRECISE float co = trDot(n, wo);
-    if (!(ci > 1.0e-7f) || !(co > 1.0e-7f)) return 0.0f;
-    uint kind = kdarMaterials[m].kind.x;
-    PRECISE float diffuse = ci * TR_INV_PI;
-    if (kind == TR_MAT_DIFFUSE) return diffuse;
-    PRECISE float alpha = kdarMaterials[m].specular.w;
-    PRECISE vec3 h = trNormalize(wi + wo);
-    PRECISE float oh = trDot(wo, h);
-    PRECISE float nh = trDot(n, h);
-    PRECISE float lobe = 0.0f;
-    if (oh > 0.0f) lobe = trGgxD(alpha * alpha, nh) * nh / (4.0f * oh);
-    if (kind == TR_MAT_COATED) return 0.5f * diffuse + 0.5f * lobe;
-    return lobe;
-}
-
-// A direction wi for the BSDF of material m (viewer-facing normal n), from
-// u1, u2 (the direction) and uLobe (coated diffuse: which lobe). Returns false
-// when the direction falls below the horizon. The half vector has density
-// D(h)·(n·h): cos²θ = (1 − ξ)/(1 + (α² − 1)ξ) with ξ = r² and φ the angle of the
-// concentric-disk point (area-preserving: ξ and φ uniform, no trigonometry).
-KDAR_FN bool trSampleBsdf(uint m, vec3 n, vec3 wo, float u1, float u2, float uLobe, OUT(vec3) wi) {
-    uint kind = kdarMaterials[m].kind.x;
-    vec3 t1;
-    vec3 t2;
-    trTangents(n, t1, t2);
-    if (kind == TR_MAT_DIFFUSE || (kind == TR_MAT_COATED && uLobe < 0.5f)) {
-        wi = trNormalize(trFromLocal(trCosineHemisphere(u1, u2), t1, t2, n));
-    } else {
-        PRECISE float alpha = kdarMaterials[m].specular.w;
-        PRECISE vec2 d = trConcentricDisk(u1, u2);
-        PRECISE float r2 = d.x * d.x + d.y * d.y;
-        PRECISE float c2 = (1.0f - r2) / (1.0f + (alpha * alpha - 1.0f) * r2);
-        PRECISE float cosT = sqrt(max(c2, 0.0f));
-        PRECISE float sinT = sqrt(max(1.0f - c2, 0.0f));
-        PRECISE float r = sqrt(r2);
-        PRECISE vec3 hl = vec3(0.0f, 0.0f, 1.0f);
-        if (r > 0.0f) hl = vec3(sinT * (d.x / r), sinT * (d.y / r), cosT);
-        PRECISE vec3 h = trNormalize(trFromLocal(hl, t1, t2, n));
-        PRECISE float oh = trDot(wo, h);
-        if (!(oh > 0.0f)) return false;
-        wi = h * (2.0f * oh) - wo;
-    }
-    return trDot(n, wi) > 1.0e-7f;
 }
 
 // The power heuristic's weight of a strategy of density a against one of b.
@@ -229,14 +134,14 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
     return true;
 }
 
-// Image infinite lights (kdarEnvMap, scene_abi.h). A direction's texel: the
+// Image infinite lights (kdarImages, scene_abi.h). A direction's texel: the
 // map looked up nearest, as pbrt-v4's ImageInfiniteLight does.
 KDAR_FN uint trEnvTexel(uint l, vec3 dir) {
     uint o = kdarLights[l].kind.y;
     uint n = kdarLights[l].kind.z;
-    PRECISE float lx = (kdarEnvMap[o + 0u] * dir.x + kdarEnvMap[o + 1u] * dir.y) + kdarEnvMap[o + 2u] * dir.z;
-    PRECISE float ly = (kdarEnvMap[o + 3u] * dir.x + kdarEnvMap[o + 4u] * dir.y) + kdarEnvMap[o + 5u] * dir.z;
-    PRECISE float lz = (kdarEnvMap[o + 6u] * dir.x + kdarEnvMap[o + 7u] * dir.y) + kdarEnvMap[o + 8u] * dir.z;
+    PRECISE float lx = (kdarImages[o + 0u] * dir.x + kdarImages[o + 1u] * dir.y) + kdarImages[o + 2u] * dir.z;
+    PRECISE float ly = (kdarImages[o + 3u] * dir.x + kdarImages[o + 4u] * dir.y) + kdarImages[o + 5u] * dir.z;
+    PRECISE float lz = (kdarImages[o + 6u] * dir.x + kdarImages[o + 7u] * dir.y) + kdarImages[o + 8u] * dir.z;
     PRECISE vec2 uv = trEqualAreaSphereToSquare(trNormalize(vec3(lx, ly, lz)));
     uint i = min(uint(uv.x * float(n)), n - 1u);
     uint j = min(uint(uv.y * float(n)), n - 1u);
@@ -246,14 +151,14 @@ KDAR_FN uint trEnvTexel(uint l, vec3 dir) {
 // Radiance arriving along -dir... from direction dir (world, any length).
 KDAR_FN vec3 trEnvRadiance(uint l, vec3 dir) {
     uint t = kdarLights[l].kind.y + 18u + 3u * trEnvTexel(l, dir);
-    return vec3(kdarEnvMap[t], kdarEnvMap[t + 1u], kdarEnvMap[t + 2u]);
+    return vec3(kdarImages[t], kdarImages[t + 1u], kdarImages[t + 2u]);
 }
 
 // Solid-angle density with which trSampleEnv picks direction dir.
 KDAR_FN PRECISE float trEnvPdf(uint l, vec3 dir) {
     if (kdarLights[l].kind.w != 0u) return 0.0f;
     uint n = kdarLights[l].kind.z;
-    return kdarEnvMap[kdarLights[l].kind.y + 18u + 3u * n * n + trEnvTexel(l, dir)] * (0.25f * TR_INV_PI);
+    return kdarImages[kdarLights[l].kind.y + 18u + 3u * n * n + trEnvTexel(l, dir)] * (0.25f * TR_INV_PI);
 }
 
 // The first entry of cdf[first, first + count) above u (a zero-width bucket is
@@ -265,11 +170,11 @@ KDAR_FN uint trEnvSearch(uint first, uint count, float u, OUT(float) frac) {
     uint hi = count - 1u;
     while (lo < hi) {
         uint mid = (lo + hi) / 2u;
-        if (kdarEnvMap[first + mid] > u) hi = mid;
+        if (kdarImages[first + mid] > u) hi = mid;
         else lo = mid + 1u;
     }
-    PRECISE float c0 = lo > 0u ? kdarEnvMap[first + lo - 1u] : 0.0f;
-    PRECISE float w = kdarEnvMap[first + lo] - c0;
+    PRECISE float c0 = lo > 0u ? kdarImages[first + lo - 1u] : 0.0f;
+    PRECISE float w = kdarImages[first + lo] - c0;
     frac = 0.0f;
     if (w > 0.0f) frac = min((u - c0) / w, 0.99999994f);
     return lo;
@@ -288,11 +193,11 @@ KDAR_FN bool trSampleEnv(uint l, float u1, float u2, OUT(vec3) dir, OUT(float) p
     uint i = trEnvSearch(marginal + n + j * n, n, u2, fx);
     PRECISE vec2 uv = vec2((float(i) + fx) / float(n), (float(j) + fy) / float(n));
     PRECISE vec3 w = trEqualAreaSquareToSphere(uv);
-    PRECISE float wx = (kdarEnvMap[o + 9u] * w.x + kdarEnvMap[o + 10u] * w.y) + kdarEnvMap[o + 11u] * w.z;
-    PRECISE float wy = (kdarEnvMap[o + 12u] * w.x + kdarEnvMap[o + 13u] * w.y) + kdarEnvMap[o + 14u] * w.z;
-    PRECISE float wz = (kdarEnvMap[o + 15u] * w.x + kdarEnvMap[o + 16u] * w.y) + kdarEnvMap[o + 17u] * w.z;
+    PRECISE float wx = (kdarImages[o + 9u] * w.x + kdarImages[o + 10u] * w.y) + kdarImages[o + 11u] * w.z;
+    PRECISE float wy = (kdarImages[o + 12u] * w.x + kdarImages[o + 13u] * w.y) + kdarImages[o + 14u] * w.z;
+    PRECISE float wz = (kdarImages[o + 15u] * w.x + kdarImages[o + 16u] * w.y) + kdarImages[o + 17u] * w.z;
     dir = trNormalize(vec3(wx, wy, wz));
-    pdf = kdarEnvMap[o + 18u + 3u * n * n + j * n + i] * (0.25f * TR_INV_PI);
+    pdf = kdarImages[o + 18u + 3u * n * n + j * n + i] * (0.25f * TR_INV_PI);
     return pdf > 0.0f;
 }
 
@@ -360,15 +265,18 @@ KDAR_FN vec3 trIfVisibleTo(vec3 po, vec3 target, float time, vec3 value) {
     return trIfVisible(po, trNormalize(v), TR_SHADOW_END * len, time, value);
 }
 
-// Radiance reflected at p (viewer-facing normal ns) from all lights, the
-// area light at (ls, lt). depth: the vertex (0 = the first hit) keys the
-// hashes. bounces: a BSDF-sampled bounce follows, which finds the infinite
-// lights (skipped here) and the area lights (weighted against it by the power
-// heuristic). With bounces false it is plain direct lighting.
-KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, uint m, vec3 p, vec3 ns, vec3 wo, float time,
-                           bool bounces) {
+// Radiance reflected (or transmitted) at p (viewer-facing normal ns, front:
+// wo on the geometric normal's side) from all lights, the area light at
+// (ls, lt). depth: the vertex (0 = the first hit) keys the hashes. bounces: a
+// BSDF-sampled bounce follows, which finds the infinite lights (skipped here)
+// and the area lights (weighted against it by the power heuristic). With
+// bounces false it is plain direct lighting. Shadow rays leave from the side
+// of the light's direction (a transmitting material sees lights behind it).
+KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial m, vec3 p, vec3 ns, bool front, vec3 wo,
+                           float time, bool bounces) {
     PRECISE vec3 sum = vec3(0.0f, 0.0f, 0.0f);
     PRECISE vec3 po = trOffsetOrigin(p, ns);
+    PRECISE vec3 poBehind = trOffsetOrigin(p, -ns);
     uint seed = kdarInfo.counts.w;
     for (uint l = 0u; l < kdarInfo.counts.y; l = l + 1u) {
         uint kind = kdarLights[l].kind.x;
@@ -380,37 +288,46 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, uint m, vec
             if (!(d2 > 1.0e-36f)) continue;  // a light on the surface (and no denormal d2)
             PRECISE float dist = sqrt(d2);
             PRECISE vec3 wn = wi / dist;
-            PRECISE vec3 f = trBrdf(m, ns, wo, wn);
+            PRECISE vec3 f = trBsdf(m, ns, wo, wn, front);
             if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
-            PRECISE vec3 val = f * L * (trDot(ns, wn) / d2);
-            sum = sum + trIfVisibleTo(po, lv, time, val);
+            PRECISE float c = trDot(ns, wn);
+            PRECISE vec3 val = f * L * (abs(c) / d2);
+            sum = sum + trIfVisibleTo(c > 0.0f ? po : poBehind, lv, time, val);
         } else if (kind == TR_LIGHT_DISTANT) {
-            PRECISE vec3 f = trBrdf(m, ns, wo, lv);
+            PRECISE vec3 f = trBsdf(m, ns, wo, lv, front);
             if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
-            PRECISE vec3 val = f * L * trDot(ns, lv);
-            sum = sum + trIfVisible(po, lv, TR_INF_T, time, val);
+            PRECISE float c = trDot(ns, lv);
+            PRECISE vec3 val = f * L * abs(c);
+            sum = sum + trIfVisible(c > 0.0f ? po : poBehind, lv, TR_INF_T, time, val);
         } else if (kind == TR_LIGHT_IMAGE) {
             vec3 wi;
             float pdfL;
             if (!trSampleEnv(l, rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l),
                              rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u), wi, pdfL))
                 continue;
-            PRECISE vec3 f = trBrdf(m, ns, wo, wi);
+            PRECISE vec3 f = trBsdf(m, ns, wo, wi, front);
             if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
-            PRECISE vec3 val = f * trEnvRadiance(l, wi) * (trDot(ns, wi) / pdfL);
-            if (bounces) val = val * trPowerHeuristic(pdfL, trBsdfPdf(m, ns, wo, wi));
-            sum = sum + trIfVisible(po, wi, TR_INF_T, time, val);
+            PRECISE float c = trDot(ns, wi);
+            PRECISE vec3 val = f * trEnvRadiance(l, wi) * (abs(c) / pdfL);
+            if (bounces) val = val * trPowerHeuristic(pdfL, trBsdfPdf(m, ns, wo, wi, front));
+            sum = sum + trIfVisible(c > 0.0f ? po : poBehind, wi, TR_INF_T, time, val);
         } else if (!bounces) {
+            // Cosine-weighted over the hemisphere of ns; uniform over the
+            // sphere for a material that also transmits.
+            float u1 = rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l);
+            float u2 = rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u);
             vec3 t1;
             vec3 t2;
             trTangents(ns, t1, t2);
-            PRECISE vec3 loc = trCosineHemisphere(rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l),
-                                                  rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u));
+            bool sphere = trTransmits(m);
+            PRECISE vec3 loc = sphere ? trUniformSphere(u1, u2) : trCosineHemisphere(u1, u2);
             PRECISE vec3 wi = trNormalize(trFromLocal(loc, t1, t2, ns));
-            PRECISE vec3 f = trBrdf(m, ns, wo, wi);
+            PRECISE vec3 f = trBsdf(m, ns, wo, wi, front);
             if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
             PRECISE vec3 val = f * L * TR_PI;  // L f cos / (cos / pi)
-            sum = sum + trIfVisible(po, wi, TR_INF_T, time, val);
+            PRECISE float c = trDot(ns, wi);
+            if (sphere) val = f * L * (abs(c) * (4.0f * TR_PI));  // L f |cos| / (1 / 4pi)
+            sum = sum + trIfVisible(c > 0.0f ? po : poBehind, wi, TR_INF_T, time, val);
         }
     }
     uint nArea = kdarInfo.counts.z;
@@ -428,20 +345,75 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, uint m, vec
                 uint inst = kdarAreaLights[j].info.x;
                 PRECISE float cl = -trDot(nl, wn);
                 if (kdarInstances[inst].emission.w != 0.0f) cl = abs(cl);
-                PRECISE vec3 f = trBrdf(m, ns, wo, wn);
+                PRECISE vec3 f = trBsdf(m, ns, wo, wn, front);
                 if (cl > 0.0f && !(f.x == 0.0f && f.y == 0.0f && f.z == 0.0f)) {
                     PRECISE vec3 Le = trXyz(kdarInstances[inst].emission);
-                    PRECISE float g = trDot(ns, wn) * cl / (d2 * pdfA) * float(nArea);
+                    PRECISE float c = trDot(ns, wn);
+                    PRECISE float g = abs(c) * cl / (d2 * pdfA) * float(nArea);
                     if (bounces) {  // the light's solid-angle density against the BSDF's
                         PRECISE float pdfL = pdfA / float(nArea) * d2 / cl;
-                        g = g * trPowerHeuristic(pdfL, trBsdfPdf(m, ns, wo, wn));
+                        g = g * trPowerHeuristic(pdfL, trBsdfPdf(m, ns, wo, wn, front));
                     }
-                    sum = sum + trIfVisibleTo(po, pl, time, Le * f * g);
+                    sum = sum + trIfVisibleTo(c > 0.0f ? po : poBehind, pl, time, Le * f * g);
                 }
             }
         }
     }
     return sum;
+}
+
+// The material a path vertex shades with: mixes resolved by u (one uniform
+// number per vertex, rescaled at each level so nested mixes stay independent).
+// Material kind.z is chosen with probability 1 − amount, kind.w with amount.
+#define TR_MIX_DEPTH 8u  // the most nested mix materials resolved (the host refuses deeper or cyclic ones)
+
+KDAR_FN uint trResolveMaterial(uint m, float u) {
+    PRECISE float r = u;
+    for (uint level = 0u; level < TR_MIX_DEPTH; level = level + 1u) {
+        if (kdarMaterials[m].kind.x != TR_MAT_MIX) break;
+        PRECISE float amount = kdarMaterials[m].diffuse.x;
+        if (r < amount) {
+            m = kdarMaterials[m].kind.w;
+            r = r / amount;
+        } else {
+            m = kdarMaterials[m].kind.z;
+            r = (r - amount) / (1.0f - amount);
+        }
+    }
+    return m;
+}
+
+
+// Texture coordinates of a hit at world point p: the mesh's (u, v) at the
+// hit's barycentrics (pbrt's (0,0), (1,0), (1,1) where the mesh has none), or
+// the sphere's (trSphereUv) at the object-space point.
+KDAR_FN vec2 trSurfaceUv(TrHit hit, vec3 p, float time) {
+    if (hit.tri == TR_NONE) return trSphereUv(trXfPoint(trInstanceXformAt(hit.inst, time).inv, p));
+    PRECISE vec4 a = kdarTriangles[hit.tri].uv01;
+    PRECISE vec4 c = kdarTriangles[hit.tri].uv2;
+    PRECISE float b0 = 1.0f - hit.u - hit.v;
+    PRECISE float u = (a.x * b0 + a.z * hit.u) + c.x * hit.v;
+    PRECISE float v = (a.y * b0 + a.w * hit.u) + c.y * hit.v;
+    return vec2(u, v);
+}
+
+// Material m at a hit, its textures evaluated there (reflectances clamped to
+// [0, 1], as pbrt's materials clamp theirs).
+KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, float time) {
+    GpuMaterial mat = kdarMaterials[m];
+    if (mat.tex.y == 0u && mat.tex.w == 0u) return mat;
+    vec2 uv = trSurfaceUv(hit, p, time);
+    PRECISE vec3 zero = vec3(0.0f, 0.0f, 0.0f);
+    PRECISE vec3 one = vec3(1.0f, 1.0f, 1.0f);
+    if (mat.tex.y != 0u) {
+        PRECISE vec3 r = min(max(trEvalTexture(mat.tex.x, mat.tex.y, uv), zero), one);
+        mat.diffuse = vec4(r.x, r.y, r.z, mat.diffuse.w);
+    }
+    if (mat.tex.w != 0u) {
+        PRECISE vec3 t = min(max(trEvalTexture(mat.tex.z, mat.tex.w, uv), zero), one);
+        mat.specular = vec4(t.x, t.y, t.z, mat.specular.w);
+    }
+    return mat;
 }
 
 // Raster motion of the surface point p of instance `inst` (hit at `time`) over
@@ -497,17 +469,31 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
     float lt = s.lt;
     for (uint depth = 0u; depth < maxDepth; depth = depth + 1u) {
         bool bounces = depth + 1u < maxDepth;
-        uint m = kdarInstances[inst].shade.x;
-        rgb = rgb + beta * trDirectLight(ls, lt, key, depth, m, p, ns, wo, time, bounces);
-        if (!bounces) break;
         uint k = TR_RNG_PATH + 8u * depth;
+        uint mi = kdarInstances[inst].shade.x;
+        if (kdarMaterials[mi].kind.x == TR_MAT_MIX) mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u));
+        GpuMaterial m = trShadingMaterial(mi, hit, p, time);
+        bool front = co >= 0.0f;
+        bool specular = trIsSpecular(m);
+        // A specular vertex has nothing for next-event estimation to find; at
+        // the last vertex it still follows its one direction to what it sees
+        // (an emitter, the sky), as pbrt's last bounce adds emission.
+        if (!specular) rgb = rgb + beta * trDirectLight(ls, lt, key, depth, m, p, ns, front, wo, time, bounces);
+        if (!bounces && !specular) break;
         vec3 wi;
-        if (!trSampleBsdf(m, ns, wo, rngFloat(seed, key, 0u, k), rngFloat(seed, key, 0u, k + 1u),
-                          rngFloat(seed, key, 0u, k + 2u), wi))
-            break;
-        PRECISE float pdf = trBsdfPdf(m, ns, wo, wi);
-        if (!(pdf > 0.0f)) break;
-        beta = beta * trBrdf(m, ns, wo, wi) * (trDot(ns, wi) / pdf);
+        PRECISE float pdf = 0.0f;  // 0: a specular bounce, seen with weight 1
+        if (specular) {
+            vec3 weight;
+            if (!trSampleSpecular(m, ns, wo, front, rngFloat(seed, key, 0u, k + 2u), wi, weight)) break;
+            beta = beta * weight;
+        } else {
+            if (!trSampleBsdf(m, ns, wo, front, rngFloat(seed, key, 0u, k), rngFloat(seed, key, 0u, k + 1u),
+                              rngFloat(seed, key, 0u, k + 2u), wi))
+                break;
+            pdf = trBsdfPdf(m, ns, wo, wi, front);
+            if (!(pdf > 0.0f)) break;
+            beta = beta * trBsdf(m, ns, wo, wi, front) * (abs(trDot(ns, wi)) / pdf);
+        }
         // Russian roulette from the second bounce on, as pbrt-v4's PathIntegrator.
         PRECISE float bmax = max(max(beta.x, beta.y), beta.z);
         if (depth >= 1u && bmax < 1.0f) {
@@ -517,7 +503,7 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
         }
         if (!(bmax > 0.0f)) break;
         TrRay next;
-        next.o = trOffsetOrigin(p, ns);
+        next.o = trOffsetOrigin(p, trDot(ns, wi) > 0.0f ? ns : -ns);
         next.d = wi;
         next.tmin = 0.0f;
         next.tmax = TR_INF_T;
@@ -533,11 +519,16 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
         ns = co < 0.0f ? -ng : ng;
         inst = hit.inst;
         if (trEmitsToward(inst, co)) {  // weighted against the light's own sampling
-            PRECISE float d2 = hit.t * hit.t;
-            PRECISE float pdfA = trAreaLightPdfA(kdarInstances[inst].shade.y, hit.tri, p, time);
-            PRECISE float pdfL = pdfA / float(kdarInfo.counts.z) * d2 / abs(co);
-            rgb = rgb + beta * trXyz(kdarInstances[inst].emission) * trPowerHeuristic(pdf, pdfL);
+            PRECISE float w = 1.0f;
+            if (pdf > 0.0f) {
+                PRECISE float d2 = hit.t * hit.t;
+                PRECISE float pdfA = trAreaLightPdfA(kdarInstances[inst].shade.y, hit.tri, p, time);
+                PRECISE float pdfL = pdfA / float(kdarInfo.counts.z) * d2 / abs(co);
+                w = trPowerHeuristic(pdf, pdfL);
+            }
+            rgb = rgb + beta * trXyz(kdarInstances[inst].emission) * w;
         }
+        if (!bounces) break;
         ls = rngFloat(seed, key, 0u, k + 4u);
         lt = rngFloat(seed, key, 0u, k + 5u);
     }

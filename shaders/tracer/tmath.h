@@ -159,6 +159,52 @@ KDAR_FN PRECISE float trFrComplex(float cosI, float eta, float k) {
     return 0.5f * (parl + perp);
 }
 
+// The dielectric Fresnel reflectance (unpolarised) for light meeting an
+// interface at cosI >= 0 from the side of index 1 into relative index eta
+// (pbrt-v4's FrDielectric); 1 at total internal reflection.
+KDAR_FN PRECISE float trFrDielectric(float cosI, float eta) {
+    PRECISE float c = min(max(cosI, 0.0f), 1.0f);
+    PRECISE float sin2T = (1.0f - c * c) / (eta * eta);
+    if (!(sin2T < 1.0f)) return 1.0f;
+    PRECISE float cosT = sqrt(1.0f - sin2T);
+    PRECISE float parl = (eta * c - cosT) / (eta * c + cosT);
+    PRECISE float perp = (c - eta * cosT) / (c + eta * cosT);
+    return 0.5f * (parl * parl + perp * perp);
+}
+
+// The angle of (x, y) from +x, counter-clockwise, in turns [0, 1]: pbrt's
+// degree-6 polynomial for atan(b/a)·2/π in the first octant (max error
+// 2.33e-7, envmap.h uses it too), mirrored into the other seven.
+KDAR_FN PRECISE float trAngleTurns(float x, float y) {
+    PRECISE float ax = abs(x);
+    PRECISE float ay = abs(y);
+    PRECISE float a = max(ax, ay);
+    PRECISE float b = min(ax, ay);
+    if (a == 0.0f) b = 0.0f;
+    else b = b / a;
+    PRECISE float q = 0.406758566246788489601959989e-5f +
+                      b * (0.636226545274016134946890922156f +
+                           b * (0.61572017898280213493197203466e-2f +
+                                b * (-0.247333733281268944196501420480f +
+                                     b * (0.881770664775316294736387951347e-1f +
+                                          b * (0.419038818029165735901852432784e-1f +
+                                               b * (-0.251390972343483509333252996350e-1f))))));
+    if (ax < ay) q = 1.0f - q;  // quarter turns within the quadrant
+    if (x < 0.0f) q = 2.0f - q;
+    if (y < 0.0f) q = 4.0f - q;
+    return q * 0.25f;
+}
+
+// pbrt-v4's sphere (u, v) of an object-space point: u = φ/2π with φ = atan2(y, x)
+// in [0, 2π), v = 1 − θ/π with θ the angle from +z.
+KDAR_FN PRECISE vec2 trSphereUv(vec3 p) {
+    PRECISE float u = trAngleTurns(p.x, p.y);
+    if (u >= 1.0f) u = 0.0f;
+    PRECISE float rho = sqrt(p.x * p.x + p.y * p.y);
+    PRECISE float v = 1.0f - 2.0f * trAngleTurns(p.z, rho);
+    return vec2(u, v);
+}
+
 // Orthonormal tangents of a unit normal (Duff et al. 2017), division by >= 1 only.
 KDAR_FN void trTangents(vec3 n, OUT(vec3) t1, OUT(vec3) t2) {
     PRECISE float sgn = n.z >= 0.0f ? 1.0f : -1.0f;

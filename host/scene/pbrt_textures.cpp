@@ -1,0 +1,185 @@
+// pbrt_textures.cpp — the Texture directive (pbrt-v4's imagemap, checkerboard,
+// scale, mix, constant) and "texture" material parameters, reduced to
+// Scene::textures. Images are only named here: tracer/texture_images.cpp reads
+// them when the scene is flattened (and `kdar info` checks them), as it does
+// for environment maps, so the parser (and its fuzzers) needs no image library.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "kdar/error.h"
+#include "scene/pbrt_context.h"
+#include "scene/suggest.h"
+
+namespace kdar::pbrt {
+
+namespace {
+
+std::map<std::string, int>& texturesOf(Context& ctx, bool isFloat) {
+    return isFloat ? ctx.floatTextures : ctx.spectrumTextures;
+}
+
+int addConstant(Context& ctx, const glm::vec3& value, bool isFloat) {
+    Texture t;
+    t.kind = TextureKind::Constant;
+    t.value = value;
+    t.isFloat = isFloat;
+    ctx.scene.textures.push_back(t);
+    return int(ctx.scene.textures.size()) - 1;
+}
+
+// A texture operand: "texture name" (defined before, of the same kind), or a
+// value (float; rgb or spectrum for a spectrum texture) made a constant.
+int operand(Context& ctx, ParamList& params, const std::string& name, bool isFloat, float fallback,
+            const SourceLoc& at) {
+    const int t = textureParam(ctx, params, name, isFloat, at);
+    if (t >= 0) return t;
+    if (isFloat) return addConstant(ctx, glm::vec3(params.getFloat(name, fallback)), true);
+    return addConstant(ctx, colorParam(ctx, params, name, glm::vec3(fallback), at), false);
+}
+
+// pbrt's "uv" mapping: (s, t) = (uscale·u + udelta, vscale·v + vdelta).
+void uvMapping(ParamList& params, const SourceLoc& at, Texture& t) {
+    const std::string mapping = params.getString("mapping", "uv");
+    if (mapping != "uv")
+        fail(params.where("mapping", at), params.context() + ": unsupported mapping \"" + mapping +
+                                              "\" (kdar supports \"uv\")");
+    t.su = params.getFloat("uscale", 1.0f);
+    t.sv = params.getFloat("vscale", 1.0f);
+    t.du = params.getFloat("udelta", 0.0f);
+    t.dv = params.getFloat("vdelta", 0.0f);
+    for (float v : {t.su, t.sv, t.du, t.dv})
+        if (!std::isfinite(v)) fail(at, params.context() + ": uscale, vscale, udelta and vdelta must be finite");
+}
+
+void imageMap(Context& ctx, ParamList& params, const SourceLoc& at, Texture& t) {
+    t.kind = TextureKind::Image;
+    const SourceLoc fAt = params.where("filename", at);
+    if (!params.has("filename")) fail(at, params.context() + ": an imagemap needs a \"string filename\"");
+    const std::string file = params.getString("filename", "");
+    t.filename = ctx.resolve(file, fAt, params.context() + " filename");
+    ctx.scene.inputFiles.push_back(t.filename);
+    const std::string wrap = params.getString("wrap", "repeat");
+    if (wrap == "repeat") t.wrap = TextureWrap::Repeat;
+    else if (wrap == "black") t.wrap = TextureWrap::Black;
+    else if (wrap == "clamp") t.wrap = TextureWrap::Clamp;
+    else
+        fail(params.where("wrap", at), params.context() + ": unknown wrap mode \"" + wrap +
+                                           "\" (pbrt's are repeat, black, clamp)" +
+                                           didYouMean(wrap, {"repeat", "black", "clamp"}));
+    t.scale = params.getFloat("scale", 1.0f);
+    if (!std::isfinite(t.scale)) fail(params.where("scale", at), params.context() + ": 'scale' must be finite");
+    t.invert = params.getBool("invert", false);
+    if (params.has("encoding")) {
+        const SourceLoc eAt = params.where("encoding", at);
+        const std::string e = params.getString("encoding", "");
+        if (e == "linear") t.encoding = Texture::Encoding::Linear;
+        else if (e == "sRGB") t.encoding = Texture::Encoding::SRGB;
+        else if (e.rfind("gamma ", 0) == 0) {
+            t.encoding = Texture::Encoding::Gamma;
+            char* end = nullptr;
+            const double g = std::strtod(e.c_str() + 6, &end);
+            if (!end || *end != '\0' || !(g > 0.0 && g < 100.0))
+                fail(eAt, params.context() + ": encoding \"" + e + "\": the gamma must be a number in (0, 100)");
+            t.gamma = float(g);
+        } else {
+            fail(eAt, params.context() + ": unknown encoding \"" + e + "\" (pbrt's are \"linear\", \"sRGB\", "
+                                         "\"gamma <value>\")");
+        }
+    }
+    const std::string filter = params.getString("filter", "bilinear");
+    if (filter != "bilinear")
+        ctx.approximate(params.where("filter", at),
+                        params.context() + ": filter \"" + filter +
+                            "\" replaced by bilinear lookups (kdar has no ray differentials: the pixel's samples "
+                            "integrate the texture)");
+    if (const Param* p = params.consume("maxanisotropy"))
+        ctx.approximate(p->loc, params.context() + ": 'maxanisotropy' ignored (no EWA filtering)");
+    uvMapping(params, at, t);
+}
+
+// Ops of the texture program of t (texture.h evaluates at most kMaxTextureOps).
+int programSize(const std::vector<Texture>& textures, int t) {
+    const Texture& x = textures[size_t(t)];
+    int n = 1;
+    for (int c : {x.a, x.b, x.amount})
+        if (c >= 0) n += programSize(textures, c);
+    return n;
+}
+
+}  // namespace
+
+void addTexture(Context& ctx, const std::string& name, const std::string& type, const std::string& cls,
+                ParamList& params, const SourceLoc& at) {
+    bool isFloat = false;
+    if (type == "float") isFloat = true;
+    else if (type != "spectrum" && type != "color" && type != "rgb")
+        fail(at, "Texture \"" + name + "\": unknown texture type \"" + type + "\" (pbrt's are \"spectrum\" and "
+                 "\"float\")");
+    Texture t;
+    t.name = name;
+    t.where = at.str();
+    t.isFloat = isFloat;
+    if (cls == "constant") {
+        t.kind = TextureKind::Constant;
+        t.value = isFloat ? glm::vec3(params.getFloat("value", 1.0f)) : colorParam(ctx, params, "value", glm::vec3(1.0f), at);
+    } else if (cls == "imagemap") {
+        imageMap(ctx, params, at, t);
+    } else if (cls == "checkerboard") {
+        t.kind = TextureKind::Checkerboard;
+        if (params.getInt("dimension", 2) != 2)
+            fail(params.where("dimension", at), params.context() + ": only 2D checkerboards are supported");
+        t.a = operand(ctx, params, "tex1", isFloat, 1.0f, at);
+        t.b = operand(ctx, params, "tex2", isFloat, 0.0f, at);
+        uvMapping(params, at, t);
+    } else if (cls == "scale") {
+        t.kind = TextureKind::Scale;
+        t.a = operand(ctx, params, "tex", isFloat, 1.0f, at);
+        t.b = operand(ctx, params, "scale", true, 1.0f, at);
+    } else if (cls == "mix") {
+        t.kind = TextureKind::Mix;
+        t.a = operand(ctx, params, "tex1", isFloat, 0.0f, at);
+        t.b = operand(ctx, params, "tex2", isFloat, 1.0f, at);
+        t.amount = operand(ctx, params, "amount", true, 0.5f, at);
+    } else {
+        fail(at, "Texture \"" + name + "\": unsupported texture class \"" + cls +
+                     "\" (kdar supports imagemap, checkerboard, scale, mix, constant)" +
+                     didYouMean(cls, {"imagemap", "checkerboard", "scale", "mix", "constant"}));
+    }
+    for (int c = 0; c < 3; ++c)
+        if (!std::isfinite(t.value[c])) fail(at, "Texture \"" + name + "\": the value must be finite");
+    params.finish();
+    ctx.scene.textures.push_back(std::move(t));
+    // pbrt-v4 lets a later definition replace an earlier one of the same name.
+    texturesOf(ctx, isFloat)[name] = int(ctx.scene.textures.size()) - 1;
+}
+
+int textureParam(Context& ctx, ParamList& params, const std::string& name, bool isFloat, const SourceLoc& at) {
+    const Param* p = params.findConst(name);
+    if (!p || p->type != "texture") return -1;
+    params.consume(name);
+    if (p->strings.size() != 1)
+        fail(p->loc, params.context() + ": parameter '" + name + "' names " + std::to_string(p->strings.size()) +
+                         " textures, not one");
+    const std::string& ref = p->strings[0];
+    const std::map<std::string, int>& known = texturesOf(ctx, isFloat);
+    auto it = known.find(ref);
+    if (it == known.end()) {
+        std::vector<std::string> names;
+        for (const auto& [n, i] : known) names.push_back(n);
+        const bool otherKind = texturesOf(ctx, !isFloat).count(ref) > 0;
+        fail(p->loc, params.context() + ": parameter '" + name + "': no " + (isFloat ? "float" : "spectrum") +
+                         " texture named \"" + ref + "\"" +
+                         (otherKind ? std::string(" (there is a ") + (isFloat ? "spectrum" : "float") +
+                                          " texture of that name)"
+                                    : " (a Texture directive must define it first)" + didYouMean(ref, names)));
+    }
+    const int size = programSize(ctx.scene.textures, it->second);
+    if (size > kMaxTextureOps)
+        fail(p->loc, fmt::format("{}: texture \"{}\" has {} parts (textures and values); kdar evaluates at most {}",
+                                 params.context(), ref, size, kMaxTextureOps));
+    return it->second;
+}
+
+}  // namespace kdar::pbrt

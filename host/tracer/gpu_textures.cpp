@@ -1,0 +1,71 @@
+// gpu_textures.cpp — see gpu_textures.h.
+#include "tracer/gpu_textures.h"
+
+#include <fmt/format.h>
+
+#include "kdar/error.h"
+#include "tracer/texture_images.h"
+
+namespace kdar {
+
+static_assert(kMaxTextureOps == int(TR_TEX_REGISTERS), "scene.h's limit is texture.h's register count");
+
+std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& prog) {
+    const Texture& x = scene_.textures.at(size_t(t));
+    std::uint32_t reg[3] = {0u, 0u, 0u};
+    const int operands[3] = {x.a, x.b, x.amount};
+    for (int k = 0; k < 3; ++k)
+        if (operands[k] >= 0) reg[k] = emit(operands[k], prog);
+    shader::GpuTexOp op{};
+    op.map = glm::vec4(x.su, x.sv, x.du, x.dv);
+    switch (x.kind) {
+        case TextureKind::Constant:
+            op.op = glm::uvec4(TR_TEX_CONSTANT, 0u, 0u, 0u);
+            op.value = glm::vec4(x.value, 0.0f);
+            break;
+        case TextureKind::Image: {
+            auto it = imageOffset_.find(t);
+            const TextureImage img = it == imageOffset_.end() ? readTextureImage(x) : TextureImage{};
+            if (it == imageOffset_.end()) {
+                if (texels.size() + img.rgb.size() > size_t(UINT32_MAX))
+                    throw Error(x.where + ": Texture \"" + x.name + "\": the scene's textures exceed 2^32 floats");
+                it = imageOffset_.emplace(t, std::uint32_t(texels.size())).first;
+                texels.insert(texels.end(), img.rgb.begin(), img.rgb.end());
+                imageSize_[t] = glm::uvec2(std::uint32_t(img.width), std::uint32_t(img.height));
+            }
+            const std::uint32_t wrap = x.wrap == TextureWrap::Repeat  ? TR_TEX_WRAP_REPEAT
+                                       : x.wrap == TextureWrap::Black ? TR_TEX_WRAP_BLACK
+                                                                      : TR_TEX_WRAP_CLAMP;
+            op.op = glm::uvec4(TR_TEX_IMAGE, 0u, 0u, 0u);
+            op.value = glm::vec4(x.scale, x.invert ? 1.0f : 0.0f, 0.0f, 0.0f);
+            op.image = glm::uvec4(it->second, imageSize_[t].x, imageSize_[t].y, wrap);
+            break;
+        }
+        case TextureKind::Checkerboard: op.op = glm::uvec4(TR_TEX_CHECKERBOARD, reg[0], reg[1], 0u); break;
+        case TextureKind::Scale: op.op = glm::uvec4(TR_TEX_SCALE, reg[0], reg[1], 0u); break;
+        case TextureKind::Mix: op.op = glm::uvec4(TR_TEX_MIX, reg[0], reg[1], reg[2]); break;
+    }
+    prog.push_back(op);
+    return std::uint32_t(prog.size()) - 1u;
+}
+
+glm::uvec2 TextureProgramBuilder::program(int t, const std::string& user) {
+    auto it = programs_.find(t);
+    if (it != programs_.end()) return it->second;
+    std::vector<shader::GpuTexOp> prog;
+    emit(t, prog);
+    if (prog.size() > size_t(kMaxTextureOps))
+        throw Error(fmt::format("{}: its texture combines {} textures and values; kdar evaluates at most {}", user,
+                                prog.size(), kMaxTextureOps));
+    const glm::uvec2 p(std::uint32_t(ops.size()), std::uint32_t(prog.size()));
+    ops.insert(ops.end(), prog.begin(), prog.end());
+    programs_.emplace(t, p);
+    return p;
+}
+
+void checkTextureImages(const Scene& scene) {
+    for (const Texture& t : scene.textures)
+        if (t.kind == TextureKind::Image) (void)readTextureImage(t);
+}
+
+}  // namespace kdar

@@ -1,0 +1,40 @@
+// gpu_textures.h — Scene::textures flattened into the texture programs of
+// scene_abi.h (GpuTexOp, kdarTexOps) and their images' texels (kdarTexels),
+// the form shaders/tracer/texture.h evaluates.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "scene/scene.h"
+#include "tracer/shader_kernels.h"
+
+namespace kdar {
+
+class TextureProgramBuilder {
+public:
+    explicit TextureProgramBuilder(const Scene& scene) : scene_(scene) {}
+
+    // The program of texture t (first op, op count), built once per texture;
+    // each image is read and stored once however many programs use it.
+    // Throws kdar::Error for an unreadable image or a program beyond
+    // kMaxTextureOps ops (`user` names who asked, for the message).
+    glm::uvec2 program(int t, const std::string& user);
+
+    std::vector<shader::GpuTexOp> ops;
+    std::vector<float> texels;
+
+private:
+    std::uint32_t emit(int t, std::vector<shader::GpuTexOp>& prog);
+
+    const Scene& scene_;
+    std::map<int, glm::uvec2> programs_;
+    std::map<int, std::uint32_t> imageOffset_;
+    std::map<int, glm::uvec2> imageSize_;
+};
+
+// Reads every image texture (the errors buildGpuScene would give), for `kdar info`.
+void checkTextureImages(const Scene& scene);
+
+}  // namespace kdar

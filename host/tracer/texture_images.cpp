@@ -1,0 +1,109 @@
+// texture_images.cpp — see texture_images.h.
+#include "tracer/texture_images.h"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "film/exr_io.h"
+#include "kdar/error.h"
+#include "kdar/limits.h"
+#include "scene/input_file.h"
+
+namespace kdar {
+
+namespace {
+
+// pbrt-v4's sRGB decoding (the IEC 61966-2-1 curve), in double.
+double srgbToLinear(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
+
+bool endsWith(std::string s, const std::string& suffix) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// 8-bit RGB through libpng's simplified API (palette, grey and alpha expanded
+// or dropped; a 16-bit file is reduced to 8 bits).
+TextureImage readPng(const std::string& path, const Texture& t, const std::string& where) {
+    std::string bytes, why;
+    if (!readInputFile(path, std::uint64_t(1) << 31, "kdar's limit of 2 GiB for a texture file", bytes, why))
+        throw Error(where + ": cannot read texture \"" + path + "\": " + why);
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size()))
+        throw Error(where + ": texture \"" + path + "\" is not a PNG file kdar can read: libpng: " + image.message);
+    if (std::uint64_t(image.width) * image.height > std::uint64_t(kMaxImagePixels)) {
+        png_image_free(&image);
+        throw Error(fmt::format("{}: texture \"{}\" is {}x{}, more than kdar's {} pixels", where, path, image.width,
+                                image.height, kMaxImagePixels));
+    }
+    image.format = PNG_FORMAT_RGB;
+    std::vector<std::uint8_t> px(PNG_IMAGE_SIZE(image));
+    if (!png_image_finish_read(&image, nullptr, px.data(), 0, nullptr)) {
+        const std::string msg = image.message;
+        png_image_free(&image);
+        throw Error(where + ": texture \"" + path + "\": libpng: " + msg);
+    }
+    TextureImage img;
+    img.width = int(image.width);
+    img.height = int(image.height);
+    img.rgb.resize(px.size());
+    double lut[256];
+    for (int v = 0; v < 256; ++v) {
+        const double x = v / 255.0;
+        switch (t.encoding) {
+            case Texture::Encoding::Linear: lut[v] = x; break;
+            case Texture::Encoding::Gamma: lut[v] = std::pow(x, double(t.gamma)); break;
+            default: lut[v] = srgbToLinear(x); break;  // PNG's default, as pbrt's
+        }
+    }
+    for (size_t i = 0; i < px.size(); ++i) img.rgb[i] = float(lut[px[i]]);
+    return img;
+}
+
+TextureImage readExrTexture(const std::string& path, const Texture& t, const std::string& where) {
+    Image e;
+    try {
+        e = readExr(path);
+    } catch (const Error& err) {
+        throw Error(where + ": texture: " + err.what());
+    }
+    TextureImage img;
+    img.width = e.width;
+    img.height = e.height;
+    img.rgb = std::move(e.rgb);
+    for (size_t i = 0; i < img.rgb.size(); ++i) {
+        const float v = img.rgb[i];
+        if (!std::isfinite(v))
+            throw Error(fmt::format("{}: texture \"{}\": texel ({}, {}) is {}: texels must be finite", where, path,
+                                    (i / 3) % size_t(img.width), (i / 3) / size_t(img.width), double(v)));
+        // A linear file is taken as it is; an encoded one decoded (pbrt applies
+        // an "encoding" to 8-bit data only; kdar to any, as asked).
+        if (t.encoding == Texture::Encoding::SRGB) img.rgb[i] = float(srgbToLinear(std::max(v, 0.0f)));
+        else if (t.encoding == Texture::Encoding::Gamma) img.rgb[i] = float(std::pow(std::max(v, 0.0f), t.gamma));
+    }
+    return img;
+}
+
+}  // namespace
+
+TextureImage readTextureImage(const Texture& t) {
+    const std::string where = t.where + ": Texture \"" + t.name + "\"";
+    TextureImage img;
+    if (endsWith(t.filename, ".png")) img = readPng(t.filename, t, where);
+    else if (endsWith(t.filename, ".exr")) img = readExrTexture(t.filename, t, where);
+    else
+        throw Error(where + ": texture \"" + t.filename + "\": kdar reads .exr and .png textures (convert others, "
+                            "e.g. with oiiotool from Debian's openimageio-tools)");
+    if (img.width <= 0 || img.height <= 0) throw Error(where + ": texture \"" + t.filename + "\" has no pixels");
+    // Negative texels are clamped to 0 (the lookup clamps its result too, as pbrt's ClampZero).
+    for (float& v : img.rgb) v = std::max(v, 0.0f);
+    if (t.isFloat)
+        for (size_t p = 0; p < img.rgb.size(); p += 3) img.rgb[p + 1] = img.rgb[p + 2] = img.rgb[p];
+    return img;
+}
+
+}  // namespace kdar

@@ -1,0 +1,283 @@
+// bsdf.h — the materials' scattering functions: value, density and sampling.
+//
+// Every function takes the material mat (textures already applied: shading.h),
+// the viewer-facing unit normal n (the
+// geometric normal flipped toward wo) and `front`: wo lies on the side the
+// geometric normal points to (pbrt's outside; a dielectric's index applies
+// beyond it). Directions are unit vectors away from the surface.
+//
+//   diffuse            Lambert, reflectance R
+//   conductor          GGX (Trowbridge–Reitz) lobe, Smith G, the conductor
+//                      Fresnel of (eta, k) (trFrComplex)
+//   coated diffuse     the lobe with Schlick Fresnel (F0 = specular) plus
+//                      Lambert weighted by (1 − F(cos_i))(1 − F(cos_o))
+//   dielectric         rough: Walter et al. 2007 reflection and transmission
+//                      through GGX microfacets with the dielectric Fresnel
+//                      term, as pbrt-v4's DielectricBxDF; radiance entering a
+//                      denser medium is divided by η² (pbrt's radiance mode)
+//   diffuse transm.    Lambert reflection R on wo's side, T on the other
+//   coated conductor   a dielectric coat's lobe (index eta.w, alpha specular.w)
+//                      plus the conductor's lobe (eta/k, alpha diffuse.w)
+//                      weighted by (1 − F(cos_i))(1 − F(cos_o)) — no
+//                      inter-reflection between the layers (kdar's
+//                      approximation, as for coated diffuse)
+//   specular (kind.y)  conductor and dielectric with alpha < 1e-3 (pbrt's
+//                      "effectively smooth") or index 1: a delta lobe, only
+//                      sampled (trSampleSpecular); its value and density are 0
+//   (mix materials are resolved to one of theirs before: shading.h)
+//
+// Sampling: cosine hemispheres for Lambert; half vectors of density D(h)(n·h):
+// cos²θ = (1 − ξ)/(1 + (α² − 1)ξ) with ξ = r² and φ the angle of the
+// concentric-disk point (area-preserving: no trigonometry).
+//
+// Pure functions of their arguments: C++ includes this at namespace scope.
+#ifndef KDAR_TRACER_BSDF_H
+#define KDAR_TRACER_BSDF_H
+#include "../prelude.h"
+#include "scene_abi.h"
+#include "tmath.h"
+
+KDAR_FN PRECISE vec3 trSchlick(vec3 f0, float c) {
+    PRECISE float m = 1.0f - c;
+    PRECISE float m2 = m * m;
+    PRECISE float m5 = m2 * m2 * m;
+    return f0 + (vec3(1.0f, 1.0f, 1.0f) - f0) * m5;
+}
+
+KDAR_FN PRECISE float trSmithG1(float a2, float c) {
+    return 2.0f * c / (c + sqrt(a2 + (1.0f - a2) * (c * c)));
+}
+
+// GGX (Trowbridge–Reitz) density of half vectors with n·h = nh.
+KDAR_FN PRECISE float trGgxD(float a2, float nh) {
+    PRECISE float dd = nh * nh * (a2 - 1.0f) + 1.0f;
+    return a2 / (TR_PI * dd * dd);
+}
+
+KDAR_FN bool trIsSpecular(GpuMaterial mat) { return mat.kind.y != 0u; }
+
+KDAR_FN bool trTransmits(GpuMaterial mat) {
+    uint kind = mat.kind.x;
+    return kind == TR_MAT_DIELECTRIC || kind == TR_MAT_DIFFUSE_TRANSMISSION;
+}
+
+// The index beyond the surface over the index on wo's side.
+KDAR_FN PRECISE float trRelativeEta(GpuMaterial mat, bool front) {
+    PRECISE float ior = mat.eta.x;
+    return front ? ior : 1.0f / ior;
+}
+
+// The GGX half vector from (u1, u2) about n, density D(h)(n·h).
+KDAR_FN PRECISE vec3 trSampleGgxHalf(float alpha, vec3 n, float u1, float u2) {
+    vec3 t1;
+    vec3 t2;
+    trTangents(n, t1, t2);
+    PRECISE vec2 d = trConcentricDisk(u1, u2);
+    PRECISE float r2 = d.x * d.x + d.y * d.y;
+    PRECISE float c2 = (1.0f - r2) / (1.0f + (alpha * alpha - 1.0f) * r2);
+    PRECISE float cosT = sqrt(max(c2, 0.0f));
+    PRECISE float sinT = sqrt(max(1.0f - c2, 0.0f));
+    PRECISE float r = sqrt(r2);
+    PRECISE vec3 hl = vec3(0.0f, 0.0f, 1.0f);
+    if (r > 0.0f) hl = vec3(sinT * (d.x / r), sinT * (d.y / r), cosT);
+    return trNormalize(trFromLocal(hl, t1, t2, n));
+}
+
+// The rough dielectric's generalized half vector of a transmission pair (pbrt:
+// wm = normalize(wi·η + wo), turned toward n).
+KDAR_FN PRECISE vec3 trTransmissionHalf(vec3 n, vec3 wo, vec3 wi, float eta) {
+    PRECISE vec3 h = trNormalize(wi * eta + wo);
+    if (trDot(n, h) < 0.0f) h = -h;
+    return h;
+}
+
+// BSDF value f(wo, wi) about the viewer-facing normal n.
+KDAR_FN vec3 trBsdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool front) {
+    PRECISE float ci = trDot(n, wi);
+    PRECISE float co = trDot(n, wo);
+    uint kind = mat.kind.x;
+    if (!(co > 1.0e-7f) || mat.kind.y != 0u) return vec3(0.0f, 0.0f, 0.0f);
+    if (kind == TR_MAT_DIFFUSE_TRANSMISSION) {
+        if (ci > 1.0e-7f) return trXyz(mat.diffuse) * TR_INV_PI;
+        if (ci < -1.0e-7f) return trXyz(mat.specular) * TR_INV_PI;
+        return vec3(0.0f, 0.0f, 0.0f);
+    }
+    PRECISE float alpha = mat.specular.w;
+    PRECISE float a2 = alpha * alpha;
+    if (kind == TR_MAT_DIELECTRIC && ci < -1.0e-7f) {
+        PRECISE float eta = trRelativeEta(mat, front);
+        PRECISE vec3 h = trTransmissionHalf(n, wo, wi, eta);
+        PRECISE float oh = trDot(wo, h);
+        PRECISE float ih = trDot(wi, h);
+        if (!(oh > 0.0f) || !(ih < 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
+        PRECISE float denom = ih + oh / eta;
+        PRECISE float T = 1.0f - trFrDielectric(oh, eta);
+        PRECISE float G = trSmithG1(a2, co) * trSmithG1(a2, -ci);
+        PRECISE float ft = T * trGgxD(a2, trDot(n, h)) * G * (-ih * oh) / (-ci * co * (denom * denom));
+        ft = ft / (eta * eta);
+        return vec3(ft, ft, ft);
+    }
+    if (!(ci > 1.0e-7f)) return vec3(0.0f, 0.0f, 0.0f);
+    if (kind == TR_MAT_COATED_CONDUCTOR) {
+        PRECISE vec3 h = trNormalize(wi + wo);
+        PRECISE float nh = trDot(n, h);
+        PRECISE float hi = max(trDot(h, wi), 0.0f);
+        PRECISE float ieta = mat.eta.w;
+        PRECISE float ac2 = mat.diffuse.w * mat.diffuse.w;
+        PRECISE float coat = trFrDielectric(hi, ieta) * (trGgxD(a2, nh) * trSmithG1(a2, co) * trSmithG1(a2, ci)) /
+                             (4.0f * co * ci);
+        PRECISE vec3 Fc = vec3(trFrComplex(hi, mat.eta.x, mat.k.x), trFrComplex(hi, mat.eta.y, mat.k.y),
+                               trFrComplex(hi, mat.eta.z, mat.k.z));
+        PRECISE float base = trGgxD(ac2, nh) * trSmithG1(ac2, co) * trSmithG1(ac2, ci) / (4.0f * co * ci);
+        PRECISE float through = (1.0f - trFrDielectric(ci, ieta)) * (1.0f - trFrDielectric(co, ieta));
+        return vec3(coat, coat, coat) + Fc * (base * through);
+    }
+    PRECISE vec3 diffuse = trXyz(mat.diffuse) * TR_INV_PI;
+    if (kind == TR_MAT_DIFFUSE) return diffuse;
+    PRECISE vec3 f0 = trXyz(mat.specular);
+    PRECISE vec3 h = trNormalize(wi + wo);
+    PRECISE float nh = trDot(n, h);
+    PRECISE float hi = max(trDot(h, wi), 0.0f);
+    PRECISE float D = trGgxD(a2, nh);
+    PRECISE float G = trSmithG1(a2, co) * trSmithG1(a2, ci);
+    PRECISE vec3 F;
+    if (kind == TR_MAT_CONDUCTOR)
+        F = vec3(trFrComplex(hi, mat.eta.x, mat.k.x),
+                 trFrComplex(hi, mat.eta.y, mat.k.y),
+                 trFrComplex(hi, mat.eta.z, mat.k.z));
+    else if (kind == TR_MAT_DIELECTRIC) {
+        PRECISE float fr = trFrDielectric(hi, trRelativeEta(mat, front));
+        F = vec3(fr, fr, fr);
+    } else
+        F = trSchlick(f0, hi);
+    PRECISE vec3 spec = F * (D * G / (4.0f * co * ci));
+    if (kind != TR_MAT_COATED) return spec;
+    PRECISE vec3 one = vec3(1.0f, 1.0f, 1.0f);
+    return spec + diffuse * ((one - trSchlick(f0, ci)) * (one - trSchlick(f0, co)));
+}
+
+// Solid-angle density with which trSampleBsdf picks wi: cos/pi for Lambert,
+// D(h)·(n·h) / (4 wo·h) for the lobe, their even mixture for coated diffuse;
+// a dielectric's reflection and transmission weighted by F and 1 − F.
+KDAR_FN PRECISE float trBsdfPdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool front) {
+    PRECISE float ci = trDot(n, wi);
+    PRECISE float co = trDot(n, wo);
+    uint kind = mat.kind.x;
+    if (!(co > 1.0e-7f) || mat.kind.y != 0u) return 0.0f;
+    if (kind == TR_MAT_DIFFUSE_TRANSMISSION) {
+        PRECISE vec3 R = trXyz(mat.diffuse);
+        PRECISE vec3 T = trXyz(mat.specular);
+        PRECISE float pr = max(max(R.x, R.y), R.z);
+        PRECISE float pt = max(max(T.x, T.y), T.z);
+        if (!(pr + pt > 0.0f)) return 0.0f;
+        if (ci > 1.0e-7f) return pr / (pr + pt) * (ci * TR_INV_PI);
+        if (ci < -1.0e-7f) return pt / (pr + pt) * (-ci * TR_INV_PI);
+        return 0.0f;
+    }
+    PRECISE float alpha = mat.specular.w;
+    if (kind == TR_MAT_DIELECTRIC && ci < -1.0e-7f) {
+        PRECISE float eta = trRelativeEta(mat, front);
+        PRECISE vec3 h = trTransmissionHalf(n, wo, wi, eta);
+        PRECISE float oh = trDot(wo, h);
+        PRECISE float ih = trDot(wi, h);
+        if (!(oh > 0.0f) || !(ih < 0.0f)) return 0.0f;
+        PRECISE float denom = ih + oh / eta;
+        PRECISE float nh = trDot(n, h);
+        PRECISE float T = 1.0f - trFrDielectric(oh, eta);
+        return T * trGgxD(alpha * alpha, nh) * nh * (-ih / (denom * denom));
+    }
+    if (!(ci > 1.0e-7f)) return 0.0f;
+    PRECISE float diffuse = ci * TR_INV_PI;
+    if (kind == TR_MAT_DIFFUSE) return diffuse;
+    PRECISE vec3 h = trNormalize(wi + wo);
+    PRECISE float oh = trDot(wo, h);
+    PRECISE float nh = trDot(n, h);
+    PRECISE float lobe = 0.0f;
+    if (oh > 0.0f) lobe = trGgxD(alpha * alpha, nh) * nh / (4.0f * oh);
+    if (kind == TR_MAT_COATED) return 0.5f * diffuse + 0.5f * lobe;
+    if (kind == TR_MAT_COATED_CONDUCTOR) {
+        PRECISE float baseLobe = 0.0f;
+        if (oh > 0.0f) baseLobe = trGgxD(mat.diffuse.w * mat.diffuse.w, nh) * nh / (4.0f * oh);
+        return 0.5f * lobe + 0.5f * baseLobe;
+    }
+    if (kind == TR_MAT_DIELECTRIC) return trFrDielectric(oh, trRelativeEta(mat, front)) * lobe;
+    return lobe;
+}
+
+// wi refracted through a surface of (unit) normal h facing wo, relative index
+// eta; false at total internal reflection.
+KDAR_FN bool trRefract(vec3 wo, vec3 h, float eta, OUT(vec3) wi) {
+    PRECISE float c = trDot(wo, h);
+    PRECISE float sin2T = (1.0f - c * c) / (eta * eta);
+    if (!(sin2T < 1.0f)) return false;
+    PRECISE float cosT = sqrt(1.0f - sin2T);
+    wi = trNormalize(h * (c / eta - cosT) - wo / eta);
+    return true;
+}
+
+// A direction wi for the (non-specular) BSDF of material m from u1, u2 (the
+// direction) and uLobe (which lobe: coated diffuse, dielectric reflection or
+// transmission, diffuse reflection or transmission). False when the direction
+// is impossible (below the horizon, a back-facing microfacet).
+KDAR_FN bool trSampleBsdf(GpuMaterial mat, vec3 n, vec3 wo, bool front, float u1, float u2, float uLobe, OUT(vec3) wi) {
+    uint kind = mat.kind.x;
+    if (kind == TR_MAT_DIFFUSE_TRANSMISSION) {
+        PRECISE vec3 R = trXyz(mat.diffuse);
+        PRECISE vec3 T = trXyz(mat.specular);
+        PRECISE float pr = max(max(R.x, R.y), R.z);
+        PRECISE float pt = max(max(T.x, T.y), T.z);
+        if (!(pr + pt > 0.0f)) return false;
+        vec3 t1;
+        vec3 t2;
+        trTangents(n, t1, t2);
+        PRECISE vec3 l = trCosineHemisphere(u1, u2);
+        if (uLobe * (pr + pt) >= pr) l.z = -l.z;
+        wi = trNormalize(trFromLocal(l, t1, t2, n));
+        return abs(trDot(n, wi)) > 1.0e-7f;
+    }
+    if (kind == TR_MAT_DIFFUSE || (kind == TR_MAT_COATED && uLobe < 0.5f)) {
+        vec3 t1;
+        vec3 t2;
+        trTangents(n, t1, t2);
+        wi = trNormalize(trFromLocal(trCosineHemisphere(u1, u2), t1, t2, n));
+        return trDot(n, wi) > 1.0e-7f;
+    }
+    PRECISE float alpha = mat.specular.w;
+    if (kind == TR_MAT_COATED_CONDUCTOR && uLobe >= 0.5f) alpha = mat.diffuse.w;  // the base's lobe
+    PRECISE vec3 h = trSampleGgxHalf(alpha, n, u1, u2);
+    PRECISE float oh = trDot(wo, h);
+    if (!(oh > 0.0f)) return false;
+    if (kind == TR_MAT_DIELECTRIC) {
+        PRECISE float eta = trRelativeEta(mat, front);
+        if (!(uLobe < trFrDielectric(oh, eta))) {
+            if (!trRefract(wo, h, eta, wi)) return false;
+            return trDot(n, wi) < -1.0e-7f;
+        }
+    }
+    wi = h * (2.0f * oh) - wo;
+    return trDot(n, wi) > 1.0e-7f;
+}
+
+// The specular materials' one direction (a dielectric: reflection with the
+// probability F, else refraction, chosen by uLobe) and its weight f·|cos|/pdf.
+KDAR_FN bool trSampleSpecular(GpuMaterial mat, vec3 n, vec3 wo, bool front, float uLobe, OUT(vec3) wi, OUT(vec3) weight) {
+    PRECISE float co = trDot(n, wo);
+    if (!(co > 0.0f)) return false;
+    weight = vec3(1.0f, 1.0f, 1.0f);
+    if (mat.kind.x == TR_MAT_DIELECTRIC) {
+        PRECISE float eta = trRelativeEta(mat, front);
+        if (!(uLobe < trFrDielectric(co, eta)) && trRefract(wo, n, eta, wi)) {
+            PRECISE float s = 1.0f / (eta * eta);
+            weight = vec3(s, s, s);
+            return trDot(n, wi) < 0.0f;
+        }
+    } else {
+        weight = vec3(trFrComplex(co, mat.eta.x, mat.k.x),
+                      trFrComplex(co, mat.eta.y, mat.k.y),
+                      trFrComplex(co, mat.eta.z, mat.k.z));
+    }
+    wi = trNormalize(n * (2.0f * co) - wo);
+    return trDot(n, wi) > 0.0f;
+}
+
+#endif

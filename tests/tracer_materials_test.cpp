@@ -1,0 +1,296 @@
+// tracer_materials_test.cpp — the transmitting, specular and mixed materials of
+// shaders/tracer/bsdf.h. The BSDFs are checked on their own (the density is
+// that of the sampler, the albedo by BSDF sampling equals the albedo by uniform
+// directions, Snell's law, total internal reflection); whole renders against
+// closed forms: a glass quad at normal incidence returns F + (1 − F)/η² of a
+// uniform sky (η² from the side of the denser medium), a mirror returns its
+// reflectance, a mix its amount, a diffuse transmitter R + T; in a white
+// furnace smooth glass and R + T = 1 conserve energy exactly, rough glass
+// loses only a little. Every render runs with both tracers.
+#include "tracer/shader_kernels.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "kdar/sampler.h"
+#include "scene/derive_space.h"
+#include "scene/pbrt_parser.h"
+#include "tracer/scene_integrand.h"
+
+namespace kdar {
+namespace {
+
+using shader::GpuMaterial;
+
+// The BSDF of one material (bsdf.h is pure: a material in, values out).
+struct Bsdf {
+    GpuMaterial m{};
+    explicit Bsdf(const GpuMaterial& mat) : m(mat) {}
+    glm::vec3 f(glm::vec3 n, glm::vec3 wo, glm::vec3 wi, bool front) const { return shader::trBsdf(m, n, wo, wi, front); }
+    float pdf(glm::vec3 n, glm::vec3 wo, glm::vec3 wi, bool front) const {
+        return shader::trBsdfPdf(m, n, wo, wi, front);
+    }
+    bool sample(glm::vec3 n, glm::vec3 wo, bool front, float u1, float u2, float u3, glm::vec3& wi) const {
+        return shader::trSampleBsdf(m, n, wo, front, u1, u2, u3, wi);
+    }
+    bool specular(glm::vec3 n, glm::vec3 wo, bool front, float u, glm::vec3& wi, glm::vec3& w) const {
+        return shader::trSampleSpecular(m, n, wo, front, u, wi, w);
+    }
+};
+
+GpuMaterial roughGlass(float ior, float alpha) {
+    GpuMaterial m{};
+    m.kind = glm::uvec4(TR_MAT_DIELECTRIC, 0u, 0u, 0u);
+    m.specular = glm::vec4(0.04f, 0.04f, 0.04f, alpha);
+    m.eta = glm::vec4(ior, 0.0f, 0.0f, 0.0f);
+    return m;
+}
+
+GpuMaterial coatedConductor(float coatAlpha, float baseAlpha) {
+    GpuMaterial m{};
+    m.kind = glm::uvec4(TR_MAT_COATED_CONDUCTOR, 0u, 0u, 0u);
+    m.specular = glm::vec4(0.04f, 0.04f, 0.04f, coatAlpha);
+    m.diffuse = glm::vec4(0.0f, 0.0f, 0.0f, baseAlpha);
+    m.eta = glm::vec4(0.2f / 1.5f, 0.9f / 1.5f, 1.1f / 1.5f, 1.5f);
+    m.k = glm::vec4(3.9f / 1.5f, 2.4f / 1.5f, 2.2f / 1.5f, 0.0f);
+    return m;
+}
+
+GpuMaterial diffuseTransmitter(float r, float t) {
+    GpuMaterial m{};
+    m.kind = glm::uvec4(TR_MAT_DIFFUSE_TRANSMISSION, 0u, 0u, 0u);
+    m.diffuse = glm::vec4(r, r, r, 0.0f);
+    m.specular = glm::vec4(t, t, t, 0.05f);
+    return m;
+}
+
+glm::vec3 uniformSphere(std::mt19937& rng) {
+    std::normal_distribution<float> N(0.0f, 1.0f);
+    return glm::normalize(glm::vec3(N(rng), N(rng), N(rng)));
+}
+
+struct Albedos {
+    double uniform = 0.0, sampled = 0.0, pdfIntegral = 0.0, sampledFraction = 0.0;
+};
+
+// The albedo of wo two ways, the integral of the density over the sphere and
+// the share of draws the sampler does not refuse.
+Albedos albedos(const Bsdf& b, glm::vec3 wo, bool front, int n) {
+    const glm::vec3 nrm(0.0f, 0.0f, 1.0f);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> U(0.0f, 1.0f);
+    Albedos a;
+    for (int i = 0; i < n; ++i) {
+        const glm::vec3 wi = uniformSphere(rng);
+        const glm::vec3 f = b.f(nrm, wo, wi, front);
+        a.uniform += f.y * std::abs(wi.z) * 4.0 * M_PI / n;
+        a.pdfIntegral += b.pdf(nrm, wo, wi, front) * 4.0 * M_PI / n;
+        glm::vec3 ws;
+        if (!b.sample(nrm, wo, front, U(rng), U(rng), U(rng), ws)) continue;
+        const float pdf = b.pdf(nrm, wo, ws, front);
+        if (!(pdf > 0.0f)) continue;
+        a.sampledFraction += 1.0 / n;
+        a.sampled += b.f(nrm, wo, ws, front).y * std::abs(ws.z) / pdf / n;
+    }
+    return a;
+}
+
+TEST(TracerMaterials, TheDensityIsTheSamplersAndBothAlbedosAgree) {
+    const int n = 300000;
+    struct Case {
+        const char* what;
+        GpuMaterial m;
+    };
+    // Lobes wide enough that uniform directions estimate their integrals to ~1 %
+    // (a narrow one's uniform estimate is too noisy to compare).
+    for (const Case& c : {Case{"rough glass 0.3", roughGlass(1.5f, 0.3f)},
+                          Case{"rough glass 0.6, eta 2.4", roughGlass(2.4f, 0.6f)},
+                          Case{"diffuse transmission", diffuseTransmitter(0.3f, 0.6f)},
+                          Case{"coated conductor", coatedConductor(0.3f, 0.5f)}}) {
+        Bsdf b(c.m);
+        for (bool front : {true, false})
+            for (float cosO : {0.95f, 0.6f, 0.2f}) {
+                const glm::vec3 wo(std::sqrt(1.0f - cosO * cosO), 0.0f, cosO);
+                const Albedos a = albedos(b, wo, front, n);
+                const std::string at = std::string(c.what) + (front ? " outside" : " inside") + " cos " +
+                                       std::to_string(cosO);
+                EXPECT_NEAR(a.pdfIntegral, a.sampledFraction, 0.05 * a.sampledFraction) << at;
+                EXPECT_NEAR(a.uniform, a.sampled, 0.05 * a.sampled + 1e-3) << at;
+                EXPECT_GT(a.sampledFraction, 0.5) << at;
+            }
+    }
+    // Light entering the denser medium cannot gain energy (radiance is divided
+    // by η² there; leaving it, multiplied): the sampled albedo stays below 1,
+    // down to the narrowest lobe.
+    for (float alpha : {0.05f, 0.3f, 1.0f}) {
+        Bsdf b(roughGlass(1.5f, alpha));
+        for (float cosO : {0.95f, 0.6f, 0.2f}) {
+            const Albedos a = albedos(b, glm::vec3(std::sqrt(1.0f - cosO * cosO), 0.0f, cosO), true, n);
+            EXPECT_LE(a.sampled, 1.0) << "alpha " << alpha << " cos " << cosO;
+            EXPECT_GT(a.sampled, 0.2) << "alpha " << alpha << " cos " << cosO;
+        }
+    }
+    // Diffuse transmission: the albedo is R + T exactly.
+    Bsdf d(diffuseTransmitter(0.3f, 0.6f));
+    EXPECT_NEAR(albedos(d, glm::vec3(0.0f, 0.0f, 1.0f), true, n).sampled, 0.9, 1e-4);
+}
+
+// Smooth glass: refraction by Snell's law with weight 1/η², reflection with
+// weight 1 when uLobe < F, and total internal reflection beyond the critical angle.
+TEST(TracerMaterials, SmoothGlassRefractsBySnellsLaw) {
+    GpuMaterial g = roughGlass(1.5f, 0.05f);
+    g.kind.y = 1u;
+    Bsdf b(g);
+    const glm::vec3 n(0.0f, 0.0f, 1.0f);
+    for (bool front : {true, false})
+        for (float sinI : {0.0f, 0.3f, 0.6f, 0.9f}) {
+            const float eta = front ? 1.5f : 1.0f / 1.5f;
+            const glm::vec3 wo(sinI, 0.0f, std::sqrt(1.0f - sinI * sinI));
+            const float F = shader::trFrDielectric(wo.z, eta);
+            glm::vec3 wi, w;
+            ASSERT_TRUE(b.specular(n, wo, front, 0.5f * F, wi, w));
+            EXPECT_NEAR(wi.x, -wo.x, 1e-6f);
+            EXPECT_NEAR(wi.z, wo.z, 1e-6f);
+            EXPECT_EQ(w, glm::vec3(1.0f));
+            const bool tir = sinI / eta >= 1.0f;
+            EXPECT_EQ(F == 1.0f, tir) << sinI;
+            if (tir) continue;
+            ASSERT_TRUE(b.specular(n, wo, front, F + 0.5f * (1.0f - F), wi, w));
+            EXPECT_LT(wi.z, 0.0f);
+            EXPECT_NEAR(wi.y, 0.0f, 1e-6f) << "in the plane of wo and n";
+            EXPECT_NEAR(-wi.x * eta, sinI, 1e-5f) << "Snell: η sinθt = sinθi";
+            EXPECT_NEAR(w.x, 1.0f / (eta * eta), 1e-6f);
+        }
+    // The BSDF of a delta lobe is only sampled: its value and density are 0.
+    const glm::vec3 wo(0.0f, 0.0f, 1.0f);
+    EXPECT_EQ(b.f(n, wo, -wo, true), glm::vec3(0.0f));
+    EXPECT_EQ(b.pdf(n, wo, -wo, true), 0.0f);
+}
+
+// ---- whole renders ----
+
+// A sky of radiance 1, a camera of narrow field of view looking along +z at
+// `world`; the image's green mean and its standard error.
+struct Mean {
+    double value = 0.0, standardError = 0.0;
+};
+
+Mean render(const std::string& world, int maxDepth, TracerKind tracer, int spp = 16, float fov = 2.0f,
+            const std::string& camera = "LookAt 0 0 -5  0 0 0  0 1 0\n") {
+    const std::string text = camera + "Camera \"perspective\" \"float fov\" " + std::to_string(fov) +
+                             "\nFilm \"rgb\" \"integer xresolution\" 16 \"integer yresolution\" 16 \"string filename\" "
+                             "\"x.exr\"\nIntegrator \"path\" \"integer maxdepth\" " +
+                             std::to_string(maxDepth) + "\nWorldBegin\nLightSource \"infinite\" \"rgb L\" [1 1 1]\n" +
+                             world;
+    const Scene scene = parseSceneString(text, "materials.pbrt");
+    const RenderSpace space = deriveRenderSpace(scene);
+    SamplerSettings s;
+    s.width = 16;
+    s.height = 16;
+    s.spp = spp;
+    s.seed = 3;
+    const auto f = makeSceneIntegrand(scene, space, tracer, s.width, s.height, s.seed);
+    const RenderResult r = renderRandom(*f, s);
+    double sum = 0.0, sum2 = 0.0;
+    const size_t n = size_t(s.width) * s.height;
+    for (size_t p = 0; p < n; ++p) {
+        const double v = r.image.rgb[p * 3 + 1];
+        sum += v;
+        sum2 += v * v;
+    }
+    Mean m;
+    m.value = sum / n;
+    m.standardError = std::sqrt(std::max(0.0, sum2 / n - m.value * m.value) / (n - 1));
+    return m;
+}
+
+// A quad in the plane z = 0 filling the view, its normal toward -z (the camera).
+const char* kQuad = "Shape \"trianglemesh\" \"point3 P\" [-50 -50 0  50 -50 0  50 50 0  -50 50 0] "
+                    "\"integer indices\" [0 2 1 0 3 2]\n";
+
+const TracerKind kTracers[] = {TracerKind::Shared, TracerKind::Embree};
+
+TEST(TracerMaterials, GlassAtNormalIncidenceReflectsFAndTransmitsTheRestOverEtaSquared) {
+    const double eta = 1.5, F = (eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1));
+    for (TracerKind tracer : kTracers) {
+        // From outside: reflected F of the sky, the rest enters the glass (1/η²)
+        // and, a single interface, escapes to the sky on the far side.
+        const Mean in = render(std::string("Material \"dielectric\" \"float eta\" 1.5\n") + kQuad, 1, tracer);
+        EXPECT_LT(std::abs(in.value - (F + (1 - F) / (eta * eta))), 5 * in.standardError + 1e-4) << in.value;
+        // From the glass side (the camera behind the quad): η² brighter.
+        const Mean out = render(std::string("Material \"dielectric\" \"float eta\" 1.5\n") + kQuad, 1, tracer, 16, 2.0f,
+                                "LookAt 0 0 5  0 0 0  0 1 0\n");
+        EXPECT_LT(std::abs(out.value - (F + (1 - F) * eta * eta)), 5 * out.standardError + 1e-4) << out.value;
+    }
+}
+
+TEST(TracerMaterials, AMirrorReflectsItsReflectanceAndAMixItsAmount) {
+    for (TracerKind tracer : kTracers) {
+        // The conductor of "reflectance" 0.8 reflects 0.8 at normal incidence; a
+        // perfect mirror (roughness 0), with no noise at all.
+        const Mean mirror =
+            render(std::string("Material \"conductor\" \"rgb reflectance\" [0.8 0.8 0.8]\n") + kQuad, 1, tracer);
+        EXPECT_NEAR(mirror.value, 0.8, 2e-3);
+        EXPECT_LT(mirror.standardError, 1e-5);
+        // A mix chooses its second material with probability amount: of a black
+        // and a white diffuse quad lit by the sky, it reflects 0.25.
+        const Mean mix = render(std::string("MakeNamedMaterial \"black\" \"string type\" \"diffuse\" \"rgb reflectance\" "
+                                            "[0 0 0]\nMakeNamedMaterial \"white\" \"string type\" \"diffuse\" \"rgb "
+                                            "reflectance\" [1 1 1]\nMaterial \"mix\" \"string materials\" [\"black\" "
+                                            "\"white\"] \"float amount\" 0.25\n") +
+                                    kQuad,
+                                1, tracer, 64);
+        EXPECT_LT(std::abs(mix.value - 0.25), 5 * mix.standardError + 1e-4) << mix.value;
+        EXPECT_GT(mix.standardError, 0.0) << "a per-vertex choice is noise";
+        // A diffuse transmitter under direct lighting sees the sky on both sides: R + T.
+        const Mean dt = render(std::string("Material \"diffusetransmission\" \"rgb reflectance\" [0.3 0.3 0.3] \"rgb "
+                                           "transmittance\" [0.5 0.5 0.5]\n") +
+                                   kQuad,
+                               1, tracer, 64);
+        EXPECT_LT(std::abs(dt.value - 0.8), 5 * dt.standardError + 1e-4) << dt.value;
+    }
+}
+
+// A sphere filling the view in a sky of radiance 1, path traced without limit.
+TEST(TracerMaterials, WhiteFurnaceOfTransmittingMaterials) {
+    const std::string sphere = "Shape \"sphere\" \"float radius\" 1\n";
+    for (TracerKind tracer : kTracers) {
+        for (const std::string& m : {std::string("Material \"dielectric\""),
+                                     std::string("Material \"diffusetransmission\" \"rgb reflectance\" [0.5 0.5 0.5] "
+                                                 "\"rgb transmittance\" [0.5 0.5 0.5]"),
+                                     std::string("MakeNamedMaterial \"g\" \"string type\" \"dielectric\"\n"
+                                                 "MakeNamedMaterial \"d\" \"string type\" \"diffusetransmission\" "
+                                                 "\"rgb reflectance\" [0.5 0.5 0.5] \"rgb transmittance\" [0.5 0.5 0.5]\n"
+                                                 "Material \"mix\" \"string materials\" [\"g\" \"d\"]")}) {
+            const Mean e = render(m + "\n" + sphere, 100, tracer, 32, 30.0f, "LookAt 0 0 -2.2  0 0 0  0 1 0\n");
+            EXPECT_LT(std::abs(e.value - 1.0), 5 * e.standardError + 1e-3) << m << ": " << e.value;
+        }
+        // A coated conductor in the furnace reflects less than 1 (its coat and
+        // base each reflect part, and the base is seen through the coat).
+        const Mean cc = render("Material \"coatedconductor\" \"rgb reflectance\" [0.9 0.9 0.9] \"float "
+                               "interface.roughness\" 0.1 \"float conductor.roughness\" 0.1\n" + sphere,
+                               100, tracer, 32, 30.0f, "LookAt 0 0 -2.2  0 0 0  0 1 0\n");
+        EXPECT_LT(cc.value, 1.0 + 5 * cc.standardError) << cc.value;
+        EXPECT_GT(cc.value, 0.6) << cc.value;
+        // Rough glass loses what its microfacets shadow (Smith G, no multiple
+        // scattering, as in pbrt-v4), the more the rougher.
+        auto rough = [&](float alpha) {
+            return render("Material \"dielectric\" \"bool remaproughness\" false \"float roughness\" " +
+                              std::to_string(alpha) + "\n" + sphere,
+                          100, tracer, 32, 30.0f, "LookAt 0 0 -2.2  0 0 0  0 1 0\n");
+        };
+        const Mean r1 = rough(0.1f), r3 = rough(0.3f);
+        std::printf("  rough glass furnace: alpha 0.1 %.4f ± %.4f, 0.3 %.4f ± %.4f\n", r1.value, r1.standardError,
+                    r3.value, r3.standardError);
+        EXPECT_LT(r1.value, 1.0 + 5 * r1.standardError);
+        EXPECT_GT(r1.value, r3.value + 5 * std::hypot(r1.standardError, r3.standardError));
+        EXPECT_GT(r3.value, 0.7);
+    }
+}
+
+}  // namespace
+}  // namespace kdar

@@ -1,0 +1,273 @@
+// tracer_texture_test.cpp — textures (shaders/tracer/texture.h, parsed by
+// host/scene/pbrt_textures.cpp, images read by host/tracer/texture_images.cpp)
+// against closed forms. A diffuse quad filling the view under a sky of
+// radiance 1 reflects exactly its reflectance (direct lighting of a plane by a
+// constant sky has no noise), so the image shows the texture: its mean is the
+// texels' mean (bilinear lookups with repeat wrapping integrate to it), its
+// corners the image's corner texels in pbrt's orientation (t flipped: the
+// file's first row at v = 1), a checkerboard its two values, scale and mix
+// their products and blends, an 8-bit PNG its sRGB-decoded value. The sphere's
+// (u, v) follows pbrt's φ/2π and 1 − θ/π. Both tracers render every case.
+#include "tracer/shader_kernels.h"
+
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "film/exr_io.h"
+#include "kdar/error.h"
+#include "kdar/sampler.h"
+#include "scene/derive_space.h"
+#include "scene/pbrt_parser.h"
+#include "temp_dir.h"
+#include "tracer/scene_integrand.h"
+
+namespace kdar {
+namespace {
+
+const TracerKind kTracers[] = {TracerKind::Shared, TracerKind::Embree};
+
+// The camera at z = −1 looking +z with a 90° field of view sees exactly the
+// quad [−1, 1]² at z = 0 (image left = −x, top = +y), whose (u, v) runs from
+// (0, 0) at (−1, −1) to (1, 1) at (1, 1).
+std::string quadScene(const std::string& material, int res) {
+    return "LookAt 0 0 -1  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 90\n"
+           "Film \"rgb\" \"integer xresolution\" " +
+           std::to_string(res) + " \"integer yresolution\" " + std::to_string(res) +
+           " \"string filename\" \"x.exr\"\nWorldBegin\nLightSource \"infinite\" \"rgb L\" [1 1 1]\n" + material +
+           "\nShape \"trianglemesh\" \"point3 P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] \"point2 uv\" [0 0  1 0  1 1  0 1] "
+           "\"integer indices\" [0 2 1 0 3 2]\n";
+}
+
+RenderResult render(const std::string& text, const std::string& dir, int res, int spp, TracerKind tracer) {
+    const Scene scene = parseSceneString(text, dir + "/scene.pbrt");
+    SamplerSettings s;
+    s.width = res;
+    s.height = res;
+    s.spp = spp;
+    s.seed = 11;
+    const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, s.seed);
+    return renderRandom(*f, s);
+}
+
+glm::vec3 pixel(const RenderResult& r, int x, int y) {
+    const size_t p = (size_t(y) * r.image.width + x) * 3;
+    return {r.image.rgb[p], r.image.rgb[p + 1], r.image.rgb[p + 2]};
+}
+
+double meanGreen(const RenderResult& r) {
+    double m = 0.0;
+    for (size_t p = 0; p < r.image.pixelCount(); ++p) m += r.image.rgb[p * 3 + 1];
+    return m / double(r.image.pixelCount());
+}
+
+void writeTexture(const std::string& path, int w, int h, const std::vector<float>& rgb) {
+    Image img(w, h);
+    img.rgb = rgb;
+    writeExr(path, img);
+}
+
+void writePng8(const std::string& path, int w, int h, std::uint8_t value) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = png_uint_32(w);
+    image.height = png_uint_32(h);
+    image.format = PNG_FORMAT_RGB;
+    std::vector<std::uint8_t> px(size_t(w) * h * 3, value);
+    ASSERT_TRUE(png_image_write_to_file(&image, path.c_str(), 0, px.data(), 0, nullptr)) << image.message;
+}
+
+TEST(TracerTexture, AnImageMapShowsItsTexelsMeanAndCornersInPbrtsOrientation) {
+    test::TempDir dir("kdar-tex");
+    // 4 × 2 texels, distinct, in [0, 1] (a reflectance is clamped to it).
+    std::vector<float> rgb;
+    double mean = 0.0;
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 4; ++i) {
+            const float v = 0.1f + 0.1f * float(i + 4 * j);
+            rgb.insert(rgb.end(), {v, v, v});
+            mean += v / 8.0;
+        }
+    writeTexture(dir.file("t.exr"), 4, 2, rgb);
+    for (TracerKind tracer : kTracers) {
+        const std::string tex = "Texture \"t\" \"spectrum\" \"imagemap\" \"string filename\" \"t.exr\"\n"
+                                "Material \"diffuse\" \"texture reflectance\" \"t\"";
+        const RenderResult r = render(quadScene(tex, 32), dir.path.string(), 32, 16, tracer);
+        EXPECT_NEAR(meanGreen(r), mean, 0.004) << "bilinear with repeat wrapping integrates to the texels' mean";
+        // Clamp wrapping: the corners of the view are the corner texels exactly.
+        const std::string clamp = "Texture \"t\" \"spectrum\" \"imagemap\" \"string filename\" \"t.exr\" \"string "
+                                  "wrap\" \"clamp\"\nMaterial \"diffuse\" \"texture reflectance\" \"t\"";
+        const RenderResult c = render(quadScene(clamp, 32), dir.path.string(), 32, 4, tracer);
+        EXPECT_NEAR(pixel(c, 0, 0).y, rgb[0], 1e-5) << "top left: the file's first texel";
+        EXPECT_NEAR(pixel(c, 31, 0).y, rgb[3 * 3], 1e-5) << "top right: the end of its first row";
+        EXPECT_NEAR(pixel(c, 0, 31).y, rgb[4 * 3], 1e-5) << "bottom left: its last row";
+        EXPECT_NEAR(pixel(c, 31, 31).y, rgb[7 * 3], 1e-5);
+        // "black" beyond the edges: uscale 2 shows the image in the bottom-left
+        // quarter of the view and black elsewhere.
+        const std::string black = "Texture \"t\" \"spectrum\" \"imagemap\" \"string filename\" \"t.exr\" \"string "
+                                  "wrap\" \"black\" \"float uscale\" 2 \"float vscale\" 2\n"
+                                  "Material \"diffuse\" \"texture reflectance\" \"t\"";
+        const RenderResult b = render(quadScene(black, 32), dir.path.string(), 32, 4, tracer);
+        EXPECT_EQ(pixel(b, 31, 0).y, 0.0f);
+        EXPECT_GT(pixel(b, 4, 28).y, 0.05f);
+        // scale and invert: 1 − 2·v, clamped at 0.
+        const std::string inv = "Texture \"t\" \"spectrum\" \"imagemap\" \"string filename\" \"t.exr\" \"string "
+                                "wrap\" \"clamp\" \"float scale\" 2 \"bool invert\" true\n"
+                                "Material \"diffuse\" \"texture reflectance\" \"t\"";
+        const RenderResult iv = render(quadScene(inv, 32), dir.path.string(), 32, 4, tracer);
+        EXPECT_NEAR(pixel(iv, 0, 0).y, 1.0f - 2.0f * rgb[0], 1e-5);
+        EXPECT_EQ(pixel(iv, 31, 31).y, 0.0f) << "1 − 2·0.8 clamped to 0";
+    }
+}
+
+TEST(TracerTexture, PngTexelsAreDecodedFromSrgbUnlessLinear) {
+    test::TempDir dir("kdar-tex");
+    writePng8(dir.file("grey.png"), 4, 4, 128);
+    const double srgb = std::pow((128.0 / 255.0 + 0.055) / 1.055, 2.4);
+    for (TracerKind tracer : kTracers) {
+        const RenderResult s = render(quadScene("Texture \"g\" \"spectrum\" \"imagemap\" \"string filename\" \"grey.png\"\n"
+                                                "Material \"diffuse\" \"texture reflectance\" \"g\"",
+                                                8),
+                                      dir.path.string(), 8, 2, tracer);
+        EXPECT_NEAR(pixel(s, 3, 3).y, srgb, 1e-5);
+        const RenderResult l = render(quadScene("Texture \"g\" \"spectrum\" \"imagemap\" \"string filename\" \"grey.png\" "
+                                                "\"string encoding\" \"linear\"\n"
+                                                "Material \"diffuse\" \"texture reflectance\" \"g\"",
+                                                8),
+                                      dir.path.string(), 8, 2, tracer);
+        EXPECT_NEAR(pixel(l, 3, 3).y, 128.0 / 255.0, 1e-5);
+    }
+}
+
+TEST(TracerTexture, CheckerboardScaleAndMixGiveTheirClosedForms) {
+    test::TempDir dir("kdar-tex");
+    for (TracerKind tracer : kTracers) {
+        // 4 × 4 squares of 0.2 (even: the bottom-left one) and 0.9.
+        const RenderResult c = render(quadScene("Texture \"c\" \"spectrum\" \"checkerboard\" \"rgb tex1\" [0.2 0.2 0.2] "
+                                                "\"rgb tex2\" [0.9 0.9 0.9] \"float uscale\" 4 \"float vscale\" 4\n"
+                                                "Material \"diffuse\" \"texture reflectance\" \"c\"",
+                                                32),
+                                      dir.path.string(), 32, 16, tracer);
+        EXPECT_NEAR(pixel(c, 3, 28).y, 0.2, 1e-5) << "bottom left: floor(s) + floor(t) = 0, tex1";
+        EXPECT_NEAR(pixel(c, 12, 28).y, 0.9, 1e-5) << "its right neighbour, tex2";
+        EXPECT_NEAR(pixel(c, 12, 20).y, 0.2, 1e-5);
+        EXPECT_NEAR(meanGreen(c), 0.55, 1e-3) << "equal areas";
+        // scale: 0.6 × 0.5; mix of that and a constant 0.9 by a float amount 0.25.
+        const std::string textures =
+            "Texture \"half\" \"float\" \"constant\" \"float value\" 0.5\n"
+            "Texture \"s\" \"spectrum\" \"scale\" \"rgb tex\" [0.6 0.6 0.6] \"texture scale\" \"half\"\n"
+            "Texture \"m\" \"spectrum\" \"mix\" \"texture tex1\" \"s\" \"rgb tex2\" [0.9 0.9 0.9] \"float amount\" 0.25\n";
+        const RenderResult s =
+            render(quadScene(textures + "Material \"diffuse\" \"texture reflectance\" \"s\"", 8), dir.path.string(), 8,
+                   2, tracer);
+        EXPECT_NEAR(pixel(s, 4, 4).y, 0.3, 1e-6);
+        const RenderResult m =
+            render(quadScene(textures + "Material \"diffuse\" \"texture reflectance\" \"m\"", 8), dir.path.string(), 8,
+                   2, tracer);
+        EXPECT_NEAR(pixel(m, 4, 4).y, 0.75 * 0.3 + 0.25 * 0.9, 1e-6);
+        // A diffuse transmitter's transmittance texture: seen from behind, the
+        // quad lets through T of the sky (plus R reflected on the camera's side).
+        const RenderResult t = render(
+            quadScene("Texture \"tt\" \"spectrum\" \"constant\" \"rgb value\" [0.4 0.4 0.4]\n"
+                      "Material \"diffusetransmission\" \"rgb reflectance\" [0.1 0.1 0.1] \"texture transmittance\" \"tt\"",
+                      8),
+            dir.path.string(), 8, 64, tracer);
+        EXPECT_NEAR(meanGreen(t), 0.5, 0.02);
+    }
+}
+
+// pbrt-v4's sphere parameterization: u = φ/2π (φ = atan2(y, x) in [0, 2π)),
+// v = 1 − θ/π, θ from +z: against the C library's atan2 and acos.
+TEST(TracerTexture, SphereUvIsPbrtsParameterization) {
+    std::mt19937 rng(5);
+    std::normal_distribution<float> N(0.0f, 1.0f);
+    for (int i = 0; i < 100000; ++i) {
+        glm::vec3 p(N(rng), N(rng), N(rng));
+        if (i < 6) {  // the six axis directions first: the octants' edges
+            p = glm::vec3(0.0f);
+            p[i % 3] = i < 3 ? 1.0f : -1.0f;
+        }
+        const double r = std::sqrt(double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z);
+        if (!(r > 0.0)) continue;
+        double phi = std::atan2(double(p.y), double(p.x));
+        if (phi < 0.0) phi += 2.0 * M_PI;
+        const double u = phi / (2.0 * M_PI), v = 1.0 - std::acos(std::clamp(p.z / r, -1.0, 1.0)) / M_PI;
+        const glm::vec2 got = shader::trSphereUv(p);
+        const double du = std::min(std::abs(got.x - u), 1.0 - std::abs(got.x - u));  // u wraps at φ = 0
+        // The polynomial is 4.07e-6 quarter turns off at 0: 1e-6 in u, 2e-6 in v.
+        ASSERT_LT(du, 3e-6) << p.x << " " << p.y << " " << p.z;
+        ASSERT_NEAR(got.y, v, 3e-6) << p.x << " " << p.y << " " << p.z;
+        ASSERT_GE(got.x, 0.0f);
+        ASSERT_LT(got.x, 1.0f);
+    }
+}
+
+std::string errorOf(const std::string& text, const std::string& dir, bool render = true) {
+    try {
+        const Scene scene = parseSceneString(text, dir + "/scene.pbrt");
+        if (render) (void)makeSceneIntegrand(scene, deriveRenderSpace(scene), TracerKind::Shared, 4, 4, 1);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+TEST(TracerTexture, BadTexturesAreErrorsNamingWhatAndWhere) {
+    test::TempDir dir("kdar-tex");
+    const std::string d = dir.path.string();
+    std::FILE* f = std::fopen(dir.file("pic.jpg").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("not really a jpeg", f);
+    std::fclose(f);
+    f = std::fopen(dir.file("broken.png").c_str(), "w");
+    std::fputs("not a png", f);
+    std::fclose(f);
+    const std::string head = "WorldBegin\nLightSource \"point\"\n";
+    auto expectIn = [](const std::string& msg, std::initializer_list<const char*> parts) {
+        for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+    };
+    expectIn(errorOf(head + "Texture \"wood\" \"spectrum\" \"constant\"\nMaterial \"diffuse\" \"texture reflectance\" "
+                            "\"wod\"\nShape \"sphere\"\n",
+                     d),
+             {"scene.pbrt:4:", "no spectrum texture named \"wod\"", "did you mean 'wood'"});
+    expectIn(errorOf(head + "Texture \"f\" \"float\" \"constant\"\nMaterial \"diffuse\" \"texture reflectance\" \"f\"\n", d),
+             {"scene.pbrt:4:", "there is a float texture of that name"});
+    expectIn(errorOf(head + "Texture \"f\" \"float\" \"constant\"\nMaterial \"conductor\" \"texture roughness\" \"f\"\n", d),
+             {"scene.pbrt:4:", "'roughness' is a texture reference", "reflectance and transmittance"});
+    expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"pic.jpg\"\n"
+                            "Material \"diffuse\" \"texture reflectance\" \"p\"\nShape \"sphere\"\n",
+                     d),
+             {"scene.pbrt:3:", "Texture \"p\"", "pic.jpg", "kdar reads .exr and .png textures"});
+    expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"broken.png\"\n"
+                            "Material \"diffuse\" \"texture reflectance\" \"p\"\nShape \"sphere\"\n",
+                     d),
+             {"scene.pbrt:3:", "broken.png", "not a PNG file"});
+    expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"missing.exr\"\n"
+                            "Material \"diffuse\" \"texture reflectance\" \"p\"\nShape \"sphere\"\n",
+                     d),
+             {"scene.pbrt:3:", "missing.exr"});
+    expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"a.exr\" \"string wrap\" "
+                            "\"mirror\"\n",
+                     d),
+             {"scene.pbrt:3:", "unknown wrap mode \"mirror\""});
+    expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"a.exr\" \"string mapping\" "
+                            "\"spherical\"\n",
+                     d),
+             {"scene.pbrt:3:", "unsupported mapping \"spherical\""});
+    // A chain of mixes of 10 textures and values: more than the 8 registers.
+    std::string chain = head + "Texture \"t0\" \"spectrum\" \"constant\"\n";
+    for (int i = 1; i <= 3; ++i)
+        chain += "Texture \"t" + std::to_string(i) + "\" \"spectrum\" \"mix\" \"texture tex1\" \"t" +
+                 std::to_string(i - 1) + "\"\n";
+    expectIn(errorOf(chain + "Material \"diffuse\" \"texture reflectance\" \"t3\"\n", d),
+             {"scene.pbrt:7:", "texture \"t3\" has 10 parts", "at most 8"});
+    // Texture coordinates must match the vertices.
+    expectIn(errorOf(head + "Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"point2 uv\" [0 0 1 0]\n", d),
+             {"scene.pbrt:3:", "'uv' has 2 (u, v) pairs for 3 vertices"});
+}
+
+}  // namespace
+}  // namespace kdar
