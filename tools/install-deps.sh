@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev
   libcli11-dev libfmt-dev libglm-dev libtinyobjloader-dev libpng-dev zlib1g-dev
   nlohmann-json3-dev
+  libosd-dev  # OpenSubdiv: loopsubdiv shapes
   libopenmpi-dev openmpi-bin  # mpirun renders (docs/scale-out.md) and the ctest label mpi
   clang libclang-rt-14-dev  # the fuzz step of .ci/run: clang and its libFuzzer/ASan/UBSan runtimes
 )

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "kdar/error.h"
+#include "scene/loop_subdiv.h"
 #include "scene/pbrt_context.h"
 #include "scene/ply_reader.h"
 
@@ -206,6 +207,27 @@ void cylinder(Context& ctx, ParamList& params, const SourceLoc& at) {
     ctx.scene.shapes.push_back(std::move(s));
 }
 
+// pbrt's Loop subdivision surface: "levels" (3) refinements of the control
+// mesh, its vertices on the limit surface (OpenSubdiv, loop_subdiv.cpp).
+void loopSubdiv(Context& ctx, ParamList& params, const SourceLoc& at) {
+    if (!params.has("P")) fail(at, params.context() + " needs a \"point3 P\" parameter");
+    const SourceLoc lAt = params.where("levels", at);
+    const int levels = params.getInt("levels", 3);
+    if (levels < 0) fail(lAt, params.context() + ": 'levels' must be >= 0");
+    Shape s = baseShape(ctx, at);
+    const std::vector<long long> idx = meshIndices(ctx, params, at, s, 3);
+    for (size_t i = 0; i < idx.size(); i += 3)
+        s.mesh.triangles.emplace_back(unsigned(idx[i]), unsigned(idx[i + 1]), unsigned(idx[i + 2]));
+    try {
+        s.mesh = loopSubdivide(s.mesh, levels, params.context());
+    } catch (const Error& e) {
+        fail(lAt, e.what());
+    }
+    ctx.approximate(at, params.context() + ": the limit surface's shading normals unused (kdar shades with "
+                                           "geometric normals)");
+    ctx.scene.shapes.push_back(std::move(s));
+}
+
 void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     if (!params.has("P")) fail(at, params.context() + " needs a \"point3 P\" parameter");
     Shape s = baseShape(ctx, at);
@@ -231,8 +253,9 @@ void addShape(Context& ctx, const std::string& type, ParamList& params, const So
     if (type == "disk") return disk(ctx, params, at);
     if (type == "bilinearmesh") return bilinearMesh(ctx, params, at);
     if (type == "cylinder") return cylinder(ctx, params, at);
+    if (type == "loopsubdiv") return loopSubdiv(ctx, params, at);
     fail(at, "unsupported shape type \"" + type +
-                 "\" (kdar supports sphere, trianglemesh, plymesh, disk, cylinder, bilinearmesh)");
+                 "\" (kdar supports sphere, trianglemesh, plymesh, disk, cylinder, bilinearmesh, loopsubdiv)");
 }
 
 }  // namespace kdar::pbrt

@@ -1,0 +1,89 @@
+// loop_subdiv.cpp — see loop_subdiv.h.
+#include "scene/loop_subdiv.h"
+
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+
+#include <fmt/format.h>
+
+#include "kdar/error.h"
+
+namespace kdar {
+
+namespace {
+
+using namespace OpenSubdiv;
+
+// The vertex type OpenSubdiv's PrimvarRefiner interpolates (its documented
+// Clear / AddWithWeight interface), in double so that the refinement's sums
+// round once.
+struct Point {
+    double x = 0.0, y = 0.0, z = 0.0;
+    void Clear(void* = nullptr) { x = y = z = 0.0; }
+    void AddWithWeight(const Point& p, float w) {
+        x += double(w) * p.x;
+        y += double(w) * p.y;
+        z += double(w) * p.z;
+    }
+};
+
+}  // namespace
+
+TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels, const std::string& context) {
+    if (levels < 0) throw Error(context + ": 'levels' must be >= 0");
+    std::size_t triangles = mesh.triangles.size();
+    for (int l = 0; l < levels; ++l) {
+        triangles *= 4;
+        if (triangles > kMaxSubdividedTriangles)
+            throw Error(fmt::format("{}: {} levels of subdivision make more than {} triangles (kdar's limit)", context,
+                                    levels, kMaxSubdividedTriangles));
+    }
+    if (levels == 0) return TriangleMesh{mesh.positions, mesh.triangles, {}};
+
+    std::vector<int> perFace(mesh.triangles.size(), 3);
+    std::vector<Far::Index> indices;
+    indices.reserve(mesh.triangles.size() * 3);
+    for (const glm::uvec3& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) indices.push_back(Far::Index(t[k]));
+    Far::TopologyDescriptor desc;
+    desc.numVertices = int(mesh.positions.size());
+    desc.numFaces = int(mesh.triangles.size());
+    desc.numVertsPerFace = perFace.data();
+    desc.vertIndicesPerFace = indices.data();
+    // pbrt's Loop rules keep boundary edges as creases (its boundary vertex rule).
+    Sdc::Options options;
+    options.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+    std::unique_ptr<Far::TopologyRefiner> refiner(
+        Factory::Create(desc, Factory::Options(Sdc::SCHEME_LOOP, options)));
+    if (!refiner) throw Error(context + ": OpenSubdiv cannot refine this mesh's topology");
+    Far::TopologyRefiner::UniformOptions uniform(levels);
+    uniform.fullTopologyInLastLevel = true;  // Limit() needs the last level's neighbourhoods
+    refiner->RefineUniform(uniform);
+
+    std::vector<Point> points(std::size_t(refiner->GetNumVerticesTotal()));
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+        points[i] = Point{mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z};
+    Far::PrimvarRefiner primvars(*refiner);
+    Point* src = points.data();
+    for (int level = 1; level <= levels; ++level) {
+        Point* dst = src + refiner->GetLevel(level - 1).GetNumVertices();
+        primvars.Interpolate(level, src, dst);
+        src = dst;
+    }
+    const Far::TopologyLevel& last = refiner->GetLevel(levels);
+    std::vector<Point> limit(std::size_t(last.GetNumVertices()));
+    primvars.Limit(src, limit);
+
+    TriangleMesh out;
+    out.positions.reserve(limit.size());
+    for (const Point& p : limit) out.positions.emplace_back(float(p.x), float(p.y), float(p.z));
+    out.triangles.reserve(std::size_t(last.GetNumFaces()));
+    for (int f = 0; f < last.GetNumFaces(); ++f) {
+        const Far::ConstIndexArray v = last.GetFaceVertices(f);
+        out.triangles.emplace_back(unsigned(v[0]), unsigned(v[1]), unsigned(v[2]));
+    }
+    return out;
+}
+
+}  // namespace kdar
