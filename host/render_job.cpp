@@ -154,6 +154,7 @@ RenderOutcome renderScene(const RenderJob& job) {
     out.approximations = scene.approximations;
     out.triangles = scene.triangleCount();
     out.maxDepth = scene.maxDepth;
+    if (scene.integratorName.empty()) out.integratorNote = noIntegratorNote();
     if (job.sampler == SamplerKind::Mdas && scene.maxDepth > 1)
         out.warnings.push_back(fmt::format(
             "--sampler mdas with path tracing (maxdepth {}): the later bounces are noise outside its tree and its box "

@@ -1,7 +1,8 @@
 // loop_subdiv_test.cpp — Shape "loopsubdiv" (host/scene/loop_subdiv.cpp through
 // OpenSubdiv) against properties of Loop subdivision that do not depend on the
 // implementation: each level quadruples the triangles; a planar mesh stays in
-// its plane; a boundary follows the cubic B-spline of the boundary polygon, so
+// its plane; a boundary follows the cubic B-spline of the boundary polygon (the
+// standard Loop boundary rule OpenSubdiv implements; pbrt-v4 differs there), so
 // a square's corner moves to its limit (2/3)·v + (1/6)·(each boundary
 // neighbour); a closed regular icosahedron's limit is nearly round and keeps
 // its outward orientation; 0 levels is the control mesh itself.

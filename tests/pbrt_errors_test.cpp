@@ -100,6 +100,11 @@ TEST(PbrtErrors, UnknownParameter) {
     expectError(W + "Shape \"sphere\" \"float radius\" 1 \"float zmin\" 0\n",
                 {"bad.pbrt:2:33:", "unknown parameter \"float zmin\"", "Shape \"sphere\""});
     expectError("Film \"rgb\" \"float exposure\" 100\n" + W, {"bad.pbrt:1:12:", "\"float exposure\""});
+    // pbrt-v4's own parameters kdar does not implement are unsupported, not unknown.
+    expectError(W + "Texture \"b\" \"float\" \"constant\"\nMaterial \"diffuse\" \"texture displacement\" \"b\"\n",
+                {"bad.pbrt:3:20:", "unsupported parameter \"texture displacement\"", "bump and displacement"});
+    expectError(W + "Material \"diffuse\" \"string normalmap\" \"n.png\"\n", {"unsupported parameter", "normal mapping"});
+    expectError(W + "Shape \"sphere\" \"float alpha\" 0.5\n", {"bad.pbrt:2:16:", "unsupported parameter", "alpha"});
 }
 
 TEST(PbrtErrors, UnsupportedTypes) {

@@ -155,6 +155,13 @@ TEST(PbrtMaterials, DielectricIsGlassOfItsIndex) {
     }
 }
 
+TEST(PbrtMaterials, ThinDielectricIsASpecularSlab) {
+    const Material m = materialOf("Material \"thindielectric\" \"float eta\" 1.33");
+    EXPECT_EQ(m.kind, MaterialKind::ThinDielectric);
+    EXPECT_FLOAT_EQ(m.ior, 1.33f);
+    EXPECT_TRUE(m.smooth);
+}
+
 // pbrt-v4's diffusetransmission: reflectance and transmittance (defaults 0.25)
 // times "scale".
 TEST(PbrtMaterials, DiffuseTransmissionHasBothAlbedos) {

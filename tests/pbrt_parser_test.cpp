@@ -258,6 +258,19 @@ TEST(PbrtParser, DiskIsTessellatedFacingPlusZ) {
     }
     EXPECT_NEAR(area, 3.14159265f * 4.0f, 0.05f * 4.0f * 3.14159265f);  // within 5 % of πr²
     EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: disk"));
+    // pbrt's (u, v) = (φ/2π, 1 − r/radius) at every rim vertex and the centre.
+    ASSERT_EQ(m.uv.size(), m.positions.size());
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        const glm::vec3 p = m.positions[i];
+        const float r = std::sqrt(p.x * p.x + p.y * p.y);
+        EXPECT_NEAR(m.uv[i].y, 1.0f - r / 2.0f, 1e-6f);
+        if (r > 0.0f) {
+            double phi = std::atan2(double(p.y), double(p.x));
+            if (phi < -1e-6) phi += 2.0 * 3.14159265358979;
+            const double u = phi / (2.0 * 3.14159265358979);
+            EXPECT_TRUE(std::abs(m.uv[i].x - u) < 1e-5 || std::abs(m.uv[i].x - 1.0) < 1e-6) << i;
+        }
+    }
 }
 
 // pbrt-v4's cylinder: radius, zmin, zmax, phimax; outward front side and
@@ -286,7 +299,10 @@ TEST(PbrtParser, CylinderIsTessellatedFacingOutwardWithPbrtsUv) {
     }
     EXPECT_NEAR(area, 0.25f * 2.0f * 3.14159265f * 2.0f * 1.5f, 0.01f * 4.712389f);  // a quarter of 2πr·h
     EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: cylinder tessellated"));
-    for (const char* bad : {"\"float radius\" 0", "\"float zmin\" 1 \"float zmax\" 1", "\"float phimax\" 400"})
+    EXPECT_EQ(parse("WorldBegin\nShape \"cylinder\" \"float phimax\" 400\n").shapes[0].mesh.triangles.size(),
+              parse("WorldBegin\nShape \"cylinder\"\n").shapes[0].mesh.triangles.size())
+        << "phimax clamped to 360, as pbrt does";
+    for (const char* bad : {"\"float radius\" 0", "\"float zmin\" 1 \"float zmax\" 1", "\"float phimax\" 0"})
         EXPECT_THROW(parse(std::string("WorldBegin\nShape \"cylinder\" ") + bad + "\n"), Error) << bad;
 }
 
@@ -304,6 +320,13 @@ TEST(PbrtParser, BilinearPatchBecomesTwoTrianglesOnItsFrontSide) {
     }
     EXPECT_FLOAT_EQ(area, 2.0f);
     EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: bilinear"));
+    // pbrt's patch (u, v): (0,0), (1,0), (0,1), (1,1) at p00, p10, p01, p11.
+    ASSERT_EQ(m.uv.size(), m.positions.size());
+    for (const glm::uvec3& t : m.triangles)
+        for (int k = 0; k < 3; ++k) {
+            const glm::vec3 p = m.positions[t[k]];
+            EXPECT_EQ(m.uv[t[k]], glm::vec2(p.x / 2.0f, p.y)) << p.x << " " << p.y;
+        }
 }
 
 TEST(PbrtParser, SphereRadiusAndSingleValueWithoutBrackets) {

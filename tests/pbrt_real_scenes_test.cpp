@@ -240,10 +240,11 @@ TEST(PbrtRealScenes, EveryClampedMaterialValueIsRecorded) {
     EXPECT_TRUE(anyApproximation(
         parse(W + "Material \"coateddiffuse\" \"float roughness\" 2 \"bool remaproughness\" false\nShape \"sphere\"\n"),
         "roughness alpha 2 clamped to 1"));
-    // eta 1: a coat reflecting nothing is replaced by the tracer's F0 0.04.
-    EXPECT_TRUE(anyApproximation(
-        parse(W + "Material \"coateddiffuse\" \"float eta\" 1 \"float roughness\" 0.1\nShape \"sphere\"\n"),
-        "eta 1 gives a coat that reflects nothing"));
+    // eta 1: an index-matched coat is no coat; the diffuse base, exactly.
+    const Scene matched =
+        parse(W + "Material \"coateddiffuse\" \"float eta\" 1 \"float roughness\" 0.1\nShape \"sphere\"\n");
+    EXPECT_FALSE(anyApproximation(matched, "eta"));
+    EXPECT_EQ(matched.materials.at(matched.shapes.at(0).material).kind, MaterialKind::Diffuse);
     // Diffuse has no lobe to clamp.
     EXPECT_TRUE(parse(W + "Material \"diffuse\"\nShape \"sphere\"\n").approximations.empty());
 }

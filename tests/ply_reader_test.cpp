@@ -229,7 +229,7 @@ TEST_F(PlyTest, AHugeDeclaredCountIsReportedWhereTheDataEndsWithoutAllocatingFor
 // Texture coordinates under pbrt-v4's names (u v, s t, texture_u texture_v,
 // texture_s texture_t), interleaved with other properties; none: empty.
 TEST_F(PlyTest, TextureCoordinatesAreReadUnderEveryPbrtName) {
-    for (const std::pair<const char*, const char*> names :
+    for (const std::pair<const char*, const char*>& names :
          {std::pair{"u", "v"}, std::pair{"s", "t"}, std::pair{"texture_u", "texture_v"},
           std::pair{"texture_s", "texture_t"}}) {
         const std::string ply = std::string("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n") +

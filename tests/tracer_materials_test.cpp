@@ -16,6 +16,7 @@
 #include <random>
 #include <string>
 
+#include "green_mean.h"
 #include "kdar/sampler.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
@@ -175,9 +176,7 @@ TEST(TracerMaterials, SmoothGlassRefractsBySnellsLaw) {
 
 // A sky of radiance 1, a camera of narrow field of view looking along +z at
 // `world`; the image's green mean and its standard error.
-struct Mean {
-    double value = 0.0, standardError = 0.0;
-};
+using test::Mean;
 
 Mean render(const std::string& world, int maxDepth, TracerKind tracer, int spp = 16, float fov = 2.0f,
             const std::string& camera = "LookAt 0 0 -5  0 0 0  0 1 0\n") {
@@ -186,26 +185,7 @@ Mean render(const std::string& world, int maxDepth, TracerKind tracer, int spp =
                              "\"x.exr\"\nIntegrator \"path\" \"integer maxdepth\" " +
                              std::to_string(maxDepth) + "\nWorldBegin\nLightSource \"infinite\" \"rgb L\" [1 1 1]\n" +
                              world;
-    const Scene scene = parseSceneString(text, "materials.pbrt");
-    const RenderSpace space = deriveRenderSpace(scene);
-    SamplerSettings s;
-    s.width = 16;
-    s.height = 16;
-    s.spp = spp;
-    s.seed = 3;
-    const auto f = makeSceneIntegrand(scene, space, tracer, s.width, s.height, s.seed);
-    const RenderResult r = renderRandom(*f, s);
-    double sum = 0.0, sum2 = 0.0;
-    const size_t n = size_t(s.width) * s.height;
-    for (size_t p = 0; p < n; ++p) {
-        const double v = r.image.rgb[p * 3 + 1];
-        sum += v;
-        sum2 += v * v;
-    }
-    Mean m;
-    m.value = sum / n;
-    m.standardError = std::sqrt(std::max(0.0, sum2 / n - m.value * m.value) / (n - 1));
-    return m;
+    return test::greenMean(text, "materials.pbrt", spp, tracer, 3);
 }
 
 // A quad in the plane z = 0 filling the view, its normal toward -z (the camera).
@@ -225,6 +205,14 @@ TEST(TracerMaterials, GlassAtNormalIncidenceReflectsFAndTransmitsTheRestOverEtaS
         const Mean out = render(std::string("Material \"dielectric\" \"float eta\" 1.5\n") + kQuad, 1, tracer, 16, 2.0f,
                                 "LookAt 0 0 5  0 0 0  0 1 0\n");
         EXPECT_LT(std::abs(out.value - (F + (1 - F) * eta * eta)), 5 * out.standardError + 1e-4) << out.value;
+        // A thin slab (thindielectric) reflects R = F + T²F/(1 − F²), all its
+        // inner reflections; the light it passes meets a black wall behind.
+        const Mean thin = render(std::string("Material \"thindielectric\" \"float eta\" 1.5\n") + kQuad +
+                                     "AttributeBegin\nTranslate 0 0 1\nMaterial \"diffuse\" \"rgb reflectance\" [0 0 0]\n" +
+                                     kQuad + "AttributeEnd\n",
+                                 1, tracer, 64);
+        const double R = F + (1 - F) * (1 - F) * F / (1 - F * F);
+        EXPECT_LT(std::abs(thin.value - R), 5 * thin.standardError + 1e-4) << thin.value << " vs " << R;
     }
 }
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "green_mean.h"
 #include "kdar/sampler.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
@@ -33,33 +34,10 @@ std::string enclosure(const std::string& integrator, float rho, const std::strin
            mat + "Shape \"sphere\" \"float radius\" 10\nAttributeEnd\n";
 }
 
-struct Mean {
-    double value = 0.0, standardError = 0.0;
-};
+using test::Mean;
 
-// The image mean of the green channel and its standard error over pixels
-// (each pixel an independent estimate).
 Mean render(const std::string& text, int spp, TracerKind tracer = TracerKind::Embree, uint32_t seed = 1) {
-    const Scene scene = parseSceneString(text, "enclosure.pbrt");
-    const RenderSpace space = deriveRenderSpace(scene);
-    SamplerSettings s;
-    s.width = 16;
-    s.height = 16;
-    s.spp = spp;
-    s.seed = seed;
-    const auto f = makeSceneIntegrand(scene, space, tracer, s.width, s.height, seed);
-    const RenderResult r = renderRandom(*f, s);
-    double sum = 0.0, sum2 = 0.0;
-    const size_t n = size_t(s.width) * s.height;
-    for (size_t p = 0; p < n; ++p) {
-        const double v = r.image.rgb[p * 3 + 1];
-        sum += v;
-        sum2 += v * v;
-    }
-    Mean m;
-    m.value = sum / n;
-    m.standardError = std::sqrt(std::max(0.0, sum2 / n - m.value * m.value) / (n - 1));
-    return m;
+    return test::greenMean(text, "enclosure.pbrt", spp, tracer, seed);
 }
 
 double geometric(double rho, int terms) {

@@ -80,6 +80,24 @@ void writePng8(const std::string& path, int w, int h, std::uint8_t value) {
     ASSERT_TRUE(png_image_write_to_file(&image, path.c_str(), 0, px.data(), 0, nullptr)) << image.message;
 }
 
+// An RGBA PNG (8-bit) or a 16-bit RGB one, every sample `value`.
+void writePng(const std::string& path, int w, int h, std::uint32_t format, std::uint16_t value, std::uint8_t alpha) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = png_uint_32(w);
+    image.height = png_uint_32(h);
+    image.format = format;
+    const int channels = PNG_IMAGE_PIXEL_CHANNELS(format);
+    if (format & PNG_FORMAT_FLAG_LINEAR) {
+        std::vector<std::uint16_t> px(size_t(w) * h * channels, value);
+        ASSERT_TRUE(png_image_write_to_file(&image, path.c_str(), 0, px.data(), 0, nullptr)) << image.message;
+    } else {
+        std::vector<std::uint8_t> px(size_t(w) * h * channels, std::uint8_t(value));
+        for (size_t p = 0; channels == 4 && p < px.size(); p += 4) px[p + 3] = alpha;
+        ASSERT_TRUE(png_image_write_to_file(&image, path.c_str(), 0, px.data(), 0, nullptr)) << image.message;
+    }
+}
+
 TEST(TracerTexture, AnImageMapShowsItsTexelsMeanAndCornersInPbrtsOrientation) {
     test::TempDir dir("kdar-tex");
     // 4 × 2 texels, distinct, in [0, 1] (a reflectance is clamped to it).
@@ -139,6 +157,18 @@ TEST(TracerTexture, PngTexelsAreDecodedFromSrgbUnlessLinear) {
                                                 8),
                                       dir.path.string(), 8, 2, tracer);
         EXPECT_NEAR(pixel(l, 3, 3).y, 128.0 / 255.0, 1e-5);
+    }
+    // Alpha is dropped, not composited (a transparent texel keeps its colour);
+    // 16-bit samples keep their 16 bits.
+    writePng(dir.file("clear.png"), 4, 4, PNG_FORMAT_RGBA, 200, 0);
+    writePng(dir.file("deep.png"), 4, 4, PNG_FORMAT_LINEAR_RGB, 40000, 0);
+    for (const auto& [file, want] : {std::pair{"clear.png", 200.0 / 255.0}, std::pair{"deep.png", 40000.0 / 65535.0}}) {
+        const RenderResult r = render(quadScene(std::string("Texture \"g\" \"spectrum\" \"imagemap\" \"string filename\" \"") +
+                                                    file + "\" \"string encoding\" \"linear\"\n"
+                                                           "Material \"diffuse\" \"texture reflectance\" \"g\"",
+                                                8),
+                                      dir.path.string(), 8, 2, TracerKind::Shared);
+        EXPECT_NEAR(pixel(r, 3, 3).y, want, 1e-6) << file;
     }
 }
 

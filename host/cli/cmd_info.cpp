@@ -44,10 +44,10 @@ void printScene(const InfoOptions& o) {
     fmt::print("triangles: {}\n", scene.triangleCount());
     fmt::print("lights: {} area, {} point, {} distant, {} infinite ({} image)\n", scene.areaLightCount(), point,
                distant, infinite, image);
-    if (scene.maxDepth == 1)
-        fmt::print("integrator: direct lighting{}\n",
-                   scene.integratorName.empty() ? " (no Integrator directive; pbrt-v4 would path trace: add Integrator \"path\")"
-                                                : " (Integrator \"" + scene.integratorName + "\")");
+    if (scene.integratorName.empty())
+        fmt::print("integrator: {}\n", noIntegratorNote());
+    else if (scene.maxDepth == 1)
+        fmt::print("integrator: direct lighting (Integrator \"{}\", maxdepth 1)\n", scene.integratorName);
     else
         fmt::print("integrator: path tracing, maxdepth {} (Integrator \"{}\")\n", scene.maxDepth, scene.integratorName);
     for (const std::string& a : scene.approximations) fmt::print("approximated: {}\n", a);

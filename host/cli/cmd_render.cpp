@@ -102,6 +102,7 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
     if (!root) return 0;  // its share went to rank 0
     for (const std::string& a : outcome.approximations) fmt::print(stderr, "kdar: warning: approximated: {}\n", a);
     if (!outcome.notice.empty()) fmt::print(stderr, "kdar: {}\n", outcome.notice);
+    if (!outcome.integratorNote.empty()) fmt::print(stderr, "kdar: note: {}\n", outcome.integratorNote);
 
     auto tw = std::chrono::steady_clock::now();
     const SamplerSettings& st = outcome.settings;

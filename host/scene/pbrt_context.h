@@ -101,7 +101,9 @@ void addTexture(Context& ctx, const std::string& name, const std::string& type, 
                 ParamList& params, const SourceLoc& at);
 // The texture a "texture <name>" parameter names (-1: the parameter is absent
 // or not a texture): defined before, of the kind asked for, else an error.
-int textureParam(Context& ctx, ParamList& params, const std::string& name, bool isFloat, const SourceLoc& at);
+int textureParam(Context& ctx, ParamList& params, const std::string& name, bool isFloat);
+// An error at `at` when texture's program exceeds kMaxTextureOps ops.
+void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context);
 
 // A colour parameter, recording its approximation (if any) at the parameter.
 glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,

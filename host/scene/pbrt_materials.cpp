@@ -69,8 +69,15 @@ glm::vec3 reflectanceParam(Context& ctx, ParamList& params, const std::string& n
 // (then `texture` is its index, times `scale` where that is not 1).
 glm::vec3 reflectanceOrTexture(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
                                const SourceLoc& at, int& texture, float scale = 1.0f) {
-    texture = textureParam(ctx, params, name, false, at);
-    if (texture < 0) return reflectanceParam(ctx, params, name, fallback, at) * scale;
+    texture = textureParam(ctx, params, name, false);
+    if (texture < 0) {
+        glm::vec3 r = colorParam(ctx, params, name, fallback, at) * scale;
+        if (r.x > 1.0f || r.y > 1.0f || r.z > 1.0f) {  // pbrt clamps scale·r to [0, 1]
+            ctx.approximate(params.where(name, at), "'" + name + "' above 1 clamped to 1 (as pbrt does)");
+            r = glm::min(r, glm::vec3(1.0f));
+        }
+        return r;
+    }
     if (scale != 1.0f) {
         Texture c;
         c.kind = TextureKind::Constant;
@@ -84,6 +91,7 @@ glm::vec3 reflectanceOrTexture(Context& ctx, ParamList& params, const std::strin
         product.name = ctx.scene.textures[size_t(texture)].name;
         ctx.scene.textures.push_back(product);
         texture = int(ctx.scene.textures.size()) - 1;
+        checkTextureSize(ctx, texture, params.where(name, at), params.context());
     }
     return fallback;
 }
@@ -162,12 +170,7 @@ glm::vec3 dielectricF0(Context& ctx, ParamList& params, const SourceLoc& at) {
     glm::vec3 eta = colorParam(ctx, params, "eta", glm::vec3(1.5f), at);
     if (eta.x <= 0.0f || eta.y <= 0.0f || eta.z <= 0.0f)
         fail(params.where("eta", at), params.context() + ": eta must be > 0");
-    const glm::vec3 f0 = fresnelNormalIncidence(eta, glm::vec3(0.0f));
-    // eta 1 reflects nothing; the tracer then uses the coat of an index-1.5 dielectric.
-    if (f0 == glm::vec3(0.0f))
-        ctx.approximate(params.where("eta", at), params.context() + ": eta 1 gives a coat that reflects nothing; kdar "
-                                                 "uses the reflectance 0.04 of eta 1.5");
-    return f0;
+    return fresnelNormalIncidence(eta, glm::vec3(0.0f));
 }
 
 // A dielectric's index: "float eta" or a spectrum (pbrt's named glasses), at
@@ -244,8 +247,18 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
     } else if (type == "coateddiffuse") {
         m.kind = MaterialKind::CoatedDiffuse;
         m.reflectance = reflectanceOrTexture(ctx, params, "reflectance", glm::vec3(0.5f), at, m.reflectanceTexture);
-        m.roughness = roughnessParam(ctx, params, at);
         m.specular = dielectricF0(ctx, params, at);
+        // An index-matched coat (eta 1) reflects nothing at any angle and passes
+        // everything: the base alone, a diffuse material (its roughness moot).
+        if (m.specular == glm::vec3(0.0f)) {
+            m.kind = MaterialKind::Diffuse;
+            params.consume("roughness");
+            params.consume("uroughness");
+            params.consume("vroughness");
+            params.consume("remaproughness");
+        } else {
+            m.roughness = roughnessParam(ctx, params, at);
+        }
         ignoreParams(ctx, params, {"thickness", "albedo", "g", "maxdepth", "nsamples"},
                      "kdar's coat is one glossy lobe over the diffuse base");
     } else if (type == "dielectric") {
@@ -277,6 +290,11 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
                      "kdar's coated conductor is the coat's lobe plus the conductor's, without inter-reflection");
         ctx.approximate(at, params.context() + ": the coat's lobe plus the conductor's lobe seen through it (no "
                                                "light bouncing between the layers, pbrt's random walk)");
+    } else if (type == "thindielectric") {
+        m.kind = MaterialKind::ThinDielectric;
+        m.reflectance = glm::vec3(0.0f);
+        m.ior = dielectricIor(ctx, params, at);
+        m.smooth = true;
     } else if (type == "diffusetransmission") {
         m.kind = MaterialKind::DiffuseTransmission;
         const float scale = params.getFloat("scale", 1.0f);
@@ -291,8 +309,8 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
         addMixMaterial(ctx, params, at, m);
     } else {
         fail(at, "unsupported material type \"" + type +
-                     "\" (kdar supports diffuse, conductor, coateddiffuse, coatedconductor, dielectric, diffusetransmission, "
-                     "mix)");
+                     "\" (kdar supports diffuse, conductor, coateddiffuse, coatedconductor, dielectric, thindielectric, "
+                     "diffusetransmission, mix)");
     }
     params.finish();
     ctx.scene.materials.push_back(m);

@@ -88,7 +88,8 @@ void applyImagingRatio(Context& ctx) {
     for (const Light& l : s.lights)
         if (!std::isfinite(l.radiance.x + l.radiance.y + l.radiance.z)) throw Error(l.where + ": the light" + why);
     for (const Shape& sh : s.shapes)
-        if (!std::isfinite(sh.emission.x + sh.emission.y + sh.emission.z)) throw Error("an area light's emission" + why);
+        if (!std::isfinite(sh.emission.x + sh.emission.y + sh.emission.z))
+            throw Error(sh.where + ": the area light's emission" + why);
 }
 
 void setFilm(Context& ctx, const std::string& type, ParamList& p, const SourceLoc& at) {
@@ -161,7 +162,7 @@ void setIntegrator(Context& ctx, const std::string& type, ParamList& p, const So
     for (const char* name : {"regularize", "lightsampler", "samplelights", "samplebsdf",
                              "cossample", "maxdistance", "visualizestrategies", "visualizeweights",
                              "bootstrapsamples", "chains", "mutationsperpixel", "largestepprobability",
-                             "sigma", "photonsperiteration", "radius", "iterations", "seed"})
+                             "sigma", "photonsperiteration", "radius", "iterations", "seed", "rrthreshold"})
         if (const Param* q = p.consume(name))
             ctx.approximate(q->loc, "Integrator parameter '" + std::string(name) + "' ignored (kdar uses its own integrator)");
     p.finish();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "scene/pbrt_spectra.h"
 #include "scene/suggest.h"
@@ -310,9 +311,23 @@ const Param* ParamList::consume(const std::string& name) {
     return nullptr;
 }
 
+// pbrt-v4 parameters kdar knows but does not implement: reported as
+// unsupported (what the feature is), not as unknown (which reads like a typo).
+constexpr std::pair<const char*, const char*> kUnsupportedParams[] = {
+    {"displacement", "bump and displacement mapping"},
+    {"normalmap", "normal mapping"},
+    {"alpha", "alpha (cut-out) masks"},
+};
+
 void ParamList::finish() const {
-    for (const Param& p : params_)
-        if (!p.used) fail(p.loc, "unknown parameter " + quoted(p) + " for " + context_ + didYouMean(p.name, asked_));
+    for (const Param& p : params_) {
+        if (p.used) continue;
+        for (const auto& [name, feature] : kUnsupportedParams)
+            if (p.name == name)
+                fail(p.loc, "unsupported parameter " + quoted(p) + " for " + context_ + ": kdar has no " + feature +
+                                " (docs/scene-format.md)");
+        fail(p.loc, "unknown parameter " + quoted(p) + " for " + context_ + didYouMean(p.name, asked_));
+    }
 }
 
 SourceLoc ParamList::where(const std::string& name, const SourceLoc& fallback) const {

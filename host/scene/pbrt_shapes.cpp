@@ -60,7 +60,7 @@ void ignoreExtras(Context& ctx, ParamList& params) {
 }
 
 // "point2 uv" (pbrt-v3: "float uv"): one finite (u, v) per vertex, or none.
-std::vector<glm::vec2> meshUv(ParamList& params, size_t vertexCount, const SourceLoc& at) {
+std::vector<glm::vec2> meshUv(ParamList& params, size_t vertexCount) {
     const Param* p = params.findConst("uv");
     if (!p) return {};
     const SourceLoc uvAt = p->loc;
@@ -108,7 +108,7 @@ std::vector<long long> meshIndices(Context& ctx, ParamList& params, const Source
         fail(at, context + " needs \"integer indices\" (only a mesh of exactly " + std::to_string(arity) +
                      " vertices may omit them)");
     }
-    s.mesh.uv = meshUv(params, s.mesh.positions.size(), at);
+    s.mesh.uv = meshUv(params, s.mesh.positions.size());
     ignoreExtras(ctx, params);
     params.finish();
     return idx;
@@ -163,14 +163,20 @@ void disk(Context& ctx, ParamList& params, const SourceLoc& at) {
     params.finish();
     ctx.approximate(at, "disk tessellated into " + std::to_string(kDiskSegments) + " triangles");
     Shape s = baseShape(ctx, at);
-    s.mesh.positions.emplace_back(0.0f, 0.0f, height);
-    for (int i = 0; i < kDiskSegments; ++i) {
-        double phi = 2.0 * 3.14159265358979323846 * double(i) / kDiskSegments;
+    // pbrt's (u, v) = (φ/2π, (rmax − r)/rmax): rim vertices 0 … N (the seam
+    // twice, u = 0 and 1), one centre vertex per triangle (v = 1, u mid-triangle).
+    for (int i = 0; i <= kDiskSegments; ++i) {
+        const double u = double(i) / kDiskSegments, phi = 2.0 * 3.14159265358979323846 * u;
         s.mesh.positions.emplace_back(float(radius * std::cos(phi)), float(radius * std::sin(phi)), height);
+        s.mesh.uv.emplace_back(float(u), 0.0f);
     }
     // Counter-clockwise seen from +z: the front face is +z, as pbrt's disk normal.
-    for (unsigned i = 0; i < unsigned(kDiskSegments); ++i)
-        s.mesh.triangles.emplace_back(0u, 1u + i, 1u + (i + 1) % unsigned(kDiskSegments));
+    for (unsigned i = 0; i < unsigned(kDiskSegments); ++i) {
+        const unsigned centre = unsigned(s.mesh.positions.size());
+        s.mesh.positions.emplace_back(0.0f, 0.0f, height);
+        s.mesh.uv.emplace_back((float(i) + 0.5f) / float(kDiskSegments), 1.0f);
+        s.mesh.triangles.emplace_back(centre, i, i + 1u);
+    }
     ctx.scene.shapes.push_back(std::move(s));
 }
 
@@ -184,14 +190,15 @@ void cylinder(Context& ctx, ParamList& params, const SourceLoc& at) {
     if (!(radius > 0.0f) || !std::isfinite(radius)) fail(params.where("radius", at), "Shape \"cylinder\": radius must be finite and > 0");
     if (!std::isfinite(zmin) || !std::isfinite(zmax) || zmin == zmax)
         fail(params.where("zmin", at), "Shape \"cylinder\": zmin and zmax must be finite and differ");
-    if (!(phimax > 0.0f && phimax <= 360.0f)) fail(params.where("phimax", at), "Shape \"cylinder\": phimax must be in (0, 360]");
+    if (!(phimax > 0.0f)) fail(params.where("phimax", at), "Shape \"cylinder\": phimax must be > 0");
+    const float phiDegrees = std::min(phimax, 360.0f);  // pbrt clamps it to 360
     if (zmin > zmax) std::swap(zmin, zmax);  // as pbrt
     params.finish();
-    const int segments = std::max(1, int(std::ceil(kCylinderSegments * phimax / 360.0f)));
+    const int segments = std::max(1, int(std::ceil(kCylinderSegments * phiDegrees / 360.0f)));
     ctx.approximate(at, "cylinder tessellated into " + std::to_string(2 * segments) + " triangles");
     Shape s = baseShape(ctx, at);
     for (int i = 0; i <= segments; ++i) {
-        const double u = double(i) / segments, phi = u * double(phimax) * 3.14159265358979323846 / 180.0;
+        const double u = double(i) / segments, phi = u * double(phiDegrees) * 3.14159265358979323846 / 180.0;
         const float x = float(radius * std::cos(phi)), y = float(radius * std::sin(phi));
         s.mesh.positions.emplace_back(x, y, zmin);
         s.mesh.positions.emplace_back(x, y, zmax);
@@ -223,8 +230,11 @@ void loopSubdiv(Context& ctx, ParamList& params, const SourceLoc& at) {
     } catch (const Error& e) {
         fail(lAt, e.what());
     }
-    ctx.approximate(at, params.context() + ": the limit surface's shading normals unused (kdar shades with "
-                                           "geometric normals)");
+    ctx.approximate(at, params.context() + ": refined by OpenSubdiv's Loop scheme (Loop's weights and limit "
+                                           "masks; pbrt-v4 uses Warren's weights and its own boundary rule, so the "
+                                           "surfaces differ slightly near extraordinary and boundary vertices); the "
+                                           "limit surface's shading normals unused (kdar shades with geometric "
+                                           "normals)");
     ctx.scene.shapes.push_back(std::move(s));
 }
 
@@ -234,12 +244,25 @@ void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     const std::vector<long long> idx = meshIndices(ctx, params, at, s, 4);
     ctx.approximate(at, "bilinear patches split into two triangles each");
     // pbrt's patch order is p00 p10 p01 p11 with front side cross(p10-p00, p01-p00):
-    // triangles (p00, p10, p11) and (p00, p11, p01) keep that side.
+    // triangles (p00, p10, p11) and (p00, p11, p01) keep that side. Without
+    // "uv" each patch has pbrt's (0,0), (1,0), (0,1), (1,1) at its corners, so
+    // it gets corner vertices of its own.
+    const bool patchUv = s.mesh.uv.empty();
+    const std::vector<glm::vec3> shared = s.mesh.positions;
+    if (patchUv) s.mesh.positions.clear();
+    const glm::vec2 corner[4] = {{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 1.0f}};
     for (size_t i = 0; i < idx.size(); i += 4) {
-        unsigned p00 = unsigned(idx[i]), p10 = unsigned(idx[i + 1]), p01 = unsigned(idx[i + 2]),
-                 p11 = unsigned(idx[i + 3]);
-        s.mesh.triangles.emplace_back(p00, p10, p11);
-        s.mesh.triangles.emplace_back(p00, p11, p01);
+        unsigned v[4];
+        for (int k = 0; k < 4; ++k) {
+            v[k] = unsigned(idx[i + k]);
+            if (patchUv) {
+                s.mesh.positions.push_back(shared[v[k]]);
+                s.mesh.uv.push_back(corner[k]);
+                v[k] = unsigned(s.mesh.positions.size() - 1);
+            }
+        }
+        s.mesh.triangles.emplace_back(v[0], v[1], v[3]);
+        s.mesh.triangles.emplace_back(v[0], v[3], v[2]);
     }
     ctx.scene.shapes.push_back(std::move(s));
 }

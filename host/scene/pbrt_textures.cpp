@@ -33,7 +33,7 @@ int addConstant(Context& ctx, const glm::vec3& value, bool isFloat) {
 // value (float; rgb or spectrum for a spectrum texture) made a constant.
 int operand(Context& ctx, ParamList& params, const std::string& name, bool isFloat, float fallback,
             const SourceLoc& at) {
-    const int t = textureParam(ctx, params, name, isFloat, at);
+    const int t = textureParam(ctx, params, name, isFloat);
     if (t >= 0) return t;
     if (isFloat) return addConstant(ctx, glm::vec3(params.getFloat(name, fallback)), true);
     return addConstant(ctx, colorParam(ctx, params, name, glm::vec3(fallback), at), false);
@@ -150,12 +150,15 @@ void addTexture(Context& ctx, const std::string& name, const std::string& type, 
     for (int c = 0; c < 3; ++c)
         if (!std::isfinite(t.value[c])) fail(at, "Texture \"" + name + "\": the value must be finite");
     params.finish();
+    // pbrt-v4 refuses to redefine a texture name (of the same kind).
+    if (texturesOf(ctx, isFloat).count(name))
+        fail(at, "Texture \"" + name + "\": a " + std::string(isFloat ? "float" : "spectrum") +
+                     " texture of this name is already defined");
     ctx.scene.textures.push_back(std::move(t));
-    // pbrt-v4 lets a later definition replace an earlier one of the same name.
     texturesOf(ctx, isFloat)[name] = int(ctx.scene.textures.size()) - 1;
 }
 
-int textureParam(Context& ctx, ParamList& params, const std::string& name, bool isFloat, const SourceLoc& at) {
+int textureParam(Context& ctx, ParamList& params, const std::string& name, bool isFloat) {
     const Param* p = params.findConst(name);
     if (!p || p->type != "texture") return -1;
     params.consume(name);
@@ -175,11 +178,15 @@ int textureParam(Context& ctx, ParamList& params, const std::string& name, bool 
                                           " texture of that name)"
                                     : " (a Texture directive must define it first)" + didYouMean(ref, names)));
     }
-    const int size = programSize(ctx.scene.textures, it->second);
-    if (size > kMaxTextureOps)
-        fail(p->loc, fmt::format("{}: texture \"{}\" has {} parts (textures and values); kdar evaluates at most {}",
-                                 params.context(), ref, size, kMaxTextureOps));
+    checkTextureSize(ctx, it->second, p->loc, params.context());
     return it->second;
+}
+
+void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context) {
+    const int size = programSize(ctx.scene.textures, texture);
+    if (size > kMaxTextureOps)
+        fail(at, fmt::format("{}: texture \"{}\" has {} parts (textures and values); kdar evaluates at most {}",
+                             context, ctx.scene.textures[size_t(texture)].name, size, kMaxTextureOps));
 }
 
 }  // namespace kdar::pbrt

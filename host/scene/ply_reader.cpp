@@ -316,9 +316,12 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
         // where the data ends, but must not allocate memory first.
         if (isVertex || isFace) {  // both have properties (checked above), so entries take bytes
             size_t fits = dataBytes / minEntryBytes(e, ascii, isFace ? indexProp : -1) + 1;
-            if (isVertex) mesh.positions.reserve(std::min(e.count, fits));
-            if (isVertex && uvProp[0] >= 0) mesh.uv.reserve(std::min(e.count, fits));
-            else mesh.triangles.reserve(std::min(e.count, fits));
+            if (isVertex) {
+                mesh.positions.reserve(std::min(e.count, fits));
+                if (uvProp[0] >= 0) mesh.uv.reserve(std::min(e.count, fits));
+            } else {
+                mesh.triangles.reserve(std::min(e.count, fits));
+            }
         }
         for (size_t i = 0; i < e.count; ++i) {
             std::string what = e.name + " " + std::to_string(i) + " of " + std::to_string(e.count);

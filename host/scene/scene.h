@@ -56,6 +56,7 @@ enum class MaterialKind {
     Dielectric,            // glass: reflection and refraction at index ior, rough or specular
     DiffuseTransmission,   // Lambert reflection (reflectance) and transmission (transmittance)
     Mix,                   // one of two materials per path vertex (pbrt-v4's MixMaterial)
+    ThinDielectric,        // a thin slab of index ior (pbrt-v4's thindielectric): specular reflection and pass-through
     CoatedConductor,       // approximated: a dielectric coat (ior, roughness) over a conductor (eta, k, baseRoughness)
 };
 
@@ -154,6 +155,14 @@ struct Light {
     glm::mat4 lightToWorld{1.0f};          // the CTM at the LightSource
     std::string where;
 };
+
+// What `kdar render` and `kdar info` say of a scene without an Integrator
+// directive (kdar's default differs from pbrt-v4's on purpose: the paper's
+// scenes are direct lighting; docs/scene-format.md).
+inline std::string noIntegratorNote() {
+    return "no Integrator directive: kdar renders direct lighting (maxdepth 1), where pbrt-v4 would path trace "
+           "(its default \"volpath\", maxdepth 5); add Integrator \"path\" for global illumination";
+}
 
 // The deepest path kdar traces (pbrt's maxdepth above it is clamped, recorded):
 // bounded so that a path stays within lavapipe's loop budget (docs/vulkan.md).

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <glm/gtc/quaternion.hpp>
@@ -180,20 +181,24 @@ shader::GpuMaterial toGpuMaterial(const Material& m) {
         case MaterialKind::DiffuseTransmission: kind = TR_MAT_DIFFUSE_TRANSMISSION; break;
         case MaterialKind::Mix: kind = TR_MAT_MIX; break;
         case MaterialKind::CoatedConductor: kind = TR_MAT_COATED_CONDUCTOR; break;
+        case MaterialKind::ThinDielectric: kind = TR_MAT_THIN_DIELECTRIC; break;
     }
     // A coat without a specular colour: F0 of an index-1.5 dielectric.
     if (kind == TR_MAT_COATED && spec == glm::vec3(0.0f)) spec = glm::vec3(0.04f);
     if (kind == TR_MAT_DIELECTRIC) diffuse = glm::vec3(0.0f);
     if (kind == TR_MAT_DIFFUSE_TRANSMISSION) spec = m.transmittance;
-    if (kind == TR_MAT_MIX) diffuse = glm::vec3(m.mixAmount, 0.0f, 0.0f);
+    // (an amount below FLT_MIN is 0: no denormal reaches the devices)
+    if (kind == TR_MAT_MIX)
+        diffuse = glm::vec3(m.mixAmount < std::numeric_limits<float>::min() ? 0.0f : m.mixAmount, 0.0f, 0.0f);
     float alpha = std::clamp(m.roughness, kMinRoughnessAlpha, 1.0f);  // recorded by the parser
     float baseAlpha = kind == TR_MAT_COATED_CONDUCTOR ? std::clamp(m.baseRoughness, kMinRoughnessAlpha, 1.0f) : 0.0f;
-    const bool delta = m.smooth && (kind == TR_MAT_CONDUCTOR || kind == TR_MAT_DIELECTRIC);
+    const bool delta = (m.smooth && (kind == TR_MAT_CONDUCTOR || kind == TR_MAT_DIELECTRIC)) ||
+                       kind == TR_MAT_THIN_DIELECTRIC;
     g.diffuse = glm::vec4(diffuse, baseAlpha);
     g.specular = glm::vec4(spec, alpha);
     g.kind = glm::uvec4(kind, delta ? 1u : 0u, kind == TR_MAT_MIX ? uint32_t(m.mixA) : 0u,
                         kind == TR_MAT_MIX ? uint32_t(m.mixB) : 0u);
-    g.eta = glm::vec4(kind == TR_MAT_DIELECTRIC ? glm::vec3(m.ior) : m.eta,
+    g.eta = glm::vec4(kind == TR_MAT_DIELECTRIC || kind == TR_MAT_THIN_DIELECTRIC ? glm::vec3(m.ior) : m.eta,
                       kind == TR_MAT_COATED_CONDUCTOR ? m.ior : 0.0f);
     g.k = glm::vec4(m.k, 0.0f);
     return g;

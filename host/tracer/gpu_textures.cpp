@@ -1,6 +1,9 @@
 // gpu_textures.cpp — see gpu_textures.h.
 #include "tracer/gpu_textures.h"
 
+#include <cmath>
+#include <limits>
+
 #include <fmt/format.h>
 
 #include "kdar/error.h"
@@ -9,6 +12,12 @@
 namespace kdar {
 
 static_assert(kMaxTextureOps == int(TR_TEX_REGISTERS), "scene.h's limit is texture.h's register count");
+
+namespace {
+// No denormal reaches the devices (one may flush it, the other not).
+float noDenormal(float v) { return std::fabs(v) < std::numeric_limits<float>::min() ? 0.0f : v; }
+glm::vec4 noDenormal(glm::vec4 v) { return {noDenormal(v.x), noDenormal(v.y), noDenormal(v.z), noDenormal(v.w)}; }
+}  // namespace
 
 std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& prog) {
     const Texture& x = scene_.textures.at(size_t(t));
@@ -45,6 +54,8 @@ std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& 
         case TextureKind::Scale: op.op = glm::uvec4(TR_TEX_SCALE, reg[0], reg[1], 0u); break;
         case TextureKind::Mix: op.op = glm::uvec4(TR_TEX_MIX, reg[0], reg[1], reg[2]); break;
     }
+    op.value = noDenormal(op.value);
+    op.map = noDenormal(op.map);
     prog.push_back(op);
     return std::uint32_t(prog.size()) - 1u;
 }

@@ -1,10 +1,9 @@
 // texture_images.cpp — see texture_images.h.
 #include "tracer/texture_images.h"
 
-#include <png.h>
-
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -12,6 +11,7 @@
 #include "kdar/error.h"
 #include "kdar/limits.h"
 #include "scene/input_file.h"
+#include "tracer/png_raw.h"
 
 namespace kdar {
 
@@ -25,42 +25,30 @@ bool endsWith(std::string s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// 8-bit RGB through libpng's simplified API (palette, grey and alpha expanded
-// or dropped; a 16-bit file is reduced to 8 bits).
+// The raw samples (png_raw.cpp), decoded by the texture's encoding: sRGB by
+// default for PNG (pbrt-v4's rule), else linear or a gamma; 8 or 16 bits.
 TextureImage readPng(const std::string& path, const Texture& t, const std::string& where) {
     std::string bytes, why;
     if (!readInputFile(path, std::uint64_t(1) << 31, "kdar's limit of 2 GiB for a texture file", bytes, why))
         throw Error(where + ": cannot read texture \"" + path + "\": " + why);
-    png_image image{};
-    image.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size()))
-        throw Error(where + ": texture \"" + path + "\" is not a PNG file kdar can read: libpng: " + image.message);
-    if (std::uint64_t(image.width) * image.height > std::uint64_t(kMaxImagePixels)) {
-        png_image_free(&image);
-        throw Error(fmt::format("{}: texture \"{}\" is {}x{}, more than kdar's {} pixels", where, path, image.width,
-                                image.height, kMaxImagePixels));
-    }
-    image.format = PNG_FORMAT_RGB;
-    std::vector<std::uint8_t> px(PNG_IMAGE_SIZE(image));
-    if (!png_image_finish_read(&image, nullptr, px.data(), 0, nullptr)) {
-        const std::string msg = image.message;
-        png_image_free(&image);
-        throw Error(where + ": texture \"" + path + "\": libpng: " + msg);
-    }
-    TextureImage img;
-    img.width = int(image.width);
-    img.height = int(image.height);
-    img.rgb.resize(px.size());
-    double lut[256];
-    for (int v = 0; v < 256; ++v) {
-        const double x = v / 255.0;
+    PngRaw raw;
+    if (!readPngRaw(bytes, std::uint64_t(kMaxImagePixels), raw, why))
+        throw Error(where + ": texture \"" + path + "\" is not a PNG file kdar can read: " + why);
+    const int levels = raw.bitDepth == 16 ? 65536 : 256;
+    std::vector<float> lut(static_cast<std::size_t>(levels));
+    for (int v = 0; v < levels; ++v) {
+        const double x = v / double(levels - 1);
         switch (t.encoding) {
-            case Texture::Encoding::Linear: lut[v] = x; break;
-            case Texture::Encoding::Gamma: lut[v] = std::pow(x, double(t.gamma)); break;
-            default: lut[v] = srgbToLinear(x); break;  // PNG's default, as pbrt's
+            case Texture::Encoding::Linear: lut[std::size_t(v)] = float(x); break;
+            case Texture::Encoding::Gamma: lut[std::size_t(v)] = float(std::pow(x, double(t.gamma))); break;
+            default: lut[std::size_t(v)] = float(srgbToLinear(x)); break;  // PNG's default, as pbrt's
         }
     }
-    for (size_t i = 0; i < px.size(); ++i) img.rgb[i] = float(lut[px[i]]);
+    TextureImage img;
+    img.width = raw.width;
+    img.height = raw.height;
+    img.rgb.resize(raw.rgb.size());
+    for (std::size_t i = 0; i < raw.rgb.size(); ++i) img.rgb[i] = lut[raw.rgb[i]];
     return img;
 }
 
@@ -99,8 +87,10 @@ TextureImage readTextureImage(const Texture& t) {
         throw Error(where + ": texture \"" + t.filename + "\": kdar reads .exr and .png textures (convert others, "
                             "e.g. with oiiotool from Debian's openimageio-tools)");
     if (img.width <= 0 || img.height <= 0) throw Error(where + ": texture \"" + t.filename + "\" has no pixels");
-    // Negative texels are clamped to 0 (the lookup clamps its result too, as pbrt's ClampZero).
-    for (float& v : img.rgb) v = std::max(v, 0.0f);
+    // Negative texels stay (pbrt clamps after the bilinear blend, as texture.h
+    // does); values below FLT_MIN become 0: no denormal reaches the devices.
+    for (float& v : img.rgb)
+        if (std::fabs(v) < std::numeric_limits<float>::min()) v = 0.0f;
     if (t.isFloat)
         for (size_t p = 0; p < img.rgb.size(); p += 3) img.rgb[p + 1] = img.rgb[p + 2] = img.rgb[p];
     return img;

@@ -1,7 +1,8 @@
 // texture_images.h — an imagemap texture's file read into linear RGB texels:
 // OpenEXR (linear unless the scene says otherwise) through kdar's EXR reader,
-// PNG (sRGB unless the scene says otherwise) through libpng — the two image
-// libraries kdar already links; other formats are refused by name.
+// PNG (sRGB unless the scene says otherwise; 8 or 16 bits, alpha dropped)
+// through libpng — the two image libraries kdar already links; other formats
+// are refused by name.
 #pragma once
 
 #include <string>

@@ -21,6 +21,9 @@
 //                      weighted by (1 − F(cos_i))(1 − F(cos_o)) — no
 //                      inter-reflection between the layers (kdar's
 //                      approximation, as for coated diffuse)
+//   thin dielectric    a thin slab (pbrt-v4's ThinDielectricBxDF): reflects
+//                      R = F + T²F/(1 − F²) of the light (all the inter-
+//                      reflections inside it), passes the rest straight on
 //   specular (kind.y)  conductor and dielectric with alpha < 1e-3 (pbrt's
 //                      "effectively smooth") or index 1: a delta lobe, only
 //                      sampled (trSampleSpecular); its value and density are 0
@@ -58,7 +61,7 @@ KDAR_FN bool trIsSpecular(GpuMaterial mat) { return mat.kind.y != 0u; }
 
 KDAR_FN bool trTransmits(GpuMaterial mat) {
     uint kind = mat.kind.x;
-    return kind == TR_MAT_DIELECTRIC || kind == TR_MAT_DIFFUSE_TRANSMISSION;
+    return kind == TR_MAT_DIELECTRIC || kind == TR_MAT_DIFFUSE_TRANSMISSION || kind == TR_MAT_THIN_DIELECTRIC;
 }
 
 // The index beyond the surface over the index on wo's side.
@@ -91,8 +94,9 @@ KDAR_FN PRECISE vec3 trTransmissionHalf(vec3 n, vec3 wo, vec3 wi, float eta) {
     return h;
 }
 
-// BSDF value f(wo, wi) about the viewer-facing normal n.
-KDAR_FN vec3 trBsdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool front) {
+// BSDF value f(wo, wi) about the viewer-facing normal n (PRECISE: the sums
+// of its return expressions are never fused).
+KDAR_FN PRECISE vec3 trBsdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool front) {
     PRECISE float ci = trDot(n, wi);
     PRECISE float co = trDot(n, wo);
     uint kind = mat.kind.x;
@@ -211,7 +215,8 @@ KDAR_FN bool trRefract(vec3 wo, vec3 h, float eta, OUT(vec3) wi) {
     PRECISE float sin2T = (1.0f - c * c) / (eta * eta);
     if (!(sin2T < 1.0f)) return false;
     PRECISE float cosT = sqrt(1.0f - sin2T);
-    wi = trNormalize(h * (c / eta - cosT) - wo / eta);
+    PRECISE vec3 t = h * (c / eta - cosT) - wo / eta;
+    wi = trNormalize(t);
     return true;
 }
 
@@ -254,7 +259,8 @@ KDAR_FN bool trSampleBsdf(GpuMaterial mat, vec3 n, vec3 wo, bool front, float u1
             return trDot(n, wi) < -1.0e-7f;
         }
     }
-    wi = h * (2.0f * oh) - wo;
+    PRECISE vec3 r = h * (2.0f * oh) - wo;
+    wi = r;
     return trDot(n, wi) > 1.0e-7f;
 }
 
@@ -264,7 +270,15 @@ KDAR_FN bool trSampleSpecular(GpuMaterial mat, vec3 n, vec3 wo, bool front, floa
     PRECISE float co = trDot(n, wo);
     if (!(co > 0.0f)) return false;
     weight = vec3(1.0f, 1.0f, 1.0f);
-    if (mat.kind.x == TR_MAT_DIELECTRIC) {
+    if (mat.kind.x == TR_MAT_THIN_DIELECTRIC) {
+        PRECISE float R = trFrDielectric(co, mat.eta.x);
+        PRECISE float T = 1.0f - R;
+        if (R < 1.0f) R = R + T * T * R / (1.0f - R * R);
+        if (!(uLobe < R)) {  // straight through, into the same medium: weight 1
+            wi = -wo;
+            return true;
+        }
+    } else if (mat.kind.x == TR_MAT_DIELECTRIC) {
         PRECISE float eta = trRelativeEta(mat, front);
         if (!(uLobe < trFrDielectric(co, eta)) && trRefract(wo, n, eta, wi)) {
             PRECISE float s = 1.0f / (eta * eta);
@@ -276,7 +290,8 @@ KDAR_FN bool trSampleSpecular(GpuMaterial mat, vec3 n, vec3 wo, bool front, floa
                       trFrComplex(co, mat.eta.y, mat.k.y),
                       trFrComplex(co, mat.eta.z, mat.k.z));
     }
-    wi = trNormalize(n * (2.0f * co) - wo);
+    PRECISE vec3 r = n * (2.0f * co) - wo;
+    wi = trNormalize(r);
     return trDot(n, wi) > 0.0f;
 }
 

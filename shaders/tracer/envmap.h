@@ -1,7 +1,7 @@
 // envmap.h — pbrt-v4's equal-area square ↔ sphere mapping (Clarberg 2008, the
 // parameterization of ImageInfiniteLight's maps), in arithmetic and square
 // roots only: sin/cos of φ ∈ [0, π/2] from trSinCosQuarter about π/4, and
-// pbrt's degree-6 polynomial for atan(b/a)·2/π (max error 2.33e-7). Pure math:
+// pbrt's degree-6 polynomial for atan(b/a)·2/π (trAtanQuarterTurns, tmath.h). Pure math:
 // C++ includes it at namespace scope (tracer/shader_kernels.h).
 #ifndef KDAR_TRACER_ENVMAP_H
 #define KDAR_TRACER_ENVMAP_H
@@ -40,13 +40,7 @@ KDAR_FN PRECISE vec2 trEqualAreaSphereToSquare(vec3 dir) {
     PRECISE float b = min(x, y);
     if (a == 0.0f) b = 0.0f;
     else b = b / a;
-    PRECISE float phi = 0.406758566246788489601959989e-5f +
-                        b * (0.636226545274016134946890922156f +
-                             b * (0.61572017898280213493197203466e-2f +
-                                  b * (-0.247333733281268944196501420480f +
-                                       b * (0.881770664775316294736387951347e-1f +
-                                            b * (0.419038818029165735901852432784e-1f +
-                                                 b * (-0.251390972343483509333252996350e-1f))))));
+    PRECISE float phi = trAtanQuarterTurns(b);
     if (x < y) phi = 1.0f - phi;
     PRECISE float v = phi * r;
     PRECISE float u = r - v;

@@ -33,6 +33,7 @@
 #define TR_MAT_DIELECTRIC 3u
 #define TR_MAT_DIFFUSE_TRANSMISSION 4u
 #define TR_MAT_MIX 5u  // kind.z, kind.w: the two materials; diffuse.x: the second's probability
+#define TR_MAT_THIN_DIELECTRIC 7u   // a thin slab of index eta.x: specular only (kind.y = 1)
 #define TR_MAT_COATED_CONDUCTOR 6u  // coat: specular.w alpha, eta.w index; base: eta/k rgb, diffuse.w alpha
 #define TR_TEX_CONSTANT 0u      // value
 #define TR_TEX_IMAGE 1u         // bilinear lookup in kdarTexels (texture.h)

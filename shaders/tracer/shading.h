@@ -397,21 +397,23 @@ KDAR_FN vec2 trSurfaceUv(TrHit hit, vec3 p, float time) {
     return vec2(u, v);
 }
 
+// x clamped to [0, 1], NaN to 0 (an ordered comparison: the same on both devices,
+// where min/max of a NaN need not be).
+KDAR_FN float trClamp01(float x) { return x > 0.0f ? min(x, 1.0f) : 0.0f; }
+
 // Material m at a hit, its textures evaluated there (reflectances clamped to
 // [0, 1], as pbrt's materials clamp theirs).
 KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, float time) {
     GpuMaterial mat = kdarMaterials[m];
     if (mat.tex.y == 0u && mat.tex.w == 0u) return mat;
     vec2 uv = trSurfaceUv(hit, p, time);
-    PRECISE vec3 zero = vec3(0.0f, 0.0f, 0.0f);
-    PRECISE vec3 one = vec3(1.0f, 1.0f, 1.0f);
     if (mat.tex.y != 0u) {
-        PRECISE vec3 r = min(max(trEvalTexture(mat.tex.x, mat.tex.y, uv), zero), one);
-        mat.diffuse = vec4(r.x, r.y, r.z, mat.diffuse.w);
+        vec3 r = trEvalTexture(mat.tex.x, mat.tex.y, uv);
+        mat.diffuse = vec4(trClamp01(r.x), trClamp01(r.y), trClamp01(r.z), mat.diffuse.w);
     }
     if (mat.tex.w != 0u) {
-        PRECISE vec3 t = min(max(trEvalTexture(mat.tex.z, mat.tex.w, uv), zero), one);
-        mat.specular = vec4(t.x, t.y, t.z, mat.specular.w);
+        vec3 t = trEvalTexture(mat.tex.z, mat.tex.w, uv);
+        mat.specular = vec4(trClamp01(t.x), trClamp01(t.y), trClamp01(t.z), mat.specular.w);
     }
     return mat;
 }
@@ -465,6 +467,9 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
     uint key = trSampleKey(s, seed);
     uint maxDepth = kdarInfo.path.x;
     PRECISE vec3 beta = vec3(1.0f, 1.0f, 1.0f);
+    // The η² factors of the refractions so far: roulette judges beta·etaScale,
+    // as pbrt-v4 does, so that radiance compressed inside glass is not culled.
+    PRECISE float etaScale = 1.0f;
     float ls = s.ls;
     float lt = s.lt;
     for (uint depth = 0u; depth < maxDepth; depth = depth + 1u) {
@@ -494,10 +499,15 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
             if (!(pdf > 0.0f)) break;
             beta = beta * trBsdf(m, ns, wo, wi, front) * (abs(trDot(ns, wi)) / pdf);
         }
+        if (m.kind.x == TR_MAT_DIELECTRIC && trDot(ns, wi) < 0.0f) {
+            PRECISE float eta = trRelativeEta(m, front);
+            etaScale = etaScale * (eta * eta);
+        }
         // Russian roulette from the second bounce on, as pbrt-v4's PathIntegrator.
         PRECISE float bmax = max(max(beta.x, beta.y), beta.z);
-        if (depth >= 1u && bmax < 1.0f) {
-            PRECISE float q = 1.0f - bmax;
+        PRECISE float rrMax = bmax * etaScale;
+        if (depth >= 1u && rrMax < 1.0f) {
+            PRECISE float q = 1.0f - rrMax;
             if (rngFloat(seed, key, 0u, k + 3u) < q) break;
             beta = beta / (1.0f - q);
         }

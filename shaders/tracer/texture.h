@@ -65,7 +65,8 @@ KDAR_FN vec3 trTexImage(GpuTexOp o, float s, float t) {
     v = v + trTexel(o, xi + 1, yi + 1) * (dx * dy);
     v = v * o.value.x;
     if (o.value.y != 0.0f) v = vec3(1.0f, 1.0f, 1.0f) - v;
-    return max(v, vec3(0.0f, 0.0f, 0.0f));
+    // pbrt's ClampZero, NaN to 0 by ordered comparisons (min/max of a NaN differ by device).
+    return vec3(v.x > 0.0f ? v.x : 0.0f, v.y > 0.0f ? v.y : 0.0f, v.z > 0.0f ? v.z : 0.0f);
 }
 
 // The odd squares of a checkerboard: floor(s) + floor(t) odd (NaN and ±inf

@@ -172,9 +172,20 @@ KDAR_FN PRECISE float trFrDielectric(float cosI, float eta) {
     return 0.5f * (parl * parl + perp * perp);
 }
 
-// The angle of (x, y) from +x, counter-clockwise, in turns [0, 1]: pbrt's
-// degree-6 polynomial for atan(b/a)·2/π in the first octant (max error
-// 2.33e-7, envmap.h uses it too), mirrored into the other seven.
+// atan(b)·2/π for b in [0, 1]: pbrt-v4's degree-6 polynomial (off by at most
+// 4.1e-6 quarter turns, at b = 0). Arithmetic only, the same bits on both devices.
+KDAR_FN PRECISE float trAtanQuarterTurns(float b) {
+    return 0.406758566246788489601959989e-5f +
+           b * (0.636226545274016134946890922156f +
+                b * (0.61572017898280213493197203466e-2f +
+                     b * (-0.247333733281268944196501420480f +
+                          b * (0.881770664775316294736387951347e-1f +
+                               b * (0.419038818029165735901852432784e-1f +
+                                    b * (-0.251390972343483509333252996350e-1f))))));
+}
+
+// The angle of (x, y) from +x, counter-clockwise, in turns [0, 1]:
+// trAtanQuarterTurns in the first octant, mirrored into the other seven.
 KDAR_FN PRECISE float trAngleTurns(float x, float y) {
     PRECISE float ax = abs(x);
     PRECISE float ay = abs(y);
@@ -182,13 +193,7 @@ KDAR_FN PRECISE float trAngleTurns(float x, float y) {
     PRECISE float b = min(ax, ay);
     if (a == 0.0f) b = 0.0f;
     else b = b / a;
-    PRECISE float q = 0.406758566246788489601959989e-5f +
-                      b * (0.636226545274016134946890922156f +
-                           b * (0.61572017898280213493197203466e-2f +
-                                b * (-0.247333733281268944196501420480f +
-                                     b * (0.881770664775316294736387951347e-1f +
-                                          b * (0.419038818029165735901852432784e-1f +
-                                               b * (-0.251390972343483509333252996350e-1f))))));
+    PRECISE float q = trAtanQuarterTurns(b);
     if (ax < ay) q = 1.0f - q;  // quarter turns within the quadrant
     if (x < 0.0f) q = 2.0f - q;
     if (y < 0.0f) q = 4.0f - q;

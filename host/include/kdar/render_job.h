@@ -58,6 +58,7 @@ struct RenderOutcome {
     RenderSpace space;
     std::string deviceUsed;              // "cpu", or the Vulkan device's name
     std::string notice;                  // e.g. why auto fell back to the CPU
+    std::string integratorNote;          // a scene without an Integrator: what kdar renders instead of pbrt
     std::vector<std::string> warnings;   // e.g. non-finite samples removed (--strict: an error instead)
     std::vector<std::string> approximations;  // from the scene parser
     size_t triangles = 0;

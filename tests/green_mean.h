@@ -1,0 +1,46 @@
+// green_mean.h — a scene (pbrt text) rendered by the random sampler at 16 × 16,
+// reduced to its image's green-channel mean and that mean's standard error over
+// pixels (each pixel an independent estimate): what the tracers' closed-form
+// tests compare with their truths.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "kdar/sampler.h"
+#include "scene/derive_space.h"
+#include "scene/pbrt_parser.h"
+#include "tracer/scene_integrand.h"
+
+namespace kdar::test {
+
+struct Mean {
+    double value = 0.0, standardError = 0.0;
+};
+
+inline Mean greenMean(const std::string& text, const std::string& path, int spp, TracerKind tracer,
+                      std::uint32_t seed) {
+    const Scene scene = parseSceneString(text, path);
+    SamplerSettings s;
+    s.width = 16;
+    s.height = 16;
+    s.spp = spp;
+    s.seed = seed;
+    const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, seed);
+    const RenderResult r = renderRandom(*f, s);
+    double sum = 0.0, sum2 = 0.0;
+    const size_t n = size_t(s.width) * s.height;
+    for (size_t p = 0; p < n; ++p) {
+        const double v = r.image.rgb[p * 3 + 1];
+        sum += v;
+        sum2 += v * v;
+    }
+    Mean m;
+    m.value = sum / n;
+    m.standardError = std::sqrt(std::max(0.0, sum2 / n - m.value * m.value) / (n - 1));
+    return m;
+}
+
+}  // namespace kdar::test
