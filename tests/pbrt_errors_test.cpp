@@ -118,7 +118,9 @@ TEST(PbrtErrors, UnsupportedTypes) {
     expectError(W + "LightSource \"infinite\" \"string filename\" \"sky.exr\"\n",
                 {"bad.pbrt:2:24:", "cannot open", "sky.exr"});
     expectError(W + "LightSource \"infinite\" \"string filename\" \"sky.exr\" \"point3 portal\" [0 0 0 1 0 0 1 1 0 0 1 0]\n",
-                {"bad.pbrt:2:", "portal", "not supported"});
+                {"bad.pbrt:2:", "unsupported parameter \"portal\"", "no portal infinite lights"});
+    expectError(W + "LightSource \"infinite\" \"rgb L\" [1 1 1] \"point3 portal\" [0 0 0 1 0 0 1 1 0 0 1 0]\n",
+                {"bad.pbrt:2:", "unsupported parameter \"point3 portal\"", "no portal infinite lights"});
     expectError(W + "Material \"diffuse\" \"texture reflectance\" \"checks\"\n", {"bad.pbrt:2:20:", "texture"});
 }
 

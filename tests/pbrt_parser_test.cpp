@@ -306,6 +306,28 @@ TEST(PbrtParser, CylinderIsTessellatedFacingOutwardWithPbrtsUv) {
         EXPECT_THROW(parse(std::string("WorldBegin\nShape \"cylinder\" ") + bad + "\n"), Error) << bad;
 }
 
+// An annulus over a quarter turn: innerradius and phimax as pbrt-v4's disk.
+TEST(PbrtParser, DiskTakesAnInnerRadiusAndPhimax) {
+    Scene s = parse("WorldBegin\nShape \"disk\" \"float radius\" 2 \"float innerradius\" 1 \"float phimax\" 90\n");
+    const TriangleMesh& m = s.shapes.at(0).mesh;
+    float area = 0.0f;
+    for (const glm::uvec3& t : m.triangles) {
+        const glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+        EXPECT_GT(n.z, 0.0f);
+        area += 0.5f * n.z;
+    }
+    EXPECT_NEAR(area, 0.25f * 3.14159265f * (4.0f - 1.0f), 0.01f * 2.356f);  // a quarter of π(r² − ri²)
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        const glm::vec3 p = m.positions[i];
+        const float r = std::sqrt(p.x * p.x + p.y * p.y);
+        EXPECT_GE(p.x, -1e-5f);
+        EXPECT_GE(p.y, -1e-5f);
+        EXPECT_NEAR(m.uv[i].y, (2.0f - r) / (2.0f - 1.0f), 1e-5f);
+        EXPECT_NEAR(m.uv[i].x, std::atan2(p.y, p.x) / (0.5 * 3.14159265358979), 1e-5);
+    }
+    EXPECT_THROW(parse("WorldBegin\nShape \"disk\" \"float radius\" 1 \"float innerradius\" 1\n"), Error);
+}
+
 TEST(PbrtParser, BilinearPatchBecomesTwoTrianglesOnItsFrontSide) {
     // pbrt order p00 p10 p01 p11; front side = cross(p10 - p00, p01 - p00) = +z here.
     Scene s = parse("WorldBegin\nShape \"bilinearmesh\" \"point3 P\" [0 0 0  2 0 0  0 1 0  2 1 0]\n");

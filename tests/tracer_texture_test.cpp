@@ -274,7 +274,7 @@ TEST(TracerTexture, BadTexturesAreErrorsNamingWhatAndWhere) {
     expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"broken.png\"\n"
                             "Material \"diffuse\" \"texture reflectance\" \"p\"\nShape \"sphere\"\n",
                      d),
-             {"scene.pbrt:3:", "broken.png", "not a PNG file"});
+             {"scene.pbrt:3:", "broken.png", "cannot be decoded as PNG", "no PNG signature"});
     expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"missing.exr\"\n"
                             "Material \"diffuse\" \"texture reflectance\" \"p\"\nShape \"sphere\"\n",
                      d),

@@ -44,6 +44,7 @@ struct PushedState {
 struct PendingMaterial {
     int slot = 0;
     SourceLoc at;
+    std::string user;          // who named it first: "NamedMaterial", or the mix material's directive
     std::string includeChain;  // Context::includeChain() at the use
 };
 

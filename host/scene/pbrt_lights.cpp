@@ -94,8 +94,10 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         light.kind = LightKind::ImageInfinite;
         const SourceLoc fAt = params.where("filename", at);
         if (params.has("L")) fail(params.where("L", at), params.context() + ": give either \"L\" or \"filename\", not both");
+        // Before the file is looked for (the same words as ParamList::finish's for a constant light).
         if (params.has("portal"))
-            fail(params.where("portal", at), params.context() + ": portal infinite lights are not supported");
+            fail(params.where("portal", at), "unsupported parameter \"portal\" for " + params.context() +
+                                                 ": kdar has no portal infinite lights (docs/scene-format.md)");
         const std::string name = params.getString("filename", "");
         const float scale = params.getFloat("scale", 1.0f);
         if (const Param* q = params.consume("illuminance"))

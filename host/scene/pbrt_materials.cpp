@@ -190,7 +190,7 @@ float dielectricIor(Context& ctx, ParamList& params, const SourceLoc& at) {
 
 // The slot of named material `name`: defined, or a placeholder that a later
 // MakeNamedMaterial fills (pbrt-v4 allows forward references).
-int namedMaterialSlot(Context& ctx, const std::string& name, const SourceLoc& at) {
+int namedMaterialSlot(Context& ctx, const std::string& name, const SourceLoc& at, const std::string& user) {
     auto it = ctx.namedMaterials.find(name);
     if (it != ctx.namedMaterials.end()) return it->second;
     auto pending = ctx.pendingMaterials.find(name);
@@ -199,7 +199,7 @@ int namedMaterialSlot(Context& ctx, const std::string& name, const SourceLoc& at
         placeholder.name = name;
         ctx.scene.materials.push_back(placeholder);
         pending = ctx.pendingMaterials
-                      .emplace(name, PendingMaterial{int(ctx.scene.materials.size()) - 1, at, ctx.includeChain()})
+                      .emplace(name, PendingMaterial{int(ctx.scene.materials.size()) - 1, at, user, ctx.includeChain()})
                       .first;
     }
     return pending->second.slot;
@@ -219,8 +219,8 @@ void addMixMaterial(Context& ctx, ParamList& params, const SourceLoc& at, Materi
         amount = std::clamp(amount, 0.0f, 1.0f);
     }
     m.mixAmount = amount;
-    m.mixA = namedMaterialSlot(ctx, names[0], mAt);
-    m.mixB = namedMaterialSlot(ctx, names[1], mAt);
+    m.mixA = namedMaterialSlot(ctx, names[0], mAt, params.context());
+    m.mixB = namedMaterialSlot(ctx, names[1], mAt, params.context());
 }
 
 void ignoreParams(Context& ctx, ParamList& params, std::initializer_list<const char*> names, const std::string& why) {
@@ -336,7 +336,7 @@ void defineNamedMaterial(Context& ctx, const std::string& name, ParamList& param
 }
 
 void useNamedMaterial(Context& ctx, const std::string& name, const SourceLoc& at) {
-    ctx.gs.material = namedMaterialSlot(ctx, name, at);
+    ctx.gs.material = namedMaterialSlot(ctx, name, at, "NamedMaterial");
 }
 
 void checkNamedMaterialsDefined(const Context& ctx) {
@@ -348,7 +348,7 @@ void checkNamedMaterialsDefined(const Context& ctx) {
     if (!first) return;
     std::vector<std::string> known;
     for (const auto& [name, index] : ctx.namedMaterials) known.push_back(name);
-    throw Error(first->at.str() + ": NamedMaterial: unknown material \"" + firstName +
+    throw Error(first->at.str() + ": " + first->user + ": unknown material \"" + firstName +
                 "\" (no MakeNamedMaterial defines it in the scene)" + didYouMean(firstName, known) +
                 first->includeChain);
 }

@@ -317,6 +317,7 @@ constexpr std::pair<const char*, const char*> kUnsupportedParams[] = {
     {"displacement", "bump and displacement mapping"},
     {"normalmap", "normal mapping"},
     {"alpha", "alpha (cut-out) masks"},
+    {"portal", "portal infinite lights"},
 };
 
 void ParamList::finish() const {

@@ -156,26 +156,47 @@ void plyMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     ctx.scene.shapes.push_back(std::move(s));
 }
 
+// pbrt-v4's disk: radius, innerradius (an annulus), height, phimax; front
+// side +z; (u, v) = (φ/phimax, (radius − r)/(radius − innerradius)).
+// Tessellated: one ring of triangles around a centre (innerradius 0, one
+// centre vertex per triangle for its u) or of quads (an annulus).
 void disk(Context& ctx, ParamList& params, const SourceLoc& at) {
-    float radius = params.getFloat("radius", 1.0f);
-    float height = params.getFloat("height", 0.0f);
-    if (!(radius > 0.0f)) fail(params.where("radius", at), "Shape \"disk\": radius must be > 0");
+    const float radius = params.getFloat("radius", 1.0f);
+    const float inner = params.getFloat("innerradius", 0.0f);
+    const float height = params.getFloat("height", 0.0f);
+    const float phimax = params.getFloat("phimax", 360.0f);
+    if (!(radius > 0.0f) || !std::isfinite(radius)) fail(params.where("radius", at), "Shape \"disk\": radius must be > 0");
+    if (!(inner >= 0.0f && inner < radius))
+        fail(params.where("innerradius", at), "Shape \"disk\": innerradius must be in [0, radius)");
+    if (!std::isfinite(height)) fail(params.where("height", at), "Shape \"disk\": height must be finite");
+    if (!(phimax > 0.0f)) fail(params.where("phimax", at), "Shape \"disk\": phimax must be > 0");
+    const double phiDegrees = std::min(double(phimax), 360.0);  // pbrt clamps it to 360
     params.finish();
-    ctx.approximate(at, "disk tessellated into " + std::to_string(kDiskSegments) + " triangles");
+    const int segments = std::max(1, int(std::ceil(kDiskSegments * phiDegrees / 360.0)));
+    ctx.approximate(at, "disk tessellated into " + std::to_string(inner > 0.0f ? 2 * segments : segments) +
+                            " triangles");
     Shape s = baseShape(ctx, at);
-    // pbrt's (u, v) = (φ/2π, (rmax − r)/rmax): rim vertices 0 … N (the seam
-    // twice, u = 0 and 1), one centre vertex per triangle (v = 1, u mid-triangle).
-    for (int i = 0; i <= kDiskSegments; ++i) {
-        const double u = double(i) / kDiskSegments, phi = 2.0 * 3.14159265358979323846 * u;
-        s.mesh.positions.emplace_back(float(radius * std::cos(phi)), float(radius * std::sin(phi)), height);
-        s.mesh.uv.emplace_back(float(u), 0.0f);
+    // Rim vertices 0 … segments (the seam twice: u = 0 and 1), then the inner ring.
+    for (int ring = 0; ring < (inner > 0.0f ? 2 : 1); ++ring) {
+        const double r = ring == 0 ? radius : inner;
+        for (int i = 0; i <= segments; ++i) {
+            const double u = double(i) / segments, phi = u * phiDegrees * 3.14159265358979323846 / 180.0;
+            s.mesh.positions.emplace_back(float(r * std::cos(phi)), float(r * std::sin(phi)), height);
+            s.mesh.uv.emplace_back(float(u), ring == 0 ? 0.0f : 1.0f);
+        }
     }
     // Counter-clockwise seen from +z: the front face is +z, as pbrt's disk normal.
-    for (unsigned i = 0; i < unsigned(kDiskSegments); ++i) {
-        const unsigned centre = unsigned(s.mesh.positions.size());
-        s.mesh.positions.emplace_back(0.0f, 0.0f, height);
-        s.mesh.uv.emplace_back((float(i) + 0.5f) / float(kDiskSegments), 1.0f);
-        s.mesh.triangles.emplace_back(centre, i, i + 1u);
+    const unsigned n = unsigned(segments) + 1u;
+    for (unsigned i = 0; i < unsigned(segments); ++i) {
+        if (inner > 0.0f) {
+            s.mesh.triangles.emplace_back(n + i, i, i + 1u);
+            s.mesh.triangles.emplace_back(n + i, i + 1u, n + i + 1u);
+        } else {
+            const unsigned centre = unsigned(s.mesh.positions.size());
+            s.mesh.positions.emplace_back(0.0f, 0.0f, height);
+            s.mesh.uv.emplace_back((float(i) + 0.5f) / float(segments), 1.0f);
+            s.mesh.triangles.emplace_back(centre, i, i + 1u);
+        }
     }
     ctx.scene.shapes.push_back(std::move(s));
 }

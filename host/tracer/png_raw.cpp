@@ -47,11 +47,15 @@ unsigned char* decode(Source* src, std::uint64_t maxPixels, png_uint_32* w, png_
     png_infop info = png_create_info_struct(png);
     unsigned char* volatile pixels = nullptr;
     png_bytep* volatile rows = nullptr;
-    if (!info || setjmp(png_jmpbuf(png))) {
+    if (!info) {
+        png_destroy_read_struct(&png, nullptr, nullptr);
+        std::strcpy(src->message, "out of memory");
+        return nullptr;
+    }
+    if (setjmp(png_jmpbuf(png))) {  // src->message holds libpng's reason (onError)
         std::free(pixels);
         std::free(rows);
-        png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
-        if (!info) std::strcpy(src->message, "out of memory");
+        png_destroy_read_struct(&png, &info, nullptr);
         return nullptr;
     }
     png_set_read_fn(png, src, readFromMemory);

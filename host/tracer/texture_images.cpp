@@ -33,7 +33,7 @@ TextureImage readPng(const std::string& path, const Texture& t, const std::strin
         throw Error(where + ": cannot read texture \"" + path + "\": " + why);
     PngRaw raw;
     if (!readPngRaw(bytes, std::uint64_t(kMaxImagePixels), raw, why))
-        throw Error(where + ": texture \"" + path + "\" is not a PNG file kdar can read: " + why);
+        throw Error(where + ": texture \"" + path + "\" cannot be decoded as PNG: " + why);
     const int levels = raw.bitDepth == 16 ? 65536 : 256;
     std::vector<float> lut(static_cast<std::size_t>(levels));
     for (int v = 0; v < levels; ++v) {
