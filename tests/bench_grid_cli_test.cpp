@@ -81,7 +81,10 @@ TEST(BenchGridCli, QuickGridWritesOneRowPerConfigurationWithItsFigures) {
                 EXPECT_EQ(be, "never") << what;
             } else {
                 const double c = std::max(0.0, (ek * tk - eb * tb) / (num(r, "samples") * (eb - ek))) * 1e6;
-                EXPECT_NEAR(std::stod(be), c, 1e-3 * c + 1e-6) << what;
+                // The CSV's figures carry 6 significant digits; where ek·tk and eb·tb
+                // nearly cancel, their rounding (≤ 5e-6 each, 2e-5 with margin) dominates.
+                const double rounding = 1e6 * 2e-5 * (ek * tk + eb * tb) / (num(r, "samples") * (eb - ek));
+                EXPECT_NEAR(std::stod(be), c, 1e-3 * c + rounding + 1e-6) << what;
             }
         } else {
             EXPECT_EQ(r.at("params"), "-") << what;
