@@ -103,6 +103,8 @@ void addTexture(Context& ctx, const std::string& name, const std::string& type, 
 // The texture a "texture <name>" parameter names (-1: the parameter is absent
 // or not a texture): defined before, of the kind asked for, else an error.
 int textureParam(Context& ctx, ParamList& params, const std::string& name, bool isFloat);
+// A new texture: `texture` times the constant `scale` (its name kept for messages).
+int scaledTexture(Context& ctx, int texture, float scale);
 // An error at `at` when texture's program exceeds kMaxTextureOps ops.
 void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context);
 

@@ -54,10 +54,11 @@ glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, c
 
 namespace {
 
+// A colour times `scale`, clamped to 1 as pbrt clamps reflectances (recorded).
 glm::vec3 reflectanceParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
-                           const SourceLoc& at) {
+                           const SourceLoc& at, float scale = 1.0f) {
     SourceLoc pAt = params.where(name, at);
-    glm::vec3 r = colorParam(ctx, params, name, fallback, at);
+    glm::vec3 r = colorParam(ctx, params, name, fallback, at) * scale;
     if (r.x > 1.0f || r.y > 1.0f || r.z > 1.0f) {
         ctx.approximate(pAt, "'" + name + "' above 1 clamped to 1 (as pbrt does)");
         r = glm::min(r, glm::vec3(1.0f));
@@ -70,27 +71,9 @@ glm::vec3 reflectanceParam(Context& ctx, ParamList& params, const std::string& n
 glm::vec3 reflectanceOrTexture(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
                                const SourceLoc& at, int& texture, float scale = 1.0f) {
     texture = textureParam(ctx, params, name, false);
-    if (texture < 0) {
-        glm::vec3 r = colorParam(ctx, params, name, fallback, at) * scale;
-        if (r.x > 1.0f || r.y > 1.0f || r.z > 1.0f) {  // pbrt clamps scale·r to [0, 1]
-            ctx.approximate(params.where(name, at), "'" + name + "' above 1 clamped to 1 (as pbrt does)");
-            r = glm::min(r, glm::vec3(1.0f));
-        }
-        return r;
-    }
+    if (texture < 0) return reflectanceParam(ctx, params, name, fallback, at, scale);  // pbrt clamps scale·r
     if (scale != 1.0f) {
-        Texture c;
-        c.kind = TextureKind::Constant;
-        c.value = glm::vec3(scale);
-        c.isFloat = true;
-        ctx.scene.textures.push_back(c);
-        Texture product;
-        product.kind = TextureKind::Scale;
-        product.a = texture;
-        product.b = int(ctx.scene.textures.size()) - 1;
-        product.name = ctx.scene.textures[size_t(texture)].name;
-        ctx.scene.textures.push_back(product);
-        texture = int(ctx.scene.textures.size()) - 1;
+        texture = scaledTexture(ctx, texture, scale);
         checkTextureSize(ctx, texture, params.where(name, at), params.context());
     }
     return fallback;
@@ -173,15 +156,26 @@ glm::vec3 dielectricF0(Context& ctx, ParamList& params, const SourceLoc& at) {
     return fresnelNormalIncidence(eta, glm::vec3(0.0f));
 }
 
-// A dielectric's index: "float eta" or a spectrum (pbrt's named glasses), at
-// 532 nm where it varies (kdar renders no dispersion).
-float dielectricIor(Context& ctx, ParamList& params, const SourceLoc& at) {
-    const SourceLoc eAt = params.where("eta", at);
-    const glm::vec3 eta = colorParam(ctx, params, "eta", glm::vec3(1.5f), at);
+// A dielectric's index (parameter `name`, pbrt's default 1.5): a float or a
+// spectrum (pbrt's named glasses), at 532 nm where it varies (kdar renders no
+// dispersion), within [lo, hi]: Fresnel and refraction divide by it and its
+// square, which must stay normal floats (a coat's index also divides the
+// conductor's, hence its narrower range).
+struct IorRange {
+    float lo, hi;
+    const char* text;  // for messages
+};
+constexpr IorRange kIorRange{1e-6f, 1e6f, "1e-6 … 1e6"};
+constexpr IorRange kCoatIorRange{1e-3f, 1e3f, "1e-3 … 1e3"};
+
+float dielectricIor(Context& ctx, ParamList& params, const SourceLoc& at, const std::string& name = "eta",
+                    const IorRange& range = kIorRange) {
+    const SourceLoc eAt = params.where(name, at);
+    const glm::vec3 eta = colorParam(ctx, params, name, glm::vec3(1.5f), at);
     if (!(eta.x > 0.0f && eta.y > 0.0f && eta.z > 0.0f) || !std::isfinite(eta.x + eta.y + eta.z))
-        fail(eAt, params.context() + ": eta must be finite and > 0");
-    // Fresnel and refraction divide by eta and its square: keep them normal floats.
-    if (!(eta.y >= 1e-6f && eta.y <= 1e6f)) fail(eAt, params.context() + ": eta must be in 1e-6 … 1e6");
+        fail(eAt, params.context() + ": " + name + " must be finite and > 0");
+    if (!(eta.y >= range.lo && eta.y <= range.hi))
+        fail(eAt, params.context() + ": " + name + " must be in " + range.text);
     if (eta.x != eta.y || eta.y != eta.z)
         ctx.approximate(eAt, fmt::format("{}: dispersion ignored: the index {:g} at 532 nm for every channel",
                                          params.context(), eta.y));
@@ -274,13 +268,7 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
         // to the coat's (eta and k divided by interface.eta).
         m.kind = MaterialKind::CoatedConductor;
         m.reflectance = glm::vec3(0.0f);
-        const glm::vec3 ieta = colorParam(ctx, params, "interface.eta", glm::vec3(1.5f), at);
-        if (!(ieta.y >= 1e-3f && ieta.y <= 1e3f))
-            fail(params.where("interface.eta", at), params.context() + ": interface.eta must be in 1e-3 … 1e3");
-        if (ieta.x != ieta.y || ieta.y != ieta.z)
-            ctx.approximate(params.where("interface.eta", at),
-                            params.context() + ": dispersion ignored: interface.eta at 532 nm for every channel");
-        m.ior = ieta.y;
+        m.ior = dielectricIor(ctx, params, at, "interface.eta", kCoatIorRange);
         conductorIndex(ctx, params, at, m, "conductor.");
         m.eta /= m.ior;
         m.k /= m.ior;

@@ -182,6 +182,16 @@ int textureParam(Context& ctx, ParamList& params, const std::string& name, bool 
     return it->second;
 }
 
+int scaledTexture(Context& ctx, int texture, float scale) {
+    Texture product;
+    product.kind = TextureKind::Scale;
+    product.a = texture;
+    product.b = addConstant(ctx, glm::vec3(scale), true);
+    product.name = ctx.scene.textures[size_t(texture)].name;
+    ctx.scene.textures.push_back(product);
+    return int(ctx.scene.textures.size()) - 1;
+}
+
 void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context) {
     const int size = programSize(ctx.scene.textures, texture);
     if (size > kMaxTextureOps)

@@ -33,21 +33,21 @@ std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& 
             op.value = glm::vec4(x.value, 0.0f);
             break;
         case TextureKind::Image: {
-            auto it = imageOffset_.find(t);
-            const TextureImage img = it == imageOffset_.end() ? readTextureImage(x) : TextureImage{};
-            if (it == imageOffset_.end()) {
+            auto it = images_.find(t);
+            if (it == images_.end()) {
+                const TextureImage img = readTextureImage(x);
                 if (texels.size() + img.rgb.size() > size_t(UINT32_MAX))
                     throw Error(x.where + ": Texture \"" + x.name + "\": the scene's textures exceed 2^32 floats");
-                it = imageOffset_.emplace(t, std::uint32_t(texels.size())).first;
+                const glm::uvec3 place(std::uint32_t(texels.size()), std::uint32_t(img.width), std::uint32_t(img.height));
                 texels.insert(texels.end(), img.rgb.begin(), img.rgb.end());
-                imageSize_[t] = glm::uvec2(std::uint32_t(img.width), std::uint32_t(img.height));
+                it = images_.emplace(t, place).first;
             }
             const std::uint32_t wrap = x.wrap == TextureWrap::Repeat  ? TR_TEX_WRAP_REPEAT
                                        : x.wrap == TextureWrap::Black ? TR_TEX_WRAP_BLACK
                                                                       : TR_TEX_WRAP_CLAMP;
             op.op = glm::uvec4(TR_TEX_IMAGE, 0u, 0u, 0u);
             op.value = glm::vec4(x.scale, x.invert ? 1.0f : 0.0f, 0.0f, 0.0f);
-            op.image = glm::uvec4(it->second, imageSize_[t].x, imageSize_[t].y, wrap);
+            op.image = glm::uvec4(it->second, wrap);
             break;
         }
         case TextureKind::Checkerboard: op.op = glm::uvec4(TR_TEX_CHECKERBOARD, reg[0], reg[1], 0u); break;

@@ -30,8 +30,7 @@ private:
 
     const Scene& scene_;
     std::map<int, glm::uvec2> programs_;
-    std::map<int, std::uint32_t> imageOffset_;
-    std::map<int, glm::uvec2> imageSize_;
+    std::map<int, glm::uvec3> images_;  // image texture → (first texel float, width, height)
 };
 
 // Reads every image texture (the errors buildGpuScene would give), for `kdar info`.

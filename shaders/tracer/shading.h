@@ -362,11 +362,11 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
     return sum;
 }
 
+#define TR_MIX_DEPTH 8u  // the most nested mix materials resolved (the host refuses deeper or cyclic ones)
+
 // The material a path vertex shades with: mixes resolved by u (one uniform
 // number per vertex, rescaled at each level so nested mixes stay independent).
 // Material kind.z is chosen with probability 1 − amount, kind.w with amount.
-#define TR_MIX_DEPTH 8u  // the most nested mix materials resolved (the host refuses deeper or cyclic ones)
-
 KDAR_FN uint trResolveMaterial(uint m, float u) {
     PRECISE float r = u;
     for (uint level = 0u; level < TR_MIX_DEPTH; level = level + 1u) {
@@ -382,7 +382,6 @@ KDAR_FN uint trResolveMaterial(uint m, float u) {
     }
     return m;
 }
-
 
 // Texture coordinates of a hit at world point p: the mesh's (u, v) at the
 // hit's barycentrics (pbrt's (0,0), (1,0), (1,1) where the mesh has none), or
