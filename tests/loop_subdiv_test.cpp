@@ -81,6 +81,12 @@ TEST(LoopSubdiv, AClosedIcosahedronBecomesNearlyRoundAndStaysOutward) {
         const glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
         EXPECT_GT(glm::dot(n, c), 0.0f);
     }
+    // Its limit normals (the shading normals) are unit, outward and nearly radial.
+    ASSERT_EQ(m.normals.size(), m.positions.size());
+    for (std::size_t i = 0; i < m.normals.size(); ++i) {
+        EXPECT_NEAR(glm::length(m.normals[i]), 1.0f, 1e-5f);
+        EXPECT_GT(glm::dot(m.normals[i], glm::normalize(m.positions[i])), 0.99f) << "vertex " << i;
+    }
 }
 
 TEST(LoopSubdiv, TheShapeParsesRecordsItsNormalsAndRefusesBadLevels) {
@@ -90,8 +96,15 @@ TEST(LoopSubdiv, TheShapeParsesRecordsItsNormalsAndRefusesBadLevels) {
     ASSERT_EQ(s.shapes.size(), 1u);
     EXPECT_EQ(s.shapes[0].mesh.triangles.size(), 32u);
     bool recorded = false;
-    for (const std::string& a : s.approximations) recorded |= a.find("sub.pbrt:2: ") == 0 && a.find("normals") != std::string::npos;
+    for (const std::string& a : s.approximations) recorded |= a.find("sub.pbrt:2: ") == 0 && a.find("OpenSubdiv") != std::string::npos;
     EXPECT_TRUE(recorded);
+    // The limit surface's shading normals come with it: a flat square's are its plane's, on the winding's side.
+    ASSERT_EQ(s.shapes[0].mesh.normals.size(), s.shapes[0].mesh.positions.size());
+    for (const glm::vec3& n : s.shapes[0].mesh.normals) {
+        EXPECT_NEAR(n.x, 0.0f, 1e-6f);
+        EXPECT_NEAR(n.y, 0.0f, 1e-6f);
+        EXPECT_NEAR(n.z, 1.0f, 1e-6f);
+    }
     EXPECT_EQ(parseSceneString(head + "\nLightSource \"point\"\n", "sub.pbrt").shapes[0].mesh.triangles.size(), 128u)
         << "pbrt's default: 3 levels";
     for (const char* bad : {"-1", "40"}) {

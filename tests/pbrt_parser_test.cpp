@@ -234,11 +234,27 @@ Shape "trianglemesh" "point P" [0 0 0  1 0 0  0 1 0]
     EXPECT_EQ(s.triangleCount(), 3u);
 }
 
-TEST(PbrtParser, ShadingNormalsAreAcceptedAndRecorded) {
+TEST(PbrtParser, ShadingNormalsAreReadPerVertexWithoutAnApproximation) {
     Scene s = parse("WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]\n"
-                    "  \"normal N\" [0 0 1 0 0 1 0 0 1]\n");
-    EXPECT_EQ(s.shapes.size(), 1u);
-    EXPECT_TRUE(hasApproximation(s, "test.pbrt:3: shading normals"));
+                    "  \"normal N\" [0 0 1 0 0.5 1 0 0 2]\n");
+    ASSERT_EQ(s.shapes.size(), 1u);
+    const std::vector<glm::vec3> expected = {{0, 0, 1}, {0, 0.5f, 1}, {0, 0, 2}};  // as given, not normalised
+    EXPECT_EQ(s.shapes[0].mesh.normals, expected);
+    EXPECT_FALSE(hasApproximation(s, "test.pbrt:3: shading normals"));
+    for (const std::string& a : s.approximations) EXPECT_EQ(a.find("normal"), std::string::npos) << a;
+    // A count that does not match the vertices, the wrong type.
+    const std::string mesh = "WorldBegin\nShape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2] ";
+    for (const auto& [bad, words] : std::vector<std::pair<std::string, std::string>>{
+             {"\"normal N\" [0 0 1 0 0 1]", "'N' has 2 normals for 3 vertices"},
+             {"\"point3 N\" [0 0 1 0 0 1 0 0 1]", "must be of type normal"}}) {
+        try {
+            parse(mesh + bad + "\n");
+            ADD_FAILURE() << bad << " accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("test.pbrt:2:"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(PbrtParser, DiskIsTessellatedFacingPlusZ) {

@@ -8,4 +8,5 @@ target_sources(kdar_tests PRIVATE
   tracer_envmap_test.cpp
   tracer_materials_test.cpp
   tracer_texture_test.cpp
+  tracer_normals_test.cpp
 )

@@ -69,6 +69,10 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "Shape \"trianglemesh\" \"point3 P\" [-0.5 3 -0.5  0.5 3 -0.5  0.5 3 0.5  -0.5 3 0.5] "
                "\"integer indices\" [0 1 2 0 2 3]\n"
                "AttributeEnd\n"
+               // Shading normals (interpolated, leaning) on a diffuse wall.
+               "AttributeBegin\n Material \"diffuse\" \"rgb reflectance\" [0.6 0.6 0.5]\n"
+               " Shape \"trianglemesh\" \"point3 P\" [-3 0 3  3 0 3  3 3 3  -3 3 3] \"integer indices\" [0 2 1 0 3 2] "
+               "\"normal N\" [0.5 0 -1  -0.5 0 -1  -0.2 -0.3 -1  0.2 0.3 -1]\nAttributeEnd\n"
                // Textures: a checkerboard of an image and a constant on the floor
                // (mesh uv), an image on a sphere (the sphere's uv), a scaled mix.
                "Texture \"wood\" \"spectrum\" \"imagemap\" \"string filename\" \"wood.exr\" \"float uscale\" 3\n"

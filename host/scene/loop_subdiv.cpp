@@ -38,7 +38,7 @@ TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels, const std::stri
             throw Error(fmt::format("{}: {} levels of subdivision make more than {} triangles (kdar's limit)", context,
                                     levels, kMaxSubdividedTriangles));
     }
-    if (levels == 0) return TriangleMesh{mesh.positions, mesh.triangles, {}};
+    if (levels == 0) return TriangleMesh{mesh.positions, mesh.triangles, {}, {}};
 
     std::vector<int> perFace(mesh.triangles.size(), 3);
     std::vector<Far::Index> indices;
@@ -73,7 +73,8 @@ TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels, const std::stri
     }
     const Far::TopologyLevel& last = refiner->GetLevel(levels);
     std::vector<Point> limit(std::size_t(last.GetNumVertices()));
-    primvars.Limit(src, limit);
+    std::vector<Point> tangent1(limit.size()), tangent2(limit.size());
+    primvars.Limit(src, limit, tangent1, tangent2);
 
     TriangleMesh out;
     out.positions.reserve(limit.size());
@@ -82,6 +83,25 @@ TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels, const std::stri
     for (int f = 0; f < last.GetNumFaces(); ++f) {
         const Far::ConstIndexArray v = last.GetFaceVertices(f);
         out.triangles.emplace_back(unsigned(v[0]), unsigned(v[1]), unsigned(v[2]));
+    }
+    // Shading normals from the limit surface's tangents, as pbrt's loopsubdiv
+    // gives its mesh. The sign of the tangents' cross product depends on how
+    // each vertex's ring is ordered, so every normal is turned to the side of
+    // the faces around it (their summed area-weighted normals: the winding).
+    std::vector<glm::dvec3> around(limit.size(), glm::dvec3(0.0));
+    for (const glm::uvec3& t : out.triangles) {
+        const glm::dvec3 p0(out.positions[t.x]), p1(out.positions[t.y]), p2(out.positions[t.z]);
+        const glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
+        for (int k = 0; k < 3; ++k) around[t[k]] += n;
+    }
+    out.normals.reserve(limit.size());
+    for (std::size_t i = 0; i < limit.size(); ++i) {
+        const glm::dvec3 a(tangent1[i].x, tangent1[i].y, tangent1[i].z), b(tangent2[i].x, tangent2[i].y, tangent2[i].z);
+        glm::dvec3 n = glm::cross(a, b);
+        const double len = glm::length(n);
+        n = len > 0.0 ? n / len : glm::dvec3(0.0);  // zero: shaded with the geometric normal
+        if (glm::dot(n, around[i]) < 0.0) n = -n;
+        out.normals.emplace_back(n);
     }
     return out;
 }

@@ -54,9 +54,32 @@ std::vector<long long> checkIndices(const std::vector<long long>& idx, size_t ve
     return idx;
 }
 
-void ignoreExtras(Context& ctx, ParamList& params) {
-    if (const Param* n = params.consume("N"))
-        ctx.approximate(n->loc, "shading normals 'N' ignored (kdar shades with geometric normals)");
+// Shading normals of a mesh read from a file (PLY nx ny nz): finite, or an
+// error naming the vertex.
+void checkNormals(const std::vector<glm::vec3>& n, const SourceLoc& at, const std::string& context) {
+    for (size_t i = 0; i < n.size(); ++i)
+        if (!std::isfinite(n[i].x) || !std::isfinite(n[i].y) || !std::isfinite(n[i].z))
+            fail(at, context + ": the shading normal of vertex " + std::to_string(i) + " is not finite");
+}
+
+// "normal N" (pbrt-v4 also accepts "normal3 N"): one finite shading normal per
+// vertex, or none. A zero normal is legal: where the interpolated normal
+// vanishes the hit shades with its geometric normal, as in pbrt.
+std::vector<glm::vec3> meshNormals(ParamList& params, size_t vertexCount) {
+    const Param* p = params.findConst("N");
+    if (!p) return {};
+    const SourceLoc nAt = p->loc;
+    if (p->type != "normal" && p->type != "normal3")
+        fail(nAt, params.context() + ": parameter 'N' must be of type normal, not " + p->type);
+    params.consume("N");
+    const std::vector<double>& v = p->numbers;
+    if (v.size() != 3 * vertexCount)
+        fail(nAt, params.context() + ": 'N' has " + std::to_string(v.size() / 3) + " normals for " +
+                      std::to_string(vertexCount) + " vertices");
+    std::vector<glm::vec3> n(vertexCount);
+    for (size_t i = 0; i < vertexCount; ++i) n[i] = glm::vec3(float(v[3 * i]), float(v[3 * i + 1]), float(v[3 * i + 2]));
+    checkNormals(n, nAt, params.context() + " 'N'");
+    return n;
 }
 
 // "point2 uv" (pbrt-v3: "float uv"): one finite (u, v) per vertex, or none.
@@ -92,8 +115,8 @@ void sphere(Context& ctx, ParamList& params, const SourceLoc& at) {
 // The shared part of trianglemesh and bilinearmesh: "point3 P" into the shape's
 // positions and "integer indices" in groups of `arity` (omitted only when the
 // mesh has exactly `arity` vertices), all checked, errors at the parameter.
-std::vector<long long> meshIndices(Context& ctx, ParamList& params, const SourceLoc& at, Shape& s,
-                                   std::size_t arity) {
+std::vector<long long> meshIndices(ParamList& params, const SourceLoc& at, Shape& s, std::size_t arity,
+                                   bool takesNormals = true) {
     const std::string context = params.context();  // the caller checked that P is there
     SourceLoc pAt = params.where("P", at);
     s.mesh.positions = params.getPoints("P");
@@ -109,7 +132,7 @@ std::vector<long long> meshIndices(Context& ctx, ParamList& params, const Source
                      " vertices may omit them)");
     }
     s.mesh.uv = meshUv(params, s.mesh.positions.size());
-    ignoreExtras(ctx, params);
+    if (takesNormals) s.mesh.normals = meshNormals(params, s.mesh.positions.size());
     params.finish();
     return idx;
 }
@@ -117,7 +140,7 @@ std::vector<long long> meshIndices(Context& ctx, ParamList& params, const Source
 void triangleMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     if (!params.has("P")) fail(at, params.context() + " needs a \"point3 P\" parameter");
     Shape s = baseShape(ctx, at);
-    const std::vector<long long> idx = meshIndices(ctx, params, at, s, 3);
+    const std::vector<long long> idx = meshIndices(params, at, s, 3);
     for (size_t i = 0; i < idx.size(); i += 3)
         s.mesh.triangles.emplace_back(unsigned(idx[i]), unsigned(idx[i + 1]), unsigned(idx[i + 2]));
     ctx.scene.shapes.push_back(std::move(s));
@@ -152,7 +175,9 @@ void plyMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
                           " are not finite");
     s.mesh.positions = std::move(ply.positions);
     s.mesh.triangles = std::move(ply.triangles);
+    checkNormals(ply.normals, fAt, "plymesh \"" + name + "\"");
     s.mesh.uv = std::move(ply.uv);
+    s.mesh.normals = std::move(ply.normals);
     ctx.scene.shapes.push_back(std::move(s));
 }
 
@@ -216,13 +241,17 @@ void cylinder(Context& ctx, ParamList& params, const SourceLoc& at) {
     if (zmin > zmax) std::swap(zmin, zmax);  // as pbrt
     params.finish();
     const int segments = std::max(1, int(std::ceil(kCylinderSegments * phiDegrees / 360.0f)));
-    ctx.approximate(at, "cylinder tessellated into " + std::to_string(2 * segments) + " triangles");
+    ctx.approximate(at, "cylinder tessellated into " + std::to_string(2 * segments) +
+                            " triangles (shaded with the cylinder's own radial normals)");
     Shape s = baseShape(ctx, at);
     for (int i = 0; i <= segments; ++i) {
         const double u = double(i) / segments, phi = u * double(phiDegrees) * 3.14159265358979323846 / 180.0;
         const float x = float(radius * std::cos(phi)), y = float(radius * std::sin(phi));
         s.mesh.positions.emplace_back(x, y, zmin);
         s.mesh.positions.emplace_back(x, y, zmax);
+        // pbrt's cylinder normal is radial: smooth shading across the facets.
+        s.mesh.normals.emplace_back(float(std::cos(phi)), float(std::sin(phi)), 0.0f);
+        s.mesh.normals.emplace_back(float(std::cos(phi)), float(std::sin(phi)), 0.0f);
         s.mesh.uv.emplace_back(float(u), 0.0f);
         s.mesh.uv.emplace_back(float(u), 1.0f);
     }
@@ -243,7 +272,7 @@ void loopSubdiv(Context& ctx, ParamList& params, const SourceLoc& at) {
     const int levels = params.getInt("levels", 3);
     if (levels < 0) fail(lAt, params.context() + ": 'levels' must be >= 0");
     Shape s = baseShape(ctx, at);
-    const std::vector<long long> idx = meshIndices(ctx, params, at, s, 3);
+    const std::vector<long long> idx = meshIndices(params, at, s, 3, false);  // pbrt's limit surface has its own
     for (size_t i = 0; i < idx.size(); i += 3)
         s.mesh.triangles.emplace_back(unsigned(idx[i]), unsigned(idx[i + 1]), unsigned(idx[i + 2]));
     try {
@@ -253,16 +282,14 @@ void loopSubdiv(Context& ctx, ParamList& params, const SourceLoc& at) {
     }
     ctx.approximate(at, params.context() + ": refined by OpenSubdiv's Loop scheme (Loop's weights and limit "
                                            "masks; pbrt-v4 uses Warren's weights and its own boundary rule, so the "
-                                           "surfaces differ slightly near extraordinary and boundary vertices); the "
-                                           "limit surface's shading normals unused (kdar shades with geometric "
-                                           "normals)");
+                                           "surfaces differ slightly near extraordinary and boundary vertices)");
     ctx.scene.shapes.push_back(std::move(s));
 }
 
 void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     if (!params.has("P")) fail(at, params.context() + " needs a \"point3 P\" parameter");
     Shape s = baseShape(ctx, at);
-    const std::vector<long long> idx = meshIndices(ctx, params, at, s, 4);
+    const std::vector<long long> idx = meshIndices(params, at, s, 4);
     ctx.approximate(at, "bilinear patches split into two triangles each");
     // pbrt's patch order is p00 p10 p01 p11 with front side cross(p10-p00, p01-p00):
     // triangles (p00, p10, p11) and (p00, p11, p01) keep that side. Without
@@ -270,7 +297,11 @@ void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     // it gets corner vertices of its own.
     const bool patchUv = s.mesh.uv.empty();
     const std::vector<glm::vec3> shared = s.mesh.positions;
-    if (patchUv) s.mesh.positions.clear();
+    const std::vector<glm::vec3> sharedNormals = s.mesh.normals;
+    if (patchUv) {
+        s.mesh.positions.clear();
+        s.mesh.normals.clear();
+    }
     const glm::vec2 corner[4] = {{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 1.0f}};
     for (size_t i = 0; i < idx.size(); i += 4) {
         unsigned v[4];
@@ -278,6 +309,7 @@ void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
             v[k] = unsigned(idx[i + k]);
             if (patchUv) {
                 s.mesh.positions.push_back(shared[v[k]]);
+                if (!sharedNormals.empty()) s.mesh.normals.push_back(sharedNormals[v[k]]);
                 s.mesh.uv.push_back(corner[k]);
                 v[k] = unsigned(s.mesh.positions.size() - 1);
             }

@@ -276,6 +276,13 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
     for (int a = 0; a < 3; ++a)
         if (xyz[a] < 0)
             failAt(vertexEl->line, 1, std::string("vertex element has no '") + char('x' + a) + "' property");
+    // Shading normals: nx, ny and nz, all three or none (pbrt-v4 reads them so).
+    int nProp[3] = {-1, -1, -1};
+    for (size_t i = 0; i < vertexEl->props.size(); ++i)
+        for (int a = 0; a < 3; ++a)
+            if (vertexEl->props[i].name == std::string("n") + char('x' + a) && !vertexEl->props[i].isList)
+                nProp[a] = int(i);
+    const bool hasNormals = nProp[0] >= 0 && nProp[1] >= 0 && nProp[2] >= 0;
     // Texture coordinates under any of pbrt-v4's names (the first pair present).
     int uvProp[2] = {-1, -1};
     static const char* const kUvNames[4][2] = {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"},
@@ -319,6 +326,7 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
             if (isVertex) {
                 mesh.positions.reserve(std::min(e.count, fits));
                 if (uvProp[0] >= 0) mesh.uv.reserve(std::min(e.count, fits));
+                if (hasNormals) mesh.normals.reserve(std::min(e.count, fits));
             } else {
                 mesh.triangles.reserve(std::min(e.count, fits));
             }
@@ -327,6 +335,7 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
             std::string what = e.name + " " + std::to_string(i) + " of " + std::to_string(e.count);
             glm::vec3 p(0.0f);
             glm::vec2 uv(0.0f);
+            glm::vec3 n(0.0f);
             for (size_t k = 0; k < e.props.size(); ++k) {
                 const Property& pr = e.props[k];
                 if (!pr.isList) {
@@ -336,6 +345,8 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
                             if (int(k) == xyz[a]) p[a] = float(v);
                         for (int a = 0; a < 2; ++a)
                             if (int(k) == uvProp[a]) uv[a] = float(v);
+                        for (int a = 0; a < 3; ++a)
+                            if (hasNormals && int(k) == nProp[a]) n[a] = float(v);
                     }
                     continue;
                 }
@@ -367,6 +378,7 @@ PlyMesh parsePly(const std::string& bytes, const std::string& file) {
             }
             if (isVertex) mesh.positions.push_back(p);
             if (isVertex && uvProp[0] >= 0) mesh.uv.push_back(uv);
+            if (isVertex && hasNormals) mesh.normals.push_back(n);
         }
     }
     return mesh;

@@ -21,6 +21,7 @@ struct PlyMesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::uvec3> triangles;  // indices as stored (range is NOT checked here)
     std::vector<glm::vec2> uv;          // per vertex, or empty (no texture coordinates in the file)
+    std::vector<glm::vec3> normals;     // per vertex (nx ny nz), or empty (none in the file)
     size_t quadCount = 0;               // faces that were split
 };
 

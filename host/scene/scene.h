@@ -94,6 +94,9 @@ struct TriangleMesh {
     std::vector<glm::vec3> positions;    // object space
     std::vector<glm::uvec3> triangles;   // indices into positions, validated
     std::vector<glm::vec2> uv;           // per vertex, or empty: pbrt's (0,0), (1,0), (1,1) per triangle
+    // Shading normals (pbrt's "N", PLY nx ny nz) per vertex, object space, as
+    // given (not normalised), or empty: shaded with the geometric normal.
+    std::vector<glm::vec3> normals;
 };
 
 // pbrt-v4 textures (Texture directive), evaluated by shaders/tracer/texture.h.

@@ -297,6 +297,18 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                 out.nodes.push_back(n);
             }
             out.triangleSlot.resize(firstTri + mesh.triangles.size());
+            // The mesh's shading normals, 3 floats a vertex, in kdarImages.
+            uint32_t normalBase = TR_NONE;
+            if (!mesh.normals.empty()) {
+                if (mesh.normals.size() != mesh.positions.size())
+                    throw Error(s.where + ": " + std::to_string(mesh.normals.size()) + " shading normals for " +
+                                std::to_string(mesh.positions.size()) + " vertices");
+                if (out.images.size() + 3 * mesh.normals.size() >= size_t(UINT32_MAX))
+                    throw Error(s.where + ": the scene's shading normals exceed 2^32 floats");
+                normalBase = uint32_t(out.images.size());
+                for (const glm::vec3& n : mesh.normals) out.images.insert(out.images.end(), {n.x, n.y, n.z});
+            }
+            auto normalAt = [&](uint32_t v) { return normalBase == TR_NONE ? TR_NONE : normalBase + 3u * v; };
             for (uint32_t k = 0; k < bvh.order.size(); ++k) {
                 const glm::uvec3& t = mesh.triangles[bvh.order[k]];
                 glm::vec3 p0 = mesh.positions[t.x], p1 = mesh.positions[t.y], p2 = mesh.positions[t.z];
@@ -311,7 +323,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                 // the line hit it.
                 if (shader::trCross(glm::vec3(tri.e1), glm::vec3(tri.e2)) == glm::vec3(0.0f))
                     tri.e1 = tri.e2 = glm::vec4(0.0f);
-                tri.id = glm::uvec4(bvh.order[k], 0u, 0u, 0u);
+                tri.id = glm::uvec4(bvh.order[k], normalAt(t.x), normalAt(t.y), normalAt(t.z));
                 // pbrt's default texture coordinates where the mesh has none.
                 glm::vec2 uv0(0.0f, 0.0f), uv1(1.0f, 0.0f), uv2(1.0f, 1.0f);
                 if (!mesh.uv.empty()) uv0 = mesh.uv[t.x], uv1 = mesh.uv[t.y], uv2 = mesh.uv[t.z];

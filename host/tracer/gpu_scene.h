@@ -23,8 +23,8 @@ struct GpuScene {
     std::vector<shader::GpuLight> lights;
     std::vector<shader::GpuAreaLight> areaLights;
     std::vector<float> lightCdf;
-    // The image infinite lights' maps and tables, then the image textures'
-    // texels (scene_abi.h, kdarImages).
+    // The meshes' shading normals, the image infinite lights' maps and
+    // tables, then the image textures' texels (scene_abi.h, kdarImages).
     std::vector<float> images;
     std::vector<shader::GpuTexOp> texOps;  // texture programs (GpuMaterial::tex)
     // Host only: kdarTriangles index of triangle k of instance i is

@@ -12,7 +12,9 @@
 //   GpuMaterial kdarMaterials[];   GpuLight kdarLights[];
 //   GpuAreaLight kdarAreaLights[]; float kdarLightCdf[];  (triangle area CDFs)
 //   GpuTexOp kdarTexOps[];         texture programs (GpuMaterial::tex)
-//   float kdarImages[];            environment maps of TR_LIGHT_IMAGE lights, each at
+//   float kdarImages[];            the meshes' shading normals (object space, 3 floats a
+//                                  vertex, at GpuTriangle::id.yzw); environment maps of
+//                                  TR_LIGHT_IMAGE lights, each at
 //                                  GpuLight::kind.y, N = kind.z texels a side:
 //                                  [0, 9) world→light rows, [9, 18) light→world rows,
 //                                  then N²·3 radiance texels (scale applied, row-major,
@@ -88,7 +90,8 @@ struct GpuTriangle {
     vec4 p0;   // object space vertex 0
     vec4 e1;   // p1 - p0
     vec4 e2;   // p2 - p0
-    uvec4 id;  // x: index of the triangle in its Shape's mesh
+    uvec4 id;  // x: index of the triangle in its Shape's mesh; y, z, w: the shading
+               // normals of vertices 0, 1, 2 in kdarImages (TR_NONE: none)
     vec4 uv01; // texture coordinates of vertices 0 (xy) and 1 (zw)
     vec4 uv2;  // of vertex 2 (xy); zw unused
 };

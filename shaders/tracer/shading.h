@@ -53,16 +53,42 @@ KDAR_FN uint trSampleKey(TrSample s, uint seed) {
     return b.x;
 }
 
-// Unit geometric normal at world point p of a hit, oriented as pbrt orients it
-// (triangle: cross(p1-p0, p2-p0); sphere: outward; flipped by ReverseOrientation).
-KDAR_FN vec3 trSurfaceNormal(TrHit hit, vec3 p, float time) {
+KDAR_FN PRECISE vec3 trImageVec3(uint o) { return vec3(kdarImages[o], kdarImages[o + 1u], kdarImages[o + 2u]); }
+
+// Mesh triangle tri's shading normal at barycentrics (b1, b2) in world space
+// under x: its vertex normals interpolated, flipped by ReverseOrientation (as
+// pbrt-v4's TriangleMesh flips its "N"), unit; zero where the mesh has none or
+// they cancel (the hit then shades with its geometric normal, as pbrt's).
+KDAR_FN vec3 trInterpolatedNormal(uint inst, uint tri, float b1, float b2, TrXform x) {
+    uvec4 id = kdarTriangles[tri].id;
+    if (id.y == TR_NONE) return vec3(0.0f, 0.0f, 0.0f);
+    PRECISE float b0 = 1.0f - b1 - b2;
+    PRECISE vec3 no = (trImageVec3(id.y) * b0 + trImageVec3(id.z) * b1) + trImageVec3(id.w) * b2;
+    PRECISE vec3 nw = trXfNormal(x.inv, no);
+    if (!(trMaxAbs3(nw) > 1.0e-18f)) return vec3(0.0f, 0.0f, 0.0f);  // its square stays normal
+    if (kdarInstances[inst].shade.z != 0u) nw = -nw;
+    return trNormalize(nw);
+}
+
+// The unit geometric normal ng at world point p of a hit, oriented as pbrt
+// orients it (triangle: cross(p1-p0, p2-p0); sphere: outward; flipped by
+// ReverseOrientation; turned toward the shading normal where the mesh has
+// one, pbrt's FaceForward), and the unit shading normal ns (ng where the mesh
+// has none).
+KDAR_FN void trSurfaceNormals(TrHit hit, vec3 p, float time, OUT(vec3) ng, OUT(vec3) ns) {
     TrXform x = trInstanceXformAt(hit.inst, time);
     PRECISE vec3 no;
     if (hit.tri == TR_NONE) no = trXfPoint(x.inv, p);
     else no = trCross(trXyz(kdarTriangles[hit.tri].e1), trXyz(kdarTriangles[hit.tri].e2));
     PRECISE vec3 nw = trXfNormal(x.inv, no);
     if (kdarInstances[hit.inst].shade.z != 0u) nw = -nw;
-    return trNormalize(nw);
+    ng = trNormalize(nw);
+    ns = ng;
+    if (hit.tri == TR_NONE) return;
+    vec3 n = trInterpolatedNormal(hit.inst, hit.tri, hit.u, hit.v, x);
+    if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f) return;
+    ns = n;
+    if (trDot(ng, ns) < 0.0f) ng = -ng;
 }
 
 // The power heuristic's weight of a strategy of density a against one of b.
@@ -101,6 +127,7 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
         PRECISE vec3 n0 = trUniformSphere(ls, lt);
         pl = trXfPoint(x.fwd, n0 * r);
         nw = trXfNormal(x.inv, n0);
+        if (kdarInstances[inst].shade.z != 0u) nw = -nw;
         area = trSphereWorldArea(x, r, n0);
     } else {  // triangle by area CDF (ls reused within its bucket), point by the sqrt warp
         uint first = kdarAreaLights[j].info.y;
@@ -126,8 +153,11 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
         pl = trXfPoint(x.fwd, po);
         nw = trXfNormal(x.inv, trCross(e1, e2));
         area = trTriangleWorldArea(x, tri);
+        // A mesh with shading normals emits on their side (pbrt's FaceForward).
+        vec3 ns = trInterpolatedNormal(inst, tri, b1, b2, x);
+        if (kdarInstances[inst].shade.z != 0u) nw = -nw;
+        if (trDot(nw, ns) < 0.0f) nw = -nw;
     }
-    if (kdarInstances[inst].shade.z != 0u) nw = -nw;
     nl = trNormalize(nw);
     if (!(area > 0.0f)) return false;
     pdfA = pick / area;
@@ -265,18 +295,19 @@ KDAR_FN vec3 trIfVisibleTo(vec3 po, vec3 target, float time, vec3 value) {
     return trIfVisible(po, trNormalize(v), TR_SHADOW_END * len, time, value);
 }
 
-// Radiance reflected (or transmitted) at p (viewer-facing normal ns, front:
-// wo on the geometric normal's side) from all lights, the area light at
+// Radiance reflected (or transmitted) at p (viewer-facing shading normal ns,
+// front: wo on the outward shading normal's side; ng: the viewer-facing
+// geometric normal, which places the shadow rays' origins) from all lights, the area light at
 // (ls, lt). depth: the vertex (0 = the first hit) keys the hashes. bounces: a
 // BSDF-sampled bounce follows, which finds the infinite lights (skipped here)
 // and the area lights (weighted against it by the power heuristic). With
 // bounces false it is plain direct lighting. Shadow rays leave from the side
 // of the light's direction (a transmitting material sees lights behind it).
-KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial m, vec3 p, vec3 ns, bool front, vec3 wo,
-                           float time, bool bounces) {
+KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial m, vec3 p, vec3 ng, vec3 ns, bool front,
+                           vec3 wo, float time, bool bounces) {
     PRECISE vec3 sum = vec3(0.0f, 0.0f, 0.0f);
-    PRECISE vec3 po = trOffsetOrigin(p, ns);
-    PRECISE vec3 poBehind = trOffsetOrigin(p, -ns);
+    PRECISE vec3 po = trOffsetOrigin(p, ng);
+    PRECISE vec3 poBehind = trOffsetOrigin(p, -ng);
     uint seed = kdarInfo.counts.w;
     for (uint l = 0u; l < kdarInfo.counts.y; l = l + 1u) {
         uint kind = kdarLights[l].kind.x;
@@ -292,13 +323,13 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
             if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
             PRECISE float c = trDot(ns, wn);
             PRECISE vec3 val = f * L * (abs(c) / d2);
-            sum = sum + trIfVisibleTo(c > 0.0f ? po : poBehind, lv, time, val);
+            sum = sum + trIfVisibleTo(trDot(ng, wn) > 0.0f ? po : poBehind, lv, time, val);
         } else if (kind == TR_LIGHT_DISTANT) {
             PRECISE vec3 f = trBsdf(m, ns, wo, lv, front);
             if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
             PRECISE float c = trDot(ns, lv);
             PRECISE vec3 val = f * L * abs(c);
-            sum = sum + trIfVisible(c > 0.0f ? po : poBehind, lv, TR_INF_T, time, val);
+            sum = sum + trIfVisible(trDot(ng, lv) > 0.0f ? po : poBehind, lv, TR_INF_T, time, val);
         } else if (kind == TR_LIGHT_IMAGE) {
             vec3 wi;
             float pdfL;
@@ -310,7 +341,7 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
             PRECISE float c = trDot(ns, wi);
             PRECISE vec3 val = f * trEnvRadiance(l, wi) * (abs(c) / pdfL);
             if (bounces) val = val * trPowerHeuristic(pdfL, trBsdfPdf(m, ns, wo, wi, front));
-            sum = sum + trIfVisible(c > 0.0f ? po : poBehind, wi, TR_INF_T, time, val);
+            sum = sum + trIfVisible(trDot(ng, wi) > 0.0f ? po : poBehind, wi, TR_INF_T, time, val);
         } else if (!bounces) {
             // Cosine-weighted over the hemisphere of ns; uniform over the
             // sphere for a material that also transmits.
@@ -327,7 +358,7 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
             PRECISE vec3 val = f * L * TR_PI;  // L f cos / (cos / pi)
             PRECISE float c = trDot(ns, wi);
             if (sphere) val = f * L * (abs(c) * (4.0f * TR_PI));  // L f |cos| / (1 / 4pi)
-            sum = sum + trIfVisible(c > 0.0f ? po : poBehind, wi, TR_INF_T, time, val);
+            sum = sum + trIfVisible(trDot(ng, wi) > 0.0f ? po : poBehind, wi, TR_INF_T, time, val);
         }
     }
     uint nArea = kdarInfo.counts.z;
@@ -354,7 +385,7 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
                         PRECISE float pdfL = pdfA / float(nArea) * d2 / cl;
                         g = g * trPowerHeuristic(pdfL, trBsdfPdf(m, ns, wo, wn, front));
                     }
-                    sum = sum + trIfVisibleTo(c > 0.0f ? po : poBehind, pl, time, Le * f * g);
+                    sum = sum + trIfVisibleTo(trDot(ng, wn) > 0.0f ? po : poBehind, pl, time, Le * f * g);
                 }
             }
         }
@@ -454,10 +485,16 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
     }
     res.depth = hit.t * dirCam.z;
     PRECISE vec3 p = ray.o + ray.d * hit.t;
-    PRECISE vec3 ng = trSurfaceNormal(hit, p, time);
+    vec3 ng;
+    vec3 nsOut;
+    trSurfaceNormals(hit, p, time, ng, nsOut);
     PRECISE vec3 wo = -trNormalize(ray.d);
+    // co (geometric) decides the emitting side and the rays' origins; the
+    // shading normal the BSDF's side (front) and frame, as pbrt's BSDF.
     PRECISE float co = trDot(ng, wo);
-    PRECISE vec3 ns = co < 0.0f ? -ng : ng;
+    PRECISE vec3 ngv = co < 0.0f ? -ng : ng;
+    bool front = trDot(nsOut, wo) >= 0.0f;
+    PRECISE vec3 ns = front ? nsOut : -nsOut;
     uint inst = hit.inst;
     res.velocity = trScreenVelocity(inst, p, time);
     PRECISE vec3 rgb = vec3(0.0f, 0.0f, 0.0f);
@@ -477,12 +514,11 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
         uint mi = kdarInstances[inst].shade.x;
         if (kdarMaterials[mi].kind.x == TR_MAT_MIX) mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u));
         GpuMaterial m = trShadingMaterial(mi, hit, p, time);
-        bool front = co >= 0.0f;
         bool specular = trIsSpecular(m);
         // A specular vertex has nothing for next-event estimation to find; at
         // the last vertex it still follows its one direction to what it sees
         // (an emitter, the sky), as pbrt's last bounce adds emission.
-        if (!specular) rgb = rgb + beta * trDirectLight(ls, lt, key, depth, m, p, ns, front, wo, time, bounces);
+        if (!specular) rgb = rgb + beta * trDirectLight(ls, lt, key, depth, m, p, ngv, ns, front, wo, time, bounces);
         if (!bounces && !specular) break;
         vec3 wi;
         PRECISE float pdf = 0.0f;  // 0: a specular bounce, seen with weight 1
@@ -512,7 +548,7 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
         }
         if (!(bmax > 0.0f)) break;
         TrRay next;
-        next.o = trOffsetOrigin(p, trDot(ns, wi) > 0.0f ? ns : -ns);
+        next.o = trOffsetOrigin(p, trDot(ngv, wi) > 0.0f ? ngv : -ngv);
         next.d = wi;
         next.tmin = 0.0f;
         next.tmax = TR_INF_T;
@@ -522,10 +558,12 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
             break;
         }
         p = next.o + wi * hit.t;
-        ng = trSurfaceNormal(hit, p, time);
+        trSurfaceNormals(hit, p, time, ng, nsOut);
         wo = -wi;
         co = trDot(ng, wo);
-        ns = co < 0.0f ? -ng : ng;
+        ngv = co < 0.0f ? -ng : ng;
+        front = trDot(nsOut, wo) >= 0.0f;
+        ns = front ? nsOut : -nsOut;
         inst = hit.inst;
         if (trEmitsToward(inst, co)) {  // weighted against the light's own sampling
             PRECISE float w = 1.0f;
