@@ -120,6 +120,29 @@ TEST(PbrtMaterials, CoatedDiffuse) {
     expectNear(m.specular, {0.04f, 0.04f, 0.04f});  // eta 1.5 by default
     Material e = materialOf("Material \"coateddiffuse\" \"float eta\" 2");
     expectNear(e.specular, glm::vec3(1.0f / 9.0f));
+    EXPECT_FLOAT_EQ(e.ior, 2.0f);
+    EXPECT_TRUE(e.smooth) << "pbrt's default roughness 0: a smooth coat";
+    // The layer's own parameters, a medium between the layers recorded, and bad values refused.
+    Scene s;
+    Material l = materialOf("Material \"coateddiffuse\" \"float thickness\" 0.2 \"integer maxdepth\" 30 "
+                            "\"integer nsamples\" 4 \"rgb albedo\" [0.5 0.5 0.5] \"float g\" 0.3",
+                            &s);
+    EXPECT_FLOAT_EQ(l.thickness, 0.2f);
+    EXPECT_EQ(l.layerMaxDepth, 30);
+    EXPECT_EQ(l.layerSamples, 4);
+    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: Material \"coateddiffuse\": 'albedo' ignored"));
+    Scene quiet;
+    materialOf("Material \"coateddiffuse\" \"rgb albedo\" [0 0 0] \"float g\" 0.3", &quiet);
+    EXPECT_TRUE(quiet.approximations.empty()) << "no medium: nothing is ignored";
+    for (const char* bad : {"\"float thickness\" -1", "\"integer maxdepth\" -1", "\"integer nsamples\" 0",
+                            "\"integer nsamples\" 100000"}) {
+        try {
+            materialOf(std::string("Material \"coateddiffuse\" ") + bad);
+            ADD_FAILURE() << bad << " accepted";
+        } catch (const Error& err) {
+            EXPECT_NE(std::string(err.what()).find("mat.pbrt:2:"), std::string::npos) << err.what();
+        }
+    }
 }
 
 // pbrt-v4's dielectric: index "eta" (default 1.5), smooth below alpha 1e-3 or
@@ -189,7 +212,12 @@ TEST(PbrtMaterials, CoatedConductorHasACoatAndABase) {
     expectNear(m.k, glm::vec3(3.0f, 2.5f, 2.0f) / 1.25f);
     EXPECT_FLOAT_EQ(m.roughness, 0.2f);
     EXPECT_FLOAT_EQ(m.baseRoughness, 0.5f);
-    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: Material \"coatedconductor\": the coat's lobe plus the conductor's"));
+    EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();  // pbrt's layered BSDF, not an approximation
+    EXPECT_FALSE(m.smooth);
+    EXPECT_FALSE(m.baseSmooth);
+    EXPECT_FLOAT_EQ(m.thickness, 0.01f);  // pbrt's defaults
+    EXPECT_EQ(m.layerMaxDepth, 10);
+    EXPECT_EQ(m.layerSamples, 1);
     m = materialOf("Material \"coatedconductor\" \"rgb reflectance\" [0.5 0.5 0.5]");
     expectNear(m.eta, glm::vec3(1.0f / 1.5f));
     expectNear(m.k, glm::vec3(2.0f * std::sqrt(0.5f) / std::sqrt(0.5f) / 1.5f));

@@ -223,11 +223,10 @@ TEST(PbrtRealScenes, EveryClampedMaterialValueIsRecorded) {
     // roughness 0.001 → alpha sqrt(0.001) = 0.0316, below the tracer's 0.05.
     const Scene s = parse(W + "Material \"conductor\" \"float roughness\" 0.001\nShape \"sphere\"\n");
     expectMentions(approximation(s, {"roughness alpha 0.0316228 clamped to 0.05"}), {"real.pbrt:3: "});
-    // A coat of pbrt's default roughness 0 is clamped too; 0.05 itself is not; a
-    // conductor or dielectric of roughness 0 is a perfect mirror / smooth glass.
-    EXPECT_TRUE(
-        anyApproximation(parse(W + "Material \"coateddiffuse\"\nShape \"sphere\"\n"), "roughness alpha 0 clamped"));
-    for (const char* smooth : {"conductor", "dielectric"}) {
+    // A coat of pbrt's default roughness 0 is smooth (a delta lobe in the
+    // layered walk), as a conductor or dielectric of roughness 0 is a perfect
+    // mirror / smooth glass; 0.05 itself is not clamped.
+    for (const char* smooth : {"conductor", "dielectric", "coateddiffuse"}) {
         const Scene m = parse(W + "Material \"" + smooth + "\" \"float roughness\" 0.0000009\nShape \"sphere\"\n");
         EXPECT_FALSE(anyApproximation(m, "clamped")) << smooth;
         EXPECT_TRUE(m.materials.at(m.shapes.at(0).material).smooth) << smooth;
@@ -240,11 +239,15 @@ TEST(PbrtRealScenes, EveryClampedMaterialValueIsRecorded) {
     EXPECT_TRUE(anyApproximation(
         parse(W + "Material \"coateddiffuse\" \"float roughness\" 2 \"bool remaproughness\" false\nShape \"sphere\"\n"),
         "roughness alpha 2 clamped to 1"));
-    // eta 1: an index-matched coat is no coat; the diffuse base, exactly.
-    const Scene matched =
-        parse(W + "Material \"coateddiffuse\" \"float eta\" 1 \"float roughness\" 0.1\nShape \"sphere\"\n");
+    // eta 1 and no thickness: an index-matched coat is no coat; the diffuse
+    // base, exactly. With pbrt's thickness 0.01 the layer still absorbs.
+    const Scene matched = parse(W + "Material \"coateddiffuse\" \"float eta\" 1 \"float roughness\" 0.1 "
+                                    "\"float thickness\" 0\nShape \"sphere\"\n");
     EXPECT_FALSE(anyApproximation(matched, "eta"));
     EXPECT_EQ(matched.materials.at(matched.shapes.at(0).material).kind, MaterialKind::Diffuse);
+    const Scene thick = parse(W + "Material \"coateddiffuse\" \"float eta\" 1\nShape \"sphere\"\n");
+    EXPECT_EQ(thick.materials.at(thick.shapes.at(0).material).kind, MaterialKind::CoatedDiffuse);
+    EXPECT_TRUE(thick.materials.at(thick.shapes.at(0).material).smooth) << "an index-matched coat passes light on";
     // Diffuse has no lobe to clamp.
     EXPECT_TRUE(parse(W + "Material \"diffuse\"\nShape \"sphere\"\n").approximations.empty());
 }
@@ -255,7 +258,7 @@ TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
     writeFile(dir.file("s.pbrt"),
               "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4 \"float whitebalance\" 5000\n"
               "Sampler \"halton\" \"integer pixelsamples\" 1\nCamera \"perspective\"\nWorldBegin\n"
-              "Material \"coateddiffuse\"\nTranslate 0 0 5\nShape \"sphere\"\n");
+              "Material \"coateddiffuse\" \"float roughness\" 0.0001\nTranslate 0 0 5\nShape \"sphere\"\n");
     const auto lines = [](const std::string& out, const std::string& prefix) {
         std::set<std::string> got;
         std::istringstream in(out);
@@ -276,5 +279,5 @@ TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
     // ... and they include the ones this test is about, from load time.
     std::string all;
     for (const std::string& a : fromInfo) all += a + "\n";
-    expectMentions(all, {"'whitebalance' 5000 ignored", "roughness alpha 0 clamped", "no lights"});
+    expectMentions(all, {"'whitebalance' 5000 ignored", "roughness alpha 0.01 clamped", "no lights"});
 }

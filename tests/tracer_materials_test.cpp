@@ -51,16 +51,6 @@ GpuMaterial roughGlass(float ior, float alpha) {
     return m;
 }
 
-GpuMaterial coatedConductor(float coatAlpha, float baseAlpha) {
-    GpuMaterial m{};
-    m.kind = glm::uvec4(TR_MAT_COATED_CONDUCTOR, 0u, 0u, 0u);
-    m.specular = glm::vec4(0.04f, 0.04f, 0.04f, coatAlpha);
-    m.diffuse = glm::vec4(0.0f, 0.0f, 0.0f, baseAlpha);
-    m.eta = glm::vec4(0.2f / 1.5f, 0.9f / 1.5f, 1.1f / 1.5f, 1.5f);
-    m.k = glm::vec4(3.9f / 1.5f, 2.4f / 1.5f, 2.2f / 1.5f, 0.0f);
-    return m;
-}
-
 GpuMaterial diffuseTransmitter(float r, float t) {
     GpuMaterial m{};
     m.kind = glm::uvec4(TR_MAT_DIFFUSE_TRANSMISSION, 0u, 0u, 0u);
@@ -110,8 +100,7 @@ TEST(TracerMaterials, TheDensityIsTheSamplersAndBothAlbedosAgree) {
     // (a narrow one's uniform estimate is too noisy to compare).
     for (const Case& c : {Case{"rough glass 0.3", roughGlass(1.5f, 0.3f)},
                           Case{"rough glass 0.6, eta 2.4", roughGlass(2.4f, 0.6f)},
-                          Case{"diffuse transmission", diffuseTransmitter(0.3f, 0.6f)},
-                          Case{"coated conductor", coatedConductor(0.3f, 0.5f)}}) {
+                          Case{"diffuse transmission", diffuseTransmitter(0.3f, 0.6f)}}) {
         Bsdf b(c.m);
         for (bool front : {true, false})
             for (float cosO : {0.95f, 0.6f, 0.2f}) {
@@ -257,13 +246,6 @@ TEST(TracerMaterials, WhiteFurnaceOfTransmittingMaterials) {
             const Mean e = render(m + "\n" + sphere, 100, tracer, 32, 30.0f, "LookAt 0 0 -2.2  0 0 0  0 1 0\n");
             EXPECT_LT(std::abs(e.value - 1.0), 5 * e.standardError + 1e-3) << m << ": " << e.value;
         }
-        // A coated conductor in the furnace reflects less than 1 (its coat and
-        // base each reflect part, and the base is seen through the coat).
-        const Mean cc = render("Material \"coatedconductor\" \"rgb reflectance\" [0.9 0.9 0.9] \"float "
-                               "interface.roughness\" 0.1 \"float conductor.roughness\" 0.1\n" + sphere,
-                               100, tracer, 32, 30.0f, "LookAt 0 0 -2.2  0 0 0  0 1 0\n");
-        EXPECT_LT(cc.value, 1.0 + 5 * cc.standardError) << cc.value;
-        EXPECT_GT(cc.value, 0.6) << cc.value;
         // Rough glass loses what its microfacets shadow (Smith G, no multiple
         // scattering, as in pbrt-v4), the more the rougher.
         auto rough = [&](float alpha) {

@@ -148,14 +148,6 @@ void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Materi
     m.specular = fresnelNormalIncidence(m.eta, m.k);
 }
 
-// A coat's interface IOR (float or spectrum) as its normal-incidence reflectance.
-glm::vec3 dielectricF0(Context& ctx, ParamList& params, const SourceLoc& at) {
-    glm::vec3 eta = colorParam(ctx, params, "eta", glm::vec3(1.5f), at);
-    if (eta.x <= 0.0f || eta.y <= 0.0f || eta.z <= 0.0f)
-        fail(params.where("eta", at), params.context() + ": eta must be > 0");
-    return fresnelNormalIncidence(eta, glm::vec3(0.0f));
-}
-
 // A dielectric's index (parameter `name`, pbrt's default 1.5): a float or a
 // spectrum (pbrt's named glasses), at 532 nm where it varies (kdar renders no
 // dispersion), within [lo, hi]: Fresnel and refraction divide by it and its
@@ -217,10 +209,29 @@ void addMixMaterial(Context& ctx, ParamList& params, const SourceLoc& at, Materi
     m.mixB = namedMaterialSlot(ctx, names[1], mAt, params.context());
 }
 
-void ignoreParams(Context& ctx, ParamList& params, std::initializer_list<const char*> names, const std::string& why) {
-    for (const char* n : names)
-        if (const Param* p = params.consume(n))
-            ctx.approximate(p->loc, params.context() + " parameter '" + n + "' ignored (" + why + ")");
+// pbrt-v4's LayeredBxDF parameters of the coated materials: thickness
+// (0.01), the walks' maxdepth (10) and nsamples (1); a medium between the
+// layers (albedo ≠ 0, its phase function's g) is not simulated.
+void layerParams(Context& ctx, ParamList& params, const SourceLoc& at, Material& m) {
+    m.thickness = params.getFloat("thickness", 0.01f);
+    if (!(m.thickness >= 0.0f) || !std::isfinite(m.thickness))
+        fail(params.where("thickness", at), params.context() + ": 'thickness' must be finite and >= 0");
+    const int depth = params.getInt("maxdepth", 10), samples = params.getInt("nsamples", 1);
+    if (depth < 0 || depth > kMaxLayerDepth)
+        fail(params.where("maxdepth", at),
+             fmt::format("{}: 'maxdepth' must be in 0 … {} (kdar's limit)", params.context(), kMaxLayerDepth));
+    if (samples < 1 || samples > kMaxLayerSamples)
+        fail(params.where("nsamples", at),
+             fmt::format("{}: 'nsamples' must be in 1 … {} (kdar's limit)", params.context(), kMaxLayerSamples));
+    m.layerMaxDepth = depth;
+    m.layerSamples = samples;
+    const SourceLoc aAt = params.where("albedo", at);
+    const bool hasAlbedo = params.has("albedo");
+    const glm::vec3 albedo = colorParam(ctx, params, "albedo", glm::vec3(0.0f), at);
+    params.getFloat("g", 0.0f);  // the medium's phase function: moot without one
+    if (hasAlbedo && albedo != glm::vec3(0.0f))
+        ctx.approximate(aAt, params.context() + ": 'albedo' ignored (kdar simulates no medium between the layers: "
+                                                "light crosses them attenuated, without scattering)");
 }
 
 }  // namespace
@@ -241,20 +252,23 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
     } else if (type == "coateddiffuse") {
         m.kind = MaterialKind::CoatedDiffuse;
         m.reflectance = reflectanceOrTexture(ctx, params, "reflectance", glm::vec3(0.5f), at, m.reflectanceTexture);
-        m.specular = dielectricF0(ctx, params, at);
+        m.ior = dielectricIor(ctx, params, at, "eta", kCoatIorRange);
+        m.specular = fresnelNormalIncidence(glm::vec3(m.ior), glm::vec3(0.0f));
+        layerParams(ctx, params, at, m);
         // An index-matched coat (eta 1) reflects nothing at any angle and passes
-        // everything: the base alone, a diffuse material (its roughness moot).
-        if (m.specular == glm::vec3(0.0f)) {
+        // everything: the base alone, a diffuse material (its roughness moot;
+        // pbrt's walk then only loses the layer's transmittance, which kdar
+        // keeps: so only a coat of thickness 0 is exactly the base).
+        if (m.ior == 1.0f && m.thickness == 0.0f) {
             m.kind = MaterialKind::Diffuse;
             params.consume("roughness");
             params.consume("uroughness");
             params.consume("vroughness");
             params.consume("remaproughness");
         } else {
-            m.roughness = roughnessParam(ctx, params, at);
+            m.roughness = roughnessParam(ctx, params, at, &m.smooth);
+            if (m.ior == 1.0f) m.smooth = true;
         }
-        ignoreParams(ctx, params, {"thickness", "albedo", "g", "maxdepth", "nsamples"},
-                     "kdar's coat is one glossy lobe over the diffuse base");
     } else if (type == "dielectric") {
         m.kind = MaterialKind::Dielectric;
         m.reflectance = glm::vec3(0.0f);
@@ -272,12 +286,10 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
         conductorIndex(ctx, params, at, m, "conductor.");
         m.eta /= m.ior;
         m.k /= m.ior;
-        m.roughness = roughnessParam(ctx, params, at, nullptr, "interface.");
-        m.baseRoughness = roughnessParam(ctx, params, at, nullptr, "conductor.");
-        ignoreParams(ctx, params, {"thickness", "albedo", "g", "maxdepth", "nsamples"},
-                     "kdar's coated conductor is the coat's lobe plus the conductor's, without inter-reflection");
-        ctx.approximate(at, params.context() + ": the coat's lobe plus the conductor's lobe seen through it (no "
-                                               "light bouncing between the layers, pbrt's random walk)");
+        m.roughness = roughnessParam(ctx, params, at, &m.smooth, "interface.");
+        if (m.ior == 1.0f) m.smooth = true;
+        m.baseRoughness = roughnessParam(ctx, params, at, &m.baseSmooth, "conductor.");
+        layerParams(ctx, params, at, m);
     } else if (type == "thindielectric") {
         m.kind = MaterialKind::ThinDielectric;
         m.reflectance = glm::vec3(0.0f);

@@ -66,6 +66,9 @@ constexpr float kMinRoughnessAlpha = 0.05f;
 // Below this alpha a conductor or dielectric is a perfect mirror / smooth glass
 // (pbrt-v4's TrowbridgeReitzDistribution::EffectivelySmooth).
 constexpr float kSmoothRoughnessAlpha = 1e-3f;
+// The most bounces and walks a coated material's estimator may take (pbrt's
+// maxdepth and nsamples; both loop in every shading of the material).
+constexpr int kMaxLayerDepth = 1000, kMaxLayerSamples = 256;
 // The most nested mix materials (TR_MIX_DEPTH in shaders/tracer/bsdf.h).
 constexpr int kMaxMixDepth = 8;
 
@@ -81,7 +84,12 @@ struct Material {
     float ior = 1.5f;             // Dielectric: index inside over outside; CoatedConductor: the coat's
     float roughness = 0.0f;       // pbrt "roughness" (alpha); see kMinRoughnessAlpha, kSmoothRoughnessAlpha
     float baseRoughness = 0.0f;   // CoatedConductor: the conductor's alpha (the coat's is roughness)
-    bool smooth = false;          // Conductor, Dielectric: a delta lobe (alpha below kSmoothRoughnessAlpha, or ior 1)
+    bool smooth = false;          // Conductor, Dielectric, a coat: a delta lobe (alpha below kSmoothRoughnessAlpha, or ior 1)
+    bool baseSmooth = false;      // CoatedConductor: the conductor is a mirror
+    // Coated materials (pbrt-v4's LayeredBxDF, shaders/tracer/layered.h): the
+    // layer's thickness and the random walks' bounces and count.
+    float thickness = 0.01f;
+    int layerMaxDepth = 10, layerSamples = 1;
     // Textures (Scene::textures, -1: none) replacing reflectance / transmittance.
     int reflectanceTexture = -1, transmittanceTexture = -1;
     int mixA = 0, mixB = 0;       // Mix: material indices; B is chosen with probability mixAmount

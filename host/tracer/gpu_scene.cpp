@@ -190,17 +190,25 @@ shader::GpuMaterial toGpuMaterial(const Material& m) {
     // (an amount below FLT_MIN is 0: no denormal reaches the devices)
     if (kind == TR_MAT_MIX)
         diffuse = glm::vec3(m.mixAmount < std::numeric_limits<float>::min() ? 0.0f : m.mixAmount, 0.0f, 0.0f);
-    float alpha = std::clamp(m.roughness, kMinRoughnessAlpha, 1.0f);  // recorded by the parser
-    float baseAlpha = kind == TR_MAT_COATED_CONDUCTOR ? std::clamp(m.baseRoughness, kMinRoughnessAlpha, 1.0f) : 0.0f;
+    const bool layered = kind == TR_MAT_COATED || kind == TR_MAT_COATED_CONDUCTOR;
+    // Alphas clamped to [kMinRoughnessAlpha, 1] (recorded by the parser); a
+    // layer's smooth interface is alpha 0 (layered.h).
+    float alpha = std::clamp(m.roughness, kMinRoughnessAlpha, 1.0f);
+    if (layered && m.smooth) alpha = 0.0f;
+    float baseAlpha = 0.0f;
+    if (kind == TR_MAT_COATED_CONDUCTOR && !m.baseSmooth) baseAlpha = std::clamp(m.baseRoughness, kMinRoughnessAlpha, 1.0f);
     const bool delta = (m.smooth && (kind == TR_MAT_CONDUCTOR || kind == TR_MAT_DIELECTRIC)) ||
-                       kind == TR_MAT_THIN_DIELECTRIC;
+                       kind == TR_MAT_THIN_DIELECTRIC || (kind == TR_MAT_COATED_CONDUCTOR && m.smooth && m.baseSmooth);
     g.diffuse = glm::vec4(diffuse, baseAlpha);
     g.specular = glm::vec4(spec, alpha);
-    g.kind = glm::uvec4(kind, delta ? 1u : 0u, kind == TR_MAT_MIX ? uint32_t(m.mixA) : 0u,
-                        kind == TR_MAT_MIX ? uint32_t(m.mixB) : 0u);
+    uint32_t z = 0u, w = 0u;
+    if (kind == TR_MAT_MIX) z = uint32_t(m.mixA), w = uint32_t(m.mixB);
+    if (layered) z = uint32_t(m.layerMaxDepth), w = uint32_t(m.layerSamples);
+    g.kind = glm::uvec4(kind, delta ? 1u : 0u, z, w);
     g.eta = glm::vec4(kind == TR_MAT_DIELECTRIC || kind == TR_MAT_THIN_DIELECTRIC ? glm::vec3(m.ior) : m.eta,
-                      kind == TR_MAT_COATED_CONDUCTOR ? m.ior : 0.0f);
-    g.k = glm::vec4(m.k, 0.0f);
+                      layered ? m.ior : 0.0f);
+    // (a thickness below FLT_MIN is 0, as pbrt's: no denormal reaches the devices)
+    g.k = glm::vec4(m.k, layered && m.thickness >= std::numeric_limits<float>::min() ? m.thickness : 0.0f);
     return g;
 }
 

@@ -23,6 +23,7 @@ using namespace kdar::glsl;
 #include "shaders/tracer/camera.h"
 #include "shaders/tracer/envmap.h"
 #include "shaders/tracer/bsdf.h"
+#include "shaders/tracer/layered.h"
 
 struct BvhKernel {
     GpuSceneInfo kdarInfo{};

@@ -9,25 +9,19 @@
 //   diffuse            Lambert, reflectance R
 //   conductor          GGX (Trowbridge–Reitz) lobe, Smith G, the conductor
 //                      Fresnel of (eta, k) (trFrComplex)
-//   coated diffuse     the lobe with Schlick Fresnel (F0 = specular) plus
-//                      Lambert weighted by (1 − F(cos_i))(1 − F(cos_o))
 //   dielectric         rough: Walter et al. 2007 reflection and transmission
 //                      through GGX microfacets with the dielectric Fresnel
 //                      term, as pbrt-v4's DielectricBxDF; radiance entering a
 //                      denser medium is divided by η² (pbrt's radiance mode)
 //   diffuse transm.    Lambert reflection R on wo's side, T on the other
-//   coated conductor   a dielectric coat's lobe (index eta.w, alpha specular.w)
-//                      plus the conductor's lobe (eta/k, alpha diffuse.w)
-//                      weighted by (1 − F(cos_i))(1 − F(cos_o)) — no
-//                      inter-reflection between the layers (kdar's
-//                      approximation, as for coated diffuse)
 //   thin dielectric    a thin slab (pbrt-v4's ThinDielectricBxDF): reflects
 //                      R = F + T²F/(1 − F²) of the light (all the inter-
 //                      reflections inside it), passes the rest straight on
 //   specular (kind.y)  conductor and dielectric with alpha < 1e-3 (pbrt's
 //                      "effectively smooth") or index 1: a delta lobe, only
 //                      sampled (trSampleSpecular); its value and density are 0
-//   (mix materials are resolved to one of theirs before: shading.h)
+//   (mix materials are resolved to one of theirs before: shading.h; coated
+//   diffuse and coated conductor are layered.h's, built of these)
 //
 // Sampling: cosine hemispheres for Lambert; half vectors of density D(h)(n·h):
 // cos²θ = (1 − ξ)/(1 + (α² − 1)ξ) with ξ = r² and φ the angle of the
@@ -39,13 +33,6 @@
 #include "../prelude.h"
 #include "scene_abi.h"
 #include "tmath.h"
-
-KDAR_FN PRECISE vec3 trSchlick(vec3 f0, float c) {
-    PRECISE float m = 1.0f - c;
-    PRECISE float m2 = m * m;
-    PRECISE float m5 = m2 * m2 * m;
-    return f0 + (vec3(1.0f, 1.0f, 1.0f) - f0) * m5;
-}
 
 KDAR_FN PRECISE float trSmithG1(float a2, float c) {
     return 2.0f * c / (c + sqrt(a2 + (1.0f - a2) * (c * c)));
@@ -122,23 +109,7 @@ KDAR_FN PRECISE vec3 trBsdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool fron
         return vec3(ft, ft, ft);
     }
     if (!(ci > 1.0e-7f)) return vec3(0.0f, 0.0f, 0.0f);
-    if (kind == TR_MAT_COATED_CONDUCTOR) {
-        PRECISE vec3 h = trNormalize(wi + wo);
-        PRECISE float nh = trDot(n, h);
-        PRECISE float hi = max(trDot(h, wi), 0.0f);
-        PRECISE float ieta = mat.eta.w;
-        PRECISE float ac2 = mat.diffuse.w * mat.diffuse.w;
-        PRECISE float coat = trFrDielectric(hi, ieta) * (trGgxD(a2, nh) * trSmithG1(a2, co) * trSmithG1(a2, ci)) /
-                             (4.0f * co * ci);
-        PRECISE vec3 Fc = vec3(trFrComplex(hi, mat.eta.x, mat.k.x), trFrComplex(hi, mat.eta.y, mat.k.y),
-                               trFrComplex(hi, mat.eta.z, mat.k.z));
-        PRECISE float base = trGgxD(ac2, nh) * trSmithG1(ac2, co) * trSmithG1(ac2, ci) / (4.0f * co * ci);
-        PRECISE float through = (1.0f - trFrDielectric(ci, ieta)) * (1.0f - trFrDielectric(co, ieta));
-        return vec3(coat, coat, coat) + Fc * (base * through);
-    }
-    PRECISE vec3 diffuse = trXyz(mat.diffuse) * TR_INV_PI;
-    if (kind == TR_MAT_DIFFUSE) return diffuse;
-    PRECISE vec3 f0 = trXyz(mat.specular);
+    if (kind == TR_MAT_DIFFUSE) return trXyz(mat.diffuse) * TR_INV_PI;
     PRECISE vec3 h = trNormalize(wi + wo);
     PRECISE float nh = trDot(n, h);
     PRECISE float hi = max(trDot(h, wi), 0.0f);
@@ -149,19 +120,15 @@ KDAR_FN PRECISE vec3 trBsdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool fron
         F = vec3(trFrComplex(hi, mat.eta.x, mat.k.x),
                  trFrComplex(hi, mat.eta.y, mat.k.y),
                  trFrComplex(hi, mat.eta.z, mat.k.z));
-    else if (kind == TR_MAT_DIELECTRIC) {
+    else {
         PRECISE float fr = trFrDielectric(hi, trRelativeEta(mat, front));
         F = vec3(fr, fr, fr);
-    } else
-        F = trSchlick(f0, hi);
-    PRECISE vec3 spec = F * (D * G / (4.0f * co * ci));
-    if (kind != TR_MAT_COATED) return spec;
-    PRECISE vec3 one = vec3(1.0f, 1.0f, 1.0f);
-    return spec + diffuse * ((one - trSchlick(f0, ci)) * (one - trSchlick(f0, co)));
+    }
+    return F * (D * G / (4.0f * co * ci));
 }
 
 // Solid-angle density with which trSampleBsdf picks wi: cos/pi for Lambert,
-// D(h)·(n·h) / (4 wo·h) for the lobe, their even mixture for coated diffuse;
+// D(h)·(n·h) / (4 wo·h) for the lobe;
 // a dielectric's reflection and transmission weighted by F and 1 − F.
 KDAR_FN PRECISE float trBsdfPdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool front) {
     PRECISE float ci = trDot(n, wi);
@@ -198,12 +165,6 @@ KDAR_FN PRECISE float trBsdfPdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool 
     PRECISE float nh = trDot(n, h);
     PRECISE float lobe = 0.0f;
     if (oh > 0.0f) lobe = trGgxD(alpha * alpha, nh) * nh / (4.0f * oh);
-    if (kind == TR_MAT_COATED) return 0.5f * diffuse + 0.5f * lobe;
-    if (kind == TR_MAT_COATED_CONDUCTOR) {
-        PRECISE float baseLobe = 0.0f;
-        if (oh > 0.0f) baseLobe = trGgxD(mat.diffuse.w * mat.diffuse.w, nh) * nh / (4.0f * oh);
-        return 0.5f * lobe + 0.5f * baseLobe;
-    }
     if (kind == TR_MAT_DIELECTRIC) return trFrDielectric(oh, trRelativeEta(mat, front)) * lobe;
     return lobe;
 }
@@ -240,7 +201,7 @@ KDAR_FN bool trSampleBsdf(GpuMaterial mat, vec3 n, vec3 wo, bool front, float u1
         wi = trNormalize(trFromLocal(l, t1, t2, n));
         return abs(trDot(n, wi)) > 1.0e-7f;
     }
-    if (kind == TR_MAT_DIFFUSE || (kind == TR_MAT_COATED && uLobe < 0.5f)) {
+    if (kind == TR_MAT_DIFFUSE) {
         vec3 t1;
         vec3 t2;
         trTangents(n, t1, t2);
@@ -248,7 +209,6 @@ KDAR_FN bool trSampleBsdf(GpuMaterial mat, vec3 n, vec3 wo, bool front, float u1
         return trDot(n, wi) > 1.0e-7f;
     }
     PRECISE float alpha = mat.specular.w;
-    if (kind == TR_MAT_COATED_CONDUCTOR && uLobe >= 0.5f) alpha = mat.diffuse.w;  // the base's lobe
     PRECISE vec3 h = trSampleGgxHalf(alpha, n, u1, u2);
     PRECISE float oh = trDot(wo, h);
     if (!(oh > 0.0f)) return false;

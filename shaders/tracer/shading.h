@@ -38,6 +38,7 @@
 #include "camera.h"
 #include "envmap.h"
 #include "bsdf.h"
+#include "layered.h"
 #include "texture.h"
 
 #define TR_RNG_ENV (RNG_MISC + 0x100u)  // + 2·light, + 2·light + 1: infinite-light directions
@@ -91,12 +92,6 @@ KDAR_FN void trSurfaceNormals(TrHit hit, vec3 p, float time, OUT(vec3) ng, OUT(v
     if (trDot(ng, ns) < 0.0f) ng = -ng;
 }
 
-// The power heuristic's weight of a strategy of density a against one of b.
-KDAR_FN PRECISE float trPowerHeuristic(float a, float b) {
-    if (!(a > 0.0f)) return 0.0f;
-    PRECISE float q = b / a;
-    return 1.0f / (1.0f + q * q);
-}
 
 // World area of triangle `tri` under x, and of an instance's sphere (radius r)
 // at object-space unit normal n0 (uniform density in object-space area).
@@ -284,15 +279,21 @@ KDAR_FN vec3 trIfVisible(vec3 po, vec3 dir, float tmax, float time, vec3 value) 
     return value;
 }
 
-// value if the segment from po to TR_SHADOW_END of the way to `target` is
-// unoccluded. The shadow ray's direction is a unit vector (t in world units):
-// with the unnormalised po→target, a scene 1e10 across squared it twice in
-// the ray–sphere and ray–triangle tests and overflowed (no shadows).
-KDAR_FN vec3 trIfVisibleTo(vec3 po, vec3 target, float time, vec3 value) {
-    PRECISE vec3 v = target - po;
-    PRECISE float len = trLength(v);
-    if (!(len > 0.0f)) return value;
-    return trIfVisible(po, trNormalize(v), TR_SHADOW_END * len, time, value);
+// The random stream of a layered material's walks at vertex `depth` of the
+// sample `key`: slot 0 for its sampling, 1 + l for f toward light l (the
+// area light: TR_LAYER_AREA_SLOT). Keyed by the sample, not by the
+// directions, so that both tracers draw the same numbers.
+#define TR_LAYER_AREA_SLOT 0xFFFFu
+KDAR_FN uint trLayerStream(uint key, uint depth, uint slot) { return pcg4d(uvec4(key, depth, TR_RNG_LAYERED, slot)).x; }
+
+// f and the MIS density of any resolved material (layered ones by layered.h).
+KDAR_FN vec3 trMaterialF(GpuMaterial m, vec3 n, vec3 wo, vec3 wi, bool front, uint key, uint depth, uint slot) {
+    if (trIsLayered(m)) return trLayeredF(m, n, wo, wi, kdarInfo.counts.w, trLayerStream(key, depth, slot));
+    return trBsdf(m, n, wo, wi, front);
+}
+KDAR_FN float trMaterialPdf(GpuMaterial m, vec3 n, vec3 wo, vec3 wi, bool front) {
+    if (trIsLayered(m)) return trLayeredPdf(m, n, wo, wi);
+    return trBsdfPdf(m, n, wo, wi, front);
 }
 
 // Radiance reflected (or transmitted) at p (viewer-facing shading normal ns,
@@ -309,86 +310,109 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
     PRECISE vec3 po = trOffsetOrigin(p, ng);
     PRECISE vec3 poBehind = trOffsetOrigin(p, -ng);
     uint seed = kdarInfo.counts.w;
-    for (uint l = 0u; l < kdarInfo.counts.y; l = l + 1u) {
-        uint kind = kdarLights[l].kind.x;
-        PRECISE vec3 L = trXyz(kdarLights[l].radiance);
-        PRECISE vec3 lv = trXyz(kdarLights[l].vec);
-        if (kind == TR_LIGHT_POINT) {
-            PRECISE vec3 wi = lv - p;
-            PRECISE float d2 = trDot(wi, wi);
-            if (!(d2 > 1.0e-36f)) continue;  // a light on the surface (and no denormal d2)
-            PRECISE float dist = sqrt(d2);
-            PRECISE vec3 wn = wi / dist;
-            PRECISE vec3 f = trBsdf(m, ns, wo, wn, front);
-            if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
-            PRECISE float c = trDot(ns, wn);
-            PRECISE vec3 val = f * L * (abs(c) / d2);
-            sum = sum + trIfVisibleTo(trDot(ng, wn) > 0.0f ? po : poBehind, lv, time, val);
-        } else if (kind == TR_LIGHT_DISTANT) {
-            PRECISE vec3 f = trBsdf(m, ns, wo, lv, front);
-            if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
-            PRECISE float c = trDot(ns, lv);
-            PRECISE vec3 val = f * L * abs(c);
-            sum = sum + trIfVisible(trDot(ng, lv) > 0.0f ? po : poBehind, lv, TR_INF_T, time, val);
-        } else if (kind == TR_LIGHT_IMAGE) {
-            vec3 wi;
-            float pdfL;
-            if (!trSampleEnv(l, rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l),
-                             rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u), wi, pdfL))
-                continue;
-            PRECISE vec3 f = trBsdf(m, ns, wo, wi, front);
-            if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
-            PRECISE float c = trDot(ns, wi);
-            PRECISE vec3 val = f * trEnvRadiance(l, wi) * (abs(c) / pdfL);
-            if (bounces) val = val * trPowerHeuristic(pdfL, trBsdfPdf(m, ns, wo, wi, front));
-            sum = sum + trIfVisible(trDot(ng, wi) > 0.0f ? po : poBehind, wi, TR_INF_T, time, val);
-        } else if (!bounces) {
-            // Cosine-weighted over the hemisphere of ns; uniform over the
-            // sphere for a material that also transmits.
-            float u1 = rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l);
-            float u2 = rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u);
-            vec3 t1;
-            vec3 t2;
-            trTangents(ns, t1, t2);
-            bool sphere = trTransmits(m);
-            PRECISE vec3 loc = sphere ? trUniformSphere(u1, u2) : trCosineHemisphere(u1, u2);
-            PRECISE vec3 wi = trNormalize(trFromLocal(loc, t1, t2, ns));
-            PRECISE vec3 f = trBsdf(m, ns, wo, wi, front);
-            if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
-            PRECISE vec3 val = f * L * TR_PI;  // L f cos / (cos / pi)
-            PRECISE float c = trDot(ns, wi);
-            if (sphere) val = f * L * (abs(c) * (4.0f * TR_PI));  // L f |cos| / (1 / 4pi)
-            sum = sum + trIfVisible(trDot(ng, wi) > 0.0f ? po : poBehind, wi, TR_INF_T, time, val);
-        }
-    }
+    uint nLights = kdarInfo.counts.y;
     uint nArea = kdarInfo.counts.z;
-    if (nArea > 0u) {
-        uint j = rngUint(seed, key, depth, RNG_LIGHT_PICK) % nArea;
-        vec3 pl;
-        vec3 nl;
-        float pdfA = 0.0f;
-        if (trSampleAreaLight(j, ls, lt, time, pl, nl, pdfA)) {
-            PRECISE vec3 wi = pl - p;
-            PRECISE float d2 = trDot(wi, wi);
-            if (d2 > 1.0e-36f) {
-                PRECISE float dist = sqrt(d2);
-                PRECISE vec3 wn = wi / dist;
-                uint inst = kdarAreaLights[j].info.x;
-                PRECISE float cl = -trDot(nl, wn);
-                if (kdarInstances[inst].emission.w != 0.0f) cl = abs(cl);
-                PRECISE vec3 f = trBsdf(m, ns, wo, wn, front);
-                if (cl > 0.0f && !(f.x == 0.0f && f.y == 0.0f && f.z == 0.0f)) {
-                    PRECISE vec3 Le = trXyz(kdarInstances[inst].emission);
-                    PRECISE float c = trDot(ns, wn);
-                    PRECISE float g = abs(c) * cl / (d2 * pdfA) * float(nArea);
-                    if (bounces) {  // the light's solid-angle density against the BSDF's
-                        PRECISE float pdfL = pdfA / float(nArea) * d2 / cl;
-                        g = g * trPowerHeuristic(pdfL, trBsdfPdf(m, ns, wo, wn, front));
-                    }
-                    sum = sum + trIfVisibleTo(trDot(ng, wn) > 0.0f ? po : poBehind, pl, time, Le * f * g);
-                }
+    // Slot l < nLights: light l; slot nLights: one sample of the area lights.
+    // Each slot gives a direction wi, the radiance L and the scalar factors of
+    // L·f·(|cos| or 1)·num/den, the light's density for MIS (0: none), and the
+    // shadow ray's end (a point, or none: a direction). The material and the
+    // shadow ray are evaluated once below: one copy of each in the kernel.
+    uint slots = nArea > 0u ? nLights + 1u : nLights;
+    for (uint l = 0u; l < slots; l = l + 1u) {
+        vec3 wi = vec3(0.0f, 0.0f, 1.0f);
+        PRECISE vec3 L = vec3(0.0f, 0.0f, 0.0f);
+        PRECISE float num = 1.0f;
+        PRECISE float den = 1.0f;
+        PRECISE float pdfMis = 0.0f;
+        bool cosine = true;  // false: the direction was drawn by the cosine (it cancels)
+        bool toPoint = false;
+        vec3 target = p;
+        uint slot = 1u + l;
+        if (l == nLights) {
+            uint j = rngUint(seed, key, depth, RNG_LIGHT_PICK) % nArea;
+            vec3 pl;
+            vec3 nl;
+            float pdfA = 0.0f;
+            if (!trSampleAreaLight(j, ls, lt, time, pl, nl, pdfA)) continue;
+            PRECISE vec3 v = pl - p;
+            PRECISE float d2 = trDot(v, v);
+            if (!(d2 > 1.0e-36f)) continue;  // a light on the surface (and no denormal d2)
+            wi = v / sqrt(d2);
+            uint inst = kdarAreaLights[j].info.x;
+            PRECISE float cl = -trDot(nl, wi);
+            if (kdarInstances[inst].emission.w != 0.0f) cl = abs(cl);
+            if (!(cl > 0.0f)) continue;
+            L = trXyz(kdarInstances[inst].emission);
+            num = cl * float(nArea);
+            den = d2 * pdfA;
+            // the light's solid-angle density against the BSDF's
+            if (bounces) pdfMis = pdfA / float(nArea) * d2 / cl;
+            toPoint = true;
+            target = pl;
+            slot = TR_LAYER_AREA_SLOT;
+        } else {
+            uint kind = kdarLights[l].kind.x;
+            L = trXyz(kdarLights[l].radiance);
+            PRECISE vec3 lv = trXyz(kdarLights[l].vec);
+            if (kind == TR_LIGHT_POINT) {
+                PRECISE vec3 v = lv - p;
+                PRECISE float d2 = trDot(v, v);
+                if (!(d2 > 1.0e-36f)) continue;
+                wi = v / sqrt(d2);
+                den = d2;
+                toPoint = true;
+                target = lv;
+            } else if (kind == TR_LIGHT_DISTANT) {
+                wi = lv;
+            } else if (kind == TR_LIGHT_IMAGE) {
+                float pdfL;
+                if (!trSampleEnv(l, rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l),
+                                 rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u), wi, pdfL))
+                    continue;
+                L = trEnvRadiance(l, wi);
+                den = pdfL;
+                if (bounces) pdfMis = pdfL;
+            } else if (!bounces) {
+                // Cosine-weighted over the hemisphere of ns (L f cos / (cos/π));
+                // uniform over the sphere for a material that also transmits
+                // (L f |cos| / (1/4π)).
+                float u1 = rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l);
+                float u2 = rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u);
+                vec3 t1;
+                vec3 t2;
+                trTangents(ns, t1, t2);
+                bool sphere = trTransmits(m);
+                PRECISE vec3 loc = sphere ? trUniformSphere(u1, u2) : trCosineHemisphere(u1, u2);
+                wi = trNormalize(trFromLocal(loc, t1, t2, ns));
+                cosine = sphere;
+                num = sphere ? 4.0f * TR_PI : TR_PI;
+            } else {
+                continue;  // the bounce finds the constant sky
             }
         }
+        PRECISE vec3 f = trMaterialF(m, ns, wo, wi, front, key, depth, slot);
+        if (f.x == 0.0f && f.y == 0.0f && f.z == 0.0f) continue;
+        PRECISE float c = abs(trDot(ns, wi));
+        PRECISE float scale = (cosine ? c * num : num) / den;
+        if (pdfMis > 0.0f) scale = scale * trPowerHeuristic(pdfMis, trMaterialPdf(m, ns, wo, wi, front));
+        PRECISE vec3 val = f * L * scale;
+        vec3 origin = trDot(ng, wi) > 0.0f ? po : poBehind;
+        vec3 dir = wi;
+        float tmax = TR_INF_T;
+        // To a point: a unit direction (t in world units: with the unnormalised
+        // po→target, a scene 1e10 across squared it twice in the ray–sphere
+        // and ray–triangle tests and overflowed) to TR_SHADOW_END of the way.
+        if (toPoint) {
+            PRECISE vec3 v = target - origin;
+            PRECISE float len = trLength(v);
+            if (!(len > 0.0f)) {
+                sum = sum + val;
+                continue;
+            }
+            dir = trNormalize(v);
+            tmax = TR_SHADOW_END * len;
+        }
+        sum = sum + trIfVisible(origin, dir, tmax, time, val);
     }
     return sum;
 }
@@ -522,7 +546,17 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
         if (!bounces && !specular) break;
         vec3 wi;
         PRECISE float pdf = 0.0f;  // 0: a specular bounce, seen with weight 1
-        if (specular) {
+        if (trIsLayered(m)) {  // a walk through the layers: its weight, the MIS density apart
+            vec3 weight;
+            bool delta;
+            if (!trLayeredSample(m, ns, wo, seed, trLayerStream(key, depth, 0u), wi, weight, delta))
+                break;
+            beta = beta * weight;
+            if (!delta) {
+                pdf = trLayeredPdf(m, ns, wo, wi);
+                if (!(pdf > 0.0f)) break;
+            }
+        } else if (specular) {
             vec3 weight;
             if (!trSampleSpecular(m, ns, wo, front, rngFloat(seed, key, 0u, k + 2u), wi, weight)) break;
             beta = beta * weight;

@@ -232,4 +232,11 @@ KDAR_FN PRECISE vec3 trFromLocal(vec3 l, vec3 t1, vec3 t2, vec3 n) {
     return vec3(x, y, z);
 }
 
+// The power heuristic's weight of a strategy of density a against one of b.
+KDAR_FN PRECISE float trPowerHeuristic(float a, float b) {
+    if (!(a > 0.0f)) return 0.0f;
+    PRECISE float q = b / a;
+    return 1.0f / (1.0f + q * q);
+}
+
 #endif
