@@ -104,14 +104,22 @@ TEST(PbrtMaterials, NamedMetalSpectraAndTheCopperDefault) {
 }
 
 TEST(PbrtMaterials, SampledSpectraAreInterpolated) {
-    // eta flat 1.5, k flat 0 → F0 = (0.5/2.5)^2 = 0.04 on every channel.
-    Material m = materialOf("Material \"conductor\" \"spectrum eta\" [400 1.5 700 1.5] \"spectrum k\" [400 0 700 0]");
-    expectNear(m.specular, {0.04f, 0.04f, 0.04f});
-    // A ramp 0 at 400 nm → 1 at 700 nm sampled at 630/532/465 nm.
+    // eta flat 1.5, k flat 0 over the whole visible range → F0 = (0.5/2.5)^2 = 0.04 on every channel.
+    Material m = materialOf("Material \"conductor\" \"spectrum eta\" [360 1.5 830 1.5] \"spectrum k\" [360 0 830 0]");
+    expectNear(m.specular, {0.04f, 0.04f, 0.04f}, 2e-4f);
+    // A flat reflectance is that grey under D65 (white is (1, 1, 1) in kdar's linear sRGB).
+    Scene flat;
+    Material g = materialOf("Material \"diffuse\" \"spectrum reflectance\" [360 0.5 830 0.5]", &flat);
+    expectNear(g.reflectance, {0.5f, 0.5f, 0.5f}, 2e-3f);
+    EXPECT_TRUE(flat.approximations.empty()) << flat.approximations.front();
+    // A ramp 0 at 400 nm → 1 at 700 nm (zero outside, as pbrt's piecewise-linear
+    // spectra): red above green above blue, its luminance the ramp at the
+    // luminous centroid of D65·ȳ (about 560 nm: 0.53).
     Material r = materialOf("Material \"diffuse\" \"spectrum reflectance\" [400 0 700 1]");
-    expectNear(r.reflectance, {230.0f / 300.0f, 132.0f / 300.0f, 65.0f / 300.0f});
+    EXPECT_GT(r.reflectance.x, r.reflectance.y);
+    EXPECT_GT(r.reflectance.y, r.reflectance.z);
+    EXPECT_NEAR(0.2126f * r.reflectance.x + 0.7152f * r.reflectance.y + 0.0722f * r.reflectance.z, 0.53f, 0.015f);
 }
-
 TEST(PbrtMaterials, CoatedDiffuse) {
     Material m = materialOf("Material \"coateddiffuse\" \"rgb reflectance\" [0.1 0.5 0.9] \"float roughness\" 0.04");
     EXPECT_EQ(m.kind, MaterialKind::CoatedDiffuse);
@@ -336,37 +344,55 @@ LightSource "point"
     EXPECT_EQ(s.areaLightCount(), 0);
 }
 
-// "blackbody" (pbrt-v4: Planck's law at T kelvin, normalized to 1 at its peak)
-// sampled at 630 / 532 / 465 nm, against Planck's law evaluated here.
-TEST(PbrtMaterials, BlackbodyEmissionIsPlancksLawNormalizedToItsPeak) {
-    auto planck = [](double nm, double T) {
-        const double l = nm * 1e-9, c2 = 6.62606957e-34 * 299792458.0 / 1.3806488e-23;
-        return 1.0 / (l * l * l * l * l * (std::exp(c2 / (l * T)) - 1.0));
+// "blackbody" (pbrt-v4: Planck's law at T kelvin) as a light: luminance 1 ×
+// scale (pbrt-v4 divides the scale by its spectrum's luminance) in the colour
+// of its CIE 1931 chromaticity, checked against the Planckian locus: 2856 K
+// is CIE illuminant A, x = 0.44757, y = 0.40745; 6500 K is x = 0.3135, y = 0.3236.
+TEST(PbrtMaterials, BlackbodyEmissionIsPlancksLawAtLuminanceOne) {
+    struct Locus {
+        double T, x, y;
     };
-    for (double T : {2700.0, 6500.0}) {
-        Scene s = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [" + std::to_string(T) + "]\n");
+    for (const Locus& l : {Locus{2856.0, 0.44757, 0.40745}, Locus{6500.0, 0.3135, 0.3236}}) {
+        Scene s = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [" + std::to_string(l.T) +
+                        "] \"float scale\" 2\n");
         ASSERT_EQ(s.lights.size(), 1u);
-        // A light's spectrum emits luminance 1 × scale (pbrt-v4 divides the scale by its luminance).
-        const glm::dvec3 v(planck(630, T), planck(532, T), planck(465, T));
-        const double lum = 0.2126 * v.x + 0.7152 * v.y + 0.0722 * v.z;
-        expectNear(s.lights[0].radiance, glm::vec3(v / lum), 1e-5f);
-        EXPECT_TRUE(hasApproximation(s, " K) sampled at 630/532/465 nm"));
+        EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
+        const glm::dvec3 rgb(s.lights[0].radiance);
+        // linear sRGB → XYZ (IEC 61966-2-1), whose Y row is Rec. 709's luminance.
+        const glm::dvec3 xyz(0.4124564 * rgb.x + 0.3575761 * rgb.y + 0.1804375 * rgb.z,
+                             0.2126729 * rgb.x + 0.7151522 * rgb.y + 0.0721750 * rgb.z,
+                             0.0193339 * rgb.x + 0.1191920 * rgb.y + 0.9503041 * rgb.z);
+        EXPECT_NEAR(xyz.y, 2.0, 2e-3) << l.T;
+        EXPECT_NEAR(xyz.x / (xyz.x + xyz.y + xyz.z), l.x, 1e-3) << l.T;
+        EXPECT_NEAR(xyz.y / (xyz.x + xyz.y + xyz.z), l.y, 1e-3) << l.T;
     }
+    // pbrt's standard illuminants: D65 is the colour space's white, A is a 2856 K blackbody.
+    expectNear(parse("WorldBegin\nLightSource \"infinite\" \"spectrum L\" \"stdillum-D65\"\n").lights[0].radiance,
+               {1.0f, 1.0f, 1.0f}, 3e-3f);
+    const glm::vec3 a = parse("WorldBegin\nLightSource \"infinite\" \"spectrum L\" \"stdillum-A\"\n").lights[0].radiance;
+    const glm::vec3 bb = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [2856]\n").lights[0].radiance;
+    expectNear(a, bb, 3e-3f);
+    EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"spectrum L\" \"stdillum-Q7\"\n"), Error);
     // A warm lamp is redder than daylight.
     const glm::vec3 warm = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [2700]\n").lights[0].radiance;
     EXPECT_GT(warm.x, warm.z);
     EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [-5]\n"), Error);
     EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [1e20]\n"), Error);
-    // A sampled emission spectrum is normalized the same way: a constant 10 emits luminance 1.
+    // A sampled emission spectrum is normalized the same way: a constant 10
+    // emits luminance 1 × scale, in the colour of equal energy (redder than
+    // D65's white).
     const Scene ten = parse("WorldBegin\nLightSource \"infinite\" \"spectrum L\" [400 10 700 10] \"float scale\" 3\n");
-    expectNear(ten.lights[0].radiance, {3.0f, 3.0f, 3.0f});
+    const glm::vec3 e = ten.lights[0].radiance;
+    EXPECT_NEAR(0.2126729f * e.x + 0.7151522f * e.y + 0.0721750f * e.z, 3.0f, 3e-3f);
+    EXPECT_GT(e.x, e.y);
+    EXPECT_GT(e.y, e.z);
     // ... while rgb is used as written.
     expectNear(parse("WorldBegin\nLightSource \"infinite\" \"rgb L\" [10 10 10]\n").lights[0].radiance, {10, 10, 10});
     EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [6500 2]\n"), Error);
 }
 
 // A spectrum file (.spd: wavelength/value pairs, '#' comments) relative to the
-// scene, sampled like inline pairs; a malformed or missing one is an error
+// scene, converted like inline pairs; a malformed or missing one is an error
 // naming the file and what is wrong.
 TEST(PbrtMaterials, SpectrumFilesAreReadBesideTheScene) {
     kdar::test::TempDir dir("kdar-spd");
@@ -380,8 +406,11 @@ TEST(PbrtMaterials, SpectrumFilesAreReadBesideTheScene) {
     };
     const Scene s = scene("eta.spd");
     const Material& m = s.materials.at(s.shapes.at(0).material);
-    expectNear(m.eta, {0.5f + 0.4f * 0.65f, 0.5f + 0.4f * 0.16f, 0.1f + 0.4f * 0.65f});
-    EXPECT_TRUE(hasApproximation(s, "spectrum file \"eta.spd\" sampled at 630/532/465 nm"));
+    // The file converts exactly as the same pairs written inline.
+    const Material inline_ = materialOf("Material \"conductor\" \"spectrum eta\" [400 0.1 500 0.5 700 0.9] \"rgb k\" [1 1 1]");
+    EXPECT_EQ(m.eta, inline_.eta);
+    EXPECT_GT(m.eta.x, m.eta.z) << "a spectrum rising toward the red";
+    EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
     EXPECT_EQ(s.inputFiles.back(), dir.file("eta.spd")) << "the reference cache keys on it";
     auto error = [&](const std::string& file) -> std::string {
         try {

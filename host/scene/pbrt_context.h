@@ -109,7 +109,9 @@ int scaledTexture(Context& ctx, int texture, float scale);
 void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context);
 
 // A colour parameter, recording its approximation (if any) at the parameter.
+// Spectra (blackbody, sampled, files, standard illuminants) are converted to
+// RGB for their role (cie.h); one outside the sRGB gamut is clamped to it (recorded).
 glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
-                     const SourceLoc& at);
+                     const SourceLoc& at, SpectrumRole role = SpectrumRole::Reflectance);
 
 }  // namespace kdar::pbrt

@@ -29,19 +29,9 @@ glm::vec3 scaledEmission(const glm::vec3& colour, float scale, const char* colou
 // A light's colour. pbrt-v4 divides a light's scale by the luminance of its
 // spectrum (SpectrumToPhotometric; for rgb, of the colour space's illuminant,
 // which leaves the rgb as written): a blackbody or sampled spectrum of any
-// magnitude emits luminance 1 × scale. kdar's RGB stand-in of such a spectrum
-// is divided by its Rec. 709 luminance to match.
+// magnitude emits luminance 1 × scale, in the colour its CIE XYZ has (cie.h).
 glm::vec3 emissionParam(Context& ctx, ParamList& params, const std::string& name, const SourceLoc& at) {
-    const Param* q = params.findConst(name);
-    const bool spectral = q && (q->type == "spectrum" || q->type == "blackbody");
-    glm::vec3 c = colorParam(ctx, params, name, glm::vec3(1.0f), at);
-    if (spectral) {
-        const double lum = 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
-        if (!(lum > 0.0))
-            fail(params.where(name, at), params.context() + ": '" + name + "' has no luminance: the light would emit nothing");
-        c = glm::vec3(glm::dvec3(c) / lum);
-    }
-    return c;
+    return colorParam(ctx, params, name, glm::vec3(1.0f), at, SpectrumRole::Illuminant);
 }
 
 }  // namespace

@@ -11,20 +11,38 @@
 #include "kdar/error.h"
 #include "scene/input_file.h"
 #include "scene/pbrt_context.h"
+#include "scene/cie.h"
 #include "scene/pbrt_spectra.h"
 #include "scene/suggest.h"
 
 namespace kdar::pbrt {
 
+namespace {
+
+// A spectrum's RGB may leave the sRGB gamut (a saturated colour): its
+// negative components are clamped to 0 (recorded).
+glm::vec3 inGamut(Context& ctx, const SourceLoc& at, const std::string& context, const std::string& name,
+                  const Param* p, glm::vec3 rgb) {
+    const bool spectral = p && (p->type == "spectrum" || p->type == "blackbody");
+    if (!spectral || !(rgb.x < 0.0f || rgb.y < 0.0f || rgb.z < 0.0f)) return rgb;
+    ctx.approximate(at, fmt::format("{}: '{}' is outside the sRGB gamut (rgb {:g} {:g} {:g}): its negative "
+                                    "components clamped to 0",
+                                    context, name, rgb.x, rgb.y, rgb.z));
+    return glm::max(rgb, glm::vec3(0.0f));
+}
+
+}  // namespace
+
 glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
-                     const SourceLoc& at) {
+                     const SourceLoc& at, SpectrumRole role) {
     SourceLoc pAt = params.where(name, at);
     // A spectrum file (pbrt's .spd: wavelength/value pairs), relative to the
-    // scene file, sampled like inline pairs.
+    // scene file, converted like inline pairs.
     if (const Param* q = params.findConst(name); q && q->type == "spectrum" && !q->strings.empty()) {
         glm::vec3 named;
         const std::string& file = q->strings[0];
-        if (!namedSpectrumRgb(file, named) && (file.find('.') != std::string::npos || file.find('/') != std::string::npos)) {
+        if (!namedSpectrumRgb(file, named) && !standardIlluminant(file) &&
+            (file.find('.') != std::string::npos || file.find('/') != std::string::npos)) {
             const std::string path = ctx.resolve(file, pAt, params.context());
             std::string text, why;
             if (!readInput(path, kMaxSpectrumFileBytes, "kdar's limit of 1 MiB for a spectrum file", text, why))
@@ -32,21 +50,31 @@ glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, c
             const std::vector<double> pairs = parseSpectrumFile(text, why);
             if (pairs.empty()) fail(pAt, params.context() + ": spectrum file \"" + file + "\": " + why);
             ctx.scene.inputFiles.push_back(path);
-            params.consume(name);
-            ctx.approximate(pAt, "spectrum file \"" + file + "\" sampled at 630/532/465 nm to RGB");
-            const glm::vec3 rgb = sampledSpectrumRgb(pairs);
+            const Param* used = params.consume(name);
+            for (size_t i = 1; i < pairs.size(); i += 2)
+                if (pairs[i] < 0.0)
+                    fail(pAt, params.context() + ": spectrum file \"" + file + "\": '" + name + "' must not be negative");
+            const SpectrumFn f = piecewiseLinear(pairs);
+            const glm::vec3 rgb = role == SpectrumRole::Illuminant ? illuminantRgb(f) : reflectanceRgb(f);
             for (int i = 0; i < 3; ++i) {
+                if (std::isnan(rgb[i]) && role == SpectrumRole::Illuminant)
+                    fail(pAt, params.context() + ": spectrum file \"" + file + "\": '" + name +
+                                  "' has no luminance: the light would emit nothing");
                 if (!std::isfinite(rgb[i]))
                     fail(pAt, params.context() + ": spectrum file \"" + file + "\": a value beyond single precision");
-                if (rgb[i] < 0.0f)
-                    fail(pAt, params.context() + ": spectrum file \"" + file + "\": '" + name + "' must not be negative");
             }
-            return rgb;
+            return inGamut(ctx, pAt, params.context(), name, used, rgb);
         }
     }
-    std::optional<ColorValue> c = params.getColor(name);
+    const Param* q = params.findConst(name);
+    const bool spectral = q && (q->type == "spectrum" || q->type == "blackbody");
+    if (spectral && q->strings.empty())
+        for (size_t i = 1; i < q->numbers.size(); i += 2)
+            if (q->numbers[i] < 0.0) fail(pAt, params.context() + ": '" + name + "' must not be negative");
+    std::optional<ColorValue> c = params.getColor(name, role);
     if (!c) return fallback;
     if (!c->approximation.empty()) ctx.approximate(pAt, c->approximation);
+    if (spectral) return inGamut(ctx, pAt, params.context(), name, q, c->rgb);
     for (int i = 0; i < 3; ++i)
         if (c->rgb[i] < 0.0f) fail(pAt, params.context() + ": '" + name + "' must not be negative");
     return c->rgb;

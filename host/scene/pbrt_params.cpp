@@ -6,6 +6,7 @@
 #include <sstream>
 #include <utility>
 
+#include "scene/cie.h"
 #include "scene/pbrt_spectra.h"
 #include "scene/suggest.h"
 
@@ -258,7 +259,10 @@ std::vector<long long> ParamList::getInts(const std::string& name) {
     return out;
 }
 
-std::optional<ColorValue> ParamList::getColor(const std::string& name) {
+std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumRole role) {
+    auto toRgb = [role](const SpectrumFn& f) {
+        return role == SpectrumRole::Illuminant ? illuminantRgb(f) : reflectanceRgb(f);
+    };
     Param* p = find(name, {"rgb", "spectrum", "float", "blackbody"});
     if (!p) return std::nullopt;
     ColorValue c;
@@ -268,10 +272,7 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name) {
         // Beyond this range the three samples of Planck's law under- or overflow.
         if (!(kelvin >= 100.0 && kelvin <= 1.0e6))
             fail(p->loc, context_ + ": parameter " + quoted(*p) + ": the temperature must be 100 … 1e6 kelvin");
-        c.rgb = blackbodyRgb(kelvin);
-        std::ostringstream k;
-        k << kelvin;
-        c.approximation = "blackbody '" + name + "' (" + k.str() + " K) sampled at 630/532/465 nm to RGB";
+        c.rgb = toRgb(blackbody(kelvin));
     } else if (p->type == "rgb") {
         expectCount(*p, 3, context_);
         c.rgb = glm::vec3(float(p->numbers[0]), float(p->numbers[1]), float(p->numbers[2]));
@@ -280,6 +281,10 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name) {
         c.rgb = glm::vec3(float(p->numbers[0]));
     } else if (!p->strings.empty()) {
         const std::string& s = p->strings[0];
+        if (const std::optional<SpectrumFn> illum = standardIlluminant(s)) {
+            c.rgb = toRgb(*illum);
+            return c;
+        }
         if (!namedSpectrumRgb(s, c.rgb)) {
             if (s.find('.') != std::string::npos || s.find('/') != std::string::npos)
                 fail(p->loc, context_ + ": parameter " + quoted(*p) + ": spectrum file \"" + s +
@@ -288,11 +293,13 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name) {
         }
         c.approximation = "named spectrum \"" + s + "\" replaced by kdar's built-in RGB value";
     } else {
-        c.rgb = sampledSpectrumRgb(p->numbers);
-        c.approximation = "spectrum '" + name + "' sampled at 630/532/465 nm to RGB";
+        c.rgb = toRgb(piecewiseLinear(p->numbers));
     }
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < 3; ++i) {
+        if (std::isnan(c.rgb[i]) && role == SpectrumRole::Illuminant)
+            fail(p->loc, context_ + ": parameter " + quoted(*p) + " has no luminance: the light would emit nothing");
         if (!std::isfinite(c.rgb[i])) fail(p->loc, context_ + ": parameter " + quoted(*p) + " is not finite");
+    }
     return c;
 }
 

@@ -31,6 +31,10 @@ struct Param {
 // A colour-valued parameter after conversion to RGB; `approximation` is non-empty
 // when the conversion was not exact (spectra sampled at three wavelengths, named
 // spectra from kdar's table).
+// How a spectrum becomes RGB (cie.h): a light's emission at luminance 1, or a
+// reflectance (an index) under illuminant D65.
+enum class SpectrumRole { Reflectance, Illuminant };
+
 struct ColorValue {
     glm::vec3 rgb{0.0f};
     std::string approximation;
@@ -56,7 +60,7 @@ public:
     std::vector<long long> getInts(const std::string& name);     // integer array
     std::vector<double> getFloats(const std::string& name);      // float array (any count)
     // rgb, spectrum (named, or wavelength/value pairs) or float (grey).
-    std::optional<ColorValue> getColor(const std::string& name);
+    std::optional<ColorValue> getColor(const std::string& name, SpectrumRole role = SpectrumRole::Reflectance);
     // Marks a parameter used without reading it; returns its location when present.
     const Param* consume(const std::string& name);
 

@@ -1,4 +1,4 @@
-// pbrt_spectra.cpp — named-spectrum table and spectrum → RGB sampling (see pbrt_spectra.h).
+// pbrt_spectra.cpp — named-spectrum table and .spd parsing (see pbrt_spectra.h).
 #include "scene/pbrt_spectra.h"
 
 #include <cctype>
@@ -25,15 +25,10 @@ constexpr NamedRgb kTable[] = {
     {"metal-CuZn-eta", 0.444f, 0.527f, 1.094f}, {"metal-CuZn-k", 3.695f, 2.765f, 1.829f},
     {"metal-MgO-eta", 1.732f, 1.738f, 1.745f},  {"metal-MgO-k", 0.0f, 0.0f, 0.0f},
     {"metal-TiO2-eta", 2.874f, 2.980f, 3.149f}, {"metal-TiO2-k", 0.0f, 0.0f, 0.0f},
-    // Illuminants: kdar's RGB is relative to the illuminant, so a standard
-    // illuminant is white.
-    {"stdillum-D65", 1.0f, 1.0f, 1.0f},         {"stdillum-D50", 1.0f, 1.0f, 1.0f},
     // Common glasses (pbrt-v4 names), as constant IORs.
     {"glass-BK7", 1.515f, 1.519f, 1.524f},      {"glass-BAF10", 1.667f, 1.673f, 1.680f},
     {"glass-F11", 1.617f, 1.625f, 1.636f},
 };
-
-constexpr double kWavelengths[3] = {630.0, 532.0, 465.0};
 
 }  // namespace
 
@@ -44,42 +39,6 @@ bool namedSpectrumRgb(const std::string& name, glm::vec3& out) {
             return true;
         }
     return false;
-}
-
-glm::vec3 sampledSpectrumRgb(const std::vector<double>& pairs) {
-    glm::vec3 out(0.0f);
-    size_t n = pairs.size() / 2;
-    if (n == 0) return out;
-    for (int c = 0; c < 3; ++c) {
-        double lambda = kWavelengths[c];
-        double value = pairs[1];
-        if (lambda >= pairs[2 * (n - 1)]) {
-            value = pairs[2 * (n - 1) + 1];
-        } else {
-            for (size_t i = 0; i + 1 < n; ++i) {
-                double l0 = pairs[2 * i], l1 = pairs[2 * (i + 1)];
-                if (lambda >= l0 && lambda <= l1) {
-                    double t = l1 > l0 ? (lambda - l0) / (l1 - l0) : 0.0;
-                    value = pairs[2 * i + 1] * (1.0 - t) + pairs[2 * (i + 1) + 1] * t;
-                    break;
-                }
-            }
-        }
-        out[c] = float(value);
-    }
-    return out;
-}
-
-glm::vec3 blackbodyRgb(double kelvin) {
-    auto planck = [kelvin](double lambdaNm) {  // spectral radiance up to a constant factor
-        const double c = 299792458.0, h = 6.62606957e-34, kb = 1.3806488e-23;
-        const double l = lambdaNm * 1e-9;
-        return (2.0 * h * c * c) / (l * l * l * l * l * (std::exp((h * c) / (l * kb * kelvin)) - 1.0));
-    };
-    const double peak = planck(2.8977721e-3 / kelvin * 1e9);
-    glm::vec3 out;
-    for (int c = 0; c < 3; ++c) out[c] = float(planck(kWavelengths[c]) / peak);
-    return out;
 }
 
 std::vector<double> parseSpectrumFile(const std::string& text, std::string& why) {

@@ -1,0 +1,51 @@
+// cie.h — spectra to kdar's RGB as pbrt-v4's film sees them.
+//
+// pbrt-v4 renders spectrally and its default sensor ("cie1931") records the
+// CIE 1931 XYZ of the light reaching it, written as linear sRGB (Rec. 709
+// primaries, D65 white). kdar renders in RGB, so a spectrum in a scene is
+// turned into that RGB once, when the scene is loaded:
+//   - an emission spectrum (a light's L or I: blackbody, sampled, a standard
+//     illuminant) by its XYZ at luminance Y = 1 — pbrt divides every light's
+//     scale by its spectrum's luminance (SpectrumToPhotometric);
+//   - a reflectance (or an index) by its XYZ under the colour space's
+//     illuminant D65 over D65's own luminance, so that 1 everywhere is white
+//     (1, 1, 1), as pbrt's RGB ↔ spectrum conversions are built.
+// The tables are the CIE's, as Debian's colord-data ships them
+// (/usr/share/colord: the 1931 2° observer every 5 nm over 360–830 nm, the
+// standard illuminants); they are read once, when a scene first needs them,
+// and a missing package is an error that says which to install.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <glm/glm.hpp>
+
+namespace kdar::pbrt {
+
+// A spectrum: its value at a wavelength in nm.
+using SpectrumFn = std::function<double(double)>;
+
+// Linear sRGB of an emission spectrum at luminance 1 (NaN components where
+// its luminance is 0: the caller reports that it emits nothing).
+glm::vec3 illuminantRgb(const SpectrumFn& s);
+
+// Linear sRGB of a reflectance-like spectrum under illuminant D65.
+glm::vec3 reflectanceRgb(const SpectrumFn& s);
+
+// CIE 1931 xy chromaticity of an emission spectrum.
+glm::dvec2 chromaticity(const SpectrumFn& s);
+
+// pbrt's named standard illuminants "stdillum-X" (X = A, D50, D65, F1 … F12,
+// …, from colord's CIE-X.sp); nullopt for another name.
+std::optional<SpectrumFn> standardIlluminant(const std::string& pbrtName);
+
+// A piecewise-linear spectrum through (λ, value) pairs, ascending λ, zero
+// outside them (pbrt-v4's PiecewiseLinearSpectrum).
+SpectrumFn piecewiseLinear(std::vector<double> pairs);
+
+// pbrt-v4's BlackbodySpectrum: Planck's law at T kelvin over its peak value.
+SpectrumFn blackbody(double kelvin);
+
+}  // namespace kdar::pbrt
