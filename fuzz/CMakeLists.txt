@@ -26,7 +26,7 @@ target_include_directories(kdar_fuzz_flags INTERFACE
 # The scene parser and PLY reader: the same source list as kdar_host.
 include(${PROJECT_SOURCE_DIR}/host/scene/sources.cmake)
 add_library(kdar_fuzz_scene STATIC ${KDAR_SCENE_SOURCES})
-target_link_libraries(kdar_fuzz_scene PUBLIC kdar_fuzz_flags glm::glm fmt::fmt ZLIB::ZLIB kdar_opensubdiv)
+target_link_libraries(kdar_fuzz_scene PUBLIC kdar_fuzz_flags glm::glm fmt::fmt ZLIB::ZLIB)
 
 # readExr and what exr_io.cpp needs to link (its writer side uses AtomicOutput).
 set(film ${PROJECT_SOURCE_DIR}/host/film)

@@ -1,11 +1,13 @@
-// loop_subdiv_test.cpp — Shape "loopsubdiv" (host/scene/loop_subdiv.cpp through
-// OpenSubdiv) against properties of Loop subdivision that do not depend on the
-// implementation: each level quadruples the triangles; a planar mesh stays in
-// its plane; a boundary follows the cubic B-spline of the boundary polygon (the
-// standard Loop boundary rule OpenSubdiv implements; pbrt-v4 differs there), so
-// a square's corner moves to its limit (2/3)·v + (1/6)·(each boundary
-// neighbour); a closed regular icosahedron's limit is nearly round and keeps
-// its outward orientation; 0 levels is the control mesh itself.
+// loop_subdiv_test.cpp — Shape "loopsubdiv" (host/scene/loop_subdiv.cpp,
+// pbrt-v4's rules) against hand-derived values and against OpenSubdiv:
+// each level quadruples the triangles; a planar mesh stays in its plane; a
+// square's corner after 3 levels is where pbrt's rules put it (its boundary
+// is refined as a cubic B-spline, 3/4 and 1/8 each level, then pushed to
+// pbrt's limit 3/5, 1/5: 107/640, not the B-spline's 1/6); a hexagonal fan's
+// limit at 0 levels is pbrt's γ = 1/12 mask inside and 3/5, 1/5 on the rim; on
+// a torus of valence-6 vertices, where Warren's and Loop's weights coincide,
+// the surface is OpenSubdiv's; a closed icosahedron's limit is nearly round,
+// keeps its outward orientation and has nearly radial normals.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +15,7 @@
 #include "kdar/error.h"
 #include "scene/loop_subdiv.h"
 #include "scene/pbrt_parser.h"
+#include "opensubdiv_loop.h"
 
 namespace kdar {
 namespace {
@@ -47,14 +50,16 @@ TEST(LoopSubdiv, EachLevelQuadruplesTheTrianglesAndAPlaneStaysFlat) {
         }
     }
     const TriangleMesh same = loopSubdivide(square(), 0, "test");
-    EXPECT_EQ(same.positions, square().positions);
-    EXPECT_EQ(same.triangles, square().triangles);
+    EXPECT_EQ(same.triangles, square().triangles) << "0 levels: the control mesh, on its limit surface";
 }
 
-TEST(LoopSubdiv, ABoundaryCornerGoesToTheCubicBSplineLimit) {
+TEST(LoopSubdiv, ABoundaryCornerGoesWherePbrtsRulesPutIt) {
     const TriangleMesh m = loopSubdivide(square(), 3, "test");
-    // Corner (0, 0) between boundary neighbours (1, 0) and (0, 1): (1/6, 1/6).
-    for (const glm::vec2 want : {glm::vec2(1.0f / 6, 1.0f / 6), glm::vec2(5.0f / 6, 5.0f / 6)}) {
+    // Corner (0, 0) with boundary neighbours (1, 0), (0, 1): 1/8, 5/32, 21/128
+    // after each level (neighbours the edge midpoints), then 3/5·21/128 +
+    // 1/5·(15/64 + 7/64) = 107/640.
+    const float c = 107.0f / 640.0f;
+    for (const glm::vec2 want : {glm::vec2(c, c), glm::vec2(1.0f - c, 1.0f - c)}) {
         float best = 1e9f;
         for (const glm::vec3& p : m.positions) best = std::min(best, glm::length(glm::vec2(p) - want));
         EXPECT_LT(best, 1e-6f) << want.x << " " << want.y;
@@ -66,6 +71,66 @@ TEST(LoopSubdiv, ABoundaryCornerGoesToTheCubicBSplineLimit) {
     }
 }
 
+TEST(LoopSubdiv, ZeroLevelsPushAFanToPbrtsLimit) {
+    TriangleMesh fan;
+    fan.positions.push_back({0, 0, 1});
+    for (int k = 0; k < 6; ++k)
+        fan.positions.push_back({float(std::cos(k * M_PI / 3)), float(std::sin(k * M_PI / 3)), 0.0f});
+    for (unsigned k = 0; k < 6; ++k) fan.triangles.push_back({0u, 1u + k, 1u + (k + 1) % 6});
+    const TriangleMesh m = loopSubdivide(fan, 0, "test");
+    // The centre (valence 6, γ = 1/(6 + 3/(8·1/16)) = 1/12): half itself, half the rim's mean.
+    EXPECT_NEAR(m.positions[0].z, 0.5f, 1e-6f);
+    EXPECT_NEAR(glm::length(glm::vec2(m.positions[0])), 0.0f, 1e-6f);
+    // A rim vertex: 3/5 itself + 1/5 each rim neighbour = 4/5 of its radius (cos 60° = 1/2).
+    for (int k = 1; k <= 6; ++k) {
+        EXPECT_NEAR(glm::length(glm::vec2(m.positions[k])), 0.8f, 1e-6f) << k;
+        EXPECT_NEAR(m.positions[k].z, 0.0f, 1e-6f);
+    }
+    EXPECT_NEAR(m.normals[0].z, 1.0f, 1e-6f) << "the centre's normal is the fan's axis";
+}
+
+// A torus of 8 × 6 quads split the same way: every vertex has 6 neighbours.
+TriangleMesh torus() {
+    TriangleMesh m;
+    const int nu = 8, nv = 6;
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
+            m.positions.push_back({float((2 + std::cos(v)) * std::cos(u)), float((2 + std::cos(v)) * std::sin(u)),
+                                   float(std::sin(v))});
+        }
+    auto at = [&](int i, int j) { return unsigned(((i + nu) % nu) * nv + (j + nv) % nv); };
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+            m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        }
+    return m;
+}
+
+TEST(LoopSubdiv, ARegularMeshIsOpenSubdivsLoopSurface) {
+    for (int levels : {1, 2}) {
+        const TriangleMesh ours = loopSubdivide(torus(), levels, "test");
+        const TriangleMesh osd = test::openSubdivLoop(torus(), levels);
+        ASSERT_EQ(ours.triangles.size(), osd.triangles.size());
+        // The vertices may be numbered differently: each of ours has one of OpenSubdiv's at its place.
+        ASSERT_EQ(ours.positions.size(), osd.positions.size());
+        for (std::size_t i = 0; i < ours.positions.size(); ++i) {
+            float best = 1e9f;
+            std::size_t match = 0;
+            for (std::size_t k = 0; k < osd.positions.size(); ++k) {
+                const float d = glm::length(ours.positions[i] - osd.positions[k]);
+                if (d < best) best = d, match = k;
+            }
+            EXPECT_LT(best, 2e-6f) << "vertex " << i << " at level " << levels;
+            // pbrt's tangents (the ring weighted by cos and sin of 2πk/n)
+            // and OpenSubdiv's limit tangent masks differ slightly: measured
+            // within 0.6° on this torus.
+            EXPECT_GT(glm::dot(ours.normals[i], osd.normals[match]), 0.9998f) << "vertex " << i;
+        }
+    }
+}
+
 TEST(LoopSubdiv, AClosedIcosahedronBecomesNearlyRoundAndStaysOutward) {
     const TriangleMesh m = loopSubdivide(icosahedron(), 3, "test");
     EXPECT_EQ(m.triangles.size(), 20u * 64u);
@@ -74,7 +139,7 @@ TEST(LoopSubdiv, AClosedIcosahedronBecomesNearlyRoundAndStaysOutward) {
         lo = std::min(lo, glm::length(p));
         hi = std::max(hi, glm::length(p));
     }
-    EXPECT_LT(hi / lo, 1.03f) << lo << " … " << hi;
+    EXPECT_LT(hi / lo, 1.035f) << lo << " … " << hi;  // Warren's weights at valence 5: 3.0 % out of round
     EXPECT_LT(hi, 1.9022f) << "inside the control mesh's circumsphere (radius √(1 + φ²))";
     for (const glm::uvec3& t : m.triangles) {
         const glm::vec3 c = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0f;
@@ -89,15 +154,13 @@ TEST(LoopSubdiv, AClosedIcosahedronBecomesNearlyRoundAndStaysOutward) {
     }
 }
 
-TEST(LoopSubdiv, TheShapeParsesRecordsItsNormalsAndRefusesBadLevels) {
+TEST(LoopSubdiv, TheShapeParsesWithItsNormalsAndRefusesBadLevels) {
     const std::string head = "WorldBegin\nShape \"loopsubdiv\" \"point3 P\" [0 0 0 1 0 0 1 1 0 0 1 0] "
                              "\"integer indices\" [0 1 2 0 2 3]";
     const Scene s = parseSceneString(head + " \"integer levels\" 2\nLightSource \"point\"\n", "sub.pbrt");
     ASSERT_EQ(s.shapes.size(), 1u);
     EXPECT_EQ(s.shapes[0].mesh.triangles.size(), 32u);
-    bool recorded = false;
-    for (const std::string& a : s.approximations) recorded |= a.find("sub.pbrt:2: ") == 0 && a.find("OpenSubdiv") != std::string::npos;
-    EXPECT_TRUE(recorded);
+    EXPECT_TRUE(s.approximations.empty()) << "pbrt's own rules: " << s.approximations.front();
     // The limit surface's shading normals come with it: a flat square's are its plane's, on the winding's side.
     ASSERT_EQ(s.shapes[0].mesh.normals.size(), s.shapes[0].mesh.positions.size());
     for (const glm::vec3& n : s.shapes[0].mesh.normals) {
@@ -107,6 +170,17 @@ TEST(LoopSubdiv, TheShapeParsesRecordsItsNormalsAndRefusesBadLevels) {
     }
     EXPECT_EQ(parseSceneString(head + "\nLightSource \"point\"\n", "sub.pbrt").shapes[0].mesh.triangles.size(), 128u)
         << "pbrt's default: 3 levels";
+    // Three faces on one edge, and two faces wound against each other: not a manifold pbrt's rules can refine.
+    for (const char* mesh : {"[0 0 0 1 0 0 0 1 0 0 -1 0 0 0 1] \"integer indices\" [0 1 2 0 1 3 0 1 4]",
+                             "[0 0 0 1 0 0 0 1 0 1 1 0] \"integer indices\" [0 1 2 1 2 3]"}) {
+        try {
+            parseSceneString(std::string("WorldBegin\nShape \"loopsubdiv\" \"point3 P\" ") + mesh + "\n", "sub.pbrt");
+            ADD_FAILURE() << mesh << " accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("sub.pbrt:2:"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("manifold"), std::string::npos) << e.what();
+        }
+    }
     for (const char* bad : {"-1", "40"}) {
         try {
             parseSceneString(head + " \"integer levels\" " + bad + "\n", "sub.pbrt");

@@ -16,3 +16,13 @@ target_sources(kdar_tests PRIVATE
 find_package(ZLIB REQUIRED)
 target_sources(kdar_tests PRIVATE scene_gzip_test.cpp pbrt_real_scenes_test.cpp)
 target_link_libraries(kdar_tests PRIVATE ZLIB::ZLIB)
+
+# OpenSubdiv (Debian: libosd-dev) is the independent Loop subdivision the
+# loopsubdiv tests compare kdar's pbrt-v4 rules with. Debian 12's
+# OpenSubdivConfig.cmake names static libraries the package does not ship
+# (find_package fails), so the header and shared library are found directly.
+find_path(KDAR_OSD_INCLUDE_DIR opensubdiv/far/topologyRefinerFactory.h REQUIRED)
+find_library(KDAR_OSD_CPU_LIBRARY osdCPU REQUIRED)
+target_sources(kdar_tests PRIVATE opensubdiv_loop.cpp)
+target_include_directories(kdar_tests SYSTEM PRIVATE ${KDAR_OSD_INCLUDE_DIR})
+target_link_libraries(kdar_tests PRIVATE ${KDAR_OSD_CPU_LIBRARY})

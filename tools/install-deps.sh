@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libgmock-dev
   libcli11-dev libfmt-dev libglm-dev libtinyobjloader-dev libpng-dev zlib1g-dev
   nlohmann-json3-dev
-  libosd-dev  # OpenSubdiv: loopsubdiv shapes
+  libosd-dev  # OpenSubdiv: the reference the loopsubdiv tests compare with
   colord-data  # the CIE 1931 observer and standard illuminants: spectra to RGB (host/scene/cie.h)
   libopenmpi-dev openmpi-bin  # mpirun renders (docs/scale-out.md) and the ctest label mpi
   clang libclang-rt-14-dev  # the fuzz step of .ci/run: clang and its libFuzzer/ASan/UBSan runtimes

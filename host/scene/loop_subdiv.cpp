@@ -1,8 +1,10 @@
-// loop_subdiv.cpp — see loop_subdiv.h.
+// loop_subdiv.cpp — pbrt-v4's Loop subdivision (see loop_subdiv.h), in double.
 #include "scene/loop_subdiv.h"
 
-#include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/far/topologyDescriptor.h>
+#include <cmath>
+#include <map>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -12,20 +14,118 @@ namespace kdar {
 
 namespace {
 
-using namespace OpenSubdiv;
+using Points = std::vector<glm::dvec3>;
+using Faces = std::vector<glm::uvec3>;
 
-// The vertex type OpenSubdiv's PrimvarRefiner interpolates (its documented
-// Clear / AddWithWeight interface), in double so that the refinement's sums
-// round once.
-struct Point {
-    double x = 0.0, y = 0.0, z = 0.0;
-    void Clear(void* = nullptr) { x = y = z = 0.0; }
-    void AddWithWeight(const Point& p, float w) {
-        x += double(w) * p.x;
-        y += double(w) * p.y;
-        z += double(w) * p.z;
-    }
+// Each vertex's one-ring in order around it (the faces' winding); for a
+// boundary vertex from one boundary neighbour to the other (pbrt's ring[0]
+// and ring[valence − 1]).
+struct Rings {
+    std::vector<std::vector<unsigned>> ring;
+    std::vector<char> boundary;
 };
+
+Rings buildRings(std::size_t vertices, const Faces& faces, const std::string& context) {
+    // For vertex v, each face (v, a, b) in winding order links a → b.
+    std::vector<std::vector<std::pair<unsigned, unsigned>>> links(vertices);
+    for (const glm::uvec3& f : faces)
+        for (int k = 0; k < 3; ++k) links[f[k]].emplace_back(f[(k + 1) % 3], f[(k + 2) % 3]);
+    Rings r;
+    r.ring.resize(vertices);
+    r.boundary.assign(vertices, 0);
+    auto refuse = [&](std::size_t v, const char* why) {
+        throw Error(fmt::format("{}: loop subdivision needs a consistently oriented manifold mesh: vertex {} {}",
+                                context, v, why));
+    };
+    for (std::size_t v = 0; v < vertices; ++v) {
+        const auto& l = links[v];
+        if (l.empty()) continue;
+        std::map<unsigned, unsigned> next;
+        for (const auto& [a, b] : l)
+            if (!next.emplace(a, b).second) refuse(v, "has two faces on one side of an edge");
+        // A boundary vertex starts where no face ends: an a that is no b.
+        std::map<unsigned, int> ends;
+        for (const auto& [a, b] : l) ends[b]++;
+        unsigned start = l.front().first;
+        bool open = false;
+        for (const auto& [a, b] : l)
+            if (!ends.count(a)) {
+                if (open) refuse(v, "joins more than one fan of faces");
+                start = a;
+                open = true;
+            }
+        std::vector<unsigned>& ring = r.ring[v];
+        ring.push_back(start);
+        for (unsigned at = start;;) {
+            auto it = next.find(at);
+            if (it == next.end()) break;  // the other boundary neighbour
+            if (it->second == start) break;  // round the fan
+            ring.push_back(it->second);
+            at = it->second;
+            if (ring.size() > l.size() + 1) refuse(v, "has faces that do not form one fan");
+        }
+        if (ring.size() != l.size() + (open ? 1u : 0u)) refuse(v, "joins more than one fan of faces");
+        r.boundary[v] = open ? 1 : 0;
+    }
+    return r;
+}
+
+double beta(std::size_t n) { return n == 3 ? 3.0 / 16.0 : 3.0 / (8.0 * double(n)); }
+
+// (1 − n·w)·p + w·Σ ring
+glm::dvec3 oneRing(const Points& p, std::size_t v, const std::vector<unsigned>& ring, double w) {
+    glm::dvec3 sum(0.0);
+    for (unsigned u : ring) sum += p[u];
+    return (1.0 - double(ring.size()) * w) * p[v] + w * sum;
+}
+
+// (1 − 2w)·p + w·(both boundary neighbours)
+glm::dvec3 boundaryRule(const Points& p, std::size_t v, const std::vector<unsigned>& ring, double w) {
+    return (1.0 - 2.0 * w) * p[v] + w * (p[ring.front()] + p[ring.back()]);
+}
+
+void refine(Points& p, Faces& faces, const std::string& context) {
+    const Rings rings = buildRings(p.size(), faces, context);
+    Points out(p.size());
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        const auto& ring = rings.ring[v];
+        if (ring.empty()) out[v] = p[v];
+        else if (rings.boundary[v]) out[v] = boundaryRule(p, v, ring, 1.0 / 8.0);
+        else out[v] = oneRing(p, v, ring, beta(ring.size()));
+    }
+    // One new vertex per edge: 3/8, 3/8, 1/8, 1/8 inside, the midpoint on the boundary.
+    struct Edge {
+        unsigned index = 0, opposite[2] = {0, 0};
+        int faces = 0;
+    };
+    std::map<std::pair<unsigned, unsigned>, Edge> edges;
+    for (const glm::uvec3& f : faces)
+        for (int k = 0; k < 3; ++k) {
+            const unsigned a = f[k], b = f[(k + 1) % 3];
+            Edge& e = edges[{std::min(a, b), std::max(a, b)}];
+            if (e.faces == 2)
+                throw Error(fmt::format("{}: loop subdivision needs a manifold mesh: edge {}–{} has more than two faces",
+                                        context, a, b));
+            e.opposite[e.faces++] = f[(k + 2) % 3];
+        }
+    for (auto& [key, e] : edges) {
+        e.index = unsigned(out.size());
+        const glm::dvec3 mid = p[key.first] + p[key.second];
+        out.push_back(e.faces == 1 ? 0.5 * mid : 3.0 / 8.0 * mid + 1.0 / 8.0 * (p[e.opposite[0]] + p[e.opposite[1]]));
+    }
+    auto edgeVertex = [&](unsigned a, unsigned b) { return edges.at({std::min(a, b), std::max(a, b)}).index; };
+    Faces next;
+    next.reserve(faces.size() * 4);
+    for (const glm::uvec3& f : faces) {
+        const unsigned ab = edgeVertex(f.x, f.y), bc = edgeVertex(f.y, f.z), ca = edgeVertex(f.z, f.x);
+        next.emplace_back(f.x, ab, ca);
+        next.emplace_back(f.y, bc, ab);
+        next.emplace_back(f.z, ca, bc);
+        next.emplace_back(ab, bc, ca);
+    }
+    p = std::move(out);
+    faces = std::move(next);
+}
 
 }  // namespace
 
@@ -38,70 +138,62 @@ TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels, const std::stri
             throw Error(fmt::format("{}: {} levels of subdivision make more than {} triangles (kdar's limit)", context,
                                     levels, kMaxSubdividedTriangles));
     }
-    if (levels == 0) return TriangleMesh{mesh.positions, mesh.triangles, {}, {}};
+    Points p(mesh.positions.begin(), mesh.positions.end());
+    Faces faces = mesh.triangles;
+    for (int l = 0; l < levels; ++l) refine(p, faces, context);
 
-    std::vector<int> perFace(mesh.triangles.size(), 3);
-    std::vector<Far::Index> indices;
-    indices.reserve(mesh.triangles.size() * 3);
-    for (const glm::uvec3& t : mesh.triangles)
-        for (int k = 0; k < 3; ++k) indices.push_back(Far::Index(t[k]));
-    Far::TopologyDescriptor desc;
-    desc.numVertices = int(mesh.positions.size());
-    desc.numFaces = int(mesh.triangles.size());
-    desc.numVertsPerFace = perFace.data();
-    desc.vertIndicesPerFace = indices.data();
-    // pbrt's Loop rules keep boundary edges as creases (its boundary vertex rule).
-    Sdc::Options options;
-    options.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-    std::unique_ptr<Far::TopologyRefiner> refiner(
-        Factory::Create(desc, Factory::Options(Sdc::SCHEME_LOOP, options)));
-    if (!refiner) throw Error(context + ": OpenSubdiv cannot refine this mesh's topology");
-    Far::TopologyRefiner::UniformOptions uniform(levels);
-    uniform.fullTopologyInLastLevel = true;  // Limit() needs the last level's neighbourhoods
-    refiner->RefineUniform(uniform);
-
-    std::vector<Point> points(std::size_t(refiner->GetNumVerticesTotal()));
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-        points[i] = Point{mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z};
-    Far::PrimvarRefiner primvars(*refiner);
-    Point* src = points.data();
-    for (int level = 1; level <= levels; ++level) {
-        Point* dst = src + refiner->GetLevel(level - 1).GetNumVertices();
-        primvars.Interpolate(level, src, dst);
-        src = dst;
+    // The limit surface, then its tangents there (pbrt's S and T).
+    const Rings rings = buildRings(p.size(), faces, context);
+    Points limit(p.size());
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        const auto& ring = rings.ring[v];
+        if (ring.empty()) limit[v] = p[v];
+        else if (rings.boundary[v]) limit[v] = boundaryRule(p, v, ring, 1.0 / 5.0);
+        else limit[v] = oneRing(p, v, ring, 1.0 / (double(ring.size()) + 3.0 / (8.0 * beta(ring.size()))));
     }
-    const Far::TopologyLevel& last = refiner->GetLevel(levels);
-    std::vector<Point> limit(std::size_t(last.GetNumVertices()));
-    std::vector<Point> tangent1(limit.size()), tangent2(limit.size());
-    primvars.Limit(src, limit, tangent1, tangent2);
-
+    // The winding's side at each vertex (summed area-weighted face normals):
+    // the tangents' cross product takes the sign of the ring's direction.
+    std::vector<glm::dvec3> around(p.size(), glm::dvec3(0.0));
+    for (const glm::uvec3& f : faces) {
+        const glm::dvec3 n = glm::cross(limit[f.y] - limit[f.x], limit[f.z] - limit[f.x]);
+        for (int k = 0; k < 3; ++k) around[f[k]] += n;
+    }
     TriangleMesh out;
-    out.positions.reserve(limit.size());
-    for (const Point& p : limit) out.positions.emplace_back(float(p.x), float(p.y), float(p.z));
-    out.triangles.reserve(std::size_t(last.GetNumFaces()));
-    for (int f = 0; f < last.GetNumFaces(); ++f) {
-        const Far::ConstIndexArray v = last.GetFaceVertices(f);
-        out.triangles.emplace_back(unsigned(v[0]), unsigned(v[1]), unsigned(v[2]));
-    }
-    // Shading normals from the limit surface's tangents, as pbrt's loopsubdiv
-    // gives its mesh. The sign of the tangents' cross product depends on how
-    // each vertex's ring is ordered, so every normal is turned to the side of
-    // the faces around it (their summed area-weighted normals: the winding).
-    std::vector<glm::dvec3> around(limit.size(), glm::dvec3(0.0));
-    for (const glm::uvec3& t : out.triangles) {
-        const glm::dvec3 p0(out.positions[t.x]), p1(out.positions[t.y]), p2(out.positions[t.z]);
-        const glm::dvec3 n = glm::cross(p1 - p0, p2 - p0);
-        for (int k = 0; k < 3; ++k) around[t[k]] += n;
-    }
-    out.normals.reserve(limit.size());
-    for (std::size_t i = 0; i < limit.size(); ++i) {
-        const glm::dvec3 a(tangent1[i].x, tangent1[i].y, tangent1[i].z), b(tangent2[i].x, tangent2[i].y, tangent2[i].z);
-        glm::dvec3 n = glm::cross(a, b);
-        const double len = glm::length(n);
-        n = len > 0.0 ? n / len : glm::dvec3(0.0);  // zero: shaded with the geometric normal
-        if (glm::dot(n, around[i]) < 0.0) n = -n;
-        out.normals.emplace_back(n);
+    out.triangles = std::move(faces);
+    out.positions.reserve(p.size());
+    out.normals.reserve(p.size());
+    const double pi = 3.14159265358979323846;
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        out.positions.emplace_back(limit[v]);
+        const auto& ring = rings.ring[v];
+        const std::size_t n = ring.size();
+        glm::dvec3 S(0.0), T(0.0);
+        if (n == 0) {
+        } else if (!rings.boundary[v]) {
+            for (std::size_t j = 0; j < n; ++j) {
+                S += std::cos(2.0 * pi * double(j) / double(n)) * limit[ring[j]];
+                T += std::sin(2.0 * pi * double(j) / double(n)) * limit[ring[j]];
+            }
+        } else {
+            S = limit[ring[n - 1]] - limit[ring[0]];
+            if (n == 2) {
+                T = limit[ring[0]] + limit[ring[1]] - 2.0 * limit[v];
+            } else if (n == 3) {
+                T = limit[ring[1]] - limit[v];
+            } else if (n == 4) {  // regular
+                T = -limit[ring[0]] + 2.0 * limit[ring[1]] + 2.0 * limit[ring[2]] - limit[ring[3]] - 2.0 * limit[v];
+            } else {
+                const double theta = pi / double(n - 1);
+                T = std::sin(theta) * (limit[ring[0]] + limit[ring[n - 1]]);
+                for (std::size_t k = 1; k + 1 < n; ++k) T += (2.0 * std::cos(theta) - 2.0) * std::sin(double(k) * theta) * limit[ring[k]];
+                T = -T;
+            }
+        }
+        glm::dvec3 nrm = glm::cross(S, T);
+        const double len = glm::length(nrm);
+        nrm = len > 0.0 ? nrm / len : glm::dvec3(0.0);  // zero: shaded with the geometric normal
+        if (glm::dot(nrm, around[v]) < 0.0) nrm = -nrm;
+        out.normals.emplace_back(nrm);
     }
     return out;
 }

@@ -1,11 +1,17 @@
 // loop_subdiv.h — pbrt's "loopsubdiv" shape: a triangle mesh refined by Loop
-// subdivision through OpenSubdiv (Debian's libosd-dev), its vertices moved to
-// the limit surface, as pbrt-v4's LoopSubdivide does. OpenSubdiv uses Loop's
-// original vertex weights and exact limit masks (a boundary vertex's limit is
-// 1/6, 2/3, 1/6 of its boundary neighbourhood); pbrt-v4's own implementation
-// uses Warren's β = 3/(8n) and a 1/5, 3/5, 1/5 boundary limit, so the two
-// surfaces differ slightly near extraordinary and boundary vertices (recorded
-// as an approximation by the parser).
+// subdivision with pbrt-v4's own rules (its LoopSubdivide), its vertices
+// moved to the limit surface and given the limit surface's normals.
+//
+// pbrt-v4's rules (Warren's weights): an interior vertex of valence n keeps
+// 1 − nβ of itself and β of each neighbour, β = 3/16 for n = 3, else 3/(8n);
+// a boundary vertex 3/4 of itself and 1/8 of each boundary neighbour; an
+// interior edge's new vertex 3/8 of its ends and 1/8 of the two opposite
+// vertices, a boundary edge's the midpoint. The limit: an interior vertex
+// (1 − nγ) of itself and γ of each neighbour, γ = 1/(n + 3/(8β)); a boundary
+// vertex 3/5 and 1/5. Normals: the cross product of the limit tangents
+// (pbrt's S and T), turned to the winding's side. Where the weights coincide
+// (regular interior vertices, valence 6) these are also OpenSubdiv's Loop
+// rules: tests/loop_subdiv_test.cpp checks the two against each other there.
 #pragma once
 
 #include <string>
@@ -17,8 +23,10 @@ namespace kdar {
 // The most triangles a refinement may produce (each level quadruples them).
 constexpr std::size_t kMaxSubdividedTriangles = std::size_t(1) << 26;
 
-// `mesh` (validated triangles) refined `levels` times; throws kdar::Error with
-// `context` for a topology OpenSubdiv refuses or a result beyond the limit.
+// `mesh` (validated triangles) refined `levels` times and moved to the limit
+// surface; throws kdar::Error with `context` for a mesh that is not a
+// consistently oriented manifold (an edge of more than two faces, a vertex
+// whose faces do not form one fan) or a result beyond the limit.
 TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels, const std::string& context);
 
 }  // namespace kdar

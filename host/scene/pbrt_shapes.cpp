@@ -265,7 +265,8 @@ void cylinder(Context& ctx, ParamList& params, const SourceLoc& at) {
 }
 
 // pbrt's Loop subdivision surface: "levels" (3) refinements of the control
-// mesh, its vertices on the limit surface (OpenSubdiv, loop_subdiv.cpp).
+// mesh by pbrt-v4's rules, its vertices on the limit surface with its normals
+// (loop_subdiv.cpp).
 void loopSubdiv(Context& ctx, ParamList& params, const SourceLoc& at) {
     if (!params.has("P")) fail(at, params.context() + " needs a \"point3 P\" parameter");
     const SourceLoc lAt = params.where("levels", at);
@@ -280,9 +281,6 @@ void loopSubdiv(Context& ctx, ParamList& params, const SourceLoc& at) {
     } catch (const Error& e) {
         fail(lAt, e.what());
     }
-    ctx.approximate(at, params.context() + ": refined by OpenSubdiv's Loop scheme (Loop's weights and limit "
-                                           "masks; pbrt-v4 uses Warren's weights and its own boundary rule, so the "
-                                           "surfaces differ slightly near extraordinary and boundary vertices)");
     ctx.scene.shapes.push_back(std::move(s));
 }
 

@@ -4,17 +4,6 @@
 # build (-DKDAR_FUZZ=ON) reads the list without it.
 # zlib inflates gzip-compressed scene inputs (gzip_input.cpp; Debian: zlib1g-dev).
 find_package(ZLIB REQUIRED)
-# OpenSubdiv refines loopsubdiv shapes (loop_subdiv.cpp; Debian: libosd-dev).
-# Debian 12's OpenSubdivConfig.cmake names static libraries the package does
-# not ship (find_package fails), so the header and shared library are found
-# directly.
-find_path(KDAR_OSD_INCLUDE_DIR opensubdiv/far/topologyRefinerFactory.h REQUIRED)
-find_library(KDAR_OSD_CPU_LIBRARY osdCPU REQUIRED)
-if(NOT TARGET kdar_opensubdiv)
-  add_library(kdar_opensubdiv INTERFACE)
-  target_include_directories(kdar_opensubdiv SYSTEM INTERFACE ${KDAR_OSD_INCLUDE_DIR})
-  target_link_libraries(kdar_opensubdiv INTERFACE ${KDAR_OSD_CPU_LIBRARY})
-endif()
 set(KDAR_SCENE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/derive_space.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gzip_input.cpp
@@ -37,5 +26,5 @@ set(KDAR_SCENE_SOURCES
 )
 if(TARGET kdar_host)
   target_sources(kdar_host PRIVATE ${KDAR_SCENE_SOURCES})
-  target_link_libraries(kdar_host PRIVATE ZLIB::ZLIB kdar_opensubdiv)
+  target_link_libraries(kdar_host PRIVATE ZLIB::ZLIB)
 endif()
