@@ -71,8 +71,8 @@ DeviceChoice deviceByName(const std::string& name) {
 
 SamplerSettings resolveSettings(const RenderJob& job, const Scene& scene) {
     SamplerSettings settings = job.settings;
-    settings.width = job.width.value_or(scene.film.width);
-    settings.height = job.height.value_or(scene.film.height);
+    settings.width = job.width.value_or(scene.film.renderWidth());
+    settings.height = job.height.value_or(scene.film.renderHeight());
     settings.spp = job.spp.value_or(scene.samplesPerPixel);
     const char* from = job.width ? "--res" : "the scene's Film";
     if (settings.width <= 0 || settings.height <= 0)

@@ -74,11 +74,16 @@ TEST(PbrtRealScenes, FilmSensorValuesKdarCannotApplyAreRecordedAtTheParameter) {
     EXPECT_EQ(approximation(s, {"'whitebalance' 5000 ignored"}).rfind("real.pbrt:3: ", 0), 0u);
     EXPECT_EQ(approximation(s, {"'sensor' \"canon_eos_5d_mkiv\" ignored"}).rfind("real.pbrt:4: ", 0), 0u);
     EXPECT_EQ(approximation(s, {"'maxcomponentvalue' 10 ignored"}).rfind("real.pbrt:5: ", 0), 0u);
-    // pbrt's crop of 200x100 by [0.25 0.75 0 0.5]: x 50..150, y 0..50 → 100x50.
-    const std::string crop = approximation(s, {"'cropwindow' [0.25 0.75 0 0.5] ignored"});
-    EXPECT_EQ(crop.rfind("real.pbrt:6: ", 0), 0u) << crop;
-    expectMentions(crop, {"whole 200x100 image", "100x50 crop"});
-    EXPECT_EQ(s.approximations.size(), 4u);
+    // pbrt's crop of 200x100 by [0.25 0.75 0 0.5]: x 50..150, y 0..50 → 100x50,
+    // applied (the image rendered and written), not an approximation.
+    EXPECT_EQ(s.film.cropX, 50);
+    EXPECT_EQ(s.film.cropY, 0);
+    EXPECT_EQ(s.film.renderWidth(), 100);
+    EXPECT_EQ(s.film.renderHeight(), 50);
+    EXPECT_EQ(s.approximations.size(), 3u);
+    // A window between pixel centres of a tiny film holds no pixel: an error.
+    expectMentions(parseError("Film \"rgb\" \"integer xresolution\" 2 \"float cropwindow\" [0.1 0.2 0 1]\n" + W),
+                   {"holds no pixel of the 2x720 film"});
     // With strict loading, the first is an error at its parameter.
     expectMentions(parseError("Film \"rgb\" \"float whitebalance\" 400\n" + W, "real.pbrt", LoadOptions{true}),
                    {"real.pbrt:1:12:", "whitebalance", "strict"});

@@ -187,6 +187,36 @@ struct CameraFixture {
     }
 };
 
+// pbrt's cropwindow: the cropped image's rays are the whole film's rays
+// through the same film points (bit for bit: the window's corner and size are
+// dyadic), with the whole film's aspect; raster projection inverts them in
+// the cropped image's pixels (velocity).
+TEST(TracerClosedForm, ACropWindowSeesTheWholeFilmsRaysThroughItsPixels) {
+    Scene scene;
+    scene.camera.fovDegrees = 50.0f;
+    scene.film.width = 128;
+    scene.film.height = 64;
+    const shader::GpuCamera full = buildGpuScene(scene, makeRenderSpace(false, false, false), 128, 64).camera;
+    scene.film.cropX = 32;
+    scene.film.cropY = 16;
+    scene.film.cropWidth = 64;
+    scene.film.cropHeight = 32;
+    const shader::GpuCamera crop = buildGpuScene(scene, makeRenderSpace(false, false, false), 64, 32).camera;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> U(0.0f, 1.0f);
+    for (int i = 0; i < 1000; ++i) {
+        const float sx = U(rng), sy = U(rng);
+        glm::vec3 dcCrop, dcFull;
+        const TrRay a = shader::trCameraRay(crop, sx, sy, 0.5f, 0.5f, 0.0f, dcCrop);
+        const TrRay b = shader::trCameraRay(full, 0.25f + sx * 0.5f, 0.25f + sy * 0.5f, 0.5f, 0.5f, 0.0f, dcFull);
+        ASSERT_EQ(a.d, b.d) << sx << " " << sy;
+        glm::vec2 raster;
+        ASSERT_TRUE(shader::trProjectToRaster(crop, a.o + a.d * 3.0f, 0.0f, raster));
+        EXPECT_NEAR(raster.x, sx * 64.0f, 1e-3f);
+        EXPECT_NEAR(raster.y, sy * 32.0f, 1e-3f);
+    }
+}
+
 TEST(TracerClosedForm, CameraCentreRayLooksDownPlusZ) {
     CameraFixture f(0.0f, 1e6f, 64, 48);
     glm::vec3 dc;

@@ -59,7 +59,8 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     ASSERT_NE(f, nullptr);
     std::fputs("LookAt 0 1.5 -4  0 0.5 0  0 1 0\n"
                "Camera \"perspective\" \"float fov\" 45 \"float lensradius\" 0.05 \"float focaldistance\" 4\n"
-               "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 16 \"string filename\" \"p.exr\"\n"
+               "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 20 \"string filename\" \"p.exr\"\n"
+               "  \"float cropwindow\" [0 1 0.2 1]\n"  // pbrt's crop: rows 4 … 19, a 24 x 16 image
                "Integrator \"path\" \"integer maxdepth\" 6\n"
                "WorldBegin\n"
                "LightSource \"infinite\" \"rgb L\" [0.2 0.25 0.3]\n"
@@ -100,6 +101,13 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "AttributeBegin\n Translate 0.6 0.5 0.5\n"
                " Material \"coateddiffuse\" \"rgb reflectance\" [0.2 0.3 0.8] \"float roughness\" 0.05\n"
                " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n"
+               // Smooth coats (pbrt's default roughness 0): over a diffuse base
+               // (with two walks of a thicker layer), and over a mirror (a delta material).
+               "AttributeBegin\n Translate -0.9 0.25 0.2\n"
+               " Material \"coateddiffuse\" \"rgb reflectance\" [0.8 0.7 0.2] \"float thickness\" 0.3 \"integer nsamples\" 2\n"
+               " Shape \"sphere\" \"float radius\" 0.25\nAttributeEnd\n"
+               "AttributeBegin\n Translate 0.9 0.25 -0.4\n Material \"coatedconductor\"\n"
+               " Shape \"sphere\" \"float radius\" 0.25\nAttributeEnd\n"
                // Transmission, delta lobes and mixes: smooth and rough glass, a
                // mirror, a diffuse transmitter, a mix of glass and diffuse.
                "MakeNamedMaterial \"glass\" \"string type\" \"dielectric\"\n"

@@ -37,6 +37,9 @@ void printScene(const InfoOptions& o) {
     }
     fmt::print("scene: {}\n", path);
     fmt::print("resolution: {}x{}\n", scene.film.width, scene.film.height);
+    if (scene.film.cropWidth > 0)
+        fmt::print("crop window: {}x{} pixels at ({}, {}), the image written\n", scene.film.cropWidth,
+                   scene.film.cropHeight, scene.film.cropX, scene.film.cropY);
     fmt::print("spp: {}\n", scene.samplesPerPixel);
     fmt::print("D: {}\n", space.D());
     for (int i = 0; i < space.D(); ++i) fmt::print("  {:<3} {}\n", dimName(space.dims[i]), space.reasons[i]);

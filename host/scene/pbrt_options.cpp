@@ -49,10 +49,9 @@ void maxComponentParam(Context& ctx, ParamList& p, const std::string& context, c
                                      m));
 }
 
-// cropwindow [x0 x1 y0 y1] in NDC. [0 1 0 1] is the whole image (exact); a real
-// crop is not applied: kdar renders and writes the whole image.
-void cropWindowParam(Context& ctx, ParamList& p, const std::string& context, const SourceLoc& at,
-                     const Film& f) {
+// cropwindow [x0 x1 y0 y1] in NDC: pbrt's pixel bounds of the crop (ceil of the
+// corners times the resolution); kdar renders and writes only those pixels.
+void cropWindowParam(ParamList& p, const std::string& context, const SourceLoc& at, Film& f) {
     const SourceLoc cAt = p.where("cropwindow", at);
     if (!p.has("cropwindow")) return;
     const std::vector<double> c = p.getFloats("cropwindow");
@@ -62,12 +61,15 @@ void cropWindowParam(Context& ctx, ParamList& p, const std::string& context, con
     if (!(c[0] < c[1]) || !(c[2] < c[3]))
         fail(cAt, context + ": cropwindow must have x0 < x1 and y0 < y1 (an empty crop)");
     if (c[0] == 0.0 && c[1] == 1.0 && c[2] == 0.0 && c[3] == 1.0) return;
-    // pbrt's pixel bounds of the crop: ceil of the NDC corners times the resolution.
-    const int w = int(std::ceil(c[1] * f.width) - std::ceil(c[0] * f.width));
-    const int h = int(std::ceil(c[3] * f.height) - std::ceil(c[2] * f.height));
-    ctx.approximate(cAt, fmt::format("Film parameter 'cropwindow' [{:g} {:g} {:g} {:g}] ignored: kdar renders and "
-                                     "writes the whole {}x{} image (pbrt writes only the {}x{} crop)",
-                                     c[0], c[1], c[2], c[3], f.width, f.height, w, h));
+    const int x0 = int(std::ceil(c[0] * f.width)), x1 = int(std::ceil(c[1] * f.width));
+    const int y0 = int(std::ceil(c[2] * f.height)), y1 = int(std::ceil(c[3] * f.height));
+    if (x1 <= x0 || y1 <= y0)
+        fail(cAt, fmt::format("{}: cropwindow [{:g} {:g} {:g} {:g}] holds no pixel of the {}x{} film", context, c[0],
+                              c[1], c[2], c[3], f.width, f.height));
+    f.cropX = x0;
+    f.cropY = y0;
+    f.cropWidth = x1 - x0;
+    f.cropHeight = y1 - y0;
 }
 
 }  // namespace
@@ -112,7 +114,7 @@ void setFilm(Context& ctx, const std::string& type, ParamList& p, const SourceLo
     f.filename = p.getString("filename", f.filename);
     sensorParams(ctx, p, context, at);
     maxComponentParam(ctx, p, context, at);
-    cropWindowParam(ctx, p, context, at, f);
+    cropWindowParam(p, context, at, f);
     p.finish();
 }
 

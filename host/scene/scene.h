@@ -47,6 +47,18 @@ struct Film {
     int height = 720;
     std::string filename = "kdar.exr";
     float iso = 100.0f;  // pbrt's PixelSensor: the image × exposure time × iso / 100 (applied to the emitters)
+    // pbrt's cropwindow as pixel bounds [x0, x0 + w) × [y0, y0 + h) of the film
+    // (ceil of the NDC corners × the resolution, as pbrt): kdar renders and
+    // writes only that w × h image. The whole film when no crop is given.
+    int cropX = 0, cropY = 0, cropWidth = 0, cropHeight = 0;  // 0 × 0: the whole film
+    int renderWidth() const { return cropWidth > 0 ? cropWidth : width; }
+    int renderHeight() const { return cropHeight > 0 ? cropHeight : height; }
+    // The rendered window of the film in [0, 1] (x, y, width, height) for the camera.
+    glm::vec4 cropWindow() const {
+        if (cropWidth <= 0) return glm::vec4(0.0f, 0.0f, 1.0f, 1.0f);
+        return glm::vec4(float(cropX) / float(width), float(cropY) / float(height), float(cropWidth) / float(width),
+                         float(cropHeight) / float(height));
+    }
 };
 
 enum class MaterialKind {

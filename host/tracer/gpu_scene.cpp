@@ -265,13 +265,17 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
 
     const Camera& cam = scene.camera;
     out.camera.motion = toGpuMotion(cam.cameraToWorld);
-    float aspect = float(width) / float(height);
+    // A crop window renders part of the film: the whole film's aspect is that
+    // of the image over the window's share of the film.
+    const glm::vec4 crop = scene.film.cropWindow();
+    float aspect = (float(width) / crop.z) / (float(height) / crop.w);
     float hx = aspect > 1.0f ? aspect : 1.0f, hy = aspect > 1.0f ? 1.0f : 1.0f / aspect;
     float tanHalf = float(std::tan(double(cam.fovDegrees) * 0.5 * 3.14159265358979323846 / 180.0));
     float lensRadius = space.has(Dim::LensU) ? cam.lensRadius : 0.0f;
     out.camera.lens = glm::vec4(tanHalf, hx, hy, lensRadius);
     out.camera.shutter = glm::vec4(cam.focalDistance, cam.shutterOpen, cam.shutterClose, 0.0f);
     out.camera.film = glm::vec4(float(width), float(height), 0.0f, 0.0f);
+    out.camera.crop = crop;
     out.timeMin = std::min(cam.shutterOpen, cam.shutterClose);
     out.timeMax = std::max(cam.shutterOpen, cam.shutterClose);
     if (cam.cameraToWorld.animated()) {

@@ -3,7 +3,8 @@
 // Camera space: +z forward, +y up (left-handed, as pbrt). The screen window is
 // [-hx, hx] × [-hy, hy] with the shorter image axis spanning [-1, 1], scaled by
 // tan(fov/2) onto the plane z = 1. Sample x, y in [0,1) run left→right and
-// top→bottom (raster order). Thin lens: lens point = lensRadius · concentric
+// top→bottom (raster order) over the rendered image, which is the window
+// GpuCamera::crop of the whole film (pbrt's cropwindow). Thin lens: lens point = lensRadius · concentric
 // disk(u, v), aimed through the pinhole ray's point at z = focalDistance.
 // Time = lerp(shutterOpen, shutterClose, s_t). Pure: namespace scope in C++.
 #ifndef KDAR_TRACER_CAMERA_H
@@ -22,8 +23,11 @@ KDAR_FN PRECISE float trCameraTime(GpuCamera cam, float st) {
 // origin on the lens (z = 0), direction unit length.
 KDAR_FN void trCameraSpaceRay(GpuCamera cam, float sx, float sy, float su, float sv, OUT(vec3) o,
                               OUT(vec3) d) {
-    PRECISE float xs = (2.0f * sx - 1.0f) * cam.lens.y;
-    PRECISE float ys = (1.0f - 2.0f * sy) * cam.lens.z;
+    // The image point on the whole film (the crop window's: exact for the whole film, 0 + s·1).
+    PRECISE float fx = cam.crop.x + sx * cam.crop.z;
+    PRECISE float fy = cam.crop.y + sy * cam.crop.w;
+    PRECISE float xs = (2.0f * fx - 1.0f) * cam.lens.y;
+    PRECISE float ys = (1.0f - 2.0f * fy) * cam.lens.z;
     PRECISE vec3 pimg = vec3(xs * cam.lens.x, ys * cam.lens.x, 1.0f);
     if (cam.lens.w > 0.0f) {
         PRECISE vec2 disk = trConcentricDisk(su, sv);
@@ -67,8 +71,10 @@ KDAR_FN bool trProjectToRaster(GpuCamera cam, vec3 p, float time, OUT(vec2) rast
     if (!(pc.z > 1.0e-6f)) return false;
     PRECISE float xs = pc.x / pc.z / cam.lens.x;
     PRECISE float ys = pc.y / pc.z / cam.lens.x;
-    PRECISE float rx = (xs / cam.lens.y + 1.0f) * 0.5f * cam.film.x;
-    PRECISE float ry = (1.0f - ys / cam.lens.z) * 0.5f * cam.film.y;
+    PRECISE float fx = (xs / cam.lens.y + 1.0f) * 0.5f;  // on the whole film, then in the crop window
+    PRECISE float fy = (1.0f - ys / cam.lens.z) * 0.5f;
+    PRECISE float rx = (fx - cam.crop.x) / cam.crop.z * cam.film.x;
+    PRECISE float ry = (fy - cam.crop.y) / cam.crop.w * cam.film.y;
     raster = vec2(rx, ry);
     return true;
 }

@@ -130,7 +130,9 @@ struct GpuCamera {
     GpuMotion motion;  // camera → world
     vec4 lens;         // x tangent of half the fov, y screen half-width, z screen half-height, w lens radius
     vec4 shutter;      // x focal distance, y shutter open, z shutter close, w unused
-    vec4 film;         // x width, y height (pixels), z, w unused
+    vec4 film;         // x width, y height (pixels of the rendered image), z, w unused
+    vec4 crop;         // the rendered image's window of the whole film (pbrt's cropwindow), in
+                       // [0, 1]: x, y its top left corner, z, w its size; (0, 0, 1, 1): all of it
 };
 
 struct GpuSceneInfo {
@@ -149,7 +151,7 @@ static_assert(sizeof(GpuMaterial) == 96, "GpuMaterial std430 size");
 static_assert(sizeof(GpuTexOp) == 64, "GpuTexOp std430 size");
 static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
 static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");
-static_assert(sizeof(GpuCamera) == 20 * 16, "GpuCamera std430 size");
+static_assert(sizeof(GpuCamera) == 21 * 16, "GpuCamera std430 size");
 static_assert(sizeof(GpuSceneInfo) == 64, "GpuSceneInfo std430 size");
 #endif
 
