@@ -7,7 +7,8 @@
 // limit at 0 levels is pbrt's γ = 1/12 mask inside and 3/5, 1/5 on the rim; on
 // a torus of valence-6 vertices, where Warren's and Loop's weights coincide,
 // the surface is OpenSubdiv's; a closed icosahedron's limit is nearly round,
-// keeps its outward orientation and has nearly radial normals.
+// keeps its winding, and has nearly radial normals pointing against it
+// (pbrt's rings run clockwise: its loopsubdiv surfaces face inward).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -86,7 +87,7 @@ TEST(LoopSubdiv, ZeroLevelsPushAFanToPbrtsLimit) {
         EXPECT_NEAR(glm::length(glm::vec2(m.positions[k])), 0.8f, 1e-6f) << k;
         EXPECT_NEAR(m.positions[k].z, 0.0f, 1e-6f);
     }
-    EXPECT_NEAR(m.normals[0].z, 1.0f, 1e-6f) << "the centre's normal is the fan's axis";
+    EXPECT_NEAR(glm::normalize(m.normals[0]).z, -1.0f, 1e-6f) << "the centre's normal is the fan's axis (against the winding)";
 }
 
 // A torus of 8 × 6 quads split the same way: every vertex has 6 neighbours.
@@ -126,7 +127,8 @@ TEST(LoopSubdiv, ARegularMeshIsOpenSubdivsLoopSurface) {
             // pbrt's tangents (the ring weighted by cos and sin of 2πk/n)
             // and OpenSubdiv's limit tangent masks differ slightly: measured
             // within 0.6° on this torus.
-            EXPECT_GT(glm::dot(ours.normals[i], osd.normals[match]), 0.9998f) << "vertex " << i;
+            // (pbrt's point against the winding, OpenSubdiv's here along it.)
+            EXPECT_LT(glm::dot(glm::normalize(ours.normals[i]), osd.normals[match]), -0.9998f) << "vertex " << i;
         }
     }
 }
@@ -146,12 +148,11 @@ TEST(LoopSubdiv, AClosedIcosahedronBecomesNearlyRoundAndStaysOutward) {
         const glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
         EXPECT_GT(glm::dot(n, c), 0.0f);
     }
-    // Its limit normals (the shading normals) are unit, outward and nearly radial.
+    // Its limit normals (the shading normals) are nearly radial and point
+    // inward, against the winding, as pbrt's clockwise rings make them.
     ASSERT_EQ(m.normals.size(), m.positions.size());
-    for (std::size_t i = 0; i < m.normals.size(); ++i) {
-        EXPECT_NEAR(glm::length(m.normals[i]), 1.0f, 1e-5f);
-        EXPECT_GT(glm::dot(m.normals[i], glm::normalize(m.positions[i])), 0.99f) << "vertex " << i;
-    }
+    for (std::size_t i = 0; i < m.normals.size(); ++i)
+        EXPECT_LT(glm::dot(glm::normalize(m.normals[i]), glm::normalize(m.positions[i])), -0.99f) << "vertex " << i;
 }
 
 TEST(LoopSubdiv, TheShapeParsesWithItsNormalsAndRefusesBadLevels) {
@@ -161,12 +162,14 @@ TEST(LoopSubdiv, TheShapeParsesWithItsNormalsAndRefusesBadLevels) {
     ASSERT_EQ(s.shapes.size(), 1u);
     EXPECT_EQ(s.shapes[0].mesh.triangles.size(), 32u);
     EXPECT_TRUE(s.approximations.empty()) << "pbrt's own rules: " << s.approximations.front();
-    // The limit surface's shading normals come with it: a flat square's are its plane's, on the winding's side.
+    // The limit surface's shading normals come with it: a flat square's are
+    // its plane's, against the winding (pbrt's orientation).
     ASSERT_EQ(s.shapes[0].mesh.normals.size(), s.shapes[0].mesh.positions.size());
     for (const glm::vec3& n : s.shapes[0].mesh.normals) {
-        EXPECT_NEAR(n.x, 0.0f, 1e-6f);
-        EXPECT_NEAR(n.y, 0.0f, 1e-6f);
-        EXPECT_NEAR(n.z, 1.0f, 1e-6f);
+        const glm::vec3 u = glm::normalize(n);
+        EXPECT_NEAR(u.x, 0.0f, 1e-6f);
+        EXPECT_NEAR(u.y, 0.0f, 1e-6f);
+        EXPECT_NEAR(u.z, -1.0f, 1e-6f);
     }
     EXPECT_EQ(parseSceneString(head + "\nLightSource \"point\"\n", "sub.pbrt").shapes[0].mesh.triangles.size(), 128u)
         << "pbrt's default: 3 levels";

@@ -7,10 +7,12 @@
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 
-#include <fmt/format.h>
+
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "kdar/error.h"
-#include "scene/loop_subdiv.h"
 
 namespace kdar::test {
 
@@ -35,14 +37,6 @@ struct Point {
 
 TriangleMesh openSubdivLoop(const TriangleMesh& mesh, int levels) {
     const std::string context = "OpenSubdiv";
-    if (levels < 0) throw Error(context + ": 'levels' must be >= 0");
-    std::size_t triangles = mesh.triangles.size();
-    for (int l = 0; l < levels; ++l) {
-        triangles *= 4;
-        if (triangles > kMaxSubdividedTriangles)
-            throw Error(fmt::format("{}: {} levels of subdivision make more than {} triangles (kdar's limit)", context,
-                                    levels, kMaxSubdividedTriangles));
-    }
     if (levels == 0) return TriangleMesh{mesh.positions, mesh.triangles, {}, {}};
 
     std::vector<int> perFace(mesh.triangles.size(), 3);

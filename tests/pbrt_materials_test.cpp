@@ -373,6 +373,19 @@ TEST(PbrtMaterials, BlackbodyEmissionIsPlancksLawAtLuminanceOne) {
     const glm::vec3 bb = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [2856]\n").lights[0].radiance;
     expectNear(a, bb, 3e-3f);
     EXPECT_THROW(parse("WorldBegin\nLightSource \"infinite\" \"spectrum L\" \"stdillum-Q7\"\n"), Error);
+    // A line 2 nm wide is seen (pbrt sums its tables every 1 nm): green, and
+    // outside the sRGB gamut, so clamped into it (recorded; its luminance then
+    // a little above 1).
+    const Scene lineScene = parse("WorldBegin\nLightSource \"infinite\" \"spectrum L\" [551 1 553 1]\n");
+    const glm::vec3 line = lineScene.lights[0].radiance;
+    EXPECT_NEAR(0.2126729f * line.x + 0.7151522f * line.y + 0.0721750f * line.z, 1.0f, 0.05f);
+    EXPECT_GT(line.y, line.x);
+    EXPECT_GT(line.y, line.z);
+    EXPECT_TRUE(hasApproximation(lineScene, "outside the sRGB gamut"));
+    // An index is no colour: a constant one is exactly itself, without a dispersion record.
+    Scene glass;
+    EXPECT_EQ(materialOf("Material \"dielectric\" \"spectrum eta\" [400 1.5 700 1.5]", &glass).ior, 1.5f);
+    EXPECT_TRUE(glass.approximations.empty()) << glass.approximations.front();
     // A warm lamp is redder than daylight.
     const glm::vec3 warm = parse("WorldBegin\nLightSource \"infinite\" \"blackbody L\" [2700]\n").lights[0].radiance;
     EXPECT_GT(warm.x, warm.z);
@@ -406,11 +419,12 @@ TEST(PbrtMaterials, SpectrumFilesAreReadBesideTheScene) {
     };
     const Scene s = scene("eta.spd");
     const Material& m = s.materials.at(s.shapes.at(0).material);
-    // The file converts exactly as the same pairs written inline.
+    // An index is taken at kdar's channel wavelengths 630/532/465 nm (recorded),
+    // the file exactly as the same pairs written inline.
+    expectNear(m.eta, {0.5f + 0.4f * 0.65f, 0.5f + 0.4f * 0.16f, 0.1f + 0.4f * 0.65f});
     const Material inline_ = materialOf("Material \"conductor\" \"spectrum eta\" [400 0.1 500 0.5 700 0.9] \"rgb k\" [1 1 1]");
     EXPECT_EQ(m.eta, inline_.eta);
-    EXPECT_GT(m.eta.x, m.eta.z) << "a spectrum rising toward the red";
-    EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
+    EXPECT_TRUE(hasApproximation(s, "the eta spectrum taken at 630/532/465 nm"));
     EXPECT_EQ(s.inputFiles.back(), dir.file("eta.spd")) << "the reference cache keys on it";
     auto error = [&](const std::string& file) -> std::string {
         try {

@@ -81,6 +81,14 @@ TEST(PbrtRealScenes, FilmSensorValuesKdarCannotApplyAreRecordedAtTheParameter) {
     EXPECT_EQ(s.film.renderWidth(), 100);
     EXPECT_EQ(s.film.renderHeight(), 50);
     EXPECT_EQ(s.approximations.size(), 3u);
+    // pbrt computes the bounds in float: [0.07 0.6 0.15 0.3] of 100x100 is x 7 … 60,
+    // y 16 … 30 (in double 0.07·100 rounds up to 8 and 0.6·100 down to 60).
+    const Scene f = parse("Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 100 "
+                          "\"float cropwindow\" [0.07 0.6 0.15 0.3]\n" + W);
+    EXPECT_EQ(f.film.cropX, 7);
+    EXPECT_EQ(f.film.cropY, 16);
+    EXPECT_EQ(f.film.renderWidth(), 54);
+    EXPECT_EQ(f.film.renderHeight(), 15);
     // A window between pixel centres of a tiny film holds no pixel: an error.
     expectMentions(parseError("Film \"rgb\" \"integer xresolution\" 2 \"float cropwindow\" [0.1 0.2 0 1]\n" + W),
                    {"holds no pixel of the 2x720 film"});

@@ -123,6 +123,21 @@ TEST(TracerLayered, ASmoothCoatOverAMirrorSumsTheBouncesBetweenTheLayers) {
     }
 }
 
+// A smooth coat over a black base reflects F of the sky and nothing else, at
+// the last path vertex too (its delta lobe is followed there, as pbrt's last
+// bounce adds what it finds).
+TEST(TracerLayered, ASmoothCoatsMirrorReflectionCountsAtTheLastVertex) {
+    const double F = fresnelDielectric(1.0, 1.5);
+    const std::string quad = "Material \"coateddiffuse\" \"rgb reflectance\" [0 0 0]\n"
+                             "Shape \"trianglemesh\" \"point3 P\" [-50 -50 0  50 -50 0  50 50 0  -50 50 0] "
+                             "\"integer indices\" [0 2 1 0 3 2]\n";
+    for (TracerKind tracer : kTracers)
+        for (int maxDepth : {1, 5}) {
+            const test::Mean m = render(quad, maxDepth, tracer, 16, 2.0f, "LookAt 0 0 -5  0 0 0  0 1 0\n");
+            EXPECT_NEAR(m.value, F, 5 * m.standardError + 1e-3) << "maxdepth " << maxDepth;
+        }
+}
+
 TEST(TracerLayered, AWhiteBaseUnderAThinCoatConservesEnergyInAFurnace) {
     const std::string sphere = "Shape \"sphere\" \"float radius\" 1\n";
     for (TracerKind tracer : kTracers) {

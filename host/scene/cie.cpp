@@ -1,6 +1,7 @@
 // cie.cpp — see cie.h.
 #include "scene/cie.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -83,14 +84,15 @@ const Table& d65() {
     return table;
 }
 
-// Σ s(λ)·(x̄, ȳ, z̄)(λ) over the observer's wavelengths (its 5 nm step
-// cancels in every ratio kdar takes).
+// Σ s(λ)·(x̄, ȳ, z̄)(λ) every 1 nm over 360–830 nm, as pbrt sums its 1 nm
+// tables (the 5 nm table interpolated linearly; the step cancels in every
+// ratio kdar takes): a spectrum a few nm wide is seen.
 glm::dvec3 xyzSum(const SpectrumFn& s) {
     const Table& cmf = observer();
     glm::dvec3 sum(0.0);
-    for (size_t i = 0; i < cmf.sets[0].size(); ++i) {
-        const double lambda = cmf.start + cmf.step * double(i), v = s(lambda);
-        sum += v * glm::dvec3(cmf.sets[0][i], cmf.sets[1][i], cmf.sets[2][i]);
+    for (int lambda = 360; lambda <= 830; ++lambda) {
+        const double l = double(lambda), v = s(l);
+        if (v != 0.0) sum += v * glm::dvec3(cmf.at(0, l), cmf.at(1, l), cmf.at(2, l));
     }
     return sum;
 }
@@ -117,6 +119,12 @@ glm::vec3 reflectanceRgb(const SpectrumFn& s) {
     return toSrgb(xyzSum([&](double l) { return s(l) * w.at(0, l); }) / norm);
 }
 
+glm::vec3 spectrumRgb(const SpectrumFn& s, SpectrumRole role) {
+    if (role == SpectrumRole::Illuminant) return illuminantRgb(s);
+    if (role == SpectrumRole::Reflectance) return reflectanceRgb(s);
+    return glm::vec3(float(s(630.0)), float(s(532.0)), float(s(465.0)));
+}
+
 glm::dvec2 chromaticity(const SpectrumFn& s) {
     const glm::dvec3 xyz = xyzSum(s);
     const double sum = xyz.x + xyz.y + xyz.z;
@@ -124,17 +132,16 @@ glm::dvec2 chromaticity(const SpectrumFn& s) {
 }
 
 std::optional<SpectrumFn> standardIlluminant(const std::string& pbrtName) {
+    // pbrt-v4's named standard illuminants (spectrum.cpp): A, D50, D65, F1 … F12.
+    static const char* const kNames[] = {"A",  "D50", "D65", "F1", "F2",  "F3",  "F4", "F5",
+                                         "F6", "F7",  "F8",  "F9", "F10", "F11", "F12"};
     const std::string prefix = "stdillum-";
     if (pbrtName.rfind(prefix, 0) != 0) return std::nullopt;
     const std::string id = pbrtName.substr(prefix.size());
-    for (char ch : id)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) return std::nullopt;
-    const std::string path = std::string(kColordDir) + "/illuminant/CIE-" + id + ".sp";
-    if (!std::ifstream(path)) {
-        if (!std::ifstream(std::string(kColordDir) + "/illuminant/CIE-D65.sp")) readTable(path, 1);  // says what to install
-        return std::nullopt;  // colord is there: the name is not a CIE illuminant
-    }
-    const Table t = readTable(path, 1);
+    bool known = false;
+    for (const char* k : kNames) known = known || id == k;
+    if (!known) return std::nullopt;
+    const Table t = readTable(std::string(kColordDir) + "/illuminant/CIE-" + id + ".sp", 1);
     return SpectrumFn([t](double l) { return t.at(0, l); });
 }
 

@@ -27,6 +27,16 @@ namespace kdar::pbrt {
 // A spectrum: its value at a wavelength in nm.
 using SpectrumFn = std::function<double(double)>;
 
+// What a spectrum is, which decides its RGB: a light's emission (at luminance
+// 1), a reflectance (under illuminant D65), or an index of refraction or
+// absorption (its values at kdar's channel wavelengths 630, 532 and 465 nm:
+// an index is no colour to project; the Fresnel term that pbrt evaluates per
+// wavelength kdar evaluates per channel).
+enum class SpectrumRole { Reflectance, Illuminant, Index };
+
+// The RGB of spectrum s in its role.
+glm::vec3 spectrumRgb(const SpectrumFn& s, SpectrumRole role);
+
 // Linear sRGB of an emission spectrum at luminance 1 (NaN components where
 // its luminance is 0: the caller reports that it emits nothing).
 glm::vec3 illuminantRgb(const SpectrumFn& s);

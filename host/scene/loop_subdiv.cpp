@@ -84,15 +84,23 @@ glm::dvec3 boundaryRule(const Points& p, std::size_t v, const std::vector<unsign
     return (1.0 - 2.0 * w) * p[v] + w * (p[ring.front()] + p[ring.back()]);
 }
 
-void refine(Points& p, Faces& faces, const std::string& context) {
-    const Rings rings = buildRings(p.size(), faces, context);
+// Every vertex moved by its rule: boundaryRule with `boundaryWeight`, or
+// oneRing with interiorWeight(valence); a vertex of no face stays.
+template <class InteriorWeight>
+Points moveVertices(const Points& p, const Rings& rings, double boundaryWeight, InteriorWeight interiorWeight) {
     Points out(p.size());
     for (std::size_t v = 0; v < p.size(); ++v) {
         const auto& ring = rings.ring[v];
         if (ring.empty()) out[v] = p[v];
-        else if (rings.boundary[v]) out[v] = boundaryRule(p, v, ring, 1.0 / 8.0);
-        else out[v] = oneRing(p, v, ring, beta(ring.size()));
+        else if (rings.boundary[v]) out[v] = boundaryRule(p, v, ring, boundaryWeight);
+        else out[v] = oneRing(p, v, ring, interiorWeight(ring.size()));
     }
+    return out;
+}
+
+void refine(Points& p, Faces& faces, const std::string& context) {
+    const Rings rings = buildRings(p.size(), faces, context);
+    Points out = moveVertices(p, rings, 1.0 / 8.0, beta);
     // One new vertex per edge: 3/8, 3/8, 1/8, 1/8 inside, the midpoint on the boundary.
     struct Edge {
         unsigned index = 0, opposite[2] = {0, 0};
@@ -144,15 +152,15 @@ TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels, const std::stri
 
     // The limit surface, then its tangents there (pbrt's S and T).
     const Rings rings = buildRings(p.size(), faces, context);
-    Points limit(p.size());
-    for (std::size_t v = 0; v < p.size(); ++v) {
-        const auto& ring = rings.ring[v];
-        if (ring.empty()) limit[v] = p[v];
-        else if (rings.boundary[v]) limit[v] = boundaryRule(p, v, ring, 1.0 / 5.0);
-        else limit[v] = oneRing(p, v, ring, 1.0 / (double(ring.size()) + 3.0 / (8.0 * beta(ring.size()))));
-    }
-    // The winding's side at each vertex (summed area-weighted face normals):
-    // the tangents' cross product takes the sign of the ring's direction.
+    const Points limit =
+        moveVertices(p, rings, 1.0 / 5.0, [](std::size_t n) { return 1.0 / (double(n) + 3.0 / (8.0 * beta(n))); });
+    // The winding's side at each vertex (summed area-weighted face normals).
+    // The tangents' cross product takes the sign of the ring's direction;
+    // pbrt's rings run clockwise (each face's next face across the edge to
+    // its next vertex), so its normals point against the winding, and
+    // pbrt's Triangle turns the geometric normal toward them: the surface's
+    // outside is the winding's back (one-sided emitters emit inward). kdar
+    // keeps that orientation, and pbrt's unnormalised cross products.
     std::vector<glm::dvec3> around(p.size(), glm::dvec3(0.0));
     for (const glm::uvec3& f : faces) {
         const glm::dvec3 n = glm::cross(limit[f.y] - limit[f.x], limit[f.z] - limit[f.x]);
@@ -189,10 +197,8 @@ TriangleMesh loopSubdivide(const TriangleMesh& mesh, int levels, const std::stri
                 T = -T;
             }
         }
-        glm::dvec3 nrm = glm::cross(S, T);
-        const double len = glm::length(nrm);
-        nrm = len > 0.0 ? nrm / len : glm::dvec3(0.0);  // zero: shaded with the geometric normal
-        if (glm::dot(nrm, around[v]) < 0.0) nrm = -nrm;
+        glm::dvec3 nrm = glm::cross(S, T);  // zero: shaded with the geometric normal
+        if (glm::dot(nrm, around[v]) > 0.0) nrm = -nrm;
         out.normals.emplace_back(nrm);
     }
     return out;

@@ -9,7 +9,9 @@
 // vertices, a boundary edge's the midpoint. The limit: an interior vertex
 // (1 − nγ) of itself and γ of each neighbour, γ = 1/(n + 3/(8β)); a boundary
 // vertex 3/5 and 1/5. Normals: the cross product of the limit tangents
-// (pbrt's S and T), turned to the winding's side. Where the weights coincide
+// (pbrt's S and T, not normalised), against the winding as pbrt's clockwise
+// rings make them (so, through pbrt's FaceForward, the surface's outside is
+// the winding's back, as in pbrt). Where the weights coincide
 // (regular interior vertices, valence 6) these are also OpenSubdiv's Loop
 // rules: tests/loop_subdiv_test.cpp checks the two against each other there.
 #pragma once

@@ -55,7 +55,7 @@ glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, c
                 if (pairs[i] < 0.0)
                     fail(pAt, params.context() + ": spectrum file \"" + file + "\": '" + name + "' must not be negative");
             const SpectrumFn f = piecewiseLinear(pairs);
-            const glm::vec3 rgb = role == SpectrumRole::Illuminant ? illuminantRgb(f) : reflectanceRgb(f);
+            const glm::vec3 rgb = spectrumRgb(f, role);
             for (int i = 0; i < 3; ++i) {
                 if (std::isnan(rgb[i]) && role == SpectrumRole::Illuminant)
                     fail(pAt, params.context() + ": spectrum file \"" + file + "\": '" + name +
@@ -163,8 +163,15 @@ void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Materi
     if (!params.has(etaName) || !params.has(kName))
         ctx.approximate(at, params.context() + ": the default " + etaName + "/" + kName +
                                 " (pbrt's metal-Cu spectra) replaced by kdar's built-in RGB values");
-    m.eta = colorParam(ctx, params, etaName, cuEta, at);
-    m.k = colorParam(ctx, params, kName, cuK, at);
+    for (const std::string& name : {etaName, kName}) {
+        const Param* q = params.findConst(name);
+        glm::vec3 named;
+        if (q && q->type == "spectrum" && !(q->strings.size() == 1 && namedSpectrumRgb(q->strings[0], named)))
+            ctx.approximate(q->loc, params.context() + ": the " + name + " spectrum taken at 630/532/465 nm (kdar "
+                                                       "renders in RGB; pbrt evaluates the Fresnel term per wavelength)");
+    }
+    m.eta = colorParam(ctx, params, etaName, cuEta, at, SpectrumRole::Index);
+    m.k = colorParam(ctx, params, kName, cuK, at, SpectrumRole::Index);
     // The Fresnel term squares and multiplies eta and k: within 1e-6 … 1e6
     // it stays in float's range (every real metal's is within 0.01 … 20).
     for (int c = 0; c < 3; ++c) {
@@ -191,7 +198,7 @@ constexpr IorRange kCoatIorRange{1e-3f, 1e3f, "1e-3 … 1e3"};
 float dielectricIor(Context& ctx, ParamList& params, const SourceLoc& at, const std::string& name = "eta",
                     const IorRange& range = kIorRange) {
     const SourceLoc eAt = params.where(name, at);
-    const glm::vec3 eta = colorParam(ctx, params, name, glm::vec3(1.5f), at);
+    const glm::vec3 eta = colorParam(ctx, params, name, glm::vec3(1.5f), at, SpectrumRole::Index);
     if (!(eta.x > 0.0f && eta.y > 0.0f && eta.z > 0.0f) || !std::isfinite(eta.x + eta.y + eta.z))
         fail(eAt, params.context() + ": " + name + " must be finite and > 0");
     if (!(eta.y >= range.lo && eta.y <= range.hi))

@@ -61,8 +61,10 @@ void cropWindowParam(ParamList& p, const std::string& context, const SourceLoc& 
     if (!(c[0] < c[1]) || !(c[2] < c[3]))
         fail(cAt, context + ": cropwindow must have x0 < x1 and y0 < y1 (an empty crop)");
     if (c[0] == 0.0 && c[1] == 1.0 && c[2] == 0.0 && c[3] == 1.0) return;
-    const int x0 = int(std::ceil(c[0] * f.width)), x1 = int(std::ceil(c[1] * f.width));
-    const int y0 = int(std::ceil(c[2] * f.height)), y1 = int(std::ceil(c[3] * f.height));
+    // In float, as pbrt's Bounds2f crop times its resolution (double rounds some differently).
+    auto bound = [](double v, int res) { return int(std::ceil(float(v) * float(res))); };
+    const int x0 = bound(c[0], f.width), x1 = bound(c[1], f.width);
+    const int y0 = bound(c[2], f.height), y1 = bound(c[3], f.height);
     if (x1 <= x0 || y1 <= y0)
         fail(cAt, fmt::format("{}: cropwindow [{:g} {:g} {:g} {:g}] holds no pixel of the {}x{} film", context, c[0],
                               c[1], c[2], c[3], f.width, f.height));

@@ -260,9 +260,7 @@ std::vector<long long> ParamList::getInts(const std::string& name) {
 }
 
 std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumRole role) {
-    auto toRgb = [role](const SpectrumFn& f) {
-        return role == SpectrumRole::Illuminant ? illuminantRgb(f) : reflectanceRgb(f);
-    };
+    auto toRgb = [role](const SpectrumFn& f) { return spectrumRgb(f, role); };
     Param* p = find(name, {"rgb", "spectrum", "float", "blackbody"});
     if (!p) return std::nullopt;
     ColorValue c;

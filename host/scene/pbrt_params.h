@@ -13,6 +13,8 @@
 
 #include <glm/glm.hpp>
 
+#include "scene/cie.h"
+
 #include "scene/pbrt_lexer.h"
 
 namespace kdar::pbrt {
@@ -31,10 +33,6 @@ struct Param {
 // A colour-valued parameter after conversion to RGB; `approximation` is non-empty
 // when the conversion was not exact (spectra sampled at three wavelengths, named
 // spectra from kdar's table).
-// How a spectrum becomes RGB (cie.h): a light's emission at luminance 1, or a
-// reflectance (an index) under illuminant D65.
-enum class SpectrumRole { Reflectance, Illuminant };
-
 struct ColorValue {
     glm::vec3 rgb{0.0f};
     std::string approximation;

@@ -279,7 +279,9 @@ void loopSubdiv(Context& ctx, ParamList& params, const SourceLoc& at) {
     try {
         s.mesh = loopSubdivide(s.mesh, levels, params.context());
     } catch (const Error& e) {
-        fail(lAt, e.what());
+        // A mesh pbrt's rules cannot refine is the indices' fault; a refinement too large, the levels'.
+        const bool topology = std::string(e.what()).find("manifold") != std::string::npos;
+        fail(topology ? params.where("indices", at) : lAt, e.what());
     }
     ctx.scene.shapes.push_back(std::move(s));
 }

@@ -64,12 +64,12 @@ struct Film {
 enum class MaterialKind {
     Diffuse,               // Lambertian, reflectance
     Conductor,             // metal: complex index eta + i·k, roughness (microfacet lobe or a mirror)
-    CoatedDiffuse,         // diffuse base under a glossy dielectric coat
+    CoatedDiffuse,         // a dielectric coat (ior, roughness) over a diffuse base (pbrt's LayeredBxDF, layered.h)
     Dielectric,            // glass: reflection and refraction at index ior, rough or specular
     DiffuseTransmission,   // Lambert reflection (reflectance) and transmission (transmittance)
     Mix,                   // one of two materials per path vertex (pbrt-v4's MixMaterial)
     ThinDielectric,        // a thin slab of index ior (pbrt-v4's thindielectric): specular reflection and pass-through
-    CoatedConductor,       // approximated: a dielectric coat (ior, roughness) over a conductor (eta, k, baseRoughness)
+    CoatedConductor,       // a dielectric coat (ior, roughness) over a conductor (eta, k, baseRoughness), layered.h
 };
 
 // The smallest roughness alpha the tracer's microfacet lobe takes (toGpuMaterial

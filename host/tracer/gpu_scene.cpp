@@ -318,7 +318,10 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                 if (out.images.size() + 3 * mesh.normals.size() >= size_t(UINT32_MAX))
                     throw Error(s.where + ": the scene's shading normals exceed 2^32 floats");
                 normalBase = uint32_t(out.images.size());
-                for (const glm::vec3& n : mesh.normals) out.images.insert(out.images.end(), {n.x, n.y, n.z});
+                // (a denormal component is 0: no denormal reaches the devices)
+                auto normal = [](float v) { return std::abs(v) < std::numeric_limits<float>::min() ? 0.0f : v; };
+                for (const glm::vec3& n : mesh.normals)
+                    out.images.insert(out.images.end(), {normal(n.x), normal(n.y), normal(n.z)});
             }
             auto normalAt = [&](uint32_t v) { return normalBase == TR_NONE ? TR_NONE : normalBase + 3u * v; };
             for (uint32_t k = 0; k < bvh.order.size(); ++k) {

@@ -154,9 +154,9 @@ KDAR_FN vec3 trLayeredF(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, uint seed, ui
         float wisPdf = 0.0f;
         bool entered = true;
         for (uint e = 0u; e < 2u; e = e + 1u) {
-            vec3 d;
-            vec3 dw;
-            float dp;
+            vec3 d = vec3(0.0f, 0.0f, 0.0f);
+            vec3 dw = vec3(0.0f, 0.0f, 0.0f);
+            float dp = 0.0f;
             bool into = trLayerSample(top, e == 0u ? lo : li, seed, stream, c, d, dw, dp) && d.z < 0.0f;
             entered = entered && into;
             if (e == 0u) {

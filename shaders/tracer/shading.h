@@ -539,11 +539,15 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
         if (kdarMaterials[mi].kind.x == TR_MAT_MIX) mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u));
         GpuMaterial m = trShadingMaterial(mi, hit, p, time);
         bool specular = trIsSpecular(m);
+        // A smooth coat reflects by a delta lobe next to the walks' smooth part.
+        bool deltaPart = trIsLayered(m) && m.specular.w == 0.0f;
         // A specular vertex has nothing for next-event estimation to find; at
         // the last vertex it still follows its one direction to what it sees
-        // (an emitter, the sky), as pbrt's last bounce adds emission.
+        // (an emitter, the sky), as pbrt's last bounce adds emission. So does a
+        // delta part, whose sampled directions alone are followed there (the
+        // rest was next-event estimation's).
         if (!specular) rgb = rgb + beta * trDirectLight(ls, lt, key, depth, m, p, ngv, ns, front, wo, time, bounces);
-        if (!bounces && !specular) break;
+        if (!bounces && !specular && !deltaPart) break;
         vec3 wi;
         PRECISE float pdf = 0.0f;  // 0: a specular bounce, seen with weight 1
         if (trIsLayered(m)) {  // a walk through the layers: its weight, the MIS density apart
@@ -551,6 +555,7 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
             bool delta;
             if (!trLayeredSample(m, ns, wo, seed, trLayerStream(key, depth, 0u), wi, weight, delta))
                 break;
+            if (!bounces && !delta) break;
             beta = beta * weight;
             if (!delta) {
                 pdf = trLayeredPdf(m, ns, wo, wi);
