@@ -1,8 +1,10 @@
 // loop_subdiv.cpp — pbrt-v4's Loop subdivision (see loop_subdiv.h), in double.
 #include "scene/loop_subdiv.h"
 
+#include <algorithm>
 #include <cmath>
-#include <map>
+#include <cstdint>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -40,28 +42,34 @@ Rings buildRings(std::size_t vertices, const Faces& faces, const std::string& co
     for (std::size_t v = 0; v < vertices; ++v) {
         const auto& l = links[v];
         if (l.empty()) continue;
-        std::map<unsigned, unsigned> next;
-        for (const auto& [a, b] : l)
-            if (!next.emplace(a, b).second) refuse(v, "has two faces on one side of an edge");
+        // A few links a vertex (its valence): linear searches, no maps.
+        auto linkFrom = [&l](unsigned a) {
+            for (const auto& link : l)
+                if (link.first == a) return &link;
+            return static_cast<const std::pair<unsigned, unsigned>*>(nullptr);
+        };
+        for (std::size_t i = 0; i < l.size(); ++i)
+            for (std::size_t j = i + 1; j < l.size(); ++j)
+                if (l[i].first == l[j].first) refuse(v, "has two faces on one side of an edge");
         // A boundary vertex starts where no face ends: an a that is no b.
-        std::map<unsigned, int> ends;
-        for (const auto& [a, b] : l) ends[b]++;
         unsigned start = l.front().first;
         bool open = false;
-        for (const auto& [a, b] : l)
-            if (!ends.count(a)) {
-                if (open) refuse(v, "joins more than one fan of faces");
-                start = a;
-                open = true;
-            }
+        for (const auto& [a, b] : l) {
+            bool ends = false;
+            for (const auto& other : l) ends = ends || other.second == a;
+            if (ends) continue;
+            if (open) refuse(v, "joins more than one fan of faces");
+            start = a;
+            open = true;
+        }
         std::vector<unsigned>& ring = r.ring[v];
         ring.push_back(start);
         for (unsigned at = start;;) {
-            auto it = next.find(at);
-            if (it == next.end()) break;  // the other boundary neighbour
-            if (it->second == start) break;  // round the fan
-            ring.push_back(it->second);
-            at = it->second;
+            const auto* link = linkFrom(at);
+            if (!link) break;  // the other boundary neighbour
+            if (link->second == start) break;  // round the fan
+            ring.push_back(link->second);
+            at = link->second;
             if (ring.size() > l.size() + 1) refuse(v, "has faces that do not form one fan");
         }
         if (ring.size() != l.size() + (open ? 1u : 0u)) refuse(v, "joins more than one fan of faces");
@@ -106,22 +114,30 @@ void refine(Points& p, Faces& faces, const std::string& context) {
         unsigned index = 0, opposite[2] = {0, 0};
         int faces = 0;
     };
-    std::map<std::pair<unsigned, unsigned>, Edge> edges;
+    // Edges keyed by their two vertices, numbered in the order the faces first name them.
+    auto key = [](unsigned a, unsigned b) { return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b); };
+    std::unordered_map<std::uint64_t, Edge> edges;
+    edges.reserve(faces.size() * 3 / 2 + 1);
+    std::vector<std::pair<unsigned, unsigned>> order;  // each edge's ends, by number
     for (const glm::uvec3& f : faces)
         for (int k = 0; k < 3; ++k) {
             const unsigned a = f[k], b = f[(k + 1) % 3];
-            Edge& e = edges[{std::min(a, b), std::max(a, b)}];
+            Edge& e = edges[key(a, b)];
+            if (e.faces == 0) {
+                e.index = unsigned(out.size() + order.size());
+                order.emplace_back(a, b);
+            }
             if (e.faces == 2)
                 throw Error(fmt::format("{}: loop subdivision needs a manifold mesh: edge {}–{} has more than two faces",
                                         context, a, b));
             e.opposite[e.faces++] = f[(k + 2) % 3];
         }
-    for (auto& [key, e] : edges) {
-        e.index = unsigned(out.size());
-        const glm::dvec3 mid = p[key.first] + p[key.second];
+    for (const auto& [a, b] : order) {
+        const Edge& e = edges.at(key(a, b));
+        const glm::dvec3 mid = p[a] + p[b];
         out.push_back(e.faces == 1 ? 0.5 * mid : 3.0 / 8.0 * mid + 1.0 / 8.0 * (p[e.opposite[0]] + p[e.opposite[1]]));
     }
-    auto edgeVertex = [&](unsigned a, unsigned b) { return edges.at({std::min(a, b), std::max(a, b)}).index; };
+    auto edgeVertex = [&](unsigned a, unsigned b) { return edges.at(key(a, b)).index; };
     Faces next;
     next.reserve(faces.size() * 4);
     for (const glm::uvec3& f : faces) {

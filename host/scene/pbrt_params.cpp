@@ -260,7 +260,6 @@ std::vector<long long> ParamList::getInts(const std::string& name) {
 }
 
 std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumRole role) {
-    auto toRgb = [role](const SpectrumFn& f) { return spectrumRgb(f, role); };
     Param* p = find(name, {"rgb", "spectrum", "float", "blackbody"});
     if (!p) return std::nullopt;
     ColorValue c;
@@ -270,7 +269,7 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumR
         // Beyond this range the three samples of Planck's law under- or overflow.
         if (!(kelvin >= 100.0 && kelvin <= 1.0e6))
             fail(p->loc, context_ + ": parameter " + quoted(*p) + ": the temperature must be 100 … 1e6 kelvin");
-        c.rgb = toRgb(blackbody(kelvin));
+        c.rgb = spectrumRgb(blackbody(kelvin), role);
     } else if (p->type == "rgb") {
         expectCount(*p, 3, context_);
         c.rgb = glm::vec3(float(p->numbers[0]), float(p->numbers[1]), float(p->numbers[2]));
@@ -280,7 +279,7 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumR
     } else if (!p->strings.empty()) {
         const std::string& s = p->strings[0];
         if (const std::optional<SpectrumFn> illum = standardIlluminant(s)) {
-            c.rgb = toRgb(*illum);
+            c.rgb = spectrumRgb(*illum, role);
             return c;
         }
         if (!namedSpectrumRgb(s, c.rgb)) {
@@ -291,7 +290,7 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumR
         }
         c.approximation = "named spectrum \"" + s + "\" replaced by kdar's built-in RGB value";
     } else {
-        c.rgb = toRgb(piecewiseLinear(p->numbers));
+        c.rgb = spectrumRgb(piecewiseLinear(p->numbers), role);
     }
     for (int i = 0; i < 3; ++i) {
         if (std::isnan(c.rgb[i]) && role == SpectrumRole::Illuminant)

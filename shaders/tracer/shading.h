@@ -115,6 +115,7 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
     uint count = kdarAreaLights[j].info.z;
     TrXform x = trInstanceXformAt(inst, time);
     PRECISE vec3 nw;
+    vec3 ns = vec3(0.0f, 0.0f, 0.0f);  // a mesh's shading normal there: it emits on that side (pbrt's FaceForward)
     PRECISE float area;
     PRECISE float pick = 1.0f;
     if (count == 0u) {  // sphere: uniform in object-space area, density by the Jacobian
@@ -122,7 +123,6 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
         PRECISE vec3 n0 = trUniformSphere(ls, lt);
         pl = trXfPoint(x.fwd, n0 * r);
         nw = trXfNormal(x.inv, n0);
-        if (kdarInstances[inst].shade.z != 0u) nw = -nw;
         area = trSphereWorldArea(x, r, n0);
     } else {  // triangle by area CDF (ls reused within its bucket), point by the sqrt warp
         uint first = kdarAreaLights[j].info.y;
@@ -148,11 +148,10 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
         pl = trXfPoint(x.fwd, po);
         nw = trXfNormal(x.inv, trCross(e1, e2));
         area = trTriangleWorldArea(x, tri);
-        // A mesh with shading normals emits on their side (pbrt's FaceForward).
-        vec3 ns = trInterpolatedNormal(inst, tri, b1, b2, x);
-        if (kdarInstances[inst].shade.z != 0u) nw = -nw;
-        if (trDot(nw, ns) < 0.0f) nw = -nw;
+        ns = trInterpolatedNormal(inst, tri, b1, b2, x);
     }
+    if (kdarInstances[inst].shade.z != 0u) nw = -nw;
+    if (trDot(nw, ns) < 0.0f) nw = -nw;
     nl = trNormalize(nw);
     if (!(area > 0.0f)) return false;
     pdfA = pick / area;
@@ -175,8 +174,7 @@ KDAR_FN uint trEnvTexel(uint l, vec3 dir) {
 
 // Radiance arriving along -dir... from direction dir (world, any length).
 KDAR_FN vec3 trEnvRadiance(uint l, vec3 dir) {
-    uint t = kdarLights[l].kind.y + 18u + 3u * trEnvTexel(l, dir);
-    return vec3(kdarImages[t], kdarImages[t + 1u], kdarImages[t + 2u]);
+    return trImageVec3(kdarLights[l].kind.y + 18u + 3u * trEnvTexel(l, dir));
 }
 
 // Solid-angle density with which trSampleEnv picks direction dir.
