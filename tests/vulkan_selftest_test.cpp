@@ -1,12 +1,13 @@
 // vulkan_selftest_test.cpp — shaders/selftest.comp on the device against the
 // same rng.h compiled as C++: bitwise equal on 1M inputs. Also the Kernel's
-// binding rules, and proof that the validation modes of the ctest entries
+// binding rules and shared pipelines, and proof that the validation modes of the ctest entries
 // (synchronization, GPU-assisted) really are active when requested.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #include "cpu_reference/glsl_shim.h"
@@ -16,6 +17,7 @@ using namespace kdar::glsl;
 }  // namespace kdar::shader
 
 #include "kdar/error.h"
+#include "shaders/spirv_registry.h"
 #include "vk/buffer.h"
 #include "vk/kernel.h"
 #include "vk/recorder.h"
@@ -127,6 +129,46 @@ TEST_F(VulkanTest, KernelRejectsWrongUse) {
     if (tooMany < UINT32_MAX) {
         EXPECT_THROW(rec.dispatch(k, &push, sizeof push, tooMany + 1), kdar::Error);
     }
+}
+
+// vk/pipeline.h: the pipeline is made once per device and key (SPIR-V content,
+// bindings, push bytes) and shared; each Kernel keeps its own bindings and sets.
+TEST_F(VulkanTest, KernelsOfOneShaderShareOnePipelineAndKeepTheirOwnBindings) {
+    const uint32_t n = 1024;
+    std::vector<uint32_t> in = makeInputs(n);
+    Buffer inBuf(*ctx, n * 4, "inputs");
+    Buffer outA(*ctx, n * 16, "out A"), outB(*ctx, n * 16, "out B");
+    inBuf.upload(in.data(), n * 4);
+    std::optional<Kernel> first(std::in_place, *ctx, "selftest", 2, uint32_t(sizeof(SelftestPush)));
+    Kernel second(*ctx, "selftest", 2, sizeof(SelftestPush));
+    EXPECT_EQ(first->pipeline(), second.pipeline());
+    EXPECT_EQ(first->layout(), second.layout());
+    // Same words at another address: the key is the content, not the pointer.
+    const kdar::SpirvBlob* blob = kdar::findSpirv("selftest");
+    ASSERT_NE(blob, nullptr);
+    std::vector<uint32_t> copy(blob->code, blob->code + blob->sizeBytes / 4);
+    Kernel fromCopy(*ctx, kdar::SpirvBlob{"selftest copy", copy.data(), blob->sizeBytes}, 2, sizeof(SelftestPush));
+    EXPECT_EQ(fromCopy.pipeline(), second.pipeline());
+    Kernel otherLayout(*ctx, "selftest", 3, sizeof(SelftestPush));  // another set layout: another pipeline
+    EXPECT_NE(otherLayout.pipeline(), second.pipeline());
+
+    first->bind(0, inBuf);
+    first->bind(1, outA);
+    second.bind(0, inBuf);
+    second.bind(1, outB);
+    Recorder rec(*ctx, "shared pipeline");
+    SelftestPush pa{n, 5u}, pb{n, 6u};
+    rec.dispatch(*first, &pa, sizeof pa, groupsFor(n));
+    rec.dispatch(second, &pb, sizeof pb, groupsFor(n));
+    rec.submitAndWait();
+    first.reset();  // the pipeline lives on for the other kernel
+    rec.dispatch(second, &pb, sizeof pb, groupsFor(n));
+    rec.submitAndWait();
+    std::vector<uint32_t> a(n * 4), b(n * 4);
+    outA.download(a.data(), n * 16);
+    outB.download(b.data(), n * 16);
+    EXPECT_EQ(a, cpuSelftest(in, 5u));
+    EXPECT_EQ(b, cpuSelftest(in, 6u));
 }
 
 TEST_F(VulkanTest, RebindingBetweenDispatchesKeepsBothResults) {

@@ -10,6 +10,7 @@
 #include "kdar/error.h"
 #include "vk/check.h"
 #include "vk/device_state.h"
+#include "vk/pipeline.h"
 
 namespace kdar::vk {
 
@@ -121,6 +122,7 @@ namespace detail {
 DeviceState::~DeviceState() {
     if (device) {
         vk.vkDeviceWaitIdle(device);
+        pipelines.clear();  // Kernels are gone by now (they must not outlive the context)
         if (oneShotPool) vk.vkDestroyCommandPool(device, oneShotPool, nullptr);
         vk.vkDestroyDevice(device, nullptr);
     }

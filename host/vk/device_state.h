@@ -8,7 +8,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include <volk.h>
 
@@ -17,6 +20,8 @@
 #include "vk/message_log.h"
 
 namespace kdar::vk::detail {
+
+struct Pipeline;
 
 struct DeviceState {
     MessageLog log;    // first: outlives the instance whose messenger writes to it
@@ -31,6 +36,10 @@ struct DeviceState {
     VkCommandPool oneShotPool = VK_NULL_HANDLE;  // staging copies (Buffer)
     double instanceMs = 0.0;
     double deviceMs = 0.0;
+    // Every pipeline created on this device, shared by the Kernels that use it
+    // (vk/pipeline.h); destroyed with the device.
+    std::vector<std::shared_ptr<Pipeline>> pipelines;
+    std::mutex pipelinesMutex;
 
     DeviceState() : instance(&log) {}
     DeviceState(const DeviceState&) = delete;

@@ -1,4 +1,4 @@
-// kernel.cpp — pipeline creation and the descriptor-set cache (see kernel.h).
+// kernel.cpp — a Kernel: its shared pipeline (vk/pipeline.cpp) and its own descriptor-set cache (see kernel.h).
 #include "vk/kernel.h"
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include "vk/check.h"
 #include "vk/context.h"
 #include "vk/device_state.h"
+#include "vk/pipeline.h"
 
 namespace kdar::vk {
 
@@ -39,7 +40,7 @@ struct Kernel::State {
     std::string name;
     std::uint32_t bindings = 0;
     std::uint32_t pushBytes = 0;
-    VkShaderModule module = VK_NULL_HANDLE;
+    std::shared_ptr<const detail::Pipeline> shared;  // module, layouts, pipeline (vk/pipeline.h)
     VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkPipeline pipeline = VK_NULL_HANDLE;
@@ -50,12 +51,7 @@ struct Kernel::State {
 
     ~State() {
         if (!s) return;
-        const VolkDeviceTable& vk = s->vk;
-        for (VkDescriptorPool p : pools) vk.vkDestroyDescriptorPool(s->device, p, nullptr);
-        if (pipeline) vk.vkDestroyPipeline(s->device, pipeline, nullptr);
-        if (layout) vk.vkDestroyPipelineLayout(s->device, layout, nullptr);
-        if (setLayout) vk.vkDestroyDescriptorSetLayout(s->device, setLayout, nullptr);
-        if (module) vk.vkDestroyShaderModule(s->device, module, nullptr);
+        for (VkDescriptorPool p : pools) s->vk.vkDestroyDescriptorPool(s->device, p, nullptr);
     }
 
     VkDescriptorSet allocateSet() {
@@ -97,64 +93,10 @@ Kernel::Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings
     k.bindings = bindings;
     k.pushBytes = pushBytes;
     k.current.assign(bindings, Slot{});
-    const VolkDeviceTable& vk = k.s->vk;
-    VkDevice dev = k.s->device;
-    // Beyond this limit the last bindings are silently unusable (lavapipe: 32).
-    if (bindings > k.s->info.maxPerStageDescriptorStorageBuffers)
-        throw Error("kernel '" + k.name + "' needs " + std::to_string(bindings) + " storage buffers; device " +
-                    k.s->info.name + " allows " + std::to_string(k.s->info.maxPerStageDescriptorStorageBuffers) +
-                    " per shader stage");
-    if (pushBytes > k.s->info.maxPushConstantsSize)
-        throw Error("kernel '" + k.name + "' needs " + std::to_string(pushBytes) + " bytes of push constants; device " +
-                    k.s->info.name + " allows " + std::to_string(k.s->info.maxPushConstantsSize));
-    if (pushBytes % 4 != 0)
-        throw Error("kernel '" + k.name + "': push-constant size must be a multiple of 4, got " + std::to_string(pushBytes));
-
-    VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    mi.codeSize = blob.sizeBytes;
-    mi.pCode = blob.code;
-    vkCheck(vk.vkCreateShaderModule(dev, &mi, nullptr, &k.module), "vkCreateShaderModule(" + k.name + ")");
-    k.s->setName(VK_OBJECT_TYPE_SHADER_MODULE, detail::handleBits(k.module), k.name);
-
-    std::vector<VkDescriptorSetLayoutBinding> lb(bindings);
-    for (std::uint32_t i = 0; i < bindings; ++i)
-        lb[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
-    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    li.bindingCount = bindings;
-    li.pBindings = lb.data();
-    vkCheck(vk.vkCreateDescriptorSetLayout(dev, &li, nullptr, &k.setLayout), "vkCreateDescriptorSetLayout(" + k.name + ")");
-    k.s->setName(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, detail::handleBits(k.setLayout), k.name + " set layout");
-
-    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes};
-    VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    pl.setLayoutCount = 1;
-    pl.pSetLayouts = &k.setLayout;
-    pl.pushConstantRangeCount = pushBytes ? 1 : 0;
-    pl.pPushConstantRanges = &push;
-    vkCheck(vk.vkCreatePipelineLayout(dev, &pl, nullptr, &k.layout), "vkCreatePipelineLayout(" + k.name + ")");
-    k.s->setName(VK_OBJECT_TYPE_PIPELINE_LAYOUT, detail::handleBits(k.layout), k.name + " layout");
-
-    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    ci.stage.module = k.module;
-    ci.stage.pName = "main";
-    // local_size_x_id = 0 in the shader: the work-group width, chosen per device.
-    VkSpecializationMapEntry entry{0, 0, sizeof(std::uint32_t)};
-    VkSpecializationInfo spec{1, &entry, sizeof(std::uint32_t), &localSizeX};
-    if (localSizeX > 0) {
-        const std::uint32_t most =
-            std::min(k.s->info.maxComputeWorkGroupInvocations, k.s->info.maxComputeWorkGroupSize[0]);
-        if (localSizeX > most)
-            throw Error("kernel '" + k.name + "': work-group width " + std::to_string(localSizeX) + " exceeds " +
-                        std::to_string(most) + " (maxComputeWorkGroupSize[0] / maxComputeWorkGroupInvocations) on "
-                        "device " + k.s->info.name);
-        ci.stage.pSpecializationInfo = &spec;
-    }
-    ci.layout = k.layout;
-    vkCheck(vk.vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &k.pipeline),
-            "vkCreateComputePipelines(" + k.name + ")");
-    k.s->setName(VK_OBJECT_TYPE_PIPELINE, detail::handleBits(k.pipeline), k.name);
+    k.shared = detail::sharedPipeline(*k.s, blob, bindings, pushBytes, localSizeX);
+    k.setLayout = k.shared->setLayout;
+    k.layout = k.shared->layout;
+    k.pipeline = k.shared->pipeline;
 }
 
 Kernel::Kernel(Kernel&&) noexcept = default;

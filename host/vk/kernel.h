@@ -4,6 +4,10 @@
 // `bindings` storage buffers at bindings 0..N-1, plus one push-constant range
 // of `pushBytes` bytes (offset 0, compute stage).
 //
+// The pipeline itself is created once per device and shared by every Kernel
+// of the same SPIR-V, layout and work-group width (vk/pipeline.h): a second
+// VulkanRenderDevice on one context costs no compilation.
+//
 // bind() only records which buffer (range) goes where. The descriptor set is
 // chosen when a Recorder dispatches the kernel: one set per distinct binding
 // combination, created on first use and cached, so that re-binding between

@@ -20,6 +20,7 @@ set(KDAR_VK_SOURCES
   vk/device_info.cpp
   vk/context.cpp
   vk/buffer.cpp
+  vk/pipeline.cpp
   vk/kernel.cpp
   vk/recorder.cpp
   vk/timer.cpp
