@@ -34,6 +34,10 @@ include(cli/sources.cmake)
 target_include_directories(kdar PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kdar PRIVATE kdar_host CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(kdar PRIVATE KDAR_VERSION="${PROJECT_VERSION}")
+# Debian's CLI11 is header-only, and every translation unit that includes it
+# compiles its namespace-scope validators again (9 s at -O2, 25 s under ASan):
+# the CLI is built as two unity chunks, so that happens twice, not fourteen times.
+set_target_properties(kdar PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
 
 # The reference cache's key (cli/reference_cache.cpp) covers the code that
 # decides a reference's pixels: the shared tracer and shading headers (named

@@ -3,6 +3,14 @@
 # Each area adds its files in a fragment; the CLI binary is passed to tests that run it.
 include(GoogleTest)
 
+# lavapipe JITs each pipeline at its first use; a build-tree cache keeps the runs
+# fast and independent of the user's ~/.cache. A second build tree (the
+# sanitized one, tools/ci-sanitize.sh) may point at the first one's cache:
+# Mesa keys its entries by driver build and shader, not by the program.
+set(KDAR_MESA_SHADER_CACHE_DIR "${CMAKE_BINARY_DIR}/mesa-shader-cache" CACHE PATH
+  "MESA_SHADER_CACHE_DIR for the tests that run on lavapipe")
+set(KDAR_MESA_CACHE "MESA_SHADER_CACHE_DIR=${KDAR_MESA_SHADER_CACHE_DIR}")
+
 # Several labels on every test gtest_discover_tests finds in `target`:
 # its PROPERTIES argument flattens a list value, so LABELS "a;b" kept only "a"
 # (and swallowed the next property). The discovered names are known only when
@@ -35,7 +43,7 @@ target_compile_definitions(kdar_tests PRIVATE
   KDAR_CLI="$<TARGET_FILE:kdar>"
   KDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(kdar_tests kdar)
-gtest_discover_tests(kdar_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cpu")
+gtest_discover_tests(kdar_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cpu" ENVIRONMENT "${KDAR_MESA_CACHE}")
 
 # kdar_extremes_tests: both samplers at the edges of the documented ranges
 # (docs/limits.md); label "extremes" (and "cpu": they need no device).
@@ -62,7 +70,7 @@ add_dependencies(kdar_scene_extremes_tests kdar)
 # LavapipeCrosscheckStaysBitIdentical runs `kdar crosscheck --device lavapipe`
 # (skipped without it), with the build tree's Mesa shader cache as the vulkan tests.
 kdar_discover_tests(kdar_scene_extremes_tests "extremes;cpu"
-  PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+  PROPERTIES ENVIRONMENT "${KDAR_MESA_CACHE}")
 
 # Every executable whose tests carry the "cpu" label: tools/ci-sanitize.sh
 # builds this target (not the Vulkan tests) in its sanitized tree.

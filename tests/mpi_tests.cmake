@@ -10,7 +10,7 @@ if(KDAR_HAVE_MPI AND MPIEXEC_EXECUTABLE)
     KDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(kdar_mpi_tests kdar)
   kdar_discover_tests(kdar_mpi_tests "mpi"
-    PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+    PROPERTIES ENVIRONMENT "${KDAR_MESA_CACHE}")
 else()
   add_test(NAME mpi_not_built COMMAND sh -c
     "echo 'kdar was built without MPI (install libopenmpi-dev openmpi-bin and reconfigure): the mpi tests are skipped'; exit 77")

@@ -36,9 +36,7 @@ add_dependencies(kdar_vulkan_tests kdar)
 include(${PROJECT_SOURCE_DIR}/host/vk_trace/sources.cmake)
 include(${PROJECT_SOURCE_DIR}/host/crosscheck/sources.cmake)
 
-# lavapipe JITs each pipeline at its first dispatch; a build-tree cache keeps
-# the runs fast and independent of the user's ~/.cache.
-set(KDAR_MESA_CACHE "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache")
+# KDAR_MESA_CACHE (tests/CMakeLists.txt): the build tree's Mesa shader cache.
 gtest_discover_tests(kdar_vulkan_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS "vulkan" ENVIRONMENT "${KDAR_MESA_CACHE}")
 

@@ -14,7 +14,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=0:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
-cmake -S . -B build-asan -G Ninja -DKDAR_SANITIZE=ON >/dev/null
+# lavapipe's JIT cache: the plain build's (warm after its tests), when there is one.
+mesa_cache=()
+[ -d build/mesa-shader-cache ] && mesa_cache=("-DKDAR_MESA_SHADER_CACHE_DIR=$PWD/build/mesa-shader-cache")
+cmake -S . -B build-asan -G Ninja -DKDAR_SANITIZE=ON "${mesa_cache[@]}" >/dev/null
 cmake --build build-asan --target kdar_cpu_tests
 lavapipe_leak='Lavapipe'
 ctest --test-dir build-asan -L cpu -E "$lavapipe_leak" --output-on-failure -j2
