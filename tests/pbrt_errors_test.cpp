@@ -175,11 +175,12 @@ TEST(PbrtErrors, ConflictingAndUnknownMaterialParameters) {
 }
 
 TEST(PbrtErrors, StrictModeRejectsApproximations) {
-    expectError(W + "Shape \"disk\"\n", {"bad.pbrt:2:1:", "disk", "strict"}, LoadOptions{true});
+    const std::string bilinear = "Shape \"bilinearmesh\" \"point3 P\" [0 0 0  1 0 0  0 1 0  1 1 1] \"integer indices\" [0 1 2 3]\n";  // not flat
+    expectError(W + bilinear, {"bad.pbrt:2:1:", "bilinear", "strict"}, LoadOptions{true});
     expectError("Integrator \"path\" \"integer maxdepth\" 500\n" + W, {"bad.pbrt:1:19:", "maxdepth", "strict"},
                 LoadOptions{true});
     // ... and the same scene loads without strict.
-    EXPECT_NO_THROW(parseSceneString(W + "Shape \"disk\"\n", "ok.pbrt"));
+    EXPECT_NO_THROW(parseSceneString(W + bilinear, "ok.pbrt"));
 }
 
 TEST(PbrtErrors, ErrorsInsideIncludedFilesNameThatFile) {

@@ -257,90 +257,49 @@ TEST(PbrtParser, ShadingNormalsAreReadPerVertexWithoutAnApproximation) {
     }
 }
 
-TEST(PbrtParser, DiskIsTessellatedFacingPlusZ) {
-    Scene s = parse("WorldBegin\nShape \"disk\" \"float radius\" 2 \"float height\" 0.5\n");
-    ASSERT_EQ(s.shapes.size(), 1u);
-    const TriangleMesh& m = s.shapes[0].mesh;
-    EXPECT_GE(m.triangles.size(), 16u);
-    float area = 0.0f;
-    for (const glm::uvec3& t : m.triangles) {
-        glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
-        EXPECT_GT(n.z, 0.0f);
-        area += 0.5f * n.z;
-    }
-    for (const glm::vec3& p : m.positions) {
-        EXPECT_FLOAT_EQ(p.z, 0.5f);
-        EXPECT_LE(std::sqrt(p.x * p.x + p.y * p.y), 2.0f + 1e-5f);
-    }
-    EXPECT_NEAR(area, 3.14159265f * 4.0f, 0.05f * 4.0f * 3.14159265f);  // within 5 % of πr²
-    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: disk"));
-    // pbrt's (u, v) = (φ/2π, 1 − r/radius) at every rim vertex and the centre.
-    ASSERT_EQ(m.uv.size(), m.positions.size());
-    for (size_t i = 0; i < m.positions.size(); ++i) {
-        const glm::vec3 p = m.positions[i];
-        const float r = std::sqrt(p.x * p.x + p.y * p.y);
-        EXPECT_NEAR(m.uv[i].y, 1.0f - r / 2.0f, 1e-6f);
-        if (r > 0.0f) {
-            double phi = std::atan2(double(p.y), double(p.x));
-            if (phi < -1e-6) phi += 2.0 * 3.14159265358979;
-            const double u = phi / (2.0 * 3.14159265358979);
-            EXPECT_TRUE(std::abs(m.uv[i].x - u) < 1e-5 || std::abs(m.uv[i].x - 1.0) < 1e-6) << i;
-        }
-    }
-}
-
-// pbrt-v4's cylinder: radius, zmin, zmax, phimax; outward front side and
-// (u, v) = (φ/phimax, (z − zmin)/(zmax − zmin)).
-TEST(PbrtParser, CylinderIsTessellatedFacingOutwardWithPbrtsUv) {
+// pbrt-v4's cylinder: radius, zmin, zmax (swapped when reversed, as pbrt),
+// phimax (clamped to 360, as pbrt) become an exact cylinder, no approximation
+// (its intersection, normals, uv and sampling: tests/tracer_quadrics_test.cpp).
+TEST(PbrtParser, CylinderIsExactWithPbrtsParameters) {
     Scene s = parse("WorldBegin\nShape \"cylinder\" \"float radius\" 2 \"float zmin\" 1 \"float zmax\" -0.5 "
                     "\"float phimax\" 90\n");
     ASSERT_EQ(s.shapes.size(), 1u);
-    const TriangleMesh& m = s.shapes[0].mesh;
-    ASSERT_EQ(m.uv.size(), m.positions.size());
-    EXPECT_GE(m.triangles.size(), 16u);
-    float area = 0.0f;
-    for (const glm::uvec3& t : m.triangles) {
-        const glm::vec3 c = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0f;
-        const glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
-        EXPECT_GT(glm::dot(n, glm::vec3(c.x, c.y, 0.0f)), 0.0f) << "outward";
-        area += 0.5f * glm::length(n);
-    }
-    for (size_t i = 0; i < m.positions.size(); ++i) {
-        const glm::vec3 p = m.positions[i];
-        EXPECT_NEAR(std::sqrt(p.x * p.x + p.y * p.y), 2.0f, 1e-5f);
-        EXPECT_GE(p.x, -1e-5f);
-        EXPECT_GE(p.y, -1e-5f) << "phimax 90: the first quadrant only";
-        EXPECT_NEAR(m.uv[i].x, std::atan2(p.y, p.x) / (0.5 * 3.14159265358979), 1e-5);
-        EXPECT_NEAR(m.uv[i].y, (p.z + 0.5f) / 1.5f, 1e-6) << "zmin and zmax swapped as pbrt does";
-    }
-    EXPECT_NEAR(area, 0.25f * 2.0f * 3.14159265f * 2.0f * 1.5f, 0.01f * 4.712389f);  // a quarter of 2πr·h
-    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: cylinder tessellated"));
-    EXPECT_EQ(parse("WorldBegin\nShape \"cylinder\" \"float phimax\" 400\n").shapes[0].mesh.triangles.size(),
-              parse("WorldBegin\nShape \"cylinder\"\n").shapes[0].mesh.triangles.size())
+    const Shape& c = s.shapes[0];
+    EXPECT_EQ(c.kind, ShapeKind::Cylinder);
+    EXPECT_TRUE(c.mesh.triangles.empty());
+    EXPECT_EQ(c.radius, 2.0f);
+    EXPECT_EQ(c.zmin, -0.5f) << "zmin and zmax swapped as pbrt does";
+    EXPECT_EQ(c.zmax, 1.0f);
+    EXPECT_EQ(c.phimaxTurns, 0.25f);
+    EXPECT_FALSE(hasApproximation(s, "cylinder"));
+    const Scene defaults = parse("WorldBegin\nShape \"cylinder\"\n");
+    EXPECT_EQ(defaults.shapes[0].radius, 1.0f);
+    EXPECT_EQ(defaults.shapes[0].zmin, -1.0f);
+    EXPECT_EQ(defaults.shapes[0].zmax, 1.0f);
+    EXPECT_EQ(defaults.shapes[0].phimaxTurns, 1.0f);
+    EXPECT_EQ(parse("WorldBegin\nShape \"cylinder\" \"float phimax\" 400\n").shapes[0].phimaxTurns, 1.0f)
         << "phimax clamped to 360, as pbrt does";
     for (const char* bad : {"\"float radius\" 0", "\"float zmin\" 1 \"float zmax\" 1", "\"float phimax\" 0"})
         EXPECT_THROW(parse(std::string("WorldBegin\nShape \"cylinder\" ") + bad + "\n"), Error) << bad;
 }
 
-// An annulus over a quarter turn: innerradius and phimax as pbrt-v4's disk.
+// An annulus over a quarter turn: innerradius, height and phimax as pbrt-v4's
+// disk, exact (no approximation; tests/tracer_quadrics_test.cpp renders it).
 TEST(PbrtParser, DiskTakesAnInnerRadiusAndPhimax) {
-    Scene s = parse("WorldBegin\nShape \"disk\" \"float radius\" 2 \"float innerradius\" 1 \"float phimax\" 90\n");
-    const TriangleMesh& m = s.shapes.at(0).mesh;
-    float area = 0.0f;
-    for (const glm::uvec3& t : m.triangles) {
-        const glm::vec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
-        EXPECT_GT(n.z, 0.0f);
-        area += 0.5f * n.z;
-    }
-    EXPECT_NEAR(area, 0.25f * 3.14159265f * (4.0f - 1.0f), 0.01f * 2.356f);  // a quarter of π(r² − ri²)
-    for (size_t i = 0; i < m.positions.size(); ++i) {
-        const glm::vec3 p = m.positions[i];
-        const float r = std::sqrt(p.x * p.x + p.y * p.y);
-        EXPECT_GE(p.x, -1e-5f);
-        EXPECT_GE(p.y, -1e-5f);
-        EXPECT_NEAR(m.uv[i].y, (2.0f - r) / (2.0f - 1.0f), 1e-5f);
-        EXPECT_NEAR(m.uv[i].x, std::atan2(p.y, p.x) / (0.5 * 3.14159265358979), 1e-5);
-    }
+    Scene s = parse("WorldBegin\nShape \"disk\" \"float radius\" 2 \"float innerradius\" 1 \"float phimax\" 90 "
+                    "\"float height\" 0.5\n");
+    const Shape& d = s.shapes.at(0);
+    EXPECT_EQ(d.kind, ShapeKind::Disk);
+    EXPECT_EQ(d.radius, 2.0f);
+    EXPECT_EQ(d.innerRadius, 1.0f);
+    EXPECT_EQ(d.height, 0.5f);
+    EXPECT_EQ(d.phimaxTurns, 0.25f);
+    EXPECT_FALSE(hasApproximation(s, "disk"));
+    const Shape plain = parse("WorldBegin\nShape \"disk\"\n").shapes.at(0);
+    EXPECT_EQ(plain.radius, 1.0f);
+    EXPECT_EQ(plain.innerRadius, 0.0f);
+    EXPECT_EQ(plain.height, 0.0f);
+    EXPECT_EQ(plain.phimaxTurns, 1.0f);
     EXPECT_THROW(parse("WorldBegin\nShape \"disk\" \"float radius\" 1 \"float innerradius\" 1\n"), Error);
 }
 
@@ -357,7 +316,16 @@ TEST(PbrtParser, BilinearPatchBecomesTwoTrianglesOnItsFrontSide) {
         area += 0.5f * n.z;
     }
     EXPECT_FLOAT_EQ(area, 2.0f);
-    EXPECT_TRUE(hasApproximation(s, "test.pbrt:2: bilinear"));
+    // A rectangle is exactly its two triangles; a bent patch, a skewed uv or
+    // normals that are not affine over it are not.
+    EXPECT_FALSE(hasApproximation(s, "bilinear"));
+    const std::string quad = "WorldBegin\nShape \"bilinearmesh\" \"point3 P\" [0 0 0  2 0 0  0 1 0  2 1 0] ";
+    EXPECT_TRUE(hasApproximation(parse("WorldBegin\nShape \"bilinearmesh\" \"point3 P\" [0 0 0  2 0 0  0 1 0  2 1 0.5]\n"),
+                                 "test.pbrt:2: bilinear patches split into two triangles each (1 of 1"));
+    EXPECT_TRUE(hasApproximation(parse(quad + "\"point2 uv\" [0 0  1 0  0 1  0.5 0.5]\n"), "test.pbrt:2: bilinear"));
+    EXPECT_TRUE(hasApproximation(parse(quad + "\"normal N\" [0 0 1  0 0 1  0 0 1  0.6 0 0.8]\n"), "test.pbrt:2: bilinear"));
+    EXPECT_FALSE(hasApproximation(
+        parse(quad + "\"point2 uv\" [0 0  2 0  0 1  2 1] \"normal N\" [0 0 1  0.2 0 1  0 0.2 1  0.2 0.2 1]\n"), "bilinear"));
     // pbrt's patch (u, v): (0,0), (1,0), (0,1), (1,1) at p00, p10, p01, p11.
     ASSERT_EQ(m.uv.size(), m.positions.size());
     for (const glm::uvec3& t : m.triangles)

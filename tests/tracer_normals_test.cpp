@@ -1,5 +1,5 @@
 // tracer_normals_test.cpp — shading normals (pbrt-v4's "normal N", PLY
-// nx ny nz, the limit normals of loopsubdiv, the cylinder's radial ones) in
+// nx ny nz, the limit normals of loopsubdiv) in
 // shaders/tracer/shading.h, against closed forms:
 //   - a flat diffuse quad whose vertex normals all lean by θ returns
 //     R·E·cos θ/π of a distant light along its geometric normal;

@@ -9,5 +9,6 @@ target_sources(kdar_tests PRIVATE
   tracer_materials_test.cpp
   tracer_texture_test.cpp
   tracer_normals_test.cpp
+  tracer_quadrics_test.cpp
   tracer_layered_test.cpp
 )

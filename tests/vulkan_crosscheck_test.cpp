@@ -91,10 +91,19 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "AttributeBegin\n Translate -0.3 0 -2.6\n Material \"thindielectric\"\n"
                " Shape \"trianglemesh\" \"point3 P\" [0 0 0  0.6 0 0  0.6 0.8 0  0 0.8 0] \"integer indices\" [0 1 2 0 2 3]\n"
                "AttributeEnd\n"
-               // A tessellated cylinder of coated conductor.
+               // Exact quadrics: a partial cylinder of coated conductor, an
+               // emitting tube, an annulus light (phimax 300) facing down, a
+               // textured disk on the floor (the disk's uv).
                "AttributeBegin\n Translate 1.6 0 0.8\n Rotate -90 1 0 0\n"
                " Material \"coatedconductor\" \"float interface.roughness\" 0.05 \"float conductor.roughness\" 0.2\n"
-               " Shape \"cylinder\" \"float radius\" 0.3 \"float zmin\" 0 \"float zmax\" 0.8\nAttributeEnd\n"
+               " Shape \"cylinder\" \"float radius\" 0.3 \"float zmin\" 0 \"float zmax\" 0.8 \"float phimax\" 270\n"
+               "AttributeEnd\n"
+               "AttributeBegin\n Translate -2 0 1\n Rotate -90 1 0 0\n AreaLightSource \"diffuse\" \"rgb L\" [1 3 2]\n"
+               " Shape \"cylinder\" \"float radius\" 0.05 \"float zmin\" 0 \"float zmax\" 1.2\nAttributeEnd\n"
+               "AttributeBegin\n Translate 1 2.5 -1\n Rotate 90 1 0 0\n AreaLightSource \"diffuse\" \"rgb L\" [3 2 1]\n"
+               " Shape \"disk\" \"float radius\" 0.4 \"float innerradius\" 0.1 \"float phimax\" 300\nAttributeEnd\n"
+               "AttributeBegin\n Translate 0.2 0.01 -1.8\n Rotate -90 1 0 0\n Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
+               " Shape \"disk\" \"float radius\" 0.5\nAttributeEnd\n"
                "AttributeBegin\n Translate -0.6 0.5 0\n"
                " Material \"conductor\" \"rgb reflectance\" [0.9 0.7 0.4] \"float roughness\" 0.1\n"
                " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n"

@@ -368,7 +368,12 @@ private:
     // size (the largest side of its world box) of 0 or at least kMinShapeSize.
     static void checkCoordinates(const Shape& s, const SourceLoc& at, const std::string& what) {
         glm::vec3 lo(-s.radius), hi(s.radius);
-        if (s.kind != ShapeKind::Sphere) {
+        if (s.kind == ShapeKind::Cylinder) {
+            lo.z = s.zmin;
+            hi.z = s.zmax;
+        } else if (s.kind == ShapeKind::Disk) {
+            lo.z = hi.z = s.height;
+        } else if (s.kind != ShapeKind::Sphere) {
             if (s.mesh.triangles.empty()) return;
             lo = hi = s.mesh.positions[s.mesh.triangles[0].x];
             for (const glm::uvec3& t : s.mesh.triangles)

@@ -1,10 +1,13 @@
-// pbrt_shapes.cpp — Shape directives: sphere, trianglemesh, plymesh, disk and
-// cylinder (tessellated) and bilinearmesh (two triangles per patch), with mesh
-// validation and texture coordinates.
+// pbrt_shapes.cpp — Shape directives: sphere, disk and cylinder (exact
+// quadrics), trianglemesh, plymesh, loopsubdiv and bilinearmesh (two triangles
+// per patch), with mesh validation and texture coordinates.
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
 
 #include "kdar/error.h"
 #include "scene/loop_subdiv.h"
@@ -15,8 +18,6 @@ namespace kdar::pbrt {
 
 namespace {
 
-constexpr int kDiskSegments = 64;
-constexpr int kCylinderSegments = 64;  // per full turn
 
 Shape baseShape(Context& ctx, const SourceLoc& at) {
     Shape s;
@@ -182,9 +183,8 @@ void plyMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
 }
 
 // pbrt-v4's disk: radius, innerradius (an annulus), height, phimax; front
-// side +z; (u, v) = (φ/phimax, (radius − r)/(radius − innerradius)).
-// Tessellated: one ring of triangles around a centre (innerradius 0, one
-// centre vertex per triangle for its u) or of quads (an annulus).
+// side +z; (u, v) = (φ/phimax, (radius − r)/(radius − innerradius)):
+// intersected exactly, as the sphere is.
 void disk(Context& ctx, ParamList& params, const SourceLoc& at) {
     const float radius = params.getFloat("radius", 1.0f);
     const float inner = params.getFloat("innerradius", 0.0f);
@@ -195,40 +195,19 @@ void disk(Context& ctx, ParamList& params, const SourceLoc& at) {
         fail(params.where("innerradius", at), "Shape \"disk\": innerradius must be in [0, radius)");
     if (!std::isfinite(height)) fail(params.where("height", at), "Shape \"disk\": height must be finite");
     if (!(phimax > 0.0f)) fail(params.where("phimax", at), "Shape \"disk\": phimax must be > 0");
-    const double phiDegrees = std::min(double(phimax), 360.0);  // pbrt clamps it to 360
     params.finish();
-    const int segments = std::max(1, int(std::ceil(kDiskSegments * phiDegrees / 360.0)));
-    ctx.approximate(at, "disk tessellated into " + std::to_string(inner > 0.0f ? 2 * segments : segments) +
-                            " triangles");
     Shape s = baseShape(ctx, at);
-    // Rim vertices 0 … segments (the seam twice: u = 0 and 1), then the inner ring.
-    for (int ring = 0; ring < (inner > 0.0f ? 2 : 1); ++ring) {
-        const double r = ring == 0 ? radius : inner;
-        for (int i = 0; i <= segments; ++i) {
-            const double u = double(i) / segments, phi = u * phiDegrees * 3.14159265358979323846 / 180.0;
-            s.mesh.positions.emplace_back(float(r * std::cos(phi)), float(r * std::sin(phi)), height);
-            s.mesh.uv.emplace_back(float(u), ring == 0 ? 0.0f : 1.0f);
-        }
-    }
-    // Counter-clockwise seen from +z: the front face is +z, as pbrt's disk normal.
-    const unsigned n = unsigned(segments) + 1u;
-    for (unsigned i = 0; i < unsigned(segments); ++i) {
-        if (inner > 0.0f) {
-            s.mesh.triangles.emplace_back(n + i, i, i + 1u);
-            s.mesh.triangles.emplace_back(n + i, i + 1u, n + i + 1u);
-        } else {
-            const unsigned centre = unsigned(s.mesh.positions.size());
-            s.mesh.positions.emplace_back(0.0f, 0.0f, height);
-            s.mesh.uv.emplace_back((float(i) + 0.5f) / float(segments), 1.0f);
-            s.mesh.triangles.emplace_back(centre, i, i + 1u);
-        }
-    }
+    s.kind = ShapeKind::Disk;
+    s.radius = radius;
+    s.innerRadius = inner;
+    s.height = height;
+    s.phimaxTurns = std::min(phimax, 360.0f) / 360.0f;  // pbrt clamps it to 360
     ctx.scene.shapes.push_back(std::move(s));
 }
 
 // pbrt-v4's cylinder (x, y) = radius·(cos φ, sin φ), z in [zmin, zmax],
-// φ in [0, phimax], its front side outward, (u, v) = (φ/phimax, (z − zmin)/(zmax − zmin)):
-// a band of quads around it (the vertices on the surface, recorded).
+// φ in [0, phimax], open at both ends, its front side outward, (u, v) =
+// (φ/phimax, (z − zmin)/(zmax − zmin)): intersected exactly, as the sphere is.
 void cylinder(Context& ctx, ParamList& params, const SourceLoc& at) {
     const float radius = params.getFloat("radius", 1.0f);
     float zmin = params.getFloat("zmin", -1.0f), zmax = params.getFloat("zmax", 1.0f);
@@ -237,30 +216,14 @@ void cylinder(Context& ctx, ParamList& params, const SourceLoc& at) {
     if (!std::isfinite(zmin) || !std::isfinite(zmax) || zmin == zmax)
         fail(params.where("zmin", at), "Shape \"cylinder\": zmin and zmax must be finite and differ");
     if (!(phimax > 0.0f)) fail(params.where("phimax", at), "Shape \"cylinder\": phimax must be > 0");
-    const float phiDegrees = std::min(phimax, 360.0f);  // pbrt clamps it to 360
     if (zmin > zmax) std::swap(zmin, zmax);  // as pbrt
     params.finish();
-    const int segments = std::max(1, int(std::ceil(kCylinderSegments * phiDegrees / 360.0f)));
-    ctx.approximate(at, "cylinder tessellated into " + std::to_string(2 * segments) +
-                            " triangles (shaded with the cylinder's own radial normals)");
     Shape s = baseShape(ctx, at);
-    for (int i = 0; i <= segments; ++i) {
-        const double u = double(i) / segments, phi = u * double(phiDegrees) * 3.14159265358979323846 / 180.0;
-        const float x = float(radius * std::cos(phi)), y = float(radius * std::sin(phi));
-        s.mesh.positions.emplace_back(x, y, zmin);
-        s.mesh.positions.emplace_back(x, y, zmax);
-        // pbrt's cylinder normal is radial: smooth shading across the facets.
-        s.mesh.normals.emplace_back(float(std::cos(phi)), float(std::sin(phi)), 0.0f);
-        s.mesh.normals.emplace_back(float(std::cos(phi)), float(std::sin(phi)), 0.0f);
-        s.mesh.uv.emplace_back(float(u), 0.0f);
-        s.mesh.uv.emplace_back(float(u), 1.0f);
-    }
-    // (φi, zmin), (φi+1, zmin), (φi+1, zmax): cross(p1 − p0, p2 − p0) points outward.
-    for (unsigned i = 0; i < unsigned(segments); ++i) {
-        const unsigned a = 2 * i, b = 2 * i + 2, c = 2 * i + 3, d = 2 * i + 1;
-        s.mesh.triangles.emplace_back(a, b, c);
-        s.mesh.triangles.emplace_back(a, c, d);
-    }
+    s.kind = ShapeKind::Cylinder;
+    s.radius = radius;
+    s.zmin = zmin;
+    s.zmax = zmax;
+    s.phimaxTurns = std::min(phimax, 360.0f) / 360.0f;  // pbrt clamps it to 360
     ctx.scene.shapes.push_back(std::move(s));
 }
 
@@ -290,7 +253,29 @@ void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     if (!params.has("P")) fail(at, params.context() + " needs a \"point3 P\" parameter");
     Shape s = baseShape(ctx, at);
     const std::vector<long long> idx = meshIndices(params, at, s, 4);
-    ctx.approximate(at, "bilinear patches split into two triangles each");
+    // A patch that is a parallelogram (p00 + p11 = p10 + p01), with its uv and
+    // normals affine over it too, is exactly its two triangles: the bilinear
+    // surface is then planar and every bilinear blend barycentric. Only the
+    // others are an approximation.
+    auto affine = [](const auto& a00, const auto& a10, const auto& a01, const auto& a11) {
+        const auto skew = (a00 + a11) - (a10 + a01);
+        const float size = glm::length(a10 - a00) + glm::length(a01 - a00) + glm::length(a11 - a00);
+        return glm::length(skew) <= 1e-6f * size;
+    };
+    size_t bent = 0;
+    for (size_t i = 0; i < idx.size(); i += 4) {
+        const size_t a = size_t(idx[i]), b = size_t(idx[i + 1]), c = size_t(idx[i + 2]), d = size_t(idx[i + 3]);
+        const std::vector<glm::vec3>& P = s.mesh.positions;
+        bool flat = affine(P[a], P[b], P[c], P[d]);
+        if (flat && !s.mesh.uv.empty()) flat = affine(s.mesh.uv[a], s.mesh.uv[b], s.mesh.uv[c], s.mesh.uv[d]);
+        if (flat && !s.mesh.normals.empty())
+            flat = affine(s.mesh.normals[a], s.mesh.normals[b], s.mesh.normals[c], s.mesh.normals[d]);
+        bent += !flat;
+    }
+    if (bent > 0)
+        ctx.approximate(at, fmt::format("bilinear patches split into two triangles each ({} of {} patches are not "
+                                        "parallelograms with affine uv and normals: their bilinear surface differs)",
+                                        bent, idx.size() / 4));
     // pbrt's patch order is p00 p10 p01 p11 with front side cross(p10-p00, p01-p00):
     // triangles (p00, p10, p11) and (p00, p11, p01) keep that side. Without
     // "uv" each patch has pbrt's (0,0), (1,0), (0,1), (1,1) at its corners, so

@@ -149,12 +149,18 @@ struct Texture {
     std::string where;  // "file:line:column" of its definition
 };
 
-enum class ShapeKind { Sphere, Triangles };
+// Sphere, Cylinder and Disk are intersected exactly (shaders/tracer/intersect.h);
+// every other shape arrives as triangles.
+enum class ShapeKind { Sphere, Triangles, Cylinder, Disk };
 
 struct Shape {
     ShapeKind kind = ShapeKind::Triangles;
-    float radius = 1.0f;                 // Sphere: centred at the object-space origin
-    TriangleMesh mesh;                   // Triangles (disks and bilinear patches arrive tessellated)
+    float radius = 1.0f;                 // Sphere, Cylinder, Disk: about the object-space origin / z axis
+    float zmin = -1.0f, zmax = 1.0f;     // Cylinder: its extent along z (zmin < zmax)
+    float height = 0.0f;                 // Disk: the plane z = height
+    float innerRadius = 0.0f;            // Disk: an annulus from here to radius (0: the whole disk)
+    float phimaxTurns = 1.0f;            // Cylinder, Disk: phimax as a fraction of a turn, in (0, 1]
+    TriangleMesh mesh;                   // Triangles (bilinear patches arrive as two triangles each)
     AnimatedTransform objectToWorld;     // motion blur per instance
     int material = 0;                    // index into Scene::materials
     glm::vec3 emission{0.0f};            // area light radiance L (0: not a light)

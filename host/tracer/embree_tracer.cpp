@@ -2,6 +2,7 @@
 #include "tracer/embree_tracer.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "kdar/error.h"
@@ -33,10 +34,80 @@ void setTransform(RTCGeometry inst, unsigned step, const shader::TrAffine& a) {
     rtcSetGeometryTransform(inst, step, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
 }
 
-RTCScene childScene(const Shape& s) {
+// pbrt's cylinder and disk have no Embree primitive: a user geometry whose
+// bounds are the object box and whose test is the shared tracer's
+// trRayCylinder / trRayDisk, on the object-space ray Embree's instance made
+// (the traversal and the transform stay Embree's own). The user pointer is the
+// shape's GpuInstance.
+const shader::GpuInstance& quadricOf(void* user) { return *static_cast<const shader::GpuInstance*>(user); }
+
+bool quadricHit(const shader::GpuInstance& g, const glm::vec3& o, const glm::vec3& d, float tmin, float tmax,
+                float& t) {
+    const float a = glm::uintBitsToFloat(g.geom.z), b = glm::uintBitsToFloat(g.geom.w);
+    if (g.geom.x == TR_SHAPE_DISK) return shader::trRayDisk(o, d, g.boundsLo.w, a, b, g.boundsHi.w, tmin, tmax, t);
+    return shader::trRayCylinder(o, d, g.boundsLo.w, a, b, g.boundsHi.w, tmin, tmax, t);
+}
+
+void quadricBounds(const RTCBoundsFunctionArguments* args) {
+    const shader::GpuInstance& g = quadricOf(args->geometryUserPtr);
+    const float r = g.boundsLo.w, a = glm::uintBitsToFloat(g.geom.z), b = glm::uintBitsToFloat(g.geom.w);
+    // cylinder: z in [zmin, zmax] = [a, b]; disk: the plane z = height = a
+    const float zhi = g.geom.x == TR_SHAPE_DISK ? a : b;
+    *args->bounds_o = RTCBounds{-r, -r, a, 0.0f, r, r, zhi, 0.0f};
+}
+
+void quadricIntersect(const RTCIntersectFunctionNArguments* args) {
+    const shader::GpuInstance& g = quadricOf(args->geometryUserPtr);
+    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned N = args->N;
+        glm::vec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
+        glm::vec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
+        float t = 0.0f;
+        if (!quadricHit(g, o, d, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t)) continue;
+        RTCRayN_tfar(ray, N, i) = t;
+        RTCHitN_u(hit, N, i) = 0.0f;
+        RTCHitN_v(hit, N, i) = 0.0f;
+        // (kdar's shading takes its normal from the shape, not from Embree)
+        RTCHitN_Ng_x(hit, N, i) = 0.0f;
+        RTCHitN_Ng_y(hit, N, i) = 0.0f;
+        RTCHitN_Ng_z(hit, N, i) = 1.0f;
+        RTCHitN_primID(hit, N, i) = args->primID;
+        RTCHitN_geomID(hit, N, i) = args->geomID;
+        RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
+    }
+}
+
+void quadricOccluded(const RTCOccludedFunctionNArguments* args) {
+    const shader::GpuInstance& g = quadricOf(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned N = args->N;
+        RTCRayN* ray = args->ray;
+        glm::vec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
+        glm::vec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
+        float t = 0.0f;
+        if (quadricHit(g, o, d, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t))
+            RTCRayN_tfar(ray, N, i) = -std::numeric_limits<float>::infinity();
+    }
+}
+
+RTCScene childScene(const Shape& s, const shader::GpuInstance& gpuInstance) {
     RTCDevice dev = embreeDevice();
     RTCScene child = rtcNewScene(dev);
-    if (s.kind == ShapeKind::Sphere) {
+    if (s.kind == ShapeKind::Cylinder || s.kind == ShapeKind::Disk) {
+        RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_USER);
+        rtcSetGeometryUserPrimitiveCount(g, 1);
+        rtcSetGeometryUserData(g, const_cast<shader::GpuInstance*>(&gpuInstance));
+        rtcSetGeometryBoundsFunction(g, quadricBounds, nullptr);
+        rtcSetGeometryIntersectFunction(g, quadricIntersect);
+        rtcSetGeometryOccludedFunction(g, quadricOccluded);
+        rtcCommitGeometry(g);
+        rtcAttachGeometryByID(child, g, 0);
+        rtcReleaseGeometry(g);
+    } else if (s.kind == ShapeKind::Sphere) {
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_SPHERE_POINT);
         float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 16, 1));
         v[0] = v[1] = v[2] = 0.0f;
@@ -76,7 +147,7 @@ EmbreeTracer::EmbreeTracer(const Scene& scene, const GpuScene& gpu) : gpu_(gpu) 
     invSpan_ = gpu.timeMax > gpu.timeMin ? 1.0f / (gpu.timeMax - gpu.timeMin) : 0.0f;
     for (size_t i = 0; i < scene.shapes.size(); ++i) {
         const Shape& s = scene.shapes[i];
-        RTCScene child = childScene(s);
+        RTCScene child = childScene(s, gpu.instances[i]);
         children_.push_back(child);
         RTCGeometry inst = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
         rtcSetGeometryInstancedScene(inst, child);
@@ -152,7 +223,7 @@ bool EmbreeTracer::closest(const shader::TrRay& ray, shader::TrHit& hit) const {
     hit.t = rh.ray.tfar;
     hit.inst = rh.hit.instID[0];
     const shader::GpuInstance& g = gpu_.instances[hit.inst];
-    if (g.geom.x == TR_SHAPE_SPHERE) {
+    if (g.geom.x != TR_SHAPE_TRIANGLES) {  // sphere, cylinder, disk
         hit.prim = 0u;
     } else {
         hit.prim = rh.hit.primID;

@@ -299,6 +299,18 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
             g.geom = glm::uvec4(TR_SHAPE_SPHERE, TR_NONE, firstTri, 0u);
             obj.lo = glm::vec3(-s.radius);
             obj.hi = glm::vec3(s.radius);
+        } else if (s.kind == ShapeKind::Cylinder) {
+            if (!(s.zmin < s.zmax) || !(s.phimaxTurns > 0.0f && s.phimaxTurns <= 1.0f))
+                throw Error(s.where + ": a cylinder needs zmin < zmax and phimax in (0, 360]");
+            g.geom = glm::uvec4(TR_SHAPE_CYLINDER, TR_NONE, glm::floatBitsToUint(s.zmin), glm::floatBitsToUint(s.zmax));
+            obj.lo = glm::vec3(-s.radius, -s.radius, s.zmin);
+            obj.hi = glm::vec3(s.radius, s.radius, s.zmax);
+        } else if (s.kind == ShapeKind::Disk) {
+            if (!(s.innerRadius >= 0.0f && s.innerRadius < s.radius) || !(s.phimaxTurns > 0.0f && s.phimaxTurns <= 1.0f))
+                throw Error(s.where + ": a disk needs 0 <= innerradius < radius and phimax in (0, 360]");
+            g.geom = glm::uvec4(TR_SHAPE_DISK, TR_NONE, glm::floatBitsToUint(s.height), glm::floatBitsToUint(s.innerRadius));
+            obj.lo = glm::vec3(-s.radius, -s.radius, s.height);
+            obj.hi = glm::vec3(s.radius, s.radius, s.height);
         } else {
             const TriangleMesh& mesh = s.mesh;
             BvhBuild bvh = buildTriangleBvh(mesh.positions, mesh.triangles);
@@ -357,15 +369,16 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         float farthest = 0.0f;
         Box world = worldBoundOverMotion(g.motion, obj.lo, obj.hi, farthest);
         extent = std::max(extent, farthest);
-        g.boundsLo = glm::vec4(world.lo, s.kind == ShapeKind::Sphere ? s.radius : 0.0f);
-        g.boundsHi = glm::vec4(world.hi, 0.0f);
+        const bool analytic = s.kind != ShapeKind::Triangles;
+        g.boundsLo = glm::vec4(world.lo, analytic ? s.radius : 0.0f);
+        g.boundsHi = glm::vec4(world.hi, analytic && s.kind != ShapeKind::Sphere ? s.phimaxTurns : 0.0f);
         g.emission = glm::vec4(s.emission, s.twoSided ? 1.0f : 0.0f);
         g.shade = glm::uvec4(uint32_t(s.material), TR_NONE, s.reverseOrientation ? 1u : 0u, 0u);
 
         if (s.isAreaLight()) {
             shader::GpuAreaLight al{};
             bool usable = false;
-            if (s.kind == ShapeKind::Sphere) {
+            if (analytic) {
                 al.info = glm::uvec4(uint32_t(i), 0u, 0u, 0u);
                 usable = s.radius > 0.0f;
             } else {

@@ -2,8 +2,8 @@
 // flattened scene (scene_abi.h). Top level: a loop over the instances with a
 // world-bound test (bounds cover the whole motion); then the ray is taken into
 // object space at its time (the object-space direction is not renormalised, so
-// t is the same number in both spaces) and either tested against the sphere or
-// walked down the instance's BVH with a fixed-size stack, near child first.
+// t is the same number in both spaces) and either tested against the sphere,
+// the cylinder or the disk or walked down the instance's BVH with a fixed-size stack, near child first.
 //
 // Reads kdarInfo, kdarInstances, kdarNodes, kdarTriangles. GLSL: declare those
 // buffers, then include. C++: include ray.h, intersect.h and motion.h at
@@ -35,9 +35,21 @@ KDAR_FN bool trIntersectInstance(uint i, TrRay ray, bool anyHit, INOUT(TrHit) hi
     PRECISE vec3 o = trXfPoint(inv, ray.o);
     PRECISE vec3 d = trXfVector(inv, ray.d);
     bool found = false;
-    if (kdarInstances[i].geom.x == TR_SHAPE_SPHERE) {
+    uint kind = kdarInstances[i].geom.x;
+    if (kind != TR_SHAPE_TRIANGLES) {
         float ts = 0.0f;
-        if (trRaySphere(o, d, kdarInstances[i].boundsLo.w, ray.tmin, hit.t, ts)) {
+        bool hitIt;
+        if (kind == TR_SHAPE_SPHERE) {
+            hitIt = trRaySphere(o, d, kdarInstances[i].boundsLo.w, ray.tmin, hit.t, ts);
+        } else if (kind == TR_SHAPE_DISK) {
+            hitIt = trRayDisk(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
+                              uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w, ray.tmin, hit.t, ts);
+        } else {
+            hitIt = trRayCylinder(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
+                                  uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w, ray.tmin,
+                                  hit.t, ts);
+        }
+        if (hitIt) {
             hit.t = ts;
             hit.inst = i;
             hit.prim = 0u;

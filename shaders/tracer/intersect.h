@@ -1,9 +1,10 @@
 // intersect.h — ray–primitive tests in object space, exact ops only.
 //
 // Slab test against an AABB, Möller–Trumbore against a triangle (double-sided),
-// and a ray–sphere test (sphere at the origin) with the numerically robust
-// discriminant of Haines et al. (Ray Tracing Gems, ch. 7). Hits count when
-// tmin < t < tmax. Pure: include at namespace scope in C++.
+// ray–sphere (sphere at the origin), ray–cylinder and ray–disk (pbrt-v4's,
+// about the z axis) tests with the numerically robust discriminant of Haines et al.
+// (Ray Tracing Gems, ch. 7). Hits count when tmin < t < tmax. Pure: include at
+// namespace scope in C++.
 #ifndef KDAR_TRACER_INTERSECT_H
 #define KDAR_TRACER_INTERSECT_H
 #include "../prelude.h"
@@ -71,6 +72,69 @@ KDAR_FN bool trRaySphere(vec3 o, vec3 d, float r, float tmin, float tmax, OUT(fl
         return true;
     }
     return false;
+}
+
+// φ = atan2(y, x) of (x, y) in turns, within phimaxTurns (1: the whole turn,
+// no test), as pbrt-v4's partial quadrics test it.
+KDAR_FN bool trWithinPhimax(float x, float y, float phimaxTurns) {
+    if (phimaxTurns >= 1.0f) return true;
+    PRECISE float phi = trAngleTurns(x, y);
+    if (phi >= 1.0f) phi = 0.0f;
+    return phi <= phimaxTurns;
+}
+
+// pbrt-v4's cylinder: radius r about the z axis, z in [zmin, zmax], angle
+// φ = atan2(y, x) in [0, phimax] (phimaxTurns in turns; 1: the whole turn, no
+// test), open at both ends. The nearest root in (tmin, tmax) inside those
+// bounds, as pbrt tries t0 and then t1. The quadratic in x, y is the sphere's
+// robust form in two dimensions.
+KDAR_FN bool trRayCylinder(vec3 o, vec3 d, float r, float zmin, float zmax, float phimaxTurns, float tmin,
+                           float tmax, OUT(float) tHit) {
+    PRECISE float a = d.x * d.x + d.y * d.y;
+    if (!(a > 0.0f)) return false;  // parallel to the axis
+    PRECISE float b = o.x * d.x + o.y * d.y;  // half of the usual b
+    PRECISE float tc = -b / a;
+    PRECISE float lx = o.x + d.x * tc;  // closest approach to the axis
+    PRECISE float ly = o.y + d.y * tc;
+    PRECISE float disc = r * r - (lx * lx + ly * ly);
+    if (disc < 0.0f) return false;
+    PRECISE float h = sqrt(a * disc);
+    PRECISE float c = (o.x * o.x + o.y * o.y) - r * r;
+    PRECISE float q = b > 0.0f ? -(b + h) : h - b;
+    PRECISE float t0 = tc;
+    PRECISE float t1 = tc;
+    if (q != 0.0f) {
+        t0 = q / a;
+        t1 = c / q;
+    }
+    PRECISE float tn = t0 < t1 ? t0 : t1;
+    PRECISE float tf = t0 < t1 ? t1 : t0;
+    for (int k = 0; k < 2; k = k + 1) {
+        PRECISE float t = k == 0 ? tn : tf;
+        if (!(t > tmin && t < tmax)) continue;
+        PRECISE vec3 p = o + d * t;
+        if (p.z < zmin || p.z > zmax) continue;
+        if (!trWithinPhimax(p.x, p.y, phimaxTurns)) continue;
+        tHit = t;
+        return true;
+    }
+    return false;
+}
+
+// pbrt-v4's disk: the plane z = height, radius r, an annulus from ri, φ in
+// [0, phimax]; both sides hit.
+KDAR_FN bool trRayDisk(vec3 o, vec3 d, float r, float height, float ri, float phimaxTurns, float tmin, float tmax,
+                       OUT(float) tHit) {
+    if (d.z == 0.0f) return false;
+    PRECISE float t = (height - o.z) / d.z;
+    if (!(t > tmin && t < tmax)) return false;
+    PRECISE float px = o.x + d.x * t;
+    PRECISE float py = o.y + d.y * t;
+    PRECISE float dist2 = px * px + py * py;
+    if (dist2 > r * r || dist2 < ri * ri) return false;
+    if (!trWithinPhimax(px, py, phimaxTurns)) return false;
+    tHit = t;
+    return true;
 }
 
 #endif

@@ -29,6 +29,8 @@
 #define TR_NONE 0xFFFFFFFFu
 #define TR_SHAPE_TRIANGLES 0u
 #define TR_SHAPE_SPHERE 1u
+#define TR_SHAPE_CYLINDER 2u  // boundsLo.w radius, boundsHi.w phimax in turns, geom.z/w the bits of zmin/zmax
+#define TR_SHAPE_DISK 3u      // boundsLo.w radius, boundsHi.w phimax in turns, geom.z/w the bits of height/innerradius
 #define TR_MAT_DIFFUSE 0u
 #define TR_MAT_CONDUCTOR 1u
 #define TR_MAT_COATED 2u
@@ -72,10 +74,11 @@ struct GpuMotion {
 
 struct GpuInstance {
     GpuMotion motion;
-    vec4 boundsLo;  // world-space bound over the whole motion; w: sphere radius
-    vec4 boundsHi;  // w unused
+    vec4 boundsLo;  // world-space bound over the whole motion; w: sphere, cylinder or disk radius
+    vec4 boundsHi;  // w: cylinder or disk phimax in turns (0, 1]
     vec4 emission;  // rgb: area-light radiance L; w: 1 = two-sided
     uvec4 geom;     // x kind (TR_SHAPE_*), y root node (TR_NONE: empty), z first triangle, w triangle count
+                    // (cylinder: z, w floatBitsToUint of zmin, zmax; disk: of height, innerradius)
     uvec4 shade;    // x material, y area-light index or TR_NONE, z reverseOrientation, w unused
 };
 
@@ -123,7 +126,7 @@ struct GpuLight {
 };
 
 struct GpuAreaLight {
-    uvec4 info;  // x instance, y first kdarLightCdf entry, z triangle count (0: sphere), w unused
+    uvec4 info;  // x instance, y first kdarLightCdf entry, z triangle count (0: sphere, cylinder, disk), w unused
 };
 
 struct GpuCamera {

@@ -71,15 +71,24 @@ KDAR_FN vec3 trInterpolatedNormal(uint inst, uint tri, float b1, float b2, TrXfo
     return trNormalize(nw);
 }
 
+// The front-side (not unit) normal of the sphere, cylinder (outward) or disk
+// (+z) of instance inst at the object-space point po on it.
+KDAR_FN vec3 trAnalyticNormal(uint inst, vec3 po) {
+    uint kind = kdarInstances[inst].geom.x;
+    if (kind == TR_SHAPE_CYLINDER) return vec3(po.x, po.y, 0.0f);
+    if (kind == TR_SHAPE_DISK) return vec3(0.0f, 0.0f, 1.0f);
+    return po;
+}
+
 // The unit geometric normal ng at world point p of a hit, oriented as pbrt
-// orients it (triangle: cross(p1-p0, p2-p0); sphere: outward; flipped by
+// orients it (triangle: cross(p1-p0, p2-p0); sphere, cylinder: outward; disk: +z; flipped by
 // ReverseOrientation; turned toward the shading normal where the mesh has
 // one, pbrt's FaceForward), and the unit shading normal ns (ng where the mesh
 // has none).
 KDAR_FN void trSurfaceNormals(TrHit hit, vec3 p, float time, OUT(vec3) ng, OUT(vec3) ns) {
     TrXform x = trInstanceXformAt(hit.inst, time);
     PRECISE vec3 no;
-    if (hit.tri == TR_NONE) no = trXfPoint(x.inv, p);
+    if (hit.tri == TR_NONE) no = trAnalyticNormal(hit.inst, trXfPoint(x.inv, p));
     else no = trCross(trXyz(kdarTriangles[hit.tri].e1), trXyz(kdarTriangles[hit.tri].e2));
     PRECISE vec3 nw = trXfNormal(x.inv, no);
     if (kdarInstances[hit.inst].shade.z != 0u) nw = -nw;
@@ -93,18 +102,32 @@ KDAR_FN void trSurfaceNormals(TrHit hit, vec3 p, float time, OUT(vec3) ng, OUT(v
 }
 
 
-// World area of triangle `tri` under x, and of an instance's sphere (radius r)
-// at object-space unit normal n0 (uniform density in object-space area).
+// World area of triangle `tri` under x; and of the sphere, cylinder or disk of
+// instance inst as its density sees it at object-space unit normal n0: its
+// object-space area times the area scale of x there (it is sampled uniformly
+// in object-space area, so under a non-uniform scale the density varies).
 KDAR_FN PRECISE float trTriangleWorldArea(TrXform x, uint tri) {
     return 0.5f * trLength(trCross(trXfVector(x.fwd, trXyz(kdarTriangles[tri].e1)),
                                    trXfVector(x.fwd, trXyz(kdarTriangles[tri].e2))));
 }
-KDAR_FN PRECISE float trSphereWorldArea(TrXform x, float r, vec3 n0) {
+KDAR_FN PRECISE float trAnalyticWorldArea(TrXform x, uint inst, vec3 n0) {
     vec3 t1;
     vec3 t2;
     trTangents(n0, t1, t2);
     PRECISE float jac = trLength(trCross(trXfVector(x.fwd, t1), trXfVector(x.fwd, t2)));
-    return 4.0f * TR_PI * r * r * jac;
+    PRECISE float r = kdarInstances[inst].boundsLo.w;
+    PRECISE float objectArea;
+    uint kind = kdarInstances[inst].geom.x;
+    if (kind == TR_SHAPE_CYLINDER) {
+        PRECISE float height = uintBitsToFloat(kdarInstances[inst].geom.w) - uintBitsToFloat(kdarInstances[inst].geom.z);
+        objectArea = (2.0f * TR_PI * kdarInstances[inst].boundsHi.w) * r * height;
+    } else if (kind == TR_SHAPE_DISK) {
+        PRECISE float ri = uintBitsToFloat(kdarInstances[inst].geom.w);
+        objectArea = (TR_PI * kdarInstances[inst].boundsHi.w) * (r * r - ri * ri);
+    } else {
+        objectArea = 4.0f * TR_PI * r * r;
+    }
+    return objectArea * jac;
 }
 
 // A point on area light j at time `time` from (ls, lt): world point, unit
@@ -118,12 +141,32 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
     vec3 ns = vec3(0.0f, 0.0f, 0.0f);  // a mesh's shading normal there: it emits on that side (pbrt's FaceForward)
     PRECISE float area;
     PRECISE float pick = 1.0f;
-    if (count == 0u) {  // sphere: uniform in object-space area, density by the Jacobian
+    if (count == 0u) {  // sphere, cylinder, disk: uniform in object-space area, density by the Jacobian
         PRECISE float r = kdarInstances[inst].boundsLo.w;
-        PRECISE vec3 n0 = trUniformSphere(ls, lt);
-        pl = trXfPoint(x.fwd, n0 * r);
+        uint kind = kdarInstances[inst].geom.x;
+        PRECISE vec3 n0;
+        PRECISE vec3 po;
+        if (kind == TR_SHAPE_CYLINDER) {  // pbrt's: z by lt, φ by ls
+            PRECISE vec2 sc = trSinCosTurns(ls * kdarInstances[inst].boundsHi.w);
+            n0 = vec3(sc.y, sc.x, 0.0f);
+            PRECISE float z = trLerp(uintBitsToFloat(kdarInstances[inst].geom.z),
+                                     uintBitsToFloat(kdarInstances[inst].geom.w), lt);
+            po = vec3(sc.y * r, sc.x * r, z);
+        } else if (kind == TR_SHAPE_DISK) {
+            // φ by ls, r² uniform over [ri², r²] by lt: uniform by area over the
+            // annulus's sector.
+            PRECISE vec2 sc = trSinCosTurns(ls * kdarInstances[inst].boundsHi.w);
+            PRECISE float ri = uintBitsToFloat(kdarInstances[inst].geom.w);
+            PRECISE float rr = sqrt(trLerp(ri * ri, r * r, lt));
+            n0 = vec3(0.0f, 0.0f, 1.0f);
+            po = vec3(sc.y * rr, sc.x * rr, uintBitsToFloat(kdarInstances[inst].geom.z));
+        } else {
+            n0 = trUniformSphere(ls, lt);
+            po = n0 * r;
+        }
+        pl = trXfPoint(x.fwd, po);
         nw = trXfNormal(x.inv, n0);
-        area = trSphereWorldArea(x, r, n0);
+        area = trAnalyticWorldArea(x, inst, n0);
     } else {  // triangle by area CDF (ls reused within its bucket), point by the sqrt warp
         uint first = kdarAreaLights[j].info.y;
         uint lo = 0u;
@@ -239,14 +282,14 @@ KDAR_FN vec3 trEscaped(vec3 dir, float bsdfPdf) {
 }
 
 // Area density (per world area) with which trSampleAreaLight picks the point p
-// of area light j that a ray hit on triangle `tri` (TR_NONE: the sphere).
+// of area light j that a ray hit on triangle `tri` (TR_NONE: the sphere, cylinder or disk).
 KDAR_FN PRECISE float trAreaLightPdfA(uint j, uint tri, vec3 p, float time) {
     uint inst = kdarAreaLights[j].info.x;
     TrXform x = trInstanceXformAt(inst, time);
     PRECISE float pick = 1.0f;
     PRECISE float area;
     if (kdarAreaLights[j].info.z == 0u) {
-        area = trSphereWorldArea(x, kdarInstances[inst].boundsLo.w, trNormalize(trXfPoint(x.inv, p)));
+        area = trAnalyticWorldArea(x, inst, trNormalize(trAnalyticNormal(inst, trXfPoint(x.inv, p))));
     } else {
         uint first = kdarAreaLights[j].info.y;
         uint k = tri - kdarInstances[inst].geom.z;
@@ -440,7 +483,21 @@ KDAR_FN uint trResolveMaterial(uint m, float u) {
 // hit's barycentrics (pbrt's (0,0), (1,0), (1,1) where the mesh has none), or
 // the sphere's (trSphereUv) at the object-space point.
 KDAR_FN vec2 trSurfaceUv(TrHit hit, vec3 p, float time) {
-    if (hit.tri == TR_NONE) return trSphereUv(trXfPoint(trInstanceXformAt(hit.inst, time).inv, p));
+    if (hit.tri == TR_NONE) {
+        PRECISE vec3 po = trXfPoint(trInstanceXformAt(hit.inst, time).inv, p);
+        uint kind = kdarInstances[hit.inst].geom.x;
+        if (kind == TR_SHAPE_SPHERE) return trSphereUv(po);
+        PRECISE float phi = trAngleTurns(po.x, po.y);
+        if (phi >= 1.0f) phi = 0.0f;
+        PRECISE float u = phi / kdarInstances[hit.inst].boundsHi.w;
+        PRECISE float a = uintBitsToFloat(kdarInstances[hit.inst].geom.z);
+        PRECISE float b = uintBitsToFloat(kdarInstances[hit.inst].geom.w);
+        if (kind == TR_SHAPE_CYLINDER) return vec2(u, (po.z - a) / (b - a));  // pbrt's (φ/phimax, (z − zmin)/(zmax − zmin))
+        // the disk's: (φ/phimax, (radius − r)/(radius − innerradius))
+        PRECISE float r = kdarInstances[hit.inst].boundsLo.w;
+        PRECISE float rho = sqrt(po.x * po.x + po.y * po.y);
+        return vec2(u, (r - rho) / (r - b));
+    }
     PRECISE vec4 a = kdarTriangles[hit.tri].uv01;
     PRECISE vec4 c = kdarTriangles[hit.tri].uv2;
     PRECISE float b0 = 1.0f - hit.u - hit.v;

@@ -91,6 +91,27 @@ KDAR_FN PRECISE vec2 trSinCosQuarter(float x) {
     return vec2(s, c);
 }
 
+// sin and cos of the angle t turns (t in [0, 1]): reduced to the first
+// octant of its quadrant, trSinCosQuarter there, then mirrored and rotated
+// (arithmetic only: the same bits on both devices).
+KDAR_FN PRECISE vec2 trSinCosTurns(float t) {
+    PRECISE float q4 = t * 4.0f;
+    PRECISE float quadrant = floor(q4);
+    PRECISE float f = q4 - quadrant;  // within the quadrant, [0, 1)
+    PRECISE vec2 sc;
+    if (f <= 0.5f) {
+        sc = trSinCosQuarter(f * 1.57079632679490f);
+    } else {
+        PRECISE vec2 m = trSinCosQuarter((1.0f - f) * 1.57079632679490f);
+        sc = vec2(m.y, m.x);
+    }
+    uint k = uint(quadrant) & 3u;
+    if (k == 1u) return vec2(sc.y, -sc.x);
+    if (k == 2u) return vec2(-sc.x, -sc.y);
+    if (k == 3u) return vec2(-sc.y, sc.x);
+    return sc;
+}
+
 // Shirley–Chiu concentric map [0,1)^2 → unit disk (pbrt's SampleUniformDiskConcentric).
 KDAR_FN PRECISE vec2 trConcentricDisk(float u, float v) {
     PRECISE float ox = 2.0f * u - 1.0f;
