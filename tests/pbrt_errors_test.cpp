@@ -97,14 +97,27 @@ TEST(PbrtErrors, UnknownAndUnsupportedDirectives) {
 }
 
 TEST(PbrtErrors, UnknownParameter) {
-    expectError(W + "Shape \"sphere\" \"float radius\" 1 \"float zmin\" 0\n",
-                {"bad.pbrt:2:33:", "unknown parameter \"float zmin\"", "Shape \"sphere\""});
+    expectError(W + "Shape \"sphere\" \"float radius\" 1 \"float zmid\" 0\n",
+                {"bad.pbrt:2:33:", "unknown parameter \"float zmid\"", "Shape \"sphere\""});
     expectError("Film \"rgb\" \"float exposure\" 100\n" + W, {"bad.pbrt:1:12:", "\"float exposure\""});
     // pbrt-v4's own parameters kdar does not implement are unsupported, not unknown.
     expectError(W + "Texture \"b\" \"float\" \"constant\"\nMaterial \"diffuse\" \"texture displacement\" \"b\"\n",
                 {"bad.pbrt:3:20:", "unsupported parameter \"texture displacement\"", "bump and displacement"});
     expectError(W + "Material \"diffuse\" \"string normalmap\" \"n.png\"\n", {"unsupported parameter", "normal mapping"});
     expectError(W + "Shape \"sphere\" \"float alpha\" 0.5\n", {"bad.pbrt:2:16:", "unsupported parameter", "alpha"});
+}
+
+// Quadrics at their limits: a phimax that is no angle once in turns, a radius
+// whose square is no normal float (whatever the transform), a cylinder whose
+// zmax meets the default zmin — each refused where the user wrote it.
+TEST(PbrtErrors, QuadricLimitsAreRefusedAtTheParameter) {
+    expectError(W + "Shape \"disk\" \"float phimax\" 1e-45\n", {"bad.pbrt:2:14:", "phimax must be > 0"});
+    expectError(W + "Shape \"sphere\" \"float phimax\" -3\n", {"bad.pbrt:2:16:", "phimax must be > 0"});
+    expectError(W + "Scale 1e12 1e12 1e12\nShape \"cylinder\" \"float radius\" 1e-20\n",
+                {"bad.pbrt:3:1:", "the radius 1e-20 is below"});
+    expectError(W + "Shape \"sphere\" \"float radius\" 1e-13\n", {"bad.pbrt:2:1:", "radius"});
+    expectError(W + "Shape \"cylinder\" \"float zmax\" -1\n", {"bad.pbrt:2:18:", "zmin and zmax"});
+    expectError(W + "Shape \"sphere\" \"float zmin\" 3\n", {"bad.pbrt:2:16:", "leave nothing of the sphere"});
 }
 
 TEST(PbrtErrors, UnsupportedTypes) {

@@ -335,6 +335,26 @@ TEST(PbrtParser, BilinearPatchBecomesTwoTrianglesOnItsFrontSide) {
         }
 }
 
+// pbrt-v4's partial sphere: zmin and zmax clamped to ±radius and swapped when
+// reversed, phimax clamped to 360; a cut that leaves nothing is an error.
+TEST(PbrtParser, PartialSphereTakesPbrtsZminZmaxAndPhimax) {
+    Scene s = parse("WorldBegin\nShape \"sphere\" \"float radius\" 2 \"float zmin\" 5 \"float zmax\" -0.5 "
+                    "\"float phimax\" 90\n");
+    const Shape& c = s.shapes.at(0);
+    EXPECT_EQ(c.kind, ShapeKind::Sphere);
+    EXPECT_EQ(c.zmin, -0.5f);
+    EXPECT_EQ(c.zmax, 2.0f) << "clamped to the radius";
+    EXPECT_EQ(c.phimaxTurns, 0.25f);
+    const Shape whole = parse("WorldBegin\nShape \"sphere\" \"float radius\" 3\n").shapes.at(0);
+    EXPECT_EQ(whole.zmin, -3.0f);
+    EXPECT_EQ(whole.zmax, 3.0f);
+    EXPECT_EQ(whole.phimaxTurns, 1.0f);
+    EXPECT_EQ(parse("WorldBegin\nShape \"sphere\" \"float phimax\" 720\n").shapes.at(0).phimaxTurns, 1.0f);
+    for (const char* bad : {"\"float zmin\" 1 \"float zmax\" 1", "\"float zmin\" 2 \"float zmax\" 3", "\"float phimax\" 0",
+                            "\"float radius\" -1"})
+        EXPECT_THROW(parse(std::string("WorldBegin\nShape \"sphere\" ") + bad + "\n"), Error) << bad;
+}
+
 TEST(PbrtParser, SphereRadiusAndSingleValueWithoutBrackets) {
     Scene s = parse("WorldBegin\nShape \"sphere\" \"float radius\" 3.5\n");
     ASSERT_EQ(s.shapes.size(), 1u);

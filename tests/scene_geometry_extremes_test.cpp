@@ -254,7 +254,7 @@ TEST(SceneExtremes, CoordinatesBeyondTheRangeAreRefusedAtTheDirective) {
         {"Translate 9e17 0 0\nCamera \"perspective\" \"float lensradius\" 2e17\n" + film() + "WorldBegin\n", ":2:1:",
          "position plus lensradius"},
         {head + "Shape \"trianglemesh\" \"point3 P\" [0 0 0  2e12 0 0  0 1 0]\n", ":4:1:", "mesh coordinates up to 1e12"},
-        {head + "Shape \"sphere\" \"float radius\" 1e-20\n", ":4:1:", "is 2e-20 across"},
+        {head + "Shape \"sphere\" \"float radius\" 1e-20\n", ":4:1:", "the radius 1e-20 is below"},
         {head + "Shape \"trianglemesh\" \"point3 P\" [0 0 0  1e-13 0 0  0 1e-13 0]\n", ":4:1:", "from 1e-12 across"},
         {scaledScene(1e20), ":2:1:", "camera's lens reaches"},
         {scaledScene(1e-20), ":7:1:", "is 1.2e-19 across"},

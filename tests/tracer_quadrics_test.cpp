@@ -1,4 +1,4 @@
-// tracer_quadrics_test.cpp — pbrt-v4's cylinder and disk, intersected exactly
+// tracer_quadrics_test.cpp — pbrt-v4's cylinder, disk and partial sphere, intersected exactly
 // (shaders/tracer/intersect.h trRayCylinder, trRayDisk; normals, area
 // sampling, its density and uv in shading.h), against closed forms:
 //   - irradiance at the centre of an inward-emitting cylinder (radius R,
@@ -13,6 +13,12 @@
 //   - irradiance on the axis of a disk light (radius R, an annulus from ri,
 //     distance d): E = πL·(R²/(R² + d²) − ri²/(ri² + d²)); phimax 90°: E/4;
 //   - the disk's (u, v) = (φ/phimax, (R − r)/(R − ri)), by a checkerboard;
+//   - irradiance at the centre of an inward-emitting partial sphere on a patch
+//     facing +z: the cap z ≥ R·cos α gives E = πL·sin²α, a band the
+//     difference of two caps, phimax 180° half of it;
+//   - the partial sphere's v = (θ − θ(zmin))/(θ(zmax) − θ(zmin)), by a
+//     checkerboard seen from the centre under a point light there (every
+//     wall point at distance R and facing it: the pixel is ρ·I/(πR²));
 //   - the shared tracer and Embree (user geometries) agree on 100k rays.
 // Every render runs with both tracers (the shared tracer is what Vulkan runs).
 #include <gtest/gtest.h>
@@ -197,7 +203,78 @@ TEST(TracerQuadrics, DiskUvIsPbrtsAngleAndRadius) {
     }
 }
 
-TEST(TracerQuadrics, SharedTracerAndEmbreeAgreeOnCylindersAndDisks) {
+// The patch of underDisk at the centre of a sphere of radius 10 (`shape`)
+// that emits L = 1 inward and reflects nothing.
+std::string insideSphere(const std::string& shape) {
+    return "LookAt 0 0 0.5  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 4\n"
+           "Integrator \"path\" \"integer maxdepth\" 2\nWorldBegin\n"
+           "Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5]\n"
+           "Shape \"trianglemesh\" \"point3 P\" [-0.1 -0.1 0  0.1 -0.1 0  0.1 0.1 0  -0.1 0.1 0] "
+           "\"integer indices\" [0 1 2 0 2 3]\n"
+           "AttributeBegin\nReverseOrientation\nMaterial \"diffuse\" \"rgb reflectance\" [0 0 0]\n"
+           "AreaLightSource \"diffuse\" \"rgb L\" [1 1 1]\n" + shape + "\nAttributeEnd\n";
+}
+
+TEST(TracerQuadrics, IrradianceInsideAnEmittingPartialSphereIsTheClosedForm) {
+    auto cap = [](double cosAlpha) { return kPi * (1.0 - cosAlpha * cosAlpha); };  // πL·sin²α
+    struct Case {
+        const char* what;
+        std::string shape;
+        double truth;
+    } cases[] = {
+        {"hemisphere", "Shape \"sphere\" \"float radius\" 10 \"float zmin\" 0", 0.5 * cap(0.0) / kPi},
+        {"cap", "Shape \"sphere\" \"float radius\" 10 \"float zmin\" 5", 0.5 * cap(0.5) / kPi},
+        {"band", "Shape \"sphere\" \"float radius\" 10 \"float zmin\" 5 \"float zmax\" 9",
+         0.5 * (cap(0.5) - cap(0.9)) / kPi},
+        {"half cap", "Shape \"sphere\" \"float radius\" 10 \"float zmin\" 5 \"float phimax\" 180",
+         0.5 * 0.5 * cap(0.5) / kPi},
+    };
+    for (const Case& c : cases)
+        for (TracerKind tracer : kTracers) {
+            const test::Mean m = test::greenMean(insideSphere(c.shape), "cap.pbrt", 64, tracer, 9);
+            EXPECT_NEAR(m.value, c.truth, 4.0 * m.standardError + 2e-4 * c.truth)
+                << c.what << " " << name(tracer) << " ± " << m.standardError;
+            EXPECT_LT(m.standardError, 0.02 * c.truth) << c.what;
+        }
+}
+
+TEST(TracerQuadrics, PartialSphereUvIsPbrtsThetaBetweenItsCuts) {
+    // The upper hemisphere (zmin 0): v = 1 − θ/45°·(1/2), so vscale 2 flips
+    // the checker at θ = 45° from the pole: tex2 within, tex1 beyond.
+    const std::string text =
+        "LookAt 0 0 0  0 0 1  0 1 0\nCamera \"perspective\" \"float fov\" 120\n"
+        "Integrator \"path\" \"integer maxdepth\" 1\nWorldBegin\n"
+        "LightSource \"point\" \"point3 from\" [0 0 0] \"rgb I\" [3.14159265 3.14159265 3.14159265]\n"
+        "Texture \"checks\" \"spectrum\" \"checkerboard\" \"float uscale\" 1 \"float vscale\" 2 "
+        "\"rgb tex1\" [0.2 0.2 0.2] \"rgb tex2\" [0.8 0.8 0.8]\n"
+        "Material \"diffuse\" \"texture reflectance\" \"checks\"\n"
+        "Shape \"sphere\" \"float radius\" 1 \"float zmin\" 0\n";
+    const Scene scene = parseSceneString(text, "capuv.pbrt");
+    SamplerSettings s;
+    s.width = 40;
+    s.height = 40;
+    s.spp = 1;
+    s.seed = 4;
+    for (TracerKind tracer : kTracers) {
+        const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, s.seed);
+        const RenderResult r = renderRandom(*f, s);
+        const double k = std::tan(60.0 * kPi / 180.0);
+        int inner = 0, outer = 0;
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+                const double px = k * (2.0 * (x + 0.5) / s.width - 1.0), py = k * (1.0 - 2.0 * (y + 0.5) / s.height);
+                const double theta = std::atan(std::sqrt(px * px + py * py)) * 180.0 / kPi;
+                if (std::fabs(theta - 45.0) < 3.0) continue;  // the pixel may straddle the edge
+                const double v = r.image.rgb[(size_t(y) * s.width + x) * 3 + 1];
+                EXPECT_NEAR(v, theta < 45.0 ? 0.8 : 0.2, 1e-4) << name(tracer) << " pixel " << x << " " << y;
+                (theta < 45.0 ? inner : outer)++;
+            }
+        EXPECT_GT(inner, 100);
+        EXPECT_GT(outer, 100);
+    }
+}
+
+TEST(TracerQuadrics, SharedTracerAndEmbreeAgreeOnCylindersDisksAndPartialSpheres) {
     std::string text = "WorldBegin\n";
     std::mt19937 rng(21);
     std::uniform_real_distribution<float> U(-1.0f, 1.0f);
@@ -206,8 +283,12 @@ TEST(TracerQuadrics, SharedTracerAndEmbreeAgreeOnCylindersAndDisks) {
                 std::to_string(5 * U(rng)) + "\nRotate " + std::to_string(180 * U(rng)) + " " +
                 std::to_string(U(rng)) + " " + std::to_string(U(rng)) + " 1\n";
         if (k % 3 == 0) text += "Scale 1 " + std::to_string(1.5f + U(rng)) + " 0.7\n";
-        const std::string phimax = " \"float phimax\" " + std::to_string(k % 2 ? 360.0f : 200.0f + 150.0f * U(rng));
-        if (k % 4 == 3)
+        const std::string phimax = " \"float phimax\" " + std::to_string(k % 3 ? 360.0f : 200.0f + 150.0f * U(rng));
+        if (k % 4 == 1)
+            text += "Shape \"sphere\" \"float radius\" " + std::to_string(0.8f + 0.3f * U(rng)) + " \"float zmin\" " +
+                    std::to_string(-0.5f + 0.3f * U(rng)) + " \"float zmax\" " + std::to_string(0.5f + 0.3f * U(rng)) +
+                    phimax;
+        else if (k % 4 == 3)
             text += "Shape \"disk\" \"float radius\" " + std::to_string(1.0f + 0.4f * U(rng)) + " \"float innerradius\" " +
                     std::to_string(0.3f + 0.3f * U(rng)) + " \"float height\" " + std::to_string(U(rng)) + phimax;
         else

@@ -104,6 +104,9 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                " Shape \"disk\" \"float radius\" 0.4 \"float innerradius\" 0.1 \"float phimax\" 300\nAttributeEnd\n"
                "AttributeBegin\n Translate 0.2 0.01 -1.8\n Rotate -90 1 0 0\n Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
                " Shape \"disk\" \"float radius\" 0.5\nAttributeEnd\n"
+               // A partial sphere (a textured bowl: zmax 0.1, phimax 300).
+               "AttributeBegin\n Translate -0.9 0.6 -1.6\n Rotate -90 1 0 0\n Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
+               " Shape \"sphere\" \"float radius\" 0.35 \"float zmax\" 0.1 \"float phimax\" 300\nAttributeEnd\n"
                "AttributeBegin\n Translate -0.6 0.5 0\n"
                " Material \"conductor\" \"rgb reflectance\" [0.9 0.7 0.4] \"float roughness\" 0.1\n"
                " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n"

@@ -400,6 +400,12 @@ private:
                                  "scene down",
                                  what, double(far), when));
         }
+        // A quadric is intersected in object space, where r² must stay a normal
+        // float whatever the transform makes of it.
+        if (s.kind != ShapeKind::Triangles && 2.0f * s.radius < kMinShapeSize)
+            fail(at, fmt::format("{}: the radius {:g} is below what kdar traces (a shape 1e-12 across: its squared "
+                                 "lengths stay normal floats): give a larger radius and a Scale transform",
+                                 what, double(s.radius)));
         glm::dvec3 wlo(INFINITY), whi(-INFINITY);
         for (int c = 0; c < 8; ++c) {
             const glm::dvec4 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0);

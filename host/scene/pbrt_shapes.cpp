@@ -3,6 +3,7 @@
 // per patch), with mesh validation and texture coordinates.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,16 @@ namespace kdar::pbrt {
 
 namespace {
 
+
+// pbrt's phimax (degrees, > 0, clamped to 360) as a fraction of a turn; one
+// too small to be a normal float once divided is refused at the parameter.
+float phimaxTurns(ParamList& params, const SourceLoc& at, const char* shape) {
+    const float phimax = params.getFloat("phimax", 360.0f);
+    const float turns = std::min(phimax, 360.0f) / 360.0f;
+    if (!(phimax > 0.0f) || !(turns >= std::numeric_limits<float>::min()))
+        fail(params.where("phimax", at), std::string("Shape \"") + shape + "\": phimax must be > 0 (and at least 1e-35)");
+    return turns;
+}
 
 Shape baseShape(Context& ctx, const SourceLoc& at) {
     Shape s;
@@ -104,11 +115,23 @@ std::vector<glm::vec2> meshUv(ParamList& params, size_t vertexCount) {
     return uv;
 }
 
+// pbrt-v4's sphere: radius, and a partial sphere by zmin, zmax (each clamped
+// to ±radius, swapped when reversed, as pbrt) and phimax (clamped to 360).
 void sphere(Context& ctx, ParamList& params, const SourceLoc& at) {
     Shape s = baseShape(ctx, at);
     s.kind = ShapeKind::Sphere;
     s.radius = params.getFloat("radius", 1.0f);
-    if (!(s.radius > 0.0f)) fail(params.where("radius", at), "Shape \"sphere\": radius must be > 0");
+    if (!(s.radius > 0.0f) || !std::isfinite(s.radius))
+        fail(params.where("radius", at), "Shape \"sphere\": radius must be finite and > 0");
+    float zmin = params.getFloat("zmin", -s.radius), zmax = params.getFloat("zmax", s.radius);
+    if (std::isnan(zmin) || std::isnan(zmax)) fail(params.where("zmin", at), "Shape \"sphere\": zmin and zmax must be numbers");
+    if (zmin > zmax) std::swap(zmin, zmax);
+    s.zmin = std::clamp(zmin, -s.radius, s.radius);
+    s.zmax = std::clamp(zmax, -s.radius, s.radius);
+    if (!(s.zmin < s.zmax))
+        fail(params.where(params.has("zmin") ? "zmin" : "zmax", at),
+             "Shape \"sphere\": zmin and zmax leave nothing of the sphere (within ±radius they must differ)");
+    s.phimaxTurns = phimaxTurns(params, at, "sphere");
     params.finish();
     ctx.scene.shapes.push_back(std::move(s));
 }
@@ -189,19 +212,18 @@ void disk(Context& ctx, ParamList& params, const SourceLoc& at) {
     const float radius = params.getFloat("radius", 1.0f);
     const float inner = params.getFloat("innerradius", 0.0f);
     const float height = params.getFloat("height", 0.0f);
-    const float phimax = params.getFloat("phimax", 360.0f);
     if (!(radius > 0.0f) || !std::isfinite(radius)) fail(params.where("radius", at), "Shape \"disk\": radius must be > 0");
     if (!(inner >= 0.0f && inner < radius))
         fail(params.where("innerradius", at), "Shape \"disk\": innerradius must be in [0, radius)");
     if (!std::isfinite(height)) fail(params.where("height", at), "Shape \"disk\": height must be finite");
-    if (!(phimax > 0.0f)) fail(params.where("phimax", at), "Shape \"disk\": phimax must be > 0");
+    const float turns = phimaxTurns(params, at, "disk");
     params.finish();
     Shape s = baseShape(ctx, at);
     s.kind = ShapeKind::Disk;
     s.radius = radius;
     s.innerRadius = inner;
     s.height = height;
-    s.phimaxTurns = std::min(phimax, 360.0f) / 360.0f;  // pbrt clamps it to 360
+    s.phimaxTurns = turns;
     ctx.scene.shapes.push_back(std::move(s));
 }
 
@@ -211,11 +233,11 @@ void disk(Context& ctx, ParamList& params, const SourceLoc& at) {
 void cylinder(Context& ctx, ParamList& params, const SourceLoc& at) {
     const float radius = params.getFloat("radius", 1.0f);
     float zmin = params.getFloat("zmin", -1.0f), zmax = params.getFloat("zmax", 1.0f);
-    const float phimax = params.getFloat("phimax", 360.0f);
     if (!(radius > 0.0f) || !std::isfinite(radius)) fail(params.where("radius", at), "Shape \"cylinder\": radius must be finite and > 0");
     if (!std::isfinite(zmin) || !std::isfinite(zmax) || zmin == zmax)
-        fail(params.where("zmin", at), "Shape \"cylinder\": zmin and zmax must be finite and differ");
-    if (!(phimax > 0.0f)) fail(params.where("phimax", at), "Shape \"cylinder\": phimax must be > 0");
+        fail(params.where(params.has("zmax") && !params.has("zmin") ? "zmax" : "zmin", at),
+             "Shape \"cylinder\": zmin and zmax must be finite and differ");
+    const float turns = phimaxTurns(params, at, "cylinder");
     if (zmin > zmax) std::swap(zmin, zmax);  // as pbrt
     params.finish();
     Shape s = baseShape(ctx, at);
@@ -223,7 +245,7 @@ void cylinder(Context& ctx, ParamList& params, const SourceLoc& at) {
     s.radius = radius;
     s.zmin = zmin;
     s.zmax = zmax;
-    s.phimaxTurns = std::min(phimax, 360.0f) / 360.0f;  // pbrt clamps it to 360
+    s.phimaxTurns = turns;
     ctx.scene.shapes.push_back(std::move(s));
 }
 

@@ -6,6 +6,7 @@
 // own acceleration structures. No pbrt syntax survives past the parser.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -156,10 +157,12 @@ enum class ShapeKind { Sphere, Triangles, Cylinder, Disk };
 struct Shape {
     ShapeKind kind = ShapeKind::Triangles;
     float radius = 1.0f;                 // Sphere, Cylinder, Disk: about the object-space origin / z axis
-    float zmin = -1.0f, zmax = 1.0f;     // Cylinder: its extent along z (zmin < zmax)
+    // Cylinder, Sphere: the extent along z (zmin < zmax; a cylinder's must be
+    // finite; a sphere's is clamped to ±radius, so the defaults are the whole sphere).
+    float zmin = -std::numeric_limits<float>::infinity(), zmax = std::numeric_limits<float>::infinity();
     float height = 0.0f;                 // Disk: the plane z = height
     float innerRadius = 0.0f;            // Disk: an annulus from here to radius (0: the whole disk)
-    float phimaxTurns = 1.0f;            // Cylinder, Disk: phimax as a fraction of a turn, in (0, 1]
+    float phimaxTurns = 1.0f;            // Sphere, Cylinder, Disk: phimax as a fraction of a turn, in (0, 1]
     TriangleMesh mesh;                   // Triangles (bilinear patches arrive as two triangles each)
     AnimatedTransform objectToWorld;     // motion blur per instance
     int material = 0;                    // index into Scene::materials

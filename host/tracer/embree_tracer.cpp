@@ -34,9 +34,9 @@ void setTransform(RTCGeometry inst, unsigned step, const shader::TrAffine& a) {
     rtcSetGeometryTransform(inst, step, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
 }
 
-// pbrt's cylinder and disk have no Embree primitive: a user geometry whose
+// pbrt's cylinder, disk and partial sphere have no Embree primitive: a user geometry whose
 // bounds are the object box and whose test is the shared tracer's
-// trRayCylinder / trRayDisk, on the object-space ray Embree's instance made
+// trRayCylinder / trRayDisk / trRayPartialSphere, on the object-space ray Embree's instance made
 // (the traversal and the transform stay Embree's own). The user pointer is the
 // shape's GpuInstance.
 const shader::GpuInstance& quadricOf(void* user) { return *static_cast<const shader::GpuInstance*>(user); }
@@ -45,13 +45,15 @@ bool quadricHit(const shader::GpuInstance& g, const glm::vec3& o, const glm::vec
                 float& t) {
     const float a = glm::uintBitsToFloat(g.geom.z), b = glm::uintBitsToFloat(g.geom.w);
     if (g.geom.x == TR_SHAPE_DISK) return shader::trRayDisk(o, d, g.boundsLo.w, a, b, g.boundsHi.w, tmin, tmax, t);
+    if (g.geom.x == TR_SHAPE_SPHERE)
+        return shader::trRayPartialSphere(o, d, g.boundsLo.w, a, b, g.boundsHi.w, tmin, tmax, t);
     return shader::trRayCylinder(o, d, g.boundsLo.w, a, b, g.boundsHi.w, tmin, tmax, t);
 }
 
 void quadricBounds(const RTCBoundsFunctionArguments* args) {
     const shader::GpuInstance& g = quadricOf(args->geometryUserPtr);
     const float r = g.boundsLo.w, a = glm::uintBitsToFloat(g.geom.z), b = glm::uintBitsToFloat(g.geom.w);
-    // cylinder: z in [zmin, zmax] = [a, b]; disk: the plane z = height = a
+    // cylinder, partial sphere: z in [zmin, zmax] = [a, b]; disk: the plane z = height = a
     const float zhi = g.geom.x == TR_SHAPE_DISK ? a : b;
     *args->bounds_o = RTCBounds{-r, -r, a, 0.0f, r, r, zhi, 0.0f};
 }
@@ -97,7 +99,8 @@ void quadricOccluded(const RTCOccludedFunctionNArguments* args) {
 RTCScene childScene(const Shape& s, const shader::GpuInstance& gpuInstance) {
     RTCDevice dev = embreeDevice();
     RTCScene child = rtcNewScene(dev);
-    if (s.kind == ShapeKind::Cylinder || s.kind == ShapeKind::Disk) {
+    const bool partialSphere = s.kind == ShapeKind::Sphere && (s.zmin > -s.radius || s.zmax < s.radius || s.phimaxTurns < 1.0f);
+    if (s.kind == ShapeKind::Cylinder || s.kind == ShapeKind::Disk || partialSphere) {
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_USER);
         rtcSetGeometryUserPrimitiveCount(g, 1);
         rtcSetGeometryUserData(g, const_cast<shader::GpuInstance*>(&gpuInstance));

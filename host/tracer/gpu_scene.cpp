@@ -296,11 +296,15 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         uint32_t firstTri = uint32_t(out.triangles.size());
         Box obj;
         if (s.kind == ShapeKind::Sphere) {
-            g.geom = glm::uvec4(TR_SHAPE_SPHERE, TR_NONE, firstTri, 0u);
-            obj.lo = glm::vec3(-s.radius);
-            obj.hi = glm::vec3(s.radius);
+            const float zlo = std::max(s.zmin, -s.radius), zhi = std::min(s.zmax, s.radius);
+            if (!(zlo < zhi) || !(s.phimaxTurns > 0.0f && s.phimaxTurns <= 1.0f))
+                throw Error(s.where + ": a sphere needs zmin < zmax within its radius and phimax in (0, 360]");
+            g.geom = glm::uvec4(TR_SHAPE_SPHERE, TR_NONE, glm::floatBitsToUint(zlo), glm::floatBitsToUint(zhi));
+            obj.lo = glm::vec3(-s.radius, -s.radius, zlo);
+            obj.hi = glm::vec3(s.radius, s.radius, zhi);
         } else if (s.kind == ShapeKind::Cylinder) {
-            if (!(s.zmin < s.zmax) || !(s.phimaxTurns > 0.0f && s.phimaxTurns <= 1.0f))
+            if (!(s.zmin < s.zmax) || !std::isfinite(s.zmin) || !std::isfinite(s.zmax) ||
+                !(s.phimaxTurns > 0.0f && s.phimaxTurns <= 1.0f))
                 throw Error(s.where + ": a cylinder needs zmin < zmax and phimax in (0, 360]");
             g.geom = glm::uvec4(TR_SHAPE_CYLINDER, TR_NONE, glm::floatBitsToUint(s.zmin), glm::floatBitsToUint(s.zmax));
             obj.lo = glm::vec3(-s.radius, -s.radius, s.zmin);
@@ -371,7 +375,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         extent = std::max(extent, farthest);
         const bool analytic = s.kind != ShapeKind::Triangles;
         g.boundsLo = glm::vec4(world.lo, analytic ? s.radius : 0.0f);
-        g.boundsHi = glm::vec4(world.hi, analytic && s.kind != ShapeKind::Sphere ? s.phimaxTurns : 0.0f);
+        g.boundsHi = glm::vec4(world.hi, analytic ? s.phimaxTurns : 0.0f);
         g.emission = glm::vec4(s.emission, s.twoSided ? 1.0f : 0.0f);
         g.shade = glm::uvec4(uint32_t(s.material), TR_NONE, s.reverseOrientation ? 1u : 0u, 0u);
 

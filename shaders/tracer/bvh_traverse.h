@@ -40,7 +40,9 @@ KDAR_FN bool trIntersectInstance(uint i, TrRay ray, bool anyHit, INOUT(TrHit) hi
         float ts = 0.0f;
         bool hitIt;
         if (kind == TR_SHAPE_SPHERE) {
-            hitIt = trRaySphere(o, d, kdarInstances[i].boundsLo.w, ray.tmin, hit.t, ts);
+            hitIt = trRayPartialSphere(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
+                                       uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w, ray.tmin,
+                                       hit.t, ts);
         } else if (kind == TR_SHAPE_DISK) {
             hitIt = trRayDisk(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
                               uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w, ray.tmin, hit.t, ts);

@@ -43,8 +43,8 @@ KDAR_FN bool trRayTriangle(vec3 o, vec3 d, vec3 p0, vec3 e1, vec3 e2, float tmin
     return true;
 }
 
-// Sphere of radius r at the origin. Returns the nearest root in (tmin, tmax).
-KDAR_FN bool trRaySphere(vec3 o, vec3 d, float r, float tmin, float tmax, OUT(float) tHit) {
+// The two roots (tn <= tf) of the ray and the sphere of radius r at the origin.
+KDAR_FN bool trSphereRoots(vec3 o, vec3 d, float r, OUT(float) tn, OUT(float) tf) {
     PRECISE float a = trDot(d, d);
     if (!(a > 0.0f)) return false;
     PRECISE float b = trDot(o, d);  // half of the usual b
@@ -61,8 +61,16 @@ KDAR_FN bool trRaySphere(vec3 o, vec3 d, float r, float tmin, float tmax, OUT(fl
         t0 = q / a;
         t1 = c / q;
     }
-    PRECISE float tn = t0 < t1 ? t0 : t1;
-    PRECISE float tf = t0 < t1 ? t1 : t0;
+    tn = t0 < t1 ? t0 : t1;
+    tf = t0 < t1 ? t1 : t0;
+    return true;
+}
+
+// Sphere of radius r at the origin. Returns the nearest root in (tmin, tmax).
+KDAR_FN bool trRaySphere(vec3 o, vec3 d, float r, float tmin, float tmax, OUT(float) tHit) {
+    float tn = 0.0f;
+    float tf = 0.0f;
+    if (!trSphereRoots(o, d, r, tn, tf)) return false;
     if (tn > tmin && tn < tmax) {
         tHit = tn;
         return true;
@@ -81,6 +89,27 @@ KDAR_FN bool trWithinPhimax(float x, float y, float phimaxTurns) {
     PRECISE float phi = trAngleTurns(x, y);
     if (phi >= 1.0f) phi = 0.0f;
     return phi <= phimaxTurns;
+}
+
+// pbrt-v4's partial sphere: z in [zmin, zmax] (each tested only inside ±r, as
+// pbrt does) and φ in [0, phimax]; the near root, else the far one, that is
+// on it. The whole sphere is trRaySphere itself.
+KDAR_FN bool trRayPartialSphere(vec3 o, vec3 d, float r, float zmin, float zmax, float phimaxTurns, float tmin,
+                                float tmax, OUT(float) tHit) {
+    if (zmin <= -r && zmax >= r && phimaxTurns >= 1.0f) return trRaySphere(o, d, r, tmin, tmax, tHit);
+    float tn = 0.0f;
+    float tf = 0.0f;
+    if (!trSphereRoots(o, d, r, tn, tf)) return false;
+    for (int k = 0; k < 2; k = k + 1) {
+        PRECISE float t = k == 0 ? tn : tf;
+        if (!(t > tmin && t < tmax)) continue;
+        PRECISE vec3 p = o + d * t;
+        if ((zmin > -r && p.z < zmin) || (zmax < r && p.z > zmax)) continue;
+        if (!trWithinPhimax(p.x, p.y, phimaxTurns)) continue;
+        tHit = t;
+        return true;
+    }
+    return false;
 }
 
 // pbrt-v4's cylinder: radius r about the z axis, z in [zmin, zmax], angle

@@ -28,7 +28,7 @@
 
 #define TR_NONE 0xFFFFFFFFu
 #define TR_SHAPE_TRIANGLES 0u
-#define TR_SHAPE_SPHERE 1u
+#define TR_SHAPE_SPHERE 1u    // boundsLo.w radius, boundsHi.w phimax in turns, geom.z/w the bits of zmin/zmax (±radius: whole)
 #define TR_SHAPE_CYLINDER 2u  // boundsLo.w radius, boundsHi.w phimax in turns, geom.z/w the bits of zmin/zmax
 #define TR_SHAPE_DISK 3u      // boundsLo.w radius, boundsHi.w phimax in turns, geom.z/w the bits of height/innerradius
 #define TR_MAT_DIFFUSE 0u
@@ -78,7 +78,7 @@ struct GpuInstance {
     vec4 boundsHi;  // w: cylinder or disk phimax in turns (0, 1]
     vec4 emission;  // rgb: area-light radiance L; w: 1 = two-sided
     uvec4 geom;     // x kind (TR_SHAPE_*), y root node (TR_NONE: empty), z first triangle, w triangle count
-                    // (cylinder: z, w floatBitsToUint of zmin, zmax; disk: of height, innerradius)
+                    // (sphere, cylinder: z, w floatBitsToUint of zmin, zmax; disk: of height, innerradius)
     uvec4 shade;    // x material, y area-light index or TR_NONE, z reverseOrientation, w unused
 };
 

@@ -110,6 +110,12 @@ KDAR_FN PRECISE float trTriangleWorldArea(TrXform x, uint tri) {
     return 0.5f * trLength(trCross(trXfVector(x.fwd, trXyz(kdarTriangles[tri].e1)),
                                    trXfVector(x.fwd, trXyz(kdarTriangles[tri].e2))));
 }
+// A sphere instance that is not cut by zmin, zmax or phimax.
+KDAR_FN bool trIsWholeSphere(uint inst) {
+    PRECISE float r = kdarInstances[inst].boundsLo.w;
+    return uintBitsToFloat(kdarInstances[inst].geom.z) <= -r && uintBitsToFloat(kdarInstances[inst].geom.w) >= r &&
+           kdarInstances[inst].boundsHi.w >= 1.0f;
+}
 KDAR_FN PRECISE float trAnalyticWorldArea(TrXform x, uint inst, vec3 n0) {
     vec3 t1;
     vec3 t2;
@@ -124,8 +130,11 @@ KDAR_FN PRECISE float trAnalyticWorldArea(TrXform x, uint inst, vec3 n0) {
     } else if (kind == TR_SHAPE_DISK) {
         PRECISE float ri = uintBitsToFloat(kdarInstances[inst].geom.w);
         objectArea = (TR_PI * kdarInstances[inst].boundsHi.w) * (r * r - ri * ri);
-    } else {
+    } else if (trIsWholeSphere(inst)) {
         objectArea = 4.0f * TR_PI * r * r;
+    } else {  // a band of the sphere has the area of the cylinder around it (Archimedes)
+        PRECISE float height = uintBitsToFloat(kdarInstances[inst].geom.w) - uintBitsToFloat(kdarInstances[inst].geom.z);
+        objectArea = (2.0f * TR_PI * kdarInstances[inst].boundsHi.w) * r * height;
     }
     return objectArea * jac;
 }
@@ -160,9 +169,16 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
             PRECISE float rr = sqrt(trLerp(ri * ri, r * r, lt));
             n0 = vec3(0.0f, 0.0f, 1.0f);
             po = vec3(sc.y * rr, sc.x * rr, uintBitsToFloat(kdarInstances[inst].geom.z));
-        } else {
+        } else if (trIsWholeSphere(inst)) {
             n0 = trUniformSphere(ls, lt);
             po = n0 * r;
+        } else {  // a partial sphere: z uniform (uniform by area, Archimedes), φ by ls
+            PRECISE vec2 sc = trSinCosTurns(ls * kdarInstances[inst].boundsHi.w);
+            PRECISE float z = trLerp(uintBitsToFloat(kdarInstances[inst].geom.z),
+                                     uintBitsToFloat(kdarInstances[inst].geom.w), lt);
+            PRECISE float rho = sqrt(max(r * r - z * z, 0.0f));
+            po = vec3(sc.y * rho, sc.x * rho, z);
+            n0 = po / r;
         }
         pl = trXfPoint(x.fwd, po);
         nw = trXfNormal(x.inv, n0);
@@ -486,15 +502,21 @@ KDAR_FN vec2 trSurfaceUv(TrHit hit, vec3 p, float time) {
     if (hit.tri == TR_NONE) {
         PRECISE vec3 po = trXfPoint(trInstanceXformAt(hit.inst, time).inv, p);
         uint kind = kdarInstances[hit.inst].geom.x;
-        if (kind == TR_SHAPE_SPHERE) return trSphereUv(po);
+        if (kind == TR_SHAPE_SPHERE && trIsWholeSphere(hit.inst)) return trSphereUv(po);
         PRECISE float phi = trAngleTurns(po.x, po.y);
         if (phi >= 1.0f) phi = 0.0f;
         PRECISE float u = phi / kdarInstances[hit.inst].boundsHi.w;
         PRECISE float a = uintBitsToFloat(kdarInstances[hit.inst].geom.z);
         PRECISE float b = uintBitsToFloat(kdarInstances[hit.inst].geom.w);
+        PRECISE float r = kdarInstances[hit.inst].boundsLo.w;
+        if (kind == TR_SHAPE_SPHERE) {  // pbrt's (φ/phimax, (θ − θ(zmin))/(θ(zmax) − θ(zmin))), θ in turns
+            PRECISE float theta = trAngleTurns(po.z, sqrt(po.x * po.x + po.y * po.y));
+            PRECISE float t0 = trAngleTurns(a, sqrt(max(r * r - a * a, 0.0f)));
+            PRECISE float t1 = trAngleTurns(b, sqrt(max(r * r - b * b, 0.0f)));
+            return vec2(u, (theta - t0) / (t1 - t0));
+        }
         if (kind == TR_SHAPE_CYLINDER) return vec2(u, (po.z - a) / (b - a));  // pbrt's (φ/phimax, (z − zmin)/(zmax − zmin))
         // the disk's: (φ/phimax, (radius − r)/(radius − innerradius))
-        PRECISE float r = kdarInstances[hit.inst].boundsLo.w;
         PRECISE float rho = sqrt(po.x * po.x + po.y * po.y);
         return vec2(u, (r - rho) / (r - b));
     }
