@@ -22,6 +22,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 #   cmake -S . -B build-asan -G Ninja -DKDAR_SANITIZE=ON && cmake --build build-asan
 #   ctest --test-dir build-asan -L cpu
 # At -O1: it builds in much less time than -O2 and the reports are as exact.
+# (The tests' own files at -O0 were measured: 18 s less to build, 87 s more to
+# run, as the shader headers they compile run in them too.)
 option(KDAR_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(KDAR_SANITIZE)
   set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")

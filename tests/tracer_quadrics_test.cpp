@@ -26,6 +26,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "green_mean.h"
 #include "kdar/sampler.h"
@@ -42,6 +43,26 @@ namespace {
 const TracerKind kTracers[] = {TracerKind::Shared, TracerKind::Embree};
 const char* name(TracerKind t) { return t == TracerKind::Shared ? "shared" : "embree"; }
 const double kPi = 3.14159265358979323846;
+
+// A scene (pbrt text) whose image mean has a closed form.
+struct ClosedForm {
+    const char* what;
+    std::string scene;
+    double truth;
+};
+
+// Each case's 16 × 16 image at 64 spp, with both tracers, within 4 standard
+// errors (and 2e-4 of the truth for the polynomial atan and sin/cos), the
+// error small enough to tell the cases apart.
+void expectClosedForms(const std::vector<ClosedForm>& cases, std::uint32_t seed) {
+    for (const ClosedForm& c : cases)
+        for (TracerKind tracer : kTracers) {
+            const test::Mean m = test::greenMean(c.scene, "quadric.pbrt", 64, tracer, seed);
+            EXPECT_NEAR(m.value, c.truth, 4.0 * m.standardError + 2e-4 * c.truth)
+                << c.what << " " << name(tracer) << " ± " << m.standardError;
+            EXPECT_LT(m.standardError, 0.02 * c.truth) << c.what;
+        }
+}
 
 // Camera 0.5 from a tiny diffuse patch (ρ = 0.5) at the origin facing +x, with
 // a 4° field of view: the patch fills the image. The cylinder (`shape`) emits
@@ -63,25 +84,18 @@ double wallIrradiance(double R, double h) { return 2.0 * (R * h / (R * R + h * h
 TEST(TracerQuadrics, IrradianceInsideAnEmittingCylinderIsTheClosedForm) {
     const double R = 10.0, h = 7.0;
     const double full = 0.5 * wallIrradiance(R, h) / kPi;
-    struct Case {
-        const char* what;
-        std::string transform, shape;
-        double truth;
-    } cases[] = {
-        {"whole turn", "", "Shape \"cylinder\" \"float radius\" 10 \"float zmin\" -7 \"float zmax\" 7", full},
-        {"phimax 180", "", "Shape \"cylinder\" \"float radius\" 10 \"float zmin\" -7 \"float zmax\" 7 \"float phimax\" 180",
-         0.5 * full},
-        {"scaled in z", "Scale 1 1 2\n", "Shape \"cylinder\" \"float radius\" 10 \"float zmin\" -3.5 \"float zmax\" 3.5",
-         full},
-        {"scaled in x y", "Scale 2 2 1\n", "Shape \"cylinder\" \"float radius\" 5 \"float zmin\" -7 \"float zmax\" 7", full},
-    };
-    for (const Case& c : cases)
-        for (TracerKind tracer : kTracers) {
-            const test::Mean m = test::greenMean(insideCylinder(c.transform, c.shape), "cyl.pbrt", 64, tracer, 5);
-            EXPECT_NEAR(m.value, c.truth, 4.0 * m.standardError + 2e-4 * c.truth)
-                << c.what << " " << name(tracer) << " ± " << m.standardError;
-            EXPECT_LT(m.standardError, 0.02 * c.truth) << c.what;
-        }
+    const std::string wall = "Shape \"cylinder\" \"float radius\" 10 \"float zmin\" -7 \"float zmax\" 7";
+    expectClosedForms(
+        {
+            {"whole turn", insideCylinder("", wall), full},
+            {"phimax 180", insideCylinder("", wall + " \"float phimax\" 180"), 0.5 * full},
+            {"scaled in z",
+             insideCylinder("Scale 1 1 2\n", "Shape \"cylinder\" \"float radius\" 10 \"float zmin\" -3.5 \"float zmax\" 3.5"),
+             full},
+            {"scaled in x y",
+             insideCylinder("Scale 2 2 1\n", "Shape \"cylinder\" \"float radius\" 5 \"float zmin\" -7 \"float zmax\" 7"), full},
+        },
+        5);
     // The field of view is not mistaken for the answer: a shorter cylinder gives less.
     EXPECT_GT(full - 0.5 * wallIrradiance(R, 1.0) / kPi, 0.1 * full);
 }
@@ -138,28 +152,22 @@ std::string underDisk(const std::string& transform, const std::string& shape) {
 
 TEST(TracerQuadrics, IrradianceUnderADiskLightIsTheClosedForm) {
     auto E = [](double R, double ri, double d) { return kPi * (R * R / (R * R + d * d) - ri * ri / (ri * ri + d * d)); };
-    struct Case {
-        const char* what;
-        std::string transform, shape;
-        double truth;
-    } cases[] = {
-        {"disk", "", "Shape \"disk\" \"float radius\" 3", 0.5 * E(3, 0, 2) / kPi},
-        {"annulus", "", "Shape \"disk\" \"float radius\" 3 \"float innerradius\" 1.5", 0.5 * E(3, 1.5, 2) / kPi},
-        {"quarter annulus", "", "Shape \"disk\" \"float radius\" 3 \"float innerradius\" 1.5 \"float phimax\" 90",
-         0.25 * 0.5 * E(3, 1.5, 2) / kPi},
-        {"height and scale", "Scale 3 3 1\n", "Shape \"disk\" \"float radius\" 1 \"float height\" 0", 0.5 * E(3, 0, 2) / kPi},
-    };
-    for (const Case& c : cases)
-        for (TracerKind tracer : kTracers) {
-            const test::Mean m = test::greenMean(underDisk(c.transform, c.shape), "disk.pbrt", 64, tracer, 7);
-            EXPECT_NEAR(m.value, c.truth, 4.0 * m.standardError + 2e-4 * c.truth)
-                << c.what << " " << name(tracer) << " ± " << m.standardError;
-            EXPECT_LT(m.standardError, 0.02 * c.truth) << c.what;
-        }
+    expectClosedForms(
+        {
+            {"disk", underDisk("", "Shape \"disk\" \"float radius\" 3"), 0.5 * E(3, 0, 2) / kPi},
+            {"annulus", underDisk("", "Shape \"disk\" \"float radius\" 3 \"float innerradius\" 1.5"),
+             0.5 * E(3, 1.5, 2) / kPi},
+            {"quarter annulus",
+             underDisk("", "Shape \"disk\" \"float radius\" 3 \"float innerradius\" 1.5 \"float phimax\" 90"),
+             0.25 * 0.5 * E(3, 1.5, 2) / kPi},
+            {"height and scale", underDisk("Scale 3 3 1\n", "Shape \"disk\" \"float radius\" 1 \"float height\" 0"),
+             0.5 * E(3, 0, 2) / kPi},
+        },
+        7);
 }
 
-// A disk at z = −1 seen from the origin straight down (right = +x, up = +y
-// after LookAt 0 0 0 → 0 0 −1 with up +y), a checkerboard of 2 × 2 squares
+// A disk at z = −1 seen from the origin straight down (up = +y after LookAt
+// 0 0 0 → 0 0 −1 with up +y; only the mirror about the centre row is used), a checkerboard of 2 × 2 squares
 // over (u, v), lit by a point light at the camera: u = φ/phimax puts the
 // φ < 180° half (y > 0, the top) in u < 1/2; v = (R − r)/(R − ri) puts the
 // outer ring (r > 1.5 of R = 2, ri = 1) in v < 1/2.
@@ -217,25 +225,15 @@ std::string insideSphere(const std::string& shape) {
 
 TEST(TracerQuadrics, IrradianceInsideAnEmittingPartialSphereIsTheClosedForm) {
     auto cap = [](double cosAlpha) { return kPi * (1.0 - cosAlpha * cosAlpha); };  // πL·sin²α
-    struct Case {
-        const char* what;
-        std::string shape;
-        double truth;
-    } cases[] = {
-        {"hemisphere", "Shape \"sphere\" \"float radius\" 10 \"float zmin\" 0", 0.5 * cap(0.0) / kPi},
-        {"cap", "Shape \"sphere\" \"float radius\" 10 \"float zmin\" 5", 0.5 * cap(0.5) / kPi},
-        {"band", "Shape \"sphere\" \"float radius\" 10 \"float zmin\" 5 \"float zmax\" 9",
-         0.5 * (cap(0.5) - cap(0.9)) / kPi},
-        {"half cap", "Shape \"sphere\" \"float radius\" 10 \"float zmin\" 5 \"float phimax\" 180",
-         0.5 * 0.5 * cap(0.5) / kPi},
-    };
-    for (const Case& c : cases)
-        for (TracerKind tracer : kTracers) {
-            const test::Mean m = test::greenMean(insideSphere(c.shape), "cap.pbrt", 64, tracer, 9);
-            EXPECT_NEAR(m.value, c.truth, 4.0 * m.standardError + 2e-4 * c.truth)
-                << c.what << " " << name(tracer) << " ± " << m.standardError;
-            EXPECT_LT(m.standardError, 0.02 * c.truth) << c.what;
-        }
+    const std::string sphere = "Shape \"sphere\" \"float radius\" 10 \"float zmin\" ";
+    expectClosedForms(
+        {
+            {"hemisphere", insideSphere(sphere + "0"), 0.5 * cap(0.0) / kPi},
+            {"cap", insideSphere(sphere + "5"), 0.5 * cap(0.5) / kPi},
+            {"band", insideSphere(sphere + "5 \"float zmax\" 9"), 0.5 * (cap(0.5) - cap(0.9)) / kPi},
+            {"half cap", insideSphere(sphere + "5 \"float phimax\" 180"), 0.5 * 0.5 * cap(0.5) / kPi},
+        },
+        9);
 }
 
 TEST(TracerQuadrics, PartialSphereUvIsPbrtsThetaBetweenItsCuts) {

@@ -43,17 +43,11 @@ KDAR_FN bool trRayTriangle(vec3 o, vec3 d, vec3 p0, vec3 e1, vec3 e2, float tmin
     return true;
 }
 
-// The two roots (tn <= tf) of the ray and the sphere of radius r at the origin.
-KDAR_FN bool trSphereRoots(vec3 o, vec3 d, float r, OUT(float) tn, OUT(float) tf) {
-    PRECISE float a = trDot(d, d);
-    if (!(a > 0.0f)) return false;
-    PRECISE float b = trDot(o, d);  // half of the usual b
-    PRECISE float tc = -b / a;
-    PRECISE vec3 l = o + d * tc;     // closest approach to the centre
-    PRECISE float disc = r * r - trDot(l, l);
-    if (disc < 0.0f) return false;
+// The roots tn <= tf of a·t² + 2b·t + c = 0 (b: half the usual b) from the
+// discriminant disc = r² − |closest approach|² ≥ 0 and tc = −b/a, as Haines et
+// al. compute them (no cancellation between b and the root).
+KDAR_FN void trRobustRoots(float a, float b, float c, float disc, float tc, OUT(float) tn, OUT(float) tf) {
     PRECISE float h = sqrt(a * disc);
-    PRECISE float c = trDot(o, o) - r * r;
     PRECISE float q = b > 0.0f ? -(b + h) : h - b;
     PRECISE float t0 = tc;
     PRECISE float t1 = tc;
@@ -63,6 +57,19 @@ KDAR_FN bool trSphereRoots(vec3 o, vec3 d, float r, OUT(float) tn, OUT(float) tf
     }
     tn = t0 < t1 ? t0 : t1;
     tf = t0 < t1 ? t1 : t0;
+}
+
+// The two roots (tn <= tf) of the ray and the sphere of radius r at the origin.
+KDAR_FN bool trSphereRoots(vec3 o, vec3 d, float r, OUT(float) tn, OUT(float) tf) {
+    PRECISE float a = trDot(d, d);
+    if (!(a > 0.0f)) return false;
+    PRECISE float b = trDot(o, d);  // half of the usual b
+    PRECISE float tc = -b / a;
+    PRECISE vec3 l = o + d * tc;     // closest approach to the centre
+    PRECISE float disc = r * r - trDot(l, l);
+    if (disc < 0.0f) return false;
+    PRECISE float c = trDot(o, o) - r * r;
+    trRobustRoots(a, b, c, disc, tc, tn, tf);
     return true;
 }
 
@@ -127,17 +134,10 @@ KDAR_FN bool trRayCylinder(vec3 o, vec3 d, float r, float zmin, float zmax, floa
     PRECISE float ly = o.y + d.y * tc;
     PRECISE float disc = r * r - (lx * lx + ly * ly);
     if (disc < 0.0f) return false;
-    PRECISE float h = sqrt(a * disc);
     PRECISE float c = (o.x * o.x + o.y * o.y) - r * r;
-    PRECISE float q = b > 0.0f ? -(b + h) : h - b;
-    PRECISE float t0 = tc;
-    PRECISE float t1 = tc;
-    if (q != 0.0f) {
-        t0 = q / a;
-        t1 = c / q;
-    }
-    PRECISE float tn = t0 < t1 ? t0 : t1;
-    PRECISE float tf = t0 < t1 ? t1 : t0;
+    float tn = 0.0f;
+    float tf = 0.0f;
+    trRobustRoots(a, b, c, disc, tc, tn, tf);
     for (int k = 0; k < 2; k = k + 1) {
         PRECISE float t = k == 0 ? tn : tf;
         if (!(t > tmin && t < tmax)) continue;
