@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <random>
 
+#include "green_mean.h"
 #include "tracer/embree_tracer.h"
 #include "tracer/gpu_scene.h"
 #include "tracer/shared_tracer.h"
@@ -93,7 +94,7 @@ TEST(TracerCompare, MovingSceneSharedMatchesEmbree) {
 }
 
 TEST(TracerCompare, RotatingSceneAgreesApproximately) {
-    // Embree samples our nlerp rule at 33 steps: not exact, so only most rays agree.
+    // Embree samples our nlerp rule at 129 steps: not exact, so only most rays agree.
     SyntheticSceneOptions o;
     o.triangles = 200;
     o.spheres = 20;
@@ -103,6 +104,29 @@ TEST(TracerCompare, RotatingSceneAgreesApproximately) {
     Scene scene = makeSyntheticScene(o);
     Agreement a = compareTracers(scene, true, 20000, 13);
     EXPECT_GE(double(a.sameHit), 0.99 * a.rays);
+}
+
+// An area light whose rotation changes over the shutter (Embree samples our
+// rule at its most time steps): its shadow rays must not meet Embree's
+// interpolated instance short of the point our rule sampled on it. With 33
+// steps Embree's image was 1.5 % dark here (a helper's review, session 11).
+TEST(TracerCompare, ARotatingAreaLightIsAsBrightInBothTracers) {
+    const std::string text =
+        "LookAt 0 0 1  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 4\n"
+        "Integrator \"path\" \"integer maxdepth\" 1\nWorldBegin\n"
+        "Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5]\n"
+        "Shape \"trianglemesh\" \"point3 P\" [-0.1 -0.1 0  0.1 -0.1 0  0.1 0.1 0  -0.1 0.1 0] \"integer indices\" [0 1 2 0 2 3]\n"
+        "AttributeBegin\nActiveTransform StartTime\nTranslate 0 0 2\nRotate 90 0 1 0\n"
+        "ActiveTransform EndTime\nTranslate 0 0 2\nRotate 90 0 1 0\nRotate 120 1 0 0\nScale 1 0.5 1\n"
+        "ActiveTransform All\nMaterial \"diffuse\" \"rgb reflectance\" [0 0 0]\nAreaLightSource \"diffuse\" \"rgb L\" [1 1 1]\n"
+        "Shape \"cylinder\" \"float radius\" 0.5 \"float zmin\" -2 \"float zmax\" 2 \"float phimax\" 180\n"
+        "AttributeEnd\n";
+    const test::Mean shared = test::greenMean(text, "rotating.pbrt", 1024, TracerKind::Shared, 3);
+    const test::Mean embree = test::greenMean(text, "rotating.pbrt", 1024, TracerKind::Embree, 3);
+    ASSERT_GT(shared.value, 0.03);
+    EXPECT_NEAR(embree.value / shared.value, 1.0, 0.004)
+        << "shared " << shared.value << " ± " << shared.standardError << ", embree " << embree.value << " ± "
+        << embree.standardError;
 }
 
 }  // namespace

@@ -11,7 +11,10 @@
 namespace kdar {
 namespace {
 
-constexpr unsigned kSampledSteps = 33;
+// Embree's most (RTC_MAX_TIME_STEP_COUNT): with 33 a light rotating 120° over
+// the shutter came out 1.5 % dark (its shadow rays met the interpolated
+// instance short of the point the exact rule sampled), with 129 within 0.01 %.
+constexpr unsigned kSampledSteps = RTC_MAX_TIME_STEP_COUNT;
 
 // Embree's RayK::valid(): |origin| and |direction| components at most
 // FLT_LARGE (1.844e18), finite tnear/tfar. Its release build asserts on this

@@ -3,7 +3,8 @@
 // Embree's instance motion blur. The motion rule matches ours exactly when an
 // instance's rotation does not change (2 time steps: Embree lerps the matrices,
 // which equals T lerp · R · S lerp); a changing rotation is sampled from our
-// rule at 33 time steps that Embree interpolates linearly (docs/tracers.md).
+// rule at 129 time steps (Embree's most) that Embree interpolates linearly
+// (docs/tracers.md).
 #pragma once
 
 #include <vector>
@@ -25,7 +26,7 @@ public:
 
     bool closest(const shader::TrRay& ray, shader::TrHit& hit) const;
     bool occluded(const shader::TrRay& ray) const;
-    // How many instances are exact (2 steps) / sampled (33 steps) in Embree.
+    // How many instances are exact (2 steps) / sampled (129 steps) in Embree.
     int exactMotionCount() const { return exactMotion_; }
     int sampledMotionCount() const { return sampledMotion_; }
 
