@@ -45,14 +45,13 @@ set_target_properties(kdar PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
 # (taken from its source list, so a file added there is covered). An edit to
 # any of them re-runs configure (CMAKE_CONFIGURE_DEPENDS) and gives new keys,
 # so no stale reference is reused.
+# Every shared tracer header by glob: one added later (layered.h was missed
+# by the list this replaced, so editing it kept stale references) is covered.
+file(GLOB KDAR_TRACER_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/tracer/*.h)
+list(SORT KDAR_TRACER_HEADERS)
 set(KDAR_PIXEL_SOURCES
   ${PROJECT_SOURCE_DIR}/shaders/prelude.h ${PROJECT_SOURCE_DIR}/shaders/rng.h ${PROJECT_SOURCE_DIR}/shaders/lds.h
-  ${PROJECT_SOURCE_DIR}/shaders/tracer/bsdf.h ${PROJECT_SOURCE_DIR}/shaders/tracer/bvh_traverse.h
-  ${PROJECT_SOURCE_DIR}/shaders/tracer/camera.h
-  ${PROJECT_SOURCE_DIR}/shaders/tracer/envmap.h ${PROJECT_SOURCE_DIR}/shaders/tracer/intersect.h
-  ${PROJECT_SOURCE_DIR}/shaders/tracer/motion.h ${PROJECT_SOURCE_DIR}/shaders/tracer/ray.h
-  ${PROJECT_SOURCE_DIR}/shaders/tracer/scene_abi.h ${PROJECT_SOURCE_DIR}/shaders/tracer/shading.h
-  ${PROJECT_SOURCE_DIR}/shaders/tracer/texture.h ${PROJECT_SOURCE_DIR}/shaders/tracer/tmath.h
+  ${KDAR_TRACER_HEADERS}
   ${CMAKE_CURRENT_SOURCE_DIR}/sampler/sobol.h ${CMAKE_CURRENT_SOURCE_DIR}/sampler/sobol_points.h)
 get_target_property(kdar_host_sources kdar_host SOURCES)
 foreach(f IN LISTS kdar_host_sources)

@@ -1,4 +1,5 @@
-// green_mean.h — a scene (pbrt text) rendered by the random sampler at 16 × 16,
+// green_mean.h — a scene rendered by the random sampler (renderRandomScene),
+// and (greenMean) a scene's pbrt text rendered so at 16 × 16,
 // reduced to its image's green-channel mean and that mean's standard error over
 // pixels (each pixel an independent estimate): what the tracers' closed-form
 // tests compare with their truths.
@@ -20,6 +21,13 @@ struct Mean {
     double value = 0.0, standardError = 0.0;
 };
 
+// The scene rendered by the random sampler with settings s (size, spp, seed)
+// through `tracer`.
+inline RenderResult renderRandomScene(const Scene& scene, const SamplerSettings& s, TracerKind tracer) {
+    const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, s.seed);
+    return renderRandom(*f, s);
+}
+
 inline Mean greenMean(const std::string& text, const std::string& path, int spp, TracerKind tracer,
                       std::uint32_t seed) {
     const Scene scene = parseSceneString(text, path);
@@ -28,8 +36,7 @@ inline Mean greenMean(const std::string& text, const std::string& path, int spp,
     s.height = 16;
     s.spp = spp;
     s.seed = seed;
-    const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, seed);
-    const RenderResult r = renderRandom(*f, s);
+    const RenderResult r = renderRandomScene(scene, s, tracer);
     double sum = 0.0, sum2 = 0.0;
     const size_t n = size_t(s.width) * s.height;
     for (size_t p = 0; p < n; ++p) {

@@ -119,8 +119,7 @@ TEST(TracerQuadrics, UvIsPbrtsAngleOverPhimaxAndHeight) {
         s.height = 32;
         s.spp = 4;
         s.seed = 3;
-        const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, s.seed);
-        const RenderResult r = renderRandom(*f, s);
+        const RenderResult r = test::renderRandomScene(scene, s, tracer);
         // Quadrant means; the view (±30° about +x) sees φ in [0, 30°] on the
         // right (u < 1/4: tex1 below the middle, tex2 above) and φ < 0 on the
         // left, which phimax 120° leaves open (black).
@@ -187,8 +186,7 @@ TEST(TracerQuadrics, DiskUvIsPbrtsAngleAndRadius) {
     s.spp = 16;  // the light's falloff across a pixel averages out
     s.seed = 2;
     for (TracerKind tracer : kTracers) {
-        const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, s.seed);
-        const RenderResult r = renderRandom(*f, s);
+        const RenderResult r = test::renderRandomScene(scene, s, tracer);
         // The ratio of two pixels mirrored about the image's centre row (y ↔ −y:
         // the same shading, u on the other side of 1/2) at radii inside and
         // outside r = 1.5. Pixel (x, y) looks along (tan 50°·(2x/W − 1), …, −1).
@@ -254,8 +252,7 @@ TEST(TracerQuadrics, PartialSphereUvIsPbrtsThetaBetweenItsCuts) {
     s.spp = 1;
     s.seed = 4;
     for (TracerKind tracer : kTracers) {
-        const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, s.seed);
-        const RenderResult r = renderRandom(*f, s);
+        const RenderResult r = test::renderRandomScene(scene, s, tracer);
         const double k = std::tan(60.0 * kPi / 180.0);
         int inner = 0, outer = 0;
         for (int y = 0; y < s.height; ++y)
