@@ -39,8 +39,6 @@ using kdar::test::LinearIntegrand;
 
 namespace {
 
-constexpr double kU = 0x1p-24;
-
 RenderSpace spaceD(int D) {
     if (D == 2) return makeRenderSpace(false, false, false);
     if (D == 3) return makeRenderSpace(true, false, false);

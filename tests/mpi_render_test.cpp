@@ -86,16 +86,20 @@ TEST_P(MpiEveryScene, OneToFourRanksWriteTheBytesOfOneProcess) {
     }
 }
 
-std::vector<SceneOnDevice> everySceneOnBothDevices() {
+// Every bundled scene on the CPU reference; on lavapipe the two ends of the
+// render space, D = 7 (default) and D = 2 (pinhole_static). lavapipe's image of
+// every scene equals the CPU reference's (VulkanCrosscheckCli), so the other
+// five would check the ranks' split again at 17 s each (11 lavapipe processes).
+std::vector<SceneOnDevice> scenesOnDevices() {
     std::vector<SceneOnDevice> out;
-    for (const char* device : {"cpu", "lavapipe"})
-        for (const char* s : {"default.pbrt", "motion_balls.pbrt", "pinhole_static.pbrt", "pool_dof.pbrt",
-                              "soft_shadows.pbrt", "street.pbrt", "detailed_dof.pbrt"})
-            out.push_back({s, device});
+    for (const char* s : {"default.pbrt", "motion_balls.pbrt", "pinhole_static.pbrt", "pool_dof.pbrt",
+                          "soft_shadows.pbrt", "street.pbrt", "detailed_dof.pbrt"})
+        out.push_back({s, "cpu"});
+    for (const char* s : {"default.pbrt", "pinhole_static.pbrt"}) out.push_back({s, "lavapipe"});
     return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, MpiEveryScene, ::testing::ValuesIn(everySceneOnBothDevices()),
+INSTANTIATE_TEST_SUITE_P(Scenes, MpiEveryScene, ::testing::ValuesIn(scenesOnDevices()),
                          [](const auto& info) {
                              const std::string n = info.param.scene;
                              return n.substr(0, n.find('.')) + "_" + info.param.device;

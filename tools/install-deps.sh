@@ -15,7 +15,7 @@ packages=(
   libosd-dev  # OpenSubdiv: the reference the loopsubdiv tests compare with
   colord-data  # the CIE 1931 observer and standard illuminants: spectra to RGB (host/scene/cie.h)
   libopenmpi-dev openmpi-bin  # mpirun renders (docs/scale-out.md) and the ctest label mpi
-  clang libclang-rt-14-dev  # the fuzz step of .ci/run: clang and its libFuzzer/ASan/UBSan runtimes
+  clang libclang-rt-14-dev  # the fuzz step and the sanitized tree of .ci/run: clang and its libFuzzer/ASan/UBSan runtimes
 )
 
 missing=()
