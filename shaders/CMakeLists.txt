@@ -14,8 +14,10 @@ set(KDAR_KERNELS
   kd_gen_plan.comp
   kd_select.comp
   kd_throw.comp
+  kd_throw_one.comp
   kd_trace.comp
   kd_insert.comp
+  kd_insert_direct.comp
   kd_noise.comp
   kd_splat_samples.comp
   kd_splat_leaves.comp

@@ -113,6 +113,37 @@ TEST(VulkanBenchCli, DevicesSideBySideAndBitIdentical) {
     EXPECT_EQ(dir.entries(), std::vector<std::string>{"bench.json"});  // no temp file left behind
 }
 
+// --kernel-times: a timestamp pair around each kernel's dispatches. With the
+// defaults (one try, direct darts) a round runs kd_select, kd_throw_one,
+// kd_trace and kd_insert_direct, and the splat its three kernels; never the
+// Poisson throw or the splitting insert. The kernels' times are what the stages
+// report, and no stage time is lost (its stage pair is not recorded then).
+TEST(VulkanBenchCli, KernelTimesNameEveryKernelThatRan) {
+    kdar::test::TempDir dir("kdar-bench");
+    const std::string json = dir.file("bench.json");
+    CliRun r = kdarCli(std::string("bench --devices --sizes 24x16 --spp 2 --kernel-times --vulkan-device ") +
+                       testDeviceName() + " --json " + json);
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, "per kernel: ")) << r.output;
+    const nlohmann::json v = nlohmann::json::parse(readFile(json))["sizes"][0]["vulkan"];
+    ASSERT_TRUE(v.contains("kernel_seconds")) << v.dump(2);
+    const nlohmann::json& k = v["kernel_seconds"];
+    double kernelsSum = 0.0;
+    for (const char* ran : {"kd_select", "kd_throw_one", "kd_trace", "kd_insert_direct", "kd_splat_samples",
+                            "kd_splat_leaves", "kd_splat_pixels"}) {
+        ASSERT_TRUE(k.contains(ran)) << ran << "\n" << k.dump(2);
+        EXPECT_GT(k[ran].get<double>(), 0.0) << ran;
+        EXPECT_TRUE(contains(r.output, std::string(ran) + " ")) << ran << "\n" << r.output;
+    }
+    for (const char* idle : {"kd_throw", "kd_insert"})
+        EXPECT_TRUE(!k.contains(idle) || k[idle].get<double>() == 0.0) << idle << "\n" << k.dump(2);
+    for (const auto& [name, sec] : k.items()) kernelsSum += sec.get<double>();
+    double stagesSum = 0.0;
+    for (const auto& [name, sec] : v["device_seconds"].items()) stagesSum += sec.get<double>();
+    EXPECT_NEAR(kernelsSum, stagesSum, 1e-9 + 1e-9 * stagesSum);
+    EXPECT_GT(v["device_seconds"]["rounds"].get<double>(), 0.0);
+}
+
 TEST(VulkanBenchCli, BadArgumentsFailClearly) {
     CliRun none = kdarCli("bench --sizes 16x12");
     EXPECT_EQ(none.exitCode, 1) << none.output;

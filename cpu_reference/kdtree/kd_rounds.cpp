@@ -1,6 +1,9 @@
 // kd_rounds.cpp — CPU twin of the round kernels shaders/kd_select.comp,
 // kd_throw.comp, kd_trace.comp and kd_insert.comp (paper §4, §5; DESIGN.md §3
-// stage 2.2–2.3). Tests: tests/sampler_kdtree_test.cpp, tests/kd_kernels_test.cpp.
+// stage 2.2–2.3), and of kd_throw_one.comp and kd_insert_direct.comp, the
+// GPU's kernels for the one-try and direct-dart paths of the same functions
+// (kdThrowDart, kdInsertDart take them here). Tests:
+// tests/sampler_kdtree_test.cpp, tests/kd_kernels_test.cpp.
 //
 // The trees of a wave are independent (each round of tree t reads and writes only
 // tree t's ranges, and an evaluation depends only on its point), so the CPU runs

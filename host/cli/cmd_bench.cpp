@@ -78,6 +78,7 @@ struct BenchOptions {
     std::string vulkanDevice = "lavapipe";
     std::string json;
     bool warmup = true;
+    bool kernelTimes = false;  // --kernel-times: a timestamp pair around every kd kernel's dispatches
 };
 
 struct Size {
@@ -91,6 +92,7 @@ struct SideRun {
     RenderResult result;
     std::map<std::string, double> deviceSeconds;  // Vulkan only: GPU timestamps per stage
     std::vector<std::uint32_t> invocations;       // Vulkan only: of each kd dispatch of the render
+    std::map<std::string, double> kernelSeconds;  // Vulkan with --kernel-times: GPU time per kernel
 };
 
 // Median and 10th percentile of the invocations per dispatch.
@@ -140,11 +142,14 @@ double stageSeconds(const RenderStats& st, const std::string& name) {
 
 // The device the user asked for, made for one image size (the uploaded scene
 // depends on it). kdar::Error naming --vulkan-device when there is none.
-std::unique_ptr<VulkanRenderDevice> openDevice(const std::string& choice, const Scene& scene,
-                                               const RenderSpace& space, const SamplerSettings& s) {
+std::unique_ptr<VulkanRenderDevice> openDevice(const BenchOptions& o, const Scene& scene, const RenderSpace& space,
+                                               const SamplerSettings& s) {
+    const std::string& choice = o.vulkanDevice;
     std::string why;
-    std::unique_ptr<VulkanRenderDevice> device =
-        VulkanRenderDevice::create(scene, space, s.width, s.height, s.seed, *vk::parseDevicePreference(choice), &why);
+    VulkanWaveOptions options;
+    options.timeEachKernel = o.kernelTimes;
+    std::unique_ptr<VulkanRenderDevice> device = VulkanRenderDevice::create(
+        scene, space, s.width, s.height, s.seed, *vk::parseDevicePreference(choice), &why, options);
     if (!device)
         throw Error(fmt::format("bench --devices needs a Vulkan device (--vulkan-device {}): {}", choice, why));
     return device;
@@ -182,6 +187,7 @@ SideRun runVulkan(const BenchOptions& o, VulkanRenderDevice& device, const Sampl
     // deviceSeconds accumulates over the backend's life: keep only this render's.
     std::map<std::string, double> before;
     for (const char* st : kDeviceStages) before[st] = backend.deviceSeconds(st);
+    const std::map<std::string, double> kernelsBefore = backend.kernelSeconds();
     const std::size_t dispatchesBefore = backend.dispatchInvocations().size();
     SideRun r;
     r.label = device.context().info().isLavapipe() ? "lavapipe" : "gpu";
@@ -189,6 +195,10 @@ SideRun runVulkan(const BenchOptions& o, VulkanRenderDevice& device, const Sampl
     r.result = renderKdTree(device.stage1Integrand(), s, backend);
     r.totalSeconds = secondsSince(t0);
     for (const char* st : kDeviceStages) r.deviceSeconds[st] = backend.deviceSeconds(st) - before[st];
+    for (const auto& [kernel, sec] : backend.kernelSeconds()) {
+        const auto it = kernelsBefore.find(kernel);
+        r.kernelSeconds[kernel] = sec - (it == kernelsBefore.end() ? 0.0 : it->second);
+    }
     const std::vector<std::uint32_t>& all = backend.dispatchInvocations();
     r.invocations.assign(all.begin() + std::ptrdiff_t(dispatchesBefore), all.end());
     return r;
@@ -243,6 +253,16 @@ void printSize(const SizeRun& run) {
     for (const char* st : kDeviceStages)
         dev += fmt::format("{}{} {:.3f} s", dev.empty() ? "" : ", ", st, run.vulkan.deviceSeconds.at(st));
     fmt::print("{:<10} {} GPU timestamps: {}\n", "", run.vulkan.label, dev);
+    if (!run.vulkan.kernelSeconds.empty()) {
+        std::vector<std::pair<double, std::string>> byTime;
+        for (const auto& [kernel, sec] : run.vulkan.kernelSeconds)
+            if (sec > 0.0) byTime.push_back({sec, kernel});  // 0: not run in this render (the warm-up's)
+        std::sort(byTime.rbegin(), byTime.rend());
+        std::string kernels;
+        for (const auto& [sec, kernel] : byTime)
+            kernels += fmt::format("{}{} {:.3f} s", kernels.empty() ? "" : ", ", kernel, sec);
+        fmt::print("{:<10} per kernel: {}\n", "", kernels);
+    }
     const auto [median, p10] = medianAndP10(run.vulkan.invocations);
     fmt::print("{:<10} {} kd dispatches, invocations per dispatch: median {}, p10 {}\n", "",
                run.vulkan.invocations.size(), median, p10);
@@ -263,6 +283,7 @@ nlohmann::json sideJson(const SideRun& r) {
     j["samples_per_second"] = samplesPerSecond(r);
     j["sampler_peak_bytes"] = r.result.stats.peakBytes;
     if (!r.deviceSeconds.empty()) j["device_seconds"] = r.deviceSeconds;
+    if (!r.kernelSeconds.empty()) j["kernel_seconds"] = r.kernelSeconds;
     if (!r.invocations.empty()) {
         const auto [median, p10] = medianAndP10(r.invocations);
         j["dispatches"] = r.invocations.size();
@@ -392,7 +413,7 @@ int runBench(BenchOptions& o) {
         run.size = sizes[i];
         run.settings = settingsFor(o, scene, run.size);
         // The device first: a missing one fails before any CPU rendering.
-        std::unique_ptr<VulkanRenderDevice> device = openDevice(o.vulkanDevice, scene, space, run.settings);
+        std::unique_ptr<VulkanRenderDevice> device = openDevice(o, scene, space, run.settings);
         if (i == 0) {
             vulkanName = device->context().info().name;
             fmt::print("kdar bench --devices: {}, kd-tree sampler, {} spp, seed {}, D = {}, {} CPU threads\n",
@@ -455,6 +476,8 @@ Runner addBenchCommand(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--json", o->json, "also write the figures as JSON");
     cmd->add_flag("--warmup,!--no-warmup", o->warmup, "untimed 1-spp render before each timed one (default on)");
+    cmd->add_flag("--kernel-times", o->kernelTimes,
+                  "--devices: GPU time of each kd kernel (a timestamp pair around each kernel's dispatches)");
     return [o] { return runBench(*o); };
 }
 

@@ -33,9 +33,10 @@ constexpr std::uint32_t kInsertChunk = 16;
 // tree's whole round (up to 1024 darts: under 7 loop iterations each).
 constexpr std::uint32_t kDirectInsertChunk = 1024;
 
-std::uint32_t insertChunk(const kd::KdParams& p) {
-    return (p.iq.w & KD_FLAG_DIRECT) != 0u && p.ir.w != 0u ? kDirectInsertChunk : kInsertChunk;
-}
+// Stage 2 with direct darts (insert.h kdDirectDarts): kd_insert_direct's rounds.
+bool directDarts(const kd::KdParams& p) { return (p.iq.w & KD_FLAG_DIRECT) != 0u && p.ir.w != 0u; }
+
+std::uint32_t insertChunk(const kd::KdParams& p) { return directDarts(p) ? kDirectInsertChunk : kInsertChunk; }
 
 // KT_LOOP_LIMIT bit b ↔ kernel name; the order of the KD_K_* bits in kdtree_abi.h.
 constexpr const char* kKernelOfBit[] = {"kd_select", "kd_throw",         "kd_trace",        "kd_insert",
@@ -74,7 +75,7 @@ struct VulkanWaveBackend::State {
     std::uint32_t maxGroups = 0;
     SceneBuffers scene;
     kd::KdTracePush tracePush{};
-    std::optional<vk::Kernel> select, thr, thrOneTry, trace, insert, genError, genPlan, noise, splatSamples, splatLeaves,
+    std::optional<vk::Kernel> select, thr, thrOneTry, trace, insert, insertDirect, genError, genPlan, noise, splatSamples, splatLeaves,
         splatPixels;
     std::uint32_t treeLocal = 32, listLocal = 64, traceLocal = 32;  // work-group widths (see the constructor)
     std::optional<vk::Recorder> rec;
@@ -82,6 +83,8 @@ struct VulkanWaveBackend::State {
     DeviceWave wave;
     const kd::Wave* resident = nullptr;  // the host wave whose arrays the device holds
     std::map<std::string, double> deviceMs;
+    std::map<std::string, double> kernelSec;  // options.timeEachKernel
+    std::string stage;                        // the stage being recorded (its timer pair, or its kernels')
     std::vector<std::uint32_t> invocations;  // of every dispatch, in order (kdar bench)
 
     State(vk::VulkanContext& c, const GpuScene& g, std::uint64_t limit)
@@ -90,6 +93,7 @@ struct VulkanWaveBackend::State {
     // count invocations of `kernel` from index 0, split so that no dispatch
     // exceeds the group-count limit (run.y = first index of the part).
     void dispatchRange(vk::Kernel& kernel, kd::KdPush push, std::uint32_t count, std::uint32_t local) {
+        beginKernel(kernel);
         const std::uint64_t perDispatch = std::uint64_t(maxGroups) * local;
         for (std::uint64_t first = 0; first < count; first += perDispatch) {
             const std::uint32_t n = std::uint32_t(std::min<std::uint64_t>(perDispatch, count - first));
@@ -98,8 +102,10 @@ struct VulkanWaveBackend::State {
             rec->dispatch(kernel, &push, sizeof push, (n + local - 1) / local);
             invocations.push_back(n);
         }
+        endKernel(kernel);
     }
     void dispatchTrace(std::uint32_t slots) {
+        beginKernel(*trace);
         const std::uint64_t perDispatch = std::uint64_t(maxGroups) * traceLocal;
         for (std::uint64_t first = 0; first < slots; first += perDispatch) {
             kd::KdTracePush p = tracePush;
@@ -108,6 +114,25 @@ struct VulkanWaveBackend::State {
             rec->dispatch(*trace, &p, sizeof p, (p.run.x + traceLocal - 1) / traceLocal);
             invocations.push_back(p.run.x);
         }
+        endKernel(*trace);
+    }
+
+    // A stage's device time: one timestamp pair around it, or (timeEachKernel)
+    // one around each of its kernels' dispatches, named "stage/kernel". Both
+    // are taken at the bottom of the pipe, so the kernels' pairs, separated by
+    // barriers, add up to the stage's time (but for a fill between kernels).
+    void beginStage(const char* name) {
+        stage = name;
+        if (!options.timeEachKernel) timer->begin(*rec, stage);
+    }
+    void endStage() {
+        if (!options.timeEachKernel) timer->end(*rec, stage);
+    }
+    void beginKernel(const vk::Kernel& k) {
+        if (options.timeEachKernel) timer->begin(*rec, stage + "/" + k.name());
+    }
+    void endKernel(const vk::Kernel& k) {
+        if (options.timeEachKernel) timer->end(*rec, stage + "/" + k.name());
     }
 
     kd::KdPush pushFor(const kd::Wave& w) const {
@@ -119,14 +144,20 @@ struct VulkanWaveBackend::State {
 
     void submit() {
         rec->submitAndWait();
-        for (const vk::StageTime& st : timer->results()) deviceMs[st.name] += st.ms;
+        for (const vk::StageTime& st : timer->results()) {
+            const std::size_t slash = st.name.find('/');
+            deviceMs[st.name.substr(0, slash)] += st.ms;
+            if (slash != std::string::npos) kernelSec[st.name.substr(slash + 1)] += st.ms / 1000.0;
+        }
     }
+    // Timestamp pairs one command buffer may need: a stage each, or a kernel each.
+    std::uint32_t timerPairs() const { return options.timeEachKernel ? kDispatchesPerSubmit + 16u : 8u; }
 
     // A failure while recording or submitting leaves an open command buffer and
     // timer pair behind; start both afresh so the backend stays usable.
     void recover() {
         rec.emplace(*ctx, "kd waves");
-        timer.emplace(*ctx, 8);
+        timer.emplace(*ctx, timerPairs());
         resident = nullptr;
     }
 
@@ -151,7 +182,7 @@ struct VulkanWaveBackend::State {
 
     void load(kd::Wave& w) {
         if (wave.load(w))
-            for (vk::Kernel* k : {&*select, &*thr, &*thrOneTry, &*trace, &*insert, &*genError, &*genPlan, &*noise,
+            for (vk::Kernel* k : {&*select, &*thr, &*thrOneTry, &*trace, &*insert, &*insertDirect, &*genError, &*genPlan, &*noise,
                                   &*splatSamples, &*splatLeaves, &*splatPixels})
                 wave.bind(*k);
         resident = &w;
@@ -202,9 +233,10 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     s.thr.emplace(ctx, "kd_throw", KD_BINDINGS, pushBytes, s.treeLocal);
     // With one try a dart does no distance search (a few bounded loops): a full
     // batch stays far below lavapipe's loop limit, as for the per-sample kernels.
-    s.thrOneTry.emplace(ctx, "kd_throw", KD_BINDINGS, pushBytes, s.listLocal);
+    s.thrOneTry.emplace(ctx, "kd_throw_one", KD_BINDINGS, pushBytes, s.listLocal);
     s.trace.emplace(ctx, "kd_trace", KD_TRACE_BINDINGS, std::uint32_t(sizeof(kd::KdTracePush)), s.traceLocal);
     s.insert.emplace(ctx, "kd_insert", KD_BINDINGS, pushBytes, s.treeLocal);
+    s.insertDirect.emplace(ctx, "kd_insert_direct", KD_BINDINGS, pushBytes, s.treeLocal);
     s.genError.emplace(ctx, "kd_gen_error", KD_BINDINGS, pushBytes, s.listLocal);
     s.genPlan.emplace(ctx, "kd_gen_plan", KD_BINDINGS, pushBytes, s.treeLocal);
     s.noise.emplace(ctx, "kd_noise", KD_BINDINGS, pushBytes, s.listLocal);
@@ -213,7 +245,7 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     s.splatPixels.emplace(ctx, "kd_splat_pixels", KD_BINDINGS, pushBytes, s.listLocal);
     s.scene.bind(*s.trace, KD_B_SCENE);
     s.rec.emplace(ctx, "kd waves");
-    s.timer.emplace(ctx, 8);
+    s.timer.emplace(ctx, s.timerPairs());
 }
 
 VulkanWaveBackend::~VulkanWaveBackend() = default;
@@ -222,6 +254,8 @@ std::string VulkanWaveBackend::name() const { return s_->ctx->info().name; }
 std::uint64_t VulkanWaveBackend::maxBufferBytes() const { return s_->bindingLimit; }
 const std::vector<std::uint32_t>& VulkanWaveBackend::dispatchInvocations() const { return s_->invocations; }
 void VulkanWaveBackend::setSyncEveryStage(bool on) { s_->options.syncEveryStage = on; }
+
+const std::map<std::string, double>& VulkanWaveBackend::kernelSeconds() const { return s_->kernelSec; }
 
 double VulkanWaveBackend::deviceSeconds(const char* stage) const {
     auto it = s_->deviceMs.find(stage);
@@ -250,13 +284,14 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
             std::max(1u, std::min(s.options.maxRoundsPerSubmit,
                                   kDispatchesPerSubmit / (3u + (K + insertChunk(w.params) - 1) / insertChunk(w.params))));
         const kd::KdPush push = s.pushFor(w);
+        const bool direct = directDarts(w.params);
         s.tracePush.run.z = K;  // kd_trace maps slot → tree for its loop-limit probe
         for (;;) {  // generations (generation.h): rounds until none throws, then the pass
             for (;;) {
                 // As many rounds as the largest tree still needs at least (from the
                 // descriptors), up to a command buffer's worth.
                 const std::uint32_t batch = std::uint32_t(std::min<std::uint64_t>(roundsStillNeeded(w), perSubmit));
-                s.timer->begin(*s.rec, "rounds");
+                s.beginStage("rounds");
                 for (std::uint32_t r = 0; r < batch; ++r) {
                     s.dispatchRange(*s.select, push, T, s.treeLocal);
                     s.rec->barrier("kd_select filled the dart slots -> kd_throw reads them");
@@ -269,12 +304,12 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
                         const std::uint32_t n = std::min(insertChunk(w.params), K - k);
                         kd::KdPush pk = push;
                         pk.run.w = k | (n << 16);  // darts k .. k+n-1 of every tree
-                        s.dispatchRange(*s.insert, pk, T, s.treeLocal);
+                        s.dispatchRange(direct ? *s.insertDirect : *s.insert, pk, T, s.treeLocal);
                         s.rec->barrier(k + n < K ? "kd_insert of a chunk changed the trees -> the next chunk reads them"
                                                  : "kd_insert changed trees and descriptors -> the next kd_select");
                     }
                 }
-                s.timer->end(*s.rec, "rounds");
+                s.endStage();
                 s.submit();
                 s.wave.downloadDescriptors(w);
                 s.checkLoopLimit(w, "rounds");
@@ -283,12 +318,12 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
                 if (!threw) break;
             }
             if (!anotherGeneration(w)) break;
-            s.timer->begin(*s.rec, "generations");
+            s.beginStage("generations");
             s.dispatchRange(*s.genError, push, std::uint32_t(w.heapNode.size()), s.listLocal);
             s.rec->barrier("kd_gen_error wrote every leaf's error -> kd_gen_plan reads them");
             s.dispatchRange(*s.genPlan, push, T, s.treeLocal);
             s.rec->barrier("kd_gen_plan wrote plans and descriptors -> the next kd_select");
-            s.timer->end(*s.rec, "generations");
+            s.endStage();
             s.submit();
             s.wave.downloadDescriptors(w);
             s.checkLoopLimit(w, "generation");
@@ -302,9 +337,9 @@ void VulkanWaveBackend::noise(kd::Wave& w) {
     State& s = *s_;
     s.requireResident(w);
     s.guarded([&] {
-        s.timer->begin(*s.rec, "noise");
+        s.beginStage("noise");
         s.dispatchRange(*s.noise, s.pushFor(w), std::uint32_t(w.sflag.size()), s.listLocal);
-        s.timer->end(*s.rec, "noise");
+        s.endStage();
         s.submit();
         s.wave.downloadDescriptors(w);
         s.checkLoopLimit(w, "noise");
@@ -317,14 +352,14 @@ void VulkanWaveBackend::splat(kd::Wave& w) {
     s.requireResident(w);
     s.guarded([&] {
         const kd::KdPush push = s.pushFor(w);
-        s.timer->begin(*s.rec, "splat");
+        s.beginStage("splat");
         s.dispatchRange(*s.splatSamples, push, std::uint32_t(w.sflag.size()), s.listLocal);
         s.rec->fill(s.wave.buffer(KD_B_HEAPNODE), 0u);  // survivor counts start at 0 (all trees' node slots)
         s.rec->barrier("kd_splat_samples set the exponents' maxima; heapNode zeroed -> kd_splat_leaves");
         s.dispatchRange(*s.splatLeaves, push, std::uint32_t(w.heapNode.size()), s.listLocal);
         s.rec->barrier("kd_splat_leaves counted the survivors of every subtree -> kd_splat_pixels reads them");
         s.dispatchRange(*s.splatPixels, push, std::uint32_t(w.sspp.size()), s.listLocal);
-        s.timer->end(*s.rec, "splat");
+        s.endStage();
         s.submit();
         s.wave.download(w);  // the host gathers the sub-images (and reads every array for stats)
         s.resident = nullptr;

@@ -33,6 +33,9 @@ struct VulkanWaveOptions {
     std::uint32_t maxRoundsPerSubmit = 1024;  // rounds recorded into one command buffer
     std::uint64_t maxBindingBytes = 0;        // 0: the device's maxStorageBufferRange
     std::uint32_t maxGroupsX = 0;             // 0: maxComputeWorkGroupCount[0] (tests split dispatches)
+    // A timestamp pair around every kernel's dispatches (kdar bench --devices
+    // --kernel-times): kernelSeconds() per kernel; the stages still add up.
+    bool timeEachKernel = false;
 };
 
 class VulkanWaveBackend final : public WaveBackend {
@@ -48,6 +51,8 @@ public:
     void noise(kd::Wave& w) override;
     void splat(kd::Wave& w) override;
     double deviceSeconds(const char* stage) const override;
+    // GPU time per kernel name so far (only with VulkanWaveOptions::timeEachKernel).
+    const std::map<std::string, double>& kernelSeconds() const;
     // Invocations of every kd dispatch recorded so far, in order (kdar bench
     // --devices: how full a dispatch keeps a GPU).
     const std::vector<std::uint32_t>& dispatchInvocations() const;

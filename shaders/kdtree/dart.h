@@ -155,60 +155,87 @@ KDAR_FN void kdStratumPart(INOUT(vec4) lo0, INOUT(vec4) lo1, INOUT(vec4) hi0, IN
     }
 }
 
-KDAR_FN void kdThrowDart(uint j) {
+// Dart slot j's leaf (or stratum) and its box, the leaf ∩ the tree's core.
+KDAR_FN uint kdDartBox(uint j, OUT(vec4) lo0, OUT(vec4) lo1, OUT(vec4) hi0, OUT(vec4) hi1) {
+    uint t = j / P.ip.w;
+    uint leaf = ddat[j * 4u];
+    lo0 = vec4(0.0f);
+    lo1 = vec4(0.0f);
+    hi0 = vec4(0.0f);
+    hi1 = vec4(0.0f);
+    for (uint d = 0u; d < P.ip.x; ++d) {
+        kdSet(lo0, lo1, d, max(nlo[leaf * KD_MAXD + d], treeF[t * KD_TREE_F + d]));
+        kdSet(hi0, hi1, d, min(nhi[leaf * KD_MAXD + d], treeF[t * KD_TREE_F + 8u + d]));
+    }
+    return leaf;
+}
+
+// Eq. 4: stage 1 spaces UΩ samples over the leaf; stage 2 the darts its plan
+// gives the stratum (generation.h), over stratum ∩ core.
+// Stage 2 with one try (the default, docs/sampler.md "Darts"): the stratum's
+// `planned` darts are its first `planned` Owen-scrambled Sobol points (lds.h),
+// this dart point ddat[j].z, the scramble keyed by (subspace, stratum node
+// within its tree, generation, dimension). Each point alone is uniform in the stratum, so
+// the weight vol/n stays unbiased; together they stratify every dimension
+// and the pair (x, y) as a (0, m, 2)-net. No radius, no distance search.
+// Stage 1 (planned = 0): uniform in the leaf ∩ core. kd_throw_one.comp runs
+// this alone (llvmpipe would run the Poisson search's code for every dart).
+KDAR_FN void kdThrowOneTry(uint j) {
     uint K = P.ip.w;
     uint t = j / K;
     uint k = j - t * K;
     uint tb = t * KD_TREE_U;
     if ((ddat[j * 4u + 1u] & KD_D_VALID) == 0u) return;
-    uint leaf = ddat[j * 4u];
+    vec4 lo0, lo1, hi0, hi1;
+    uint leaf = kdDartBox(j, lo0, lo1, hi0, hi1);
     uint D = P.ip.x;
-    vec4 lo0 = vec4(0.0f), lo1 = vec4(0.0f), hi0 = vec4(0.0f), hi1 = vec4(0.0f);
-    for (uint d = 0u; d < D; ++d) {
-        kdSet(lo0, lo1, d, max(nlo[leaf * KD_MAXD + d], treeF[t * KD_TREE_F + d]));
-        kdSet(hi0, hi1, d, min(nhi[leaf * KD_MAXD + d], treeF[t * KD_TREE_F + 8u + d]));
-    }
-    // Eq. 4: stage 1 spaces UΩ samples over the leaf; stage 2 the darts its plan
-    // gives the stratum (generation.h), over stratum ∩ core.
     uint planned = ddat[j * 4u + 3u];
     uint idx = tree[tb + KT_DART_COUNTER] + k;
     uint stream = tree[tb + KT_SUBSPACE];
-    // Stage 2 with one try (the default, docs/sampler.md "Darts"): the stratum's
-    // `planned` darts are its first `planned` Owen-scrambled Sobol points (lds.h),
-    // this dart point ddat[j].z, the scramble keyed by (subspace, stratum node
-    // within its tree, generation, dimension). Each point alone is uniform in the stratum, so
-    // the weight vol/n stays unbiased; together they stratify every dimension
-    // and the pair (x, y) as a (0, m, 2)-net. No radius, no distance search.
-    // Stage 1 (planned = 0): uniform in the leaf ∩ core.
+    uint part = ddat[j * 4u + 2u];
+    uint local = leaf - tree[tb + KT_NODE_BASE];  // the stratum's node within its tree: the same in any wave
+    // The stratum's 7 scramble seeds: two hashes of 4 words each.
+    uvec4 sA = uvec4(0u), sB = uvec4(0u);
+    if (planned > 0u) {
+        uint key = RNG_LDS + tree[tb + KT_GEN] * 8u;
+        sA = pcg4d(uvec4(P.ip.y, stream, local, key));
+        sB = pcg4d(uvec4(P.ip.y, stream, local, key + 1u));
+    }
+    for (uint d = 0u; d < KD_MAXD; ++d) {
+        float c = 0.0f;
+        if (d < D) {
+            uvec4 sv = d < 4u ? sA : sB;
+            uint e = d & 3u;
+            uint seedD = e == 0u ? sv.x : (e == 1u ? sv.y : (e == 2u ? sv.z : sv.w));
+            float u = planned == 0u ? rngFloat(P.ip.y, stream, idx, RNG_DART + d)
+                                    : rngToUnitFloat(kdOwenScramble(kdSobol(part, d), seedD));
+            float lo = kdGet(lo0, lo1, d), hi = kdGet(hi0, hi1, d);
+            PRECISE float x = lo + u * (hi - lo);
+            if (!(x < hi)) x = uintBitsToFloat(floatBitsToUint(hi) - 1u);
+            if (x < lo) x = lo;
+            c = x;
+        }
+        dpos[j * KD_MAXD + d] = c;
+    }
+    ddat[j * 4u + 2u] = 0u;
+}
+
+KDAR_FN void kdThrowDart(uint j) {
     if (P.iq.x == 1u) {
-        uint part = ddat[j * 4u + 2u];
-        uint local = leaf - tree[tb + KT_NODE_BASE];  // the stratum's node within its tree: the same in any wave
-        // The stratum's 7 scramble seeds: two hashes of 4 words each.
-        uvec4 sA = uvec4(0u), sB = uvec4(0u);
-        if (planned > 0u) {
-            uint key = RNG_LDS + tree[tb + KT_GEN] * 8u;
-            sA = pcg4d(uvec4(P.ip.y, stream, local, key));
-            sB = pcg4d(uvec4(P.ip.y, stream, local, key + 1u));
-        }
-        for (uint d = 0u; d < KD_MAXD; ++d) {
-            float c = 0.0f;
-            if (d < D) {
-                uvec4 sv = d < 4u ? sA : sB;
-                uint e = d & 3u;
-                uint seedD = e == 0u ? sv.x : (e == 1u ? sv.y : (e == 2u ? sv.z : sv.w));
-                float u = planned == 0u ? rngFloat(P.ip.y, stream, idx, RNG_DART + d)
-                                        : rngToUnitFloat(kdOwenScramble(kdSobol(part, d), seedD));
-                float lo = kdGet(lo0, lo1, d), hi = kdGet(hi0, hi1, d);
-                PRECISE float x = lo + u * (hi - lo);
-                if (!(x < hi)) x = uintBitsToFloat(floatBitsToUint(hi) - 1u);
-                if (x < lo) x = lo;
-                c = x;
-            }
-            dpos[j * KD_MAXD + d] = c;
-        }
-        ddat[j * 4u + 2u] = 0u;
+        kdThrowOneTry(j);
         return;
     }
+    uint K = P.ip.w;
+    uint t = j / K;
+    uint k = j - t * K;
+    uint tb = t * KD_TREE_U;
+    if ((ddat[j * 4u + 1u] & KD_D_VALID) == 0u) return;
+    vec4 lo0, lo1, hi0, hi1;
+    uint leaf = kdDartBox(j, lo0, lo1, hi0, hi1);
+    uint D = P.ip.x;
+    uint planned = ddat[j * 4u + 3u];
+    uint idx = tree[tb + KT_DART_COUNTER] + k;
+    uint stream = tree[tb + KT_SUBSPACE];
     // Poisson tries (T > 1): the stratum is cut into `planned` equal parts and the
     // dart's candidates lie in part ddat[j].z (kdStratumPart): jittered, every part gets one.
     if (planned > 0u) kdStratumPart(lo0, lo1, hi0, hi1, ddat[j * 4u + 2u], planned);

@@ -156,14 +156,24 @@ KDAR_FN void kdInsertDirect(uint t, uint j) {
 // the darts in chunks of a few per dispatch (each invocation's work stays
 // bounded: lavapipe ends any invocation after 65535 loop iterations,
 // VULKAN-FACTS); the CPU runs k = 0..K-1 in one call (kdInsertRound).
-KDAR_FN void kdInsertDart(uint t, uint k) {
-    uint K = P.ip.w;
+KDAR_FN bool kdDirectDarts() { return P.ir.w != 0u && (P.iq.w & KD_FLAG_DIRECT) != 0u; }
+
+// Dart k of tree t's round: its slot j, its rejected tries counted; KD_NONE for
+// k >= the round's darts.
+KDAR_FN uint kdTakeDart(uint t, uint k) {
     uint tb = t * KD_TREE_U;
-    if (k >= tree[tb + KT_ROUND_DARTS]) return;
-    uint j = t * K + k;
-    uint leaf = ddat[j * 4u];
+    if (k >= tree[tb + KT_ROUND_DARTS]) return KD_NONE;
+    uint j = t * P.ip.w + k;
     tree[tb + KT_REJECTED] = tree[tb + KT_REJECTED] + ddat[j * 4u + 2u];
-    if (P.ir.w != 0u && (P.iq.w & KD_FLAG_DIRECT) != 0u) {
+    return j;
+}
+
+KDAR_FN void kdInsertDart(uint t, uint k) {
+    uint tb = t * KD_TREE_U;
+    uint j = kdTakeDart(t, k);
+    if (j == KD_NONE) return;
+    uint leaf = ddat[j * 4u];
+    if (kdDirectDarts()) {
         kdInsertDirect(t, j);
         return;
     }
