@@ -123,7 +123,8 @@ TEST(PbrtErrors, QuadricLimitsAreRefusedAtTheParameter) {
 TEST(PbrtErrors, UnsupportedTypes) {
     expectError(W + "Shape \"curve\"\n", {"bad.pbrt:2:1:", "unsupported shape type \"curve\""});
     expectError(W + "Material \"hair\"\n", {"bad.pbrt:2:1:", "unsupported material type \"hair\""});
-    expectError(W + "LightSource \"spot\"\n", {"bad.pbrt:2:1:", "unsupported light type \"spot\""});
+    expectError(W + "LightSource \"goniometric\"\n", {"bad.pbrt:2:1:", "unsupported light type \"goniometric\"",
+                                                      "kdar supports point, spot, distant, infinite"});
     expectError(W + "AreaLightSource \"fancy\"\n", {"bad.pbrt:2:1:", "\"fancy\""});
     expectError("Camera \"orthographic\"\n" + W, {"bad.pbrt:1:1:", "unsupported camera type \"orthographic\""});
     expectError("Film \"spectral\"\n" + W, {"bad.pbrt:1:1:", "unsupported film type \"spectral\""});

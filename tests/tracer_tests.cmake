@@ -10,5 +10,6 @@ target_sources(kdar_tests PRIVATE
   tracer_texture_test.cpp
   tracer_normals_test.cpp
   tracer_quadrics_test.cpp
+  tracer_spot_test.cpp
   tracer_layered_test.cpp
 )

@@ -54,11 +54,43 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
     const glm::mat4& m = ctx.gs.ctm[0];
     if (ctx.gs.ctm[0] != ctx.gs.ctm[1])
         ctx.approximate(at, "light motion ignored (the light uses the start transform)");
-    if (type == "point") {
-        light.kind = LightKind::Point;
+    if (type == "point" || type == "spot") {
+        const bool spot = type == "spot";
+        light.kind = spot ? LightKind::Spot : LightKind::Point;
         glm::vec3 I = emissionParam(ctx, params, "I", at);
         glm::vec3 from = params.getPoint("from").value_or(glm::vec3(0.0f));
         float scale = params.getFloat("scale", 1.0f);
+        // pbrt-v4: "power" > 0 sets the luminous power, over the sphere (4π) or
+        // the spot's cone and falloff, 2π((1 − cos start) + (cos start − cos end)/2).
+        constexpr double kPi = 3.14159265358979323846;
+        double ke = 4.0 * kPi;
+        if (spot) {
+            const glm::vec3 to = params.getPoint("to").value_or(glm::vec3(0.0f, 0.0f, 1.0f));
+            const SourceLoc angleAt = params.where("coneangle", at), deltaAt = params.where("conedeltaangle", at);
+            const float cone = params.getFloat("coneangle", 30.0f);
+            const float delta = params.getFloat("conedeltaangle", 5.0f);
+            if (!(cone > 0.0f && cone <= 180.0f))
+                fail(angleAt, params.context() + ": coneangle must be in (0, 180] degrees");
+            if (!(delta >= 0.0f && delta <= cone))
+                fail(deltaAt, params.context() + ": conedeltaangle must be in [0, coneangle] degrees");
+            const glm::vec3 axis = to - from;
+            const float len = std::sqrt(glm::dot(axis, axis));
+            if (!(len > 0.0f)) fail(at, params.context() + ": 'from' and 'to' must differ");
+            const glm::mat3 A(m);
+            const float det = glm::determinant(A);
+            if (!(std::fabs(det) > 1e-30f) || !std::isfinite(det))
+                fail(at, params.context() + ": the current transform is singular (determinant " +
+                             fmt::format("{:g}", double(det)) + "): it cannot aim a spotlight");
+            light.spotFromWorld = glm::inverse(A);
+            light.spotAxis = axis / len;
+            const double cosEnd = std::cos(double(cone) * kPi / 180.0);
+            const double cosStart = std::cos(double(cone - delta) * kPi / 180.0);
+            light.cosFalloffEnd = float(cosEnd);
+            light.cosFalloffStart = float(cosStart);
+            ke = 2.0 * kPi * ((1.0 - cosStart) + (cosStart - cosEnd) / 2.0);
+        }
+        const float power = params.getFloat("power", -1.0f);
+        if (power > 0.0f) scale = float(double(scale) * double(power) / ke);
         light.radiance = scaledEmission(I, scale, "I", params, at);
         light.position = glm::vec3(m * glm::vec4(from, 1.0f));
         if (!std::isfinite(light.position.x) || !std::isfinite(light.position.y) || !std::isfinite(light.position.z))
@@ -113,7 +145,7 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         float scale = params.getFloat("scale", 1.0f);
         light.radiance = scaledEmission(L, scale, "L", params, at);
     } else {
-        fail(at, "unsupported light type \"" + type + "\" (kdar supports point, distant, infinite)");
+        fail(at, "unsupported light type \"" + type + "\" (kdar supports point, spot, distant, infinite)");
     }
     params.finish();
     // Colours are checked non-negative already; only a negative scale can get here.

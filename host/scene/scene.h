@@ -173,12 +173,19 @@ struct Shape {
     bool isAreaLight() const { return emission != glm::vec3(0.0f); }
 };
 
-enum class LightKind { Point, Distant, Infinite, ImageInfinite };
+enum class LightKind { Point, Distant, Infinite, ImageInfinite, Spot };
 
 struct Light {
     LightKind kind = LightKind::Point;
-    glm::vec3 radiance{1.0f};    // I (point), L (distant, infinite), "scale" applied
-    glm::vec3 position{0.0f};    // Point: world position
+    glm::vec3 radiance{1.0f};    // I (point, spot), L (distant, infinite), "scale" and "power" applied
+    glm::vec3 position{0.0f};    // Point, Spot: world position
+    // Spot (pbrt-v4's SpotLight): the intensity I · smoothstep(cos θ; cosFalloffEnd,
+    // cosFalloffStart), θ measured in the light's own space: cos θ =
+    // (A⁻¹v · axis) / |A⁻¹v| for v = p − position, A the CTM's linear part.
+    glm::mat3 spotFromWorld{1.0f};         // A⁻¹
+    glm::vec3 spotAxis{0.0f, 0.0f, 1.0f};  // normalize(to − from), before the CTM
+    float cosFalloffEnd = 0.0f;            // cos(coneangle)
+    float cosFalloffStart = 0.0f;          // cos(coneangle − conedeltaangle)
     glm::vec3 direction{0.0f, 0.0f, 1.0f};  // Distant: world direction the light travels
     // ImageInfinite (pbrt-v4's ImageInfiniteLight): an equal-area square
     // environment map (OpenEXR), read when the scene is flattened for the

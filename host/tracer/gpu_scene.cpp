@@ -420,6 +420,16 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                 g.kind = glm::uvec4(TR_LIGHT_POINT, 0u, 0u, 0u);
                 g.vec = glm::vec4(l.position, 0.0f);
                 break;
+            case LightKind::Spot: {  // scene_abi.h: 14 floats in kdarImages at kind.y
+                g.kind = glm::uvec4(TR_LIGHT_SPOT, uint32_t(out.images.size()), 0u, 0u);
+                g.vec = glm::vec4(l.position, 0.0f);
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 3; ++c) out.images.push_back(l.spotFromWorld[c][r]);  // rows (glm: columns)
+                for (int c = 0; c < 3; ++c) out.images.push_back(l.spotAxis[c]);
+                out.images.push_back(l.cosFalloffEnd);
+                out.images.push_back(l.cosFalloffStart);
+                break;
+            }
             case LightKind::Distant: {
                 float len = glm::length(l.direction);
                 if (!(len > 0.0f)) throw Error(l.where + ": distant light with a zero direction");
@@ -443,7 +453,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                                  uint32_t(out.areaLights.size()), seed);
     out.info.env = glm::vec4(env, hasEnv ? 1.0f : 0.0f);
     for (const Light& l : scene.lights)
-        if (l.kind == LightKind::Point) grow(l.position);
+        if (l.kind == LightKind::Point || l.kind == LightKind::Spot) grow(l.position);
     grow(glm::vec3(cam.cameraToWorld.start[3]));
     grow(glm::vec3(cam.cameraToWorld.end[3]));
     out.info.scale = glm::vec4(extent > 0.0f && extent < 1.0f ? extent : 1.0f, 0.0f, 0.0f, 0.0f);

@@ -21,7 +21,11 @@
 //                                  row = v·N), N² texel densities over the square
 //                                  (N²·f/Σf, f the channel mean), N row CDFs (the
 //                                  marginal), N² column CDFs (one row of N per row);
-//                                  then the image textures' rgb texels (GpuTexOp::image)
+//                                  then the image textures' rgb texels (GpuTexOp::image);
+//                                  each TR_LIGHT_SPOT light's 14 floats at GpuLight::kind.y:
+//                                  [0, 9) world→light rows (the CTM's inverse linear part),
+//                                  [9, 12) its axis in light space, 12 cos falloff end,
+//                                  13 cos falloff start
 #ifndef KDAR_TRACER_SCENE_ABI_H
 #define KDAR_TRACER_SCENE_ABI_H
 #include "../prelude.h"
@@ -52,6 +56,7 @@
 #define TR_LIGHT_DISTANT 1u
 #define TR_LIGHT_INFINITE 2u
 #define TR_LIGHT_IMAGE 3u  // equal-area environment map in kdarImages (envmap.h, shading.h)
+#define TR_LIGHT_SPOT 4u   // a point light with pbrt-v4's smoothstep cone (shading.h trSpotFalloff)
 #define TR_BVH_STACK 64
 #define TR_INF_T 3.0e38f
 #define TR_PI 3.14159265358979f
@@ -121,7 +126,7 @@ struct GpuTexOp {
 
 struct GpuLight {
     vec4 radiance;  // rgb: I (point) or L (distant, infinite); image: the map's mean
-    vec4 vec;       // point: world position; distant: unit direction TOWARD the light
+    vec4 vec;       // point, spot: world position; distant: unit direction TOWARD the light
     uvec4 kind;     // x: TR_LIGHT_*; image: y offset in kdarImages, z N, w 1 if the map is black
 };
 

@@ -180,6 +180,25 @@ KDAR_FN float trMaterialPdf(GpuMaterial m, vec3 n, vec3 wo, vec3 wi, bool front)
 // and the area lights (weighted against it by the power heuristic). With
 // bounces false it is plain direct lighting. Shadow rays leave from the side
 // of the light's direction (a transmitting material sees lights behind it).
+// pbrt-v4's SpotLight falloff toward v = p − light position: smoothstep(cos θ;
+// cos end, cos start), θ in the light's space (scene_abi.h: its rows at kind.y),
+// 1 inside the inner cone, 0 outside the outer.
+KDAR_FN PRECISE float trSpotFalloff(uint l, vec3 v) {
+    uint o = kdarLights[l].kind.y;
+    PRECISE float lx = (kdarImages[o + 0u] * v.x + kdarImages[o + 1u] * v.y) + kdarImages[o + 2u] * v.z;
+    PRECISE float ly = (kdarImages[o + 3u] * v.x + kdarImages[o + 4u] * v.y) + kdarImages[o + 5u] * v.z;
+    PRECISE float lz = (kdarImages[o + 6u] * v.x + kdarImages[o + 7u] * v.y) + kdarImages[o + 8u] * v.z;
+    PRECISE float len = sqrt((lx * lx + ly * ly) + lz * lz);
+    if (!(len > 0.0f)) return 0.0f;
+    PRECISE float c = ((lx * kdarImages[o + 9u] + ly * kdarImages[o + 10u]) + lz * kdarImages[o + 11u]) / len;
+    float cosEnd = kdarImages[o + 12u], cosStart = kdarImages[o + 13u];
+    if (c >= cosStart) return 1.0f;
+    if (!(c > cosEnd)) return 0.0f;
+    PRECISE float t = (c - cosEnd) / (cosStart - cosEnd);
+    t = min(t, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+}
+
 KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial m, vec3 p, vec3 ng, vec3 ns, bool front,
                            vec3 wo, float time, bool bounces) {
     PRECISE vec3 sum = vec3(0.0f, 0.0f, 0.0f);
@@ -230,10 +249,15 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
             uint kind = kdarLights[l].kind.x;
             L = trXyz(kdarLights[l].radiance);
             PRECISE vec3 lv = trXyz(kdarLights[l].vec);
-            if (kind == TR_LIGHT_POINT) {
+            if (kind == TR_LIGHT_POINT || kind == TR_LIGHT_SPOT) {
                 PRECISE vec3 v = lv - p;
                 PRECISE float d2 = trDot(v, v);
                 if (!(d2 > 1.0e-36f)) continue;
+                if (kind == TR_LIGHT_SPOT) {
+                    PRECISE float falloff = trSpotFalloff(l, -v);
+                    if (!(falloff > 0.0f)) continue;
+                    L = L * falloff;
+                }
                 wi = v / sqrt(d2);
                 den = d2;
                 toPoint = true;
