@@ -155,19 +155,40 @@ KDAR_FN void kdStratumPart(INOUT(vec4) lo0, INOUT(vec4) lo1, INOUT(vec4) hi0, IN
     }
 }
 
-// Dart slot j's leaf (or stratum) and its box, the leaf ∩ the tree's core.
-KDAR_FN uint kdDartBox(uint j, OUT(vec4) lo0, OUT(vec4) lo1, OUT(vec4) hi0, OUT(vec4) hi1) {
-    uint t = j / P.ip.w;
-    uint leaf = ddat[j * 4u];
-    lo0 = vec4(0.0f);
-    lo1 = vec4(0.0f);
-    hi0 = vec4(0.0f);
-    hi1 = vec4(0.0f);
+// What a throw of dart slot j starts from: its tree, its leaf (or stratum) and
+// the box leaf ∩ the tree's core, the darts planned for the stratum, its RNG
+// index and stream.
+struct KdDartStart {
+    uint t;
+    uint tb;
+    uint leaf;
+    uint planned;
+    uint idx;
+    uint stream;
+    vec4 lo0;
+    vec4 lo1;
+    vec4 hi0;
+    vec4 hi1;
+};
+
+// False for a slot its tree left empty this round.
+KDAR_FN bool kdDartStart(uint j, OUT(KdDartStart) s) {
+    if ((ddat[j * 4u + 1u] & KD_D_VALID) == 0u) return false;
+    s.t = j / P.ip.w;
+    s.tb = s.t * KD_TREE_U;
+    s.leaf = ddat[j * 4u];
+    s.planned = ddat[j * 4u + 3u];
+    s.idx = tree[s.tb + KT_DART_COUNTER] + (j - s.t * P.ip.w);
+    s.stream = tree[s.tb + KT_SUBSPACE];
+    s.lo0 = vec4(0.0f);
+    s.lo1 = vec4(0.0f);
+    s.hi0 = vec4(0.0f);
+    s.hi1 = vec4(0.0f);
     for (uint d = 0u; d < P.ip.x; ++d) {
-        kdSet(lo0, lo1, d, max(nlo[leaf * KD_MAXD + d], treeF[t * KD_TREE_F + d]));
-        kdSet(hi0, hi1, d, min(nhi[leaf * KD_MAXD + d], treeF[t * KD_TREE_F + 8u + d]));
+        kdSet(s.lo0, s.lo1, d, max(nlo[s.leaf * KD_MAXD + d], treeF[s.t * KD_TREE_F + d]));
+        kdSet(s.hi0, s.hi1, d, min(nhi[s.leaf * KD_MAXD + d], treeF[s.t * KD_TREE_F + 8u + d]));
     }
-    return leaf;
+    return true;
 }
 
 // Eq. 4: stage 1 spaces UΩ samples over the leaf; stage 2 the darts its plan
@@ -181,17 +202,11 @@ KDAR_FN uint kdDartBox(uint j, OUT(vec4) lo0, OUT(vec4) lo1, OUT(vec4) hi0, OUT(
 // Stage 1 (planned = 0): uniform in the leaf ∩ core. kd_throw_one.comp runs
 // this alone (llvmpipe would run the Poisson search's code for every dart).
 KDAR_FN void kdThrowOneTry(uint j) {
-    uint K = P.ip.w;
-    uint t = j / K;
-    uint k = j - t * K;
-    uint tb = t * KD_TREE_U;
-    if ((ddat[j * 4u + 1u] & KD_D_VALID) == 0u) return;
-    vec4 lo0, lo1, hi0, hi1;
-    uint leaf = kdDartBox(j, lo0, lo1, hi0, hi1);
+    KdDartStart s;
+    if (!kdDartStart(j, s)) return;
+    uint tb = s.tb, leaf = s.leaf, planned = s.planned, idx = s.idx, stream = s.stream;
+    vec4 lo0 = s.lo0, lo1 = s.lo1, hi0 = s.hi0, hi1 = s.hi1;
     uint D = P.ip.x;
-    uint planned = ddat[j * 4u + 3u];
-    uint idx = tree[tb + KT_DART_COUNTER] + k;
-    uint stream = tree[tb + KT_SUBSPACE];
     uint part = ddat[j * 4u + 2u];
     uint local = leaf - tree[tb + KT_NODE_BASE];  // the stratum's node within its tree: the same in any wave
     // The stratum's 7 scramble seeds: two hashes of 4 words each.
@@ -225,17 +240,11 @@ KDAR_FN void kdThrowDart(uint j) {
         kdThrowOneTry(j);
         return;
     }
-    uint K = P.ip.w;
-    uint t = j / K;
-    uint k = j - t * K;
-    uint tb = t * KD_TREE_U;
-    if ((ddat[j * 4u + 1u] & KD_D_VALID) == 0u) return;
-    vec4 lo0, lo1, hi0, hi1;
-    uint leaf = kdDartBox(j, lo0, lo1, hi0, hi1);
+    KdDartStart s;
+    if (!kdDartStart(j, s)) return;
+    uint t = s.t, tb = s.tb, leaf = s.leaf, planned = s.planned, idx = s.idx, stream = s.stream;
+    vec4 lo0 = s.lo0, lo1 = s.lo1, hi0 = s.hi0, hi1 = s.hi1;
     uint D = P.ip.x;
-    uint planned = ddat[j * 4u + 3u];
-    uint idx = tree[tb + KT_DART_COUNTER] + k;
-    uint stream = tree[tb + KT_SUBSPACE];
     // Poisson tries (T > 1): the stratum is cut into `planned` equal parts and the
     // dart's candidates lie in part ddat[j].z (kdStratumPart): jittered, every part gets one.
     if (planned > 0u) kdStratumPart(lo0, lo1, hi0, hi1, ddat[j * 4u + 2u], planned);
