@@ -7,7 +7,9 @@
 //   * float literals carry an `f` suffix (C++ would otherwise compute in double);
 //   * no swizzles beyond .x .y .z .w, no GLSL built-ins outside the list that
 //     cpu_reference/glsl_shim.h maps (see there), no transcendental built-ins
-//     (use smath.h), dot/cross/normalize written out in a fixed order.
+//     (use smath.h), dot/cross/normalize written out in a fixed order;
+//   * no constant arrays indexed by a variable: lavapipe's code for one made
+//     the Sobol darts 6x slower (docs/vulkan.md, "Branches on lavapipe").
 // In C++ the headers are included after cpu_reference/glsl_shim.h, inside a
 // namespace or a kernel struct whose members supply the buffers (so the same
 // text reads the same buffers on both sides).
@@ -28,9 +30,6 @@
 // the same calls one after another.
 #define ATOMIC_ADD(ref, v) ((ref) += (v))
 #define ATOMIC_MAX(ref, v) ((ref) = (ref) > (v) ? (ref) : (v))
-// A constant table: KDAR_TABLE(uint, NAME, 3) 1u, 2u, 3u KDAR_TABLE_END
-#define KDAR_TABLE(T, name, n) inline constexpr T name[n] = {
-#define KDAR_TABLE_END };
 #else
 #define KDAR_FN
 #define INOUT(T) inout T
@@ -41,8 +40,6 @@
 #define KDAR_STATIC_ASSERT(cond, msg)
 #define ATOMIC_ADD(ref, v) atomicAdd(ref, v)
 #define ATOMIC_MAX(ref, v) atomicMax(ref, v)
-#define KDAR_TABLE(T, name, n) const T name[n] = T[n](
-#define KDAR_TABLE_END );
 #endif
 
 #endif

@@ -93,6 +93,25 @@ TEST(SobolSequence, DimensionsZeroAndOneAreAZeroNetAndEveryDimensionIsStratified
     for (uint32_t i : {1u, 2u, 3u, 6u, 1000u, 0x80000001u}) EXPECT_EQ(sobol::sample(i, 0), sobol::reverseBits(i));
 }
 
+// shaders/lds.h computes the direction numbers by the recurrence as it goes;
+// sobol.h derives them with its own loop (and the first ones are Joe & Kuo's
+// published values): point 2^k of each dimension is its v_k, and any point is
+// the XOR of the v_k of its set bits.
+TEST(SobolSequence, TheSharedRecurrenceGivesJoeKuosDirectionNumbers) {
+    const uint32_t joeKuoDim2[8] = {0x80000000u, 0xC0000000u, 0x60000000u, 0x90000000u,
+                                    0xE8000000u, 0x5C000000u, 0x8E000000u, 0xC5000000u};
+    for (int k = 0; k < 8; ++k) EXPECT_EQ(sobol::kDirections[2][k], joeKuoDim2[k]) << k;
+    for (int d = 0; d < sobol::kDims; ++d)
+        for (int k = 0; k < 32; ++k) EXPECT_EQ(sobol::sample(1u << k, d), sobol::kDirections[d][k]) << d << " " << k;
+    for (uint32_t i : {3u, 5u, 1000u, 123456789u, 0xFFFFFFFFu})
+        for (int d = 0; d < sobol::kDims; ++d) {
+            uint32_t x = 0;
+            for (int k = 0; k < 32; ++k)
+                if ((i >> k) & 1u) x ^= sobol::kDirections[d][k];
+            EXPECT_EQ(sobol::sample(i, d), x) << i << " " << d;
+        }
+}
+
 TEST(SobolSequence, OwenScrambleIsANestedPermutationOfTheDigits) {
     // Nested: points sharing their first k digits still share them after the
     // scramble (and the scramble is a bijection of the 2^k prefixes).

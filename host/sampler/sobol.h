@@ -2,7 +2,8 @@
 // for the sobol baseline sampler (the sampler a pbrt-v4 or Cycles user starts
 // from). The points and the scramble are shaders/lds.h's, the kd-tree darts'
 // too; this header derives the direction numbers once more from the primitive
-// polynomials and checks the shared table against them.
+// polynomials (kDirections), which tests/baseline_samplers_test.cpp checks
+// shaders/lds.h's kdSobol against.
 //
 // Generator matrices: Joe & Kuo's direction numbers ("Constructing Sobol
 // sequences with better two-dimensional projections", SIAM J. Sci. Comput.
@@ -57,16 +58,6 @@ constexpr std::array<std::array<uint32_t, 32>, kDims> directionNumbers() {
 }  // namespace detail
 
 inline constexpr std::array<std::array<uint32_t, 32>, kDims> kDirections = detail::directionNumbers();
-
-// The shared table (shaders/lds.h) is the one the kd-tree's darts use on every
-// device; it must be the one the polynomials above give.
-constexpr bool sharedTableMatches() {
-    for (int d = 0; d < kDims; ++d)
-        for (int k = 0; k < 32; ++k)
-            if (shader::KD_SOBOL_DIRECTIONS[d * 32 + k] != kDirections[d][k]) return false;
-    return true;
-}
-static_assert(sharedTableMatches(), "shaders/lds.h's direction numbers differ from Joe-Kuo's recurrence");
 
 // Coordinate `dim` of point `index`, as 32 fraction bits (shaders/lds.h).
 inline uint32_t sample(uint32_t index, int dim) { return shader::kdSobol(index, uint32_t(dim)); }
