@@ -224,7 +224,9 @@ TEST(KdSampler, DartsDoNotDependOnTheEstimator) {
         s.reconstruction = Reconstruction::Cells;
         const RenderResult cells = renderKdTree(f, s);
         EXPECT_EQ(density.stats.get("rejected"), cells.stats.get("rejected")) << "tries " << tries;
-        if (tries > 1) EXPECT_GT(density.stats.get("rejected"), 0.0) << "the tries reject darts too close";
+        if (tries > 1) {
+            EXPECT_GT(density.stats.get("rejected"), 0.0) << "the tries reject darts too close";
+        }
         // The positions themselves (the hash orders direct darts differently, so
         // compare the spp AOV: where the darts landed, per pixel).
         EXPECT_EQ(density.image.aovs.at("spp"), cells.image.aovs.at("spp")) << "tries " << tries;
@@ -269,15 +271,55 @@ TEST(KdSampler, WithOneTryTheImageDoesNotDependOnTheDartsPerRound) {
     SamplerSettings s = small(24, 20, 8);
     std::vector<float> ref;
     double refHash = 0;
-    for (int K : {1, 7, 64}) {
+    double refSampleHash = 0;
+    for (int K : {1, 7, 64, 0}) {  // 0: the plan's choice
         s.darts = K;
         RenderResult r = renderKdTree(f, s);
+        EXPECT_EQ(r.stats.get("darts_per_round"), K > 0 ? double(K) : r.stats.get("darts_per_round"));
         if (ref.empty()) {
             ref = r.image.rgb;
             refHash = r.stats.get("position_hash");
+            refSampleHash = r.stats.get("sample_hash");
             continue;
         }
         EXPECT_EQ(r.stats.get("position_hash"), refHash) << "K = " << K;
+        EXPECT_EQ(r.stats.get("sample_hash"), refSampleHash) << "K = " << K;
         ASSERT_EQ(std::memcmp(ref.data(), r.image.rgb.data(), ref.size() * 4), 0) << "K = " << K;
     }
+}
+
+// --darts 0 (the default): with one try, the smallest power of two from 64
+// that puts 16384 darts in a round's throw and trace dispatches (subspaces per
+// wave × K), at most 1024; with Poisson tries, where K moves the darts, 64.
+TEST(KdSampler, TheDefaultDartsPerRoundFillAGpuDispatch) {
+    FnIntegrand f(spaceD(3), [](const float* p) { return p[0] < 0.5f + 0.1f * p[2] ? 1.0f : 0.2f; });
+    for (int u0 : {4, 16, 64}) {
+        SamplerSettings s = small(64, 48, 4);
+        s.u0 = u0;
+        const RenderResult r = renderKdTree(f, s);
+        const double K = r.stats.get("darts_per_round"), perWave = std::floor(r.stats.get("NDelta") / r.stats.get("waves"));
+        EXPECT_EQ(std::exp2(std::round(std::log2(K))), K) << "a power of two: " << K;
+        EXPECT_GE(K, 64.0);
+        EXPECT_LE(K, 1024.0);
+        if (K < 1024.0) {
+            EXPECT_GE(K * perWave, 16384.0) << "u0 " << u0;
+        }
+        if (K > 64.0) {
+            EXPECT_LT(K / 2.0 * perWave, 16384.0) << "u0 " << u0 << ": the smallest such K";
+        }
+    }
+    SamplerSettings poisson = small(64, 48, 4);
+    poisson.dartTries = 4;
+    EXPECT_EQ(renderKdTree(f, poisson).stats.get("darts_per_round"), 64.0);
+    // A --mem that K = 64 needs several waves for: a larger K would add waves,
+    // or not fit at all, so the plan keeps K where the render still runs.
+    // (MemoryBudgetIsRespected's render.)
+    FnIntegrand ramp(spaceD(3), [](const float* p) { return p[0]; });
+    SamplerSettings tight = small(32, 32, 8);
+    tight.memBytes = std::size_t(160) << 10;
+    const RenderResult t = renderKdTree(ramp, tight);
+    EXPECT_LE(t.stats.peakBytes, tight.memBytes);
+    EXPECT_GT(t.stats.get("waves"), 1.0);
+    tight.darts = 64;
+    EXPECT_EQ(renderKdTree(ramp, tight).stats.get("waves"), t.stats.get("waves"));
 }

@@ -112,7 +112,8 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
                                                 {"kdar:kdtree",
                                                  fmt::format("adaptivity {} generations {} tries {} darts {} u0 {} u2 {} "
                                                              "omega {} knn {} reconstruct {}",
-                                                             st.adaptivity, st.generations, st.dartTries, st.darts,
+                                                             st.adaptivity, st.generations, st.dartTries,
+                                                             outcome.result.stats.get("darts_per_round"),
                                                              st.u0, st.u2, st.omega, st.knn,
                                                              st.reconstruction == Reconstruction::Cells ? "cells"
                                                                                                          : "density")},

@@ -59,8 +59,9 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("--rho", o.settings.rho, "Poisson radius factor ρ")->check(CLI::Range(0.5, 0.75));
     cmd.add_option("--u0", o.settings.u0, "max samples per stage-1 leaf (UΩ)")->check(CLI::Range(2, 1 << 20));
     cmd.add_option("--u2", o.settings.u2, "max samples per stage-2 leaf (UΩ₂)")->check(CLI::Range(1, 16));
-    cmd.add_option("--darts", o.settings.darts, "darts per subspace per round (K; with one try K does not change the image)")
-        ->check(CLI::Range(1, 1024))
+    cmd.add_option("--darts", o.settings.darts,
+                   "darts per subspace per round (K; 0 = chosen by the plan; with one try K does not change the image)")
+        ->check(CLI::Range(0, 1024))
         ->capture_default_str();
     cmd.add_option("--mem", o.settings.memBytes, "memory budget in bytes for sample storage")
         ->check(CLI::Range(std::size_t(1) << 16, std::size_t(1) << 40));

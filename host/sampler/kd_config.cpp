@@ -1,6 +1,7 @@
 // kd_config.cpp — see kd_config.h.
 #include "sampler/kd_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -23,7 +24,7 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     if (!(s.omega >= 0.0 && s.omega <= 1.0)) bad("omega must be in [0, 1]");
     if (s.u0 < 2) bad("u0 must be at least 2");
     if (s.u2 < 1 || s.u2 > 16) bad("u2 must be in 1..16");
-    if (s.darts < 1 || s.darts > 1024) bad("darts must be in 1..1024");
+    if (s.darts < 0 || s.darts > 1024) bad("darts must be in 1..1024, or 0 (chosen by the plan)");
     if (!(s.rho > 0.0f && s.rho <= 1.0f)) bad("rho must be in (0, 1]");
     if (s.dartTries < 1 || s.dartTries > 4096) bad("dartTries must be in 1..4096");
     if (s.knn < 0 || s.knn > 16) bad("knn must be in 0..16");
@@ -44,7 +45,8 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     c.scale[0] = c.imageScale * float(s.width);
     c.scale[1] = c.imageScale * float(s.height);
     kd::KdParams& p = c.params;
-    p.ip = kd::uvec4(uint32_t(D), s.seed, uint32_t(s.u2), uint32_t(s.darts));
+    // K: the plan's (kd_plan.cpp, which chooses it when s.darts is 0).
+    p.ip = kd::uvec4(uint32_t(D), s.seed, uint32_t(s.u2), uint32_t(std::max(s.darts, 1)));
     uint32_t flags = 0;
     const int td = space.indexOf(Dim::Time);
     if (space.has(Dim::LensU) && s.lensRadius > 0.0f && s.focalDistance > 0.0f && s.pixelsPerTangent > 0.0f)

@@ -133,6 +133,7 @@ RenderResult SubspaceAssembler::finish(const KdPlan& plan, const WaveTotals& tot
     st.set("budget_max", budgets.empty() ? 0.0 : double(budgets.back()));
     st.set("samples", double(own_));
     st.set("darts", double(tot.darts));
+    st.set("darts_per_round", double(plan.darts));
     st.set("rejected", double(rejected_ + s1.wave.field(0, KT_REJECTED)));
     st.set("outliers", double(outliers_));
     st.set("nonfinite", double(nonfinite_));

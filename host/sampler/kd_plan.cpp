@@ -25,9 +25,30 @@ std::size_t pixelsSpanned(float lo, float hi, int res) {
     return std::size_t(std::ceil(hi * float(res)) - std::floor(lo * float(res)));
 }
 
+// The capacities and bytes of a planned subspace at K darts per round (the
+// round's dart slots and scratch, and the stored darts, grow with K).
+void sizeSubspace(PlannedSubspace& out, const KdPlan& plan, const SamplerSettings& s, uint32_t K) {
+    const int D = plan.cfg.D, W = s.width, H = s.height;
+    kd::TreeSpec& sp = out.spec;
+    // Stage-2 darts are stored unless they go straight to their pixels (kd_config.h);
+    // --mem pays for what the render needs, the accuracy shadow's kept records
+    // come on top (so the waves, and the refusals, are the same with it).
+    const uint32_t paidCap = uint32_t(out.initial.size()) + (directStage2(s) ? 1u : sp.budget + K);
+    sp.sampleCap = uint32_t(out.initial.size()) + (storesStage2Samples(s) ? sp.budget + K : 1u);
+    // Splits by count (of the initial samples only when the darts are not linked),
+    // plus the cuts at pixel boundaries of the extended box (kdPixelSplit).
+    const std::size_t cuts = pixelsSpanned(sp.rootLo[0], sp.rootHi[0], W) * pixelsSpanned(sp.rootLo[1], sp.rootHi[1], H);
+    const uint32_t splitting = directStage2(s) ? uint32_t(out.initial.size()) + 1u : sp.sampleCap;
+    sp.nodeCap = uint32_t(kd::nodeCapacity(splitting, uint32_t(s.u2)) + 2 * cuts);
+    // The tree's arrays, and its share of the round scratch (K points and values
+    // of the evaluation batch) that the peak counts too.
+    out.bytes = kd::treeBytes(paidCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph, s.dartTries > 1) +
+                size_t(K) * (D + 8) * sizeof(float);
+}
+
+// Subspace i's boxes, stage-1 samples and pixels, sized at the plan's K.
 PlannedSubspace planSubspace(const KdPlan& plan, const SamplerSettings& s, size_t i, AccuracyShadow* shadow) {
     const int D = plan.cfg.D, W = s.width, H = s.height;
-    const uint32_t K = uint32_t(s.darts);
     const Subspace& sub = plan.s1.subspaces[i];
     PlannedSubspace out;
     kd::TreeSpec& sp = out.spec;
@@ -49,16 +70,6 @@ PlannedSubspace planSubspace(const KdPlan& plan, const SamplerSettings& s, size_
         }
     }
     out.initial = samplesInBox(plan.s1.wave, sp.rootLo, sp.rootHi);
-    // Stage-2 darts are stored unless they go straight to their pixels (kd_config.h);
-    // --mem pays for what the render needs, the accuracy shadow's kept records
-    // come on top (so the waves, and the refusals, are the same with it).
-    const uint32_t paidCap = uint32_t(out.initial.size()) + (directStage2(s) ? 1u : sp.budget + K);
-    sp.sampleCap = uint32_t(out.initial.size()) + (storesStage2Samples(s) ? sp.budget + K : 1u);
-    // Splits by count (of the initial samples only when the darts are not linked),
-    // plus the cuts at pixel boundaries of the extended box (kdPixelSplit).
-    const std::size_t cuts = pixelsSpanned(sp.rootLo[0], sp.rootHi[0], W) * pixelsSpanned(sp.rootLo[1], sp.rootHi[1], H);
-    const uint32_t splitting = directStage2(s) ? uint32_t(out.initial.size()) + 1u : sp.sampleCap;
-    sp.nodeCap = uint32_t(kd::nodeCapacity(splitting, uint32_t(s.u2)) + 2 * cuts);
     int px0 = std::clamp(int(std::floor(sub.lo[0] * float(W))), 0, W - 1);
     int px1 = std::clamp(int(std::ceil(sub.hi[0] * float(W))), px0 + 1, W);
     int py0 = std::clamp(int(std::floor(sub.lo[1] * float(H))), 0, H - 1);
@@ -67,11 +78,31 @@ PlannedSubspace planSubspace(const KdPlan& plan, const SamplerSettings& s, size_
     sp.py0 = uint32_t(py0);
     sp.pw = uint32_t(px1 - px0);
     sp.ph = uint32_t(py1 - py0);
-    // The tree's arrays, and its share of the round scratch (K points and values
-    // of the evaluation batch) that the peak counts too.
-    out.bytes = kd::treeBytes(paidCap, sp.nodeCap, K, size_t(sp.pw) * sp.ph, s.dartTries > 1) +
-                size_t(K) * (D + 8) * sizeof(float);
+    sizeSubspace(out, plan, s, plan.darts);
     return out;
+}
+
+// K for SamplerSettings::darts 0 (kd_plan.h): the largest K up to autoDarts's
+// that neither makes a subspace too large for --mem nor adds a wave to what
+// K = 64 needs. Leaves the subspaces sized at it.
+uint32_t chooseDarts(KdPlan& plan, const SamplerSettings& s, std::uint64_t maxBufferBytes) {
+    const size_t nsub = plan.subspaces.size();
+    std::vector<uint32_t> all(nsub);
+    for (size_t i = 0; i < nsub; ++i) all[i] = uint32_t(i);
+    plan.darts = kMinAutoDarts;
+    const size_t baseWaves = planWaves(plan, s, all, maxBufferBytes).size();
+    for (uint32_t K = autoDarts(nsub, baseWaves); K > kMinAutoDarts; K /= 2u) {
+        size_t largest = 0;
+        for (PlannedSubspace& p : plan.subspaces) {
+            sizeSubspace(p, plan, s, K);
+            largest = std::max(largest, p.bytes);
+        }
+        plan.darts = K;
+        if (largest <= plan.avail && planWaves(plan, s, all, maxBufferBytes).size() <= baseWaves) return K;
+    }
+    for (PlannedSubspace& p : plan.subspaces) sizeSubspace(p, plan, s, kMinAutoDarts);
+    plan.darts = kMinAutoDarts;
+    return kMinAutoDarts;
 }
 
 }  // namespace
@@ -80,7 +111,6 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
     const std::uint64_t maxBufferBytes = backend.maxBufferBytes();
     KdPlan plan;
     plan.cfg = makeConfig(f.space(), s);
-    const uint32_t K = uint32_t(s.darts);
     auto t0 = Clock::now();
     plan.s1 = runStage1(f, s, plan.cfg);
     plan.stage1Seconds = since(t0);
@@ -89,12 +119,16 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
 
     auto t1 = Clock::now();
     const size_t nsub = plan.s1.subspaces.size();
-    plan.subspaces.reserve(nsub);
-    for (size_t i = 0; i < nsub; ++i) plan.subspaces.push_back(planSubspace(plan, s, i, shadow));
     const size_t pixels = size_t(s.width) * size_t(s.height);
     plan.accBytes = pixels * (KD_ACC_N * sizeof(double) + sizeof(uint32_t));
     plan.fixedBytes = plan.s1.wave.bytes() + plan.accBytes;
     plan.avail = s.memBytes > plan.fixedBytes ? s.memBytes - plan.fixedBytes : 0;
+    plan.darts = s.darts > 0 ? uint32_t(s.darts) : kMinAutoDarts;
+    plan.subspaces.reserve(nsub);
+    for (size_t i = 0; i < nsub; ++i) plan.subspaces.push_back(planSubspace(plan, s, i, shadow));
+    if (s.darts == 0 && s.dartTries == 1 && nsub > 0) chooseDarts(plan, s, maxBufferBytes);
+    const uint32_t K = plan.darts;
+    plan.cfg.params.ip.w = K;
     // A wave holds at least one subspace: a budget below the accumulators,
     // stage 1's samples and the largest subspace cannot be kept, and is
     // refused rather than exceeded silently.
@@ -125,9 +159,16 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
     return plan;
 }
 
+uint32_t autoDarts(std::size_t subspaces, std::size_t waves) {
+    const std::size_t treesPerWave = std::max<std::size_t>(1, subspaces / std::max<std::size_t>(waves, 1));
+    uint32_t K = kMinAutoDarts;
+    while (K < kMaxDarts && std::size_t(K) * treesPerWave < kDartsPerDispatch) K *= 2u;
+    return K;
+}
+
 std::vector<std::vector<uint32_t>> planWaves(const KdPlan& plan, const SamplerSettings& s,
                                               const std::vector<uint32_t>& ids, std::uint64_t maxBufferBytes) {
-    const uint32_t K = uint32_t(s.darts);
+    const uint32_t K = plan.darts;
     std::vector<std::vector<uint32_t>> waves;
     std::vector<uint32_t> current;
     size_t bytes = 0;

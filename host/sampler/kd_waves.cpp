@@ -66,7 +66,7 @@ WaveTotals runKdWaves(const KdPlan& plan, const SamplerSettings& s, const std::v
                       const std::function<void(SubspaceImage&&)>& emit,
                       const std::function<void(size_t, size_t)>& progress) {
     const int D = plan.cfg.D;
-    const uint32_t K = uint32_t(s.darts);
+    const uint32_t K = plan.darts;
     const Stage1& s1 = plan.s1;
     WaveTotals tot;
     tot.peakBytes = plan.fixedBytes;

@@ -33,7 +33,10 @@ struct SamplerSettings {
     double omega = 0.0;           // ω of Eq. 1 (0: NI = 1 % of NT, the measured best: docs/sampler.md)
     int u0 = 512;                 // UΩ: max samples per stage-1 leaf
     int u2 = 8;                   // UΩ₂: max samples per stage-2 leaf
-    int darts = 64;               // K darts per subspace per round (with one try the image does not depend on K)
+    // K darts per subspace per round; 0: chosen by the plan (kd_plan.cpp
+    // autoDarts: enough that a round's throw and trace dispatches hold 16384
+    // darts, with one try, where the image and sample hash do not depend on K).
+    int darts = 0;
     std::size_t memBytes = std::size_t(256) << 20;  // --mem: memory budget
     float rho = 0.6f;             // Poisson radius factor ρ
     float imageScale = 0.0f;      // s of DESIGN §2; 0 = choose by scene dims
