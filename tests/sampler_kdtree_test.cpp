@@ -289,15 +289,17 @@ TEST(KdSampler, WithOneTryTheImageDoesNotDependOnTheDartsPerRound) {
 }
 
 // --darts 0 (the default): with one try, the smallest power of two from 64
-// that puts 16384 darts in a round's throw and trace dispatches (subspaces per
-// wave × K), at most 1024; with Poisson tries, where K moves the darts, 64.
+// that puts 16384 darts in a round's throw and trace dispatches (the smallest
+// wave's subspaces × K), at most 1024; with Poisson tries, where K moves the
+// darts, 64.
 TEST(KdSampler, TheDefaultDartsPerRoundFillAGpuDispatch) {
     FnIntegrand f(spaceD(3), [](const float* p) { return p[0] < 0.5f + 0.1f * p[2] ? 1.0f : 0.2f; });
     for (int u0 : {4, 16, 64}) {
         SamplerSettings s = small(64, 48, 4);
         s.u0 = u0;
         const RenderResult r = renderKdTree(f, s);
-        const double K = r.stats.get("darts_per_round"), perWave = std::floor(r.stats.get("NDelta") / r.stats.get("waves"));
+        ASSERT_EQ(r.stats.get("waves"), 1.0) << "one wave: its subspaces are the smallest wave's";
+        const double K = r.stats.get("darts_per_round"), perWave = r.stats.get("NDelta");
         EXPECT_EQ(std::exp2(std::round(std::log2(K))), K) << "a power of two: " << K;
         EXPECT_GE(K, 64.0);
         EXPECT_LE(K, 1024.0);

@@ -90,8 +90,11 @@ uint32_t chooseDarts(KdPlan& plan, const SamplerSettings& s, std::uint64_t maxBu
     std::vector<uint32_t> all(nsub);
     for (size_t i = 0; i < nsub; ++i) all[i] = uint32_t(i);
     plan.darts = kMinAutoDarts;
-    const size_t baseWaves = planWaves(plan, s, all, maxBufferBytes).size();
-    for (uint32_t K = autoDarts(nsub, baseWaves); K > kMinAutoDarts; K /= 2u) {
+    const std::vector<std::vector<uint32_t>> waves = planWaves(plan, s, all, maxBufferBytes);
+    const size_t baseWaves = waves.size();
+    size_t fewest = nsub;
+    for (const std::vector<uint32_t>& w : waves) fewest = std::min(fewest, w.size());
+    for (uint32_t K = autoDarts(fewest); K > kMinAutoDarts; K /= 2u) {
         size_t largest = 0;
         for (PlannedSubspace& p : plan.subspaces) {
             sizeSubspace(p, plan, s, K);
@@ -159,10 +162,9 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
     return plan;
 }
 
-uint32_t autoDarts(std::size_t subspaces, std::size_t waves) {
-    const std::size_t treesPerWave = std::max<std::size_t>(1, subspaces / std::max<std::size_t>(waves, 1));
+uint32_t autoDarts(std::size_t treesPerWave) {
     uint32_t K = kMinAutoDarts;
-    while (K < kMaxDarts && std::size_t(K) * treesPerWave < kDartsPerDispatch) K *= 2u;
+    while (K < kMaxDarts && std::size_t(K) * std::max<std::size_t>(treesPerWave, 1) < kDartsPerDispatch) K *= 2u;
     return K;
 }
 

@@ -42,15 +42,16 @@ struct KdPlan {
 // K when SamplerSettings::darts is 0 and a dart has one try (then K changes
 // neither the image nor the sample hash, only how the rounds are cut): the
 // smallest power of two from 64 that gives a round's throw and trace
-// dispatches kDartsPerDispatch darts (subspaces per wave × K), at most 1024;
-// halved while it would make a subspace too large for --mem or add a wave.
+// dispatches kDartsPerDispatch darts (the trees of the smallest wave × K), at
+// most 1024; halved while it would make a subspace too large for --mem or add
+// a wave.
 // A GPU is full from about 16k invocations; lavapipe pays a dispatch and a
 // barrier per kernel of every round, so fewer, larger rounds help it too.
 // With Poisson tries K stays 64 (there the darts of a round do not see each
 // other, so K changes where they go).
 inline constexpr uint32_t kMinAutoDarts = 64, kMaxDarts = 1024;
 inline constexpr std::size_t kDartsPerDispatch = 16384;
-uint32_t autoDarts(std::size_t subspaces, std::size_t waves);
+uint32_t autoDarts(std::size_t treesPerWave);
 
 // Stage 1 and the per-subspace plan. Throws MemoryBudgetError when --mem cannot
 // hold the largest subspace, and kdar::Error when one subspace needs a buffer
