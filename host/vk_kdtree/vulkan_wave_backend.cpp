@@ -223,8 +223,10 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     // the per-tree and per-dart kd kernels run one invocation per batch there, so
     // the limit applies to one tree or dart. The per-sample and per-node kernels
     // (a kNN of at most KD_KNN_LEAVES leaves, one leaf's list) stay far below it
-    // with a full batch of 8; so does one camera ray per trace lane. Every kernel
-    // checks with its probe. GPUs have no such limit: 32 or 64 lanes.
+    // with a full batch of 8; so does one camera ray per trace lane, and a tree's
+    // direct inserts (kd_insert_direct: at most 1024 darts of a few short loops
+    // each, the lanes in lock step; 8 trees a batch made it 1.6x faster). Every
+    // kernel checks with its probe. GPUs have no such limit: 32 or 64 lanes.
     s.treeLocal = info.isLavapipe() ? 1u : 32u;
     s.listLocal = info.isLavapipe() ? 8u : 64u;
     s.traceLocal = 32u;
@@ -236,7 +238,7 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     s.thrOneTry.emplace(ctx, "kd_throw_one", KD_BINDINGS, pushBytes, s.listLocal);
     s.trace.emplace(ctx, "kd_trace", KD_TRACE_BINDINGS, std::uint32_t(sizeof(kd::KdTracePush)), s.traceLocal);
     s.insert.emplace(ctx, "kd_insert", KD_BINDINGS, pushBytes, s.treeLocal);
-    s.insertDirect.emplace(ctx, "kd_insert_direct", KD_BINDINGS, pushBytes, s.treeLocal);
+    s.insertDirect.emplace(ctx, "kd_insert_direct", KD_BINDINGS, pushBytes, s.listLocal);
     s.genError.emplace(ctx, "kd_gen_error", KD_BINDINGS, pushBytes, s.listLocal);
     s.genPlan.emplace(ctx, "kd_gen_plan", KD_BINDINGS, pushBytes, s.treeLocal);
     s.noise.emplace(ctx, "kd_noise", KD_BINDINGS, pushBytes, s.listLocal);
@@ -304,7 +306,7 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
                         const std::uint32_t n = std::min(insertChunk(w.params), K - k);
                         kd::KdPush pk = push;
                         pk.run.w = k | (n << 16);  // darts k .. k+n-1 of every tree
-                        s.dispatchRange(direct ? *s.insertDirect : *s.insert, pk, T, s.treeLocal);
+                        s.dispatchRange(direct ? *s.insertDirect : *s.insert, pk, T, direct ? s.listLocal : s.treeLocal);
                         s.rec->barrier(k + n < K ? "kd_insert of a chunk changed the trees -> the next chunk reads them"
                                                  : "kd_insert changed trees and descriptors -> the next kd_select");
                     }
