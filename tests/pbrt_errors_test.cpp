@@ -126,7 +126,8 @@ TEST(PbrtErrors, UnsupportedTypes) {
     expectError(W + "LightSource \"goniometric\"\n", {"bad.pbrt:2:1:", "unsupported light type \"goniometric\"",
                                                       "kdar supports point, spot, distant, infinite"});
     expectError(W + "AreaLightSource \"fancy\"\n", {"bad.pbrt:2:1:", "\"fancy\""});
-    expectError("Camera \"orthographic\"\n" + W, {"bad.pbrt:1:1:", "unsupported camera type \"orthographic\""});
+    expectError("Camera \"realistic\"\n" + W, {"bad.pbrt:1:1:", "unsupported camera type \"realistic\"",
+                                             "kdar supports \"perspective\" and \"orthographic\""});
     expectError("Film \"spectral\"\n" + W, {"bad.pbrt:1:1:", "unsupported film type \"spectral\""});
     expectError("Sampler \"magic\"\n" + W, {"bad.pbrt:1:1:", "\"magic\""});
     expectError(W + "LightSource \"infinite\" \"string filename\" \"sky.exr\"\n",

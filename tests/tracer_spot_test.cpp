@@ -118,6 +118,25 @@ TEST(TracerSpot, IrradianceFollowsPbrtsSmoothstepCone) {
     EXPECT_GE(dark, 6);
 }
 
+TEST(TracerSpot, ANarrowSpotWithTheDefaultDeltaFadesFromTheirDifference) {
+    // coneangle 3 and the default conedeltaangle 5: pbrt-v4's cos(3 − 5) = cos 2,
+    // so full intensity to 2°, the smoothstep to 3°, dark beyond (at height 2:
+    // radii 0.070 and 0.105, image offsets 0.015 and 0.023).
+    const Scene scene = parseSceneString(sceneText("LightSource \"spot\" \"point3 from\" [0 2 0] \"point3 to\" "
+                                                   "[0 0 0] \"float coneangle\" 3 \"rgb I\" [8 8 8]\n"),
+                                         "spot.pbrt");
+    int band = 0;
+    for (float x : {0.5f, 0.505f, 0.512f, 0.5165f, 0.5195f, 0.522f, 0.53f}) {
+        const Probe p{x, 0.5f};
+        const double want = expectedSpot(p, 2.0, 8.0, 3.0, 5.0);
+        expectPixel(render(scene, TracerKind::Shared, p), want, 0.5 / kPi * 8.0 / 4.0, p, cosLightOf(p, 2.0, 1.0),
+                    std::cos(3.0 * kPi / 180.0));
+        const double c = cosLightOf(p, 2.0, 1.0);
+        band += c < std::cos(2.0 * kPi / 180.0) && c > std::cos(3.0 * kPi / 180.0);
+    }
+    EXPECT_GE(band, 2);
+}
+
 TEST(TracerSpot, TheConeIsMeasuredInTheLightsOwnSpace) {
     // Scale 2 1 1 before the light: pbrt-v4 takes θ of A⁻¹v, so the cone is
     // twice as wide along world x as along z (and the position is scaled).
@@ -164,8 +183,9 @@ TEST(TracerSpot, ImpossibleConesAreRefusedAtTheParameter) {
     const std::vector<Case> cases = {
         {"\"float coneangle\" 0", "20", "coneangle must be in (0, 180]"},
         {"\"float coneangle\" 200", "20", "coneangle must be in (0, 180]"},
-        {"\"float conedeltaangle\" -1", "20", "conedeltaangle must be in [0, coneangle]"},
-        {"\"float coneangle\" 10 \"float conedeltaangle\" 11", "41", "conedeltaangle must be in [0, coneangle]"},
+        {"\"float conedeltaangle\" -1", "20", "conedeltaangle (-1) must be in [0, 2 × coneangle] = [0, 60]"},
+        {"\"float coneangle\" 10 \"float conedeltaangle\" 21", "41", "conedeltaangle (21) must be in [0, 2 × coneangle]"},
+        {"\"float coneangle\" 2", "20", "conedeltaangle (5, the default) must be in [0, 2 × coneangle] = [0, 4]"},
         {"\"point3 from\" [1 1 1] \"point3 to\" [1 1 1]", "1", "'from' and 'to' must differ"},
     };
     for (const Case& c : cases) {

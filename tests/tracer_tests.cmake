@@ -11,5 +11,6 @@ target_sources(kdar_tests PRIVATE
   tracer_normals_test.cpp
   tracer_quadrics_test.cpp
   tracer_spot_test.cpp
+  camera_orthographic_test.cpp
   tracer_layered_test.cpp
 )

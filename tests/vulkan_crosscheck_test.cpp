@@ -149,6 +149,33 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
         EXPECT_TRUE(contains(r.output, stage)) << "no '" << stage << "'\n" << r.output;
 }
 
+// pbrt-v4's orthographic camera (a window off centre, moving geometry for the
+// velocity AOV, a spot and an area light): every stage bit-identical.
+TEST(VulkanCrosscheckCli, AnOrthographicCameraIsBitIdentical) {
+    kdar::test::TempDir dir("kdar-ortho");
+    std::FILE* f = std::fopen(dir.file("ortho.pbrt").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("LookAt 0.5 3 -4  0 0 0  0 1 0\n"
+               "Camera \"orthographic\" \"float screenwindow\" [-2.5 1.5 -1.2 1.8]\n"
+               "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 18 \"string filename\" \"o.exr\"\n"
+               "WorldBegin\n"
+               "LightSource \"spot\" \"point3 from\" [0 4 0] \"point3 to\" [0 0 0] \"float coneangle\" 40 \"rgb I\" [9 9 9]\n"
+               "AttributeBegin\n AreaLightSource \"diffuse\" \"rgb L\" [2 2 2]\n"
+               " Shape \"trianglemesh\" \"point3 P\" [-0.5 2 -0.5  0.5 2 -0.5  0.5 2 0.5  -0.5 2 0.5] "
+               "\"integer indices\" [0 1 2 0 2 3]\nAttributeEnd\n"
+               "Material \"diffuse\" \"rgb reflectance\" [0.5 0.6 0.4]\n"
+               "Shape \"trianglemesh\" \"point3 P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5] \"integer indices\" [0 2 1 0 3 2]\n"
+               "AttributeBegin\n ActiveTransform StartTime\n Translate -0.5 0.4 0\n ActiveTransform EndTime\n"
+               " Translate 0.5 0.6 0\n ActiveTransform All\n Material \"conductor\" \"float roughness\" 0.1\n"
+               " Shape \"sphere\" \"float radius\" 0.4\nAttributeEnd\n",
+               f);
+    std::fclose(f);
+    CliRun r = kdarCli("crosscheck " + dir.file("ortho.pbrt") + " --spp 4 --seed 3 --u0 8 --device " + testDeviceName());
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    for (const char* stage : {"trace:  bit-identical", "stage1: bit-identical", "waves:  bit-identical", "image:  bit-identical"})
+        EXPECT_TRUE(contains(r.output, stage)) << "no '" << stage << "'\n" << r.output;
+}
+
 TEST(VulkanCrosscheckCli, TraceSamplesCapsTheTraceCheck) {
     CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/soft_shadows.pbrt --res 20x10 " +
                        "--spp 2 --trace-samples 123 --device " + testDeviceName());

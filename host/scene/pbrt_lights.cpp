@@ -66,13 +66,21 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         double ke = 4.0 * kPi;
         if (spot) {
             const glm::vec3 to = params.getPoint("to").value_or(glm::vec3(0.0f, 0.0f, 1.0f));
-            const SourceLoc angleAt = params.where("coneangle", at), deltaAt = params.where("conedeltaangle", at);
+            // A default conedeltaangle that does not fit is blamed on the coneangle.
+            const SourceLoc angleAt = params.where("coneangle", at), deltaAt = params.where("conedeltaangle", angleAt);
             const float cone = params.getFloat("coneangle", 30.0f);
             const float delta = params.getFloat("conedeltaangle", 5.0f);
             if (!(cone > 0.0f && cone <= 180.0f))
                 fail(angleAt, params.context() + ": coneangle must be in (0, 180] degrees");
-            if (!(delta >= 0.0f && delta <= cone))
-                fail(deltaAt, params.context() + ": conedeltaangle must be in [0, coneangle] degrees");
+            // pbrt-v4 takes cos(coneangle − conedeltaangle), so a delta above the
+            // cone angle (a narrow spot with the default 5) starts the falloff at
+            // |coneangle − conedeltaangle|; beyond 2 × coneangle the inner cone would
+            // be wider than the outer one (pbrt's SmoothStep requires a < b).
+            if (!(delta >= 0.0f && delta <= 2.0f * cone))
+                fail(deltaAt, params.context() + fmt::format(": conedeltaangle ({:g}{}) must be in [0, 2 × coneangle] "
+                                                             "= [0, {:g}] degrees",
+                                                             double(delta), params.has("conedeltaangle") ? "" : ", the default",
+                                                             2.0 * double(cone)));
             const glm::vec3 axis = to - from;
             const float len = std::sqrt(glm::dot(axis, axis));
             if (!(len > 0.0f)) fail(at, params.context() + ": 'from' and 'to' must differ");
@@ -91,7 +99,7 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         }
         const float power = params.getFloat("power", -1.0f);
         if (power > 0.0f) scale = float(double(scale) * double(power) / ke);
-        light.radiance = scaledEmission(I, scale, "I", params, at);
+        light.radiance = scaledEmission(I, scale, power > 0.0f ? "I times power / k_e" : "I", params, at);
         light.position = glm::vec3(m * glm::vec4(from, 1.0f));
         if (!std::isfinite(light.position.x) || !std::isfinite(light.position.y) || !std::isfinite(light.position.z))
             fail(at, params.context() + ": the light's position overflows single precision under the current transform");

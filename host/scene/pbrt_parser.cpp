@@ -425,12 +425,30 @@ private:
         requireWorld(d, false);
         std::string type = stringArg(lex, d, "camera type");
         ParamList p = parseParams(lex, "Camera \"" + type + "\"");
-        if (type != "perspective")
-            fail(d.loc, "unsupported camera type \"" + type + "\" (kdar supports \"perspective\")");
+        if (type != "perspective" && type != "orthographic")
+            fail(d.loc, "unsupported camera type \"" + type + "\" (kdar supports \"perspective\" and \"orthographic\")");
         Camera& c = ctx_.scene.camera;
-        c.fovDegrees = p.getFloat("fov", 90.0f);
-        if (!(c.fovDegrees > 0.0f && c.fovDegrees < 180.0f))
-            fail(p.where("fov", d.loc), "Camera: fov must lie in (0, 180) degrees");
+        c.orthographic = type == "orthographic";
+        if (c.orthographic) {
+            const std::vector<double> w = p.getFloats("screenwindow");
+            const SourceLoc wAt = p.where("screenwindow", d.loc);
+            if (!w.empty()) {
+                if (w.size() != 4) fail(wAt, "Camera \"orthographic\": screenwindow takes 4 values: x0 x1 y0 y1");
+                if (!(w[0] < w[1] && w[2] < w[3]) || !std::isfinite(w[1] - w[0]) || !std::isfinite(w[3] - w[2]))
+                    fail(wAt, "Camera \"orthographic\": screenwindow must have x0 < x1 and y0 < y1, finite");
+                c.screenWindow = glm::vec4(float(w[0]), float(w[1]), float(w[2]), float(w[3]));
+            }
+            c.frameAspectRatio = p.getFloat("frameaspectratio", 0.0f);
+            if (p.has("frameaspectratio") && !(c.frameAspectRatio > 0.0f && std::isfinite(c.frameAspectRatio)))
+                fail(p.where("frameaspectratio", d.loc), "Camera \"orthographic\": frameaspectratio must be > 0");
+            if (p.getFloat("lensradius", 0.0f) != 0.0f)
+                fail(p.where("lensradius", d.loc), "unsupported parameter \"float lensradius\" for Camera \"orthographic\": "
+                                                   "kdar has no depth of field for orthographic cameras (use \"perspective\")");
+        } else {
+            c.fovDegrees = p.getFloat("fov", 90.0f);
+            if (!(c.fovDegrees > 0.0f && c.fovDegrees < 180.0f))
+                fail(p.where("fov", d.loc), "Camera: fov must lie in (0, 180) degrees");
+        }
         c.lensRadius = p.getFloat("lensradius", 0.0f);
         if (c.lensRadius < 0.0f) fail(p.where("lensradius", d.loc), "Camera: lensradius must be >= 0");
         // Rays start on the lens; Embree traces coordinates up to 1.8e18 only.

@@ -41,6 +41,13 @@ struct Camera {
     float focalDistance = 1e6f;
     float shutterOpen = 0.0f;
     float shutterClose = 1.0f;
+    // pbrt-v4's OrthographicCamera: rays along +z from the camera-space points
+    // (x, y, 0) of the screen window. The window [x0, x1] × [y0, y1]; all 0:
+    // pbrt's default from the frame's aspect ratio a, [−a, a] × [−1, 1] for
+    // a > 1, else [−1, 1] × [−1/a, 1/a].
+    bool orthographic = false;
+    glm::vec4 screenWindow{0.0f};
+    float frameAspectRatio = 0.0f;  // pbrt's frameaspectratio; 0: the film's
 };
 
 struct Film {

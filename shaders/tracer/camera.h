@@ -1,4 +1,5 @@
-// camera.h — camera rays and projection (pbrt-v4 perspective / thin lens).
+// camera.h — camera rays and projection (pbrt-v4 perspective / thin lens, and
+// orthographic: rays along +z from the screen window's points, no lens).
 //
 // Camera space: +z forward, +y up (left-handed, as pbrt). The screen window is
 // [-hx, hx] × [-hy, hy] with the shorter image axis spanning [-1, 1], scaled by
@@ -28,6 +29,11 @@ KDAR_FN void trCameraSpaceRay(GpuCamera cam, float sx, float sy, float su, float
     PRECISE float fy = cam.crop.y + sy * cam.crop.w;
     PRECISE float xs = (2.0f * fx - 1.0f) * cam.lens.y;
     PRECISE float ys = (1.0f - 2.0f * fy) * cam.lens.z;
+    if (cam.shutter.w != 0.0f) {  // orthographic: from the window's point, along +z
+        o = vec3(cam.film.z + xs, cam.film.w + ys, 0.0f);
+        d = vec3(0.0f, 0.0f, 1.0f);
+        return;
+    }
     PRECISE vec3 pimg = vec3(xs * cam.lens.x, ys * cam.lens.x, 1.0f);
     if (cam.lens.w > 0.0f) {
         PRECISE vec2 disk = trConcentricDisk(su, sv);
@@ -71,6 +77,10 @@ KDAR_FN bool trProjectToRaster(GpuCamera cam, vec3 p, float time, OUT(vec2) rast
     if (!(pc.z > 1.0e-6f)) return false;
     PRECISE float xs = pc.x / pc.z / cam.lens.x;
     PRECISE float ys = pc.y / pc.z / cam.lens.x;
+    if (cam.shutter.w != 0.0f) {  // orthographic
+        xs = pc.x - cam.film.z;
+        ys = pc.y - cam.film.w;
+    }
     PRECISE float fx = (xs / cam.lens.y + 1.0f) * 0.5f;  // on the whole film, then in the crop window
     PRECISE float fy = (1.0f - ys / cam.lens.z) * 0.5f;
     PRECISE float rx = (fx - cam.crop.x) / cam.crop.z * cam.film.x;

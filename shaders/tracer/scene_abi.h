@@ -136,9 +136,9 @@ struct GpuAreaLight {
 
 struct GpuCamera {
     GpuMotion motion;  // camera → world
-    vec4 lens;         // x tangent of half the fov, y screen half-width, z screen half-height, w lens radius
-    vec4 shutter;      // x focal distance, y shutter open, z shutter close, w unused
-    vec4 film;         // x width, y height (pixels of the rendered image), z, w unused
+    vec4 lens;         // x tangent of half the fov (orthographic: 1), y screen half-width, z screen half-height, w lens radius
+    vec4 shutter;      // x focal distance, y shutter open, z shutter close, w 1 = orthographic
+    vec4 film;         // x width, y height (pixels of the rendered image); orthographic: z, w the screen window's centre
     vec4 crop;         // the rendered image's window of the whole film (pbrt's cropwindow), in
                        // [0, 1]: x, y its top left corner, z, w its size; (0, 0, 1, 1): all of it
 };

@@ -1,0 +1,149 @@
+// camera_orthographic_test.cpp — pbrt-v4's orthographic camera (label cpu):
+// parallel rays along the camera's +z from the screen window's points, so an
+// object's image does not depend on its distance, and pbrt's default window
+// ([−a, a] × [−1, 1] for aspect a > 1) and "screenwindow".
+//
+// The camera is the identity (camera space = world space: +x right, +y up in
+// the image, looking along +z). A square emitter of L = 1 facing the camera
+// covers the pixels whose centres its edges enclose; pixel edges are placed at
+// multiples of the pixel size, so every pixel centre is clearly in or out.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "kdar/error.h"
+#include "kdar/render_space.h"
+#include "scene/derive_space.h"
+#include "scene/pbrt_parser.h"
+#include "tracer/scene_integrand.h"
+
+namespace kdar {
+namespace {
+
+// A 32 × 16 film and an emitting square [x0, x1] × [y0, y1] at depth z.
+std::string sceneText(const std::string& camera, float x0, float x1, float y0, float y1, float z) {
+    const std::string P = std::to_string(x0) + " " + std::to_string(y0) + " " + std::to_string(z) + "  " +
+                          std::to_string(x1) + " " + std::to_string(y0) + " " + std::to_string(z) + "  " +
+                          std::to_string(x1) + " " + std::to_string(y1) + " " + std::to_string(z) + "  " +
+                          std::to_string(x0) + " " + std::to_string(y1) + " " + std::to_string(z);
+    return "Camera " + camera +
+           "\nFilm \"rgb\" \"integer xresolution\" 32 \"integer yresolution\" 16\n"
+           "WorldBegin\nAttributeBegin\nAreaLightSource \"diffuse\" \"rgb L\" [1 1 1] \"bool twosided\" true\n"
+           "Shape \"trianglemesh\" \"point3 P\" [" +
+           P + "] \"integer indices\" [0 1 2 0 2 3]\nAttributeEnd\n";
+}
+
+// The emitter's value at the centre of pixel (px, py).
+float pixel(const Integrand& f, int px, int py) {
+    const float pt[2] = {(float(px) + 0.5f) / 32.0f, (float(py) + 0.5f) / 16.0f};
+    SampleValue v;
+    f.evaluate(pt, 1, &v);
+    return v.rgb[0];
+}
+
+// Pixel (px, py)'s centre in the window [wx0, wx0 + 32 s] × [wy0, wy0 + 16 s]
+// (s the pixel size; y up, rows top to bottom), inside the square?
+bool inside(int px, int py, float wx0, float wy1, float s, float x0, float x1, float y0, float y1) {
+    const float cx = wx0 + (float(px) + 0.5f) * s, cy = wy1 - (float(py) + 0.5f) * s;
+    return cx > x0 && cx < x1 && cy > y0 && cy < y1;
+}
+
+// L = 1 (within the rgb → emission round trip) where the square is seen, exactly 0 elsewhere.
+void expectLit(float v, bool in) {
+    if (in) EXPECT_NEAR(v, 1.0f, 1e-4f);
+    else EXPECT_EQ(v, 0.0f);
+}
+
+TEST(CameraOrthographic, TheDefaultWindowIsPbrtsAndTheImageDoesNotDependOnDistance) {
+    // Aspect 2: the window is [−2, 2] × [−1, 1], a pixel 0.125 across.
+    for (float z : {1.0f, 10.0f, 1000.0f}) {
+        const Scene scene = parseSceneString(sceneText("\"orthographic\"", -0.5f, 0.75f, -0.25f, 0.5f, z), "o.pbrt");
+        ASSERT_TRUE(scene.camera.orthographic);
+        const RenderSpace space = deriveRenderSpace(scene);
+        for (TracerKind tracer : {TracerKind::Shared, TracerKind::Embree}) {
+            auto f = makeSceneIntegrand(scene, space, tracer, 32, 16);
+            int lit = 0;
+            for (int py = 0; py < 16; ++py)
+                for (int px = 0; px < 32; ++px) {
+                    const bool in = inside(px, py, -2.0f, 1.0f, 0.125f, -0.5f, 0.75f, -0.25f, 0.5f);
+                    expectLit(pixel(*f, px, py), in);
+                    lit += in;
+                }
+            EXPECT_EQ(lit, 10 * 6) << "1.25 x 0.75 world units = 10 x 6 pixels";
+        }
+    }
+}
+
+TEST(CameraOrthographic, ScreenWindowAndFrameAspectRatioPlaceTheWindow) {
+    // A window 8 × 4 centred at (3, 1): pixels 0.25 across.
+    const Scene a = parseSceneString(
+        sceneText("\"orthographic\" \"float screenwindow\" [-1 7 -1 3]", 2.0f, 3.5f, 0.5f, 1.5f, 5.0f), "o.pbrt");
+    auto f = makeSceneIntegrand(a, deriveRenderSpace(a), TracerKind::Shared, 32, 16);
+    int lit = 0;
+    for (int py = 0; py < 16; ++py)
+        for (int px = 0; px < 32; ++px) {
+            const bool in = inside(px, py, -1.0f, 3.0f, 0.25f, 2.0f, 3.5f, 0.5f, 1.5f);
+            expectLit(pixel(*f, px, py), in);
+            lit += in;
+        }
+    EXPECT_EQ(lit, 6 * 4);
+    // frameaspectratio 0.5 (< 1): the window is [−1, 1] × [−2, 2], so a
+    // pixel is 1/16 wide and 1/4 high on this 32 × 16 film.
+    const Scene b = parseSceneString(
+        sceneText("\"orthographic\" \"float frameaspectratio\" 0.5", -0.25f, 0.25f, -0.5f, 0.5f, 5.0f), "o.pbrt");
+    auto g = makeSceneIntegrand(b, deriveRenderSpace(b), TracerKind::Shared, 32, 16);
+    int litB = 0;
+    for (int py = 0; py < 16; ++py)
+        for (int px = 0; px < 32; ++px) litB += pixel(*g, px, py) > 0.5f;
+    EXPECT_EQ(litB, 8 * 4);
+}
+
+TEST(CameraOrthographic, ScreenVelocityIsTheDisplacementOverThePixelSize) {
+    // The square moves +0.5 along x over the shutter: 4 pixels of 0.125, at any depth.
+    for (float z : {2.0f, 200.0f}) {
+        const std::string text = "Camera \"orthographic\"\nFilm \"rgb\" \"integer xresolution\" 32 \"integer yresolution\" 16\n"
+                                 "WorldBegin\nAttributeBegin\nActiveTransform StartTime\nTranslate 0 0 " +
+                                 std::to_string(z) +
+                                 "\nActiveTransform EndTime\nTranslate 0.5 0 " + std::to_string(z) +
+                                 "\nActiveTransform All\nAreaLightSource \"diffuse\" \"rgb L\" [1 1 1]\n"
+                                 "Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n";
+        const Scene moving = parseSceneString(text, "m.pbrt");
+        const RenderSpace space = deriveRenderSpace(moving);
+        ASSERT_TRUE(space.has(Dim::Time));
+        auto f = makeSceneIntegrand(moving, space, TracerKind::Shared, 32, 16);
+        std::vector<float> pt(std::size_t(space.D()), 0.5f);  // the image centre at mid-shutter
+        SampleValue v;
+        f->evaluate(pt.data(), 1, &v);
+        EXPECT_GT(v.rgb[0], 0.0f);
+        EXPECT_NEAR(v.velocity[0], 4.0f, 1e-4f) << "z " << z;
+        EXPECT_NEAR(v.velocity[1], 0.0f, 1e-4f) << "z " << z;
+    }
+}
+
+TEST(CameraOrthographic, BadParametersAreRefusedAtTheParameter) {
+    struct Case {
+        std::string params, where, words;
+    };
+    const std::vector<Case> cases = {
+        {"\"float screenwindow\" [1 -1 0 1]", "o.pbrt:1:23:", "x0 < x1 and y0 < y1"},
+        {"\"float screenwindow\" [0 1 0]", "o.pbrt:1:23:", "4 values"},
+        {"\"float lensradius\" 0.1", "o.pbrt:1:23:", "no depth of field for orthographic cameras"},
+        {"\"float frameaspectratio\" 0", "o.pbrt:1:23:", "frameaspectratio must be > 0"},
+        {"\"float fov\" 45", "o.pbrt:1:23:", "fov"},
+    };
+    for (const Case& c : cases) {
+        try {
+            (void)parseSceneString("Camera \"orthographic\" " + c.params + "\nWorldBegin\n", "o.pbrt");
+            ADD_FAILURE() << c.params << ": accepted";
+        } catch (const Error& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find(c.where), std::string::npos) << c.params << ": " << what;
+            EXPECT_NE(what.find(c.words), std::string::npos) << c.params << ": " << what;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace kdar
