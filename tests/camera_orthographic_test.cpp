@@ -35,11 +35,14 @@ std::string sceneText(const std::string& camera, float x0, float x1, float y0, f
            P + "] \"integer indices\" [0 1 2 0 2 3]\nAttributeEnd\n";
 }
 
-// The emitter's value at the centre of pixel (px, py).
+// The emitter's value at the centre of pixel (px, py) (the light's dimensions
+// at their middle: the square is an area light, so the space has ls, lt too).
 float pixel(const Integrand& f, int px, int py) {
-    const float pt[2] = {(float(px) + 0.5f) / 32.0f, (float(py) + 0.5f) / 16.0f};
+    std::vector<float> pt(std::size_t(f.space().D()), 0.5f);
+    pt[0] = (float(px) + 0.5f) / 32.0f;
+    pt[1] = (float(py) + 0.5f) / 16.0f;
     SampleValue v;
-    f.evaluate(pt, 1, &v);
+    f.evaluate(pt.data(), 1, &v);
     return v.rgb[0];
 }
 

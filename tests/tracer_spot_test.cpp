@@ -52,9 +52,11 @@ struct Probe {
 
 float render(const Scene& scene, TracerKind tracer, Probe p) {
     auto f = makeSceneIntegrand(scene, makeRenderSpace(false, false, false), tracer, 32, 32);
-    const float pt[2] = {p.x, p.y};
+    std::vector<float> pt(std::size_t(f->space().D()), 0.5f);
+    pt[0] = p.x;
+    pt[1] = p.y;
     SampleValue v;
-    f->evaluate(pt, 1, &v);
+    f->evaluate(pt.data(), 1, &v);
     return v.rgb[0];
 }
 
