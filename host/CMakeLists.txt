@@ -45,10 +45,14 @@ set_target_properties(kdar PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
 # (taken from its source list, so a file added there is covered). An edit to
 # any of them re-runs configure (CMAKE_CONFIGURE_DEPENDS) and gives new keys,
 # so no stale reference is reused.
-# Every shared tracer header by glob: one added later (layered.h was missed
-# by the list this replaced, so editing it kept stale references) is covered.
-file(GLOB KDAR_TRACER_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/tracer/*.h)
-list(SORT KDAR_TRACER_HEADERS)
+# Every shared tracer header, by name (layered.h was once missed, so editing it
+# kept stale references: ReferenceCache.KeyCoversEveryTracerHeader in
+# tests/cli_reference_test.cpp fails for a header in shaders/tracer/ that is
+# not listed here).
+set(KDAR_TRACER_HEADERS)
+foreach(h bsdf bvh_traverse camera envmap intersect layered motion ray scene_abi shading surface texture tmath)
+  list(APPEND KDAR_TRACER_HEADERS ${PROJECT_SOURCE_DIR}/shaders/tracer/${h}.h)
+endforeach()
 set(KDAR_PIXEL_SOURCES
   ${PROJECT_SOURCE_DIR}/shaders/prelude.h ${PROJECT_SOURCE_DIR}/shaders/rng.h ${PROJECT_SOURCE_DIR}/shaders/lds.h
   ${KDAR_TRACER_HEADERS}
@@ -63,6 +67,9 @@ foreach(f IN LISTS kdar_host_sources)
   endif()
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${KDAR_PIXEL_SOURCES})
+# The list, one path a line, for the test that checks it covers shaders/tracer/.
+string(REPLACE ";" "\n" kdar_pixel_lines "${KDAR_PIXEL_SOURCES}")
+file(WRITE ${PROJECT_BINARY_DIR}/kdar_pixel_sources.txt "${kdar_pixel_lines}\n")
 set(kdar_pixel_hashes "")
 foreach(f IN LISTS KDAR_PIXEL_SOURCES)
   file(SHA256 ${f} h)

@@ -41,7 +41,8 @@ include(sampler_tests.cmake)
 target_link_libraries(kdar_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main fmt::fmt)
 target_compile_definitions(kdar_tests PRIVATE
   KDAR_CLI="$<TARGET_FILE:kdar>"
-  KDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  KDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KDAR_PIXEL_SOURCES_FILE="${PROJECT_BINARY_DIR}/kdar_pixel_sources.txt")
 add_dependencies(kdar_tests kdar)
 gtest_discover_tests(kdar_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cpu" ENVIRONMENT "${KDAR_MESA_CACHE}")
 

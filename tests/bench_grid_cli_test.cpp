@@ -96,8 +96,8 @@ TEST(BenchGridCli, QuickGridWritesOneRowPerConfigurationWithItsFigures) {
 TEST(BenchGridCli, BadParametersAreRefusedBeforeRendering) {
     kdar::test::TempDir dir("kdar-grid");
     const std::string csv = dir.file("grid.csv");
-    for (const std::string& bad : {"--param omega", "--param nosuch=1", "--param u0=two", "--param border=maybe"}) {
-        const auto run = kdar::test::runKdar("bench --grid --quick " + bad + " --ref-cache " + dir.file("refs") + " --csv " + csv);
+    for (const char* bad : {"--param omega", "--param nosuch=1", "--param u0=two", "--param border=maybe"}) {
+        const auto run = kdar::test::runKdar(std::string("bench --grid --quick ") + bad + " --ref-cache " + dir.file("refs") + " --csv " + csv);
         EXPECT_EQ(run.exitCode, 1) << bad << "\n" << run.output;
         EXPECT_NE(run.output.find("--param"), std::string::npos) << bad << "\n" << run.output;
         EXPECT_EQ(run.output.find("relMSE"), std::string::npos) << bad << ": rendered before refusing";

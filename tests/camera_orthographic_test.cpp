@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "kdar/error.h"
 #include "kdar/render_space.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
+#include "scene_errors.h"
 #include "tracer/scene_integrand.h"
 
 namespace kdar {
@@ -126,25 +126,17 @@ TEST(CameraOrthographic, ScreenVelocityIsTheDisplacementOverThePixelSize) {
 }
 
 TEST(CameraOrthographic, BadParametersAreRefusedAtTheParameter) {
-    struct Case {
-        std::string params, where, words;
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"\"float screenwindow\" [1 -1 0 1]", "x0 < x1 and y0 < y1"},
+        {"\"float screenwindow\" [0 1 0]", "4 values"},
+        {"\"float lensradius\" 0.1", "no depth of field for orthographic cameras"},
+        {"\"float frameaspectratio\" 0", "frameaspectratio must be > 0"},
+        {"\"float fov\" 45", "fov"},
     };
-    const std::vector<Case> cases = {
-        {"\"float screenwindow\" [1 -1 0 1]", "o.pbrt:1:23:", "x0 < x1 and y0 < y1"},
-        {"\"float screenwindow\" [0 1 0]", "o.pbrt:1:23:", "4 values"},
-        {"\"float lensradius\" 0.1", "o.pbrt:1:23:", "no depth of field for orthographic cameras"},
-        {"\"float frameaspectratio\" 0", "o.pbrt:1:23:", "frameaspectratio must be > 0"},
-        {"\"float fov\" 45", "o.pbrt:1:23:", "fov"},
-    };
-    for (const Case& c : cases) {
-        try {
-            (void)parseSceneString("Camera \"orthographic\" " + c.params + "\nWorldBegin\n", "o.pbrt");
-            ADD_FAILURE() << c.params << ": accepted";
-        } catch (const Error& e) {
-            const std::string what = e.what();
-            EXPECT_NE(what.find(c.where), std::string::npos) << c.params << ": " << what;
-            EXPECT_NE(what.find(c.words), std::string::npos) << c.params << ": " << what;
-        }
+    for (const auto& [params, words] : cases) {
+        SCOPED_TRACE(params);
+        test::expectMentions(test::parseError("Camera \"orthographic\" " + params + "\nWorldBegin\n", "o.pbrt"),
+                             {"o.pbrt:1:23:", words});
     }
 }
 

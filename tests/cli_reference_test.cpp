@@ -4,10 +4,12 @@
 // for a bad scene.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "film/exr_io.h"
 #include "run_cli.h"
@@ -115,4 +117,24 @@ TEST(CliReference, ABadSceneLeavesNoOutput) {
     const CliRun o = cli("reference " + dir.file("bad.pbrt") + " --res 8x8 --spp 4 -o " + dir.file("out.exr"));
     EXPECT_EQ(o.exitCode, 1);
     EXPECT_FALSE(fs::exists(dir.file("out.exr")));
+}
+
+// The cache key hashes the shared headers that decide a reference's pixels
+// (host/CMakeLists.txt, KDAR_PIXEL_SOURCES, listed by name): every header in
+// shaders/tracer/ must be among them, or editing it would reuse stale
+// references (as layered.h once did).
+TEST(ReferenceCache, KeyCoversEveryTracerHeader) {
+    std::ifstream in(KDAR_PIXEL_SOURCES_FILE);
+    ASSERT_TRUE(in) << KDAR_PIXEL_SOURCES_FILE;
+    std::vector<fs::path> listed;
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty()) listed.push_back(fs::weakly_canonical(line));
+    int headers = 0;
+    for (const fs::directory_entry& e : fs::directory_iterator(fs::path(KDAR_SOURCE_DIR) / "shaders" / "tracer")) {
+        if (e.path().extension() != ".h") continue;
+        ++headers;
+        EXPECT_NE(std::find(listed.begin(), listed.end(), fs::weakly_canonical(e.path())), listed.end())
+            << e.path() << " is not in the reference cache's key (host/CMakeLists.txt)";
+    }
+    EXPECT_GE(headers, 13);
 }

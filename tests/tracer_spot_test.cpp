@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "kdar/error.h"
 #include "kdar/render_space.h"
 #include "scene/pbrt_parser.h"
+#include "scene_errors.h"
 #include "tracer/scene_integrand.h"
 
 namespace kdar {
@@ -191,14 +191,9 @@ TEST(TracerSpot, ImpossibleConesAreRefusedAtTheParameter) {
         {"\"point3 from\" [1 1 1] \"point3 to\" [1 1 1]", "1", "'from' and 'to' must differ"},
     };
     for (const Case& c : cases) {
-        try {
-            (void)parseSceneString("WorldBegin\nLightSource \"spot\" " + c.params + "\n", "bad.pbrt");
-            ADD_FAILURE() << c.params << ": accepted";
-        } catch (const Error& e) {
-            const std::string what = e.what();
-            EXPECT_NE(what.find("bad.pbrt:2:" + c.column + ":"), std::string::npos) << c.params << ": " << what;
-            EXPECT_NE(what.find(c.words), std::string::npos) << c.params << ": " << what;
-        }
+        SCOPED_TRACE(c.params);
+        test::expectMentions(test::parseError("WorldBegin\nLightSource \"spot\" " + c.params + "\n", "bad.pbrt"),
+                             {"bad.pbrt:2:" + c.column + ":", c.words});
     }
 }
 

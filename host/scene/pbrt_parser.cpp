@@ -441,15 +441,15 @@ private:
             c.frameAspectRatio = p.getFloat("frameaspectratio", 0.0f);
             if (p.has("frameaspectratio") && !(c.frameAspectRatio > 0.0f && std::isfinite(c.frameAspectRatio)))
                 fail(p.where("frameaspectratio", d.loc), "Camera \"orthographic\": frameaspectratio must be > 0");
-            if (p.getFloat("lensradius", 0.0f) != 0.0f)
-                fail(p.where("lensradius", d.loc), "unsupported parameter \"float lensradius\" for Camera \"orthographic\": "
-                                                   "kdar has no depth of field for orthographic cameras (use \"perspective\")");
         } else {
             c.fovDegrees = p.getFloat("fov", 90.0f);
             if (!(c.fovDegrees > 0.0f && c.fovDegrees < 180.0f))
                 fail(p.where("fov", d.loc), "Camera: fov must lie in (0, 180) degrees");
         }
         c.lensRadius = p.getFloat("lensradius", 0.0f);
+        if (c.orthographic && c.lensRadius != 0.0f)
+            fail(p.where("lensradius", d.loc), "unsupported parameter \"float lensradius\" for Camera \"orthographic\": "
+                                               "kdar has no depth of field for orthographic cameras (use \"perspective\")");
         if (c.lensRadius < 0.0f) fail(p.where("lensradius", d.loc), "Camera: lensradius must be >= 0");
         // Rays start on the lens; Embree traces coordinates up to 1.8e18 only.
         if (c.lensRadius > kMaxSceneCoordinate)

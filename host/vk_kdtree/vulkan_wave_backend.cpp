@@ -39,7 +39,8 @@ bool directDarts(const kd::KdParams& p) { return (p.iq.w & KD_FLAG_DIRECT) != 0u
 std::uint32_t insertChunk(const kd::KdParams& p) { return directDarts(p) ? kDirectInsertChunk : kInsertChunk; }
 
 // KT_LOOP_LIMIT bit b ↔ kernel name; the order of the KD_K_* bits in kdtree_abi.h.
-constexpr const char* kKernelOfBit[] = {"kd_select", "kd_throw",         "kd_trace",        "kd_insert",
+// (The one-try and direct-dart kernels set their general kernel's bit.)
+constexpr const char* kKernelOfBit[] = {"kd_select", "kd_throw/kd_throw_one", "kd_trace", "kd_insert/kd_insert_direct",
                                         "kd_noise",  "kd_splat_samples", "kd_splat_leaves", "kd_splat_pixels",
                                         "kd_gen_error/kd_gen_plan"};
 static_assert(KD_K_SELECT == 1u << 0 && KD_K_THROW == 1u << 1 && KD_K_TRACE == 1u << 2 &&
