@@ -6,7 +6,9 @@
 #include <fstream>
 
 #include "kdar/error.h"
+#include "scene/cie.h"
 #include "scene/pbrt_parser.h"
+#include "scene/pbrt_spectra.h"
 #include "temp_dir.h"
 
 using namespace kdar;
@@ -89,18 +91,92 @@ TEST(PbrtMaterials, ConductorEtaKAreKeptWithTheirNormalIncidenceColour) {
     }
 }
 
-TEST(PbrtMaterials, NamedMetalSpectraAndTheCopperDefault) {
+// pbrt-v4's named spectra are its measured tables, not kdar's own numbers:
+// the red channel (630 nm) is the line between the two rows of pbrt-v4's
+// spectrum.cpp around it, quoted here (Au_eta, Au_k, Cu_eta, Cu_k at
+// 619.920898 and 635.816284 nm).
+TEST(PbrtMaterials, NamedMetalSpectraArePbrtsMeasuredTables) {
+    auto at630 = [](double v0, double v1) {
+        const double t = (630.0 - 619.920898) / (635.816284 - 619.920898);
+        return float(v0 + t * (v1 - v0));
+    };
     Scene s;
     Material gold = materialOf("Material \"conductor\" \"spectrum eta\" \"metal-Au-eta\" \"spectrum k\" \"metal-Au-k\"", &s);
+    EXPECT_NEAR(gold.eta.x, at630(0.194000, 0.177750), 1e-5f);
+    EXPECT_NEAR(gold.k.x, at630(3.060000, 3.070000), 1e-5f);
     // Gold reflects red more than green more than blue, and strongly.
     EXPECT_GT(gold.specular.x, gold.specular.y);
     EXPECT_GT(gold.specular.y, gold.specular.z);
-    EXPECT_GT(gold.specular.x, 0.8f);
-    EXPECT_TRUE(hasApproximation(s, "metal-Au-eta"));
-    Material copper = materialOf("Material \"conductor\"");
+    EXPECT_GT(gold.specular.x, 0.9f);
+    // Three wavelengths of a spectrum: recorded, naming the spectrum.
+    EXPECT_TRUE(hasApproximation(s, "eta spectrum \"metal-Au-eta\" taken at 630/532/465 nm"));
+    EXPECT_TRUE(hasApproximation(s, "k spectrum \"metal-Au-k\" taken at 630/532/465 nm"));
+    // pbrt-v4's default conductor is copper.
+    Scene d;
+    Material copper = materialOf("Material \"conductor\"", &d);
+    EXPECT_NEAR(copper.eta.x, at630(0.272000, 0.230813), 1e-5f);
+    EXPECT_NEAR(copper.k.x, at630(3.240000, 3.458187), 1e-5f);
     EXPECT_GT(copper.specular.x, copper.specular.z);
+    EXPECT_TRUE(hasApproximation(d, "the default eta/k (pbrt's metal-Cu spectra) taken at 630/532/465 nm"));
     Material silver = materialOf("Material \"conductor\" \"spectrum eta\" \"metal-Ag-eta\" \"spectrum k\" \"metal-Ag-k\"");
-    EXPECT_GT(silver.specular.z, 0.8f);
+    EXPECT_GT(silver.specular.z, 0.9f);
+    // A named spectrum in another role is converted by that role, not recorded.
+    Scene r;
+    Material tinted = materialOf("Material \"diffuse\" \"spectrum reflectance\" \"metal-Ag-eta\"", &r);
+    EXPECT_GT(tinted.reflectance.x, 0.1f);  // silver's eta is 0.12 … 0.2 over the visible range
+    EXPECT_LT(tinted.reflectance.x, 0.2f);
+    EXPECT_TRUE(r.approximations.empty()) << r.approximations.front();
+}
+
+// Each of pbrt-v4's glasses at the helium d line (587.56 nm) is Schott's
+// catalogue index nd, which is independent of pbrt's tables.
+TEST(PbrtMaterials, NamedGlassesMatchTheirCatalogueIndex) {
+    const std::pair<const char*, double> nd[] = {
+        {"glass-BK7", 1.51680},  {"glass-BAF10", 1.67003}, {"glass-FK51A", 1.48656}, {"glass-LASF9", 1.85025},
+        {"glass-F5", 1.67271},   {"glass-F10", 1.72828},   {"glass-F11", 1.78472},
+    };
+    for (const auto& [name, index] : nd) {
+        const std::vector<double> pairs = pbrt::namedSpectrumPairs(name);
+        ASSERT_FALSE(pairs.empty()) << name;
+        EXPECT_NEAR(pbrt::piecewiseLinear(pairs)(587.56), index, 1e-4) << name;
+    }
+    // A dielectric takes its index at 532 nm: N-BK7's Sellmeier formula there
+    // (Schott's coefficients, λ in µm), and the dispersion it leaves out is recorded.
+    const double l2 = 0.532 * 0.532;
+    const double bk7 = std::sqrt(1.0 + 1.03961212 * l2 / (l2 - 0.00600069867) + 0.231792344 * l2 / (l2 - 0.0200179144) +
+                                 1.01046945 * l2 / (l2 - 103.560653));
+    Scene s;
+    Material glass = materialOf("Material \"dielectric\" \"spectrum eta\" \"glass-BK7\"", &s);
+    EXPECT_NEAR(glass.ior, bk7, 2e-5);
+    EXPECT_TRUE(hasApproximation(s, "dispersion ignored"));
+}
+
+// Every named spectrum is a table kdar can use as an index: increasing
+// wavelengths over kdar's channel wavelengths (465 … 630 nm, where a
+// piecewise-linear spectrum is not yet its zero outside), values finite and >= 0.
+TEST(PbrtMaterials, EveryNamedSpectrumCoversTheChannelWavelengths) {
+    const std::vector<std::string> names = pbrt::namedSpectrumNames();
+    EXPECT_EQ(names.size(), 21u);  // pbrt-v4's 14 metal and 7 glass names
+    for (const std::string& name : names) {
+        const std::vector<double> p = pbrt::namedSpectrumPairs(name);
+        ASSERT_GE(p.size(), 4u) << name;
+        ASSERT_EQ(p.size() % 2, 0u) << name;
+        EXPECT_LT(p.front(), 465.0) << name;
+        EXPECT_GT(p[p.size() - 2], 630.0) << name;
+        for (size_t i = 0; i < p.size(); i += 2) {
+            if (i > 0) {
+                EXPECT_GT(p[i], p[i - 2]) << name;
+            }
+            EXPECT_TRUE(std::isfinite(p[i + 1]) && p[i + 1] >= 0.0) << name << " at " << p[i];
+        }
+    }
+    // A misspelt name is an error that offers the right one.
+    try {
+        parse("WorldBegin\nMaterial \"dielectric\" \"spectrum eta\" \"glass-BK-7\"\n");
+        ADD_FAILURE() << "a misspelt named spectrum was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("did you mean 'glass-BK7'"), std::string::npos) << e.what();
+    }
 }
 
 TEST(PbrtMaterials, SampledSpectraAreInterpolated) {
@@ -424,7 +500,7 @@ TEST(PbrtMaterials, SpectrumFilesAreReadBesideTheScene) {
     expectNear(m.eta, {0.5f + 0.4f * 0.65f, 0.5f + 0.4f * 0.16f, 0.1f + 0.4f * 0.65f});
     const Material inline_ = materialOf("Material \"conductor\" \"spectrum eta\" [400 0.1 500 0.5 700 0.9] \"rgb k\" [1 1 1]");
     EXPECT_EQ(m.eta, inline_.eta);
-    EXPECT_TRUE(hasApproximation(s, "the eta spectrum taken at 630/532/465 nm"));
+    EXPECT_TRUE(hasApproximation(s, "the eta spectrum \"eta.spd\" taken at 630/532/465 nm"));
     EXPECT_EQ(s.inputFiles.back(), dir.file("eta.spd")) << "the reference cache keys on it";
     auto error = [&](const std::string& file) -> std::string {
         try {

@@ -39,9 +39,8 @@ glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, c
     // A spectrum file (pbrt's .spd: wavelength/value pairs), relative to the
     // scene file, converted like inline pairs.
     if (const Param* q = params.findConst(name); q && q->type == "spectrum" && !q->strings.empty()) {
-        glm::vec3 named;
         const std::string& file = q->strings[0];
-        if (!namedSpectrumRgb(file, named) && !standardIlluminant(file) &&
+        if (namedSpectrumPairs(file).empty() && !standardIlluminant(file) &&
             (file.find('.') != std::string::npos || file.find('/') != std::string::npos)) {
             const std::string path = ctx.resolve(file, pAt, params.context());
             std::string text, why;
@@ -73,7 +72,6 @@ glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, c
             if (q->numbers[i] < 0.0) fail(pAt, params.context() + ": '" + name + "' must not be negative");
     std::optional<ColorValue> c = params.getColor(name, role);
     if (!c) return fallback;
-    if (!c->approximation.empty()) ctx.approximate(pAt, c->approximation);
     if (spectral) return inGamut(ctx, pAt, params.context(), name, q, c->rgb);
     for (int i = 0; i < 3; ++i)
         if (c->rgb[i] < 0.0f) fail(pAt, params.context() + ": '" + name + "' must not be negative");
@@ -157,18 +155,19 @@ void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Materi
         m.k = 2.0f * glm::sqrt(r) / glm::sqrt(glm::vec3(1.0f) - r);
         return;
     }
-    glm::vec3 cuEta, cuK;
-    namedSpectrumRgb("metal-Cu-eta", cuEta);
-    namedSpectrumRgb("metal-Cu-k", cuK);
+    // pbrt-v4's default conductor is copper, its measured spectra.
+    const glm::vec3 cuEta = spectrumRgb(piecewiseLinear(namedSpectrumPairs("metal-Cu-eta")), SpectrumRole::Index);
+    const glm::vec3 cuK = spectrumRgb(piecewiseLinear(namedSpectrumPairs("metal-Cu-k")), SpectrumRole::Index);
+    constexpr const char* kPerChannel =
+        " taken at 630/532/465 nm (kdar renders in RGB; pbrt evaluates the Fresnel term per wavelength)";
     if (!params.has(etaName) || !params.has(kName))
-        ctx.approximate(at, params.context() + ": the default " + etaName + "/" + kName +
-                                " (pbrt's metal-Cu spectra) replaced by kdar's built-in RGB values");
+        ctx.approximate(at, params.context() + ": the default " + etaName + "/" + kName + " (pbrt's metal-Cu spectra)" +
+                                kPerChannel);
     for (const std::string& name : {etaName, kName}) {
         const Param* q = params.findConst(name);
-        glm::vec3 named;
-        if (q && q->type == "spectrum" && !(q->strings.size() == 1 && namedSpectrumRgb(q->strings[0], named)))
-            ctx.approximate(q->loc, params.context() + ": the " + name + " spectrum taken at 630/532/465 nm (kdar "
-                                                       "renders in RGB; pbrt evaluates the Fresnel term per wavelength)");
+        if (!q || q->type != "spectrum") continue;
+        const std::string which = q->strings.size() == 1 ? " \"" + q->strings[0] + "\"" : "";
+        ctx.approximate(q->loc, params.context() + ": the " + name + " spectrum" + which + kPerChannel);
     }
     m.eta = colorParam(ctx, params, etaName, cuEta, at, SpectrumRole::Index);
     m.k = colorParam(ctx, params, kName, cuK, at, SpectrumRole::Index);

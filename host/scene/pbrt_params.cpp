@@ -282,13 +282,15 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumR
             c.rgb = spectrumRgb(*illum, role);
             return c;
         }
-        if (!namedSpectrumRgb(s, c.rgb)) {
+        const std::vector<double> named = namedSpectrumPairs(s);
+        if (named.empty()) {
             if (s.find('.') != std::string::npos || s.find('/') != std::string::npos)
                 fail(p->loc, context_ + ": parameter " + quoted(*p) + ": spectrum file \"" + s +
                                  "\" where no file can be read (a scene given as text)");
-            fail(p->loc, context_ + ": parameter " + quoted(*p) + ": unknown named spectrum \"" + s + "\"");
+            fail(p->loc, context_ + ": parameter " + quoted(*p) + ": unknown named spectrum \"" + s + "\"" +
+                             didYouMean(s, namedSpectrumNames()));
         }
-        c.approximation = "named spectrum \"" + s + "\" replaced by kdar's built-in RGB value";
+        c.rgb = spectrumRgb(piecewiseLinear(named), role);
     } else {
         c.rgb = spectrumRgb(piecewiseLinear(p->numbers), role);
     }

@@ -30,12 +30,10 @@ struct Param {
     size_t count() const { return numbers.size() + strings.size() + bools.size(); }
 };
 
-// A colour-valued parameter after conversion to RGB; `approximation` is non-empty
-// when the conversion was not exact (spectra sampled at three wavelengths, named
-// spectra from kdar's table).
+// A colour-valued parameter after conversion to RGB (cie.h, by its role; the
+// callers record what an index's three wavelengths leave out).
 struct ColorValue {
     glm::vec3 rgb{0.0f};
-    std::string approximation;
 };
 
 class ParamList {

@@ -1,9 +1,10 @@
-// pbrt_spectra.h — the RGB stand-ins kdar uses for pbrt's spectra.
+// pbrt_spectra.h — pbrt-v4's named spectra and spectrum files.
 //
-// kdar renders in RGB. pbrt-v4's named metal and glass indices ("metal-Cu-eta",
-// ...) are approximated by three RGB values (docs/scene-format.md,
-// "Approximations"); sampled spectra, spectrum files, blackbodies and the
-// standard illuminants go through the CIE observer instead (cie.h).
+// pbrt-v4's named metal and glass indices ("metal-Cu-eta", "glass-BK7", ...)
+// are its measured tables (pbrt_named_spectra.cpp), piecewise linear like a
+// spectrum file's pairs; both go to RGB through cie.h by the role of their
+// parameter, as sampled spectra, blackbodies and standard illuminants do
+// (docs/scene-format.md, "Spectra").
 #pragma once
 
 #include <string>
@@ -13,8 +14,12 @@
 
 namespace kdar::pbrt {
 
-// RGB of a named spectrum; false for a name kdar does not know.
-bool namedSpectrumRgb(const std::string& name, glm::vec3& out);
+// The (wavelength nm, value) pairs of pbrt-v4's named spectrum `name`,
+// interleaved, wavelengths increasing; empty for a name that is not one.
+std::vector<double> namedSpectrumPairs(const std::string& name);
+
+// Every name namedSpectrumPairs knows, in its table's order.
+std::vector<std::string> namedSpectrumNames();
 
 // The wavelength/value pairs of a pbrt .spd spectrum file's text: numbers
 // separated by white space, '#' to the end of a line a comment. Empty with
