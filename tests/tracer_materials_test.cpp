@@ -129,6 +129,51 @@ TEST(TracerMaterials, TheDensityIsTheSamplersAndBothAlbedosAgree) {
     EXPECT_NEAR(albedos(d, glm::vec3(0.0f, 0.0f, 1.0f), true, n).sampled, 0.9, 1e-4);
 }
 
+// A sampled direction's weight f·|cos|/pdf is bounded, whatever the random
+// numbers: sampling GGX's visible normals gives F·G1(wi) ≤ 1 for reflection
+// and G1(wi)/η² for transmission (η beyond wo's side over wo's). The grid
+// holds the hash's extremes, 0 and 1 − 2^-24: a u of 0 is the disk's edge,
+// where sampling by D(h)(n·h) put h on the horizon and the weight at 10^6.
+TEST(TracerMaterials, EverySampledWeightIsBoundedUpToTheNumbersExtremes) {
+    GpuMaterial gold{};
+    gold.kind = glm::uvec4(TR_MAT_CONDUCTOR, 0u, 0u, 0u);
+    gold.eta = glm::vec4(0.18f, 0.46f, 1.37f, 0.0f);
+    gold.k = glm::vec4(3.07f, 2.41f, 1.83f, 0.0f);
+    const float last = 1.0f - 1.0f / 16777216.0f;
+    const float us[] = {0.0f, 1.0f / 16777216.0f, 0.25f, 0.5f, 0.949373901f, last};
+    const glm::vec3 nrm(0.0f, 0.0f, 1.0f);
+    int sampled = 0;
+    for (float alpha : {0.05f, 0.2236f, 0.7f}) {
+        gold.specular.w = alpha;
+        for (const GpuMaterial& m : {gold, roughGlass(1.5f, alpha)}) {
+            const Bsdf b(m);
+            for (bool front : {true, false})
+                for (float cosO : {0.999f, 0.8768f, 0.5f, 0.05f, 1e-3f}) {
+                    const glm::vec3 wo(std::sqrt(1.0f - cosO * cosO), 0.0f, cosO);
+                    for (float u1 : us)
+                        for (float u2 : us)
+                            for (float uLobe : {0.0f, 0.355f, last}) {
+                                glm::vec3 wi;
+                                if (!b.sample(nrm, wo, front, u1, u2, uLobe, wi)) continue;
+                                const float pdf = b.pdf(nrm, wo, wi, front);
+                                ASSERT_TRUE(pdf > 0.0f && std::isfinite(pdf));
+                                ++sampled;
+                                const glm::vec3 w = b.f(nrm, wo, wi, front) * (std::abs(wi.z) / pdf);
+                                const float eta = front ? m.eta.x : 1.0f / m.eta.x;
+                                const bool transmitted = wi.z < 0.0f;
+                                const float bound = transmitted ? 1.0f / (eta * eta) : 1.0f;
+                                for (int c = 0; c < 3; ++c)
+                                    EXPECT_LE(w[c], bound * 1.001f)
+                                        << (m.kind.x == TR_MAT_CONDUCTOR ? "conductor" : "glass") << " alpha " << alpha
+                                        << (front ? " outside" : " inside") << " cos " << cosO << " u " << u1 << " "
+                                        << u2 << " lobe " << uLobe << (transmitted ? " transmitted" : " reflected");
+                            }
+                }
+        }
+    }
+    EXPECT_GT(sampled, 2000);  // the grid samples, not only refusals
+}
+
 // Smooth glass: refraction by Snell's law with weight 1/η², reflection with
 // weight 1 when uLobe < F, and total internal reflection beyond the critical angle.
 TEST(TracerMaterials, SmoothGlassRefractsBySnellsLaw) {

@@ -23,9 +23,11 @@
 //   (mix materials are resolved to one of theirs before: shading.h; coated
 //   diffuse and coated conductor are layered.h's, built of these)
 //
-// Sampling: cosine hemispheres for Lambert; half vectors of density D(h)(n·h):
-// cos²θ = (1 − ξ)/(1 + (α² − 1)ξ) with ξ = r² and φ the angle of the
-// concentric-disk point (area-preserving: no trigonometry).
+// Sampling: cosine hemispheres for Lambert; GGX's visible normals from wo
+// for the lobes (trSampleGgxVisible: Heitz 2018 as pbrt-v4, from a
+// concentric-disk point, area-preserving: no trigonometry), so a sample's
+// weight f·|cos|/pdf is F·G1(wi) ≤ 1 for reflection and G1(wi)/η² for
+// transmission (the relative index η beyond wo's side).
 //
 // Pure functions of their arguments: C++ includes this at namespace scope.
 #ifndef KDAR_TRACER_BSDF_H
@@ -57,21 +59,38 @@ KDAR_FN PRECISE float trRelativeEta(GpuMaterial mat, bool front) {
     return front ? ior : 1.0f / ior;
 }
 
-// The GGX half vector from (u1, u2) about n, density D(h)(n·h).
-KDAR_FN PRECISE vec3 trSampleGgxHalf(float alpha, vec3 n, float u1, float u2) {
+// GGX's visible normals from wo (Heitz 2018, "Sampling the GGX Distribution
+// of Visible Normals", as pbrt-v4's TrowbridgeReitzDistribution::Sample_wm):
+// a uniform disk point (the concentric map: no trigonometry), its y warped
+// onto the part of the disk the stretched wo sees, lifted to the hemisphere
+// and unstretched. Density of h: G1(wo)·max(wo·h, 0)·D(h) / (n·wo).
+// Why not D(h)(n·h): its weight f·|cos|/pdf grows as 1/(n·h) toward the
+// horizon and is unbounded there, and the hash's numbers reach it: a u of
+// exactly 0 (probability 2^-24 a number) maps to the disk's edge, h on the
+// horizon, and a weight of 10^6 (a measured firefly of 1.45e6 in
+// pinhole_static's coated box). With visible normals the weight is F·G1(wi)
+// (reflection) or G1(wi)/η² (transmission): bounded.
+KDAR_FN PRECISE vec3 trSampleGgxVisible(float alpha, vec3 n, vec3 wo, float u1, float u2) {
     vec3 t1;
     vec3 t2;
     trTangents(n, t1, t2);
-    PRECISE vec2 d = trConcentricDisk(u1, u2);
-    PRECISE float r2 = d.x * d.x + d.y * d.y;
-    PRECISE float c2 = (1.0f - r2) / (1.0f + (alpha * alpha - 1.0f) * r2);
-    PRECISE float cosT = sqrt(max(c2, 0.0f));
-    PRECISE float sinT = sqrt(max(1.0f - c2, 0.0f));
-    PRECISE float r = sqrt(r2);
-    PRECISE vec3 hl = vec3(0.0f, 0.0f, 1.0f);
-    if (r > 0.0f) hl = vec3(sinT * (d.x / r), sinT * (d.y / r), cosT);
+    // wo in the frame (t1, t2, n), stretched by alpha: the hemisphere configuration.
+    PRECISE vec3 wh = trNormalize(vec3(alpha * trDot(wo, t1), alpha * trDot(wo, t2), trDot(wo, n)));
+    PRECISE vec3 b1 = vec3(1.0f, 0.0f, 0.0f);
+    if (wh.z < 0.99999f) b1 = trNormalize(vec3(-wh.y, wh.x, 0.0f));  // (0, 0, 1) × wh
+    PRECISE vec3 b2 = trCross(wh, b1);
+    PRECISE vec2 p = trConcentricDisk(u1, u2);
+    PRECISE float edge = sqrt(max(1.0f - p.x * p.x, 0.0f));
+    PRECISE float s = 0.5f * (1.0f + wh.z);
+    PRECISE float py = (1.0f - s) * edge + s * p.y;
+    PRECISE float pz = sqrt(max((1.0f - p.x * p.x) - py * py, 0.0f));
+    PRECISE vec3 nh = (b1 * p.x + b2 * py) + wh * pz;
+    PRECISE vec3 hl = trNormalize(vec3(alpha * nh.x, alpha * nh.y, max(1.0e-6f, nh.z)));
     return trNormalize(trFromLocal(hl, t1, t2, n));
 }
+
+// The visible-normal density of h from wo over the density D(h): G1(wo)·(wo·h)/(n·wo).
+KDAR_FN PRECISE float trVisibleShare(float a2, float co, float oh) { return trSmithG1(a2, co) * (oh / co); }
 
 // The rough dielectric's generalized half vector of a transmission pair (pbrt:
 // wm = normalize(wi·η + wo), turned toward n).
@@ -128,7 +147,8 @@ KDAR_FN PRECISE vec3 trBsdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool fron
 }
 
 // Solid-angle density with which trSampleBsdf picks wi: cos/pi for Lambert,
-// D(h)·(n·h) / (4 wo·h) for the lobe;
+// D_wo(h) / (4 wo·h) for the lobe, D_wo(h) = G1(wo)·(wo·h)·D(h)/(n·wo) the
+// visible normals' density (trSampleGgxVisible);
 // a dielectric's reflection and transmission weighted by F and 1 − F.
 KDAR_FN PRECISE float trBsdfPdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool front) {
     PRECISE float ci = trDot(n, wi);
@@ -155,7 +175,8 @@ KDAR_FN PRECISE float trBsdfPdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool 
         PRECISE float denom = ih + oh / eta;
         PRECISE float nh = trDot(n, h);
         PRECISE float T = 1.0f - trFrDielectric(oh, eta);
-        return T * trGgxD(alpha * alpha, nh) * nh * (-ih / (denom * denom));
+        PRECISE float a2 = alpha * alpha;
+        return T * trGgxD(a2, nh) * trVisibleShare(a2, co, oh) * (-ih / (denom * denom));
     }
     if (!(ci > 1.0e-7f)) return 0.0f;
     PRECISE float diffuse = ci * TR_INV_PI;
@@ -164,7 +185,7 @@ KDAR_FN PRECISE float trBsdfPdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool 
     PRECISE float oh = trDot(wo, h);
     PRECISE float nh = trDot(n, h);
     PRECISE float lobe = 0.0f;
-    if (oh > 0.0f) lobe = trGgxD(alpha * alpha, nh) * nh / (4.0f * oh);
+    if (oh > 0.0f) lobe = trGgxD(alpha * alpha, nh) * trVisibleShare(alpha * alpha, co, oh) / (4.0f * oh);
     if (kind == TR_MAT_DIELECTRIC) return trFrDielectric(oh, trRelativeEta(mat, front)) * lobe;
     return lobe;
 }
@@ -209,7 +230,7 @@ KDAR_FN bool trSampleBsdf(GpuMaterial mat, vec3 n, vec3 wo, bool front, float u1
         return trDot(n, wi) > 1.0e-7f;
     }
     PRECISE float alpha = mat.specular.w;
-    PRECISE vec3 h = trSampleGgxHalf(alpha, n, u1, u2);
+    PRECISE vec3 h = trSampleGgxVisible(alpha, n, wo, u1, u2);
     PRECISE float oh = trDot(wo, h);
     if (!(oh > 0.0f)) return false;
     if (kind == TR_MAT_DIELECTRIC) {
