@@ -293,6 +293,9 @@ RenderOutcome renderScene(const RenderJob& job) {
         checkMemoryEstimate(chosen, availableMemoryBytes());
     }
     bool reduced = false;
+    // This loop halves the spp on a MemoryBudgetError and reads no message: the
+    // plan need not search for a budget that is enough.
+    if (job.timeBudgetSeconds) chosen.findEnoughMem = false;
     for (;;) {
         try {
             out.result = sample(chosen);

@@ -102,6 +102,21 @@ TEST(CliLimits, MemoryEstimateRefusesAFilmThatDoesNotFit) {
     EXPECT_GT(kdar::availableMemoryBytes(), std::uint64_t(1) << 28);
 }
 
+// --mem takes a size as people write it: 64KiB is 65536 bytes (the least
+// budget), 64k is 64000 (below it: a usage error naming the range).
+TEST(CliLimits, MemTakesSizesWithUnits) {
+    kdar::test::TempDir dir("kdar-mem-units");
+    const std::string out = " -o " + dir.file("m.exr");
+    const CliRun ok = cli("render " + kScene + " --res 8x6 --spp 2 --device cpu --mem 64KiB" + out);
+    EXPECT_EQ(ok.exitCode, 0) << ok.output;
+    const CliRun mib = cli("render " + kScene + " --res 8x6 --spp 2 --device cpu --mem 1MiB" + out);
+    EXPECT_EQ(mib.exitCode, 0) << mib.output;
+    const CliRun low = cli("render " + kScene + " --res 8x6 --spp 2 --device cpu --mem 64k" + out);
+    EXPECT_EQ(low.exitCode, 1) << low.output;
+    EXPECT_TRUE(contains(low.output, "64000")) << low.output;
+    EXPECT_TRUE(contains(low.output, "65536")) << low.output;
+}
+
 // An empty path given on purpose is an error, not a silent fallback to the Film filename.
 TEST(CliLimits, EmptyOutputPathsAreErrors) {
     kdar::test::TempDir dir("kdar-limits");

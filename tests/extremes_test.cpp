@@ -184,9 +184,9 @@ TEST(Extremes, OneSubspaceAndMoreThanAHundredThousand) {
     }
 }
 
-// A --mem below what one wave of one subspace needs is refused, naming the
-// minimum, rather than exceeded silently.
-TEST(Extremes, MemoryBudgetBelowOneSubspaceIsRefusedNamingTheMinimum) {
+// A --mem below what one wave of one subspace needs is refused, naming a
+// budget that is enough, rather than exceeded silently; that budget renders.
+TEST(Extremes, MemoryBudgetBelowOneSubspaceIsRefusedNamingABudgetThatIsEnough) {
     const LinearIntegrand f(spaceD(7));
     SamplerSettings s = settings(16, 12, 16);
     s.u0 = 16;
@@ -198,9 +198,44 @@ TEST(Extremes, MemoryBudgetBelowOneSubspaceIsRefusedNamingTheMinimum) {
     } catch (const Error& e) {
         const std::string msg = e.what();
         EXPECT_NE(msg.find("--mem 64.0 KiB is too small"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("needs at least"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("at that budget it needs"), std::string::npos) << msg;
         EXPECT_NE(msg.find("a smaller --u0"), std::string::npos) << "the remedy when the largest subspace is the problem: " << msg;
+        // "--mem N (… MiB) is enough": N renders within itself.
+        const std::size_t at = msg.find("; --mem ");
+        ASSERT_NE(at, std::string::npos) << "no budget named as enough: " << msg;
+        ASSERT_NE(msg.find(") is enough", at), std::string::npos) << msg;
+        const std::size_t enough = std::stoull(msg.substr(at + 8));
+        EXPECT_GT(enough, s.memBytes) << msg;
+        s.memBytes = enough;
+        const RenderResult r = renderKdTree(f, s);
+        EXPECT_LE(r.stats.peakBytes, enough) << msg;
     }
+}
+
+// The plan at the bytes a small budget's plan lacks can need more still (more
+// stage-1 samples at a larger budget, hence other subspaces): the named budget
+// is the first one, going up from there, that was planned and fits.
+TEST(Extremes, TheBudgetNamedAsEnoughIsPlannedAtEveryTooSmallBudget) {
+    const LinearIntegrand f(spaceD(7));
+    int refused = 0;
+    for (std::size_t mem : {std::size_t(1) << 16, std::size_t(96) << 10, std::size_t(160) << 10}) {
+        SamplerSettings s = settings(24, 16, 16);
+        s.u0 = 16;
+        s.generations = 2;
+        s.memBytes = mem;
+        try {
+            renderKdTree(f, s);
+            continue;  // this budget fits
+        } catch (const MemoryBudgetError& e) {
+            const std::string msg = e.what();
+            const std::size_t at = msg.find("; --mem ");
+            ASSERT_NE(at, std::string::npos) << msg;
+            s.memBytes = std::stoull(msg.substr(at + 8));
+            EXPECT_NO_THROW(renderKdTree(f, s)) << "--mem " << mem << ": " << msg;
+            ++refused;
+        }
+    }
+    EXPECT_GE(refused, 1) << "no budget here was too small: the test checks nothing";
 }
 
 // spp 1 and 4096 (a small image), both samplers, and a linear integrand whose

@@ -63,7 +63,10 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
                    "darts per subspace per round (K; 0 = chosen by the plan; with one try K does not change the image)")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
-    cmd.add_option("--mem", o.settings.memBytes, "memory budget in bytes for sample storage")
+    // Sizes as people write them: 512MiB, 8m (k, m, g = 1000^n; ki, mi, gi = 1024^n).
+    cmd.add_option("--mem", o.settings.memBytes,
+                   "memory budget for sample storage, bytes or a size (64KiB .. 1TiB: 512MiB, 2GB, 8m)")
+        ->transform(CLI::AsSizeValue(true))
         ->check(CLI::Range(std::size_t(1) << 16, std::size_t(1) << 40));
     cmd.add_option("--waves", o.settings.waveSubspaces, "at most N subspaces per stage-2 wave (0 = from --mem)")
         ->check(CLI::NonNegativeNumber);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "cpu_reference/kdtree/kd_wave.h"
@@ -108,9 +109,16 @@ uint32_t chooseDarts(KdPlan& plan, const SamplerSettings& s, std::uint64_t maxBu
     return kMinAutoDarts;
 }
 
-}  // namespace
+// What a plan at a --mem lacks: the bytes it would take, and what they are.
+struct Shortfall {
+    std::size_t need = 0;
+    std::string parts;  // "(… of per-pixel accumulators, … for subspace i, the largest)"
+};
 
-KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBackend& backend, AccuracyShadow* shadow) {
+// Stage 1 and the plan at s.memBytes; `shortfall` set (and the plan unfinished)
+// when the budget cannot hold the accumulators, stage 1 and the largest subspace.
+KdPlan planWithin(const Integrand& f, const SamplerSettings& s, const WaveBackend& backend, AccuracyShadow* shadow,
+                  std::optional<Shortfall>& shortfall) {
     const std::uint64_t maxBufferBytes = backend.maxBufferBytes();
     KdPlan plan;
     plan.cfg = makeConfig(f.space(), s);
@@ -138,18 +146,14 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
     size_t largestPlan = 0, largestAt = 0;
     for (size_t i = 0; i < nsub; ++i)
         if (plan.subspaces[i].bytes > largestPlan) largestPlan = plan.subspaces[i].bytes, largestAt = i;
-    if (nsub > 0 && largestPlan > plan.avail)
-        throw MemoryBudgetError(
-            "kd-tree sampler: --mem " + formatBytes(double(s.memBytes)) + " is too small for this render: it needs at least " +
-            formatBytes(double(plan.fixedBytes + largestPlan)) + " (" + formatBytes(double(plan.accBytes)) +
-            " of per-pixel accumulators, " + formatBytes(double(plan.s1.wave.bytes())) + " of stage-1 samples and " +
-            formatBytes(double(largestPlan)) + " for subspace " + std::to_string(largestAt) +
-            ", the largest); give a larger --mem" +
-            (plan.fixedBytes < s.memBytes ? std::string(", a smaller --u0 (more, smaller subspaces: stage 1's leaves hold at most --u0 samples)")
-                                          : std::string()) +
-            (s.spp == 1 && directStage2AtTwoSpp(s)
-                 ? std::string(", --spp 2 (from 2 spp on, stage-2 samples are not stored)")
-                 : std::string(", or fewer spp or pixels")));
+    if (nsub > 0 && largestPlan > plan.avail) {
+        shortfall = Shortfall{plan.fixedBytes + largestPlan,
+                              "(" + formatBytes(double(plan.accBytes)) + " of per-pixel accumulators, " +
+                                  formatBytes(double(plan.s1.wave.bytes())) + " of stage-1 samples and " +
+                                  formatBytes(double(largestPlan)) + " for subspace " + std::to_string(largestAt) +
+                                  ", the largest)"};
+        return plan;
+    }
     for (size_t i = 0; i < nsub; ++i) {
         const std::size_t need = kd::largestBufferBytes(kd::countsOf(plan.subspaces[i].spec), K);
         if (need > maxBufferBytes)
@@ -160,6 +164,54 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
     }
     plan.planSeconds = since(t1);
     return plan;
+}
+
+}  // namespace
+
+KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBackend& backend, AccuracyShadow* shadow) {
+    std::optional<Shortfall> shortfall;
+    KdPlan plan = planWithin(f, s, backend, shadow, shortfall);
+    if (!shortfall) return plan;
+    // The bytes this plan lacks are not the least --mem that works: stage 1's
+    // samples grow with the budget (Eq. 1), and more of them cut the space into
+    // more, smaller subspaces, so a plan at a larger budget can need less (the
+    // default scene at 320x240: 28.2 MiB at a --mem of 64 KiB, where about
+    // 8.5 MB works). Planned again (stage 1 is 1–5 % of the render) at the
+    // figure, then 25 % more at a time, until a budget fits.
+    // Then halved toward the given budget a few times (each budget named is
+    // one that was planned and fits, whether or not a smaller one would).
+    SamplerSettings trial = s;
+    auto fits = [&](std::size_t mem, std::size_t* need) {
+        trial.memBytes = mem;
+        std::optional<Shortfall> again;
+        planWithin(f, trial, backend, nullptr, again);
+        if (again && need) *need = again->need;
+        return !again;
+    };
+    std::size_t enough = 0, candidate = shortfall->need, tooSmall = s.memBytes;
+    constexpr std::size_t kMaxMem = std::size_t(1) << 40;  // --mem's range
+    for (int attempt = 0; s.findEnoughMem && attempt < 6 && !enough && candidate <= kMaxMem; ++attempt) {
+        std::size_t need = 0;
+        if (fits(candidate, &need)) enough = candidate;
+        else tooSmall = candidate, candidate = std::max(need, candidate + candidate / 4);
+    }
+    for (int step = 0; step < 6 && enough && enough - tooSmall > enough / 64; ++step) {
+        const std::size_t mid = tooSmall + (enough - tooSmall) / 2;
+        (fits(mid, nullptr) ? enough : tooSmall) = mid;
+    }
+    const std::string given = formatBytes(double(s.memBytes));
+    const std::string need = formatBytes(double(shortfall->need)) == given ? formatBytesExact(shortfall->need)
+                                                                           : formatBytes(double(shortfall->need));
+    throw MemoryBudgetError(
+        "kd-tree sampler: --mem " + given + " is too small for this render: at that budget it needs " + need + " " +
+        shortfall->parts +
+        (enough ? "; --mem " + std::to_string(enough) + " (" + formatBytes(double(enough)) + ") is enough (planned again at it)"
+                : std::string()) +
+        "; give a larger --mem" +
+        (plan.fixedBytes < s.memBytes ? std::string(", a smaller --u0 (more, smaller subspaces: stage 1's leaves hold at most --u0 samples)")
+                                      : std::string()) +
+        (s.spp == 1 && directStage2AtTwoSpp(s) ? std::string(", --spp 2 (from 2 spp on, stage-2 samples are not stored)")
+                                               : std::string(", or fewer spp or pixels")));
 }
 
 uint32_t autoDarts(std::size_t treesPerWave) {

@@ -38,6 +38,10 @@ struct SamplerSettings {
     // darts, with one try, where the image and sample hash do not depend on K).
     int darts = 0;
     std::size_t memBytes = std::size_t(256) << 20;  // --mem: memory budget
+    // A --mem too small for the kd-tree's plan: plan again at larger budgets
+    // (stage 1 each time) to name one that is enough in the error. Off where the
+    // caller retries with fewer spp itself (--time-budget) and reads no message.
+    bool findEnoughMem = true;
     float rho = 0.6f;             // Poisson radius factor ρ
     float imageScale = 0.0f;      // s of DESIGN §2; 0 = choose by scene dims
     int dartTries = 1;            // T: Poisson tries before the best candidate is taken (1: uniform in the stratum)
