@@ -104,15 +104,14 @@ TEST(SceneFiles, DefaultSceneShowsAllThreeEffects) {
     EXPECT_TRUE(s.anythingMoves());
 }
 
-TEST(SceneFiles, OnlyTheDefaultSceneApproximatesAnything) {
-    // default.pbrt uses pbrt's named gold spectra (an approximation, by design);
-    // the others stay inside the exact subset and load with strict checking.
-    for (const char* file : {"motion_balls.pbrt", "pool_dof.pbrt", "soft_shadows.pbrt", "pinhole_static.pbrt",
-                             "street.pbrt", "detailed_dof.pbrt"}) {
+TEST(SceneFiles, EveryBundledSceneLoadsWithStrictChecking) {
+    // Inside the exact subset: nothing approximated, so the README's first
+    // command prints no warning (default.pbrt writes pbrt's gold at kdar's
+    // channel wavelengths as RGB rather than naming the spectra).
+    for (const char* file : {"default.pbrt", "motion_balls.pbrt", "pool_dof.pbrt", "soft_shadows.pbrt",
+                             "pinhole_static.pbrt", "street.pbrt", "detailed_dof.pbrt"}) {
         SCOPED_TRACE(file);
         EXPECT_NO_THROW(loadScene(std::string(KDAR_SOURCE_DIR) + "/scenes/" + file, LoadOptions{true}));
+        EXPECT_TRUE(load(file).approximations.empty());
     }
-    Scene s = load("default.pbrt");
-    ASSERT_FALSE(s.approximations.empty());
-    EXPECT_NE(s.approximations[0].find("default.pbrt:"), std::string::npos) << s.approximations[0];
 }
