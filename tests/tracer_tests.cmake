@@ -12,5 +12,6 @@ target_sources(kdar_tests PRIVATE
   tracer_quadrics_test.cpp
   tracer_spot_test.cpp
   camera_orthographic_test.cpp
+  camera_spherical_test.cpp
   tracer_layered_test.cpp
 )

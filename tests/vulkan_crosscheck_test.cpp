@@ -176,6 +176,37 @@ TEST(VulkanCrosscheckCli, AnOrthographicCameraIsBitIdentical) {
         EXPECT_TRUE(contains(r.output, stage)) << "no '" << stage << "'\n" << r.output;
 }
 
+// pbrt-v4's spherical camera, both mappings (moving geometry for the velocity
+// AOV, an area light and a rough conductor): every stage bit-identical.
+TEST(VulkanCrosscheckCli, ASphericalCameraIsBitIdenticalInBothMappings) {
+    kdar::test::TempDir dir("kdar-spherical");
+    for (const char* mapping : {"equalarea", "equirectangular"}) {
+        SCOPED_TRACE(mapping);
+        const std::string path = dir.file(std::string(mapping) + ".pbrt");
+        std::FILE* f = std::fopen(path.c_str(), "w");
+        ASSERT_NE(f, nullptr);
+        std::fprintf(f,
+                     "Translate 0 -0.5 0\n"
+                     "Camera \"spherical\" \"string mapping\" \"%s\"\n"
+                     "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 12 \"string filename\" \"s.exr\"\n"
+                     "WorldBegin\n"
+                     "AttributeBegin\n AreaLightSource \"diffuse\" \"rgb L\" [3 3 3]\n"
+                     " Shape \"trianglemesh\" \"point3 P\" [-1 3 -1  1 3 -1  1 3 1  -1 3 1] "
+                     "\"integer indices\" [0 1 2 0 2 3]\nAttributeEnd\n"
+                     "Material \"diffuse\" \"rgb reflectance\" [0.5 0.6 0.4]\n"
+                     "Shape \"trianglemesh\" \"point3 P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5] \"integer indices\" [0 2 1 0 3 2]\n"
+                     "AttributeBegin\n ActiveTransform StartTime\n Translate -0.5 0.4 2\n ActiveTransform EndTime\n"
+                     " Translate 0.5 0.6 2\n ActiveTransform All\n Material \"conductor\" \"float roughness\" 0.1\n"
+                     " Shape \"sphere\" \"float radius\" 0.4\nAttributeEnd\n",
+                     mapping);
+        std::fclose(f);
+        CliRun r = kdarCli("crosscheck " + path + " --spp 4 --seed 3 --u0 8 --device " + testDeviceName());
+        EXPECT_EQ(r.exitCode, 0) << r.output;
+        for (const char* stage : {"trace:  bit-identical", "stage1: bit-identical", "waves:  bit-identical", "image:  bit-identical"})
+            EXPECT_TRUE(contains(r.output, stage)) << "no '" << stage << "'\n" << r.output;
+    }
+}
+
 TEST(VulkanCrosscheckCli, TraceSamplesCapsTheTraceCheck) {
     CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/soft_shadows.pbrt --res 20x10 " +
                        "--spp 2 --trace-samples 123 --device " + testDeviceName());

@@ -425,11 +425,22 @@ private:
         requireWorld(d, false);
         std::string type = stringArg(lex, d, "camera type");
         ParamList p = parseParams(lex, "Camera \"" + type + "\"");
-        if (type != "perspective" && type != "orthographic")
-            fail(d.loc, "unsupported camera type \"" + type + "\" (kdar supports \"perspective\" and \"orthographic\")");
+        if (type != "perspective" && type != "orthographic" && type != "spherical")
+            fail(d.loc, "unsupported camera type \"" + type +
+                            "\" (kdar supports \"perspective\", \"orthographic\" and \"spherical\")");
         Camera& c = ctx_.scene.camera;
         c.orthographic = type == "orthographic";
-        if (c.orthographic) {
+        c.spherical = Camera::Spherical::No;
+        if (type == "spherical") {
+            const std::string mapping = p.getString("mapping", "equalarea");
+            if (mapping != "equalarea" && mapping != "equirectangular")
+                fail(p.where("mapping", d.loc), "Camera \"spherical\": unknown mapping \"" + mapping +
+                                                    "\" (pbrt-v4's are \"equalarea\" and \"equirectangular\")");
+            c.spherical = mapping == "equalarea" ? Camera::Spherical::EqualArea : Camera::Spherical::Equirectangular;
+            // pbrt-v4 reads these for a spherical camera and ignores them; so does kdar.
+            for (const char* ignored : {"lensradius", "focaldistance", "frameaspectratio"}) p.getFloat(ignored, 0.0f);
+            p.getFloats("screenwindow");
+        } else if (c.orthographic) {
             const std::vector<double> w = p.getFloats("screenwindow");
             const SourceLoc wAt = p.where("screenwindow", d.loc);
             if (!w.empty()) {
@@ -446,7 +457,7 @@ private:
             if (!(c.fovDegrees > 0.0f && c.fovDegrees < 180.0f))
                 fail(p.where("fov", d.loc), "Camera: fov must lie in (0, 180) degrees");
         }
-        c.lensRadius = p.getFloat("lensradius", 0.0f);
+        c.lensRadius = c.spherical == Camera::Spherical::No ? p.getFloat("lensradius", 0.0f) : 0.0f;
         if (c.orthographic && c.lensRadius != 0.0f)
             fail(p.where("lensradius", d.loc), "unsupported parameter \"float lensradius\" for Camera \"orthographic\": "
                                                "kdar has no depth of field for orthographic cameras (use \"perspective\")");
@@ -455,7 +466,7 @@ private:
         if (c.lensRadius > kMaxSceneCoordinate)
             fail(p.where("lensradius", d.loc), "Camera: lensradius must be <= 1e18 (rays start on the lens, and single "
                                                "precision ray origins beyond 1.8e18 cannot be traced)");
-        c.focalDistance = p.getFloat("focaldistance", 1e6f);
+        c.focalDistance = c.spherical == Camera::Spherical::No ? p.getFloat("focaldistance", 1e6f) : 1e6f;
         if (!(c.focalDistance > 0.0f)) fail(p.where("focaldistance", d.loc), "Camera: focaldistance must be > 0");
         c.shutterOpen = p.getFloat("shutteropen", 0.0f);
         c.shutterClose = p.getFloat("shutterclose", 1.0f);

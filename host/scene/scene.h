@@ -48,6 +48,10 @@ struct Camera {
     bool orthographic = false;
     glm::vec4 screenWindow{0.0f};
     float frameAspectRatio = 0.0f;  // pbrt's frameaspectratio; 0: the film's
+    // pbrt-v4's SphericalCamera: every direction from the camera's origin, the
+    // film by pbrt's "mapping" (camera.h); no lens, no field of view.
+    enum class Spherical { No, EqualArea, Equirectangular };
+    Spherical spherical = Spherical::No;
 };
 
 struct Film {

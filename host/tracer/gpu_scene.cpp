@@ -282,10 +282,13 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
             w = a > 1.0f ? glm::vec4(-a, a, -1.0f, 1.0f) : glm::vec4(-1.0f, 1.0f, -1.0f / a, 1.0f / a);
         }
         out.camera.lens = glm::vec4(1.0f, 0.5f * (w.y - w.x), 0.5f * (w.w - w.z), 0.0f);
-        out.camera.shutter.w = 1.0f;
+        out.camera.shutter.w = TR_CAMERA_ORTHOGRAPHIC;
         out.camera.film.z = 0.5f * (w.x + w.y);
         out.camera.film.w = 0.5f * (w.z + w.w);
     }
+    if (cam.spherical != Camera::Spherical::No)  // camera.h: the whole film's directions, no window or lens
+        out.camera.shutter.w =
+            cam.spherical == Camera::Spherical::EqualArea ? TR_CAMERA_SPHERICAL_EQUAL_AREA : TR_CAMERA_SPHERICAL_EQUIRECT;
     out.camera.crop = crop;
     out.timeMin = std::min(cam.shutterOpen, cam.shutterClose);
     out.timeMax = std::max(cam.shutterOpen, cam.shutterClose);

@@ -1,5 +1,7 @@
-// camera.h — camera rays and projection (pbrt-v4 perspective / thin lens, and
-// orthographic: rays along +z from the screen window's points, no lens).
+// camera.h — camera rays and projection (pbrt-v4 perspective / thin lens,
+// orthographic: rays along +z from the screen window's points, no lens, and
+// spherical: every direction from the camera's origin, the film's (x, y) by
+// the equal-area square or the equirectangular map, then pbrt's y/z swap).
 //
 // Camera space: +z forward, +y up (left-handed, as pbrt). The screen window is
 // [-hx, hx] × [-hy, hy] with the shorter image axis spanning [-1, 1], scaled by
@@ -15,6 +17,17 @@
 #include "tmath.h"
 #include "motion.h"
 #include "ray.h"
+#include "envmap.h"
+
+// pbrt-v4's SphericalCamera direction of film point (fx, fy) in [0,1)², before
+// its swap of y and z: the equal-area square (Clarberg), or θ = π·fy from +z
+// and φ = 2π·fx (sin and cos by trSinCosTurns: arithmetic only).
+KDAR_FN PRECISE vec3 trSphericalDirection(float mapping, float fx, float fy) {
+    if (mapping == TR_CAMERA_SPHERICAL_EQUAL_AREA) return trEqualAreaSquareToSphere(vec2(fx, fy));
+    PRECISE vec2 theta = trSinCosTurns(0.5f * fy);
+    PRECISE vec2 phi = trSinCosTurns(fx);
+    return vec3(theta.x * phi.y, theta.x * phi.x, theta.y);
+}
 
 KDAR_FN PRECISE float trCameraTime(GpuCamera cam, float st) {
     return trLerp(cam.shutter.y, cam.shutter.z, st);
@@ -29,7 +42,13 @@ KDAR_FN void trCameraSpaceRay(GpuCamera cam, float sx, float sy, float su, float
     PRECISE float fy = cam.crop.y + sy * cam.crop.w;
     PRECISE float xs = (2.0f * fx - 1.0f) * cam.lens.y;
     PRECISE float ys = (1.0f - 2.0f * fy) * cam.lens.z;
-    if (cam.shutter.w != 0.0f) {  // orthographic: from the window's point, along +z
+    if (cam.shutter.w >= TR_CAMERA_SPHERICAL_EQUAL_AREA) {  // spherical: from the origin, every direction
+        PRECISE vec3 w = trSphericalDirection(cam.shutter.w, fx, fy);
+        o = vec3(0.0f, 0.0f, 0.0f);
+        d = trNormalize(vec3(w.x, w.z, w.y));  // pbrt's swap(dir.y, dir.z)
+        return;
+    }
+    if (cam.shutter.w == TR_CAMERA_ORTHOGRAPHIC) {  // from the window's point, along +z
         o = vec3(cam.film.z + xs, cam.film.w + ys, 0.0f);
         d = vec3(0.0f, 0.0f, 1.0f);
         return;
@@ -52,7 +71,8 @@ KDAR_FN void trCameraSpaceRay(GpuCamera cam, float sx, float sy, float su, float
 }
 
 // World-space camera ray at time `time`. dirCam: the unit camera-space direction
-// (its z turns the hit's ray parameter into camera-space depth).
+// (its z turns the hit's ray parameter into camera-space depth); for a
+// spherical camera +z, so that depth is the distance along the ray.
 KDAR_FN TrRay trCameraRay(GpuCamera cam, float sx, float sy, float su, float sv, float time,
                           OUT(vec3) dirCam) {
     vec3 oc;
@@ -66,6 +86,7 @@ KDAR_FN TrRay trCameraRay(GpuCamera cam, float sx, float sy, float su, float sv,
     r.tmax = TR_INF_T;
     r.time = time;
     dirCam = dc;
+    if (cam.shutter.w >= TR_CAMERA_SPHERICAL_EQUAL_AREA) dirCam = vec3(0.0f, 0.0f, 1.0f);
     return r;
 }
 
@@ -74,15 +95,30 @@ KDAR_FN TrRay trCameraRay(GpuCamera cam, float sx, float sy, float su, float sv,
 KDAR_FN bool trProjectToRaster(GpuCamera cam, vec3 p, float time, OUT(vec2) raster) {
     TrXform x = trMotionAt(cam.motion, time);
     PRECISE vec3 pc = trXfPoint(x.inv, p);
-    if (!(pc.z > 1.0e-6f)) return false;
-    PRECISE float xs = pc.x / pc.z / cam.lens.x;
-    PRECISE float ys = pc.y / pc.z / cam.lens.x;
-    if (cam.shutter.w != 0.0f) {  // orthographic
-        xs = pc.x - cam.film.z;
-        ys = pc.y - cam.film.w;
+    PRECISE float fx;
+    PRECISE float fy;
+    if (cam.shutter.w >= TR_CAMERA_SPHERICAL_EQUAL_AREA) {  // the film point of pc's direction
+        PRECISE vec3 w = trNormalize(vec3(pc.x, pc.z, pc.y));  // undo the y/z swap
+        if (w.x == 0.0f && w.y == 0.0f && w.z == 0.0f) return false;  // at the camera's origin
+        if (cam.shutter.w == TR_CAMERA_SPHERICAL_EQUAL_AREA) {
+            PRECISE vec2 sq = trEqualAreaSphereToSquare(w);
+            fx = sq.x;
+            fy = sq.y;
+        } else {
+            fx = trAngleTurns(w.x, w.y);
+            fy = 2.0f * trAngleTurns(w.z, sqrt(w.x * w.x + w.y * w.y));
+        }
+    } else {
+        if (!(pc.z > 1.0e-6f)) return false;
+        PRECISE float xs = pc.x / pc.z / cam.lens.x;
+        PRECISE float ys = pc.y / pc.z / cam.lens.x;
+        if (cam.shutter.w == TR_CAMERA_ORTHOGRAPHIC) {
+            xs = pc.x - cam.film.z;
+            ys = pc.y - cam.film.w;
+        }
+        fx = (xs / cam.lens.y + 1.0f) * 0.5f;  // on the whole film, then in the crop window
+        fy = (1.0f - ys / cam.lens.z) * 0.5f;
     }
-    PRECISE float fx = (xs / cam.lens.y + 1.0f) * 0.5f;  // on the whole film, then in the crop window
-    PRECISE float fy = (1.0f - ys / cam.lens.z) * 0.5f;
     PRECISE float rx = (fx - cam.crop.x) / cam.crop.z * cam.film.x;
     PRECISE float ry = (fy - cam.crop.y) / cam.crop.w * cam.film.y;
     raster = vec2(rx, ry);

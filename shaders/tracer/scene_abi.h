@@ -134,10 +134,17 @@ struct GpuAreaLight {
     uvec4 info;  // x instance, y first kdarLightCdf entry, z triangle count (0: sphere, cylinder, disk), w unused
 };
 
+// GpuCamera::shutter.w: the projection (camera.h).
+#define TR_CAMERA_PERSPECTIVE 0.0f
+#define TR_CAMERA_ORTHOGRAPHIC 1.0f
+#define TR_CAMERA_SPHERICAL_EQUAL_AREA 2.0f
+#define TR_CAMERA_SPHERICAL_EQUIRECT 3.0f
+
 struct GpuCamera {
     GpuMotion motion;  // camera → world
     vec4 lens;         // x tangent of half the fov (orthographic: 1), y screen half-width, z screen half-height, w lens radius
-    vec4 shutter;      // x focal distance, y shutter open, z shutter close, w 1 = orthographic
+    vec4 shutter;      // x focal distance, y shutter open, z shutter close, w the projection (camera.h: 0 perspective,
+                       // 1 orthographic, 2 spherical equal-area, 3 spherical equirectangular)
     vec4 film;         // x width, y height (pixels of the rendered image); orthographic: z, w the screen window's centre
     vec4 crop;         // the rendered image's window of the whole film (pbrt's cropwindow), in
                        // [0, 1]: x, y its top left corner, z, w its size; (0, 0, 1, 1): all of it
