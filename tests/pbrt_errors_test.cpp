@@ -127,7 +127,7 @@ TEST(PbrtErrors, UnsupportedTypes) {
                                                       "kdar supports point, spot, distant, infinite"});
     expectError(W + "AreaLightSource \"fancy\"\n", {"bad.pbrt:2:1:", "\"fancy\""});
     expectError("Camera \"realistic\"\n" + W, {"bad.pbrt:1:1:", "unsupported camera type \"realistic\"",
-                                             "kdar supports \"perspective\" and \"orthographic\""});
+                                             "kdar supports \"perspective\", \"orthographic\" and \"spherical\""});
     expectError("Film \"spectral\"\n" + W, {"bad.pbrt:1:1:", "unsupported film type \"spectral\""});
     expectError("Sampler \"magic\"\n" + W, {"bad.pbrt:1:1:", "\"magic\""});
     expectError(W + "LightSource \"infinite\" \"string filename\" \"sky.exr\"\n",

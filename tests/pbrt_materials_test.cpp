@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <fstream>
 
 #include "kdar/error.h"
 #include "scene/cie.h"
 #include "scene/pbrt_parser.h"
 #include "scene/pbrt_spectra.h"
+#include "tracer/shader_kernels.h"
 #include "temp_dir.h"
 
 using namespace kdar;
@@ -92,40 +94,78 @@ TEST(PbrtMaterials, ConductorEtaKAreKeptWithTheirNormalIncidenceColour) {
 }
 
 // pbrt-v4's named spectra are its measured tables, not kdar's own numbers:
-// the red channel (630 nm) is the line between the two rows of pbrt-v4's
-// spectrum.cpp around it, quoted here (Au_eta, Au_k, Cu_eta, Cu_k at
-// 619.920898 and 635.816284 nm).
+// at 630 nm, the line between the two rows of pbrt-v4's spectrum.cpp around
+// it, quoted here (Au_eta, Au_k at 619.920898 and 635.816284 nm).
 TEST(PbrtMaterials, NamedMetalSpectraArePbrtsMeasuredTables) {
-    auto at630 = [](double v0, double v1) {
-        const double t = (630.0 - 619.920898) / (635.816284 - 619.920898);
-        return float(v0 + t * (v1 - v0));
-    };
-    Scene s;
-    Material gold = materialOf("Material \"conductor\" \"spectrum eta\" \"metal-Au-eta\" \"spectrum k\" \"metal-Au-k\"", &s);
-    EXPECT_NEAR(gold.eta.x, at630(0.194000, 0.177750), 1e-5f);
-    EXPECT_NEAR(gold.k.x, at630(3.060000, 3.070000), 1e-5f);
-    // Gold reflects red more than green more than blue, and strongly.
-    EXPECT_GT(gold.specular.x, gold.specular.y);
-    EXPECT_GT(gold.specular.y, gold.specular.z);
-    EXPECT_GT(gold.specular.x, 0.9f);
-    // Three wavelengths of a spectrum: recorded, naming the spectrum.
-    EXPECT_TRUE(hasApproximation(s, "eta spectrum \"metal-Au-eta\" taken at 630/532/465 nm"));
-    EXPECT_TRUE(hasApproximation(s, "k spectrum \"metal-Au-k\" taken at 630/532/465 nm"));
-    // pbrt-v4's default conductor is copper.
-    Scene d;
-    Material copper = materialOf("Material \"conductor\"", &d);
-    EXPECT_NEAR(copper.eta.x, at630(0.272000, 0.230813), 1e-5f);
-    EXPECT_NEAR(copper.k.x, at630(3.240000, 3.458187), 1e-5f);
-    EXPECT_GT(copper.specular.x, copper.specular.z);
-    EXPECT_TRUE(hasApproximation(d, "the default eta/k (pbrt's metal-Cu spectra) taken at 630/532/465 nm"));
-    Material silver = materialOf("Material \"conductor\" \"spectrum eta\" \"metal-Ag-eta\" \"spectrum k\" \"metal-Ag-k\"");
-    EXPECT_GT(silver.specular.z, 0.9f);
+    auto at630 = [](double v0, double v1) { return v0 + (630.0 - 619.920898) / (635.816284 - 619.920898) * (v1 - v0); };
+    EXPECT_NEAR(pbrt::piecewiseLinear(pbrt::namedSpectrumPairs("metal-Au-eta"))(630.0), at630(0.194000, 0.177750), 1e-9);
+    EXPECT_NEAR(pbrt::piecewiseLinear(pbrt::namedSpectrumPairs("metal-Au-k"))(630.0), at630(3.060000, 3.070000), 1e-9);
     // A named spectrum in another role is converted by that role, not recorded.
     Scene r;
     Material tinted = materialOf("Material \"diffuse\" \"spectrum reflectance\" \"metal-Ag-eta\"", &r);
     EXPECT_GT(tinted.reflectance.x, 0.1f);  // silver's eta is 0.12 … 0.2 over the visible range
     EXPECT_LT(tinted.reflectance.x, 0.2f);
     EXPECT_TRUE(r.approximations.empty()) << r.approximations.front();
+}
+
+// The film's response to a conductor of spectra (eta(λ), k(λ)) under white
+// (D65) light, channel c at incidence cosine mu: the RGB of the spectrum
+// F(mu, λ), with its own complex Fresnel term (not kdar's).
+double filmChannel(const std::string& metal, double mu, int c) {
+    auto held = [](const std::string& name) {
+        const std::vector<double> p = pbrt::namedSpectrumPairs(name);
+        const pbrt::SpectrumFn f = pbrt::piecewiseLinear(p);
+        const double lo = p.front(), hi = p[p.size() - 2];
+        return [f, lo, hi](double l) { return f(std::min(std::max(l, lo), hi)); };
+    };
+    const auto eta = held("metal-" + metal + "-eta"), k = held("metal-" + metal + "-k");
+    const glm::vec3 rgb = pbrt::reflectanceRgb([&](double l) {
+        const std::complex<double> n(eta(l), k(l));
+        const std::complex<double> cosT = std::sqrt(1.0 - (1.0 - mu * mu) / (n * n));
+        const double rs = std::norm((mu - n * cosT) / (mu + n * cosT)), rp = std::norm((n * mu - cosT) / (n * mu + cosT));
+        return 0.5 * (rs + rp);
+    });
+    return std::min(1.0, double(rgb[c]));
+}
+
+// A conductor of pbrt's metal spectra reflects, channel by channel and at
+// every angle, what pbrt's film records of it under white light (kdar's
+// per-channel index is fitted to that): within 0.005 for copper, silver,
+// aluminium and brass, with no record; gold's red lies outside the sRGB gamut
+// (1.02 at normal incidence), so its fit is recorded with its error. The
+// spectra taken at 630/532/465 nm instead were off by 0.03 for copper.
+TEST(PbrtMaterials, SpectralConductorsReflectWhatPbrtsFilmRecords) {
+    for (const char* metal : {"Cu", "Ag", "Al", "CuZn", "Au"}) {
+        SCOPED_TRACE(metal);
+        Scene s;
+        const std::string m(metal);
+        Material mat = materialOf("Material \"conductor\" \"spectrum eta\" \"metal-" + m + "-eta\" \"spectrum k\" \"metal-" +
+                                      m + "-k\"",
+                                  &s);
+        double worst = 0.0;
+        for (double mu : {1.0, 0.8, 0.5, 0.3, 0.1, 0.02})
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst, std::fabs(double(shader::trFrComplex(float(mu), mat.eta[c], mat.k[c])) -
+                                                  filmChannel(m, mu, c)));
+        if (m == "Au") {
+            EXPECT_LT(worst, 0.03);
+            EXPECT_TRUE(hasApproximation(s, "fitted per channel to pbrt's film response")) << s.approximations.size();
+        } else {
+            EXPECT_LT(worst, 0.005);
+            EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
+        }
+    }
+    // pbrt-v4's default conductor is copper's spectra, fitted the same way.
+    Scene d;
+    Material copper = materialOf("Material \"conductor\"", &d);
+    EXPECT_NEAR(shader::trFrComplex(1.0f, copper.eta.x, copper.k.x), filmChannel("Cu", 1.0, 0), 0.005);
+    EXPECT_GT(copper.specular.x, copper.specular.z);
+    EXPECT_TRUE(d.approximations.empty()) << d.approximations.front();
+    // A spectrum beside an rgb colour has no spectrum to join: taken at the
+    // channel wavelengths, and recorded.
+    Scene mixed;
+    materialOf("Material \"conductor\" \"spectrum eta\" \"metal-Cu-eta\" \"rgb k\" [3 2 1]", &mixed);
+    EXPECT_TRUE(hasApproximation(mixed, "taken at 630/532/465 nm beside an rgb colour"));
 }
 
 // Each of pbrt-v4's glasses at the helium d line (587.56 nm) is Schott's
@@ -490,7 +530,7 @@ TEST(PbrtMaterials, SpectrumFilesAreReadBesideTheScene) {
     std::ofstream(dir.file("down.spd")) << "500 0.1 400 0.2\n";
     auto scene = [&](const std::string& file) {
         return parseSceneString("WorldBegin\nLightSource \"point\"\nMaterial \"conductor\" \"spectrum eta\" \"" + file +
-                                    "\" \"rgb k\" [1 1 1]\nShape \"sphere\"\n",
+                                    "\" \"rgb k\" [1 2 1]\nShape \"sphere\"\n",
                                 dir.file("s.pbrt"));
     };
     const Scene s = scene("eta.spd");
@@ -498,9 +538,9 @@ TEST(PbrtMaterials, SpectrumFilesAreReadBesideTheScene) {
     // An index is taken at kdar's channel wavelengths 630/532/465 nm (recorded),
     // the file exactly as the same pairs written inline.
     expectNear(m.eta, {0.5f + 0.4f * 0.65f, 0.5f + 0.4f * 0.16f, 0.1f + 0.4f * 0.65f});
-    const Material inline_ = materialOf("Material \"conductor\" \"spectrum eta\" [400 0.1 500 0.5 700 0.9] \"rgb k\" [1 1 1]");
+    const Material inline_ = materialOf("Material \"conductor\" \"spectrum eta\" [400 0.1 500 0.5 700 0.9] \"rgb k\" [1 2 1]");
     EXPECT_EQ(m.eta, inline_.eta);
-    EXPECT_TRUE(hasApproximation(s, "the eta spectrum \"eta.spd\" taken at 630/532/465 nm"));
+    EXPECT_TRUE(hasApproximation(s, "taken at 630/532/465 nm beside an rgb colour"));
     EXPECT_EQ(s.inputFiles.back(), dir.file("eta.spd")) << "the reference cache keys on it";
     auto error = [&](const std::string& file) -> std::string {
         try {

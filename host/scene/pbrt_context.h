@@ -111,7 +111,10 @@ void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, cons
 // A colour parameter, recording its approximation (if any) at the parameter.
 // Spectra (blackbody, sampled, files, standard illuminants) are converted to
 // RGB for their role (cie.h); one outside the sRGB gamut is clamped to it (recorded).
+// `pairs`, when given, receives a tabulated spectrum's (λ, value) pairs (inline,
+// named or from a file; left empty for any other value).
 glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
-                     const SourceLoc& at, SpectrumRole role = SpectrumRole::Reflectance);
+                     const SourceLoc& at, SpectrumRole role = SpectrumRole::Reflectance,
+                     std::vector<double>* pairs = nullptr);
 
 }  // namespace kdar::pbrt

@@ -12,6 +12,7 @@
 #include "scene/input_file.h"
 #include "scene/pbrt_context.h"
 #include "scene/cie.h"
+#include "scene/conductor_fit.h"
 #include "scene/pbrt_spectra.h"
 #include "scene/suggest.h"
 
@@ -34,7 +35,7 @@ glm::vec3 inGamut(Context& ctx, const SourceLoc& at, const std::string& context,
 }  // namespace
 
 glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, const glm::vec3& fallback,
-                     const SourceLoc& at, SpectrumRole role) {
+                     const SourceLoc& at, SpectrumRole role, std::vector<double>* pairsOut) {
     SourceLoc pAt = params.where(name, at);
     // A spectrum file (pbrt's .spd: wavelength/value pairs), relative to the
     // scene file, converted like inline pairs.
@@ -55,6 +56,7 @@ glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, c
                     fail(pAt, params.context() + ": spectrum file \"" + file + "\": '" + name + "' must not be negative");
             const SpectrumFn f = piecewiseLinear(pairs);
             const glm::vec3 rgb = spectrumRgb(f, role);
+            if (pairsOut) *pairsOut = pairs;
             for (int i = 0; i < 3; ++i) {
                 if (std::isnan(rgb[i]) && role == SpectrumRole::Illuminant)
                     fail(pAt, params.context() + ": spectrum file \"" + file + "\": '" + name +
@@ -72,6 +74,7 @@ glm::vec3 colorParam(Context& ctx, ParamList& params, const std::string& name, c
             if (q->numbers[i] < 0.0) fail(pAt, params.context() + ": '" + name + "' must not be negative");
     std::optional<ColorValue> c = params.getColor(name, role);
     if (!c) return fallback;
+    if (pairsOut) *pairsOut = c->pairs;
     if (spectral) return inGamut(ctx, pAt, params.context(), name, q, c->rgb);
     for (int i = 0; i < 3; ++i)
         if (c->rgb[i] < 0.0f) fail(pAt, params.context() + ": '" + name + "' must not be negative");
@@ -140,8 +143,14 @@ float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at, bool*
 
 // A conductor's complex index from "reflectance" (pbrt-v4's conversion: eta 1,
 // k = 2√r / √(1 − r)) or "eta"/"k" (default metal-Cu); `prefix` "conductor."
-// for coatedconductor's base. Sets m.eta, m.k and m.specular (F at normal incidence).
-void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Material& m, const std::string& prefix) {
+// for coatedconductor's base, whose index is relative to the coat's:
+// divided by `relativeTo` (pbrt-v4 divides the spectra). Sets m.eta, m.k and
+// m.specular (F at normal incidence, of the index before the division).
+// Spectra (tabulated: inline, named, from a file) are fitted per channel to
+// pbrt's film response (conductor_fit.h); the fit is recorded only where it is
+// off by more than 0.01 (a colour outside the sRGB gamut, gold's red).
+void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Material& m, const std::string& prefix,
+                    float relativeTo = 1.0f) {
     const std::string etaName = prefix + "eta", kName = prefix + "k";
     bool hasR = params.has("reflectance");
     if (hasR && (params.has(etaName) || params.has(kName)))
@@ -151,26 +160,19 @@ void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Materi
         m.specular = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.0f), at);
         // r < 1 here: k stays finite.
         const glm::vec3 r = glm::min(m.specular, glm::vec3(0.9999f));
-        m.eta = glm::vec3(1.0f);
-        m.k = 2.0f * glm::sqrt(r) / glm::sqrt(glm::vec3(1.0f) - r);
+        m.eta = glm::vec3(1.0f) / relativeTo;
+        m.k = 2.0f * glm::sqrt(r) / glm::sqrt(glm::vec3(1.0f) - r) / relativeTo;
         return;
     }
+    const bool etaGiven = params.has(etaName), kGiven = params.has(kName);
+    const SourceLoc fitAt = etaGiven ? params.where(etaName, at) : kGiven ? params.where(kName, at) : at;
     // pbrt-v4's default conductor is copper, its measured spectra.
+    std::vector<double> etaPairs = etaGiven ? std::vector<double>{} : namedSpectrumPairs("metal-Cu-eta");
+    std::vector<double> kPairs = kGiven ? std::vector<double>{} : namedSpectrumPairs("metal-Cu-k");
     const glm::vec3 cuEta = spectrumRgb(piecewiseLinear(namedSpectrumPairs("metal-Cu-eta")), SpectrumRole::Index);
     const glm::vec3 cuK = spectrumRgb(piecewiseLinear(namedSpectrumPairs("metal-Cu-k")), SpectrumRole::Index);
-    constexpr const char* kPerChannel =
-        " taken at 630/532/465 nm (kdar renders in RGB; pbrt evaluates the Fresnel term per wavelength)";
-    if (!params.has(etaName) || !params.has(kName))
-        ctx.approximate(at, params.context() + ": the default " + etaName + "/" + kName + " (pbrt's metal-Cu spectra)" +
-                                kPerChannel);
-    for (const std::string& name : {etaName, kName}) {
-        const Param* q = params.findConst(name);
-        if (!q || q->type != "spectrum") continue;
-        const std::string which = q->strings.size() == 1 ? " \"" + q->strings[0] + "\"" : "";
-        ctx.approximate(q->loc, params.context() + ": the " + name + " spectrum" + which + kPerChannel);
-    }
-    m.eta = colorParam(ctx, params, etaName, cuEta, at, SpectrumRole::Index);
-    m.k = colorParam(ctx, params, kName, cuK, at, SpectrumRole::Index);
+    m.eta = colorParam(ctx, params, etaName, cuEta, at, SpectrumRole::Index, etaGiven ? &etaPairs : nullptr);
+    m.k = colorParam(ctx, params, kName, cuK, at, SpectrumRole::Index, kGiven ? &kPairs : nullptr);
     // The Fresnel term squares and multiplies eta and k: within 1e-6 … 1e6
     // it stays in float's range (every real metal's is within 0.01 … 20).
     for (int c = 0; c < 3; ++c) {
@@ -180,6 +182,36 @@ void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Materi
             fail(params.where(kName, at), params.context() + ": " + kName + " must be in 0 … 1e6");
     }
     m.specular = fresnelNormalIncidence(m.eta, m.k);
+    // A spectrum beside a grey value (a float, an rgb of three equal values): the
+    // grey one is flat. Beside an rgb colour, which has no spectrum, the spectrum
+    // is taken at the channel wavelengths instead (recorded).
+    auto flatIfGrey = [](std::vector<double>& pairs, const glm::vec3& v) {
+        if (pairs.empty() && v.x == v.y && v.y == v.z) pairs = {360.0, double(v.x), 830.0, double(v.x)};
+    };
+    if (!etaPairs.empty() || !kPairs.empty()) {
+        flatIfGrey(etaPairs, m.eta);
+        flatIfGrey(kPairs, m.k);
+        if (etaPairs.empty() || kPairs.empty()) {
+            ctx.approximate(fitAt, params.context() + ": the " + etaName + "/" + kName +
+                                       " spectrum taken at 630/532/465 nm beside an rgb colour (kdar renders in "
+                                       "RGB; pbrt evaluates the Fresnel term per wavelength)");
+        } else {
+            const SpectrumFn eta = heldAtEnds(etaPairs), k = heldAtEnds(kPairs);
+            const ConductorFit fit = fitConductor([&](double l) { return eta(l) / double(relativeTo); },
+                                                  [&](double l) { return k(l) / double(relativeTo); });
+            m.eta = fit.eta;
+            m.k = fit.k;
+            m.specular = fresnelNormalIncidence(fit.eta * relativeTo, fit.k * relativeTo);
+            if (fit.maxError > 0.01)
+                ctx.approximate(fitAt, fmt::format("{}: the {}/{} spectra fitted per channel to pbrt's film response "
+                                                   "are off by up to {:.3f} in reflectance (a colour outside the sRGB "
+                                                   "gamut is clamped into it)",
+                                                   params.context(), etaName, kName, fit.maxError));
+            return;
+        }
+    }
+    m.eta /= relativeTo;
+    m.k /= relativeTo;
 }
 
 // A dielectric's index (parameter `name`, pbrt's default 1.5): a float or a
@@ -317,9 +349,7 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
         m.kind = MaterialKind::CoatedConductor;
         m.reflectance = glm::vec3(0.0f);
         m.ior = dielectricIor(ctx, params, at, "interface.eta", kCoatIorRange);
-        conductorIndex(ctx, params, at, m, "conductor.");
-        m.eta /= m.ior;
-        m.k /= m.ior;
+        conductorIndex(ctx, params, at, m, "conductor.", m.ior);
         m.roughness = roughnessParam(ctx, params, at, &m.smooth, "interface.");
         if (m.ior == 1.0f) m.smooth = true;
         m.baseRoughness = roughnessParam(ctx, params, at, &m.baseSmooth, "conductor.");

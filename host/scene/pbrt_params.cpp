@@ -291,8 +291,10 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumR
                              didYouMean(s, namedSpectrumNames()));
         }
         c.rgb = spectrumRgb(piecewiseLinear(named), role);
+        c.pairs = named;
     } else {
         c.rgb = spectrumRgb(piecewiseLinear(p->numbers), role);
+        c.pairs = p->numbers;
     }
     for (int i = 0; i < 3; ++i) {
         if (std::isnan(c.rgb[i]) && role == SpectrumRole::Illuminant)

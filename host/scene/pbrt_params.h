@@ -34,6 +34,7 @@ struct Param {
 // callers record what an index's three wavelengths leave out).
 struct ColorValue {
     glm::vec3 rgb{0.0f};
+    std::vector<double> pairs;  // a tabulated spectrum's (λ, value) pairs (inline or named); empty for others
 };
 
 class ParamList {

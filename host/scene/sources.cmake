@@ -13,6 +13,7 @@ set(KDAR_SCENE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_params.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_spectra.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_named_spectra.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/conductor_fit.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cie.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_parser.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_options.cpp
