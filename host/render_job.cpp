@@ -257,18 +257,31 @@ RenderOutcome renderScene(const RenderJob& job) {
             SamplerSettings pilot = settings;
             pilot.spp = spp;
             pilot.progress = nullptr;
+            pilot.findEnoughMem = false;  // a pilot that does not fit is retried below, its message unread
             const auto tp = std::chrono::steady_clock::now();
             (void)sample(pilot);
             return secondsSince(tp);
         };
         // Pilots of a few milliseconds are at the mercy of one scheduling hiccup:
         // k grows ×4 (up to 64) until the 3k-spp pilot takes 3 % of the budget.
+        // The kd-tree's pilots start at 2 spp: at 1 spp it stores its stage-2
+        // samples (from 2 on they go straight to their pixels), so a 1-spp pilot
+        // can need more --mem than the render it times.
         double one = 0.0, three = 0.0;
-        int k = 1;
+        int k = job.sampler == SamplerKind::KdTree && sampler::directStage2AtTwoSpp(settings) ? 2 : 1;
         for (;;) {
-            one = timed(k);
-            three = timed(3 * k);
-            if (three >= 0.03 * *job.timeBudgetSeconds || k >= 64) break;
+            try {
+                one = timed(k);
+                three = timed(3 * k);
+            } catch (const MemoryBudgetError&) {
+                // A few spp can need more --mem than more do (fewer stage-1
+                // samples, so fewer and larger subspaces, whose per-pixel strata
+                // dominate): the pilots go on at more spp.
+                if (k >= 64) throw;
+                k *= 4;
+                continue;
+            }
+            if (three >= 0.03 * *job.timeBudgetSeconds || k >= 64) break;  // (k = 2 · 4^n for the kd-tree: up to 128)
             k *= 4;
         }
         // A difference lost in timer noise (tiny images) falls back to the

@@ -117,6 +117,19 @@ TEST(CliLimits, MemTakesSizesWithUnits) {
     EXPECT_TRUE(contains(low.output, "65536")) << low.output;
 }
 
+// --time-budget under a --mem that holds the render it chooses but not a
+// 1- or 2-spp kd-tree render (a few spp give stage 1 few samples, so few and
+// large subspaces): the pilots go on at more spp instead of failing.
+TEST(CliLimits, TimeBudgetPilotsFitATightMem) {
+    kdar::test::TempDir dir("kdar-budget-mem");
+    const std::string base = "render " + kScene + " --res 128x128 --device cpu --mem 6MiB -o " + dir.file("t.exr");
+    const CliRun twoSpp = cli(base + " --spp 2");
+    EXPECT_EQ(twoSpp.exitCode, 1) << "the case needs a 2-spp render that does not fit: " << twoSpp.output;
+    const CliRun budget = cli(base + " --time-budget 0.3");
+    EXPECT_EQ(budget.exitCode, 0) << budget.output;
+    EXPECT_TRUE(contains(budget.output, "time budget 0.3 s")) << budget.output;
+}
+
 // An empty path given on purpose is an error, not a silent fallback to the Film filename.
 TEST(CliLimits, EmptyOutputPathsAreErrors) {
     kdar::test::TempDir dir("kdar-limits");

@@ -50,15 +50,16 @@ TEST(TimeBudget, ABudgetedRenderReportsItsPilotAndSppAndRefusesSppWithIt) {
         ASSERT_EQ(r.exitCode, 0) << r.output;
         const std::string json = kdar::test::readBytes(stats);
         EXPECT_NE(json.find("\"time_budget_seconds\": 2"), std::string::npos) << json;
-        // The 3-spp pilot less the 1-spp one, or the 3-spp one alone where timer noise hides the difference.
         // 2k (the 3k-spp pilot less the k-spp one) or 3k (timer noise hid the
-        // difference), k = 1, 4, 16 or 64.
+        // difference), k = 1, 4, 16 or 64; the kd-tree's pilots start at 2 spp
+        // (k = 2, 8, 32, 128: at 1 spp it would store its darts).
         const size_t at = json.find("\"pilot_spp\": ");
         ASSERT_NE(at, std::string::npos) << json;
         const int pilot = std::atoi(json.c_str() + at + 13);
-        EXPECT_TRUE(pilot == 2 || pilot == 3 || pilot == 8 || pilot == 12 || pilot == 32 || pilot == 48 ||
-                    pilot == 128 || pilot == 192)
-            << json;
+        const int first = sampler == "kdtree" ? 2 : 1;
+        bool expected = false;
+        for (int k = first; k <= 64 * first; k *= 4) expected = expected || pilot == 2 * k || pilot == 3 * k;
+        EXPECT_TRUE(expected) << json;
         EXPECT_NE(r.output.find("time budget 2"), std::string::npos) << r.output;
     }
     const kdar::test::CliRun both =

@@ -89,7 +89,13 @@ glm::vec3 reflectanceParam(Context& ctx, ParamList& params, const std::string& n
     SourceLoc pAt = params.where(name, at);
     glm::vec3 r = colorParam(ctx, params, name, fallback, at) * scale;
     if (r.x > 1.0f || r.y > 1.0f || r.z > 1.0f) {
-        ctx.approximate(pAt, "'" + name + "' above 1 clamped to 1 (as pbrt does)");
+        // pbrt-v4's materials clamp a reflectance (spectra, textures, a scale) to
+        // [0, 1]; an rgb one above 1 its parser refuses ("has > 1 component").
+        const Param* q = params.findConst(name);
+        const bool rgbAboveOne = q && q->type == "rgb" && scale == 1.0f;
+        ctx.approximate(pAt, "'" + name + "' above 1 clamped to 1 " +
+                                 (rgbAboveOne ? std::string("(pbrt-v4 refuses an rgb reflectance above 1)")
+                                              : std::string("(as pbrt-v4's materials clamp it)")));
         r = glm::min(r, glm::vec3(1.0f));
     }
     return r;
