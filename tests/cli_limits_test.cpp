@@ -115,6 +115,9 @@ TEST(CliLimits, MemTakesSizesWithUnits) {
     EXPECT_EQ(low.exitCode, 1) << low.output;
     EXPECT_TRUE(contains(low.output, "64000")) << low.output;
     EXPECT_TRUE(contains(low.output, "65536")) << low.output;
+    const CliRun negative = cli("render " + kScene + " --res 8x6 --spp 2 --device cpu --mem -5MiB" + out);
+    EXPECT_EQ(negative.exitCode, 1) << negative.output;
+    EXPECT_TRUE(contains(negative.output, "must not be negative")) << negative.output;
 }
 
 // --time-budget under a --mem that holds the render it chooses but not a

@@ -198,7 +198,8 @@ TEST(Extremes, MemoryBudgetBelowOneSubspaceIsRefusedNamingABudgetThatIsEnough) {
     } catch (const Error& e) {
         const std::string msg = e.what();
         EXPECT_NE(msg.find("--mem 64.0 KiB is too small"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("at that budget it needs"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("the plan needs"), std::string::npos) << msg;
+        EXPECT_LT(msg.size(), 400u) << "the terminal cuts longer messages: " << msg;
         EXPECT_NE(msg.find("a smaller --u0"), std::string::npos) << "the remedy when the largest subspace is the problem: " << msg;
         // "--mem N (… MiB) is enough": N renders within itself.
         const std::size_t at = msg.find("; --mem ");

@@ -67,6 +67,11 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("--mem", o.settings.memBytes,
                    "memory budget for sample storage, bytes or a size (64KiB .. 1TiB: 512MiB, 2GB, 8m)")
         ->transform(CLI::AsSizeValue(true))
+        // (CLI11 runs an option's transforms last-added first: this sees the text before AsSizeValue,
+        // which would wrap a negative number round to 2^64 - n)
+        ->transform(CLI::Validator(
+            [](std::string& v) { return v.find('-') == std::string::npos ? std::string() : "a size must not be negative"; },
+            "", "non-negative size"))
         ->check(CLI::Range(std::size_t(1) << 16, std::size_t(1) << 40));
     cmd.add_option("--waves", o.settings.waveSubspaces, "at most N subspaces per stage-2 wave (0 = from --mem)")
         ->check(CLI::NonNegativeNumber);

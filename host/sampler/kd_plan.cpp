@@ -148,8 +148,8 @@ KdPlan planWithin(const Integrand& f, const SamplerSettings& s, const WaveBacken
         if (plan.subspaces[i].bytes > largestPlan) largestPlan = plan.subspaces[i].bytes, largestAt = i;
     if (nsub > 0 && largestPlan > plan.avail) {
         shortfall = Shortfall{plan.fixedBytes + largestPlan,
-                              "(" + formatBytes(double(plan.accBytes)) + " of per-pixel accumulators, " +
-                                  formatBytes(double(plan.s1.wave.bytes())) + " of stage-1 samples and " +
+                              "(" + formatBytes(double(plan.accBytes)) + " of pixel accumulators, " +
+                                  formatBytes(double(plan.s1.wave.bytes())) + " of stage-1 samples, " +
                                   formatBytes(double(largestPlan)) + " for subspace " + std::to_string(largestAt) +
                                   ", the largest)"};
         return plan;
@@ -202,16 +202,15 @@ KdPlan planKdRender(const Integrand& f, const SamplerSettings& s, const WaveBack
     const std::string given = formatBytes(double(s.memBytes));
     const std::string need = formatBytes(double(shortfall->need)) == given ? formatBytesExact(shortfall->need)
                                                                            : formatBytes(double(shortfall->need));
+    // Kept under the 400 characters a terminal message is cut at (kdar/error.h).
     throw MemoryBudgetError(
-        "kd-tree sampler: --mem " + given + " is too small for this render: at that budget it needs " + need + " " +
-        shortfall->parts +
-        (enough ? "; --mem " + std::to_string(enough) + " (" + formatBytes(double(enough)) + ") is enough (planned again at it)"
+        "kd-tree sampler: --mem " + given + " is too small for this render" +
+        (enough ? "; --mem " + std::to_string(enough) + " (" + formatBytes(double(enough)) + ") is enough (planned at it)"
                 : std::string()) +
-        "; give a larger --mem" +
-        (plan.fixedBytes < s.memBytes ? std::string(", a smaller --u0 (more, smaller subspaces: stage 1's leaves hold at most --u0 samples)")
-                                      : std::string()) +
-        (s.spp == 1 && directStage2AtTwoSpp(s) ? std::string(", --spp 2 (from 2 spp on, stage-2 samples are not stored)")
-                                               : std::string(", or fewer spp or pixels")));
+        ". At " + given + " the plan needs " + need + " " + shortfall->parts + ". Or: " +
+        (plan.fixedBytes < s.memBytes ? std::string("a smaller --u0 (smaller subspaces), ") : std::string()) +
+        (s.spp == 1 && directStage2AtTwoSpp(s) ? std::string("--spp 2 (stage-2 samples not stored)")
+                                               : std::string("fewer spp or pixels")));
 }
 
 uint32_t autoDarts(std::size_t treesPerWave) {
