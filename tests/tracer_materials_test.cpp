@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -129,9 +130,50 @@ TEST(TracerMaterials, TheDensityIsTheSamplersAndBothAlbedosAgree) {
     EXPECT_NEAR(albedos(d, glm::vec3(0.0f, 0.0f, 1.0f), true, n).sampled, 0.9, 1e-4);
 }
 
+// A rough conductor's value is pbrt-v4's microfacet BRDF: D(h)·G·F(wo·h)/(4 cos
+// θo cos θi) with GGX's D and pbrt's height-correlated G = 1/(1 + Λ(wo) +
+// Λ(wi)), written here from pbrt-v4's formulas in double with its own complex
+// Fresnel term. (The separable G1(wo)·G1(wi) kdar had was up to 12 % darker
+// at grazing angles for α = 1.)
+TEST(TracerMaterials, ARoughConductorIsPbrtsMicrofacetBrdf) {
+    GpuMaterial m{};
+    m.kind = glm::uvec4(TR_MAT_CONDUCTOR, 0u, 0u, 0u);
+    m.eta = glm::vec4(0.2f, 0.9f, 1.1f, 0.0f);
+    m.k = glm::vec4(3.9f, 2.4f, 2.1f, 0.0f);
+    const glm::vec3 nrm(0.0f, 0.0f, 1.0f);
+    std::mt19937 rng(11);
+    for (float alpha : {0.1f, 0.5f, 1.0f}) {
+        m.specular.w = alpha;
+        const Bsdf rough(m);
+        const double a2 = double(alpha) * alpha;
+        auto lambda = [&](double c) { return 0.5 * (std::sqrt(1.0 + a2 * (1.0 - c * c) / (c * c)) - 1.0); };
+        for (int i = 0; i < 200; ++i) {
+            glm::vec3 wo = uniformSphere(rng), wi = uniformSphere(rng);
+            wo.z = std::fabs(wo.z) + 0.01f;
+            wi.z = std::fabs(wi.z) + 0.01f;
+            wo = glm::normalize(wo);
+            wi = glm::normalize(wi);
+            const glm::dvec3 h = glm::normalize(glm::dvec3(wo) + glm::dvec3(wi));
+            const double co = wo.z, ci = wi.z, nh = h.z, oh = glm::dot(glm::dvec3(wo), h);
+            const double dd = nh * nh * (a2 - 1.0) + 1.0;
+            const double D = a2 / (M_PI * dd * dd);
+            const double G = 1.0 / (1.0 + lambda(co) + lambda(ci));
+            const glm::vec3 f = rough.f(nrm, wo, wi, true);
+            for (int c = 0; c < 3; ++c) {
+                const std::complex<double> n(m.eta[c], m.k[c]);
+                const std::complex<double> cosT = std::sqrt(1.0 - (1.0 - oh * oh) / (n * n));
+                const double F = 0.5 * (std::norm((n * oh - cosT) / (n * oh + cosT)) +
+                                        std::norm((oh - n * cosT) / (oh + n * cosT)));
+                const double expected = D * G * F / (4.0 * co * ci);
+                EXPECT_NEAR(f[c], expected, 2e-4 * expected + 1e-6) << "alpha " << alpha << " co " << co << " ci " << ci;
+            }
+        }
+    }
+}
+
 // A sampled direction's weight f·|cos|/pdf is bounded, whatever the random
-// numbers: sampling GGX's visible normals gives F·G1(wi) ≤ 1 for reflection
-// and G1(wi)/η² for transmission (η beyond wo's side over wo's). The grid
+// numbers: sampling GGX's visible normals gives F·G2/G1(wo) ≤ 1 for reflection
+// and G2/(G1(wo)·η²) for transmission (η beyond wo's side over wo's). The grid
 // holds the hash's extremes, 0 and 1 − 2^-24: a u of 0 is the disk's edge,
 // where sampling by D(h)(n·h) put h on the horizon and the weight at 10^6.
 TEST(TracerMaterials, EverySampledWeightIsBoundedUpToTheNumbersExtremes) {

@@ -7,7 +7,7 @@
 // beyond it). Directions are unit vectors away from the surface.
 //
 //   diffuse            Lambert, reflectance R
-//   conductor          GGX (Trowbridge–Reitz) lobe, Smith G, the conductor
+//   conductor          GGX (Trowbridge–Reitz) lobe, height-correlated Smith G, the conductor
 //                      Fresnel of (eta, k) (trFrComplex)
 //   dielectric         rough: Walter et al. 2007 reflection and transmission
 //                      through GGX microfacets with the dielectric Fresnel
@@ -26,7 +26,7 @@
 // Sampling: cosine hemispheres for Lambert; GGX's visible normals from wo
 // for the lobes (trSampleGgxVisible: Heitz 2018 as pbrt-v4, from a
 // concentric-disk point, area-preserving: no trigonometry), so a sample's
-// weight f·|cos|/pdf is F·G1(wi) ≤ 1 for reflection and G1(wi)/η² for
+// weight f·|cos|/pdf is F·G2/G1(wo) ≤ 1 for reflection and G2/(G1(wo)·η²) for
 // transmission (the relative index η beyond wo's side).
 //
 // Pure functions of their arguments: C++ includes this at namespace scope.
@@ -38,6 +38,17 @@
 
 KDAR_FN PRECISE float trSmithG1(float a2, float c) {
     return 2.0f * c / (c + sqrt(a2 + (1.0f - a2) * (c * c)));
+}
+
+// Smith's Λ for GGX at cosine c > 0: (√(α² + (1 − α²)c²)/c − 1)/2; G1 = 1/(1 + Λ).
+KDAR_FN PRECISE float trSmithLambda(float a2, float c) { return (sqrt(a2 + (1.0f - a2) * (c * c)) / c - 1.0f) * 0.5f; }
+
+// Height-correlated masking-shadowing of wo and wi (cosines co, ci > 0), as
+// pbrt-v4's TrowbridgeReitzDistribution::G: 1/(1 + Λ(wo) + Λ(wi)). The
+// separable G1(wo)·G1(wi) it replaces shadows more: up to 12 % darker than
+// pbrt at grazing angles for α = 1 (a review's furnace, ring by ring).
+KDAR_FN PRECISE float trSmithG2(float a2, float co, float ci) {
+    return 1.0f / ((1.0f + trSmithLambda(a2, co)) + trSmithLambda(a2, ci));
 }
 
 // GGX (Trowbridge–Reitz) density of half vectors with n·h = nh.
@@ -68,8 +79,8 @@ KDAR_FN PRECISE float trRelativeEta(GpuMaterial mat, bool front) {
 // horizon and is unbounded there, and the hash's numbers reach it: a u of
 // exactly 0 (probability 2^-24 a number) maps to the disk's edge, h on the
 // horizon, and a weight of 10^6 (a measured firefly of 1.45e6 in
-// pinhole_static's coated box). With visible normals the weight is F·G1(wi)
-// (reflection) or G1(wi)/η² (transmission): bounded.
+// pinhole_static's coated box). With visible normals the weight is
+// F·G2/G1(wo) (reflection) or G2/(G1(wo)·η²) (transmission): bounded.
 KDAR_FN PRECISE vec3 trSampleGgxVisible(float alpha, vec3 n, vec3 wo, float u1, float u2) {
     vec3 t1;
     vec3 t2;
@@ -122,7 +133,7 @@ KDAR_FN PRECISE vec3 trBsdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool fron
         if (!(oh > 0.0f) || !(ih < 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
         PRECISE float denom = ih + oh / eta;
         PRECISE float T = 1.0f - trFrDielectric(oh, eta);
-        PRECISE float G = trSmithG1(a2, co) * trSmithG1(a2, -ci);
+        PRECISE float G = trSmithG2(a2, co, -ci);
         PRECISE float ft = T * trGgxD(a2, trDot(n, h)) * G * (-ih * oh) / (-ci * co * (denom * denom));
         ft = ft / (eta * eta);
         return vec3(ft, ft, ft);
@@ -133,7 +144,7 @@ KDAR_FN PRECISE vec3 trBsdf(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, bool fron
     PRECISE float nh = trDot(n, h);
     PRECISE float hi = max(trDot(h, wi), 0.0f);
     PRECISE float D = trGgxD(a2, nh);
-    PRECISE float G = trSmithG1(a2, co) * trSmithG1(a2, ci);
+    PRECISE float G = trSmithG2(a2, co, ci);
     PRECISE vec3 F;
     if (kind == TR_MAT_CONDUCTOR)
         F = vec3(trFrComplex(hi, mat.eta.x, mat.k.x),
