@@ -217,6 +217,13 @@ TEST(PbrtMaterials, EveryNamedSpectrumCoversTheChannelWavelengths) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("did you mean 'glass-BK7'"), std::string::npos) << e.what();
     }
+    // A standard illuminant's too (names compare without case).
+    try {
+        parse("WorldBegin\nLightSource \"point\" \"spectrum I\" \"stdillum-d66\"\n");
+        ADD_FAILURE() << "a misspelt illuminant was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("did you mean 'stdillum-D65'"), std::string::npos) << e.what();
+    }
 }
 
 TEST(PbrtMaterials, SampledSpectraAreInterpolated) {

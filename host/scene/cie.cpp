@@ -131,10 +131,20 @@ glm::dvec2 chromaticity(const SpectrumFn& s) {
     return glm::dvec2(xyz.x / sum, xyz.y / sum);
 }
 
+namespace {
+// pbrt-v4's named standard illuminants (spectrum.cpp): A, D50, D65, F1 … F12.
+constexpr const char* kIlluminantNames[] = {"A",  "D50", "D65", "F1", "F2",  "F3",  "F4", "F5",
+                                            "F6", "F7",  "F8",  "F9", "F10", "F11", "F12"};
+}  // namespace
+
+std::vector<std::string> standardIlluminantNames() {
+    std::vector<std::string> names;
+    for (const char* n : kIlluminantNames) names.push_back(std::string("stdillum-") + n);
+    return names;
+}
+
 std::optional<SpectrumFn> standardIlluminant(const std::string& pbrtName) {
-    // pbrt-v4's named standard illuminants (spectrum.cpp): A, D50, D65, F1 … F12.
-    static const char* const kNames[] = {"A",  "D50", "D65", "F1", "F2",  "F3",  "F4", "F5",
-                                         "F6", "F7",  "F8",  "F9", "F10", "F11", "F12"};
+    const auto& kNames = kIlluminantNames;
     const std::string prefix = "stdillum-";
     if (pbrtName.rfind(prefix, 0) != 0) return std::nullopt;
     const std::string id = pbrtName.substr(prefix.size());

@@ -19,6 +19,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -50,6 +51,9 @@ glm::dvec2 chromaticity(const SpectrumFn& s);
 // pbrt's named standard illuminants "stdillum-X" (X = A, D50, D65, F1 … F12,
 // …, from colord's CIE-X.sp); nullopt for another name.
 std::optional<SpectrumFn> standardIlluminant(const std::string& pbrtName);
+
+// Every name standardIlluminant knows ("stdillum-A", …), for suggestions.
+std::vector<std::string> standardIlluminantNames();
 
 // A piecewise-linear spectrum through (λ, value) pairs, ascending λ, zero
 // outside them (pbrt-v4's PiecewiseLinearSpectrum).

@@ -287,8 +287,10 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumR
             if (s.find('.') != std::string::npos || s.find('/') != std::string::npos)
                 fail(p->loc, context_ + ": parameter " + quoted(*p) + ": spectrum file \"" + s +
                                  "\" where no file can be read (a scene given as text)");
+            std::vector<std::string> known = namedSpectrumNames();
+            for (std::string& n : standardIlluminantNames()) known.push_back(std::move(n));
             fail(p->loc, context_ + ": parameter " + quoted(*p) + ": unknown named spectrum \"" + s + "\"" +
-                             didYouMean(s, namedSpectrumNames()));
+                             didYouMean(s, known));
         }
         c.rgb = spectrumRgb(piecewiseLinear(named), role);
         c.pairs = named;
