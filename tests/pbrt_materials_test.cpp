@@ -217,6 +217,13 @@ TEST(PbrtMaterials, EveryNamedSpectrumCoversTheChannelWavelengths) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("did you mean 'glass-BK7'"), std::string::npos) << e.what();
     }
+    // The suggestion fits the parameter: an eta's is an eta.
+    try {
+        parse("WorldBegin\nMaterial \"conductor\" \"spectrum eta\" \"metal-Au-n\" \"spectrum k\" \"metal-Au-k\"\n");
+        ADD_FAILURE() << "an incomplete named spectrum was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("did you mean 'metal-Au-eta'"), std::string::npos) << e.what();
+    }
     // A standard illuminant's too (names compare without case).
     try {
         parse("WorldBegin\nLightSource \"point\" \"spectrum I\" \"stdillum-d66\"\n");

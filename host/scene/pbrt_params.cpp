@@ -287,8 +287,19 @@ std::optional<ColorValue> ParamList::getColor(const std::string& name, SpectrumR
             if (s.find('.') != std::string::npos || s.find('/') != std::string::npos)
                 fail(p->loc, context_ + ": parameter " + quoted(*p) + ": spectrum file \"" + s +
                                  "\" where no file can be read (a scene given as text)");
-            std::vector<std::string> known = namedSpectrumNames();
-            for (std::string& n : standardIlluminantNames()) known.push_back(std::move(n));
+            // Suggestions fit the parameter: an eta a -eta or glass name, a k a -k
+            // name (metal-Au for eta suggests metal-Au-eta, not metal-Au-k).
+            auto endsWith = [](const std::string& a, const std::string& b) {
+                return a.size() >= b.size() && a.compare(a.size() - b.size(), b.size(), b) == 0;
+            };
+            const bool etaParam = endsWith(p->name, "eta"), kParam = p->name == "k" || endsWith(p->name, ".k");
+            std::vector<std::string> known;
+            for (std::string& n : namedSpectrumNames())
+                if ((!etaParam && !kParam) || (etaParam && (endsWith(n, "-eta") || n.rfind("glass-", 0) == 0)) ||
+                    (kParam && endsWith(n, "-k")))
+                    known.push_back(std::move(n));
+            if (!etaParam && !kParam)
+                for (std::string& n : standardIlluminantNames()) known.push_back(std::move(n));
             fail(p->loc, context_ + ": parameter " + quoted(*p) + ": unknown named spectrum \"" + s + "\"" +
                              didYouMean(s, known));
         }
