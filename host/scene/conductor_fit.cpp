@@ -5,6 +5,9 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <map>
+#include <mutex>
+#include <tuple>
 #include <vector>
 
 namespace kdar::pbrt {
@@ -126,6 +129,24 @@ ConductorFit fitConductor(const SpectrumFn& eta, const SpectrumFn& k) {
             fit.maxError = std::max(fit.maxError, std::fabs(fresnelComplex(cosAt(j), double(fit.eta[c]), double(fit.k[c])) -
                                                             target[size_t(c)][size_t(j)]));
     }
+    return fit;
+}
+
+ConductorFit fitConductorTables(const std::vector<double>& etaPairs, const std::vector<double>& kPairs,
+                                double relativeTo) {
+    using Key = std::tuple<std::vector<double>, std::vector<double>, double>;
+    static std::mutex lock;
+    static std::map<Key, ConductorFit> fits;
+    Key key{etaPairs, kPairs, relativeTo};
+    {
+        std::lock_guard<std::mutex> guard(lock);
+        if (auto it = fits.find(key); it != fits.end()) return it->second;
+    }
+    const SpectrumFn eta = heldAtEnds(etaPairs), k = heldAtEnds(kPairs);
+    const ConductorFit fit = fitConductor([&](double l) { return eta(l) / relativeTo; },
+                                          [&](double l) { return k(l) / relativeTo; });
+    std::lock_guard<std::mutex> guard(lock);
+    fits.emplace(std::move(key), fit);
     return fit;
 }
 

@@ -46,4 +46,10 @@ SpectrumFn heldAtEnds(const std::vector<double>& pairs);
 // at the channel wavelengths.
 ConductorFit fitConductor(const SpectrumFn& eta, const SpectrumFn& k);
 
+// fitConductor of two tabulated spectra (held at their ends) divided by
+// `relativeTo`, remembered: a scene's many conductors of one metal are fitted
+// once (a fit takes about 10 ms). Safe to call from several threads.
+ConductorFit fitConductorTables(const std::vector<double>& etaPairs, const std::vector<double>& kPairs,
+                                double relativeTo);
+
 }  // namespace kdar::pbrt

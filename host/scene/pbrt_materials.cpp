@@ -202,9 +202,7 @@ void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Materi
                                        " spectrum taken at 630/532/465 nm beside an rgb colour (kdar renders in "
                                        "RGB; pbrt evaluates the Fresnel term per wavelength)");
         } else {
-            const SpectrumFn eta = heldAtEnds(etaPairs), k = heldAtEnds(kPairs);
-            const ConductorFit fit = fitConductor([&](double l) { return eta(l) / double(relativeTo); },
-                                                  [&](double l) { return k(l) / double(relativeTo); });
+            const ConductorFit fit = fitConductorTables(etaPairs, kPairs, double(relativeTo));
             m.eta = fit.eta;
             m.k = fit.k;
             m.specular = fresnelNormalIncidence(fit.eta * relativeTo, fit.k * relativeTo);
