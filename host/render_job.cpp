@@ -247,6 +247,8 @@ RenderOutcome renderScene(const RenderJob& job) {
     SamplerSettings chosen = settings;
     double pilotSeconds = 0.0;
     int pilotSpp = 0;
+    int pilotFits = 0;        // the most spp a pilot rendered within --mem
+    double overBudgetBy = 0.0;  // > 0: loading, building and the pilots took this long, beyond the budget
     if (job.timeBudgetSeconds) {
         // Two pilots of the same sampler on the whole image, at 1 and 3 spp: the
         // difference is the cost of 2 spp without the fixed cost of a render
@@ -273,6 +275,7 @@ RenderOutcome renderScene(const RenderJob& job) {
             try {
                 one = timed(k);
                 three = timed(3 * k);
+                pilotFits = 3 * k;
             } catch (const MemoryBudgetError&) {
                 // A few spp can need more --mem than more do (fewer stage-1
                 // samples, so fewer and larger subspaces, whose per-pixel strata
@@ -299,14 +302,11 @@ RenderOutcome renderScene(const RenderJob& job) {
         const double pixels = double(settings.width) * settings.height;
         const double spent = secondsSince(jobStart);
         chosen.spp = sppForTimeBudget(*job.timeBudgetSeconds, spent, pilotSeconds, pilotSpp, 0.9, nLogN ? pixels : 0.0);
-        if (spent + pilotSeconds / pilotSpp > *job.timeBudgetSeconds)
-            out.warnings.push_back(fmt::format("--time-budget {:g} s: loading, building and the pilots took {:.3f} s, "
-                                               "so the budget cannot be met; rendered {} spp",
-                                               *job.timeBudgetSeconds, spent, chosen.spp));
+        if (spent + pilotSeconds / pilotSpp > *job.timeBudgetSeconds) overBudgetBy = spent;
         checkMemoryEstimate(chosen, availableMemoryBytes());
     }
-    bool reduced = false;
-    // This loop halves the spp on a MemoryBudgetError and reads no message: the
+    bool reduced = false, raised = false;
+    // This loop changes the spp on a MemoryBudgetError and reads no message: the
     // plan need not search for a budget that is enough.
     if (job.timeBudgetSeconds) chosen.findEnoughMem = false;
     for (;;) {
@@ -315,15 +315,34 @@ RenderOutcome renderScene(const RenderJob& job) {
             break;
         } catch (const MemoryBudgetError&) {
             // The budget's spp does not fit --mem: half as many, said in a warning.
-            if (!job.timeBudgetSeconds || chosen.spp <= 1) throw;
-            chosen.spp = std::max(1, chosen.spp / 2);
-            reduced = true;
+            // Fewer spp can need more memory, not less (the kd-tree: fewer
+            // stage-1 samples, larger subspaces; at 1 spp it stores its darts):
+            // then the spp of the largest pilot, which did fit.
+            if (!job.timeBudgetSeconds || raised) throw;
+            if (chosen.spp > 1) {
+                chosen.spp = std::max(1, chosen.spp / 2);
+                reduced = true;
+            } else if (pilotFits > 1) {
+                chosen.spp = pilotFits;
+                reduced = false;
+                raised = true;
+            } else {
+                throw;
+            }
         }
     }
     out.settings = chosen;
+    if (overBudgetBy > 0.0)
+        out.warnings.push_back(fmt::format("--time-budget {:g} s: loading, building and the pilots took {:.3f} s, "
+                                           "so the budget cannot be met; rendered {} spp",
+                                           *job.timeBudgetSeconds, overBudgetBy, chosen.spp));
     if (reduced)
         out.warnings.push_back(fmt::format("--time-budget: spp reduced to {} to fit --mem {} (a larger --mem would "
                                            "use the whole budget)",
+                                           chosen.spp, formatBytes(double(chosen.memBytes))));
+    if (raised)
+        out.warnings.push_back(fmt::format("--time-budget: spp raised to {}, a pilot's, beyond the budget: fewer did not "
+                                           "fit --mem {} (a larger --mem would allow fewer)",
                                            chosen.spp, formatBytes(double(chosen.memBytes))));
     if (job.timeBudgetSeconds) {
         out.result.stats.set("time_budget_seconds", *job.timeBudgetSeconds);

@@ -122,7 +122,8 @@ TEST(CliLimits, MemTakesSizesWithUnits) {
 
 // --time-budget under a --mem that holds the render it chooses but not a
 // 1- or 2-spp kd-tree render (a few spp give stage 1 few samples, so few and
-// large subspaces): the pilots go on at more spp instead of failing.
+// large subspaces): the pilots go on at more spp instead of failing, and a
+// budget too short for more than a few spp renders a pilot's spp (warned).
 TEST(CliLimits, TimeBudgetPilotsFitATightMem) {
     kdar::test::TempDir dir("kdar-budget-mem");
     const std::string base = "render " + kScene + " --res 128x128 --device cpu --mem 6MiB -o " + dir.file("t.exr");
@@ -131,6 +132,10 @@ TEST(CliLimits, TimeBudgetPilotsFitATightMem) {
     const CliRun budget = cli(base + " --time-budget 0.3");
     EXPECT_EQ(budget.exitCode, 0) << budget.output;
     EXPECT_TRUE(contains(budget.output, "time budget 0.3 s")) << budget.output;
+    // Far too short: the chosen 1 spp does not fit, the largest pilot's does.
+    const CliRun tiny = cli(base + " --time-budget 0.001");
+    EXPECT_EQ(tiny.exitCode, 0) << tiny.output;
+    EXPECT_TRUE(contains(tiny.output, "spp raised to")) << tiny.output;
 }
 
 // An empty path given on purpose is an error, not a silent fallback to the Film filename.
