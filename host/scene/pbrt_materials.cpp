@@ -173,10 +173,11 @@ void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Materi
     const bool etaGiven = params.has(etaName), kGiven = params.has(kName);
     const SourceLoc fitAt = etaGiven ? params.where(etaName, at) : kGiven ? params.where(kName, at) : at;
     // pbrt-v4's default conductor is copper, its measured spectra.
-    std::vector<double> etaPairs = etaGiven ? std::vector<double>{} : namedSpectrumPairs("metal-Cu-eta");
-    std::vector<double> kPairs = kGiven ? std::vector<double>{} : namedSpectrumPairs("metal-Cu-k");
-    const glm::vec3 cuEta = spectrumRgb(piecewiseLinear(namedSpectrumPairs("metal-Cu-eta")), SpectrumRole::Index);
-    const glm::vec3 cuK = spectrumRgb(piecewiseLinear(namedSpectrumPairs("metal-Cu-k")), SpectrumRole::Index);
+    const std::vector<double> cuEtaPairs = namedSpectrumPairs("metal-Cu-eta"), cuKPairs = namedSpectrumPairs("metal-Cu-k");
+    std::vector<double> etaPairs = etaGiven ? std::vector<double>{} : cuEtaPairs;
+    std::vector<double> kPairs = kGiven ? std::vector<double>{} : cuKPairs;
+    const glm::vec3 cuEta = spectrumRgb(piecewiseLinear(cuEtaPairs), SpectrumRole::Index);
+    const glm::vec3 cuK = spectrumRgb(piecewiseLinear(cuKPairs), SpectrumRole::Index);
     m.eta = colorParam(ctx, params, etaName, cuEta, at, SpectrumRole::Index, etaGiven ? &etaPairs : nullptr);
     m.k = colorParam(ctx, params, kName, cuK, at, SpectrumRole::Index, kGiven ? &kPairs : nullptr);
     // The Fresnel term squares and multiplies eta and k: within 1e-6 … 1e6

@@ -86,7 +86,8 @@ KDAR_FN PRECISE vec3 trSampleGgxVisible(float alpha, vec3 n, vec3 wo, float u1, 
     vec3 t2;
     trTangents(n, t1, t2);
     // wo in the frame (t1, t2, n), stretched by alpha: the hemisphere configuration.
-    PRECISE vec3 wh = trNormalize(vec3(alpha * trDot(wo, t1), alpha * trDot(wo, t2), trDot(wo, n)));
+    PRECISE vec3 lo = trToLocal(wo, t1, t2, n);
+    PRECISE vec3 wh = trNormalize(vec3(alpha * lo.x, alpha * lo.y, lo.z));
     PRECISE vec3 b1 = vec3(1.0f, 0.0f, 0.0f);
     if (wh.z < 0.99999f) b1 = trNormalize(vec3(-wh.y, wh.x, 0.0f));  // (0, 0, 1) × wh
     PRECISE vec3 b2 = trCross(wh, b1);

@@ -125,8 +125,6 @@ KDAR_FN bool trLayerSample(GpuMaterial iface, vec3 wo, uint seed, uint stream, I
 
 KDAR_FN PRECISE float trMax3(vec3 v) { return max(max(v.x, v.y), v.z); }
 
-KDAR_FN PRECISE vec3 trToLocal(vec3 v, vec3 t1, vec3 t2, vec3 n) { return vec3(trDot(v, t1), trDot(v, t2), trDot(v, n)); }
-
 // f(wo, wi) of a layered material about the viewer-facing normal n.
 KDAR_FN vec3 trLayeredF(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, uint seed, uint stream) {
     vec3 t1;

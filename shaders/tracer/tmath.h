@@ -246,6 +246,9 @@ KDAR_FN void trTangents(vec3 n, OUT(vec3) t1, OUT(vec3) t2) {
 }
 
 // Local (x along t1, y along t2, z along n) to world.
+// v in the frame (t1, t2, n): its components along each (trFromLocal's inverse).
+KDAR_FN PRECISE vec3 trToLocal(vec3 v, vec3 t1, vec3 t2, vec3 n) { return vec3(trDot(v, t1), trDot(v, t2), trDot(v, n)); }
+
 KDAR_FN PRECISE vec3 trFromLocal(vec3 l, vec3 t1, vec3 t2, vec3 n) {
     PRECISE float x = (t1.x * l.x + t2.x * l.y) + n.x * l.z;
     PRECISE float y = (t1.y * l.x + t2.y * l.y) + n.y * l.z;
