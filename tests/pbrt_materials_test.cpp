@@ -568,3 +568,79 @@ TEST(PbrtMaterials, SpectrumFilesAreReadBesideTheScene) {
     EXPECT_NE(error("down.spd").find("wavelengths must increase"), std::string::npos) << error("down.spd");
     EXPECT_NE(error("none.spd").find("none.spd"), std::string::npos) << error("none.spd");
 }
+
+// Textured roughness: a float texture of alpha, pbrt's remap (alpha = √r) as
+// a square-root op on top, u and v averaged by a mix op (recorded), the
+// clamps recorded unless no value the texture can take is clamped.
+TEST(PbrtMaterials, TexturedRoughnessIsATextureOfAlpha) {
+    Scene s;
+    const std::string quarter = "Texture \"r\" \"float\" \"constant\" \"float value\" 0.25\n";
+    Material m = materialOf(quarter + "Material \"conductor\" \"texture roughness\" \"r\"", &s);
+    ASSERT_GE(m.roughnessTexture, 0);
+    const Texture& alpha = s.textures.at(size_t(m.roughnessTexture));
+    EXPECT_EQ(alpha.kind, TextureKind::Sqrt);
+    EXPECT_EQ(s.textures.at(size_t(alpha.a)).name, "r");
+    EXPECT_FALSE(m.smooth) << "decided per hit";
+    EXPECT_TRUE(s.approximations.empty()) << "alpha 0.5 is not clamped: " << s.approximations.front();
+
+    Material raw = materialOf(quarter + "Material \"dielectric\" \"texture roughness\" \"r\" \"bool remaproughness\" false", &s);
+    ASSERT_GE(raw.roughnessTexture, 0);
+    EXPECT_EQ(s.textures.at(size_t(raw.roughnessTexture)).name, "r");
+    EXPECT_EQ(s.textures.at(size_t(raw.roughnessTexture)).kind, TextureKind::Constant) << "no remap: the texture itself";
+
+    // Values 0 (smooth, as pbrt's) and 0.01 (alpha 0.1): nothing clamped; 1e-4 (alpha 0.01) is.
+    materialOf("Texture \"c\" \"float\" \"checkerboard\" \"float tex1\" 0 \"float tex2\" 0.01\n"
+               "Material \"conductor\" \"texture roughness\" \"c\"", &s);
+    EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
+    materialOf("Texture \"c\" \"float\" \"checkerboard\" \"float tex1\" 0 \"float tex2\" 1e-4\n"
+               "Material \"conductor\" \"texture roughness\" \"c\"", &s);
+    EXPECT_TRUE(hasApproximation(s, "textured roughness: where its alpha is in 0.001 … 0.05 it is clamped to 0.05"));
+    materialOf("Texture \"i\" \"float\" \"imagemap\" \"string filename\" \"r.exr\"\n"
+               "Material \"conductor\" \"texture roughness\" \"i\"", &s);
+    EXPECT_TRUE(hasApproximation(s, "textured roughness")) << "an image's values are not known to the parser";
+
+    // uroughness and vroughness: a texture beside a number, averaged.
+    Material uv = materialOf(quarter + "Material \"coateddiffuse\" \"texture uroughness\" \"r\" \"float vroughness\" 0.09", &s);
+    ASSERT_GE(uv.roughnessTexture, 0);
+    const Texture& root = s.textures.at(size_t(uv.roughnessTexture));
+    ASSERT_EQ(root.kind, TextureKind::Sqrt);
+    const Texture& mean = s.textures.at(size_t(root.a));
+    ASSERT_EQ(mean.kind, TextureKind::Mix);
+    EXPECT_EQ(s.textures.at(size_t(mean.b)).value.x, 0.09f);
+    EXPECT_EQ(s.textures.at(size_t(mean.amount)).value.x, 0.5f);
+    EXPECT_TRUE(hasApproximation(s, "anisotropic roughness averaged"));
+
+    // A coated conductor's two layers; an index-matched dielectric is smooth whatever its roughness.
+    Material cc = materialOf(quarter + "Material \"coatedconductor\" \"texture conductor.roughness\" \"r\"", &s);
+    EXPECT_LT(cc.roughnessTexture, 0);
+    EXPECT_GE(cc.baseRoughnessTexture, 0);
+    EXPECT_TRUE(cc.smooth) << "the coat's roughness: pbrt's default 0";
+    Material matched = materialOf(quarter + "Material \"dielectric\" \"float eta\" 1 \"texture roughness\" \"r\"");
+    EXPECT_TRUE(matched.smooth);
+    EXPECT_LT(matched.roughnessTexture, 0);
+}
+
+// A conductor's reflectance and a mix's amount as textures.
+TEST(PbrtMaterials, ConductorReflectanceAndMixAmountTakeTextures) {
+    Scene s;
+    Material c = materialOf("Texture \"t\" \"spectrum\" \"constant\" \"rgb value\" [0.5 0.6 0.7]\n"
+                            "Material \"coatedconductor\" \"texture reflectance\" \"t\" \"float interface.eta\" 2",
+                            &s);
+    ASSERT_GE(c.reflectanceTexture, 0);
+    EXPECT_EQ(s.textures.at(size_t(c.reflectanceTexture)).name, "t");
+    expectNear(c.eta, glm::vec3(0.5f));  // 1 relative to the coat of index 2
+    Scene mix = parse(R"(WorldBegin
+Texture "a" "float" "constant" "float value" 0.3
+MakeNamedMaterial "red" "string type" "diffuse" "rgb reflectance" [0.8 0 0]
+MakeNamedMaterial "glass" "string type" "dielectric"
+Material "mix" "string materials" ["red" "glass"] "texture amount" "a"
+Shape "sphere"
+LightSource "point"
+)");
+    const Material& m = mix.materials.at(mix.shapes.at(0).material);
+    ASSERT_EQ(m.kind, MaterialKind::Mix);
+    ASSERT_GE(m.mixAmountTexture, 0);
+    EXPECT_EQ(mix.textures.at(size_t(m.mixAmountTexture)).name, "a");
+    EXPECT_EQ(mix.materials.at(m.mixB).kind, MaterialKind::Dielectric);
+    EXPECT_TRUE(mix.approximations.empty()) << mix.approximations.front();
+}

@@ -209,6 +209,88 @@ TEST(TracerTexture, CheckerboardScaleAndMixGiveTheirClosedForms) {
     }
 }
 
+// Renders `textured` (whose textures are checkerboards of 4 × 4 squares, 8 × 8
+// pixels each, tex1 in the even ones) beside `even` and `odd`, the uniform
+// materials of each square's value, all lit by the quad scene's sky and a
+// distant light. A point's texture value is all that differs, so every pixel
+// 3 or more pixels inside a square must be the bits of its square's uniform
+// image; `distinct` counts those pixels where the two uniform images differ.
+struct SquareCheck {
+    int wrong = 0, distinct = 0, checked = 0;
+};
+SquareCheck checkSquares(const std::string& defs, const std::string& textured, const std::string& even,
+                         const std::string& odd, const std::string& dir, TracerKind tracer) {
+    const std::string light = "LightSource \"distant\" \"point3 from\" [0.4 0.3 -1] \"point3 to\" [0 0 0] \"rgb L\" [3 3 3]\n";
+    auto image = [&](const std::string& material) {
+        return render(quadScene(light + defs + material, 32), dir, 32, 4, tracer);
+    };
+    const RenderResult t = image(textured), e = image(even), o = image(odd);
+    SquareCheck c;
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            if (x % 8 < 3 || x % 8 > 4 || y % 8 < 3 || y % 8 > 4) continue;
+            // Image row 0 is the quad's top (v = 1): the bottom-left square is even.
+            const bool isEven = (x / 8 + (31 - y) / 8) % 2 == 0;
+            const glm::vec3 want = pixel(isEven ? e : o, x, y);
+            ++c.checked;
+            if (pixel(t, x, y) != want) ++c.wrong;
+            if (pixel(e, x, y) != pixel(o, x, y)) ++c.distinct;
+        }
+    return c;
+}
+
+// A textured roughness, a conductor's textured reflectance and a mix's
+// textured amount are, at each point, the material of that point's value.
+TEST(TracerTexture, TexturedRoughnessReflectanceAndMixAmountAreThePointsMaterial) {
+    test::TempDir dir("kdar-tex-params");
+    auto checker = [](const std::string& name, const std::string& type, const std::string& v1, const std::string& v2) {
+        const std::string kind = type == "float" ? "float" : "rgb";
+        return "Texture \"" + name + "\" \"" + type + "\" \"checkerboard\" \"" + kind + " tex1\" " + v1 + " \"" + kind +
+               " tex2\" " + v2 + " \"float uscale\" 4 \"float vscale\" 4\n";
+    };
+    struct Case {
+        const char* what;
+        std::string defs, textured, even, odd;
+    };
+    const std::string mixDefs = checker("amt", "float", "0", "1") +
+                                "MakeNamedMaterial \"red\" \"string type\" \"diffuse\" \"rgb reflectance\" [0.8 0.1 0.1]\n"
+                                "MakeNamedMaterial \"metal\" \"string type\" \"conductor\" \"float roughness\" 0.2\n";
+    const Case cases[] = {
+        {"a conductor's roughness: smooth (0) and alpha 0.5 (pbrt's remap)", checker("r", "float", "0", "0.25"),
+         "Material \"conductor\" \"texture roughness\" \"r\"", "Material \"conductor\"",
+         "Material \"conductor\" \"float roughness\" 0.25"},
+        {"rough glass's u and v roughness, not remapped (0.04: clamped as a given one is)",
+         checker("r", "float", "0.5", "0.04"),
+         "Material \"dielectric\" \"texture uroughness\" \"r\" \"texture vroughness\" \"r\" \"bool remaproughness\" false",
+         "Material \"dielectric\" \"float roughness\" 0.5 \"bool remaproughness\" false",
+         "Material \"dielectric\" \"float roughness\" 0.04 \"bool remaproughness\" false"},
+        {"a coated conductor's base under a smooth coat: a delta material where both are smooth",
+         checker("r", "float", "0", "0.09"), "Material \"coatedconductor\" \"texture conductor.roughness\" \"r\"",
+         "Material \"coatedconductor\"", "Material \"coatedconductor\" \"float conductor.roughness\" 0.09"},
+        {"a diffuse base's coat", checker("r", "float", "0", "0.16"),
+         "Material \"coateddiffuse\" \"texture roughness\" \"r\"", "Material \"coateddiffuse\"",
+         "Material \"coateddiffuse\" \"float roughness\" 0.16"},
+        {"a conductor's reflectance", checker("c", "spectrum", "[0.9 0.5 0.2]", "[0.3 0.3 0.8]"),
+         "Material \"conductor\" \"texture reflectance\" \"c\" \"float roughness\" 0.1",
+         "Material \"conductor\" \"rgb reflectance\" [0.9 0.5 0.2] \"float roughness\" 0.1",
+         "Material \"conductor\" \"rgb reflectance\" [0.3 0.3 0.8] \"float roughness\" 0.1"},
+        {"a coated conductor's reflectance, relative to its coat", checker("c", "spectrum", "[0.9 0.5 0.2]", "[0.3 0.3 0.8]"),
+         "Material \"coatedconductor\" \"texture reflectance\" \"c\" \"float interface.eta\" 1.7 \"float interface.roughness\" 0.04",
+         "Material \"coatedconductor\" \"rgb reflectance\" [0.9 0.5 0.2] \"float interface.eta\" 1.7 \"float interface.roughness\" 0.04",
+         "Material \"coatedconductor\" \"rgb reflectance\" [0.3 0.3 0.8] \"float interface.eta\" 1.7 \"float interface.roughness\" 0.04"},
+        {"a mix's amount: 0 the first material, 1 the second", mixDefs,
+         "Material \"mix\" \"string materials\" [\"red\" \"metal\"] \"texture amount\" \"amt\"", "NamedMaterial \"red\"",
+         "NamedMaterial \"metal\""},
+    };
+    for (TracerKind tracer : kTracers)
+        for (const Case& c : cases) {
+            const SquareCheck r = checkSquares(c.defs, c.textured, c.even, c.odd, dir.path.string(), tracer);
+            EXPECT_EQ(r.checked, 64);
+            EXPECT_EQ(r.wrong, 0) << c.what;
+            EXPECT_EQ(r.distinct, r.checked) << c.what << ": the two values must give different images";
+        }
+}
+
 // pbrt-v4's sphere parameterization: u = φ/2π (φ = atan2(y, x) in [0, 2π)),
 // v = 1 − θ/π, θ from +z: against the C library's atan2 and acos.
 TEST(TracerTexture, SphereUvIsPbrtsParameterization) {
@@ -265,8 +347,9 @@ TEST(TracerTexture, BadTexturesAreErrorsNamingWhatAndWhere) {
              {"scene.pbrt:4:", "no spectrum texture named \"wod\"", "did you mean 'wood'"});
     expectIn(errorOf(head + "Texture \"f\" \"float\" \"constant\"\nMaterial \"diffuse\" \"texture reflectance\" \"f\"\n", d),
              {"scene.pbrt:4:", "there is a float texture of that name"});
-    expectIn(errorOf(head + "Texture \"f\" \"float\" \"constant\"\nMaterial \"conductor\" \"texture roughness\" \"f\"\n", d),
-             {"scene.pbrt:4:", "'roughness' is a texture reference", "reflectance and transmittance"});
+    expectIn(errorOf(head + "Texture \"f\" \"float\" \"constant\"\nMaterial \"coateddiffuse\" \"texture thickness\" \"f\"\n",
+                     d),
+             {"scene.pbrt:4:", "'thickness' is a texture reference", "reflectance, transmittance and roughness"});
     expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"pic.jpg\"\n"
                             "Material \"diffuse\" \"texture reflectance\" \"p\"\nShape \"sphere\"\n",
                      d),

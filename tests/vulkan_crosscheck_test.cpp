@@ -45,7 +45,8 @@ TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
 
 // Path tracing (Integrator "path"): every lobe's bounce, both MIS strategies,
 // a constant and an image infinite light (its importance sampling and its
-// lookup on a miss) and Russian roulette, bit for bit on the device.
+// lookup on a miss), Russian roulette, textured reflectances, roughnesses
+// and mix amounts, bit for bit on the device.
 TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     kdar::test::TempDir dir("kdar-path-xc");
     kdar::Image sky(16, 16);
@@ -85,6 +86,9 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "Texture \"amt\" \"float\" \"imagemap\" \"string filename\" \"wood.exr\" \"string wrap\" \"clamp\"\n"
                "Texture \"blend\" \"spectrum\" \"mix\" \"texture tex1\" \"wood\" \"rgb tex2\" [0.1 0.6 0.2] "
                "\"texture amount\" \"amt\"\n"
+               // A roughness of smooth squares (0) and the image (alphas beyond 1 among them).
+               "Texture \"rough\" \"float\" \"checkerboard\" \"float tex1\" 0 \"texture tex2\" \"amt\" "
+               "\"float uscale\" 6 \"float vscale\" 6\n"
                "Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
                "Shape \"trianglemesh\" \"point3 P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5] \"point2 uv\" [0 0 1 0 1 1 0 1] "
                "\"integer indices\" [0 2 1 0 3 2]\n"
@@ -98,7 +102,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                // emitting tube, an annulus light (phimax 300) facing down, a
                // textured disk on the floor (the disk's uv).
                "AttributeBegin\n Translate 1.6 0 0.8\n Rotate -90 1 0 0\n"
-               " Material \"coatedconductor\" \"float interface.roughness\" 0.05 \"float conductor.roughness\" 0.2\n"
+               " Material \"coatedconductor\" \"float interface.roughness\" 0.05 \"texture conductor.roughness\" \"amt\"\n"
                " Shape \"cylinder\" \"float radius\" 0.3 \"float zmin\" 0 \"float zmax\" 0.8 \"float phimax\" 270\n"
                "AttributeEnd\n"
                "AttributeBegin\n Translate -2 0 1\n Rotate -90 1 0 0\n AreaLightSource \"diffuse\" \"rgb L\" [1 3 2]\n"
@@ -111,7 +115,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "AttributeBegin\n Translate -0.9 0.6 -1.6\n Rotate -90 1 0 0\n Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
                " Shape \"sphere\" \"float radius\" 0.35 \"float zmax\" 0.1 \"float phimax\" 300\nAttributeEnd\n"
                "AttributeBegin\n Translate -0.6 0.5 0\n"
-               " Material \"conductor\" \"rgb reflectance\" [0.9 0.7 0.4] \"float roughness\" 0.1\n"
+               " Material \"conductor\" \"texture reflectance\" \"wood\" \"texture roughness\" \"rough\"\n"
                " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n"
                "AttributeBegin\n Translate 0.6 0.5 0.5\n"
                " Material \"coateddiffuse\" \"rgb reflectance\" [0.2 0.3 0.8] \"float roughness\" 0.05\n"
@@ -138,7 +142,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                " Shape \"trianglemesh\" \"point3 P\" [-0.4 0 0  0.4 0 0  0.4 0.6 0  -0.4 0.6 0] "
                "\"integer indices\" [0 1 2 0 2 3]\nAttributeEnd\n"
                "AttributeBegin\n Translate 0.6 0.2 -1.8\n"
-               " Material \"mix\" \"string materials\" [\"glass\" \"frosted\"] \"float amount\" 0.3\n"
+               " Material \"mix\" \"string materials\" [\"glass\" \"frosted\"] \"texture amount\" \"amt\"\n"
                " Shape \"sphere\" \"float radius\" 0.2\nAttributeEnd\n",
                f);
     std::fclose(f);

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,17 @@ void addTexture(Context& ctx, const std::string& name, const std::string& type, 
 int textureParam(Context& ctx, ParamList& params, const std::string& name, bool isFloat);
 // A new texture: `texture` times the constant `scale` (its name kept for messages).
 int scaledTexture(Context& ctx, int texture, float scale);
+// A texture operand: "texture name" (defined before, of the same kind), or a
+// value (float; rgb or spectrum for a spectrum texture) made a constant.
+int textureOperand(Context& ctx, ParamList& params, const std::string& name, bool isFloat, float fallback,
+                   const SourceLoc& at);
+// A new float texture of `kind` over operands a, b, amount (-1: none), named
+// after a for messages; and a float constant.
+int derivedFloatTexture(Context& ctx, TextureKind kind, int a, int b = -1, int amount = -1);
+int floatConstantTexture(Context& ctx, float value);
+// The values texture t's first channel can take (at most 64, computed as
+// texture.h does), or nothing when an image (or too many values) is involved.
+std::optional<std::vector<float>> textureValues(const std::vector<Texture>& textures, int t);
 // An error at `at` when texture's program exceeds kMaxTextureOps ops.
 void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context);
 

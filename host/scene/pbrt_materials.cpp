@@ -114,13 +114,67 @@ glm::vec3 reflectanceOrTexture(Context& ctx, ParamList& params, const std::strin
     return fallback;
 }
 
+bool isTextureParam(const ParamList& params, const std::string& name) {
+    const Param* p = params.findConst(name);
+    return p && p->type == "texture";
+}
+
+// Two float textures that always take the same value (the same one, or equal constants).
+bool sameFloatTexture(const std::vector<Texture>& textures, int a, int b) {
+    if (a == b) return true;
+    const Texture &x = textures[size_t(a)], &y = textures[size_t(b)];
+    return x.kind == TextureKind::Constant && y.kind == TextureKind::Constant && x.value.x == y.value.x;
+}
+
+// The texture of alpha for a textured roughness (see roughnessParam), or -1
+// when none of prefix's roughness parameters is a texture.
+int texturedRoughness(Context& ctx, ParamList& params, const SourceLoc& at, const std::string& prefix) {
+    const std::string rName = prefix + "roughness", uName = prefix + "uroughness", vName = prefix + "vroughness";
+    if (!isTextureParam(params, rName) && !isTextureParam(params, uName) && !isTextureParam(params, vName)) return -1;
+    const std::string first = isTextureParam(params, rName) ? rName : isTextureParam(params, uName) ? uName : vName;
+    const SourceLoc tAt = params.where(first, at);
+    const int r = textureOperand(ctx, params, rName, true, 0.0f, at);
+    const int u = params.has(uName) ? textureOperand(ctx, params, uName, true, 0.0f, at) : r;
+    const int v = params.has(vName) ? textureOperand(ctx, params, vName, true, 0.0f, at) : r;
+    int rough = u;
+    if (!sameFloatTexture(ctx.scene.textures, u, v)) {
+        ctx.approximate(params.where(uName, at), "anisotropic roughness averaged to an isotropic one");
+        rough = derivedFloatTexture(ctx, TextureKind::Mix, u, v, floatConstantTexture(ctx, 0.5f));
+    }
+    const int alpha = params.getBool("remaproughness", true) ? derivedFloatTexture(ctx, TextureKind::Sqrt, rough) : rough;
+    checkTextureSize(ctx, alpha, tAt, params.context());
+    const auto values = textureValues(ctx.scene.textures, alpha);
+    bool clamped = !values;
+    if (values)
+        for (float a : *values)
+            if (a >= kSmoothRoughnessAlpha && (a < kMinRoughnessAlpha || a > 1.0f)) clamped = true;
+    if (clamped)
+        ctx.approximate(tAt, fmt::format("{}: textured {}roughness: where its alpha is in {:g} … {:g} it is clamped "
+                                         "to {:g}, and above 1 to 1 (kdar's microfacet lobe; below {:g} a perfect "
+                                         "specular lobe, as pbrt's)",
+                                         params.context(), prefix, kSmoothRoughnessAlpha, kMinRoughnessAlpha,
+                                         kMinRoughnessAlpha, kSmoothRoughnessAlpha));
+    return alpha;
+}
+
 // pbrt's roughness handling: "roughness", or "uroughness"/"vroughness" (averaged
 // when they differ: kdar's lobe is isotropic), remapped to alpha = sqrt(r) unless
 // "remaproughness" is false. kdar stores alpha. `smooth` (when given: a material
 // with a delta lobe) is set below pbrt's "effectively smooth" alpha.
 // `prefix` names a layer's parameters ("interface.", "conductor.").
-float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at, bool* smooth = nullptr,
-                     const std::string& prefix = "") {
+//
+// Float textures ("texture roughness", …; a number beside one becomes a
+// constant) give `texture`: a texture of alpha (the averaging and pbrt's remap
+// are texture ops), smoothness and clamps decided per hit (shading.h
+// trShadingMaterial, by the same rules); the clamps are recorded unless every
+// value the texture can take is free of them.
+float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at, bool* smooth, const std::string& prefix,
+                     int* texture) {
+    *texture = texturedRoughness(ctx, params, at, prefix);
+    if (*texture >= 0) {
+        *smooth = false;
+        return 0.0f;
+    }
     float r = params.getFloat(prefix + "roughness", 0.0f);
     float u = params.getFloat(prefix + "uroughness", r);
     float v = params.getFloat(prefix + "vroughness", r);
@@ -163,7 +217,12 @@ void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Materi
         fail(params.where("reflectance", at),
              params.context() + ": give either \"reflectance\" or \"" + etaName + "\"/\"" + kName + "\", not both");
     if (hasR) {
-        m.specular = reflectanceParam(ctx, params, "reflectance", glm::vec3(0.0f), at);
+        m.specular = reflectanceOrTexture(ctx, params, "reflectance", glm::vec3(0.0f), at, m.reflectanceTexture);
+        if (m.reflectanceTexture >= 0) {  // the index from it per hit (shading.h trShadingMaterial)
+            m.eta = glm::vec3(1.0f) / relativeTo;
+            m.k = glm::vec3(0.0f);
+            return;
+        }
         // r < 1 here: k stays finite.
         const glm::vec3 r = glm::min(m.specular, glm::vec3(0.9999f));
         m.eta = glm::vec3(1.0f) / relativeTo;
@@ -262,13 +321,20 @@ int namedMaterialSlot(Context& ctx, const std::string& name, const SourceLoc& at
     return pending->second.slot;
 }
 
-// pbrt-v4's MixMaterial: "string materials" [a b], "float amount" (b's share).
+// pbrt-v4's MixMaterial: "string materials" [a b], "float amount" or a float
+// texture (b's share).
 void addMixMaterial(Context& ctx, ParamList& params, const SourceLoc& at, Material& m) {
     const SourceLoc mAt = params.where("materials", at);
     const std::vector<std::string> names = params.getStrings("materials");
     if (names.size() != 2)
         fail(mAt, params.context() + ": \"string materials\" must name exactly two materials");
     const SourceLoc aAt = params.where("amount", at);
+    m.mixA = namedMaterialSlot(ctx, names[0], mAt, params.context());
+    m.mixB = namedMaterialSlot(ctx, names[1], mAt, params.context());
+    // A float texture: evaluated at each hit, clamped there as pbrt's MixMaterial
+    // does (≤ 0 the first, ≥ 1 the second): no approximation.
+    m.mixAmountTexture = textureParam(ctx, params, "amount", true);
+    if (m.mixAmountTexture >= 0) return;
     float amount = params.getFloat("amount", 0.5f);
     if (!std::isfinite(amount)) fail(aAt, params.context() + ": 'amount' must be finite");
     if (amount < 0.0f || amount > 1.0f) {
@@ -276,8 +342,6 @@ void addMixMaterial(Context& ctx, ParamList& params, const SourceLoc& at, Materi
         amount = std::clamp(amount, 0.0f, 1.0f);
     }
     m.mixAmount = amount;
-    m.mixA = namedMaterialSlot(ctx, names[0], mAt, params.context());
-    m.mixB = namedMaterialSlot(ctx, names[1], mAt, params.context());
 }
 
 // pbrt-v4's LayeredBxDF parameters of the coated materials: thickness
@@ -319,7 +383,7 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
         m.kind = MaterialKind::Conductor;
         m.reflectance = glm::vec3(0.0f);
         conductorIndex(ctx, params, at, m, "");
-        m.roughness = roughnessParam(ctx, params, at, &m.smooth);
+        m.roughness = roughnessParam(ctx, params, at, &m.smooth, "", &m.roughnessTexture);
     } else if (type == "coateddiffuse") {
         m.kind = MaterialKind::CoatedDiffuse;
         m.reflectance = reflectanceOrTexture(ctx, params, "reflectance", glm::vec3(0.5f), at, m.reflectanceTexture);
@@ -337,16 +401,16 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
             params.consume("vroughness");
             params.consume("remaproughness");
         } else {
-            m.roughness = roughnessParam(ctx, params, at, &m.smooth);
-            if (m.ior == 1.0f) m.smooth = true;
+            m.roughness = roughnessParam(ctx, params, at, &m.smooth, "", &m.roughnessTexture);
+            if (m.ior == 1.0f) m.smooth = true, m.roughnessTexture = -1;
         }
     } else if (type == "dielectric") {
         m.kind = MaterialKind::Dielectric;
         m.reflectance = glm::vec3(0.0f);
         m.ior = dielectricIor(ctx, params, at);
-        m.roughness = roughnessParam(ctx, params, at, &m.smooth);
+        m.roughness = roughnessParam(ctx, params, at, &m.smooth, "", &m.roughnessTexture);
         // An index-matched interface only passes light on (pbrt: specular at eta 1).
-        if (m.ior == 1.0f) m.smooth = true;
+        if (m.ior == 1.0f) m.smooth = true, m.roughnessTexture = -1;
         m.specular = fresnelNormalIncidence(glm::vec3(m.ior), glm::vec3(0.0f));
     } else if (type == "coatedconductor") {
         // pbrt-v4's CoatedConductorMaterial: the conductor's index is relative
@@ -355,9 +419,9 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
         m.reflectance = glm::vec3(0.0f);
         m.ior = dielectricIor(ctx, params, at, "interface.eta", kCoatIorRange);
         conductorIndex(ctx, params, at, m, "conductor.", m.ior);
-        m.roughness = roughnessParam(ctx, params, at, &m.smooth, "interface.");
-        if (m.ior == 1.0f) m.smooth = true;
-        m.baseRoughness = roughnessParam(ctx, params, at, &m.baseSmooth, "conductor.");
+        m.roughness = roughnessParam(ctx, params, at, &m.smooth, "interface.", &m.roughnessTexture);
+        if (m.ior == 1.0f) m.smooth = true, m.roughnessTexture = -1;
+        m.baseRoughness = roughnessParam(ctx, params, at, &m.baseSmooth, "conductor.", &m.baseRoughnessTexture);
         layerParams(ctx, params, at, m);
     } else if (type == "thindielectric") {
         m.kind = MaterialKind::ThinDielectric;

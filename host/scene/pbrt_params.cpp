@@ -178,9 +178,8 @@ Param* ParamList::find(const std::string& name, std::initializer_list<const char
             allowed += allowed.empty() ? t : std::string(" or ") + t;
         }
         if (p.type == "texture")
-            fail(p.loc, context_ + ": parameter '" + name + "' is a texture reference; kdar takes textures for the "
-                                   "reflectance and transmittance of diffuse, coateddiffuse and diffusetransmission "
-                                   "materials only");
+            fail(p.loc, context_ + ": parameter '" + name + "' is a texture reference; kdar takes textures for a "
+                                   "material's reflectance, transmittance and roughness and a mix's amount only");
         fail(p.loc, context_ + ": parameter '" + name + "' must be of type " + allowed + ", not " + p.type);
     }
     return nullptr;

@@ -5,6 +5,7 @@
 // for environment maps, so the parser (and its fuzzers) needs no image library.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -27,16 +28,6 @@ int addConstant(Context& ctx, const glm::vec3& value, bool isFloat) {
     t.isFloat = isFloat;
     ctx.scene.textures.push_back(t);
     return int(ctx.scene.textures.size()) - 1;
-}
-
-// A texture operand: "texture name" (defined before, of the same kind), or a
-// value (float; rgb or spectrum for a spectrum texture) made a constant.
-int operand(Context& ctx, ParamList& params, const std::string& name, bool isFloat, float fallback,
-            const SourceLoc& at) {
-    const int t = textureParam(ctx, params, name, isFloat);
-    if (t >= 0) return t;
-    if (isFloat) return addConstant(ctx, glm::vec3(params.getFloat(name, fallback)), true);
-    return addConstant(ctx, colorParam(ctx, params, name, glm::vec3(fallback), at), false);
 }
 
 // pbrt's "uv" mapping: (s, t) = (uscale·u + udelta, vscale·v + vdelta).
@@ -110,6 +101,63 @@ int programSize(const std::vector<Texture>& textures, int t) {
 
 }  // namespace
 
+int textureOperand(Context& ctx, ParamList& params, const std::string& name, bool isFloat, float fallback,
+                   const SourceLoc& at) {
+    const int t = textureParam(ctx, params, name, isFloat);
+    if (t >= 0) return t;
+    if (isFloat) return addConstant(ctx, glm::vec3(params.getFloat(name, fallback)), true);
+    return addConstant(ctx, colorParam(ctx, params, name, glm::vec3(fallback), at), false);
+}
+
+int derivedFloatTexture(Context& ctx, TextureKind kind, int a, int b, int amount) {
+    Texture t;
+    t.kind = kind;
+    t.a = a;
+    t.b = b;
+    t.amount = amount;
+    t.isFloat = true;
+    t.name = ctx.scene.textures[size_t(a)].name;
+    t.where = ctx.scene.textures[size_t(a)].where;
+    ctx.scene.textures.push_back(t);
+    return int(ctx.scene.textures.size()) - 1;
+}
+
+int floatConstantTexture(Context& ctx, float value) { return addConstant(ctx, glm::vec3(value), true); }
+
+std::optional<std::vector<float>> textureValues(const std::vector<Texture>& textures, int t) {
+    constexpr size_t kMost = 64;
+    const Texture& x = textures[size_t(t)];
+    if (x.kind == TextureKind::Constant) return std::vector<float>{x.value.x};
+    if (x.kind == TextureKind::Image) return std::nullopt;
+    const auto a = textureValues(textures, x.a);
+    if (!a) return std::nullopt;
+    std::vector<float> out;
+    auto add = [&out](float v) {
+        if (std::find(out.begin(), out.end(), v) == out.end()) out.push_back(v);
+    };
+    if (x.kind == TextureKind::Sqrt) {
+        for (float v : *a) add(v > 0.0f ? std::sqrt(v) : 0.0f);  // texture.h's TR_TEX_SQRT
+        return out;
+    }
+    const auto b = textureValues(textures, x.b);
+    if (!b) return std::nullopt;
+    if (x.kind == TextureKind::Checkerboard) {
+        for (float v : *a) add(v);
+        for (float v : *b) add(v);
+    } else if (x.kind == TextureKind::Scale) {
+        for (float u : *a)
+            for (float v : *b) add(u * v);
+    } else {  // Mix: a·(1 − m) + b·m, texture.h's order
+        const auto m = textureValues(textures, x.amount);
+        if (!m) return std::nullopt;
+        for (float u : *a)
+            for (float v : *b)
+                for (float w : *m) add(u * (1.0f - w) + v * w);
+    }
+    if (out.size() > kMost) return std::nullopt;
+    return out;
+}
+
 void addTexture(Context& ctx, const std::string& name, const std::string& type, const std::string& cls,
                 ParamList& params, const SourceLoc& at) {
     bool isFloat = false;
@@ -130,18 +178,18 @@ void addTexture(Context& ctx, const std::string& name, const std::string& type, 
         t.kind = TextureKind::Checkerboard;
         if (params.getInt("dimension", 2) != 2)
             fail(params.where("dimension", at), params.context() + ": only 2D checkerboards are supported");
-        t.a = operand(ctx, params, "tex1", isFloat, 1.0f, at);
-        t.b = operand(ctx, params, "tex2", isFloat, 0.0f, at);
+        t.a = textureOperand(ctx, params, "tex1", isFloat, 1.0f, at);
+        t.b = textureOperand(ctx, params, "tex2", isFloat, 0.0f, at);
         uvMapping(params, at, t);
     } else if (cls == "scale") {
         t.kind = TextureKind::Scale;
-        t.a = operand(ctx, params, "tex", isFloat, 1.0f, at);
-        t.b = operand(ctx, params, "scale", true, 1.0f, at);
+        t.a = textureOperand(ctx, params, "tex", isFloat, 1.0f, at);
+        t.b = textureOperand(ctx, params, "scale", true, 1.0f, at);
     } else if (cls == "mix") {
         t.kind = TextureKind::Mix;
-        t.a = operand(ctx, params, "tex1", isFloat, 0.0f, at);
-        t.b = operand(ctx, params, "tex2", isFloat, 1.0f, at);
-        t.amount = operand(ctx, params, "amount", true, 0.5f, at);
+        t.a = textureOperand(ctx, params, "tex1", isFloat, 0.0f, at);
+        t.b = textureOperand(ctx, params, "tex2", isFloat, 1.0f, at);
+        t.amount = textureOperand(ctx, params, "amount", true, 0.5f, at);
     } else {
         fail(at, "Texture \"" + name + "\": unsupported texture class \"" + cls +
                      "\" (kdar supports imagemap, checkerboard, scale, mix, constant)" +

@@ -114,10 +114,15 @@ struct Material {
     // layer's thickness and the random walks' bounces and count.
     float thickness = 0.01f;
     int layerMaxDepth = 10, layerSamples = 1;
-    // Textures (Scene::textures, -1: none) replacing reflectance / transmittance.
+    // Textures (Scene::textures, -1: none) evaluated at each hit in place of
+    // reflectance (a conductor's: its index from it) / transmittance; of the
+    // alphas of roughness / baseRoughness (pbrt's remap already applied; the
+    // tracer decides smoothness and clamps per hit); of a mix's amount.
     int reflectanceTexture = -1, transmittanceTexture = -1;
+    int roughnessTexture = -1, baseRoughnessTexture = -1;
     int mixA = 0, mixB = 0;       // Mix: material indices; B is chosen with probability mixAmount
     float mixAmount = 0.5f;
+    int mixAmountTexture = -1;
     std::string name;             // for messages
     std::string definedAt;        // "file:line:column" of its definition, for messages
 };
@@ -133,7 +138,9 @@ struct TriangleMesh {
 
 // pbrt-v4 textures (Texture directive), evaluated by shaders/tracer/texture.h.
 // Float textures are stored as grey RGB; every texture's value is RGB.
-enum class TextureKind { Constant, Image, Checkerboard, Scale, Mix };
+// Sqrt (sqrt(max(a, 0))) is no pbrt class: pbrt's RoughnessToAlpha applied to a
+// textured roughness.
+enum class TextureKind { Constant, Image, Checkerboard, Scale, Mix, Sqrt };
 // The most textures and values one material texture may combine (the
 // registers of shaders/tracer/texture.h, TR_TEX_REGISTERS).
 constexpr int kMaxTextureOps = 8;

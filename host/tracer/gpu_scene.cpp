@@ -168,6 +168,9 @@ void checkEnvironmentMaps(const Scene& scene) {
 
 namespace {
 
+static_assert(kMinRoughnessAlpha == TR_MIN_ALPHA && kSmoothRoughnessAlpha == TR_SMOOTH_ALPHA,
+              "scene.h's alpha limits are the ones shading.h applies to textured alphas");
+
 shader::GpuMaterial toGpuMaterial(const Material& m) {
     shader::GpuMaterial g{};
     glm::vec3 spec = m.specular;
@@ -256,6 +259,17 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
             const glm::uvec2 p = textures.program(m.transmittanceTexture, user);
             g.tex.z = p.x;
             g.tex.w = p.y;
+        }
+        const int alphaOrAmount = m.kind == MaterialKind::Mix ? m.mixAmountTexture : m.roughnessTexture;
+        if (alphaOrAmount >= 0) {
+            const glm::uvec2 p = textures.program(alphaOrAmount, user);
+            g.tex2.x = p.x;
+            g.tex2.y = p.y;
+        }
+        if (m.baseRoughnessTexture >= 0) {
+            const glm::uvec2 p = textures.program(m.baseRoughnessTexture, user);
+            g.tex2.z = p.x;
+            g.tex2.w = p.y;
         }
         out.materials.push_back(g);
     }

@@ -53,6 +53,7 @@ std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& 
         case TextureKind::Checkerboard: op.op = glm::uvec4(TR_TEX_CHECKERBOARD, reg[0], reg[1], 0u); break;
         case TextureKind::Scale: op.op = glm::uvec4(TR_TEX_SCALE, reg[0], reg[1], 0u); break;
         case TextureKind::Mix: op.op = glm::uvec4(TR_TEX_MIX, reg[0], reg[1], reg[2]); break;
+        case TextureKind::Sqrt: op.op = glm::uvec4(TR_TEX_SQRT, reg[0], 0u, 0u); break;
     }
     op.value = noDenormal(op.value);
     op.map = noDenormal(op.map);

@@ -43,11 +43,17 @@
 #define TR_MAT_MIX 5u  // kind.z, kind.w: the two materials; diffuse.x: the second's probability
 #define TR_MAT_THIN_DIELECTRIC 7u   // a thin slab of index eta.x: specular only (kind.y = 1)
 #define TR_MAT_COATED_CONDUCTOR 6u  // coat: specular.w alpha, eta.w index; base: eta/k rgb, diffuse.w alpha
+// Roughness alphas (scene.h kMinRoughnessAlpha, kSmoothRoughnessAlpha): the
+// microfacet lobe's narrowest, and below which a lobe is a delta (pbrt's
+// "effectively smooth"; a layer's smooth interface is alpha 0).
+#define TR_MIN_ALPHA 0.05f
+#define TR_SMOOTH_ALPHA 1.0e-3f
 #define TR_TEX_CONSTANT 0u      // value
 #define TR_TEX_IMAGE 1u         // bilinear lookup in kdarTexels (texture.h)
 #define TR_TEX_CHECKERBOARD 2u  // operands y (even squares), z (odd)
 #define TR_TEX_SCALE 3u         // operands y × z
 #define TR_TEX_MIX 4u           // operands y·(1 − a) + z·a, a = operand w's first channel
+#define TR_TEX_SQRT 5u          // sqrt(max(operand y, 0)): pbrt's RoughnessToAlpha
 #define TR_TEX_WRAP_REPEAT 0u
 #define TR_TEX_WRAP_BLACK 1u
 #define TR_TEX_WRAP_CLAMP 2u
@@ -111,7 +117,10 @@ struct GpuMaterial {
     vec4 eta;       // conductor: rgb real part of the complex index; dielectric: x the index; w: a coat's index
     vec4 k;         // conductor: rgb imaginary part (absorption)
     uvec4 tex;      // texture programs (kdarTexOps): x first op, y op count (0: none) of the
-                    // reflectance (diffuse.rgb); z, w of the transmittance (specular.rgb)
+                    // reflectance (diffuse.rgb; a conductor's: its index, shading.h); z, w of the
+                    // transmittance (specular.rgb)
+    uvec4 tex2;     // x, y: of the roughness alpha (specular.w, pbrt's remap folded in; a mix: its
+                    // amount, diffuse.x); z, w: of a coated conductor's base alpha (diffuse.w)
 };
 
 // One op of a texture program: ops first .. first + count − 1 of a material's
@@ -162,7 +171,7 @@ static_assert(sizeof(GpuMotion) == 17 * 16, "GpuMotion std430 size");
 static_assert(sizeof(GpuInstance) == 22 * 16, "GpuInstance std430 size");
 static_assert(sizeof(GpuBvhNode) == 48, "GpuBvhNode std430 size");
 static_assert(sizeof(GpuTriangle) == 96, "GpuTriangle std430 size");
-static_assert(sizeof(GpuMaterial) == 96, "GpuMaterial std430 size");
+static_assert(sizeof(GpuMaterial) == 112, "GpuMaterial std430 size");
 static_assert(sizeof(GpuTexOp) == 64, "GpuTexOp std430 size");
 static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
 static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");

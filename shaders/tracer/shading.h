@@ -319,14 +319,28 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
 
 #define TR_MIX_DEPTH 8u  // the most nested mix materials resolved (the host refuses deeper or cyclic ones)
 
+// x clamped to [0, 1], NaN to 0 (an ordered comparison: the same on both devices,
+// where min/max of a NaN need not be).
+KDAR_FN float trClamp01(float x) { return x > 0.0f ? min(x, 1.0f) : 0.0f; }
+
 // The material a path vertex shades with: mixes resolved by u (one uniform
 // number per vertex, rescaled at each level so nested mixes stay independent).
-// Material kind.z is chosen with probability 1 − amount, kind.w with amount.
-KDAR_FN uint trResolveMaterial(uint m, float u) {
+// Material kind.z is chosen with probability 1 − amount, kind.w with amount;
+// a textured amount (tex2.xy) is evaluated at the hit, clamped to [0, 1] as
+// pbrt's MixMaterial does (amount ≤ 0: the first, ≥ 1: the second).
+KDAR_FN uint trResolveMaterial(uint m, float u, TrHit hit, vec3 p, float time) {
     PRECISE float r = u;
+    bool haveUv = false;
+    vec2 uv = vec2(0.0f, 0.0f);
     for (uint level = 0u; level < TR_MIX_DEPTH; level = level + 1u) {
         if (kdarMaterials[m].kind.x != TR_MAT_MIX) break;
         PRECISE float amount = kdarMaterials[m].diffuse.x;
+        if (kdarMaterials[m].tex2.y != 0u) {
+            if (!haveUv) uv = trSurfaceUv(hit, p, time);
+            haveUv = true;
+            amount = trClamp01(trEvalTexture(kdarMaterials[m].tex2.x, kdarMaterials[m].tex2.y, uv).x);
+            if (amount < 1.17549435e-38f) amount = 0.0f;  // no denormal divides r
+        }
         if (r < amount) {
             m = kdarMaterials[m].kind.w;
             r = r / amount;
@@ -338,24 +352,60 @@ KDAR_FN uint trResolveMaterial(uint m, float u) {
     return m;
 }
 
-// x clamped to [0, 1], NaN to 0 (an ordered comparison: the same on both devices,
-// where min/max of a NaN need not be).
-KDAR_FN float trClamp01(float x) { return x > 0.0f ? min(x, 1.0f) : 0.0f; }
+// A textured roughness alpha a at a hit, by the host's rules for a given one
+// (gpu_scene.cpp toGpuMaterial): below TR_SMOOTH_ALPHA the lobe is a delta,
+// else a is clamped to [TR_MIN_ALPHA, 1] (NaN: smooth).
+KDAR_FN bool trAlphaIsSmooth(float a) { return !(a >= TR_SMOOTH_ALPHA); }
+KDAR_FN float trClampAlpha(float a) { return a > TR_MIN_ALPHA ? min(a, 1.0f) : TR_MIN_ALPHA; }
 
-// Material m at a hit, its textures evaluated there (reflectances clamped to
-// [0, 1], as pbrt's materials clamp theirs).
+// Material m at a hit, its textures evaluated there: reflectances clamped to
+// [0, 1], as pbrt's materials clamp theirs; a conductor's reflectance r
+// becomes its index as pbrt-v4's ConductorMaterial makes it (eta 1,
+// k = 2√r / √(1 − r), r ≤ 0.9999; a coated conductor's relative to its coat,
+// as the host's conductorIndex); roughness alphas by trAlphaIsSmooth /
+// trClampAlpha.
 KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, float time) {
     GpuMaterial mat = kdarMaterials[m];
-    if (mat.tex.y == 0u && mat.tex.w == 0u) return mat;
+    if (mat.tex.y == 0u && mat.tex.w == 0u && mat.tex2.y == 0u && mat.tex2.w == 0u) return mat;
     vec2 uv = trSurfaceUv(hit, p, time);
+    bool conductor = mat.kind.x == TR_MAT_CONDUCTOR || mat.kind.x == TR_MAT_COATED_CONDUCTOR;
     if (mat.tex.y != 0u) {
-        vec3 r = trEvalTexture(mat.tex.x, mat.tex.y, uv);
-        mat.diffuse = vec4(trClamp01(r.x), trClamp01(r.y), trClamp01(r.z), mat.diffuse.w);
+        vec3 t = trEvalTexture(mat.tex.x, mat.tex.y, uv);
+        PRECISE vec3 r = vec3(trClamp01(t.x), trClamp01(t.y), trClamp01(t.z));
+        if (conductor) {
+            mat.specular = vec4(r.x, r.y, r.z, mat.specular.w);
+            r = vec3(min(r.x, 0.9999f), min(r.y, 0.9999f), min(r.z, 0.9999f));
+            PRECISE vec3 k = vec3(2.0f * sqrt(r.x) / sqrt(1.0f - r.x), 2.0f * sqrt(r.y) / sqrt(1.0f - r.y),
+                                  2.0f * sqrt(r.z) / sqrt(1.0f - r.z));
+            PRECISE float eta = 1.0f;
+            if (mat.kind.x == TR_MAT_COATED_CONDUCTOR) {
+                eta = 1.0f / mat.eta.w;
+                k = k / mat.eta.w;
+            }
+            mat.eta = vec4(eta, eta, eta, mat.eta.w);
+            mat.k = vec4(k.x, k.y, k.z, mat.k.w);
+        } else {
+            mat.diffuse = vec4(r.x, r.y, r.z, mat.diffuse.w);
+        }
     }
     if (mat.tex.w != 0u) {
         vec3 t = trEvalTexture(mat.tex.z, mat.tex.w, uv);
         mat.specular = vec4(trClamp01(t.x), trClamp01(t.y), trClamp01(t.z), mat.specular.w);
     }
+    bool layered = mat.kind.x == TR_MAT_COATED || mat.kind.x == TR_MAT_COATED_CONDUCTOR;
+    if (mat.tex2.y != 0u) {  // the lobe's (a coat's) alpha
+        PRECISE float a = trEvalTexture(mat.tex2.x, mat.tex2.y, uv).x;
+        bool isSmooth = trAlphaIsSmooth(a);
+        mat.specular.w = layered && isSmooth ? 0.0f : trClampAlpha(a);
+        if (!layered) mat.kind.y = isSmooth ? 1u : 0u;
+    }
+    if (mat.tex2.w != 0u) {  // a coated conductor's base alpha
+        PRECISE float a = trEvalTexture(mat.tex2.z, mat.tex2.w, uv).x;
+        mat.diffuse.w = trAlphaIsSmooth(a) ? 0.0f : trClampAlpha(a);
+    }
+    // A coated conductor is a delta material when both its layers are smooth.
+    if (mat.kind.x == TR_MAT_COATED_CONDUCTOR && (mat.tex2.y != 0u || mat.tex2.w != 0u))
+        mat.kind.y = mat.specular.w == 0.0f && mat.diffuse.w == 0.0f ? 1u : 0u;
     return mat;
 }
 
@@ -423,7 +473,8 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
         bool bounces = depth + 1u < maxDepth;
         uint k = TR_RNG_PATH + 8u * depth;
         uint mi = kdarInstances[inst].shade.x;
-        if (kdarMaterials[mi].kind.x == TR_MAT_MIX) mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u));
+        if (kdarMaterials[mi].kind.x == TR_MAT_MIX)
+            mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u), hit, p, time);
         GpuMaterial m = trShadingMaterial(mi, hit, p, time);
         bool specular = trIsSpecular(m);
         // A smooth coat reflects by a delta lobe next to the walks' smooth part.

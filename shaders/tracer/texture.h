@@ -1,5 +1,6 @@
 // texture.h — texture programs (pbrt-v4's imagemap, checkerboard, scale, mix,
-// constant) evaluated at a surface point's (u, v).
+// constant; and the square root by which a textured roughness becomes an
+// alpha) evaluated at a surface point's (u, v).
 //
 // The host flattens each material's texture tree into a program of at most
 // TR_TEX_REGISTERS ops (GpuTexOp, scene_abi.h): op i writes register i from
@@ -97,6 +98,10 @@ KDAR_FN vec3 trEvalTexture(uint first, uint count, vec2 uv) {
         } else if (kind == TR_TEX_MIX) {
             PRECISE float a = reg[o.op.w].x;
             v = reg[o.op.y] * (1.0f - a) + reg[o.op.z] * a;
+        } else if (kind == TR_TEX_SQRT) {  // a float texture: grey, so one root serves
+            PRECISE float x = reg[o.op.y].x;
+            PRECISE float r = x > 0.0f ? sqrt(x) : 0.0f;  // NaN and negatives: 0
+            v = vec3(r, r, r);
         }
         reg[i] = v;
     }
