@@ -90,6 +90,9 @@ SamplerSettings resolveSettings(const RenderJob& job, const Scene& scene) {
     const double aspect = double(settings.width) / double(settings.height);
     const double tanHalf = std::tan(double(scene.camera.fovDegrees) * 0.5 * 3.14159265358979323846 / 180.0);
     settings.pixelsPerTangent = float(double(settings.width) / (2.0 * tanHalf * std::max(aspect, 1.0)));
+    // F_dep's circle of confusion, lens · |1/focal − 1/depth| · pixels per tangent, is
+    // a perspective lens's; an orthographic lens's grows as |1 − depth/focal|: no F_dep.
+    if (scene.camera.orthographic) settings.pixelsPerTangent = 0.0f;
     return settings;
 }
 

@@ -9,7 +9,9 @@
 // multiples of the pixel size, so every pixel centre is clearly in or out.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -125,11 +127,71 @@ TEST(CameraOrthographic, ScreenVelocityIsTheDisplacementOverThePixelSize) {
     }
 }
 
+// pbrt's concentric map of [0, 1)² onto the unit disk (SampleUniformDiskConcentric), in double.
+void concentricDisk(double u, double v, double& x, double& y) {
+    const double ox = 2.0 * u - 1.0, oy = 2.0 * v - 1.0;
+    x = y = 0.0;
+    if (ox == 0.0 && oy == 0.0) return;
+    const double r = std::abs(ox) > std::abs(oy) ? ox : oy;
+    const double theta = std::abs(ox) > std::abs(oy) ? M_PI / 4.0 * (oy / ox) : M_PI / 2.0 - M_PI / 4.0 * (ox / oy);
+    x = r * std::cos(theta);
+    y = r * std::sin(theta);
+}
+
+// Depth of field: a thin lens at each window point w. The ray leaves w + l
+// (l the lens point) toward w + f·z, so it meets depth z at w + l·(1 − z/f):
+// the square is sharp at the focal distance and blurred by lensradius·|1 − z/f|
+// elsewhere, whatever the window point. Each sample's hit is predicted from
+// that and the concentric map; pbrt-v4's ray (from l alone) would meet depth z
+// at w·z/f + l·(1 − z/f), which this test tells apart for z ≠ f.
+TEST(CameraOrthographic, DepthOfFieldIsAThinLensAtEveryWindowPoint) {
+    const double r = 0.3, f = 4.0;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    for (float z : {1.0f, 4.0f, 10.0f}) {
+        const Scene scene = parseSceneString(
+            sceneText("\"orthographic\" \"float lensradius\" 0.3 \"float focaldistance\" 4", -0.5f, 0.75f, -0.25f, 0.5f, z),
+            "o.pbrt");
+        EXPECT_NE(std::string(scene.approximations.at(0)).find("mmp/pbrt-v3#315"), std::string::npos);
+        const RenderSpace space = deriveRenderSpace(scene);
+        ASSERT_TRUE(space.has(Dim::LensU));
+        const int iu = space.indexOf(Dim::LensU), iv = space.indexOf(Dim::LensV);
+        for (TracerKind tracer : {TracerKind::Shared, TracerKind::Embree}) {
+            auto fn = makeSceneIntegrand(scene, space, tracer, 32, 16);
+            int checked = 0, lit = 0, blurred = 0;
+            for (int i = 0; i < 4000; ++i) {
+                std::vector<float> pt(std::size_t(space.D()), 0.5f);
+                for (int k : {0, 1, iu, iv}) pt[size_t(k)] = float(U(rng));
+                double lx, ly;
+                concentricDisk(pt[size_t(iu)], pt[size_t(iv)], lx, ly);
+                // The default window [−2, 2] × [−1, 1]; image y runs down.
+                const double wx = -2.0 + 4.0 * double(pt[0]), wy = 1.0 - 2.0 * double(pt[1]);
+                const double hx = wx + r * lx * (1.0 - z / f), hy = wy + r * ly * (1.0 - z / f);
+                const double margin = std::min({std::abs(hx + 0.5), std::abs(hx - 0.75), std::abs(hy + 0.25),
+                                                std::abs(hy - 0.5)});
+                if (margin < 1e-4) continue;  // float rounding may fall either side
+                const bool in = hx > -0.5 && hx < 0.75 && hy > -0.25 && hy < 0.5;
+                const bool windowIn = wx > -0.5 && wx < 0.75 && wy > -0.25 && wy < 0.5;
+                SampleValue v;
+                fn->evaluate(pt.data(), 1, &v);
+                expectLit(v.rgb[0], in);
+                ++checked;
+                lit += in;
+                blurred += in != windowIn;
+            }
+            EXPECT_GT(checked, 3900);
+            EXPECT_GT(lit, 100);
+            if (z == 4.0f) EXPECT_EQ(blurred, 0) << "in focus: every ray meets its window point";
+            else EXPECT_GT(blurred, 50) << "out of focus: the lens moves the hits, z " << z;
+        }
+    }
+}
+
 TEST(CameraOrthographic, BadParametersAreRefusedAtTheParameter) {
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"\"float screenwindow\" [1 -1 0 1]", "x0 < x1 and y0 < y1"},
         {"\"float screenwindow\" [0 1 0]", "4 values"},
-        {"\"float lensradius\" 0.1", "no depth of field for orthographic cameras"},
+        {"\"float lensradius\" -0.1", "lensradius must be >= 0"},
         {"\"float frameaspectratio\" 0", "frameaspectratio must be > 0"},
         {"\"float fov\" 45", "fov"},
     };

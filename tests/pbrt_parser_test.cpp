@@ -59,6 +59,19 @@ TEST(PbrtParser, EmptyWorldHasPbrtDefaults) {
     EXPECT_EQ(s.sourcePath, "test.pbrt");
 }
 
+// pbrt-v4's CameraBase swaps a shutter that closes before it opens, with a
+// warning: so does kdar, recorded at the parameter.
+TEST(PbrtParser, AShutterClosingBeforeItOpensIsSwapped) {
+    Scene s = parse("Camera \"perspective\" \"float shutteropen\" 0.75 \"float shutterclose\" 0.25\nWorldBegin\n"
+                    "LightSource \"point\"\n");
+    EXPECT_FLOAT_EQ(s.camera.shutterOpen, 0.25f);
+    EXPECT_FLOAT_EQ(s.camera.shutterClose, 0.75f);
+    ASSERT_EQ(s.approximations.size(), 1u);
+    EXPECT_NE(s.approximations[0].find("test.pbrt:1:"), std::string::npos) << s.approximations[0];
+    EXPECT_NE(s.approximations[0].find("shutterclose 0.25 is before shutteropen 0.75: swapped"), std::string::npos)
+        << s.approximations[0];
+}
+
 TEST(PbrtParser, OptionsBlockIsRecorded) {
     Scene s = parse(R"(
 LookAt 0 0 -5  0 0 0  0 1 0

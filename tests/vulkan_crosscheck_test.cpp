@@ -153,14 +153,16 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
         EXPECT_TRUE(contains(r.output, stage)) << "no '" << stage << "'\n" << r.output;
 }
 
-// pbrt-v4's orthographic camera (a window off centre, moving geometry for the
-// velocity AOV, a spot and an area light): every stage bit-identical.
+// pbrt-v4's orthographic camera (a window off centre, depth of field, moving
+// geometry for the velocity AOV, a spot and an area light): every stage
+// bit-identical.
 TEST(VulkanCrosscheckCli, AnOrthographicCameraIsBitIdentical) {
     kdar::test::TempDir dir("kdar-ortho");
     std::FILE* f = std::fopen(dir.file("ortho.pbrt").c_str(), "w");
     ASSERT_NE(f, nullptr);
     std::fputs("LookAt 0.5 3 -4  0 0 0  0 1 0\n"
-               "Camera \"orthographic\" \"float screenwindow\" [-2.5 1.5 -1.2 1.8]\n"
+               "Camera \"orthographic\" \"float screenwindow\" [-2.5 1.5 -1.2 1.8] \"float lensradius\" 0.15 "
+               "\"float focaldistance\" 4.5\n"
                "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 18 \"string filename\" \"o.exr\"\n"
                "WorldBegin\n"
                "LightSource \"spot\" \"point3 from\" [0 4 0] \"point3 to\" [0 0 0] \"float coneangle\" 40 \"rgb I\" [9 9 9]\n"

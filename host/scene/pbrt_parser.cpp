@@ -458,10 +458,12 @@ private:
                 fail(p.where("fov", d.loc), "Camera: fov must lie in (0, 180) degrees");
         }
         c.lensRadius = c.spherical == Camera::Spherical::No ? p.getFloat("lensradius", 0.0f) : 0.0f;
-        if (c.orthographic && c.lensRadius != 0.0f)
-            fail(p.where("lensradius", d.loc), "unsupported parameter \"float lensradius\" for Camera \"orthographic\": "
-                                               "kdar has no depth of field for orthographic cameras (use \"perspective\")");
         if (c.lensRadius < 0.0f) fail(p.where("lensradius", d.loc), "Camera: lensradius must be >= 0");
+        if (c.orthographic && c.lensRadius > 0.0f)
+            ctx_.approximate(p.where("lensradius", d.loc),
+                             "Camera \"orthographic\": depth of field by a thin lens at each window point (the ray "
+                             "starts at the window point plus the lens point); pbrt-v4 starts it at the lens point "
+                             "alone, dropping the window point (mmp/pbrt-v3#315), so its image differs");
         // Rays start on the lens; Embree traces coordinates up to 1.8e18 only.
         if (c.lensRadius > kMaxSceneCoordinate)
             fail(p.where("lensradius", d.loc), "Camera: lensradius must be <= 1e18 (rays start on the lens, and single "
@@ -470,8 +472,12 @@ private:
         if (!(c.focalDistance > 0.0f)) fail(p.where("focaldistance", d.loc), "Camera: focaldistance must be > 0");
         c.shutterOpen = p.getFloat("shutteropen", 0.0f);
         c.shutterClose = p.getFloat("shutterclose", 1.0f);
-        if (c.shutterClose < c.shutterOpen)
-            fail(p.where("shutterclose", d.loc), "Camera: shutterclose is before shutteropen");
+        if (c.shutterClose < c.shutterOpen) {
+            ctx_.approximate(p.where("shutterclose", d.loc),
+                             fmt::format("Camera: shutterclose {:g} is before shutteropen {:g}: swapped, as pbrt-v4 does",
+                                         c.shutterClose, c.shutterOpen));
+            std::swap(c.shutterOpen, c.shutterClose);
+        }
         p.finish();
         // The CTM here is camera-from-world; kdar stores its inverse for both times.
         for (int i = 0; i < 2; ++i) {

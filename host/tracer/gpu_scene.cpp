@@ -295,7 +295,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
             const float a = cam.frameAspectRatio > 0.0f ? cam.frameAspectRatio : aspect;
             w = a > 1.0f ? glm::vec4(-a, a, -1.0f, 1.0f) : glm::vec4(-1.0f, 1.0f, -1.0f / a, 1.0f / a);
         }
-        out.camera.lens = glm::vec4(1.0f, 0.5f * (w.y - w.x), 0.5f * (w.w - w.z), 0.0f);
+        out.camera.lens = glm::vec4(1.0f, 0.5f * (w.y - w.x), 0.5f * (w.w - w.z), lensRadius);
         out.camera.shutter.w = TR_CAMERA_ORTHOGRAPHIC;
         out.camera.film.z = 0.5f * (w.x + w.y);
         out.camera.film.w = 0.5f * (w.z + w.w);

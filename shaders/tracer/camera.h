@@ -51,6 +51,16 @@ KDAR_FN void trCameraSpaceRay(GpuCamera cam, float sx, float sy, float su, float
     if (cam.shutter.w == TR_CAMERA_ORTHOGRAPHIC) {  // from the window's point, along +z
         o = vec3(cam.film.z + xs, cam.film.w + ys, 0.0f);
         d = vec3(0.0f, 0.0f, 1.0f);
+        // A thin lens: from the window point moved by the lens point l toward the
+        // window point's focus o + f·z, i.e. along (−l.x, −l.y, f). (pbrt-v4
+        // starts the ray at l alone, dropping the window point: mmp/pbrt-v3#315.)
+        if (cam.lens.w > 0.0f) {
+            PRECISE vec2 disk = trConcentricDisk(su, sv);
+            PRECISE float lx = cam.lens.w * disk.x;
+            PRECISE float ly = cam.lens.w * disk.y;
+            o = vec3(o.x + lx, o.y + ly, 0.0f);
+            d = trNormalize(vec3(-lx, -ly, cam.shutter.x));
+        }
         return;
     }
     PRECISE vec3 pimg = vec3(xs * cam.lens.x, ys * cam.lens.x, 1.0f);
