@@ -594,10 +594,20 @@ TEST(PbrtMaterials, TexturedRoughnessIsATextureOfAlpha) {
     EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
     materialOf("Texture \"c\" \"float\" \"checkerboard\" \"float tex1\" 0 \"float tex2\" 1e-4\n"
                "Material \"conductor\" \"texture roughness\" \"c\"", &s);
-    EXPECT_TRUE(hasApproximation(s, "textured roughness: where its alpha is in 0.001 … 0.05 it is clamped to 0.05"));
+    EXPECT_TRUE(hasApproximation(s, "textured roughness alpha 0.01 clamped to 0.05"));
     materialOf("Texture \"i\" \"float\" \"imagemap\" \"string filename\" \"r.exr\"\n"
                "Material \"conductor\" \"texture roughness\" \"i\"", &s);
     EXPECT_TRUE(hasApproximation(s, "textured roughness")) << "an image's values are not known to the parser";
+
+    // A roughness known to be negative is refused, as a given one is.
+    try {
+        materialOf("Texture \"n\" \"float\" \"scale\" \"float tex\" 0.3 \"float scale\" -1\n"
+                   "Material \"dielectric\" \"texture roughness\" \"n\"");
+        ADD_FAILURE() << "a negative roughness accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("roughness must be >= 0 (the texture takes -0.3)"), std::string::npos)
+            << e.what();
+    }
 
     // uroughness and vroughness: a texture beside a number, averaged.
     Material uv = materialOf(quarter + "Material \"coateddiffuse\" \"texture uroughness\" \"r\" \"float vroughness\" 0.09", &s);

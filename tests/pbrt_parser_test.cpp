@@ -59,17 +59,17 @@ TEST(PbrtParser, EmptyWorldHasPbrtDefaults) {
     EXPECT_EQ(s.sourcePath, "test.pbrt");
 }
 
-// pbrt-v4's CameraBase swaps a shutter that closes before it opens, with a
-// warning: so does kdar, recorded at the parameter.
-TEST(PbrtParser, AShutterClosingBeforeItOpensIsSwapped) {
-    Scene s = parse("Camera \"perspective\" \"float shutteropen\" 0.75 \"float shutterclose\" 0.25\nWorldBegin\n"
-                    "LightSource \"point\"\n");
-    EXPECT_FLOAT_EQ(s.camera.shutterOpen, 0.25f);
-    EXPECT_FLOAT_EQ(s.camera.shutterClose, 0.75f);
-    ASSERT_EQ(s.approximations.size(), 1u);
-    EXPECT_NE(s.approximations[0].find("test.pbrt:1:"), std::string::npos) << s.approximations[0];
-    EXPECT_NE(s.approximations[0].find("shutterclose 0.25 is before shutteropen 0.75: swapped"), std::string::npos)
-        << s.approximations[0];
+// pbrt-v4 refuses a shutter that closes before it opens (its scene setup
+// exits before the camera would swap the two): so does kdar, at the parameter.
+TEST(PbrtParser, AShutterClosingBeforeItOpensIsRefused) {
+    try {
+        parse("Camera \"perspective\" \"float shutteropen\" 0.75 \"float shutterclose\" 0.25\nWorldBegin\n");
+        ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("test.pbrt:1:"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("shutterclose 0.25 is before shutteropen 0.75"), std::string::npos) << msg;
+    }
 }
 
 TEST(PbrtParser, OptionsBlockIsRecorded) {

@@ -138,22 +138,33 @@ int texturedRoughness(Context& ctx, ParamList& params, const SourceLoc& at, cons
     const int v = params.has(vName) ? textureOperand(ctx, params, vName, true, 0.0f, at) : r;
     int rough = u;
     if (!sameFloatTexture(ctx.scene.textures, u, v)) {
-        ctx.approximate(params.where(uName, at), "anisotropic roughness averaged to an isotropic one");
+        ctx.approximate(params.where(uName, at),
+                        params.context() + ": anisotropic " + prefix + "roughness averaged to an isotropic one");
         rough = derivedFloatTexture(ctx, TextureKind::Mix, u, v, floatConstantTexture(ctx, 0.5f));
     }
+    // A roughness the parser can tell is negative is the float parameter's error.
+    if (const auto raw = textureValues(ctx.scene.textures, rough))
+        for (float r : *raw)
+            if (!(r >= 0.0f))
+                fail(tAt, fmt::format("{}: {}roughness must be >= 0 (the texture takes {:g})", params.context(), prefix,
+                                      double(r)));
     const int alpha = params.getBool("remaproughness", true) ? derivedFloatTexture(ctx, TextureKind::Sqrt, rough) : rough;
-    checkTextureSize(ctx, alpha, tAt, params.context());
+    checkTextureSize(ctx, alpha, tAt, params.context() + " (its " + prefix + "roughness, remapped and averaged)");
     const auto values = textureValues(ctx.scene.textures, alpha);
-    bool clamped = !values;
-    if (values)
-        for (float a : *values)
-            if (a >= kSmoothRoughnessAlpha && (a < kMinRoughnessAlpha || a > 1.0f)) clamped = true;
-    if (clamped)
+    if (!values) {
         ctx.approximate(tAt, fmt::format("{}: textured {}roughness: where its alpha is in {:g} … {:g} it is clamped "
                                          "to {:g}, and above 1 to 1 (kdar's microfacet lobe; below {:g} a perfect "
                                          "specular lobe, as pbrt's)",
                                          params.context(), prefix, kSmoothRoughnessAlpha, kMinRoughnessAlpha,
                                          kMinRoughnessAlpha, kSmoothRoughnessAlpha));
+        return alpha;
+    }
+    for (float a : *values)  // the values it takes: each clamp named, as a given roughness's
+        if (a >= kSmoothRoughnessAlpha && (a < kMinRoughnessAlpha || a > 1.0f))
+            ctx.approximate(tAt, fmt::format("{}: textured {}roughness alpha {:g} clamped to {:g} (kdar's microfacet "
+                                             "lobe is no narrower{})",
+                                             params.context(), prefix, a, a > 1.0f ? 1.0f : kMinRoughnessAlpha,
+                                             a > 1.0f ? "" : "; below 0.001 it is a perfect specular lobe"));
     return alpha;
 }
 
@@ -179,7 +190,8 @@ float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at, bool*
     float u = params.getFloat(prefix + "uroughness", r);
     float v = params.getFloat(prefix + "vroughness", r);
     if (u != v)
-        ctx.approximate(params.where(prefix + "uroughness", at), "anisotropic roughness averaged to an isotropic one");
+        ctx.approximate(params.where(prefix + "uroughness", at),
+                        params.context() + ": anisotropic " + prefix + "roughness averaged to an isotropic one");
     float rough = 0.5f * (u + v);
     if (rough < 0.0f) fail(params.where(prefix + "roughness", at), params.context() + ": roughness must be >= 0");
     bool remap = params.getBool("remaproughness", true);

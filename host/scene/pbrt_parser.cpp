@@ -472,12 +472,13 @@ private:
         if (!(c.focalDistance > 0.0f)) fail(p.where("focaldistance", d.loc), "Camera: focaldistance must be > 0");
         c.shutterOpen = p.getFloat("shutteropen", 0.0f);
         c.shutterClose = p.getFloat("shutterclose", 1.0f);
-        if (c.shutterClose < c.shutterOpen) {
-            ctx_.approximate(p.where("shutterclose", d.loc),
-                             fmt::format("Camera: shutterclose {:g} is before shutteropen {:g}: swapped, as pbrt-v4 does",
-                                         c.shutterClose, c.shutterOpen));
-            std::swap(c.shutterOpen, c.shutterClose);
-        }
+        // pbrt-v4 refuses it too (scene.cpp: "the shutter does not open"), before
+        // its camera would swap the two.
+        if (c.shutterClose < c.shutterOpen)
+            fail(p.where("shutterclose", d.loc),
+                 fmt::format("Camera: shutterclose {:g} is before shutteropen {:g}: the shutter does not open (pbrt-v4 "
+                             "refuses it too)",
+                             c.shutterClose, c.shutterOpen));
         p.finish();
         // The CTM here is camera-from-world; kdar stores its inverse for both times.
         for (int i = 0; i < 2; ++i) {
