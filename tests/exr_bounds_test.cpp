@@ -450,3 +450,41 @@ TEST(ExrBounds, IdManifestAttributesAreRefusedBecauseOpenExrReadsPastThem) {
                                          "OpenEXR 3.1 reads 4 bytes past its end");
     }
 }
+
+// A grey image — a single channel Y, or one channel of any name, as pbrt reads
+// for a float texture or a goniometric light — is read into all three of R, G
+// and B; two channels that are neither R, G, B nor Y are refused.
+TEST(ExrBounds, OneGreyChannelIsReadAsGrey) {
+    kdar::test::TempDir dir("kdar-exr-grey");
+    auto write = [&](const std::string& name, const std::vector<std::string>& channels) {
+        const std::string path = dir.file(name);
+        Imf::Header header(3, 2);
+        for (const std::string& c : channels) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+        std::vector<float> v(6 * channels.size());
+        for (size_t i = 0; i < v.size(); ++i) v[i] = 0.5f + float(i);
+        Imf::FrameBuffer fb;
+        for (size_t c = 0; c < channels.size(); ++c)
+            fb.insert(channels[c], Imf::Slice::Make(Imf::FLOAT, v.data() + c * 6, Imath::Box2i({0, 0}, {2, 1}),
+                                                    sizeof(float), 3 * sizeof(float)));
+        Imf::OutputFile out(path.c_str(), header);
+        out.setFrameBuffer(fb);
+        out.writePixels(2);
+        return path;
+    };
+    for (const char* name : {"Y", "L"}) {
+        const kdar::Image img = kdar::readExr(write(std::string(name) + ".exr", {name}));
+        ASSERT_EQ(img.rgb.size(), 18u);
+        for (int p = 0; p < 6; ++p)
+            for (int c = 0; c < 3; ++c) EXPECT_EQ(img.rgb[size_t(p) * 3 + c], 0.5f + float(p)) << name;
+        EXPECT_TRUE(img.aovs.empty());
+    }
+    const kdar::Image withAlpha = kdar::readExr(write("YA.exr", {"A", "Y"}));
+    EXPECT_EQ(withAlpha.rgb[3 * 5 + 2], 0.5f + 6.0f + 5.0f) << "Y (the second written) is the grey one";
+    EXPECT_EQ(withAlpha.aovs.count("A"), 1u);
+    try {
+        kdar::readExr(write("two.exr", {"U", "V"}));
+        ADD_FAILURE() << "two channels that are not grey read as grey";
+    } catch (const kdar::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("no 'R' channel"), std::string::npos) << e.what();
+    }
+}

@@ -194,10 +194,23 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
                 targets.push_back({name, &img.aovs[name], 0, 1});
             }
         }
-        for (int c = 0; c < 3; ++c) {
+        // A grey image (pbrt reads one channel of it: a float texture, a
+        // goniometric light): channel Y, or the only channel, in all three.
+        bool grey = false;
+        if (!found[0] && !found[1] && !found[2]) {
+            for (Target& t : targets)
+                if (t.name == "Y" || targets.size() == 1) {
+                    img.aovs.erase(t.name);
+                    t.values = &img.rgb;
+                    t.stride = 3;
+                    grey = true;
+                    break;
+                }
+        }
+        for (int c = 0; c < 3 && !grey; ++c) {
             if (!found[c]) {
                 cannotRead(path, std::string("no '") + kRgbNames[c] +
-                                     "' channel (kdar needs R, G and B)");
+                                     "' channel (kdar needs R, G and B, or one grey channel: Y or the only one)");
             }
         }
         // The header alone does not show that the pixel data is there: a few
@@ -228,6 +241,8 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
                                      ") is missing or corrupt: OpenEXR: " + e.what());
             }
         }
+        if (grey)
+            for (size_t p = 0; p < img.rgb.size(); p += 3) img.rgb[p + 1] = img.rgb[p + 2] = img.rgb[p];
         if (metadata) {
             metadata->clear();
             for (auto it = header.begin(); it != header.end(); ++it) {
