@@ -123,8 +123,8 @@ TEST(PbrtErrors, QuadricLimitsAreRefusedAtTheParameter) {
 TEST(PbrtErrors, UnsupportedTypes) {
     expectError(W + "Shape \"curve\"\n", {"bad.pbrt:2:1:", "unsupported shape type \"curve\""});
     expectError(W + "Material \"hair\"\n", {"bad.pbrt:2:1:", "unsupported material type \"hair\""});
-    expectError(W + "LightSource \"goniometric\"\n", {"bad.pbrt:2:1:", "unsupported light type \"goniometric\"",
-                                                      "kdar supports point, spot, distant, infinite"});
+    expectError(W + "LightSource \"portal\"\n", {"bad.pbrt:2:1:", "unsupported light type \"portal\"",
+                                                 "kdar supports point, spot, goniometric, projection, distant, infinite"});
     expectError(W + "AreaLightSource \"fancy\"\n", {"bad.pbrt:2:1:", "\"fancy\""});
     expectError("Camera \"realistic\"\n" + W, {"bad.pbrt:1:1:", "unsupported camera type \"realistic\"",
                                              "kdar supports \"perspective\", \"orthographic\" and \"spherical\""});

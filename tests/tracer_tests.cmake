@@ -11,6 +11,7 @@ target_sources(kdar_tests PRIVATE
   tracer_normals_test.cpp
   tracer_quadrics_test.cpp
   tracer_spot_test.cpp
+  tracer_image_lights_test.cpp
   camera_orthographic_test.cpp
   camera_spherical_test.cpp
   tracer_layered_test.cpp

@@ -45,8 +45,8 @@ TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
 
 // Path tracing (Integrator "path"): every lobe's bounce, both MIS strategies,
 // a constant and an image infinite light (its importance sampling and its
-// lookup on a miss), Russian roulette, textured reflectances, roughnesses
-// and mix amounts, bit for bit on the device.
+// lookup on a miss), goniometric and projection lights, Russian roulette,
+// textured reflectances, roughnesses and mix amounts, bit for bit on the device.
 TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     kdar::test::TempDir dir("kdar-path-xc");
     kdar::Image sky(16, 16);
@@ -56,6 +56,9 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     kdar::Image wood(5, 3);  // a texture, and one of its rows beyond 1 (clamped as a reflectance)
     for (size_t t = 0; t < wood.rgb.size(); ++t) wood.rgb[t] = t < 15 ? 0.05f * float(t % 11) + 0.1f : 1.7f;
     kdar::writeExr(dir.file("wood.exr"), wood);
+    kdar::Image gonio(8, 8);  // a goniometric light's intensities, one texel dark
+    for (size_t t = 0; t < gonio.rgb.size(); ++t) gonio.rgb[t] = t / 3 == 20 ? 0.0f : 0.2f + 0.01f * float(t % 37);
+    kdar::writeExr(dir.file("gonio.exr"), gonio);
     std::FILE* f = std::fopen(dir.file("path.pbrt").c_str(), "w");
     ASSERT_NE(f, nullptr);
     std::fputs("LookAt 0 1.5 -4  0 0.5 0  0 1 0\n"
@@ -69,6 +72,13 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                // A spotlight under a non-uniform scale (its cone measured in its own space).
                "AttributeBegin\n Scale 1.5 1 0.7\n LightSource \"spot\" \"point3 from\" [0.5 2.5 -1.5] \"point3 to\" [0 0 0.5]\n"
                "  \"float coneangle\" 25 \"float conedeltaangle\" 10 \"rgb I\" [4 3 2]\nAttributeEnd\n"
+               // pbrt-v4's goniometric (with "power") and projection lights, turned.
+               "AttributeBegin\n Translate 0.3 2.2 -0.8\n Rotate 30 1 0 0\n"
+               " LightSource \"goniometric\" \"string filename\" \"gonio.exr\" \"rgb I\" [1 0.8 0.6] \"float power\" 20\n"
+               "AttributeEnd\n"
+               "AttributeBegin\n Translate -1 2 -2\n Rotate 60 1 0 0\n"
+               " LightSource \"projection\" \"string filename\" \"wood.exr\" \"float fov\" 40 \"float scale\" 6\n"
+               "AttributeEnd\n"
                "AttributeBegin\n"
                "AreaLightSource \"diffuse\" \"rgb L\" [6 6 6]\n"
                "Shape \"trianglemesh\" \"point3 P\" [-0.5 3 -0.5  0.5 3 -0.5  0.5 3 0.5  -0.5 3 0.5] "

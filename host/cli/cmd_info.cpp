@@ -9,6 +9,7 @@
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "tracer/gpu_scene.h"
+#include "tracer/image_lights.h"
 #include "tracer/gpu_textures.h"
 #include "vk/device_info.h"
 
@@ -28,10 +29,12 @@ void printScene(const InfoOptions& o) {
     RenderSpace space = deriveRenderSpace(scene);
     checkEnvironmentMaps(scene);  // the errors a render would give for its maps
     checkTextureImages(scene);    // ... and for its texture images
-    int point = 0, spot = 0, distant = 0, infinite = 0, image = 0;
+    checkImageLights(scene);      // ... and its goniometric and projection lights' images
+    int point = 0, spot = 0, imageLights = 0, distant = 0, infinite = 0, image = 0;
     for (const Light& l : scene.lights) {
         point += l.kind == LightKind::Point;
         spot += l.kind == LightKind::Spot;
+        imageLights += l.kind == LightKind::Goniometric || l.kind == LightKind::Projection;
         distant += l.kind == LightKind::Distant;
         infinite += l.kind == LightKind::Infinite || l.kind == LightKind::ImageInfinite;
         image += l.kind == LightKind::ImageInfinite;
@@ -46,8 +49,8 @@ void printScene(const InfoOptions& o) {
     for (int i = 0; i < space.D(); ++i) fmt::print("  {:<3} {}\n", dimName(space.dims[i]), space.reasons[i]);
     fmt::print("shapes: {}\n", scene.shapes.size());
     fmt::print("triangles: {}\n", scene.triangleCount());
-    fmt::print("lights: {} area, {} point, {} spot, {} distant, {} infinite ({} image)\n", scene.areaLightCount(),
-               point, spot, distant, infinite, image);
+    fmt::print("lights: {} area, {} point, {} spot, {} goniometric or projection, {} distant, {} infinite ({} image)\n",
+               scene.areaLightCount(), point, spot, imageLights, distant, infinite, image);
     if (scene.integratorName.empty())
         fmt::print("integrator: {}\n", noIntegratorNote());
     else if (scene.maxDepth == 1)

@@ -1,5 +1,6 @@
 // pbrt_lights.cpp — AreaLightSource "diffuse" (attached to following shapes in the
-// attribute scope) and LightSource point / distant / infinite (constant).
+// attribute scope) and LightSource point / spot / goniometric / projection /
+// distant / infinite (constant or an image).
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -32,6 +33,76 @@ glm::vec3 scaledEmission(const glm::vec3& colour, float scale, const char* colou
 // magnitude emits luminance 1 × scale, in the colour its CIE XYZ has (cie.h).
 glm::vec3 emissionParam(Context& ctx, ParamList& params, const std::string& name, const SourceLoc& at) {
     return colorParam(ctx, params, name, glm::vec3(1.0f), at, SpectrumRole::Illuminant);
+}
+
+// A point light's world position, m · from, within kdar's coordinate range.
+glm::vec3 lightPosition(const glm::mat4& m, const glm::vec3& from, ParamList& params, const SourceLoc& at) {
+    const glm::vec3 position = glm::vec3(m * glm::vec4(from, 1.0f));
+    if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z))
+        fail(at, params.context() + ": the light's position overflows single precision under the current transform");
+    const float far = std::max({std::fabs(position.x), std::fabs(position.y), std::fabs(position.z)});
+    if (far > kMaxSceneCoordinate)
+        fail(params.where("from", at), params.context() + ": the light's position reaches the world coordinate " +
+                                           fmt::format("{:g}", double(far)) +
+                                           "; kdar traces coordinates up to 1e18 (Embree's limit is 1.8e18): "
+                                           "scale the scene down");
+    return position;
+}
+
+// The current transform's linear part, refused where it cannot be inverted.
+void requireInvertible(const glm::mat4& m, ParamList& params, const SourceLoc& at, const char* purpose) {
+    const float det = glm::determinant(glm::mat3(m));
+    if (!(std::fabs(det) > 1e-30f) || !std::isfinite(det))
+        fail(at, params.context() + ": the current transform is singular (determinant " + fmt::format("{:g}", double(det)) +
+                     "): it cannot " + purpose);
+}
+
+// A light's image file: resolved beside the scene, present, OpenEXR or PNG
+// (what tracer/texture_images.cpp reads).
+std::string lightImageFile(Context& ctx, ParamList& params, const SourceLoc& at, bool exrOnly) {
+    const SourceLoc fAt = params.where("filename", at);
+    const std::string name = params.getString("filename", "");
+    const std::string file = ctx.resolve(name, fAt, params.context());
+    std::string ext = std::filesystem::path(name).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (exrOnly && ext != ".exr")
+        fail(fAt, params.context() + ": \"" + name + "\": kdar reads environment maps in OpenEXR (.exr)");
+    if (ext != ".exr" && ext != ".png")
+        fail(fAt, params.context() + ": \"" + name + "\": kdar reads a light's image in OpenEXR (.exr) or PNG (.png)");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) fail(fAt, params.context() + ": cannot open \"" + file + "\"");
+    ctx.scene.inputFiles.push_back(file);
+    return file;
+}
+
+// pbrt-v4's GoniometricLight ("I", "scale", "power", "filename": a square
+// equal-area image of the intensity over directions) and ProjectionLight
+// ("scale", "power", "fov", "filename": an image projected through a pinhole
+// along the light's +z): point lights at the CTM's origin.
+void imageLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at, Light& light) {
+    const bool gonio = type == "goniometric";
+    light.kind = gonio ? LightKind::Goniometric : LightKind::Projection;
+    const float scale = params.getFloat("scale", 1.0f);
+    light.power = params.getFloat("power", -1.0f);
+    if (gonio) {
+        light.radiance = scaledEmission(emissionParam(ctx, params, "I", at), scale, "I", params, at);
+    } else {
+        light.fovDegrees = params.getFloat("fov", 90.0f);
+        if (!(light.fovDegrees > 0.0f && light.fovDegrees < 180.0f))
+            fail(params.where("fov", at), params.context() + ": fov must lie in (0, 180) degrees");
+        light.radiance = glm::vec3(scale);
+    }
+    if (params.has("filename")) {
+        light.filename = lightImageFile(ctx, params, at, false);
+    } else if (gonio) {  // pbrt-v4 warns and renders the light without an image: it emits nothing
+        ctx.approximate(at, params.context() + ": no \"filename\": the light emits nothing (pbrt-v4 warns the same)");
+        light.radiance = glm::vec3(0.0f);
+    } else {
+        fail(at, params.context() + ": a projection light needs a \"string filename\" (pbrt-v4 requires one)");
+    }
+    light.lightToWorld = ctx.gs.ctm[0];
+    requireInvertible(light.lightToWorld, params, at, "orient the light's image");
+    light.position = lightPosition(light.lightToWorld, glm::vec3(0.0f), params, at);
 }
 
 }  // namespace
@@ -100,15 +171,9 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         const float power = params.getFloat("power", -1.0f);
         if (power > 0.0f) scale = float(double(scale) * double(power) / ke);
         light.radiance = scaledEmission(I, scale, power > 0.0f ? "I times power / k_e" : "I", params, at);
-        light.position = glm::vec3(m * glm::vec4(from, 1.0f));
-        if (!std::isfinite(light.position.x) || !std::isfinite(light.position.y) || !std::isfinite(light.position.z))
-            fail(at, params.context() + ": the light's position overflows single precision under the current transform");
-        const float far = std::max({std::fabs(light.position.x), std::fabs(light.position.y), std::fabs(light.position.z)});
-        if (far > kMaxSceneCoordinate)
-            fail(params.where("from", at), params.context() + ": the light's position reaches the world coordinate " +
-                                               fmt::format("{:g}", double(far)) +
-                                               "; kdar traces coordinates up to 1e18 (Embree's limit is 1.8e18): "
-                                               "scale the scene down");
+        light.position = lightPosition(m, from, params, at);
+    } else if (type == "goniometric" || type == "projection") {
+        imageLight(ctx, type, params, at, light);
     } else if (type == "distant") {
         light.kind = LightKind::Distant;
         glm::vec3 L = emissionParam(ctx, params, "L", at);
@@ -122,38 +187,26 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         light.direction = d / len;
     } else if (type == "infinite" && params.has("filename")) {
         light.kind = LightKind::ImageInfinite;
-        const SourceLoc fAt = params.where("filename", at);
         if (params.has("L")) fail(params.where("L", at), params.context() + ": give either \"L\" or \"filename\", not both");
         // Before the file is looked for (the same words as ParamList::finish's for a constant light).
         if (params.has("portal"))
             fail(params.where("portal", at), "unsupported parameter \"portal\" for " + params.context() +
                                                  ": kdar has no portal infinite lights (docs/scene-format.md)");
-        const std::string name = params.getString("filename", "");
         const float scale = params.getFloat("scale", 1.0f);
         if (const Param* q = params.consume("illuminance"))
             ctx.approximate(q->loc, params.context() + ": 'illuminance' ignored (the map is used at its own scale)");
-        light.filename = ctx.resolve(name, fAt, params.context());
-        std::string ext = std::filesystem::path(name).extension().string();
-        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-        if (ext != ".exr")
-            fail(fAt, params.context() + ": \"" + name + "\": kdar reads environment maps in OpenEXR (.exr)");
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(light.filename, ec))
-            fail(fAt, params.context() + ": cannot open \"" + light.filename + "\"");
-        ctx.scene.inputFiles.push_back(light.filename);
+        light.filename = lightImageFile(ctx, params, at, true);
         light.radiance = glm::vec3(scale);
         light.lightToWorld = m;
-        const float det = glm::determinant(glm::mat3(m));
-        if (!(std::fabs(det) > 1e-30f) || !std::isfinite(det))
-            fail(at, params.context() + ": the current transform is singular (determinant " + fmt::format("{:g}", double(det)) +
-                         "): it cannot orient an environment map");
+        requireInvertible(m, params, at, "orient an environment map");
     } else if (type == "infinite") {
         light.kind = LightKind::Infinite;
         glm::vec3 L = emissionParam(ctx, params, "L", at);
         float scale = params.getFloat("scale", 1.0f);
         light.radiance = scaledEmission(L, scale, "L", params, at);
     } else {
-        fail(at, "unsupported light type \"" + type + "\" (kdar supports point, spot, distant, infinite)");
+        fail(at, "unsupported light type \"" + type +
+                     "\" (kdar supports point, spot, goniometric, projection, distant, infinite)");
     }
     params.finish();
     // Colours are checked non-negative already; only a negative scale can get here.

@@ -191,7 +191,7 @@ struct Shape {
     bool isAreaLight() const { return emission != glm::vec3(0.0f); }
 };
 
-enum class LightKind { Point, Distant, Infinite, ImageInfinite, Spot };
+enum class LightKind { Point, Distant, Infinite, ImageInfinite, Spot, Goniometric, Projection };
 
 struct Light {
     LightKind kind = LightKind::Point;
@@ -208,8 +208,14 @@ struct Light {
     // ImageInfinite (pbrt-v4's ImageInfiniteLight): an equal-area square
     // environment map (OpenEXR), read when the scene is flattened for the
     // tracers (gpu_scene.cpp); radiance holds pbrt's "scale".
-    std::string filename;                  // resolved path
+    // Goniometric, Projection (pbrt-v4's): point lights at the CTM's origin
+    // whose intensity is an image over directions (tracer/image_lights.h),
+    // read when the scene is flattened; radiance holds I × scale (goniometric)
+    // or scale (projection), before "power" (> 0: applied with the image).
+    std::string filename;                  // resolved path (empty: a goniometric light without one)
     glm::mat4 lightToWorld{1.0f};          // the CTM at the LightSource
+    float power = -1.0f;                   // Goniometric, Projection: pbrt's "power"
+    float fovDegrees = 90.0f;              // Projection: the image's field of view (its shorter axis)
     std::string where;
 };
 

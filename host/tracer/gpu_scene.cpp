@@ -1,6 +1,7 @@
 // gpu_scene.cpp — Scene → flat buffers (see gpu_scene.h, docs/tracers.md).
 #include "tracer/gpu_scene.h"
 #include "tracer/gpu_textures.h"
+#include "tracer/image_lights.h"
 
 #include <algorithm>
 #include <cmath>
@@ -474,6 +475,8 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                 g = appendEnvironmentMap(l, out.images);
                 hasEnv = true;
                 break;
+            case LightKind::Goniometric: g = appendGoniometricLight(l, out.images); break;
+            case LightKind::Projection: g = appendProjectionLight(l, out.images); break;
         }
         out.lights.push_back(g);
     }
@@ -481,7 +484,9 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                                  uint32_t(out.areaLights.size()), seed);
     out.info.env = glm::vec4(env, hasEnv ? 1.0f : 0.0f);
     for (const Light& l : scene.lights)
-        if (l.kind == LightKind::Point || l.kind == LightKind::Spot) grow(l.position);
+        if (l.kind == LightKind::Point || l.kind == LightKind::Spot || l.kind == LightKind::Goniometric ||
+            l.kind == LightKind::Projection)
+            grow(l.position);
     grow(glm::vec3(cam.cameraToWorld.start[3]));
     grow(glm::vec3(cam.cameraToWorld.end[3]));
     out.info.scale = glm::vec4(extent > 0.0f && extent < 1.0f ? extent : 1.0f, 0.0f, 0.0f, 0.0f);

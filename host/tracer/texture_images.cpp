@@ -27,13 +27,13 @@ bool endsWith(std::string s, const std::string& suffix) {
 
 // The raw samples (png_raw.cpp), decoded by the texture's encoding: sRGB by
 // default for PNG (pbrt-v4's rule), else linear or a gamma; 8 or 16 bits.
-TextureImage readPng(const std::string& path, const Texture& t, const std::string& where) {
+TextureImage readPng(const std::string& path, const Texture& t, const std::string& where, const std::string& noun) {
     std::string bytes, why;
-    if (!readInputFile(path, std::uint64_t(1) << 31, "kdar's limit of 2 GiB for a texture file", bytes, why))
-        throw Error(where + ": cannot read texture \"" + path + "\": " + why);
+    if (!readInputFile(path, std::uint64_t(1) << 31, "kdar's limit of 2 GiB for a " + noun + " file", bytes, why))
+        throw Error(where + ": cannot read " + noun + " \"" + path + "\": " + why);
     PngRaw raw;
     if (!readPngRaw(bytes, std::uint64_t(kMaxImagePixels), raw, why))
-        throw Error(where + ": texture \"" + path + "\" cannot be decoded as PNG: " + why);
+        throw Error(where + ": " + noun + " \"" + path + "\" cannot be decoded as PNG: " + why);
     const int levels = raw.bitDepth == 16 ? 65536 : 256;
     std::vector<float> lut(static_cast<std::size_t>(levels));
     for (int v = 0; v < levels; ++v) {
@@ -52,12 +52,13 @@ TextureImage readPng(const std::string& path, const Texture& t, const std::strin
     return img;
 }
 
-TextureImage readExrTexture(const std::string& path, const Texture& t, const std::string& where) {
+TextureImage readExrTexture(const std::string& path, const Texture& t, const std::string& where,
+                            const std::string& noun) {
     Image e;
     try {
         e = readExr(path);
     } catch (const Error& err) {
-        throw Error(where + ": texture: " + err.what());
+        throw Error(where + ": " + noun + ": " + err.what());
     }
     TextureImage img;
     img.width = e.width;
@@ -66,7 +67,7 @@ TextureImage readExrTexture(const std::string& path, const Texture& t, const std
     for (size_t i = 0; i < img.rgb.size(); ++i) {
         const float v = img.rgb[i];
         if (!std::isfinite(v))
-            throw Error(fmt::format("{}: texture \"{}\": texel ({}, {}) is {}: texels must be finite", where, path,
+            throw Error(fmt::format("{}: {} \"{}\": texel ({}, {}) is {}: texels must be finite", where, noun, path,
                                     (i / 3) % size_t(img.width), (i / 3) / size_t(img.width), double(v)));
         // A linear file is taken as it is; an encoded one decoded (pbrt applies
         // an "encoding" to 8-bit data only; kdar to any, as asked).
@@ -76,17 +77,14 @@ TextureImage readExrTexture(const std::string& path, const Texture& t, const std
     return img;
 }
 
-}  // namespace
-
-TextureImage readTextureImage(const Texture& t) {
-    const std::string where = t.where + ": Texture \"" + t.name + "\"";
+TextureImage readImageFile(const Texture& t, const std::string& where, const std::string& noun) {
     TextureImage img;
-    if (endsWith(t.filename, ".png")) img = readPng(t.filename, t, where);
-    else if (endsWith(t.filename, ".exr")) img = readExrTexture(t.filename, t, where);
+    if (endsWith(t.filename, ".png")) img = readPng(t.filename, t, where, noun);
+    else if (endsWith(t.filename, ".exr")) img = readExrTexture(t.filename, t, where, noun);
     else
-        throw Error(where + ": texture \"" + t.filename + "\": kdar reads .exr and .png textures (convert others, "
-                            "e.g. with oiiotool from Debian's openimageio-tools)");
-    if (img.width <= 0 || img.height <= 0) throw Error(where + ": texture \"" + t.filename + "\" has no pixels");
+        throw Error(where + ": " + noun + " \"" + t.filename + "\": kdar reads .exr and .png " + noun +
+                    "s (convert others, e.g. with oiiotool from Debian's openimageio-tools)");
+    if (img.width <= 0 || img.height <= 0) throw Error(where + ": " + noun + " \"" + t.filename + "\" has no pixels");
     // Negative texels stay (pbrt clamps after the bilinear blend, as texture.h
     // does); values below FLT_MIN become 0: no denormal reaches the devices.
     for (float& v : img.rgb)
@@ -94,6 +92,19 @@ TextureImage readTextureImage(const Texture& t) {
     if (t.isFloat)
         for (size_t p = 0; p < img.rgb.size(); p += 3) img.rgb[p + 1] = img.rgb[p + 2] = img.rgb[p];
     return img;
+}
+
+}  // namespace
+
+TextureImage readTextureImage(const Texture& t) {
+    return readImageFile(t, t.where + ": Texture \"" + t.name + "\"", "texture");
+}
+
+TextureImage readLightImage(const std::string& path, const std::string& where) {
+    Texture t;
+    t.kind = TextureKind::Image;
+    t.filename = path;
+    return readImageFile(t, where, "image");
 }
 
 }  // namespace kdar

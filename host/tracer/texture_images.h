@@ -19,5 +19,8 @@ struct TextureImage {
 
 // Throws kdar::Error naming the texture's definition and the file.
 TextureImage readTextureImage(const Texture& t);
+// A light's image (goniometric, projection) by the same rules, PNG as sRGB;
+// errors start with `where`.
+TextureImage readLightImage(const std::string& path, const std::string& where);
 
 }  // namespace kdar

@@ -25,7 +25,13 @@
 //                                  each TR_LIGHT_SPOT light's 14 floats at GpuLight::kind.y:
 //                                  [0, 9) world→light rows (the CTM's inverse linear part),
 //                                  [9, 12) its axis in light space, 12 cos falloff end,
-//                                  13 cos falloff start
+//                                  13 cos falloff start;
+//                                  each TR_LIGHT_GONIOMETRIC light's at kind.y: [0, 9) world→light
+//                                  rows (pbrt's y/z swap included), then N² intensities (N = kind.z,
+//                                  rows top first); each TR_LIGHT_PROJECTION light's at kind.y:
+//                                  [0, 9) world→light rows (pbrt's y flip included), 9 1/tan(fov/2),
+//                                  10, 11 the screen's half width and height, then rgb texels of
+//                                  kind.z × kind.w (rows top first)
 #ifndef KDAR_TRACER_SCENE_ABI_H
 #define KDAR_TRACER_SCENE_ABI_H
 #include "../prelude.h"
@@ -63,6 +69,8 @@
 #define TR_LIGHT_INFINITE 2u
 #define TR_LIGHT_IMAGE 3u  // equal-area environment map in kdarImages (envmap.h, shading.h)
 #define TR_LIGHT_SPOT 4u   // a point light with pbrt-v4's smoothstep cone (shading.h trSpotFalloff)
+#define TR_LIGHT_GONIOMETRIC 5u  // a point light times an equal-area image of directions (trGoniometricIntensity)
+#define TR_LIGHT_PROJECTION 6u   // a point light projecting an image through a pinhole (trProjectionIntensity)
 #define TR_BVH_STACK 64
 #define TR_INF_T 3.0e38f
 #define TR_PI 3.14159265358979f

@@ -199,6 +199,38 @@ KDAR_FN PRECISE float trSpotFalloff(uint l, vec3 v) {
     return t * t * (3.0f - 2.0f * t);
 }
 
+// pbrt-v4's GoniometricLight toward v = p − light position: the nearest
+// texel of its equal-area image at the light-space direction (scene_abi.h),
+// as trEnvTexel finds an environment map's.
+KDAR_FN PRECISE float trGoniometricIntensity(uint l, vec3 v) {
+    return kdarImages[kdarLights[l].kind.y + 9u + trEnvTexel(l, v)];
+}
+
+// pbrt-v4's ProjectionLight toward v: the light-space direction projected
+// through a pinhole at tan(fov/2) onto the screen; outside it, or within
+// pbrt's hither (z below 1e-3 of the unit direction), nothing; inside, the
+// nearest texel (rows top first, the screen's −y at the top).
+KDAR_FN PRECISE vec3 trProjectionIntensity(uint l, vec3 v) {
+    uint o = kdarLights[l].kind.y;
+    PRECISE float lx = (kdarImages[o + 0u] * v.x + kdarImages[o + 1u] * v.y) + kdarImages[o + 2u] * v.z;
+    PRECISE float ly = (kdarImages[o + 3u] * v.x + kdarImages[o + 4u] * v.y) + kdarImages[o + 5u] * v.z;
+    PRECISE float lz = (kdarImages[o + 6u] * v.x + kdarImages[o + 7u] * v.y) + kdarImages[o + 8u] * v.z;
+    PRECISE float len = sqrt((lx * lx + ly * ly) + lz * lz);
+    if (!(lz >= 1.0e-3f * len) || !(len > 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
+    PRECISE float sx = kdarImages[o + 9u] * lx / lz;
+    PRECISE float sy = kdarImages[o + 9u] * ly / lz;
+    float hx = kdarImages[o + 10u];
+    float hy = kdarImages[o + 11u];
+    if (!(sx >= -hx && sx <= hx && sy >= -hy && sy <= hy)) return vec3(0.0f, 0.0f, 0.0f);
+    uint w = kdarLights[l].kind.z;
+    uint h = kdarLights[l].kind.w;
+    PRECISE float fu = (sx + hx) / (2.0f * hx);
+    PRECISE float fv = (sy + hy) / (2.0f * hy);
+    uint i = min(uint(fu * float(w)), w - 1u);
+    uint j = min(uint(fv * float(h)), h - 1u);
+    return trImageVec3(o + 12u + 3u * (j * w + i));
+}
+
 KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial m, vec3 p, vec3 ng, vec3 ns, bool front,
                            vec3 wo, float time, bool bounces) {
     PRECISE vec3 sum = vec3(0.0f, 0.0f, 0.0f);
@@ -249,7 +281,8 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
             uint kind = kdarLights[l].kind.x;
             L = trXyz(kdarLights[l].radiance);
             PRECISE vec3 lv = trXyz(kdarLights[l].vec);
-            if (kind == TR_LIGHT_POINT || kind == TR_LIGHT_SPOT) {
+            if (kind == TR_LIGHT_POINT || kind == TR_LIGHT_SPOT || kind == TR_LIGHT_GONIOMETRIC ||
+                kind == TR_LIGHT_PROJECTION) {
                 PRECISE vec3 v = lv - p;
                 PRECISE float d2 = trDot(v, v);
                 if (!(d2 > 1.0e-36f)) continue;
@@ -257,6 +290,14 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
                     PRECISE float falloff = trSpotFalloff(l, -v);
                     if (!(falloff > 0.0f)) continue;
                     L = L * falloff;
+                } else if (kind == TR_LIGHT_GONIOMETRIC) {
+                    PRECISE float g = trGoniometricIntensity(l, -v);
+                    if (!(g > 0.0f)) continue;
+                    L = L * g;
+                } else if (kind == TR_LIGHT_PROJECTION) {
+                    PRECISE vec3 c = trProjectionIntensity(l, -v);
+                    if (!(c.x > 0.0f || c.y > 0.0f || c.z > 0.0f)) continue;
+                    L = L * c;
                 }
                 wi = v / sqrt(d2);
                 den = d2;
