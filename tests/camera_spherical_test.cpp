@@ -133,8 +133,8 @@ TEST(CameraSpherical, ParametersAsPbrtReadsThem) {
                          {"c.pbrt:1:", "unknown mapping \"cube\"", "equalarea", "equirectangular"});
     test::expectMentions(test::parseError("Camera \"spherical\" \"float fov\" 45\nWorldBegin\n", "c.pbrt"),
                          {"c.pbrt:1:", "fov"});
-    test::expectMentions(test::parseError("Camera \"realistic\"\nWorldBegin\n", "c.pbrt"),
-                         {"unsupported camera type \"realistic\"", "\"spherical\""});
+    test::expectMentions(test::parseError("Camera \"fisheye\"\nWorldBegin\n", "c.pbrt"),
+                         {"unsupported camera type \"fisheye\"", "\"spherical\""});
 }
 
 }  // namespace

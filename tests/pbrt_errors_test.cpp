@@ -126,8 +126,8 @@ TEST(PbrtErrors, UnsupportedTypes) {
     expectError(W + "LightSource \"portal\"\n", {"bad.pbrt:2:1:", "unsupported light type \"portal\"",
                                                  "kdar supports point, spot, goniometric, projection, distant, infinite"});
     expectError(W + "AreaLightSource \"fancy\"\n", {"bad.pbrt:2:1:", "\"fancy\""});
-    expectError("Camera \"realistic\"\n" + W, {"bad.pbrt:1:1:", "unsupported camera type \"realistic\"",
-                                             "kdar supports \"perspective\", \"orthographic\" and \"spherical\""});
+    expectError("Camera \"thinlens\"\n" + W, {"bad.pbrt:1:1:", "unsupported camera type \"thinlens\"",
+                                              "kdar supports \"perspective\", \"orthographic\", \"spherical\" and \"realistic\""});
     expectError("Film \"spectral\"\n" + W, {"bad.pbrt:1:1:", "unsupported film type \"spectral\""});
     expectError("Sampler \"magic\"\n" + W, {"bad.pbrt:1:1:", "\"magic\""});
     expectError(W + "LightSource \"infinite\" \"string filename\" \"sky.exr\"\n",

@@ -14,5 +14,6 @@ target_sources(kdar_tests PRIVATE
   tracer_image_lights_test.cpp
   camera_orthographic_test.cpp
   camera_spherical_test.cpp
+  camera_realistic_test.cpp
   tracer_layered_test.cpp
 )

@@ -223,6 +223,41 @@ TEST(VulkanCrosscheckCli, ASphericalCameraIsBitIdenticalInBothMappings) {
     }
 }
 
+// pbrt-v4's realistic camera: rays through a lens system of two spherical
+// interfaces and a stop (lens.h), a crop window, a moving camera; every
+// stage bit-identical.
+TEST(VulkanCrosscheckCli, ARealisticCameraIsBitIdentical) {
+    kdar::test::TempDir dir("kdar-realistic-xc");
+    std::FILE* lens = std::fopen(dir.file("lens.dat").c_str(), "w");
+    ASSERT_NE(lens, nullptr);
+    std::fputs("# radius thickness eta diameter (mm)\n35 4 1.6 24\n-60 3 1 24\n0 30 0 16\n", lens);
+    std::fclose(lens);
+    std::FILE* f = std::fopen(dir.file("realistic.pbrt").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("LookAt 0 1 -4  0 0.5 0  0 1 0\n"
+               "ActiveTransform EndTime\n Translate 0.05 0 0\nActiveTransform All\n"
+               "Camera \"realistic\" \"string lensfile\" \"lens.dat\" \"float focusdistance\" 4 "
+               "\"float aperturediameter\" 12\n"
+               "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 18 \"float diagonal\" 30 "
+               "\"float cropwindow\" [0.1 0.9 0 1] \"string filename\" \"r.exr\"\n"
+               "WorldBegin\n"
+               "LightSource \"infinite\" \"rgb L\" [0.3 0.3 0.3]\n"
+               "AttributeBegin\n AreaLightSource \"diffuse\" \"rgb L\" [4 4 4]\n"
+               " Shape \"trianglemesh\" \"point3 P\" [-1 3 -1  1 3 -1  1 3 1  -1 3 1] \"integer indices\" [0 1 2 0 2 3]\n"
+               "AttributeEnd\n"
+               "Material \"diffuse\" \"rgb reflectance\" [0.5 0.6 0.4]\n"
+               "Shape \"trianglemesh\" \"point3 P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5] \"integer indices\" [0 2 1 0 3 2]\n"
+               "AttributeBegin\n Translate 0 0.5 0\n Material \"conductor\" \"float roughness\" 0.1\n"
+               " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n",
+               f);
+    std::fclose(f);
+    CliRun r = kdarCli("crosscheck " + dir.file("realistic.pbrt") + " --spp 4 --seed 3 --u0 8 --device " +
+                       testDeviceName());
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    for (const char* stage : {"trace:  bit-identical", "stage1: bit-identical", "waves:  bit-identical", "image:  bit-identical"})
+        EXPECT_TRUE(contains(r.output, stage)) << "no '" << stage << "'\n" << r.output;
+}
+
 TEST(VulkanCrosscheckCli, TraceSamplesCapsTheTraceCheck) {
     CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/soft_shadows.pbrt --res 20x10 " +
                        "--spp 2 --trace-samples 123 --device " + testDeviceName());

@@ -31,7 +31,7 @@ RenderSpace deriveRenderSpace(const Scene& scene) {
         if (movesDuringShutter(s.objectToWorld, scene.camera))
             timeReason = fmt::format("the shape at {} moves during the shutter", s.where);
     }
-    bool lens = scene.camera.lensRadius > 0.0f;
+    bool lens = scene.camera.lensRadius > 0.0f || scene.camera.realistic;
     std::string lightReason;
     int areaLights = scene.areaLightCount();
     if (areaLights > 0) {
@@ -49,7 +49,8 @@ RenderSpace deriveRenderSpace(const Scene& scene) {
             case Dim::Time: space.reasons[i] = timeReason; break;
             case Dim::LensU:
             case Dim::LensV:
-                space.reasons[i] = fmt::format("lens radius {} > 0", scene.camera.lensRadius);
+                space.reasons[i] = scene.camera.realistic ? std::string("a realistic camera's exit pupil")
+                                                          : fmt::format("lens radius {} > 0", scene.camera.lensRadius);
                 break;
             case Dim::LightS:
             case Dim::LightT: space.reasons[i] = lightReason; break;

@@ -61,6 +61,8 @@ struct Context {
     std::map<std::string, int> floatTextures, spectrumTextures;  // Texture names → Scene::textures
     std::vector<SourceLoc> includedFrom;  // the Include directives being read, outermost first
     SourceLoc worldBeginAt;
+    SourceLoc realisticAt;      // a realistic camera's "lensfile" parameter
+    std::string realisticFile;  // ... as written
     float transformStart = 0.0f, transformEnd = 1.0f;
     bool inWorld = false;
     int includeDepth = 0;

@@ -114,6 +114,9 @@ void setFilm(Context& ctx, const std::string& type, ParamList& p, const SourceLo
     if (f.height <= 0 || f.height > 65536)
         fail(p.where("yresolution", at), "Film: yresolution must lie in 1..65536, got " + std::to_string(f.height));
     f.filename = p.getString("filename", f.filename);
+    f.diagonal = p.getFloat("diagonal", 35.0f);
+    if (!(f.diagonal > 0.0f) || !std::isfinite(f.diagonal))
+        fail(p.where("diagonal", at), context + ": diagonal must be finite and > 0 (mm)");
     sensorParams(ctx, p, context, at);
     maxComponentParam(ctx, p, context, at);
     cropWindowParam(p, context, at, f);

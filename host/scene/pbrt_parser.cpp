@@ -13,6 +13,8 @@
 #include "kdar/error.h"
 #include "kdar/limits.h"
 #include "scene/input_file.h"
+#include "scene/lens_system.h"
+#include "scene/pbrt_spectra.h"
 #include "scene/pbrt_context.h"
 #include "scene/scene_sniff.h"
 #include "scene/suggest.h"
@@ -421,17 +423,48 @@ private:
                                  what, size));
     }
 
+    // pbrt-v4's RealisticCamera: "lensfile" (read now), "aperturediameter" (mm,
+    // 1), "focusdistance" (10); the lens system is built at the end of parsing.
+    void realisticParams(ParamList& p, const SourceLoc& at, Camera& c) {
+        const std::string context = "Camera \"realistic\"";
+        if (!p.has("lensfile")) fail(at, context + ": needs a \"string lensfile\" (pbrt-v4 requires one)");
+        const SourceLoc fAt = p.where("lensfile", at);
+        const std::string file = p.getString("lensfile", "");
+        const std::string path = ctx_.resolve(file, fAt, context);
+        std::string text, why;
+        if (!readInput(path, kMaxSpectrumFileBytes, "kdar's limit of 1 MiB for a lens file", text, why))
+            fail(fAt, context + ": lens file \"" + file + "\": " + why);
+        c.lensTable = parseFloatFile(text, why);
+        if (!why.empty()) fail(fAt, context + ": lens file \"" + file + "\": " + why);
+        ctx_.scene.inputFiles.push_back(path);
+        ctx_.realisticAt = fAt;
+        ctx_.realisticFile = file;
+        c.apertureDiameter = p.getFloat("aperturediameter", 1.0f);
+        if (!(c.apertureDiameter > 0.0f) || !std::isfinite(c.apertureDiameter))
+            fail(p.where("aperturediameter", at), context + ": aperturediameter must be finite and > 0 (mm)");
+        c.focalDistance = p.getFloat("focusdistance", 10.0f);
+        if (!(c.focalDistance > 0.0f) || !std::isfinite(c.focalDistance))
+            fail(p.where("focusdistance", at), context + ": focusdistance must be finite and > 0");
+        if (p.has("aperture"))
+            fail(p.where("aperture", at), "unsupported parameter \"aperture\" for " + context +
+                                              ": kdar's realistic camera has a circular aperture stop (no aperture "
+                                              "shape or image)");
+    }
+
     void camera(Lexer& lex, const Token& d) {
         requireWorld(d, false);
         std::string type = stringArg(lex, d, "camera type");
         ParamList p = parseParams(lex, "Camera \"" + type + "\"");
-        if (type != "perspective" && type != "orthographic" && type != "spherical")
+        if (type != "perspective" && type != "orthographic" && type != "spherical" && type != "realistic")
             fail(d.loc, "unsupported camera type \"" + type +
-                            "\" (kdar supports \"perspective\", \"orthographic\" and \"spherical\")");
+                            "\" (kdar supports \"perspective\", \"orthographic\", \"spherical\" and \"realistic\")");
         Camera& c = ctx_.scene.camera;
         c.orthographic = type == "orthographic";
         c.spherical = Camera::Spherical::No;
-        if (type == "spherical") {
+        c.realistic = type == "realistic";
+        if (c.realistic) {
+            realisticParams(p, d.loc, c);
+        } else if (type == "spherical") {
             const std::string mapping = p.getString("mapping", "equalarea");
             if (mapping != "equalarea" && mapping != "equirectangular")
                 fail(p.where("mapping", d.loc), "Camera \"spherical\": unknown mapping \"" + mapping +
@@ -457,7 +490,8 @@ private:
             if (!(c.fovDegrees > 0.0f && c.fovDegrees < 180.0f))
                 fail(p.where("fov", d.loc), "Camera: fov must lie in (0, 180) degrees");
         }
-        c.lensRadius = c.spherical == Camera::Spherical::No ? p.getFloat("lensradius", 0.0f) : 0.0f;
+        const bool thinLens = c.spherical == Camera::Spherical::No && !c.realistic;
+        c.lensRadius = thinLens ? p.getFloat("lensradius", 0.0f) : 0.0f;
         if (c.lensRadius < 0.0f) fail(p.where("lensradius", d.loc), "Camera: lensradius must be >= 0");
         if (c.orthographic && c.lensRadius > 0.0f)
             ctx_.approximate(p.where("lensradius", d.loc),
@@ -468,8 +502,10 @@ private:
         if (c.lensRadius > kMaxSceneCoordinate)
             fail(p.where("lensradius", d.loc), "Camera: lensradius must be <= 1e18 (rays start on the lens, and single "
                                                "precision ray origins beyond 1.8e18 cannot be traced)");
-        c.focalDistance = c.spherical == Camera::Spherical::No ? p.getFloat("focaldistance", 1e6f) : 1e6f;
-        if (!(c.focalDistance > 0.0f)) fail(p.where("focaldistance", d.loc), "Camera: focaldistance must be > 0");
+        if (!c.realistic) {
+            c.focalDistance = thinLens ? p.getFloat("focaldistance", 1e6f) : 1e6f;
+            if (!(c.focalDistance > 0.0f)) fail(p.where("focaldistance", d.loc), "Camera: focaldistance must be > 0");
+        }
         c.shutterOpen = p.getFloat("shutteropen", 0.0f);
         c.shutterClose = p.getFloat("shutterclose", 1.0f);
         // pbrt-v4 refuses it too (scene.cpp: "the shutter does not open"), before
@@ -520,6 +556,20 @@ private:
     Context& ctx_;
 };
 
+// The realistic camera's lens system, now that the Film's diagonal is known.
+void finishRealisticCamera(Context& ctx) {
+    Camera& c = ctx.scene.camera;
+    if (!c.realistic) return;
+    LensSystem lens;
+    std::string why, note;
+    if (!buildLensSystem(c.lensTable, c.apertureDiameter, c.focalDistance, double(ctx.scene.film.diagonal) / 1000.0, lens,
+                         why, note))
+        fail(ctx.realisticAt, "Camera \"realistic\": lens file \"" + ctx.realisticFile + "\": " + why);
+    if (!note.empty()) ctx.approximate(ctx.realisticAt, "Camera \"realistic\": " + note);
+    c.lensElements = lens.elements;
+    c.exitPupilBounds = lens.exitPupilBounds;
+}
+
 Scene finishScene(Context& ctx, const std::string& path) {
     if (!ctx.stack.empty())
         fail(ctx.stack.back().at, std::string("missing ") + (ctx.stack.back().transformOnly ? "TransformEnd" : "AttributeEnd") +
@@ -528,6 +578,7 @@ Scene finishScene(Context& ctx, const std::string& path) {
     checkNamedMaterialsDefined(ctx);
     checkMixMaterials(ctx);
     applyImagingRatio(ctx);
+    finishRealisticCamera(ctx);
     // Not an error (pbrt renders it), but almost always a mistake worth a warning.
     if (ctx.scene.lights.empty() && ctx.scene.areaLightCount() == 0)
         ctx.approximate(ctx.worldBeginAt, "the scene has no lights (no LightSource, no AreaLightSource on a shape): "

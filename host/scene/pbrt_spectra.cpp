@@ -8,7 +8,7 @@
 
 namespace kdar::pbrt {
 
-std::vector<double> parseSpectrumFile(const std::string& text, std::string& why) {
+std::vector<double> parseFloatFile(const std::string& text, std::string& why) {
     std::vector<double> v;
     size_t i = 0;
     while (i < text.size()) {
@@ -31,6 +31,12 @@ std::vector<double> parseSpectrumFile(const std::string& text, std::string& why)
             i = end;
         }
     }
+    return v;
+}
+
+std::vector<double> parseSpectrumFile(const std::string& text, std::string& why) {
+    std::vector<double> v = parseFloatFile(text, why);
+    if (!why.empty()) return {};
     if (v.empty() || v.size() % 2 != 0) {
         why = v.empty() ? "no wavelength/value pairs" : "an odd count of numbers (" + std::to_string(v.size()) + ")";
         return {};

@@ -21,6 +21,11 @@ std::vector<double> namedSpectrumPairs(const std::string& name);
 // Every name namedSpectrumPairs knows, in its table's order.
 std::vector<std::string> namedSpectrumNames();
 
+// The numbers of a text of numbers separated by white space, '#' to the end
+// of a line a comment (pbrt-v4's ReadFloatFile: .spd spectra, lens files);
+// empty with `why` set at the first word that is not a finite number.
+std::vector<double> parseFloatFile(const std::string& text, std::string& why);
+
 // The wavelength/value pairs of a pbrt .spd spectrum file's text: numbers
 // separated by white space, '#' to the end of a line a comment. Empty with
 // `why` set when the text is not an even, positive count of numbers with

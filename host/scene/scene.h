@@ -52,6 +52,15 @@ struct Camera {
     // film by pbrt's "mapping" (camera.h); no lens, no field of view.
     enum class Spherical { No, EqualArea, Equirectangular };
     Spherical spherical = Spherical::No;
+    // pbrt-v4's RealisticCamera: rays from the film through a lens system
+    // (shaders/tracer/lens.h), focused at focalDistance (pbrt's
+    // "focusdistance"), the lens dimensions sampling the exit pupil. Built at
+    // the end of parsing (scene/lens_system.h), when the Film's diagonal is known.
+    bool realistic = false;
+    std::vector<double> lensTable;        // the lens file's numbers (mm, eta)
+    float apertureDiameter = 1.0f;        // mm
+    std::vector<glm::vec4> lensElements;  // LensSystem::elements (metres)
+    std::vector<glm::vec4> exitPupilBounds;
 };
 
 struct Film {
@@ -59,6 +68,7 @@ struct Film {
     int height = 720;
     std::string filename = "kdar.exr";
     float iso = 100.0f;  // pbrt's PixelSensor: the image × exposure time × iso / 100 (applied to the emitters)
+    float diagonal = 35.0f;  // mm: the film's physical size (pbrt's "diagonal"; a realistic camera's only)
     // pbrt's cropwindow as pixel bounds [x0, x0 + w) × [y0, y0 + h) of the film
     // (ceil of the NDC corners × the resolution, as pbrt): kdar renders and
     // writes only that w × h image. The whole film when no crop is given.

@@ -8,6 +8,7 @@ set(KDAR_SCENE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/derive_space.cpp
   ${CMAKE_CURRENT_LIST_DIR}/gzip_input.cpp
   ${CMAKE_CURRENT_LIST_DIR}/input_file.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/lens_system.cpp
   ${CMAKE_CURRENT_LIST_DIR}/loop_subdiv.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_lexer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_params.cpp

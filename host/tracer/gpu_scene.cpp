@@ -305,6 +305,18 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         out.camera.shutter.w =
             cam.spherical == Camera::Spherical::EqualArea ? TR_CAMERA_SPHERICAL_EQUAL_AREA : TR_CAMERA_SPHERICAL_EQUIRECT;
     out.camera.crop = crop;
+    if (cam.realistic) {  // lens.h: the film's physical extent, the interfaces and the exit pupil bounds
+        const double filmW = double(width) / double(crop.z), filmH = double(height) / double(crop.w);
+        const double aspect = filmH / filmW, diagonal = double(scene.film.diagonal) / 1000.0;
+        const double x = std::sqrt(diagonal * diagonal / (1.0 + aspect * aspect));
+        out.camera.shutter.w = TR_CAMERA_REALISTIC;
+        out.camera.lens = glm::vec4(1.0f, 1.0f, 1.0f, 0.0f);
+        out.camera.realistic = glm::vec4(float(x), float(aspect * x), float(diagonal / 2.0), cam.lensElements.back().y);
+        const uint32_t first = uint32_t(out.images.size()), n = uint32_t(cam.lensElements.size());
+        for (const glm::vec4& e : cam.lensElements) out.images.insert(out.images.end(), {e.x, e.y, e.z, e.w});
+        for (const glm::vec4& b : cam.exitPupilBounds) out.images.insert(out.images.end(), {b.x, b.y, b.z, b.w});
+        out.camera.lensSystem = glm::uvec4(first, n, first + 4u * n, uint32_t(cam.exitPupilBounds.size()));
+    }
     out.timeMin = std::min(cam.shutterOpen, cam.shutterClose);
     out.timeMax = std::max(cam.shutterOpen, cam.shutterClose);
     if (cam.cameraToWorld.animated()) {

@@ -19,6 +19,10 @@
 #include "ray.h"
 #include "envmap.h"
 
+KDAR_FN bool trIsSpherical(GpuCamera cam) {
+    return cam.shutter.w == TR_CAMERA_SPHERICAL_EQUAL_AREA || cam.shutter.w == TR_CAMERA_SPHERICAL_EQUIRECT;
+}
+
 // pbrt-v4's SphericalCamera direction of film point (fx, fy) in [0,1)², before
 // its swap of y and z: the equal-area square (Clarberg), or θ = π·fy from +z
 // and φ = 2π·fx (sin and cos by trSinCosTurns: arithmetic only).
@@ -42,7 +46,7 @@ KDAR_FN void trCameraSpaceRay(GpuCamera cam, float sx, float sy, float su, float
     PRECISE float fy = cam.crop.y + sy * cam.crop.w;
     PRECISE float xs = (2.0f * fx - 1.0f) * cam.lens.y;
     PRECISE float ys = (1.0f - 2.0f * fy) * cam.lens.z;
-    if (cam.shutter.w >= TR_CAMERA_SPHERICAL_EQUAL_AREA) {  // spherical: from the origin, every direction
+    if (trIsSpherical(cam)) {  // spherical: from the origin, every direction
         PRECISE vec3 w = trSphericalDirection(cam.shutter.w, fx, fy);
         o = vec3(0.0f, 0.0f, 0.0f);
         d = trNormalize(vec3(w.x, w.z, w.y));  // pbrt's swap(dir.y, dir.z)
@@ -83,11 +87,8 @@ KDAR_FN void trCameraSpaceRay(GpuCamera cam, float sx, float sy, float su, float
 // World-space camera ray at time `time`. dirCam: the unit camera-space direction
 // (its z turns the hit's ray parameter into camera-space depth); for a
 // spherical camera +z, so that depth is the distance along the ray.
-KDAR_FN TrRay trCameraRay(GpuCamera cam, float sx, float sy, float su, float sv, float time,
-                          OUT(vec3) dirCam) {
-    vec3 oc;
-    vec3 dc;
-    trCameraSpaceRay(cam, sx, sy, su, sv, oc, dc);
+// A camera-space ray (oc, dc) in world space at `time`.
+KDAR_FN TrRay trCameraToWorld(GpuCamera cam, vec3 oc, vec3 dc, float time) {
     TrXform x = trMotionAt(cam.motion, time);
     TrRay r;
     r.o = trXfPoint(x.fwd, oc);
@@ -95,19 +96,29 @@ KDAR_FN TrRay trCameraRay(GpuCamera cam, float sx, float sy, float su, float sv,
     r.tmin = 0.0f;
     r.tmax = TR_INF_T;
     r.time = time;
-    dirCam = dc;
-    if (cam.shutter.w >= TR_CAMERA_SPHERICAL_EQUAL_AREA) dirCam = vec3(0.0f, 0.0f, 1.0f);
     return r;
+}
+
+KDAR_FN TrRay trCameraRay(GpuCamera cam, float sx, float sy, float su, float sv, float time,
+                          OUT(vec3) dirCam) {
+    vec3 oc;
+    vec3 dc;
+    trCameraSpaceRay(cam, sx, sy, su, sv, oc, dc);
+    dirCam = dc;
+    if (trIsSpherical(cam)) dirCam = vec3(0.0f, 0.0f, 1.0f);
+    return trCameraToWorld(cam, oc, dc, time);
 }
 
 // Raster position (pixels, y down) of world point p seen through the pinhole
 // at `time`; false when p is not in front of the camera.
 KDAR_FN bool trProjectToRaster(GpuCamera cam, vec3 p, float time, OUT(vec2) raster) {
+    raster = vec2(0.0f, 0.0f);
+    if (cam.shutter.w == TR_CAMERA_REALISTIC) return false;  // no pinhole: no velocity AOV
     TrXform x = trMotionAt(cam.motion, time);
     PRECISE vec3 pc = trXfPoint(x.inv, p);
     PRECISE float fx;
     PRECISE float fy;
-    if (cam.shutter.w >= TR_CAMERA_SPHERICAL_EQUAL_AREA) {  // the film point of pc's direction
+    if (trIsSpherical(cam)) {  // the film point of pc's direction
         PRECISE vec3 w = trNormalize(vec3(pc.x, pc.z, pc.y));  // undo the y/z swap
         if (w.x == 0.0f && w.y == 0.0f && w.z == 0.0f) return false;  // at the camera's origin
         if (cam.shutter.w == TR_CAMERA_SPHERICAL_EQUAL_AREA) {

@@ -31,7 +31,9 @@
 //                                  rows top first); each TR_LIGHT_PROJECTION light's at kind.y:
 //                                  [0, 9) world→light rows (pbrt's y flip included), 9 1/tan(fov/2),
 //                                  10, 11 the screen's half width and height, then rgb texels of
-//                                  kind.z × kind.w (rows top first)
+//                                  kind.z × kind.w (rows top first);
+//                                  a realistic camera's interfaces and exit pupil bounds
+//                                  (GpuCamera::lensSystem, lens.h)
 #ifndef KDAR_TRACER_SCENE_ABI_H
 #define KDAR_TRACER_SCENE_ABI_H
 #include "../prelude.h"
@@ -156,6 +158,7 @@ struct GpuAreaLight {
 #define TR_CAMERA_ORTHOGRAPHIC 1.0f
 #define TR_CAMERA_SPHERICAL_EQUAL_AREA 2.0f
 #define TR_CAMERA_SPHERICAL_EQUIRECT 3.0f
+#define TR_CAMERA_REALISTIC 4.0f  // a lens system (lens.h): GpuCamera::realistic, lensSystem
 
 struct GpuCamera {
     GpuMotion motion;  // camera → world
@@ -165,6 +168,10 @@ struct GpuCamera {
     vec4 film;         // x width, y height (pixels of the rendered image); orthographic: z, w the screen window's centre
     vec4 crop;         // the rendered image's window of the whole film (pbrt's cropwindow), in
                        // [0, 1]: x, y its top left corner, z, w its size; (0, 0, 1, 1): all of it
+    vec4 realistic;    // realistic: x, y the film's physical width and height (m), z half its
+                       // diagonal, w the rear element's distance from the film
+    uvec4 lensSystem;  // realistic: x first float of the interfaces in kdarImages (4 each, front to
+                       // rear), y their count, z first float of the exit pupil bounds (4 each), w their count
 };
 
 struct GpuSceneInfo {
@@ -183,7 +190,7 @@ static_assert(sizeof(GpuMaterial) == 112, "GpuMaterial std430 size");
 static_assert(sizeof(GpuTexOp) == 64, "GpuTexOp std430 size");
 static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
 static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");
-static_assert(sizeof(GpuCamera) == 21 * 16, "GpuCamera std430 size");
+static_assert(sizeof(GpuCamera) == 23 * 16, "GpuCamera std430 size");
 static_assert(sizeof(GpuSceneInfo) == 64, "GpuSceneInfo std430 size");
 #endif
 

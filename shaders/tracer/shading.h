@@ -44,6 +44,7 @@
 #include "layered.h"
 #include "texture.h"
 #include "surface.h"
+#include "lens.h"
 
 #define TR_RNG_ENV (RNG_MISC + 0x100u)  // + 2·light, + 2·light + 1: infinite-light directions
 #define TR_SHADOW_END 0.9999f            // shadow rays to a point stop at this fraction
@@ -472,14 +473,13 @@ KDAR_FN bool trEmitsToward(uint inst, float co) {
     return kdarInstances[inst].shade.y != TR_NONE && (co > 0.0f || kdarInstances[inst].emission.w != 0.0f);
 }
 
-KDAR_FN TrResult trShadeSample(TrSample s) {
+// The sample's value along its camera ray (world space; dirCam the unit
+// camera-space direction, whose z gives depth).
+KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
     TrResult res;
     res.rgb = vec3(0.0f, 0.0f, 0.0f);
     res.depth = uintBitsToFloat(0x7F800000u);
     res.velocity = vec2(0.0f, 0.0f);
-    float time = trCameraTime(kdarCamera, s.t);
-    vec3 dirCam;
-    TrRay ray = trCameraRay(kdarCamera, s.x, s.y, s.u, s.v, time, dirCam);
     TrHit hit;
     if (!traceClosest(ray, hit)) {
         res.rgb = trEscaped(ray.d, 0.0f);
@@ -599,6 +599,34 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
     }
     res.rgb = rgb;
     return res;
+}
+
+// The render-space sample's value: its camera ray shaded, a realistic
+// camera's weighted by lens.h (nothing where the lens vignettes it). One call
+// of trShadeRay: the shading code is inlined once in the kernels.
+KDAR_FN TrResult trShadeSample(TrSample s) {
+    float time = trCameraTime(kdarCamera, s.t);
+    vec3 dirCam;
+    TrRay ray;
+    float weight = 1.0f;
+    bool realistic = kdarCamera.shutter.w == TR_CAMERA_REALISTIC;
+    if (realistic) {
+        vec3 oc;
+        trRealisticCameraRay(s.x, s.y, s.u, s.v, oc, dirCam, weight);
+        ray = trCameraToWorld(kdarCamera, oc, dirCam, time);
+    } else {
+        ray = trCameraRay(kdarCamera, s.x, s.y, s.u, s.v, time, dirCam);
+    }
+    if (!(weight > 0.0f)) {
+        TrResult none;
+        none.rgb = vec3(0.0f, 0.0f, 0.0f);
+        none.depth = uintBitsToFloat(0x7F800000u);
+        none.velocity = vec2(0.0f, 0.0f);
+        return none;
+    }
+    TrResult r = trShadeRay(s, ray, dirCam, time);
+    if (realistic) r.rgb = r.rgb * weight;
+    return r;
 }
 
 #endif
