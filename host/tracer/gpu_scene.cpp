@@ -251,27 +251,11 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
     for (const Material& m : scene.materials) {
         shader::GpuMaterial g = toGpuMaterial(m);
         const std::string user = m.definedAt + ": material \"" + m.name + "\"";
-        if (m.reflectanceTexture >= 0) {
-            const glm::uvec2 p = textures.program(m.reflectanceTexture, user);
-            g.tex.x = p.x;
-            g.tex.y = p.y;
-        }
-        if (m.transmittanceTexture >= 0) {
-            const glm::uvec2 p = textures.program(m.transmittanceTexture, user);
-            g.tex.z = p.x;
-            g.tex.w = p.y;
-        }
+        // (first op, op count) of a texture program; (0, 0): none.
+        auto program = [&](int texture) { return texture >= 0 ? textures.program(texture, user) : glm::uvec2(0u); };
         const int alphaOrAmount = m.kind == MaterialKind::Mix ? m.mixAmountTexture : m.roughnessTexture;
-        if (alphaOrAmount >= 0) {
-            const glm::uvec2 p = textures.program(alphaOrAmount, user);
-            g.tex2.x = p.x;
-            g.tex2.y = p.y;
-        }
-        if (m.baseRoughnessTexture >= 0) {
-            const glm::uvec2 p = textures.program(m.baseRoughnessTexture, user);
-            g.tex2.z = p.x;
-            g.tex2.w = p.y;
-        }
+        g.tex = glm::uvec4(program(m.reflectanceTexture), program(m.transmittanceTexture));
+        g.tex2 = glm::uvec4(program(alphaOrAmount), program(m.baseRoughnessTexture));
         out.materials.push_back(g);
     }
     if (out.materials.empty()) out.materials.push_back(toGpuMaterial(Material{}));

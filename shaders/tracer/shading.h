@@ -57,15 +57,21 @@ KDAR_FN uint trSampleKey(TrSample s, uint seed) {
     return b.x;
 }
 
+// A world vector in a light's own space: the 3 × 3 rows at kdarImages[o]
+// (scene_abi.h: image, spot, goniometric and projection lights).
+KDAR_FN PRECISE vec3 trLightSpace(uint o, vec3 v) {
+    PRECISE float x = (kdarImages[o + 0u] * v.x + kdarImages[o + 1u] * v.y) + kdarImages[o + 2u] * v.z;
+    PRECISE float y = (kdarImages[o + 3u] * v.x + kdarImages[o + 4u] * v.y) + kdarImages[o + 5u] * v.z;
+    PRECISE float z = (kdarImages[o + 6u] * v.x + kdarImages[o + 7u] * v.y) + kdarImages[o + 8u] * v.z;
+    return vec3(x, y, z);
+}
+
 // Image infinite lights (kdarImages, scene_abi.h). A direction's texel: the
 // map looked up nearest, as pbrt-v4's ImageInfiniteLight does.
 KDAR_FN uint trEnvTexel(uint l, vec3 dir) {
     uint o = kdarLights[l].kind.y;
     uint n = kdarLights[l].kind.z;
-    PRECISE float lx = (kdarImages[o + 0u] * dir.x + kdarImages[o + 1u] * dir.y) + kdarImages[o + 2u] * dir.z;
-    PRECISE float ly = (kdarImages[o + 3u] * dir.x + kdarImages[o + 4u] * dir.y) + kdarImages[o + 5u] * dir.z;
-    PRECISE float lz = (kdarImages[o + 6u] * dir.x + kdarImages[o + 7u] * dir.y) + kdarImages[o + 8u] * dir.z;
-    PRECISE vec2 uv = trEqualAreaSphereToSquare(trNormalize(vec3(lx, ly, lz)));
+    PRECISE vec2 uv = trEqualAreaSphereToSquare(trNormalize(trLightSpace(o, dir)));
     uint i = min(uint(uv.x * float(n)), n - 1u);
     uint j = min(uint(uv.y * float(n)), n - 1u);
     return j * n + i;
@@ -186,9 +192,10 @@ KDAR_FN float trMaterialPdf(GpuMaterial m, vec3 n, vec3 wo, vec3 wi, bool front)
 // 1 inside the inner cone, 0 outside the outer.
 KDAR_FN PRECISE float trSpotFalloff(uint l, vec3 v) {
     uint o = kdarLights[l].kind.y;
-    PRECISE float lx = (kdarImages[o + 0u] * v.x + kdarImages[o + 1u] * v.y) + kdarImages[o + 2u] * v.z;
-    PRECISE float ly = (kdarImages[o + 3u] * v.x + kdarImages[o + 4u] * v.y) + kdarImages[o + 5u] * v.z;
-    PRECISE float lz = (kdarImages[o + 6u] * v.x + kdarImages[o + 7u] * v.y) + kdarImages[o + 8u] * v.z;
+    PRECISE vec3 wl = trLightSpace(o, v);
+    PRECISE float lx = wl.x;
+    PRECISE float ly = wl.y;
+    PRECISE float lz = wl.z;
     PRECISE float len = sqrt((lx * lx + ly * ly) + lz * lz);
     if (!(len > 0.0f)) return 0.0f;
     PRECISE float c = ((lx * kdarImages[o + 9u] + ly * kdarImages[o + 10u]) + lz * kdarImages[o + 11u]) / len;
@@ -213,9 +220,10 @@ KDAR_FN PRECISE float trGoniometricIntensity(uint l, vec3 v) {
 // nearest texel (rows top first, the screen's −y at the top).
 KDAR_FN PRECISE vec3 trProjectionIntensity(uint l, vec3 v) {
     uint o = kdarLights[l].kind.y;
-    PRECISE float lx = (kdarImages[o + 0u] * v.x + kdarImages[o + 1u] * v.y) + kdarImages[o + 2u] * v.z;
-    PRECISE float ly = (kdarImages[o + 3u] * v.x + kdarImages[o + 4u] * v.y) + kdarImages[o + 5u] * v.z;
-    PRECISE float lz = (kdarImages[o + 6u] * v.x + kdarImages[o + 7u] * v.y) + kdarImages[o + 8u] * v.z;
+    PRECISE vec3 wl = trLightSpace(o, v);
+    PRECISE float lx = wl.x;
+    PRECISE float ly = wl.y;
+    PRECISE float lz = wl.z;
     PRECISE float len = sqrt((lx * lx + ly * ly) + lz * lz);
     if (!(lz >= 1.0e-3f * len) || !(len > 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
     PRECISE float sx = kdarImages[o + 9u] * lx / lz;
