@@ -97,6 +97,35 @@ TEST(PbrtRealScenes, FilmSensorValuesKdarCannotApplyAreRecordedAtTheParameter) {
                    {"real.pbrt:1:12:", "whitebalance", "strict"});
 }
 
+// pbrt-v4's other Film parameters: pixelbounds [x0 x1 y0 y1] (pixels, clamped
+// to the film, recorded; a crop window beside them wins, as in pbrt),
+// savefp16 (kdar writes 32-bit floats: recorded when asked for half), and
+// the diagonal (a realistic camera's; accepted for every camera).
+TEST(PbrtRealScenes, FilmPixelBoundsSavefp16AndDiagonalAreAccepted) {
+    const Scene b = parse("Film \"rgb\" \"integer xresolution\" 200 \"integer yresolution\" 100 "
+                          "\"integer pixelbounds\" [50 150 10 60] \"float diagonal\" 50 \"bool savefp16\" false\n" + W);
+    EXPECT_EQ(b.film.cropX, 50);
+    EXPECT_EQ(b.film.cropY, 10);
+    EXPECT_EQ(b.film.renderWidth(), 100);
+    EXPECT_EQ(b.film.renderHeight(), 50);
+    EXPECT_FLOAT_EQ(b.film.diagonal, 50.0f);
+    EXPECT_TRUE(b.approximations.empty()) << b.approximations.front();
+    const Scene c = parse("Film \"rgb\" \"integer xresolution\" 200 \"integer yresolution\" 100 "
+                          "\"integer pixelbounds\" [-5 150 10 600] \"bool savefp16\" true\n" + W);
+    EXPECT_EQ(c.film.cropX, 0);
+    EXPECT_EQ(c.film.renderWidth(), 150);
+    EXPECT_EQ(c.film.renderHeight(), 90);
+    EXPECT_EQ(approximation(c, {"pixelbounds [-5 150 10 600] extend beyond the 200x100 film: clamped"}).rfind("real.pbrt:1:", 0), 0u);
+    EXPECT_EQ(approximation(c, {"'savefp16' ignored"}).rfind("real.pbrt:1:", 0), 0u);
+    const Scene both = parse("Film \"rgb\" \"integer xresolution\" 200 \"integer yresolution\" 100 "
+                             "\"integer pixelbounds\" [0 10 0 10] \"float cropwindow\" [0.25 0.75 0 0.5]\n" + W);
+    EXPECT_EQ(both.film.renderWidth(), 100) << "the crop window wins";
+    EXPECT_EQ(approximation(both, {"pixelbounds ignored beside a cropwindow"}).rfind("real.pbrt:1:", 0), 0u);
+    expectMentions(parseError("Film \"rgb\" \"integer pixelbounds\" [10 10 0 5]\n" + W), {"hold no pixel"});
+    expectMentions(parseError("Film \"rgb\" \"integer pixelbounds\" [0 10 0]\n" + W), {"takes 4 integers"});
+    expectMentions(parseError("Film \"rgb\" \"float diagonal\" 0\n" + W), {"diagonal must be finite and > 0"});
+}
+
 // pbrt-v4's CIE 1931 sensor multiplies the image by its imaging ratio,
 // (shutterclose − shutteropen) × iso / 100: kdar applies it to every emitter.
 TEST(PbrtRealScenes, FilmIsoAndShutterScaleTheEmittersAsPbrtsSensor) {

@@ -49,10 +49,37 @@ void maxComponentParam(Context& ctx, ParamList& p, const std::string& context, c
                                      m));
 }
 
+// pixelbounds [x0 x1 y0 y1]: the pixels [x0, x1) × [y0, y1), clamped to the film
+// as pbrt-v4 clamps them (recorded); a crop window beside them wins, as in pbrt.
+void pixelBoundsParam(Context& ctx, ParamList& p, const std::string& context, const SourceLoc& at, Film& f) {
+    const SourceLoc bAt = p.where("pixelbounds", at);
+    const std::vector<long long> b = p.getInts("pixelbounds");
+    if (b.size() != 4) fail(bAt, context + ": pixelbounds takes 4 integers [x0 x1 y0 y1], got " + std::to_string(b.size()));
+    if (p.has("cropwindow")) {
+        ctx.approximate(bAt, context + ": pixelbounds ignored beside a cropwindow (pbrt-v4 uses the crop window too)");
+        return;
+    }
+    const long long x0 = std::max(b[0], 0LL), x1 = std::min(b[1], (long long)f.width);
+    const long long y0 = std::max(b[2], 0LL), y1 = std::min(b[3], (long long)f.height);
+    if (x1 <= x0 || y1 <= y0)
+        fail(bAt, fmt::format("{}: pixelbounds [{} {} {} {}] hold no pixel of the {}x{} film", context, b[0], b[1], b[2],
+                              b[3], f.width, f.height));
+    if (x0 != b[0] || x1 != b[1] || y0 != b[2] || y1 != b[3])
+        ctx.approximate(bAt, fmt::format("{}: pixelbounds [{} {} {} {}] extend beyond the {}x{} film: clamped (as "
+                                         "pbrt-v4 does)",
+                                         context, b[0], b[1], b[2], b[3], f.width, f.height));
+    if (x0 == 0 && y0 == 0 && x1 == f.width && y1 == f.height) return;
+    f.cropX = int(x0);
+    f.cropY = int(y0);
+    f.cropWidth = int(x1 - x0);
+    f.cropHeight = int(y1 - y0);
+}
+
 // cropwindow [x0 x1 y0 y1] in NDC: pbrt's pixel bounds of the crop (ceil of the
 // corners times the resolution); kdar renders and writes only those pixels.
-void cropWindowParam(ParamList& p, const std::string& context, const SourceLoc& at, Film& f) {
+void cropWindowParam(Context& ctx, ParamList& p, const std::string& context, const SourceLoc& at, Film& f) {
     const SourceLoc cAt = p.where("cropwindow", at);
+    if (p.has("pixelbounds")) pixelBoundsParam(ctx, p, context, at, f);
     if (!p.has("cropwindow")) return;
     const std::vector<double> c = p.getFloats("cropwindow");
     if (c.size() != 4) fail(cAt, context + ": cropwindow takes 4 numbers [x0 x1 y0 y1], got " + std::to_string(c.size()));
@@ -119,7 +146,13 @@ void setFilm(Context& ctx, const std::string& type, ParamList& p, const SourceLo
         fail(p.where("diagonal", at), context + ": diagonal must be finite and > 0 (mm)");
     sensorParams(ctx, p, context, at);
     maxComponentParam(ctx, p, context, at);
-    cropWindowParam(p, context, at, f);
+    cropWindowParam(ctx, p, context, at, f);
+    // pbrt-v4 writes half floats unless "savefp16" is false; kdar always writes
+    // 32-bit floats (more precision, the same values).
+    if (const Param* q = p.findConst("savefp16"); q && p.getBool("savefp16", true))
+        ctx.approximate(q->loc, context + ": 'savefp16' ignored: kdar writes 32-bit float OpenEXR");
+    else
+        p.getBool("savefp16", false);
     p.finish();
 }
 
