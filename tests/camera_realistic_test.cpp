@@ -168,6 +168,28 @@ TEST(CameraRealistic, AFocusedPointImagesWhereParaxialOpticsPutsItAndSharply) {
     EXPECT_LT(blurred.rms, 3.2);
 }
 
+// Focus at infinity (a focus distance of 1e20, where pbrt's formula cancels
+// to nothing): the film at the back focal distance, where parallel rays meet
+// (the system matrix's A = 0 for an object at infinity); a stop exactly as
+// wide as the file's is not clamped; a pupil the first search misses (a
+// front aperture of 0.08 mm) is found by the second.
+TEST(CameraRealistic, FocusAtInfinityTheWholeStopAndATinyPupil) {
+    test::TempDir dir("kdar-realistic-inf");
+    const Scene inf = load(dir, sceneText(1e20, 6.0, "LightSource \"point\"\n"));
+    ASSERT_TRUE(inf.camera.realistic);
+    double lo = 0.02, hi = 0.2;  // A(s) of the matrix from the front vertex to the film
+    auto a = [](double s) { return mul(travel(kGap + s), mul(surface(-kR, kN, 1.0), mul(travel(kT), surface(kR, 1.0, kN)))).a; };
+    for (int i = 0; i < 200; ++i) ((a(lo) < 0.0) == (a(0.5 * (lo + hi)) < 0.0) ? lo : hi) = 0.5 * (lo + hi);
+    EXPECT_NEAR(inf.camera.lensElements.back().y, 0.5 * (lo + hi), 2e-6) << "the back focal distance";
+    EXPECT_TRUE(inf.approximations.empty()) << inf.approximations.front();
+    const Scene whole = load(dir, sceneText(2.0, 20.0, "LightSource \"point\"\n"));
+    EXPECT_TRUE(whole.approximations.empty()) << "20 mm is the stop's own diameter: " << whole.approximations.front();
+    std::ofstream(dir.file("lens.dat")) << "50 5 1.5 0.08\n-50 0 1 20\n";
+    const Scene tiny = parseSceneString(sceneText(2.0, 1.0, "LightSource \"point\"\n"), dir.file("s.pbrt"));
+    ASSERT_EQ(tiny.camera.exitPupilBounds.size(), 64u);
+    EXPECT_LT(tiny.camera.exitPupilBounds[0].x, tiny.camera.exitPupilBounds[0].z) << "the centre's pupil is found";
+}
+
 std::string loadError(const test::TempDir& dir, const std::string& text, const char* lens = kLensFile) {
     std::ofstream(dir.file("lens.dat")) << lens;
     try {

@@ -451,7 +451,7 @@ TEST(ExrBounds, IdManifestAttributesAreRefusedBecauseOpenExrReadsPastThem) {
     }
 }
 
-// A grey image — a single channel Y, or one channel of any name, as pbrt reads
+// A grey image — a single channel Y, or one channel of any name (R alone too), as pbrt reads
 // for a float texture or a goniometric light — is read into all three of R, G
 // and B; two channels that are neither R, G, B nor Y are refused.
 TEST(ExrBounds, OneGreyChannelIsReadAsGrey) {
@@ -471,7 +471,7 @@ TEST(ExrBounds, OneGreyChannelIsReadAsGrey) {
         out.writePixels(2);
         return path;
     };
-    for (const char* name : {"Y", "L"}) {
+    for (const char* name : {"Y", "L", "R", "G"}) {
         const kdar::Image img = kdar::readExr(write(std::string(name) + ".exr", {name}));
         ASSERT_EQ(img.rgb.size(), 18u);
         for (int p = 0; p < 6; ++p)

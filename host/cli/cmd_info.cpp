@@ -47,6 +47,14 @@ void printScene(const InfoOptions& o) {
     fmt::print("spp: {}\n", scene.samplesPerPixel);
     fmt::print("D: {}\n", space.D());
     for (int i = 0; i < space.D(); ++i) fmt::print("  {:<3} {}\n", dimName(space.dims[i]), space.reasons[i]);
+    if (scene.camera.realistic) {  // pbrt's RealisticCamera: what its lens file and focusing gave
+        float stop = 0.0f;
+        for (const glm::vec4& e : scene.camera.lensElements)
+            if (e.x == 0.0f) stop = 2.0f * e.w;
+        fmt::print("lens: {} interfaces, aperture stop {:g} mm, the film {:g} mm behind the rear one (focused at {:g})\n",
+                   scene.camera.lensElements.size(), 1000.0 * stop, 1000.0 * scene.camera.lensElements.back().y,
+                   scene.camera.focalDistance);
+    }
     fmt::print("shapes: {}\n", scene.shapes.size());
     fmt::print("triangles: {}\n", scene.triangleCount());
     fmt::print("lights: {} area, {} point, {} spot, {} goniometric or projection, {} distant, {} infinite ({} image)\n",

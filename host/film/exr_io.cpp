@@ -197,11 +197,12 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
         // A grey image (pbrt reads one channel of it: a float texture, a
         // goniometric light): channel Y, or the only channel, in all three.
         bool grey = false;
-        if (!found[0] && !found[1] && !found[2]) {
+        if (targets.size() == 1 || (!found[0] && !found[1] && !found[2])) {
             for (Target& t : targets)
                 if (t.name == "Y" || targets.size() == 1) {
                     img.aovs.erase(t.name);
                     t.values = &img.rgb;
+                    t.offset = 0;
                     t.stride = 3;
                     grey = true;
                     break;

@@ -167,8 +167,8 @@ bool buildLensSystem(const std::vector<double>& table, double apertureDiameterMm
                               i / 4 + 1);
             return false;
         }
-        if (radius == 0.0) {  // the aperture stop
-            if (apertureDiameterMm / 1000.0 > diameter)
+        if (radius == 0.0) {  // the aperture stop (compared as the floats both are read as)
+            if (float(apertureDiameterMm) > float(table[i + 3]))
                 note = fmt::format("aperturediameter {:g} mm is greater than the stop's largest, {:g} mm: clamped (as "
                                    "pbrt-v4 does)",
                                    apertureDiameterMm, diameter * 1000.0);
@@ -198,12 +198,20 @@ bool buildLensSystem(const std::vector<double>& table, double apertureDiameterMm
     cardinalPoints(fromScene, toFilm, pz[0], fz[0]);
     cardinalPoints(fromFilm, toScene, pz[1], fz[1]);
     const double f = fz[0] - pz[0], z = -focusDistance;
-    const double c = (pz[1] - z - pz[0]) * (pz[1] - z - 4.0 * f - pz[0]);
-    if (!(c > 0.0)) {
+    if (!std::isfinite(f) || !(std::abs(f) > 0.0)) {
+        why = "the lens does not focus: its rays leave parallel (no refractive power)";
+        return false;
+    }
+    // pbrt's delta = (pz1 − z + pz0 − √(A·B)) / 2, A = pz1 − z − pz0, B = A − 4f,
+    // written as pz0 + 2f / (1 + √(B/A)): the same value without the
+    // cancellation that loses it for a focus distance far beyond the lens
+    // (1e20: "infinity").
+    const double A = pz[1] - z - pz[0], B = A - 4.0 * f;
+    if (!(A * B > 0.0) || !(A > 0.0)) {
         why = fmt::format("focusdistance {:g} is too short for this lens (pbrt-v4 refuses it too)", focusDistance);
         return false;
     }
-    const double delta = (pz[1] - z + pz[0] - std::sqrt(c)) / 2.0;
+    const double delta = pz[0] + 2.0 * f / (1.0 + std::sqrt(B / A));
     lens.e.back().y = double(float(lens.e.back().y + delta));
     if (!(lens.e.back().y > 0.0)) {
         why = fmt::format("focused at {:g}, the film would lie inside the lens", focusDistance);
@@ -214,28 +222,32 @@ bool buildLensSystem(const std::vector<double>& table, double apertureDiameterMm
     // points a ray from the bin's segment on the film passes through, grown
     // by twice the sample spacing. pbrt takes 2^20 samples a bin; kdar 2^14
     // (its spacing, and so the growth, 8 × pbrt's).
-    constexpr unsigned long long kSamples = 1ull << 14;
+    // A bin where none passes (a tiny pupil) is searched again with 2^18.
     const double rear = lens.rearRadius(), half = filmDiagonal / 2.0;
     out.exitPupilBounds.clear();
     bool any = false;
     for (int bin = 0; bin < kExitPupilBins; ++bin) {
         const double x0 = double(bin) / kExitPupilBins * half, x1 = double(bin + 1) / kExitPupilBins * half;
         glm::dvec2 lo(1e300), hi(-1e300);
-        for (unsigned long long i = 0; i < kSamples; ++i) {
-            const double t = (double(i) + 0.5) / double(kSamples);
-            const glm::dvec3 pFilm((1.0 - t) * x0 + t * x1, 0.0, 0.0);
-            const glm::dvec3 pRear(-1.5 * rear + 3.0 * rear * radicalInverse(2, i),
-                                   -1.5 * rear + 3.0 * rear * radicalInverse(3, i), lens.rearZ());
-            if (pRear.x >= lo.x && pRear.x <= hi.x && pRear.y >= lo.y && pRear.y <= hi.y) continue;
-            if (!lens.fromFilm(Ray{pFilm, pRear - pFilm}, nullptr)) continue;
-            lo = glm::min(lo, glm::dvec2(pRear));
-            hi = glm::max(hi, glm::dvec2(pRear));
+        unsigned long long samples = 0;
+        for (int pass = 0; pass < 2 && hi.x < lo.x; ++pass) {
+            samples = pass == 0 ? 1ull << 14 : 1ull << 18;
+            for (unsigned long long i = 0; i < samples; ++i) {
+                const double t = (double(i) + 0.5) / double(samples);
+                const glm::dvec3 pFilm((1.0 - t) * x0 + t * x1, 0.0, 0.0);
+                const glm::dvec3 pRear(-1.5 * rear + 3.0 * rear * radicalInverse(2, i),
+                                       -1.5 * rear + 3.0 * rear * radicalInverse(3, i), lens.rearZ());
+                if (pRear.x >= lo.x && pRear.x <= hi.x && pRear.y >= lo.y && pRear.y <= hi.y) continue;
+                if (!lens.fromFilm(Ray{pFilm, pRear - pFilm}, nullptr)) continue;
+                lo = glm::min(lo, glm::dvec2(pRear));
+                hi = glm::max(hi, glm::dvec2(pRear));
+            }
         }
         if (hi.x < lo.x) {
             out.exitPupilBounds.push_back(glm::vec4(1.0f, 1.0f, 0.0f, 0.0f));  // empty
             continue;
         }
-        const double grow = 2.0 * std::sqrt(2.0) * 3.0 * rear / std::sqrt(double(kSamples));
+        const double grow = 2.0 * std::sqrt(2.0) * 3.0 * rear / std::sqrt(double(samples));
         out.exitPupilBounds.push_back(glm::vec4(float(lo.x - grow), float(lo.y - grow), float(hi.x + grow), float(hi.y + grow)));
         any = true;
     }

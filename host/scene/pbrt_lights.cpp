@@ -92,7 +92,9 @@ void imageLight(Context& ctx, const std::string& type, ParamList& params, const 
             fail(params.where("fov", at), params.context() + ": fov must lie in (0, 180) degrees");
         light.radiance = glm::vec3(scale);
     }
-    if (params.has("filename")) {
+    // pbrt-v4 takes an empty filename as none.
+    const bool named = params.has("filename") && !params.getString("filename", "").empty();
+    if (named) {
         light.filename = lightImageFile(ctx, params, at, false);
     } else if (gonio) {  // pbrt-v4 warns and renders the light without an image: it emits nothing
         ctx.approximate(at, params.context() + ": no \"filename\": the light emits nothing (pbrt-v4 warns the same)");

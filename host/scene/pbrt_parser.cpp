@@ -427,7 +427,8 @@ private:
     // 1), "focusdistance" (10); the lens system is built at the end of parsing.
     void realisticParams(ParamList& p, const SourceLoc& at, Camera& c) {
         const std::string context = "Camera \"realistic\"";
-        if (!p.has("lensfile")) fail(at, context + ": needs a \"string lensfile\" (pbrt-v4 requires one)");
+        if (p.getString("lensfile", "").empty())
+            fail(p.where("lensfile", at), context + ": needs a \"string lensfile\" (pbrt-v4 requires one)");
         const SourceLoc fAt = p.where("lensfile", at);
         const std::string file = p.getString("lensfile", "");
         const std::string path = ctx_.resolve(file, fAt, context);
