@@ -260,7 +260,7 @@ TEST(PbrtMaterials, CoatedDiffuse) {
     expectNear(e.specular, glm::vec3(1.0f / 9.0f));
     EXPECT_FLOAT_EQ(e.ior, 2.0f);
     EXPECT_TRUE(e.smooth) << "pbrt's default roughness 0: a smooth coat";
-    // The layer's own parameters, a medium between the layers recorded, and bad values refused.
+    // The layer's own parameters, the medium between the layers, and bad values refused.
     Scene s;
     Material l = materialOf("Material \"coateddiffuse\" \"float thickness\" 0.2 \"integer maxdepth\" 30 "
                             "\"integer nsamples\" 4 \"rgb albedo\" [0.5 0.5 0.5] \"float g\" 0.3",
@@ -268,12 +268,15 @@ TEST(PbrtMaterials, CoatedDiffuse) {
     EXPECT_FLOAT_EQ(l.thickness, 0.2f);
     EXPECT_EQ(l.layerMaxDepth, 30);
     EXPECT_EQ(l.layerSamples, 4);
-    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: Material \"coateddiffuse\": 'albedo' ignored"));
-    Scene quiet;
-    materialOf("Material \"coateddiffuse\" \"rgb albedo\" [0 0 0] \"float g\" 0.3", &quiet);
-    EXPECT_TRUE(quiet.approximations.empty()) << "no medium: nothing is ignored";
+    expectNear(l.albedo, glm::vec3(0.5f));
+    EXPECT_FLOAT_EQ(l.g, 0.3f);
+    EXPECT_TRUE(s.approximations.empty()) << "pbrt's medium, simulated: " << s.approximations.front();
+    Scene clamped;
+    const Material c = materialOf("Material \"coateddiffuse\" \"rgb albedo\" [0.5 0.5 0.5] \"float g\" -1", &clamped);
+    EXPECT_FLOAT_EQ(c.g, -0.99f);
+    EXPECT_TRUE(hasApproximation(clamped, "'g' -1 clamped to -0.99"));
     for (const char* bad : {"\"float thickness\" -1", "\"integer maxdepth\" -1", "\"integer nsamples\" 0",
-                            "\"integer nsamples\" 100000"}) {
+                            "\"integer nsamples\" 100000", "\"float g\" 1.5"}) {
         try {
             materialOf(std::string("Material \"coateddiffuse\" ") + bad);
             ADD_FAILURE() << bad << " accepted";

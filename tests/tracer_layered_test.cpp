@@ -46,6 +46,12 @@ GpuMaterial coatedConductor(float coatAlpha, float baseAlpha, float thickness) {
     return m;
 }
 
+// A material with pbrt's medium between its layers: albedo a, asymmetry g.
+GpuMaterial withMedium(GpuMaterial m, float a, float g) {
+    m.medium = glm::vec4(a, a, a, g);
+    return m;
+}
+
 double fresnelDielectric(double cosI, double eta) {
     const double sin2T = (1.0 - cosI * cosI) / (eta * eta);
     if (sin2T >= 1.0) return 1.0;
@@ -64,7 +70,13 @@ TEST(TracerLayered, FsEstimateAndTheWalksGiveOneAlbedoAndTheSmoothCoatReflectsF)
     for (const Case& c : {Case{"coated diffuse, rough coat", coatedDiffuse(0.7f, 0.3f, 0.1f)},
                           Case{"coated diffuse, smooth coat", coatedDiffuse(0.7f, 0.0f, 0.1f)},
                           Case{"coated conductor, rough", coatedConductor(0.3f, 0.4f, 0.01f)},
-                          Case{"coated conductor, smooth coat", coatedConductor(0.0f, 0.4f, 0.01f)}}) {
+                          Case{"coated conductor, smooth coat", coatedConductor(0.0f, 0.4f, 0.01f)},
+                          Case{"coated diffuse, rough coat, a forward-scattering medium",
+                               withMedium(coatedDiffuse(0.7f, 0.3f, 0.3f), 0.8f, 0.5f)},
+                          Case{"coated diffuse, smooth coat, a backward-scattering medium",
+                               withMedium(coatedDiffuse(0.5f, 0.0f, 0.5f), 0.9f, -0.3f)},
+                          Case{"coated conductor, rough, an isotropic medium",
+                               withMedium(coatedConductor(0.3f, 0.4f, 0.2f), 0.7f, 0.0f)}}) {
         for (float cosO : {0.9f, 0.5f, 0.2f}) {
             const glm::vec3 wo(std::sqrt(1.0f - cosO * cosO), 0.0f, cosO);
             double uniform = 0.0, sampled = 0.0, deltaShare = 0.0;
@@ -155,6 +167,66 @@ TEST(TracerLayered, AWhiteBaseUnderAThinCoatConservesEnergyInAFurnace) {
             EXPECT_GT(e.value, lo - 5 * e.standardError - 1e-3) << coat << e.value;
         }
     }
+}
+
+// pbrt's medium between the layers: with albedo 1 over a white base, nothing
+// is absorbed, so the furnace stays 1 however the medium scatters (g) and
+// however thick it is; with albedo 0.5 a thick medium absorbs what the thin
+// one lets through to the base, so it is darker.
+TEST(TracerLayered, AMediumBetweenTheLayersConservesEnergyAtAlbedoOne) {
+    const std::string sphere = "Shape \"sphere\" \"float radius\" 1\n";
+    for (TracerKind tracer : kTracers) {
+        for (const char* medium : {"\"rgb albedo\" [1 1 1] \"float g\" 0.6 \"float thickness\" 0.5",
+                                   "\"rgb albedo\" [1 1 1] \"float g\" -0.4 \"float thickness\" 2"}) {
+            const test::Mean e = render(std::string("Material \"coateddiffuse\" \"rgb reflectance\" [1 1 1] ") + medium +
+                                            " \"integer maxdepth\" 1000\n" + sphere,
+                                        100, tracer, 32, 30.0f, "LookAt 0 0 -2.2  0 0 0  0 1 0\n");
+            std::printf("  furnace through a medium (%s): %.4f ± %.4f\n", medium, e.value, e.standardError);
+            EXPECT_NEAR(e.value, 1.0, 5 * e.standardError + 2e-3) << medium;
+        }
+        const auto grey = [&](const char* thickness) {
+            return render(std::string("Material \"coateddiffuse\" \"rgb reflectance\" [1 1 1] \"rgb albedo\" [0.5 0.5 0.5] "
+                                      "\"float thickness\" ") + thickness + " \"integer maxdepth\" 1000\n" + sphere,
+                          100, tracer, 32, 30.0f, "LookAt 0 0 -2.2  0 0 0  0 1 0\n");
+        };
+        const test::Mean thin = grey("0.01"), thick = grey("3");
+        EXPECT_LT(thick.value, thin.value - 5 * (thick.standardError + thin.standardError)) << "a thick absorbing medium";
+        EXPECT_LT(thin.value, 1.0);
+    }
+}
+
+// The medium's two samplers against their distributions: Henyey–Greenstein's
+// mean cosine is g (pbrt's convention: cos between wo and wi is −g on
+// average, wo pointing back), the density returned is the phase function's
+// value, which integrates to 1 over the sphere; the distance in z before a
+// scattering event is exponential with mean |w.z| (σt = 1).
+TEST(TracerLayered, TheMediumsPhaseFunctionAndDistancesHaveTheirMeans) {
+    const int n = 200000;
+    const glm::vec3 wo = glm::normalize(glm::vec3(0.3f, -0.2f, 0.9f));
+    for (float g : {-0.7f, 0.0f, 0.3f, 0.9f}) {
+        double meanCos = 0.0, integral = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const float u1 = shader::rngFloat(7u, uint32_t(i), 0u, 1u), u2 = shader::rngFloat(7u, uint32_t(i), 0u, 2u);
+            glm::vec3 wi;
+            const float pdf = shader::trSampleHg(wo, g, u1, u2, wi);
+            ASSERT_NEAR(glm::length(wi), 1.0f, 1e-5f);
+            const float c = glm::dot(wo, wi);
+            ASSERT_NEAR(pdf, shader::trHgPhase(c, g), 1e-4f * pdf) << g;
+            meanCos += c / n;
+            // the phase function over uniform directions: ∫ p dω = 1
+            const glm::vec3 u = shader::trUniformSphere(u1, u2);
+            integral += shader::trHgPhase(glm::dot(wo, u), g) * 4.0 * M_PI / n;
+        }
+        EXPECT_NEAR(meanCos, -g, 4e-3) << "g " << g;
+        EXPECT_NEAR(integral, 1.0, g > 0.8f ? 0.05 : 0.01) << "g " << g;
+    }
+    for (float cz : {0.1f, 0.5f, 1.0f}) {
+        double mean = 0.0;
+        for (int i = 0; i < n; ++i) mean += shader::trMediumDepth(shader::rngFloat(8u, uint32_t(i), 0u, 1u), glm::vec3(0.0f, 0.0f, -cz)) / n;
+        EXPECT_NEAR(mean, cz, 0.01 * cz) << "|w.z| " << cz;
+    }
+    for (float x : {1e-30f, 1e-5f, 0.3f, 1.0f, 1.7f, 3e20f})
+        EXPECT_NEAR(shader::trLog2(x), std::log2(double(x)), 2e-6 * std::max(1.0, std::abs(std::log2(double(x))))) << x;
 }
 
 TEST(TracerLayered, FastExpIsExpWithinItsAccuracy) {

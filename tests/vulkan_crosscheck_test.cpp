@@ -46,7 +46,8 @@ TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
 // Path tracing (Integrator "path"): every lobe's bounce, both MIS strategies,
 // a constant and an image infinite light (its importance sampling and its
 // lookup on a miss), goniometric and projection lights, Russian roulette,
-// textured reflectances, roughnesses and mix amounts, bit for bit on the device.
+// textured reflectances, roughnesses and mix amounts, media between a coat
+// and its base, bit for bit on the device.
 TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     kdar::test::TempDir dir("kdar-path-xc");
     kdar::Image sky(16, 16);
@@ -113,6 +114,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                // textured disk on the floor (the disk's uv).
                "AttributeBegin\n Translate 1.6 0 0.8\n Rotate -90 1 0 0\n"
                " Material \"coatedconductor\" \"float interface.roughness\" 0.05 \"texture conductor.roughness\" \"amt\"\n"
+               "  \"rgb albedo\" [0.5 0.5 0.5] \"float g\" -0.2 \"float thickness\" 0.1\n"
                " Shape \"cylinder\" \"float radius\" 0.3 \"float zmin\" 0 \"float zmax\" 0.8 \"float phimax\" 270\n"
                "AttributeEnd\n"
                "AttributeBegin\n Translate -2 0 1\n Rotate -90 1 0 0\n AreaLightSource \"diffuse\" \"rgb L\" [1 3 2]\n"
@@ -134,6 +136,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                // (with two walks of a thicker layer), and over a mirror (a delta material).
                "AttributeBegin\n Translate -0.9 0.25 0.2\n"
                " Material \"coateddiffuse\" \"rgb reflectance\" [0.8 0.7 0.2] \"float thickness\" 0.3 \"integer nsamples\" 2\n"
+               "  \"rgb albedo\" [0.6 0.7 0.8] \"float g\" 0.4\n"
                " Shape \"sphere\" \"float radius\" 0.25\nAttributeEnd\n"
                "AttributeBegin\n Translate 0.9 0.25 -0.4\n Material \"coatedconductor\"\n"
                " Shape \"sphere\" \"float radius\" 0.25\nAttributeEnd\n"

@@ -357,8 +357,8 @@ void addMixMaterial(Context& ctx, ParamList& params, const SourceLoc& at, Materi
 }
 
 // pbrt-v4's LayeredBxDF parameters of the coated materials: thickness
-// (0.01), the walks' maxdepth (10) and nsamples (1); a medium between the
-// layers (albedo ≠ 0, its phase function's g) is not simulated.
+// (0.01), the walks' maxdepth (10) and nsamples (1), and the medium between
+// the layers (albedo, g).
 void layerParams(Context& ctx, ParamList& params, const SourceLoc& at, Material& m) {
     m.thickness = params.getFloat("thickness", 0.01f);
     if (!(m.thickness >= 0.0f) || !std::isfinite(m.thickness))
@@ -372,13 +372,18 @@ void layerParams(Context& ctx, ParamList& params, const SourceLoc& at, Material&
              fmt::format("{}: 'nsamples' must be in 1 … {} (kdar's limit)", params.context(), kMaxLayerSamples));
     m.layerMaxDepth = depth;
     m.layerSamples = samples;
-    const SourceLoc aAt = params.where("albedo", at);
-    const bool hasAlbedo = params.has("albedo");
-    const glm::vec3 albedo = colorParam(ctx, params, "albedo", glm::vec3(0.0f), at);
-    params.getFloat("g", 0.0f);  // the medium's phase function: moot without one
-    if (hasAlbedo && albedo != glm::vec3(0.0f))
-        ctx.approximate(aAt, params.context() + ": 'albedo' ignored (kdar simulates no medium between the layers: "
-                                                "light crosses them attenuated, without scattering)");
+    // The medium between the layers (pbrt's "albedo", clamped to [0, 1] as pbrt
+    // clamps it, and "g" of its Henyey–Greenstein phase function; layered.h).
+    m.albedo = reflectanceParam(ctx, params, "albedo", glm::vec3(0.0f), at);
+    const SourceLoc gAt = params.where("g", at);
+    m.g = params.getFloat("g", 0.0f);
+    if (!std::isfinite(m.g) || !(std::fabs(m.g) <= 1.0f))
+        fail(gAt, params.context() + ": 'g' must be in [-1, 1]");
+    if (std::fabs(m.g) > 0.99f) {
+        ctx.approximate(gAt, fmt::format("{}: 'g' {:g} clamped to {:g} (as pbrt's phase function sampler clamps it)",
+                                         params.context(), m.g, std::copysign(0.99f, m.g)));
+        m.g = std::copysign(0.99f, m.g);
+    }
 }
 
 }  // namespace

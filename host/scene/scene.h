@@ -124,6 +124,8 @@ struct Material {
     // layer's thickness and the random walks' bounces and count.
     float thickness = 0.01f;
     int layerMaxDepth = 10, layerSamples = 1;
+    glm::vec3 albedo{0.0f};  // the medium between the layers (0: none)
+    float g = 0.0f;          // its Henyey–Greenstein asymmetry, in [−0.99, 0.99]
     // Textures (Scene::textures, -1: none) evaluated at each hit in place of
     // reflectance (a conductor's: its index from it) / transmittance; of the
     // alphas of roughness / baseRoughness (pbrt's remap already applied; the

@@ -213,6 +213,11 @@ shader::GpuMaterial toGpuMaterial(const Material& m) {
                       layered ? m.ior : 0.0f);
     // (a thickness below FLT_MIN is 0, as pbrt's: no denormal reaches the devices)
     g.k = glm::vec4(m.k, layered && m.thickness >= std::numeric_limits<float>::min() ? m.thickness : 0.0f);
+    if (layered && g.k.w > 0.0f) {  // a medium needs a layer to fill (an albedo below FLT_MIN is none)
+        auto flush = [](float v) { return v < std::numeric_limits<float>::min() ? 0.0f : v; };
+        g.medium = glm::vec4(flush(m.albedo.x), flush(m.albedo.y), flush(m.albedo.z),
+                             std::fabs(m.g) < std::numeric_limits<float>::min() ? 0.0f : m.g);
+    }
     return g;
 }
 

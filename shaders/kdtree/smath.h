@@ -8,35 +8,18 @@
 #ifndef KDAR_KDTREE_SMATH_H
 #define KDAR_KDTREE_SMATH_H
 #include "../prelude.h"
+#include "../tracer/tmath.h"
 
 #define KD_LOG2_ZERO (-1.0e9f)   // kdLog2 of a value <= 0: a finite "minus infinity"
 #define KD_FLT_MAX 3.40282347e38f
 #define KD_INV_LN2 1.44269504f
 
-// log2(x) for finite x > 0. x = 2^e · m, m in [sqrt(1/2), sqrt(2)), then
-// ln m = 2 atanh(z), z = (m-1)/(m+1), |z| <= 0.1716, series to z^13
-// (truncation < 2^-36 relative). Measured bound: see kdtree_math_test.cpp.
+// log2(x) for finite x > 0 (tracer/tmath.h trLog2: x = 2^e · m, m in
+// [sqrt(1/2), sqrt(2)), ln m = 2 atanh(z), series to z^13, truncation < 2^-36
+// relative; measured bound: see kdtree_math_test.cpp); KD_LOG2_ZERO for x <= 0.
 KDAR_FN PRECISE float kdLog2(float x) {
     if (!(x > 0.0f)) return KD_LOG2_ZERO;
-    if (x < 1.17549435e-38f) x = 1.17549435e-38f;
-    uint bits = floatBitsToUint(x);
-    int e = int((bits >> 23u) & 0xFFu) - 127;
-    float m = uintBitsToFloat((bits & 0x007FFFFFu) | 0x3F800000u);
-    if (m > 1.41421356f) {
-        m = m * 0.5f;
-        e = e + 1;
-    }
-    PRECISE float z = (m - 1.0f) / (m + 1.0f);
-    PRECISE float z2 = z * z;
-    PRECISE float p = 1.0f / 13.0f;
-    p = p * z2 + 1.0f / 11.0f;
-    p = p * z2 + 1.0f / 9.0f;
-    p = p * z2 + 1.0f / 7.0f;
-    p = p * z2 + 1.0f / 5.0f;
-    p = p * z2 + 1.0f / 3.0f;
-    p = p * z2 + 1.0f;
-    PRECISE float lnm = 2.0f * z * p;
-    return float(e) + lnm * KD_INV_LN2;
+    return trLog2(x);
 }
 
 // 2^x. x = n + f, n = round(x), f in [-1/2, 1/2]; 2^f = e^(f ln 2) by its

@@ -1,6 +1,7 @@
 // layered.h — pbrt-v4's LayeredBxDF: coateddiffuse (a dielectric coat over a
 // Lambertian base) and coatedconductor (over a conductor), by pbrt's own
-// stochastic estimators, two-sided, without medium between the layers.
+// stochastic estimators, two-sided, with pbrt's medium between the layers
+// (albedo, Henyey–Greenstein g; σt = 1) where the material has one.
 //
 // Paper/book: pbrt-v4 §14.3 (Pharr, Jakob, Humphreys), LayeredBxDF::f,
 // ::Sample_f. Light enters through the coat (z = thickness, the outside
@@ -125,6 +126,42 @@ KDAR_FN bool trLayerSample(GpuMaterial iface, vec3 wo, uint seed, uint stream, I
 
 KDAR_FN PRECISE float trMax3(vec3 v) { return max(max(v.x, v.y), v.z); }
 
+// The medium between the layers (GpuMaterial::medium): pbrt's σt = 1, so a
+// walk along w travels an exponential distance of mean |w.z| in z, and
+// scatters with albedo a by the Henyey–Greenstein phase function of g.
+KDAR_FN bool trHasMedium(GpuMaterial mat) { return mat.medium.x > 0.0f || mat.medium.y > 0.0f || mat.medium.z > 0.0f; }
+
+// pbrt's HenyeyGreenstein(cos θ, g): (1 − g²) / (4π (1 + g² + 2g cos θ)^(3/2)),
+// cos θ between wo and wi (both pointing away from the scattering point).
+KDAR_FN PRECISE float trHgPhase(float cosTheta, float g) {
+    PRECISE float d = 1.0f + g * g + 2.0f * g * cosTheta;
+    if (!(d > 0.0f)) return 0.0f;
+    return 0.25f * TR_INV_PI * (1.0f - g * g) / (d * sqrt(d));
+}
+
+// pbrt's SampleHenyeyGreenstein: wi about wo by (u1, u2); returns its density
+// (the phase function's value: p / pdf = 1).
+KDAR_FN PRECISE float trSampleHg(vec3 wo, float g, float u1, float u2, OUT(vec3) wi) {
+    PRECISE float cosTheta = 1.0f - 2.0f * u1;
+    if (abs(g) >= 1.0e-3f) {
+        PRECISE float s = (1.0f - g * g) / (1.0f + g - 2.0f * g * u1);
+        cosTheta = -1.0f / (2.0f * g) * (1.0f + g * g - s * s);
+    }
+    cosTheta = min(max(cosTheta, -1.0f), 1.0f);
+    PRECISE float sinTheta = sqrt(max(0.0f, 1.0f - cosTheta * cosTheta));
+    PRECISE vec2 sc = trSinCosTurns(u2);
+    vec3 t1;
+    vec3 t2;
+    trTangents(wo, t1, t2);
+    wi = trFromLocal(vec3(sinTheta * sc.y, sinTheta * sc.x, cosTheta), t1, t2, wo);
+    return trHgPhase(cosTheta, g);
+}
+
+// A distance in z travelled along w before the medium scatters: −ln(1 − u)·|w.z|.
+KDAR_FN PRECISE float trMediumDepth(float u, vec3 w) {
+    return -(trLog2(1.0f - u) * 0.693147181f) * abs(w.z);
+}
+
 // f(wo, wi) of a layered material about the viewer-facing normal n.
 KDAR_FN vec3 trLayeredF(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, uint seed, uint stream) {
     vec3 t1;
@@ -140,6 +177,9 @@ KDAR_FN vec3 trLayeredF(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, uint seed, ui
     PRECISE float thickness = mat.k.w;
     uint samples = mat.kind.w;
     uint maxDepth = mat.kind.z;
+    bool medium = trHasMedium(mat);
+    PRECISE vec3 albedo = trXyz(mat.medium);
+    float g = mat.medium.w;
     uint c = 0u;
     PRECISE vec3 f = trLayerF(top, lo, li) * float(samples);
     for (uint s = 0u; s < samples; s = s + 1u) {
@@ -172,6 +212,7 @@ KDAR_FN vec3 trLayeredF(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, uint seed, ui
         PRECISE vec3 beta = wosWeight;
         PRECISE vec3 w = wos;
         bool atTop = true;
+        PRECISE float z = thickness;  // the walk's height (used with a medium)
         for (uint depth = 0u; depth < maxDepth; depth = depth + 1u) {
             PRECISE float bmax = trMax3(beta);
             if (depth > 3u && bmax < 0.25f) {
@@ -179,8 +220,41 @@ KDAR_FN vec3 trLayeredF(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, uint seed, ui
                 if (trLayerRandom(seed, stream, c) < q) break;
                 beta = beta / (1.0f - q);
             }
-            atTop = !atTop;
-            beta = beta * trLayerTr(thickness, w);
+            if (!medium) {
+                atTop = !atTop;
+                beta = beta * trLayerTr(thickness, w);
+            } else {
+                // pbrt: a scattering event inside the layer, or the next interface.
+                PRECISE float dz = trMediumDepth(trLayerRandom(seed, stream, c), w);
+                PRECISE float zp = w.z > 0.0f ? z + dz : z - dz;
+                if (zp == z) continue;
+                if (zp > 0.0f && zp < thickness) {
+                    // Toward wi through the coat along wis, against the phase function's density ...
+                    PRECISE float phWis = trHgPhase(trDot(-w, -wis), g);
+                    PRECISE float wt = 1.0f;
+                    if (!topSmooth) wt = trPowerHeuristic(wisPdf, phWis);
+                    f = f + beta * albedo * wisWeight * (phWis * wt * trLayerTr(thickness - zp, wis) / abs(wis.z));
+                    // ... then the phase function's direction, and from there out through the coat toward wi.
+                    float u1 = trLayerRandom(seed, stream, c);
+                    float u2 = trLayerRandom(seed, stream, c);
+                    vec3 wp;
+                    PRECISE float pp = trSampleHg(-w, g, u1, u2, wp);
+                    if (!(pp > 0.0f) || wp.z == 0.0f) continue;
+                    beta = beta * albedo;
+                    w = wp;
+                    z = zp;
+                    if (w.z > 0.0f && !topSmooth) {
+                        PRECISE vec3 fExit = trLayerF(top, -w, li);
+                        if (fExit.x != 0.0f || fExit.y != 0.0f || fExit.z != 0.0f) {
+                            PRECISE float wtExit = trPowerHeuristic(pp, trLayerPdf(top, li, -w));
+                            f = f + beta * fExit * (trLayerTr(thickness - zp, w) * wtExit);
+                        }
+                    }
+                    continue;
+                }
+                z = min(max(zp, 0.0f), thickness);
+                atTop = z == thickness;
+            }
             // At the base: toward wi through the direction it refracts to ...
             if (!atTop && !bottomSmooth) {
                 PRECISE float wt = 1.0f;
@@ -198,6 +272,7 @@ KDAR_FN vec3 trLayeredF(GpuMaterial mat, vec3 n, vec3 wo, vec3 wi, uint seed, ui
             if (atTop && !(next.z < 0.0f)) break;
             beta = beta * weight;
             w = next;
+            z = atTop ? thickness : 0.0f;
             // ... and from the base the new direction leaving through the coat toward wi.
             if (!atTop && !topSmooth) {
                 PRECISE vec3 fExit = trLayerF(top, -w, li);
@@ -225,6 +300,10 @@ KDAR_FN bool trLayeredSample(GpuMaterial mat, vec3 n, vec3 wo, uint seed, uint s
     GpuMaterial bottom = trBaseInterface(mat);
     PRECISE float thickness = mat.k.w;
     uint maxDepth = mat.kind.z;
+    bool medium = trHasMedium(mat);
+    PRECISE vec3 albedo = trXyz(mat.medium);
+    float g = mat.medium.w;
+    PRECISE float z = thickness;
     uint c = 0u;
     // Round 0 is the coat seen from wo (its reflection leaves at once);
     // rounds 1 … maxDepth cross the layer and scatter at the interface
@@ -242,8 +321,27 @@ KDAR_FN bool trLayeredSample(GpuMaterial mat, vec3 n, vec3 wo, uint seed, uint s
                 r = r / (1.0f - q);
             }
             if (w.z == 0.0f) return false;
-            atTop = !atTop;
-            r = r * trLayerTr(thickness, w);
+            if (!medium) {
+                atTop = !atTop;
+                r = r * trLayerTr(thickness, w);
+            } else {  // pbrt: scatter inside the layer (the phase function's direction), or reach an interface
+                PRECISE float dz = trMediumDepth(trLayerRandom(seed, stream, c), w);
+                PRECISE float zp = w.z > 0.0f ? z + dz : z - dz;
+                if (zp == z) return false;
+                if (zp > 0.0f && zp < thickness) {
+                    float u1 = trLayerRandom(seed, stream, c);
+                    float u2 = trLayerRandom(seed, stream, c);
+                    vec3 wp;
+                    if (!(trSampleHg(-w, g, u1, u2, wp) > 0.0f) || wp.z == 0.0f) return false;
+                    r = r * albedo;
+                    delta = false;
+                    w = wp;
+                    z = zp;
+                    continue;
+                }
+                z = min(max(zp, 0.0f), thickness);
+                atTop = z == thickness;
+            }
         }
         GpuMaterial iface = atTop ? top : bottom;
         vec3 next;
@@ -253,6 +351,7 @@ KDAR_FN bool trLayeredSample(GpuMaterial mat, vec3 n, vec3 wo, uint seed, uint s
         r = r * bw;
         delta = delta && trIsSpecular(iface);
         w = next;
+        z = atTop ? thickness : 0.0f;
         if (atTop && w.z > 0.0f) {  // out through the coat (the base only reflects)
             weight = r;
             wi = trNormalize(trFromLocal(w, t1, t2, n));

@@ -64,6 +64,31 @@ KDAR_FN PRECISE vec3 trNormalize(vec3 v) {
 
 KDAR_FN PRECISE float trLerp(float a, float b, float t) { return a * (1.0f - t) + b * t; }
 
+// log2 x for x > 0 (values below FLT_MIN taken as FLT_MIN), arithmetic only:
+// x = 2^e · m, m in [√½, √2), ln m = 2 atanh z = 2(z + z³/3 + … + z¹³/13),
+// z = (m − 1)/(m + 1) (|z| ≤ 0.172: the series' next term is below 1e-12).
+KDAR_FN PRECISE float trLog2(float x) {
+    if (x < 1.17549435e-38f) x = 1.17549435e-38f;
+    uint bits = floatBitsToUint(x);
+    int e = int((bits >> 23u) & 0xFFu) - 127;
+    float m = uintBitsToFloat((bits & 0x007FFFFFu) | 0x3F800000u);
+    if (m > 1.41421356f) {
+        m = m * 0.5f;
+        e = e + 1;
+    }
+    PRECISE float z = (m - 1.0f) / (m + 1.0f);
+    PRECISE float z2 = z * z;
+    PRECISE float p = 1.0f / 13.0f;
+    p = p * z2 + 1.0f / 11.0f;
+    p = p * z2 + 1.0f / 9.0f;
+    p = p * z2 + 1.0f / 7.0f;
+    p = p * z2 + 1.0f / 5.0f;
+    p = p * z2 + 1.0f / 3.0f;
+    p = p * z2 + 1.0f;
+    PRECISE float lnm = 2.0f * z * p;
+    return float(e) + lnm * 1.44269504f;
+}
+
 KDAR_FN PRECISE vec4 trLerp4(vec4 a, vec4 b, float t) {
     PRECISE float s = 1.0f - t;
     PRECISE float x = a.x * s + b.x * t;
