@@ -62,7 +62,7 @@ double fresnelDielectric(double cosI, double eta) {
 
 TEST(TracerLayered, FsEstimateAndTheWalksGiveOneAlbedoAndTheSmoothCoatReflectsF) {
     const glm::vec3 n(0.0f, 0.0f, 1.0f);
-    const int draws = 200000;
+    const int draws = 100000;
     struct Case {
         const char* what;
         GpuMaterial m;

@@ -30,11 +30,12 @@ void printScene(const InfoOptions& o) {
     checkEnvironmentMaps(scene);  // the errors a render would give for its maps
     checkTextureImages(scene);    // ... and for its texture images
     checkImageLights(scene);      // ... and its goniometric and projection lights' images
-    int point = 0, spot = 0, imageLights = 0, distant = 0, infinite = 0, image = 0;
+    int point = 0, spot = 0, gonio = 0, projection = 0, distant = 0, infinite = 0, image = 0;
     for (const Light& l : scene.lights) {
         point += l.kind == LightKind::Point;
         spot += l.kind == LightKind::Spot;
-        imageLights += l.kind == LightKind::Goniometric || l.kind == LightKind::Projection;
+        gonio += l.kind == LightKind::Goniometric;
+        projection += l.kind == LightKind::Projection;
         distant += l.kind == LightKind::Distant;
         infinite += l.kind == LightKind::Infinite || l.kind == LightKind::ImageInfinite;
         image += l.kind == LightKind::ImageInfinite;
@@ -57,8 +58,8 @@ void printScene(const InfoOptions& o) {
     }
     fmt::print("shapes: {}\n", scene.shapes.size());
     fmt::print("triangles: {}\n", scene.triangleCount());
-    fmt::print("lights: {} area, {} point, {} spot, {} goniometric or projection, {} distant, {} infinite ({} image)\n",
-               scene.areaLightCount(), point, spot, imageLights, distant, infinite, image);
+    fmt::print("lights: {} area, {} point, {} spot, {} goniometric, {} projection, {} distant, {} infinite ({} image)\n",
+               scene.areaLightCount(), point, spot, gonio, projection, distant, infinite, image);
     if (scene.integratorName.empty())
         fmt::print("integrator: {}\n", noIntegratorNote());
     else if (scene.maxDepth == 1)
