@@ -101,8 +101,9 @@ TEST(PbrtErrors, UnknownParameter) {
                 {"bad.pbrt:2:33:", "unknown parameter \"float zmid\"", "Shape \"sphere\""});
     expectError("Film \"rgb\" \"float exposure\" 100\n" + W, {"bad.pbrt:1:12:", "\"float exposure\""});
     // pbrt-v4's own parameters kdar does not implement are unsupported, not unknown.
-    expectError(W + "Texture \"b\" \"float\" \"constant\"\nMaterial \"diffuse\" \"texture displacement\" \"b\"\n",
-                {"bad.pbrt:3:20:", "unsupported parameter \"texture displacement\"", "bump and displacement"});
+    expectError(W + "Texture \"b\" \"float\" \"constant\"\nMakeNamedMaterial \"a\" \"string type\" \"diffuse\"\n"
+                    "Material \"mix\" \"string materials\" [\"a\" \"a\"] \"texture displacement\" \"b\"\n",
+                {"bad.pbrt:4:", "unknown parameter \"texture displacement\"", "Material \"mix\""});  // pbrt's mix has none
     expectError(W + "Material \"diffuse\" \"string normalmap\" \"n.png\"\n", {"unsupported parameter", "normal mapping"});
     expectError(W + "Shape \"sphere\" \"float alpha\" 0.5\n", {"bad.pbrt:2:16:", "unsupported parameter", "alpha"});
 }

@@ -291,6 +291,48 @@ TEST(TracerTexture, TexturedRoughnessReflectanceAndMixAmountAreThePointsMaterial
         }
 }
 
+// pbrt-v4's bump mapping: a displacement d(u) = 2h(u − 1/4) (a 2 × 1 image
+// of 0 and h, bilinear, clamped: linear for u in [1/4, 3/4]) on the quad
+// z = 0 whose dp/du = (2, 0, 0), dp/dv = (0, 2, 0) and whose normal faces the
+// camera (−z) tilts the shading normal to dpdu' × dpdv', dpdu' = dpdu +
+// d'(u) · n: n' ∝ (−h, 0, −1). A white diffuse quad under a distant light
+// from direction l then shows (1/π) · n'·l instead of (1/π) · n·l. On a
+// sphere the displacement is ignored, recorded.
+TEST(TracerTexture, BumpMappingTiltsTheShadingNormalByTheDisplacementsSlope) {
+    test::TempDir dir("kdar-bump");
+    const float h = 0.5f;
+    writeTexture(dir.file("ramp.exr"), 2, 1, {0.0f, 0.0f, 0.0f, h, h, h});
+    const glm::dvec3 l = glm::normalize(glm::dvec3(1.0, 0.5, -2.0));
+    auto scene = [&](const std::string& material) {
+        return "LookAt 0 0 -1  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 90\n"
+               "Film \"rgb\" \"integer xresolution\" 32 \"integer yresolution\" 32\nWorldBegin\n"
+               "LightSource \"distant\" \"point3 from\" [1 0.5 -2] \"point3 to\" [0 0 0] \"rgb L\" [1 1 1]\n"
+               "Texture \"ramp\" \"float\" \"imagemap\" \"string filename\" \"ramp.exr\" \"string wrap\" \"clamp\"\n" +
+               material +
+               "\nShape \"trianglemesh\" \"point3 P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] \"point2 uv\" [0 0  1 0  1 1  0 1] "
+               "\"integer indices\" [0 2 1 0 3 2]\n";
+    };
+    const glm::dvec3 tilted = glm::normalize(glm::dvec3(-h, 0.0, -1.0));
+    const double bumped = glm::dot(tilted, l) / M_PI, flat = -l.z / M_PI;
+    for (TracerKind tracer : kTracers) {
+        const RenderResult b = render(scene("Material \"diffuse\" \"rgb reflectance\" [1 1 1] \"texture displacement\" \"ramp\""),
+                                      dir.path.string(), 32, 4, tracer);
+        const RenderResult f = render(scene("Material \"diffuse\" \"rgb reflectance\" [1 1 1]"), dir.path.string(), 32, 4, tracer);
+        for (int x = 11; x <= 20; ++x)  // u in (0.34, 0.66): the ramp's linear part
+            for (int y : {4, 16, 27}) {
+                EXPECT_NEAR(pixel(b, x, y).y, bumped, 2e-4 * bumped) << x << " " << y;
+                EXPECT_NEAR(pixel(f, x, y).y, flat, 2e-4 * flat) << x << " " << y;
+            }
+        EXPECT_GT(std::abs(bumped - flat), 0.05) << "the two are told apart";
+    }
+    const Scene s = parseSceneString("WorldBegin\nLightSource \"point\"\nTexture \"c\" \"float\" \"constant\" \"float value\" 0.1\n"
+                                     "Material \"diffuse\" \"texture displacement\" \"c\"\nShape \"sphere\"\n",
+                                     dir.file("s.pbrt"));
+    ASSERT_EQ(s.approximations.size(), 1u);
+    EXPECT_NE(s.approximations[0].find("s.pbrt:5: the material's \"displacement\" ignored on this sphere"), std::string::npos)
+        << s.approximations[0];
+}
+
 // pbrt-v4's sphere parameterization: u = φ/2π (φ = atan2(y, x) in [0, 2π)),
 // v = 1 − θ/π, θ from +z: against the C library's atan2 and acos.
 TEST(TracerTexture, SphereUvIsPbrtsParameterization) {

@@ -47,7 +47,7 @@ TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
 // a constant and an image infinite light (its importance sampling and its
 // lookup on a miss), goniometric and projection lights, Russian roulette,
 // textured reflectances, roughnesses and mix amounts, media between a coat
-// and its base, bit for bit on the device.
+// and its base, bump mapping, bit for bit on the device.
 TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     kdar::test::TempDir dir("kdar-path-xc");
     kdar::Image sky(16, 16);
@@ -85,8 +85,9 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "Shape \"trianglemesh\" \"point3 P\" [-0.5 3 -0.5  0.5 3 -0.5  0.5 3 0.5  -0.5 3 0.5] "
                "\"integer indices\" [0 1 2 0 2 3]\n"
                "AttributeEnd\n"
-               // Shading normals (interpolated, leaning) on a diffuse wall.
-               "AttributeBegin\n Material \"diffuse\" \"rgb reflectance\" [0.6 0.6 0.5]\n"
+               // Shading normals (interpolated, leaning) on a diffuse wall, bump-mapped by an image.
+               "Texture \"bumps\" \"float\" \"imagemap\" \"string filename\" \"gonio.exr\" \"float uscale\" 3 \"float scale\" 0.2\n"
+               "AttributeBegin\n Material \"diffuse\" \"rgb reflectance\" [0.6 0.6 0.5] \"texture displacement\" \"bumps\"\n"
                " Shape \"trianglemesh\" \"point3 P\" [-3 0 3  3 0 3  3 3 3  -3 3 3] \"integer indices\" [0 2 1 0 3 2] "
                "\"normal N\" [0.5 0 -1  -0.5 0 -1  -0.2 -0.3 -1  0.2 0.3 -1]\nAttributeEnd\n"
                // Textures: a checkerboard of an image and a constant on the floor

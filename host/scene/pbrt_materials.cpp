@@ -462,6 +462,10 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
                      "\" (kdar supports diffuse, conductor, coateddiffuse, coatedconductor, dielectric, thindielectric, "
                      "diffusetransmission, mix)");
     }
+    // pbrt-v4's "displacement" (a float texture or value, every material but a
+    // mix): bump mapping of the shading normal (shading.h trBumpedNormal).
+    if (m.kind != MaterialKind::Mix && params.has("displacement"))
+        m.displacementTexture = textureOperand(ctx, params, "displacement", true, 0.0f, at);
     params.finish();
     ctx.scene.materials.push_back(m);
     return int(ctx.scene.materials.size()) - 1;

@@ -132,6 +132,7 @@ struct Material {
     // tracer decides smoothness and clamps per hit); of a mix's amount.
     int reflectanceTexture = -1, transmittanceTexture = -1;
     int roughnessTexture = -1, baseRoughnessTexture = -1;
+    int displacementTexture = -1;  // pbrt's "displacement": bump mapping (triangle meshes)
     int mixA = 0, mixB = 0;       // Mix: material indices; B is chosen with probability mixAmount
     float mixAmount = 0.5f;
     int mixAmountTexture = -1;

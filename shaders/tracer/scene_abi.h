@@ -133,6 +133,8 @@ struct GpuMaterial {
                     // amount, diffuse.x); z, w: of a coated conductor's base alpha (diffuse.w)
     vec4 medium;    // layered: rgb the albedo of the medium between the layers (0: none), w its
                     // Henyey–Greenstein asymmetry g in [−0.99, 0.99]
+    uvec4 tex3;     // x, y: the displacement's texture program (bump mapping, shading.h
+                    // trBumpedNormal; 0 ops: none); z, w unused
 };
 
 // One op of a texture program: ops first .. first + count − 1 of a material's
@@ -188,7 +190,7 @@ static_assert(sizeof(GpuMotion) == 17 * 16, "GpuMotion std430 size");
 static_assert(sizeof(GpuInstance) == 22 * 16, "GpuInstance std430 size");
 static_assert(sizeof(GpuBvhNode) == 48, "GpuBvhNode std430 size");
 static_assert(sizeof(GpuTriangle) == 96, "GpuTriangle std430 size");
-static_assert(sizeof(GpuMaterial) == 128, "GpuMaterial std430 size");
+static_assert(sizeof(GpuMaterial) == 144, "GpuMaterial std430 size");
 static_assert(sizeof(GpuTexOp) == 64, "GpuTexOp std430 size");
 static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
 static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");

@@ -459,6 +459,32 @@ KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, float time) {
     return mat;
 }
 
+#define TR_BUMP_DELTA 0.0005f  // pbrt-v4's du and dv where it has no ray differentials (kdar never has)
+
+// pbrt-v4's BumpMap: the displacement d of material m (tex3) at the hit's (u, v)
+// and at (u + du, v), (u, v + dv) moves the shading frame,
+// dpdu' = dpdu + (d(u + du) − d)/du · ns + d · dndu (and v alike), and the
+// shading normal becomes normalize(dpdu' × dpdv'), turned to ng's side. Triangles
+// only (the host records that a sphere, cylinder or disk is not bump-mapped).
+KDAR_FN vec3 trBumpedNormal(GpuMaterial m, TrHit hit, vec3 p, float time, vec3 ng, vec3 ns) {
+    if (m.tex3.y == 0u || hit.tri == TR_NONE) return ns;
+    vec3 dpdu;
+    vec3 dpdv;
+    vec3 dndu;
+    vec3 dndv;
+    trTriangleDerivatives(hit, time, ng, ns, dpdu, dpdv, dndu, dndv);
+    vec2 uv = trSurfaceUv(hit, p, time);
+    PRECISE float d = trEvalTexture(m.tex3.x, m.tex3.y, uv).x;
+    PRECISE float du = trEvalTexture(m.tex3.x, m.tex3.y, vec2(uv.x + TR_BUMP_DELTA, uv.y)).x;
+    PRECISE float dv = trEvalTexture(m.tex3.x, m.tex3.y, vec2(uv.x, uv.y + TR_BUMP_DELTA)).x;
+    PRECISE vec3 bu = dpdu + ns * ((du - d) / TR_BUMP_DELTA) + dndu * d;
+    PRECISE vec3 bv = dpdv + ns * ((dv - d) / TR_BUMP_DELTA) + dndv * d;
+    PRECISE vec3 n = trCross(bu, bv);
+    if (!(trMaxAbs3(n) > 1.0e-18f) || !(trMaxAbs3(n) < 1.0e18f)) return ns;
+    n = trNormalize(n);
+    return trDot(n, ng) < 0.0f ? -n : n;
+}
+
 // Raster motion of the surface point p of instance `inst` (hit at `time`) over
 // the shutter; exactly zero when neither the instance nor the camera moves.
 KDAR_FN vec2 trScreenVelocity(uint inst, vec3 p, float time) {
@@ -525,6 +551,11 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
         if (kdarMaterials[mi].kind.x == TR_MAT_MIX)
             mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u), hit, p, time);
         GpuMaterial m = trShadingMaterial(mi, hit, p, time);
+        if (m.tex3.y != 0u) {  // bump mapping moves the shading normal (and so the BSDF's side and frame)
+            nsOut = trBumpedNormal(m, hit, p, time, ng, nsOut);
+            front = trDot(nsOut, wo) >= 0.0f;
+            ns = front ? nsOut : -nsOut;
+        }
         bool specular = trIsSpecular(m);
         // A smooth coat reflects by a delta lobe next to the walks' smooth part.
         bool deltaPart = trIsLayered(m) && m.specular.w == 0.0f;

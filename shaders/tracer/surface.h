@@ -65,6 +65,58 @@ KDAR_FN void trSurfaceNormals(TrHit hit, vec3 p, float time, OUT(vec3) ng, OUT(v
 }
 
 
+// pbrt-v4's shading geometry of a triangle hit (Triangle::InteractionFromIntersection),
+// world space: dpdu, dpdv of the triangle's (u, v) (a coordinate system about
+// ng where the uv are degenerate); with vertex normals (ns their interpolation)
+// pbrt's shading frame ss = (ns × dpdu) × ns, ts = ns × dpdu and the normals'
+// dndu, dndv; without, dpdu and dpdv themselves and dndu = dndv = 0.
+KDAR_FN void trTriangleDerivatives(TrHit hit, float time, vec3 ng, vec3 ns, OUT(vec3) dpdu, OUT(vec3) dpdv,
+                                   OUT(vec3) dndu, OUT(vec3) dndv) {
+    TrXform x = trInstanceXformAt(hit.inst, time);
+    GpuTriangle t = kdarTriangles[hit.tri];
+    PRECISE vec3 e1 = trXfVector(x.fwd, trXyz(t.e1));
+    PRECISE vec3 e2 = trXfVector(x.fwd, trXyz(t.e2));
+    PRECISE vec3 dp02 = -e2;
+    PRECISE vec3 dp12 = e1 - e2;
+    PRECISE vec2 duv02 = vec2(t.uv01.x - t.uv2.x, t.uv01.y - t.uv2.y);
+    PRECISE vec2 duv12 = vec2(t.uv01.z - t.uv2.x, t.uv01.w - t.uv2.y);
+    PRECISE float det = duv02.x * duv12.y - duv02.y * duv12.x;
+    bool degenerate = !(abs(det) >= 1.0e-9f);
+    if (!degenerate) {
+        PRECISE float inv = 1.0f / det;
+        dpdu = (dp02 * duv12.y - dp12 * duv02.y) * inv;
+        dpdv = (dp12 * duv02.x - dp02 * duv12.x) * inv;
+        PRECISE vec3 c = trCross(dpdu, dpdv);
+        degenerate = !(trMaxAbs3(c) > 0.0f);
+    }
+    if (degenerate) trTangents(ng, dpdu, dpdv);
+    dndu = vec3(0.0f, 0.0f, 0.0f);
+    dndv = vec3(0.0f, 0.0f, 0.0f);
+    uvec4 id = t.id;
+    if (id.y == TR_NONE) return;
+    PRECISE vec3 ts = trCross(ns, dpdu);
+    if (trMaxAbs3(ts) > 0.0f) {
+        dpdu = trCross(ts, ns);
+        dpdv = ts;
+    } else {
+        trTangents(ns, dpdu, dpdv);
+    }
+    PRECISE vec3 n0 = trXfNormal(x.inv, trImageVec3(id.y));
+    PRECISE vec3 n1 = trXfNormal(x.inv, trImageVec3(id.z));
+    PRECISE vec3 n2 = trXfNormal(x.inv, trImageVec3(id.w));
+    if (kdarInstances[hit.inst].shade.z != 0u) {
+        n0 = -n0;
+        n1 = -n1;
+        n2 = -n2;
+    }
+    if (!(abs(det) >= 1.0e-32f)) return;  // pbrt's degenerate case takes a frame about the normals' cross: moot here
+    PRECISE float inv = 1.0f / det;
+    PRECISE vec3 dn1 = n0 - n2;
+    PRECISE vec3 dn2 = n1 - n2;
+    dndu = (dn1 * duv12.y - dn2 * duv02.y) * inv;
+    dndv = (dn2 * duv02.x - dn1 * duv12.x) * inv;
+}
+
 // World area of triangle `tri` under x; and of the sphere, cylinder or disk of
 // instance inst as its density sees it at object-space unit normal n0: its
 // object-space area times the area scale of x there (it is sampled uniformly
