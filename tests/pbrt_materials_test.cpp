@@ -275,8 +275,9 @@ TEST(PbrtMaterials, CoatedDiffuse) {
     const Material c = materialOf("Material \"coateddiffuse\" \"rgb albedo\" [0.5 0.5 0.5] \"float g\" -1", &clamped);
     EXPECT_FLOAT_EQ(c.g, -0.99f);
     EXPECT_TRUE(hasApproximation(clamped, "'g' -1 clamped to -0.99"));
+    EXPECT_FLOAT_EQ(materialOf("Material \"coateddiffuse\" \"float g\" 1.5").g, 0.99f) << "pbrt clamps, not refuses";
     for (const char* bad : {"\"float thickness\" -1", "\"integer maxdepth\" -1", "\"integer nsamples\" 0",
-                            "\"integer nsamples\" 100000", "\"float g\" 1.5"}) {
+                            "\"integer nsamples\" 100000", "\"float g\" nan"}) {
         try {
             materialOf(std::string("Material \"coateddiffuse\" ") + bad);
             ADD_FAILURE() << bad << " accepted";

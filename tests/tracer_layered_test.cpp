@@ -189,6 +189,18 @@ TEST(TracerLayered, AMediumBetweenTheLayersConservesEnergyAtAlbedoOne) {
                                       "\"float thickness\" ") + thickness + " \"integer maxdepth\" 1000\n" + sphere,
                           100, tracer, 32, 30.0f, "LookAt 0 0 -2.2  0 0 0  0 1 0\n");
         };
+        // A smooth coat over a smooth conductor is a delta material, unless a
+        // medium between them scatters: then a distant light is seen through it.
+        const std::string lit = "LookAt 0 0 -3  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 20\n"
+                                "Integrator \"path\" \"integer maxdepth\" 2\nWorldBegin\n"
+                                "LightSource \"distant\" \"point3 from\" [0.3 0.2 -1] \"point3 to\" [0 0 0] \"rgb L\" [3 3 3]\n";
+        const test::Mean scattered = test::greenMean(
+            lit + "Material \"coatedconductor\" \"rgb albedo\" [0.5 0.5 0.5] \"float thickness\" 1\n" + sphere,
+            "layered.pbrt", 16, tracer, 3);
+        EXPECT_GT(scattered.value, 0.01) << "the medium scatters the distant light back";
+        const test::Mean mirror = test::greenMean(lit + "Material \"coatedconductor\" \"float thickness\" 1\n" + sphere,
+                                                  "layered.pbrt", 16, tracer, 3);
+        EXPECT_EQ(mirror.value, 0.0) << "without one, two smooth layers reflect the light past the camera";
         const test::Mean thin = grey("0.01"), thick = grey("3");
         EXPECT_LT(thick.value, thin.value - 5 * (thick.standardError + thin.standardError)) << "a thick absorbing medium";
         EXPECT_LT(thin.value, 1.0);

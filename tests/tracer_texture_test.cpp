@@ -324,6 +324,14 @@ TEST(TracerTexture, BumpMappingTiltsTheShadingNormalByTheDisplacementsSlope) {
                 EXPECT_NEAR(pixel(f, x, y).y, flat, 2e-4 * flat) << x << " " << y;
             }
         EXPECT_GT(std::abs(bumped - flat), 0.05) << "the two are told apart";
+        // A float image keeps its negative values (pbrt's FloatImageTexture):
+        // scaled by −1 the ramp falls, and the normal tilts the other way.
+        const RenderResult neg = render(
+            scene("Texture \"down\" \"float\" \"imagemap\" \"string filename\" \"ramp.exr\" \"string wrap\" \"clamp\" "
+                  "\"float scale\" -1\nMaterial \"diffuse\" \"rgb reflectance\" [1 1 1] \"texture displacement\" \"down\""),
+            dir.path.string(), 32, 4, tracer);
+        const double falling = glm::dot(glm::normalize(glm::dvec3(h, 0.0, -1.0)), l) / M_PI;
+        EXPECT_NEAR(pixel(neg, 16, 16).y, falling, 2e-4 * falling);
     }
     const Scene s = parseSceneString("WorldBegin\nLightSource \"point\"\nTexture \"c\" \"float\" \"constant\" \"float value\" 0.1\n"
                                      "Material \"diffuse\" \"texture displacement\" \"c\"\nShape \"sphere\"\n",

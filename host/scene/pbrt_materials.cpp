@@ -377,9 +377,8 @@ void layerParams(Context& ctx, ParamList& params, const SourceLoc& at, Material&
     m.albedo = reflectanceParam(ctx, params, "albedo", glm::vec3(0.0f), at);
     const SourceLoc gAt = params.where("g", at);
     m.g = params.getFloat("g", 0.0f);
-    if (!std::isfinite(m.g) || !(std::fabs(m.g) <= 1.0f))
-        fail(gAt, params.context() + ": 'g' must be in [-1, 1]");
-    if (std::fabs(m.g) > 0.99f) {
+    if (!std::isfinite(m.g)) fail(gAt, params.context() + ": 'g' must be finite");
+    if (std::fabs(m.g) > 0.99f) {  // pbrt's material clamps g to [−1, 1], its sampler to [−0.99, 0.99]
         ctx.approximate(gAt, fmt::format("{}: 'g' {:g} clamped to {:g} (as pbrt's phase function sampler clamps it)",
                                          params.context(), m.g, std::copysign(0.99f, m.g)));
         m.g = std::copysign(0.99f, m.g);

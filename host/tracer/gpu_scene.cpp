@@ -201,8 +201,11 @@ shader::GpuMaterial toGpuMaterial(const Material& m) {
     if (layered && m.smooth) alpha = 0.0f;
     float baseAlpha = 0.0f;
     if (kind == TR_MAT_COATED_CONDUCTOR && !m.baseSmooth) baseAlpha = std::clamp(m.baseRoughness, kMinRoughnessAlpha, 1.0f);
+    // (a medium between a coated conductor's smooth layers scatters: not a delta material)
+    const bool medium = m.albedo != glm::vec3(0.0f) && m.thickness >= std::numeric_limits<float>::min();
     const bool delta = (m.smooth && (kind == TR_MAT_CONDUCTOR || kind == TR_MAT_DIELECTRIC)) ||
-                       kind == TR_MAT_THIN_DIELECTRIC || (kind == TR_MAT_COATED_CONDUCTOR && m.smooth && m.baseSmooth);
+                       kind == TR_MAT_THIN_DIELECTRIC ||
+                       (kind == TR_MAT_COATED_CONDUCTOR && m.smooth && m.baseSmooth && !medium);
     g.diffuse = glm::vec4(diffuse, baseAlpha);
     g.specular = glm::vec4(spec, alpha);
     uint32_t z = 0u, w = 0u;

@@ -142,7 +142,7 @@ struct GpuMaterial {
 // last register is the texture's value (texture.h).
 struct GpuTexOp {
     uvec4 op;     // x: TR_TEX_*, y, z, w: operand registers
-    vec4 value;   // constant: rgb; image: x the scale, y 1 = invert (1 − v)
+    vec4 value;   // constant: rgb; image: x the scale, y 1 = invert (1 − v), z 1 = a float image (no clamp at 0)
     vec4 map;     // image, checkerboard: (s, t) = (x·u + z, y·v + w)
     uvec4 image;  // image: x first float in kdarImages (rgb texels, rows top first), y width, z height, w wrap
 };

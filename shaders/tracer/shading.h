@@ -453,9 +453,10 @@ KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, float time) {
         PRECISE float a = trEvalTexture(mat.tex2.z, mat.tex2.w, uv).x;
         mat.diffuse.w = trAlphaIsSmooth(a) ? 0.0f : trClampAlpha(a);
     }
-    // A coated conductor is a delta material when both its layers are smooth.
+    // A coated conductor is a delta material when both its layers are smooth
+    // and no medium scatters between them.
     if (mat.kind.x == TR_MAT_COATED_CONDUCTOR && (mat.tex2.y != 0u || mat.tex2.w != 0u))
-        mat.kind.y = mat.specular.w == 0.0f && mat.diffuse.w == 0.0f ? 1u : 0u;
+        mat.kind.y = mat.specular.w == 0.0f && mat.diffuse.w == 0.0f && !trHasMedium(mat) ? 1u : 0u;
     return mat;
 }
 

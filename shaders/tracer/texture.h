@@ -66,6 +66,8 @@ KDAR_FN vec3 trTexImage(GpuTexOp o, float s, float t) {
     v = v + trTexel(o, xi + 1, yi + 1) * (dx * dy);
     v = v * o.value.x;
     if (o.value.y != 0.0f) v = vec3(1.0f, 1.0f, 1.0f) - v;
+    // A float image is pbrt's FloatImageTexture: negative values stay, unless inverted.
+    if (o.value.z != 0.0f && o.value.y == 0.0f) return v;
     // pbrt's ClampZero, NaN to 0 by ordered comparisons (min/max of a NaN differ by device).
     return vec3(v.x > 0.0f ? v.x : 0.0f, v.y > 0.0f ? v.y : 0.0f, v.z > 0.0f ? v.z : 0.0f);
 }
