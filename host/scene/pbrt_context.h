@@ -70,6 +70,8 @@ struct Context {
 
     // Records "file:line: what", or throws with strict loading.
     void approximate(const SourceLoc& at, const std::string& what);
+    // The same, at a "file:line" kept from parsing (a Shape's `where`).
+    void approximate(const std::string& fileLine, const std::string& what);
     // "\n  in file included from a.pbrt:56" for each Include being read, innermost first.
     std::string includeChain() const;
     AnimatedTransform currentTransform() const;

@@ -24,9 +24,18 @@ namespace kdar {
 
 namespace pbrt {
 
+namespace {
+constexpr const char* kStrictRefusal = " (an approximation; not allowed with strict loading)";
+}  // namespace
+
 void Context::approximate(const SourceLoc& at, const std::string& what) {
-    if (options.strict) fail(at, what + " (an approximation; not allowed with strict loading)");
+    if (options.strict) fail(at, what + kStrictRefusal);
     scene.approximations.push_back(at.fileLine() + ": " + what);
+}
+
+void Context::approximate(const std::string& fileLine, const std::string& what) {
+    if (options.strict) throw Error(fileLine + ": " + what + kStrictRefusal);
+    scene.approximations.push_back(fileLine + ": " + what);
 }
 
 std::string Context::includeChain() const {
@@ -568,8 +577,7 @@ void noteQuadricBumps(Context& ctx) {
         const std::string what = "the material's \"displacement\" ignored on this " +
                                  std::string(sh.kind == ShapeKind::Sphere ? "sphere" : sh.kind == ShapeKind::Cylinder ? "cylinder" : "disk") +
                                  " (kdar bump-maps triangle meshes only)";
-        if (ctx.options.strict) throw Error(sh.where + ": " + what + " (an approximation; not allowed with strict loading)");
-        ctx.scene.approximations.push_back(sh.where + ": " + what);
+        ctx.approximate(sh.where, what);
     }
 }
 

@@ -21,6 +21,9 @@ namespace {
 
 using shader::TrAffine;
 
+// No denormal reaches the devices (one may flush it, the other not): 0 instead.
+float noDenormal(float v) { return std::fabs(v) < std::numeric_limits<float>::min() ? 0.0f : v; }
+
 TrAffine rowsOf(const glm::mat4& m) {
     TrAffine a;
     a.r0 = glm::vec4(m[0][0], m[1][0], m[2][0], m[3][0]);
@@ -217,9 +220,7 @@ shader::GpuMaterial toGpuMaterial(const Material& m) {
     // (a thickness below FLT_MIN is 0, as pbrt's: no denormal reaches the devices)
     g.k = glm::vec4(m.k, layered && m.thickness >= std::numeric_limits<float>::min() ? m.thickness : 0.0f);
     if (layered && g.k.w > 0.0f) {  // a medium needs a layer to fill (an albedo below FLT_MIN is none)
-        auto flush = [](float v) { return v < std::numeric_limits<float>::min() ? 0.0f : v; };
-        g.medium = glm::vec4(flush(m.albedo.x), flush(m.albedo.y), flush(m.albedo.z),
-                             std::fabs(m.g) < std::numeric_limits<float>::min() ? 0.0f : m.g);
+        g.medium = glm::vec4(noDenormal(m.albedo.x), noDenormal(m.albedo.y), noDenormal(m.albedo.z), noDenormal(m.g));
     }
     return g;
 }
@@ -368,10 +369,8 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
                 if (out.images.size() + 3 * mesh.normals.size() >= size_t(UINT32_MAX))
                     throw Error(s.where + ": the scene's shading normals exceed 2^32 floats");
                 normalBase = uint32_t(out.images.size());
-                // (a denormal component is 0: no denormal reaches the devices)
-                auto normal = [](float v) { return std::abs(v) < std::numeric_limits<float>::min() ? 0.0f : v; };
                 for (const glm::vec3& n : mesh.normals)
-                    out.images.insert(out.images.end(), {normal(n.x), normal(n.y), normal(n.z)});
+                    out.images.insert(out.images.end(), {noDenormal(n.x), noDenormal(n.y), noDenormal(n.z)});
             }
             auto normalAt = [&](uint32_t v) { return normalBase == TR_NONE ? TR_NONE : normalBase + 3u * v; };
             for (uint32_t k = 0; k < bvh.order.size(); ++k) {
