@@ -296,8 +296,7 @@ TEST(TracerTexture, TexturedRoughnessReflectanceAndMixAmountAreThePointsMaterial
 // z = 0 whose dp/du = (2, 0, 0), dp/dv = (0, 2, 0) and whose normal faces the
 // camera (−z) tilts the shading normal to dpdu' × dpdv', dpdu' = dpdu +
 // d'(u) · n: n' ∝ (−h, 0, −1). A white diffuse quad under a distant light
-// from direction l then shows (1/π) · n'·l instead of (1/π) · n·l. On a
-// sphere the displacement is ignored, recorded.
+// from direction l then shows (1/π) · n'·l instead of (1/π) · n·l.
 TEST(TracerTexture, BumpMappingTiltsTheShadingNormalByTheDisplacementsSlope) {
     test::TempDir dir("kdar-bump");
     const float h = 0.5f;
@@ -333,12 +332,147 @@ TEST(TracerTexture, BumpMappingTiltsTheShadingNormalByTheDisplacementsSlope) {
         const double falling = glm::dot(glm::normalize(glm::dvec3(h, 0.0, -1.0)), l) / M_PI;
         EXPECT_NEAR(pixel(neg, 16, 16).y, falling, 2e-4 * falling);
     }
-    const Scene s = parseSceneString("WorldBegin\nLightSource \"point\"\nTexture \"c\" \"float\" \"constant\" \"float value\" 0.1\n"
-                                     "Material \"diffuse\" \"texture displacement\" \"c\"\nShape \"sphere\"\n",
-                                     dir.file("s.pbrt"));
-    ASSERT_EQ(s.approximations.size(), 1u);
-    EXPECT_NE(s.approximations[0].find("s.pbrt:5: the material's \"displacement\" ignored on this sphere"), std::string::npos)
-        << s.approximations[0];
+}
+
+std::string errorOf(const std::string& text, const std::string& dir, bool render);
+
+// An RGB PNG (8-bit) of one colour.
+void writePngRgb(const std::string& path, int w, int h, glm::u8vec3 rgb) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = png_uint_32(w);
+    image.height = png_uint_32(h);
+    image.format = PNG_FORMAT_RGB;
+    std::vector<std::uint8_t> px(size_t(w) * h * 3);
+    for (size_t p = 0; p < px.size(); p += 3) px[p] = rgb.x, px[p + 1] = rgb.y, px[p + 2] = rgb.z;
+    ASSERT_TRUE(png_image_write_to_file(&image, path.c_str(), 0, px.data(), 0, nullptr)) << image.message;
+}
+
+// pbrt-v4's normal map: 2·rgb − 1 is the normal in the frame x = dpdu/|dpdu|,
+// y = n × x, z = n. The quad's dpdu is +x and its normal −z (it faces the
+// camera), so y = −y and a map normal (a, b, c) is (a, −b, −c) in the world: a
+// white diffuse quad under a distant light from l shows (a, −b, −c)·l / π. An
+// 8-bit PNG is read linearly (byte/255, not sRGB-decoded), and a normal map wins
+// over a displacement given beside it, as in pbrt-v4.
+TEST(TracerTexture, NormalMapTurnsTheShadingNormalInTheFrameOfDpduAndN) {
+    test::TempDir dir("kdar-normalmap");
+    const glm::dvec3 local = glm::normalize(glm::dvec3(-0.5, 0.3, 0.8));
+    const glm::dvec3 code = local * 0.5 + 0.5;
+    writeTexture(dir.file("n.exr"), 1, 1, {float(code.x), float(code.y), float(code.z)});
+    const glm::u8vec3 bytes(60, 170, 220);
+    writePngRgb(dir.file("n.png"), 3, 2, bytes);
+    writeTexture(dir.file("ramp.exr"), 2, 1, {0.0f, 0.0f, 0.0f, 0.5f, 0.5f, 0.5f});
+    const glm::dvec3 l = glm::normalize(glm::dvec3(1.0, 0.5, -2.0));
+    auto scene = [&](const std::string& material) {
+        return "LookAt 0 0 -1  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 90\n"
+               "Film \"rgb\" \"integer xresolution\" 16 \"integer yresolution\" 16\nWorldBegin\n"
+               "LightSource \"distant\" \"point3 from\" [1 0.5 -2] \"point3 to\" [0 0 0] \"rgb L\" [1 1 1]\n"
+               "Texture \"ramp\" \"float\" \"imagemap\" \"string filename\" \"ramp.exr\" \"string wrap\" \"clamp\"\n" +
+               material +
+               "\nShape \"trianglemesh\" \"point3 P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] \"point2 uv\" [0 0  1 0  1 1  0 1] "
+               "\"integer indices\" [0 2 1 0 3 2]\n";
+    };
+    auto shown = [&](glm::dvec3 a) { return std::max(0.0, glm::dot(glm::dvec3(a.x, -a.y, -a.z), l)) / M_PI; };
+    const glm::dvec3 pngLocal = glm::normalize(glm::dvec3(bytes) / 255.0 * 2.0 - 1.0);
+    const double expected = shown(local), expectedPng = shown(pngLocal), flat = -l.z / M_PI;
+    ASSERT_GT(std::abs(expected - flat), 0.05);
+    ASSERT_GT(std::abs(expectedPng - flat), 0.05);
+    // Decoded as sRGB the PNG's normal would show another value.
+    auto srgb = [](double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); };
+    const glm::dvec3 srgbLocal = glm::normalize(
+        glm::dvec3(srgb(bytes.x / 255.0), srgb(bytes.y / 255.0), srgb(bytes.z / 255.0)) * 2.0 - 1.0);
+    ASSERT_GT(std::abs(shown(srgbLocal) - expectedPng), 0.02);
+    for (TracerKind tracer : kTracers) {
+        const std::string d = dir.path.string();
+        const RenderResult n = render(scene("Material \"diffuse\" \"rgb reflectance\" [1 1 1] \"string normalmap\" \"n.exr\""), d, 16, 2, tracer);
+        const RenderResult png = render(scene("Material \"diffuse\" \"rgb reflectance\" [1 1 1] \"string normalmap\" \"n.png\""), d, 16, 2, tracer);
+        const RenderResult both = render(scene("Material \"diffuse\" \"rgb reflectance\" [1 1 1] \"string normalmap\" \"n.exr\" "
+                                               "\"texture displacement\" \"ramp\""), d, 16, 2, tracer);
+        // The centre, where both normals face the camera (pbrt's BSDF is 0
+        // where the shading normal turns from the viewer).
+        for (int x = 5; x <= 11; x += 2)
+            for (int y = 5; y <= 11; y += 2) {
+                EXPECT_NEAR(pixel(n, x, y).y, expected, 2e-4 * expected) << x << " " << y;
+                EXPECT_NEAR(pixel(png, x, y).y, expectedPng, 2e-4 * expectedPng) << x << " " << y;
+            }
+        EXPECT_EQ(n.image.rgb, both.image.rgb) << "the normal map wins over the displacement";
+        // "" is no normal map (pbrt-v4's default).
+        const RenderResult none = render(scene("Material \"diffuse\" \"rgb reflectance\" [1 1 1] \"string normalmap\" \"\""), d, 16, 2, tracer);
+        EXPECT_NEAR(pixel(none, 8, 8).y, flat, 2e-4 * flat);
+    }
+    EXPECT_NE(errorOf(scene("Material \"diffuse\" \"string normalmap\" \"missing.png\""), dir.path.string(), true)
+                  .find("missing.png"),
+              std::string::npos);
+}
+
+// On a sphere: a unit sphere seen by an orthographic camera along −x (image
+// right = −y, up = +z) under a distant light, evaluated at exact image points,
+// so each point's hit p (and outward normal p) is known in closed form. A constant normal map gives the
+// normal a·x + b·y + c·p with x the direction of growing u (east, (−y, x, 0)
+// normalised) and y = p × x; a displacement d = k·v (v = 1 − θ/π) gives the
+// normal of the surface of revolution of radius R(θ) = 1 + d: R·e_r − R'·e_θ,
+// R' = −k/π, e_θ = (z x/ρ, z y/ρ, −ρ) (the slope of the displaced surface, not
+// pbrt's formula).
+TEST(TracerTexture, NormalMapAndBumpOnASphereFollowItsParameterization) {
+    test::TempDir dir("kdar-sphere-maps");
+    const glm::dvec3 local = glm::normalize(glm::dvec3(-0.35, 0.25, 0.9));
+    const glm::dvec3 code = local * 0.5 + 0.5;
+    writeTexture(dir.file("n.exr"), 1, 1, {float(code.x), float(code.y), float(code.z)});
+    const float h = 0.25f;  // the ramp: d = 0 at v <= 0.25, h at v >= 0.75 (first row at v = 1), k = 2h between
+    writeTexture(dir.file("ramp.exr"), 1, 2, {h, h, h, 0.0f, 0.0f, 0.0f});
+    const double k = 2.0 * h;
+    const glm::dvec3 l = glm::normalize(glm::dvec3(1.0, 0.3, 0.2));
+    auto scene = [&](const std::string& material) {
+        return "LookAt 5 0 0  0 0 0  0 0 1\nCamera \"orthographic\"\n"
+               "Film \"rgb\" \"integer xresolution\" 16 \"integer yresolution\" 16\nWorldBegin\n"
+               "LightSource \"distant\" \"point3 from\" [1 0.3 0.2] \"point3 to\" [0 0 0] \"rgb L\" [1 1 1]\n"
+               "Texture \"ramp\" \"float\" \"imagemap\" \"string filename\" \"ramp.exr\" \"string wrap\" \"clamp\"\n" +
+               material + "\nShape \"sphere\"\n";
+    };
+    struct Case {
+        const char* material;
+        int mapped;  // 0: plain, 1: normal map, 2: bump
+    };
+    const Case cases[] = {{"Material \"diffuse\" \"rgb reflectance\" [1 1 1]", 0},
+                          {"Material \"diffuse\" \"rgb reflectance\" [1 1 1] \"string normalmap\" \"n.exr\"", 1},
+                          {"Material \"diffuse\" \"rgb reflectance\" [1 1 1] \"texture displacement\" \"ramp\"", 2}};
+    for (TracerKind tracer : kTracers)
+        for (const Case& c : cases) {
+            const Scene sc = parseSceneString(scene(c.material), dir.file("scene.pbrt"));
+            EXPECT_TRUE(sc.approximations.empty()) << sc.approximations.front();
+            const auto f = makeSceneIntegrand(sc, deriveRenderSpace(sc), tracer, 16, 16, 1);
+            ASSERT_EQ(f->space().D(), 2);
+            int checked = 0, differs = 0;
+            for (double sx = -0.8; sx <= 0.8; sx += 0.1)
+                for (double sy = -0.6; sy <= 0.6; sy += 0.1) {  // v in (0.29, 0.71): the ramp's linear part
+                    if (sx * sx + sy * sy > 0.9) continue;
+                    const glm::dvec3 p(std::sqrt(1.0 - sx * sx - sy * sy), -sx, sy);
+                    const double rho = std::hypot(p.x, p.y);
+                    if (rho < 0.1) continue;
+                    const glm::dvec3 east = glm::dvec3(-p.y, p.x, 0.0) / rho;
+                    glm::dvec3 n = p;
+                    if (c.mapped == 1) n = glm::normalize(east * local.x + glm::cross(p, east) * local.y + p * local.z);
+                    if (c.mapped == 2) {
+                        const double theta = std::acos(p.z), v = 1.0 - theta / M_PI;
+                        const double R = 1.0 + k * (v - 0.25);
+                        const glm::dvec3 eTheta(p.z * p.x / rho, p.z * p.y / rho, -rho);
+                        n = glm::normalize(p * R + eTheta * (k / M_PI));
+                    }
+                    if (glm::dot(p, l) < 0.05 || glm::dot(n, l) < 0.05 || n.x < 0.05) continue;
+                    // Image point: screen x = −1 + 2px, y = 1 − 2py.
+                    const float pt[2] = {float((sx + 1.0) / 2.0), float((1.0 - sy) / 2.0)};
+                    SampleValue out{};
+                    f->evaluate(pt, 1, &out);
+                    const double want = glm::dot(n, l) / M_PI;
+                    EXPECT_NEAR(out.rgb[1], want, 1e-3 * want) << c.material << " at " << sx << " " << sy;
+                    differs += std::abs(want - glm::dot(p, l) / M_PI) > 0.01 * want ? 1 : 0;
+                    ++checked;
+                }
+            EXPECT_GT(checked, 60);
+            if (c.mapped != 0) {
+                EXPECT_GT(differs, checked / 2) << "the map changes the image";
+            }
+        }
 }
 
 // pbrt-v4's sphere parameterization: u = φ/2π (φ = atan2(y, x) in [0, 2π)),

@@ -60,6 +60,15 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     kdar::Image gonio(8, 8);  // a goniometric light's intensities, one texel dark
     for (size_t t = 0; t < gonio.rgb.size(); ++t) gonio.rgb[t] = t / 3 == 20 ? 0.0f : 0.2f + 0.01f * float(t % 37);
     kdar::writeExr(dir.file("gonio.exr"), gonio);
+    kdar::Image nmap(4, 4);  // a normal map: leaning normals, encoded as 0.5 + 0.5 n
+    for (int t = 0; t < 16; ++t) {
+        const float a = 0.15f * float(t % 4) - 0.2f, b = 0.1f * float(t / 4) - 0.15f;
+        const float c = std::sqrt(1.0f - a * a - b * b);
+        nmap.rgb[size_t(t) * 3] = 0.5f + 0.5f * a;
+        nmap.rgb[size_t(t) * 3 + 1] = 0.5f + 0.5f * b;
+        nmap.rgb[size_t(t) * 3 + 2] = 0.5f + 0.5f * c;
+    }
+    kdar::writeExr(dir.file("nmap.exr"), nmap);
     std::FILE* f = std::fopen(dir.file("path.pbrt").c_str(), "w");
     ASSERT_NE(f, nullptr);
     std::fputs("LookAt 0 1.5 -4  0 0.5 0  0 1 0\n"
@@ -101,7 +110,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                // A roughness of smooth squares (0) and the image (alphas beyond 1 among them).
                "Texture \"rough\" \"float\" \"checkerboard\" \"float tex1\" 0 \"texture tex2\" \"amt\" "
                "\"float uscale\" 6 \"float vscale\" 6\n"
-               "Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
+               "Material \"diffuse\" \"texture reflectance\" \"floor\" \"string normalmap\" \"nmap.exr\"\n"
                "Shape \"trianglemesh\" \"point3 P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5] \"point2 uv\" [0 0 1 0 1 1 0 1] "
                "\"integer indices\" [0 2 1 0 3 2]\n"
                "AttributeBegin\n Translate -1.6 0.4 0.8\n Material \"coateddiffuse\" \"texture reflectance\" \"blend\"\n"
@@ -115,7 +124,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                // textured disk on the floor (the disk's uv).
                "AttributeBegin\n Translate 1.6 0 0.8\n Rotate -90 1 0 0\n"
                " Material \"coatedconductor\" \"float interface.roughness\" 0.05 \"texture conductor.roughness\" \"amt\"\n"
-               "  \"rgb albedo\" [0.5 0.5 0.5] \"float g\" -0.2 \"float thickness\" 0.1\n"
+               "  \"rgb albedo\" [0.5 0.5 0.5] \"float g\" -0.2 \"float thickness\" 0.1 \"string normalmap\" \"nmap.exr\"\n"
                " Shape \"cylinder\" \"float radius\" 0.3 \"float zmin\" 0 \"float zmax\" 0.8 \"float phimax\" 270\n"
                "AttributeEnd\n"
                "AttributeBegin\n Translate -2 0 1\n Rotate -90 1 0 0\n AreaLightSource \"diffuse\" \"rgb L\" [1 3 2]\n"
@@ -123,9 +132,11 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "AttributeBegin\n Translate 1 2.5 -1\n Rotate 90 1 0 0\n AreaLightSource \"diffuse\" \"rgb L\" [3 2 1]\n"
                " Shape \"disk\" \"float radius\" 0.4 \"float innerradius\" 0.1 \"float phimax\" 300\nAttributeEnd\n"
                "AttributeBegin\n Translate 0.2 0.01 -1.8\n Rotate -90 1 0 0\n Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
+               "  \"string normalmap\" \"nmap.exr\"\n"
                " Shape \"disk\" \"float radius\" 0.5\nAttributeEnd\n"
-               // A partial sphere (a textured bowl: zmax 0.1, phimax 300).
+               // A partial sphere (a textured, bump-mapped bowl: zmax 0.1, phimax 300).
                "AttributeBegin\n Translate -0.9 0.6 -1.6\n Rotate -90 1 0 0\n Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
+               "  \"texture displacement\" \"bumps\"\n"
                " Shape \"sphere\" \"float radius\" 0.35 \"float zmax\" 0.1 \"float phimax\" 300\nAttributeEnd\n"
                "AttributeBegin\n Translate -0.6 0.5 0\n"
                " Material \"conductor\" \"texture reflectance\" \"wood\" \"texture roughness\" \"rough\"\n"

@@ -70,8 +70,6 @@ struct Context {
 
     // Records "file:line: what", or throws with strict loading.
     void approximate(const SourceLoc& at, const std::string& what);
-    // The same, at a "file:line" kept from parsing (a Shape's `where`).
-    void approximate(const std::string& fileLine, const std::string& what);
     // "\n  in file included from a.pbrt:56" for each Include being read, innermost first.
     std::string includeChain() const;
     AnimatedTransform currentTransform() const;
@@ -118,6 +116,9 @@ int textureOperand(Context& ctx, ParamList& params, const std::string& name, boo
 // after a for messages; and a float constant.
 int derivedFloatTexture(Context& ctx, TextureKind kind, int a, int b = -1, int amount = -1);
 int floatConstantTexture(Context& ctx, float value);
+// A material's "string normalmap" (-1: absent or ""): the file as pbrt-v4
+// reads a normal map (linear, repeat, bilinear, RGB required) made an image texture.
+int normalMapTexture(Context& ctx, ParamList& params, const SourceLoc& at);
 // The values texture t's first channel can take (at most 64, computed as
 // texture.h does), or nothing when an image (or too many values) is involved.
 std::optional<std::vector<float>> textureValues(const std::vector<Texture>& textures, int t);

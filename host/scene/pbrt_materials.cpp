@@ -462,9 +462,13 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
                      "diffusetransmission, mix)");
     }
     // pbrt-v4's "displacement" (a float texture or value, every material but a
-    // mix): bump mapping of the shading normal (shading.h trBumpedNormal).
+    // mix): bump mapping of the shading normal (shading.h trPerturbedNormal).
     if (m.kind != MaterialKind::Mix && params.has("displacement"))
         m.displacementTexture = textureOperand(ctx, params, "displacement", true, 0.0f, at);
+    // pbrt-v4's "normalmap": the shading normal from an image. pbrt reads one
+    // given to a mix too, whose MixMaterial does not use it: so does kdar.
+    const int normalMap = normalMapTexture(ctx, params, at);
+    if (m.kind != MaterialKind::Mix) m.normalMapTexture = normalMap;
     params.finish();
     ctx.scene.materials.push_back(m);
     return int(ctx.scene.materials.size()) - 1;

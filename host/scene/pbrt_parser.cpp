@@ -33,11 +33,6 @@ void Context::approximate(const SourceLoc& at, const std::string& what) {
     scene.approximations.push_back(at.fileLine() + ": " + what);
 }
 
-void Context::approximate(const std::string& fileLine, const std::string& what) {
-    if (options.strict) throw Error(fileLine + ": " + what + kStrictRefusal);
-    scene.approximations.push_back(fileLine + ": " + what);
-}
-
 std::string Context::includeChain() const {
     std::string out;
     for (auto it = includedFrom.rbegin(); it != includedFrom.rend(); ++it)
@@ -566,21 +561,6 @@ private:
     Context& ctx_;
 };
 
-// kdar bump-maps triangle meshes only: a displaced material on a sphere,
-// cylinder or disk is recorded at the shape (once the materials, forward
-// references included, are all known).
-void noteQuadricBumps(Context& ctx) {
-    for (const Shape& sh : ctx.scene.shapes) {
-        if (sh.kind == ShapeKind::Triangles || sh.material < 0 || size_t(sh.material) >= ctx.scene.materials.size())
-            continue;
-        if (ctx.scene.materials[size_t(sh.material)].displacementTexture < 0) continue;
-        const std::string what = "the material's \"displacement\" ignored on this " +
-                                 std::string(sh.kind == ShapeKind::Sphere ? "sphere" : sh.kind == ShapeKind::Cylinder ? "cylinder" : "disk") +
-                                 " (kdar bump-maps triangle meshes only)";
-        ctx.approximate(sh.where, what);
-    }
-}
-
 // The realistic camera's lens system, now that the Film's diagonal is known.
 void finishRealisticCamera(Context& ctx) {
     Camera& c = ctx.scene.camera;
@@ -604,7 +584,6 @@ Scene finishScene(Context& ctx, const std::string& path) {
     checkMixMaterials(ctx);
     applyImagingRatio(ctx);
     finishRealisticCamera(ctx);
-    noteQuadricBumps(ctx);
     // Not an error (pbrt renders it), but almost always a mistake worth a warning.
     if (ctx.scene.lights.empty() && ctx.scene.areaLightCount() == 0)
         ctx.approximate(ctx.worldBeginAt, "the scene has no lights (no LightSource, no AreaLightSource on a shape): "

@@ -124,6 +124,26 @@ int derivedFloatTexture(Context& ctx, TextureKind kind, int a, int b, int amount
 
 int floatConstantTexture(Context& ctx, float value) { return addConstant(ctx, glm::vec3(value), true); }
 
+int normalMapTexture(Context& ctx, ParamList& params, const SourceLoc& at) {
+    if (!params.has("normalmap")) return -1;
+    const SourceLoc fAt = params.where("normalmap", at);
+    const std::string file = params.getString("normalmap", "");
+    if (file.empty()) return -1;  // pbrt-v4: no normal map
+    Texture t;
+    t.kind = TextureKind::Image;
+    t.filename = ctx.resolve(file, fAt, params.context() + " normalmap");
+    ctx.scene.inputFiles.push_back(t.filename);
+    // pbrt-v4's BasicScene::startLoadingNormalMaps: Image::Read(…, ColorEncoding::Linear),
+    // looked up by Bilerp with WrapMode::Repeat, no scale, no clamp.
+    t.encoding = Texture::Encoding::Linear;
+    t.wrap = TextureWrap::Repeat;
+    t.normalMap = true;
+    t.name = "normalmap \"" + file + "\"";
+    t.where = fAt.str();
+    ctx.scene.textures.push_back(t);
+    return int(ctx.scene.textures.size()) - 1;
+}
+
 std::optional<std::vector<float>> textureValues(const std::vector<Texture>& textures, int t) {
     constexpr size_t kMost = 64;
     const Texture& x = textures[size_t(t)];

@@ -132,7 +132,10 @@ struct Material {
     // tracer decides smoothness and clamps per hit); of a mix's amount.
     int reflectanceTexture = -1, transmittanceTexture = -1;
     int roughnessTexture = -1, baseRoughnessTexture = -1;
-    int displacementTexture = -1;  // pbrt's "displacement": bump mapping (triangle meshes)
+    int displacementTexture = -1;  // pbrt's "displacement": bump mapping
+    // pbrt's "normalmap": an RGB image texture (linear, repeat, no clamp) whose
+    // 2·rgb − 1 is the shading normal in the frame (dpdu, n); it wins over a displacement.
+    int normalMapTexture = -1;
     int mixA = 0, mixB = 0;       // Mix: material indices; B is chosen with probability mixAmount
     float mixAmount = 0.5f;
     int mixAmountTexture = -1;
@@ -177,6 +180,7 @@ struct Texture {
     float scale = 1.0f;
     bool invert = false;
     bool isFloat = false;
+    bool normalMap = false;  // read as pbrt reads a normal map: RGB required, values kept below 0
     std::string name;   // for messages ("" for the constants kdar makes of plain values)
     std::string where;  // "file:line:column" of its definition
 };

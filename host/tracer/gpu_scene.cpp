@@ -265,7 +265,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         const int alphaOrAmount = m.kind == MaterialKind::Mix ? m.mixAmountTexture : m.roughnessTexture;
         g.tex = glm::uvec4(program(m.reflectanceTexture), program(m.transmittanceTexture));
         g.tex2 = glm::uvec4(program(alphaOrAmount), program(m.baseRoughnessTexture));
-        g.tex3 = glm::uvec4(program(m.displacementTexture), 0u, 0u);
+        g.tex3 = glm::uvec4(program(m.displacementTexture), program(m.normalMapTexture));
         out.materials.push_back(g);
     }
     if (out.materials.empty()) out.materials.push_back(toGpuMaterial(Material{}));

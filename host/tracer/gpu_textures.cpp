@@ -46,7 +46,9 @@ std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& 
                                        : x.wrap == TextureWrap::Black ? TR_TEX_WRAP_BLACK
                                                                       : TR_TEX_WRAP_CLAMP;
             op.op = glm::uvec4(TR_TEX_IMAGE, 0u, 0u, 0u);
-            op.value = glm::vec4(x.scale, x.invert ? 1.0f : 0.0f, x.isFloat ? 1.0f : 0.0f, 0.0f);
+            // z: keep values below 0 (a float image, as pbrt's FloatImageTexture; a
+            // normal map, which pbrt's Image::Bilerp reads unclamped).
+            op.value = glm::vec4(x.scale, x.invert ? 1.0f : 0.0f, x.isFloat || x.normalMap ? 1.0f : 0.0f, 0.0f);
             op.image = glm::uvec4(it->second, wrap);
             break;
         }

@@ -133,8 +133,8 @@ struct GpuMaterial {
                     // amount, diffuse.x); z, w: of a coated conductor's base alpha (diffuse.w)
     vec4 medium;    // layered: rgb the albedo of the medium between the layers (0: none), w its
                     // Henyey–Greenstein asymmetry g in [−0.99, 0.99]
-    uvec4 tex3;     // x, y: the displacement's texture program (bump mapping, shading.h
-                    // trBumpedNormal; 0 ops: none); z, w unused
+    uvec4 tex3;     // x, y: the displacement's texture program (bump mapping); z, w: the
+                    // normal map's (shading.h trPerturbedNormal; 0 ops: none)
 };
 
 // One op of a texture program: ops first .. first + count − 1 of a material's

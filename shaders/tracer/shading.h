@@ -462,26 +462,55 @@ KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, float time) {
 
 #define TR_BUMP_DELTA 0.0005f  // pbrt-v4's du and dv where it has no ray differentials (kdar never has)
 
-// pbrt-v4's BumpMap: the displacement d of material m (tex3) at the hit's (u, v)
-// and at (u + du, v), (u, v + dv) moves the shading frame,
-// dpdu' = dpdu + (d(u + du) − d)/du · ns + d · dndu (and v alike), and the
-// shading normal becomes normalize(dpdu' × dpdv'), turned to ng's side. Triangles
-// only (the host records that a sphere, cylinder or disk is not bump-mapped).
-KDAR_FN vec3 trBumpedNormal(GpuMaterial m, TrHit hit, vec3 p, float time, vec3 ng, vec3 ns) {
-    if (m.tex3.y == 0u || hit.tri == TR_NONE) return ns;
+// pbrt-v4's BumpMap and NormalMap: the shading normal that material m's
+// displacement (tex3.xy) or normal map (tex3.zw; pbrt-v4 takes the map where
+// both are given) gives a hit of unperturbed shading normal ns, turned to ng's
+// side. Its textures are looked up in one loop (one copy of the texture code
+// in the kernel): the displacement d at the hit's (u, v) and at (u + du, v),
+// (u, v + dv), or the map's value.
+//
+// Bump: dpdu' = dpdu + (d(u + du) − d)/du · ns + d · dndu (v alike), the
+// normal normalize(dpdu' × dpdv'): that of the surface p + d·ns to first order
+// (exactly, for d linear in u, v).
+//
+// Normal map: the map's 2·rgb − 1 (linear, repeat, bilinear), normalised, is
+// the normal in the frame x = dpdu/|dpdu|, y = ns × x, z = ns (pbrt's
+// Frame::FromXZ); pbrt then rebuilds dpdu' = dpdu − (dpdu·n) n, dpdv' = n ×
+// dpdu' and takes normalize(dpdu' × dpdv'): n itself up to rounding, which this
+// follows (the lengths pbrt restores do not change the direction). A map value
+// of (½, ½, ½), a dpdu of 0 (a sphere's pole) or along n keeps ns.
+KDAR_FN vec3 trPerturbedNormal(GpuMaterial m, TrHit hit, vec3 p, float time, vec3 ng, vec3 ns) {
     vec3 dpdu;
     vec3 dpdv;
     vec3 dndu;
     vec3 dndv;
-    trTriangleDerivatives(hit, time, ng, ns, dpdu, dpdv, dndu, dndv);
+    trSurfaceDerivatives(hit, p, time, ng, ns, dpdu, dpdv, dndu, dndv);
     vec2 uv = trSurfaceUv(hit, p, time);
-    PRECISE float d = trEvalTexture(m.tex3.x, m.tex3.y, uv).x;
-    PRECISE float du = trEvalTexture(m.tex3.x, m.tex3.y, vec2(uv.x + TR_BUMP_DELTA, uv.y)).x;
-    PRECISE float dv = trEvalTexture(m.tex3.x, m.tex3.y, vec2(uv.x, uv.y + TR_BUMP_DELTA)).x;
-    PRECISE vec3 bu = dpdu + ns * ((du - d) / TR_BUMP_DELTA) + dndu * d;
-    PRECISE vec3 bv = dpdv + ns * ((dv - d) / TR_BUMP_DELTA) + dndv * d;
-    PRECISE vec3 n = trCross(bu, bv);
-    if (!(trMaxAbs3(n) > 1.0e-18f) || !(trMaxAbs3(n) < 1.0e18f)) return ns;
+    bool mapped = m.tex3.w != 0u;
+    vec3 value[3];
+    for (uint i = 0u; i < (mapped ? 1u : 3u); i = i + 1u) {
+        PRECISE vec2 at = vec2(i == 1u ? uv.x + TR_BUMP_DELTA : uv.x, i == 2u ? uv.y + TR_BUMP_DELTA : uv.y);
+        value[i] = trEvalTexture(mapped ? m.tex3.z : m.tex3.x, mapped ? m.tex3.w : m.tex3.y, at);
+    }
+    PRECISE vec3 n;
+    if (mapped) {
+        PRECISE vec3 c = value[0] * 2.0f - vec3(1.0f, 1.0f, 1.0f);
+        if (!(trMaxAbs3(c) > 1.0e-18f) || !(trMaxAbs3(dpdu) > 1.0e-18f)) return ns;
+        c = trNormalize(c);
+        PRECISE vec3 x = trNormalize(dpdu);
+        PRECISE vec3 nm = (x * c.x + trCross(ns, x) * c.y) + ns * c.z;
+        PRECISE vec3 bu = dpdu - nm * trDot(dpdu, nm);
+        if (!(trMaxAbs3(bu) > 1.0e-18f)) return ns;
+        bu = trNormalize(bu);
+        n = trCross(bu, trNormalize(trCross(nm, bu)));
+        if (!(trMaxAbs3(n) > 1.0e-18f)) return ns;
+    } else {
+        PRECISE float d = value[0].x;
+        PRECISE vec3 bu = dpdu + ns * ((value[1].x - d) / TR_BUMP_DELTA) + dndu * d;
+        PRECISE vec3 bv = dpdv + ns * ((value[2].x - d) / TR_BUMP_DELTA) + dndv * d;
+        n = trCross(bu, bv);
+        if (!(trMaxAbs3(n) > 1.0e-18f) || !(trMaxAbs3(n) < 1.0e18f)) return ns;
+    }
     n = trNormalize(n);
     return trDot(n, ng) < 0.0f ? -n : n;
 }
@@ -552,8 +581,10 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
         if (kdarMaterials[mi].kind.x == TR_MAT_MIX)
             mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u), hit, p, time);
         GpuMaterial m = trShadingMaterial(mi, hit, p, time);
-        if (m.tex3.y != 0u) {  // bump mapping moves the shading normal (and so the BSDF's side and frame)
-            nsOut = trBumpedNormal(m, hit, p, time, ng, nsOut);
+        // A normal map or bump mapping moves the shading normal (and so the
+        // BSDF's side and frame).
+        if (m.tex3.w != 0u || m.tex3.y != 0u) {
+            nsOut = trPerturbedNormal(m, hit, p, time, ng, nsOut);
             front = trDot(nsOut, wo) >= 0.0f;
             ns = front ? nsOut : -nsOut;
         }

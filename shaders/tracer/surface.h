@@ -281,6 +281,72 @@ KDAR_FN vec2 trQuadricUv(uint inst, vec3 po) {
     return vec2(u, (r - rho) / (r - b));
 }
 
+// pbrt-v4's dpdu, dpdv, dndu, dndv of the sphere, cylinder or disk of
+// instance inst at the object-space point po, object space (the shapes'
+// InteractionFromIntersection; dndu, dndv by the Weingarten equations, which
+// on these shapes reduce to the forms below, of the outward normal whatever
+// ReverseOrientation says, as pbrt's). dpdu = phimax·(−y, x, 0) on all three;
+// sphere: dpdv = (θ(zmax) − θ(zmin))·(z·x/ρ, z·y/ρ, −ρ), dn = dp/r;
+// cylinder: dpdv = (0, 0, zmax − zmin), dndu = dpdu/r, dndv = 0;
+// disk: dpdv = (x, y, 0)·(innerradius − radius)/ρ, dndu = dndv = 0.
+// On the axis (ρ = 0) dpdv is 0: the callers keep the unperturbed normal.
+KDAR_FN void trQuadricDerivatives(uint inst, vec3 po, OUT(vec3) dpdu, OUT(vec3) dpdv, OUT(vec3) dndu,
+                                  OUT(vec3) dndv) {
+    uint kind = kdarInstances[inst].geom.x;
+    PRECISE float phiMax = (2.0f * TR_PI) * kdarInstances[inst].boundsHi.w;
+    PRECISE float a = uintBitsToFloat(kdarInstances[inst].geom.z);
+    PRECISE float b = uintBitsToFloat(kdarInstances[inst].geom.w);
+    PRECISE float r = kdarInstances[inst].boundsLo.w;
+    PRECISE float rho = sqrt(po.x * po.x + po.y * po.y);
+    dpdu = vec3(-phiMax * po.y, phiMax * po.x, 0.0f);
+    dpdv = vec3(0.0f, 0.0f, 0.0f);
+    dndu = vec3(0.0f, 0.0f, 0.0f);
+    dndv = vec3(0.0f, 0.0f, 0.0f);
+    if (kind == TR_SHAPE_CYLINDER) {
+        dpdv = vec3(0.0f, 0.0f, b - a);
+        dndu = dpdu / r;
+        return;
+    }
+    if (!(rho > 0.0f)) return;
+    if (kind == TR_SHAPE_DISK) {
+        PRECISE float k = (b - r) / rho;
+        dpdv = vec3(po.x * k, po.y * k, 0.0f);
+        return;
+    }
+    PRECISE float t0 = 0.5f;  // θ(−r) and θ(r) in turns: the whole sphere's
+    PRECISE float t1 = 0.0f;
+    if (!trIsWholeSphere(inst)) {
+        t0 = trAngleTurns(a, sqrt(max(r * r - a * a, 0.0f)));
+        t1 = trAngleTurns(b, sqrt(max(r * r - b * b, 0.0f)));
+    }
+    PRECISE float dTheta = (2.0f * TR_PI) * (t1 - t0);
+    PRECISE float zr = po.z / rho;
+    dpdv = vec3(po.x * zr, po.y * zr, -rho) * dTheta;
+    dndu = dpdu / r;
+    dndv = dpdv / r;
+}
+
+// The shading geometry (dpdu, dpdv, dndu, dndv, world space) of any hit:
+// trTriangleDerivatives on a mesh, trQuadricDerivatives under the instance's
+// transform (vectors forward, normals by the inverse transpose) on a quadric.
+KDAR_FN void trSurfaceDerivatives(TrHit hit, vec3 p, float time, vec3 ng, vec3 ns, OUT(vec3) dpdu, OUT(vec3) dpdv,
+                                  OUT(vec3) dndu, OUT(vec3) dndv) {
+    if (hit.tri != TR_NONE) {
+        trTriangleDerivatives(hit, time, ng, ns, dpdu, dpdv, dndu, dndv);
+        return;
+    }
+    TrXform x = trInstanceXformAt(hit.inst, time);
+    vec3 ou;
+    vec3 ov;
+    vec3 onu;
+    vec3 onv;
+    trQuadricDerivatives(hit.inst, trXfPoint(x.inv, p), ou, ov, onu, onv);
+    dpdu = trXfVector(x.fwd, ou);
+    dpdv = trXfVector(x.fwd, ov);
+    dndu = trXfNormal(x.inv, onu);
+    dndv = trXfNormal(x.inv, onv);
+}
+
 // Texture coordinates of a hit at world point p: the mesh's (u, v) at the
 // hit's barycentrics (pbrt's (0,0), (1,0), (1,1) where the mesh has none), or
 // the sphere's, cylinder's or disk's (trQuadricUv) at the object-space point.
