@@ -400,9 +400,32 @@ TEST(TracerTexture, NormalMapTurnsTheShadingNormalInTheFrameOfDpduAndN) {
         const RenderResult none = render(scene("Material \"diffuse\" \"rgb reflectance\" [1 1 1] \"string normalmap\" \"\""), d, 16, 2, tracer);
         EXPECT_NEAR(pixel(none, 8, 8).y, flat, 2e-4 * flat);
     }
+    // A map of (½, ½, ½) is no direction: the unperturbed normal (pbrt would divide 0 by 0).
+    writeTexture(dir.file("half.exr"), 3, 3, std::vector<float>(27, 0.5f));
+    for (TracerKind tracer : kTracers) {
+        const RenderResult half = render(scene("Material \"diffuse\" \"rgb reflectance\" [1 1 1] \"string normalmap\" \"half.exr\""),
+                                         dir.path.string(), 16, 2, tracer);
+        const RenderResult plain = render(scene("Material \"diffuse\" \"rgb reflectance\" [1 1 1]"), dir.path.string(), 16, 2, tracer);
+        EXPECT_EQ(half.image.rgb, plain.image.rgb);
+    }
     EXPECT_NE(errorOf(scene("Material \"diffuse\" \"string normalmap\" \"missing.png\""), dir.path.string(), true)
                   .find("missing.png"),
               std::string::npos);
+    // pbrt-v4 refuses a grey normal map, and reads a mix's (which it does not use): an unreadable one is an error.
+    writePng8(dir.file("grey.png"), 2, 2, 200);
+    png_image grey{};
+    grey.version = PNG_IMAGE_VERSION;
+    grey.width = grey.height = 2;
+    grey.format = PNG_FORMAT_GRAY;
+    const std::uint8_t px[4] = {200, 200, 200, 200};
+    ASSERT_TRUE(png_image_write_to_file(&grey, dir.file("grey.png").c_str(), 0, px, 0, nullptr));
+    const std::string greyError = errorOf(scene("Material \"diffuse\" \"string normalmap\" \"grey.png\""), dir.path.string(), true);
+    EXPECT_NE(greyError.find("grey.png\" is grey: a normal map needs R, G and B"), std::string::npos) << greyError;
+    EXPECT_NE(greyError.find("scene.pbrt:7:20: the material's \"normalmap\""), std::string::npos) << greyError;
+    const std::string mixError = errorOf(scene("MakeNamedMaterial \"a\" \"string type\" \"diffuse\"\n"
+                                               "Material \"mix\" \"string materials\" [\"a\" \"a\"] \"string normalmap\" \"nosuch.exr\""),
+                                         dir.path.string(), true);
+    EXPECT_NE(mixError.find("nosuch.exr"), std::string::npos) << mixError;
 }
 
 // On a sphere: a unit sphere seen by an orthographic camera along −x (image

@@ -145,7 +145,7 @@ void writeExr(AtomicOutput& out, const Image& img, ExrPixelType type, const ExrM
     if (!os.error().empty()) out.fail("write failed: " + os.error());
 }
 
-Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxPixels) {
+Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxPixels, bool* greyOut) {
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::file_status st = fs::status(path, ec);
@@ -244,6 +244,7 @@ Image readExr(const std::string& path, ExrMetadata* metadata, std::uint64_t maxP
         }
         if (grey)
             for (size_t p = 0; p < img.rgb.size(); p += 3) img.rgb[p + 1] = img.rgb[p + 2] = img.rgb[p];
+        if (greyOut) *greyOut = grey;
         if (metadata) {
             metadata->clear();
             for (auto it = header.begin(); it != header.end(); ++it) {

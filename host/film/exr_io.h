@@ -42,6 +42,8 @@ void writeExr(AtomicOutput& out, const Image& img, ExrPixelType type = ExrPixelT
 // grows in strips of about 2^18 pixels as they decode, so a file whose header
 // declares more than it holds costs memory for what it holds (at most the
 // compression's expansion of it), not for the declared window.
-Image readExr(const std::string& path, ExrMetadata* metadata = nullptr, std::uint64_t maxPixels = kMaxImagePixels);
+// `grey`, when given, says whether the file's one grey channel filled R, G and B.
+Image readExr(const std::string& path, ExrMetadata* metadata = nullptr, std::uint64_t maxPixels = kMaxImagePixels,
+              bool* grey = nullptr);
 
 }  // namespace kdar

@@ -466,9 +466,9 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
     if (m.kind != MaterialKind::Mix && params.has("displacement"))
         m.displacementTexture = textureOperand(ctx, params, "displacement", true, 0.0f, at);
     // pbrt-v4's "normalmap": the shading normal from an image. pbrt reads one
-    // given to a mix too, whose MixMaterial does not use it: so does kdar.
-    const int normalMap = normalMapTexture(ctx, params, at);
-    if (m.kind != MaterialKind::Mix) m.normalMapTexture = normalMap;
+    // given to a mix too (an unreadable file is an error), whose MixMaterial
+    // does not use it: so does kdar (the tracer shades a mix's members).
+    m.normalMapTexture = normalMapTexture(ctx, params, at);
     params.finish();
     ctx.scene.materials.push_back(m);
     return int(ctx.scene.materials.size()) - 1;

@@ -138,7 +138,7 @@ int normalMapTexture(Context& ctx, ParamList& params, const SourceLoc& at) {
     t.encoding = Texture::Encoding::Linear;
     t.wrap = TextureWrap::Repeat;
     t.normalMap = true;
-    t.name = "normalmap \"" + file + "\"";
+    t.name = "normalmap";
     t.where = fAt.str();
     ctx.scene.textures.push_back(t);
     return int(ctx.scene.textures.size()) - 1;

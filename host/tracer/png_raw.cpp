@@ -38,7 +38,7 @@ void onWarning(png_structp, png_const_charp) {}
 
 // Decodes into a malloc'd buffer of w·h·3 samples (bytes, or big-endian 16-bit
 // pairs); returns it, or nullptr with src->message set.
-unsigned char* decode(Source* src, std::uint64_t maxPixels, png_uint_32* w, png_uint_32* h, int* depth) {
+unsigned char* decode(Source* src, std::uint64_t maxPixels, png_uint_32* w, png_uint_32* h, int* depth, bool* grey) {
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, src, onError, onWarning);
     if (!png) {
         std::strcpy(src->message, "out of memory");
@@ -63,6 +63,7 @@ unsigned char* decode(Source* src, std::uint64_t maxPixels, png_uint_32* w, png_
     *w = png_get_image_width(png, info);
     *h = png_get_image_height(png, info);
     const int colour = png_get_color_type(png, info);
+    *grey = colour == PNG_COLOR_TYPE_GRAY || colour == PNG_COLOR_TYPE_GRAY_ALPHA;
     if (std::uint64_t(*w) * *h > maxPixels) png_error(png, "the image has more pixels than kdar reads");
     if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
     if (colour == PNG_COLOR_TYPE_GRAY || colour == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
@@ -96,7 +97,8 @@ bool readPngRaw(const std::string& bytes, std::uint64_t maxPixels, PngRaw& out, 
     Source src{reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), 0, {0}};
     png_uint_32 w = 0, h = 0;
     int depth = 8;
-    unsigned char* pixels = decode(&src, maxPixels, &w, &h, &depth);
+    bool grey = false;
+    unsigned char* pixels = decode(&src, maxPixels, &w, &h, &depth, &grey);
     if (!pixels) {
         why = std::string("libpng: ") + src.message;
         return false;
@@ -104,6 +106,7 @@ bool readPngRaw(const std::string& bytes, std::uint64_t maxPixels, PngRaw& out, 
     out.width = int(w);
     out.height = int(h);
     out.bitDepth = depth;
+    out.grey = grey;
     const std::size_t n = std::size_t(w) * h * 3;
     out.rgb.resize(n);
     for (std::size_t i = 0; i < n; ++i)

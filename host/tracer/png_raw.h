@@ -13,6 +13,7 @@ namespace kdar {
 struct PngRaw {
     int width = 0, height = 0;
     int bitDepth = 8;                  // 8 or 16
+    bool grey = false;                 // the file was grey (expanded to RGB)
     std::vector<std::uint16_t> rgb;    // width·height·3 samples, rows top first
 };
 

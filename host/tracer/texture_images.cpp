@@ -47,6 +47,7 @@ TextureImage readPng(const std::string& path, const Texture& t, const std::strin
     TextureImage img;
     img.width = raw.width;
     img.height = raw.height;
+    img.grey = raw.grey;
     img.rgb.resize(raw.rgb.size());
     for (std::size_t i = 0; i < raw.rgb.size(); ++i) img.rgb[i] = lut[raw.rgb[i]];
     return img;
@@ -55,8 +56,9 @@ TextureImage readPng(const std::string& path, const Texture& t, const std::strin
 TextureImage readExrTexture(const std::string& path, const Texture& t, const std::string& where,
                             const std::string& noun) {
     Image e;
+    bool grey = false;
     try {
-        e = readExr(path);
+        e = readExr(path, nullptr, kMaxImagePixels, &grey);
     } catch (const Error& err) {
         throw Error(where + ": " + noun + ": " + err.what());
     }
@@ -64,6 +66,7 @@ TextureImage readExrTexture(const std::string& path, const Texture& t, const std
     img.width = e.width;
     img.height = e.height;
     img.rgb = std::move(e.rgb);
+    img.grey = grey;
     for (size_t i = 0; i < img.rgb.size(); ++i) {
         const float v = img.rgb[i];
         if (!std::isfinite(v))
@@ -85,6 +88,8 @@ TextureImage readImageFile(const Texture& t, const std::string& where, const std
         throw Error(where + ": " + noun + " \"" + t.filename + "\": kdar reads .exr and .png " + noun +
                     "s (convert others, e.g. with oiiotool from Debian's openimageio-tools)");
     if (img.width <= 0 || img.height <= 0) throw Error(where + ": " + noun + " \"" + t.filename + "\" has no pixels");
+    if (t.normalMap && img.grey)  // as pbrt-v4's "normal map image must contain R, G, and B channels"
+        throw Error(where + ": " + noun + " \"" + t.filename + "\" is grey: a normal map needs R, G and B channels");
     // Negative texels stay (pbrt clamps after the bilinear blend, as texture.h
     // does); values below FLT_MIN become 0: no denormal reaches the devices.
     for (float& v : img.rgb)
@@ -97,6 +102,7 @@ TextureImage readImageFile(const Texture& t, const std::string& where, const std
 }  // namespace
 
 TextureImage readTextureImage(const Texture& t) {
+    if (t.normalMap) return readImageFile(t, t.where + ": the material's \"normalmap\"", "normal map");
     return readImageFile(t, t.where + ": Texture \"" + t.name + "\"", "texture");
 }
 

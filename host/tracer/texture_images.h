@@ -15,6 +15,7 @@ namespace kdar {
 struct TextureImage {
     int width = 0, height = 0;
     std::vector<float> rgb;  // linear, rows top first; a float texture's first channel in all three
+    bool grey = false;       // the file had one grey channel
 };
 
 // Throws kdar::Error naming the texture's definition and the file.

@@ -495,7 +495,8 @@ KDAR_FN vec3 trPerturbedNormal(GpuMaterial m, TrHit hit, vec3 p, float time, vec
     PRECISE vec3 n;
     if (mapped) {
         PRECISE vec3 c = value[0] * 2.0f - vec3(1.0f, 1.0f, 1.0f);
-        if (!(trMaxAbs3(c) > 1.0e-18f) || !(trMaxAbs3(dpdu) > 1.0e-18f)) return ns;
+        // (½, ½, ½) looked up bilinearly is 0 within rounding (~1e-8), not a direction.
+        if (!(trMaxAbs3(c) > 1.0e-6f) || !(trMaxAbs3(dpdu) > 1.0e-18f)) return ns;
         c = trNormalize(c);
         PRECISE vec3 x = trNormalize(dpdu);
         PRECISE vec3 nm = (x * c.x + trCross(ns, x) * c.y) + ns * c.z;
