@@ -104,7 +104,6 @@ TEST(PbrtErrors, UnknownParameter) {
     expectError(W + "Texture \"b\" \"float\" \"constant\"\nMakeNamedMaterial \"a\" \"string type\" \"diffuse\"\n"
                     "Material \"mix\" \"string materials\" [\"a\" \"a\"] \"texture displacement\" \"b\"\n",
                 {"bad.pbrt:4:", "unknown parameter \"texture displacement\"", "Material \"mix\""});  // pbrt's mix has none
-    expectError(W + "Shape \"sphere\" \"float alpha\" 0.5\n", {"bad.pbrt:2:16:", "unsupported parameter", "alpha"});
 }
 
 // Quadrics at their limits: a phimax that is no angle once in turns, a radius

@@ -137,7 +137,8 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                // A partial sphere (a textured, bump-mapped bowl: zmax 0.1, phimax 300).
                "AttributeBegin\n Translate -0.9 0.6 -1.6\n Rotate -90 1 0 0\n Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
                "  \"texture displacement\" \"bumps\"\n"
-               " Shape \"sphere\" \"float radius\" 0.35 \"float zmax\" 0.1 \"float phimax\" 300\nAttributeEnd\n"
+               " Shape \"sphere\" \"float radius\" 0.35 \"float zmax\" 0.1 \"float phimax\" 300 \"texture alpha\" \"amt\"\n"
+               "AttributeEnd\n"
                "AttributeBegin\n Translate -0.6 0.5 0\n"
                " Material \"conductor\" \"texture reflectance\" \"wood\" \"texture roughness\" \"rough\"\n"
                " Shape \"sphere\" \"float radius\" 0.5\nAttributeEnd\n"
@@ -165,7 +166,14 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "AttributeBegin\n Translate 0 0.2 -2\n"
                " Material \"diffusetransmission\" \"rgb transmittance\" [0.6 0.5 0.4]\n"
                " Shape \"trianglemesh\" \"point3 P\" [-0.4 0 0  0.4 0 0  0.4 0.6 0  -0.4 0.6 0] "
-               "\"integer indices\" [0 1 2 0 2 3]\nAttributeEnd\n"
+               "\"integer indices\" [0 1 2 0 2 3] \"texture alpha\" \"amt\"\nAttributeEnd\n"
+               // Alpha masks: a whole sphere half cut away (a checkerboard of 1 and 0), a constant 0.5.
+               "Texture \"half\" \"float\" \"checkerboard\" \"float tex1\" 1 \"float tex2\" 0 \"float uscale\" 2 "
+               "\"float vscale\" 0\n"
+               "AttributeBegin\n Translate 1.8 0.4 -0.6\n Shape \"sphere\" \"float radius\" 0.35 \"texture alpha\" \"half\"\n"
+               "AttributeEnd\n"
+               "AttributeBegin\n Translate -1.9 0.3 -0.5\n Shape \"sphere\" \"float radius\" 0.3 \"float alpha\" 0.5\n"
+               "AttributeEnd\n"
                "AttributeBegin\n Translate 0.6 0.2 -1.8\n"
                " Material \"mix\" \"string materials\" [\"glass\" \"frosted\"] \"texture amount\" \"amt\"\n"
                " Shape \"sphere\" \"float radius\" 0.2\nAttributeEnd\n",

@@ -334,7 +334,6 @@ const Param* ParamList::consume(const std::string& name) {
 // pbrt-v4 parameters kdar knows but does not implement: reported as
 // unsupported (what the feature is), not as unknown (which reads like a typo).
 constexpr std::pair<const char*, const char*> kUnsupportedParams[] = {
-    {"alpha", "alpha (cut-out) masks"},
     {"portal", "portal infinite lights"},
 };
 

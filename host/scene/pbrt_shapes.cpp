@@ -327,9 +327,27 @@ void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
     ctx.scene.shapes.push_back(std::move(s));
 }
 
-}  // namespace
+// pbrt-v4's "alpha" of a shape (scene.cpp getAlphaTexture): a float texture,
+// or a value below 1 made a constant one; none at 1 and above. kdar does not
+// mask area lights' emission (pbrt's DiffuseAreaLight::AlphaMasked): refused there.
+int shapeAlpha(Context& ctx, ParamList& params, const SourceLoc& at) {
+    if (!params.has("alpha")) return -1;
+    const SourceLoc aAt = params.where("alpha", at);
+    int alpha = textureParam(ctx, params, "alpha", true);
+    if (alpha < 0) {
+        const float a = params.getFloat("alpha", 1.0f);
+        if (!std::isfinite(a)) fail(aAt, "Shape: 'alpha' must be finite");
+        if (a >= 1.0f) return -1;
+        alpha = floatConstantTexture(ctx, std::max(a, 0.0f));
+    }
+    if (ctx.gs.areaLight)
+        fail(aAt, "unsupported parameter \"alpha\" on an area light: kdar does not mask an emitter's light "
+                  "(docs/scene-format.md)");
+    checkTextureSize(ctx, alpha, aAt, "Shape: its alpha");
+    return alpha;
+}
 
-void addShape(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at) {
+void addShapeOfType(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at) {
     if (type == "sphere") return sphere(ctx, params, at);
     if (type == "trianglemesh") return triangleMesh(ctx, params, at);
     if (type == "plymesh") return plyMesh(ctx, params, at);
@@ -339,6 +357,15 @@ void addShape(Context& ctx, const std::string& type, ParamList& params, const So
     if (type == "loopsubdiv") return loopSubdiv(ctx, params, at);
     fail(at, "unsupported shape type \"" + type +
                  "\" (kdar supports sphere, trianglemesh, plymesh, disk, cylinder, bilinearmesh, loopsubdiv)");
+}
+
+}  // namespace
+
+void addShape(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at) {
+    const int alpha = shapeAlpha(ctx, params, at);
+    const size_t before = ctx.scene.shapes.size();
+    addShapeOfType(ctx, type, params, at);
+    for (size_t i = before; i < ctx.scene.shapes.size(); ++i) ctx.scene.shapes[i].alphaTexture = alpha;
 }
 
 }  // namespace kdar::pbrt

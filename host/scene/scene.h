@@ -204,6 +204,9 @@ struct Shape {
     glm::vec3 emission{0.0f};            // area light radiance L (0: not a light)
     bool twoSided = false;               // area light emits from both faces
     bool reverseOrientation = false;
+    // pbrt's "alpha": a float texture (Scene::textures, -1: none) whose value
+    // below 1 masks the shape out stochastically (shaders/tracer/alpha.h).
+    int alphaTexture = -1;
     std::string where;                   // "file:line" of the Shape directive
     bool isAreaLight() const { return emission != glm::vec3(0.0f); }
 };

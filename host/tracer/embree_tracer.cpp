@@ -1,12 +1,15 @@
 // embree_tracer.cpp — see embree_tracer.h.
+#include "tracer/shader_kernels.h"  // first: see its header
 #include "tracer/embree_tracer.h"
 
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "kdar/error.h"
 #include "tracer/embree_device.h"
+#include "tracer/shared_tracer.h"
 
 namespace kdar {
 namespace {
@@ -53,6 +56,43 @@ bool quadricHit(const shader::GpuInstance& g, const glm::vec3& o, const glm::vec
     return shader::trRayCylinder(o, d, g.boundsLo.w, a, b, g.boundsHi.w, tmin, tmax, t);
 }
 
+// Embree's intersection context extended with what an alpha mask's test
+// needs (Embree hands the context to filters and user geometries).
+struct AlphaContext {
+    RTCIntersectContext ctx;  // first: Embree sees this
+    shader::TrRay ray;        // the world ray, whose bits the test hashes
+    const SharedTracer* masks;
+    const GpuScene* gpu;
+};
+static_assert(std::is_standard_layout_v<AlphaContext>);
+const AlphaContext& alphaOf(const RTCIntersectContext* c) { return *reinterpret_cast<const AlphaContext*>(c); }
+
+// A masked mesh's hits: those its alpha ignores are rejected (Embree goes on).
+void alphaFilter(const RTCFilterFunctionNArguments* args) {
+    const AlphaContext& c = alphaOf(args->context);
+    const unsigned N = args->N;
+    for (unsigned i = 0; i < N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned inst = RTCHitN_instID(args->hit, N, i, 0);
+        const unsigned tri = c.gpu->triangleSlot[c.gpu->instances[inst].geom.z + RTCHitN_primID(args->hit, N, i)];
+        if (c.masks->alphaIgnores(inst, tri, RTCHitN_u(args->hit, N, i), RTCHitN_v(args->hit, N, i), glm::vec3(0.0f),
+                                  c.ray))
+            args->valid[i] = 0;
+    }
+}
+
+// The nearest root in (tmin, tmax) that instance inst's alpha mask keeps: a
+// masked-out root gives way to the next (two at most), as in bvh_traverse.h.
+bool quadricKeptHit(const shader::GpuInstance& g, const AlphaContext& c, unsigned inst, const glm::vec3& o,
+                    const glm::vec3& d, float tmin, float tmax, float& t) {
+    for (int root = 0; root < 2; ++root) {
+        if (!quadricHit(g, o, d, tmin, tmax, t)) return false;
+        if (!c.masks->alphaIgnores(inst, TR_NONE, 0.0f, 0.0f, o + d * t, c.ray)) return true;
+        tmin = t;
+    }
+    return false;
+}
+
 void quadricBounds(const RTCBoundsFunctionArguments* args) {
     const shader::GpuInstance& g = quadricOf(args->geometryUserPtr);
     const float r = g.boundsLo.w, a = glm::uintBitsToFloat(g.geom.z), b = glm::uintBitsToFloat(g.geom.w);
@@ -71,7 +111,9 @@ void quadricIntersect(const RTCIntersectFunctionNArguments* args) {
         glm::vec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
         glm::vec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
         float t = 0.0f;
-        if (!quadricHit(g, o, d, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t)) continue;
+        if (!quadricKeptHit(g, alphaOf(args->context), args->context->instID[0], o, d, RTCRayN_tnear(ray, N, i),
+                            RTCRayN_tfar(ray, N, i), t))
+            continue;
         RTCRayN_tfar(ray, N, i) = t;
         RTCHitN_u(hit, N, i) = 0.0f;
         RTCHitN_v(hit, N, i) = 0.0f;
@@ -94,7 +136,8 @@ void quadricOccluded(const RTCOccludedFunctionNArguments* args) {
         glm::vec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
         glm::vec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
         float t = 0.0f;
-        if (quadricHit(g, o, d, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t))
+        if (quadricKeptHit(g, alphaOf(args->context), args->context->instID[0], o, d, RTCRayN_tnear(ray, N, i),
+                           RTCRayN_tfar(ray, N, i), t))
             RTCRayN_tfar(ray, N, i) = -std::numeric_limits<float>::infinity();
     }
 }
@@ -102,7 +145,9 @@ void quadricOccluded(const RTCOccludedFunctionNArguments* args) {
 RTCScene childScene(const Shape& s, const shader::GpuInstance& gpuInstance) {
     RTCDevice dev = embreeDevice();
     RTCScene child = rtcNewScene(dev);
-    const bool partialSphere = s.kind == ShapeKind::Sphere && (s.zmin > -s.radius || s.zmax < s.radius || s.phimaxTurns < 1.0f);
+    // A masked whole sphere too: kdar's test applies the mask (Embree's sphere has other u, v).
+    const bool partialSphere = s.kind == ShapeKind::Sphere &&
+                               (s.zmin > -s.radius || s.zmax < s.radius || s.phimaxTurns < 1.0f || s.alphaTexture >= 0);
     if (s.kind == ShapeKind::Cylinder || s.kind == ShapeKind::Disk || partialSphere) {
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_USER);
         rtcSetGeometryUserPrimitiveCount(g, 1);
@@ -136,6 +181,10 @@ RTCScene childScene(const Shape& s, const shader::GpuInstance& gpuInstance) {
             idx[3 * i + 1] = s.mesh.triangles[i].y;
             idx[3 * i + 2] = s.mesh.triangles[i].z;
         }
+        if (s.alphaTexture >= 0) {
+            rtcSetGeometryIntersectFilterFunction(g, alphaFilter);
+            rtcSetGeometryOccludedFilterFunction(g, alphaFilter);
+        }
         rtcCommitGeometry(g);
         rtcAttachGeometryByID(child, g, 0);
         rtcReleaseGeometry(g);
@@ -146,7 +195,8 @@ RTCScene childScene(const Shape& s, const shader::GpuInstance& gpuInstance) {
 
 }  // namespace
 
-EmbreeTracer::EmbreeTracer(const Scene& scene, const GpuScene& gpu) : gpu_(gpu) {
+EmbreeTracer::EmbreeTracer(const Scene& scene, const GpuScene& gpu)
+    : gpu_(gpu), masks_(std::make_unique<SharedTracer>(gpu)) {
     RTCDevice dev = embreeDevice();
     top_ = rtcNewScene(dev);
     t0_ = gpu.timeMin;
@@ -202,8 +252,8 @@ float EmbreeTracer::embreeTime(float time) const {
 
 bool EmbreeTracer::closest(const shader::TrRay& ray, shader::TrHit& hit) const {
     requireEmbreeAccepts(ray);
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
+    AlphaContext ctx{{}, ray, masks_.get(), &gpu_};
+    rtcInitIntersectContext(&ctx.ctx);
     RTCRayHit rh;
     rh.ray.org_x = ray.o.x;
     rh.ray.org_y = ray.o.y;
@@ -219,7 +269,7 @@ bool EmbreeTracer::closest(const shader::TrRay& ray, shader::TrHit& hit) const {
     rh.ray.flags = 0;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(top_, &ctx, &rh);
+    rtcIntersect1(top_, &ctx.ctx, &rh);
     hit.t = ray.tmax;
     hit.inst = TR_NONE;
     hit.prim = TR_NONE;
@@ -242,8 +292,8 @@ bool EmbreeTracer::closest(const shader::TrRay& ray, shader::TrHit& hit) const {
 
 bool EmbreeTracer::occluded(const shader::TrRay& ray) const {
     requireEmbreeAccepts(ray);
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
+    AlphaContext ctx{{}, ray, masks_.get(), &gpu_};
+    rtcInitIntersectContext(&ctx.ctx);
     RTCRay r;
     r.org_x = ray.o.x;
     r.org_y = ray.o.y;
@@ -257,7 +307,7 @@ bool EmbreeTracer::occluded(const shader::TrRay& ray) const {
     r.mask = 0xFFFFFFFFu;
     r.id = 0;
     r.flags = 0;
-    rtcOccluded1(top_, &ctx, &r);
+    rtcOccluded1(top_, &ctx.ctx, &r);
     return r.tfar < 0.0f;
 }
 

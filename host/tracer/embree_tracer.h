@@ -4,9 +4,12 @@
 // instance's rotation does not change (2 time steps: Embree lerps the matrices,
 // which equals T lerp · R · S lerp); a changing rotation is sampled from our
 // rule at 129 time steps (Embree's most) that Embree interpolates linearly
-// (docs/tracers.md).
+// (docs/tracers.md). Alpha masks (shaders/tracer/alpha.h) are tested by a
+// filter function on a masked mesh and inside kdar's own quadric test, with
+// the world ray's bits, as the shared tracer tests them.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <embree3/rtcore.h>
@@ -15,6 +18,8 @@
 #include "tracer/gpu_scene.h"
 
 namespace kdar {
+
+class SharedTracer;
 
 class EmbreeTracer {
 public:
@@ -33,6 +38,8 @@ public:
 private:
     float embreeTime(float time) const;
     const GpuScene& gpu_;
+    // Evaluates alpha masks (alpha.h) for Embree's filters and quadric tests.
+    std::unique_ptr<SharedTracer> masks_;
     RTCScene top_ = nullptr;
     std::vector<RTCScene> children_;
     float t0_ = 0.0f, invSpan_ = 0.0f;

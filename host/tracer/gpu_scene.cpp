@@ -269,6 +269,17 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         out.materials.push_back(g);
     }
     if (out.materials.empty()) out.materials.push_back(toGpuMaterial(Material{}));
+    // Each shape's alpha mask: its program packed as first op << 4 | op count (scene_abi.h).
+    std::vector<std::uint32_t> alphaPrograms;
+    for (const Shape& s : scene.shapes) {
+        if (s.alphaTexture < 0) {
+            alphaPrograms.push_back(0u);
+            continue;
+        }
+        const glm::uvec2 p = textures.program(s.alphaTexture, s.where + ": Shape's alpha");
+        if (p.x >= (1u << 28)) throw Error(s.where + ": Shape's alpha: the scene's texture programs exceed 2^28 ops");
+        alphaPrograms.push_back(p.x << 4u | p.y);
+    }
     out.texOps = std::move(textures.ops);
     std::vector<float> texels = std::move(textures.texels);
 
@@ -410,7 +421,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         g.boundsLo = glm::vec4(world.lo, analytic ? s.radius : 0.0f);
         g.boundsHi = glm::vec4(world.hi, analytic ? s.phimaxTurns : 0.0f);
         g.emission = glm::vec4(s.emission, s.twoSided ? 1.0f : 0.0f);
-        g.shade = glm::uvec4(uint32_t(s.material), TR_NONE, s.reverseOrientation ? 1u : 0u, 0u);
+        g.shade = glm::uvec4(uint32_t(s.material), TR_NONE, s.reverseOrientation ? 1u : 0u, alphaPrograms[i]);
 
         if (s.isAreaLight()) {
             shader::GpuAreaLight al{};

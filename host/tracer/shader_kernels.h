@@ -3,7 +3,8 @@
 // Pure headers are included at namespace scope (kdar::shader); the headers
 // that read scene buffers are included inside structs whose members carry the
 // buffers under the names the GLSL uses:
-//   BvhKernel            — bvh_traverse.h: trBvhClosest / trBvhOccluded
+//   BvhKernel            — bvh_traverse.h: trBvhClosest / trBvhOccluded (and
+//                          alpha.h's trAlphaIgnores, which Embree's filters call)
 //   ShadingKernel<T>     — shading.h: trShadeSample, tracing through T::closest /
 //                          T::occluded (the shared BVH tracer or Embree)
 // Include this header once per translation unit, before anything else that
@@ -20,6 +21,7 @@ using namespace kdar::glsl;
 #include "shaders/tracer/motion.h"
 #include "shaders/tracer/ray.h"
 #include "shaders/tracer/intersect.h"
+#include "shaders/tracer/shape_uv.h"
 #include "shaders/tracer/camera.h"
 #include "shaders/tracer/envmap.h"
 #include "shaders/tracer/bsdf.h"
@@ -30,8 +32,13 @@ struct BvhKernel {
     const GpuInstance* kdarInstances = nullptr;
     const GpuBvhNode* kdarNodes = nullptr;
     const GpuTriangle* kdarTriangles = nullptr;
+    const float* kdarImages = nullptr;     // alpha masks' textures
+    const GpuTexOp* kdarTexOps = nullptr;
 #include "shaders/tracer/bvh_traverse.h"
 };
+// texture.h reads buffers, so each kernel struct needs its own copy: the
+// ShadingKernel below includes it again.
+#undef KDAR_TRACER_TEXTURE_H
 
 template <class Tracer>
 struct ShadingKernel {

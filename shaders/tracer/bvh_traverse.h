@@ -5,10 +5,14 @@
 // t is the same number in both spaces) and either tested against the sphere,
 // the cylinder or the disk or walked down the instance's BVH with a fixed-size stack, near child first.
 //
-// Reads kdarInfo, kdarInstances, kdarNodes, kdarTriangles. GLSL: declare those
-// buffers, then include. C++: include ray.h, intersect.h and motion.h at
-// namespace scope, then include this file inside a struct whose members are
-// those names (host/tracer/shader_kernels.h).
+// A hit that an alpha mask ignores (alpha.h) does not count: the walk goes on
+// past it (a quadric's farther root is tried), as pbrt-v4 traces on from it.
+//
+// Reads kdarInfo, kdarInstances, kdarNodes, kdarTriangles, and for alpha
+// masks kdarTexOps, kdarImages. GLSL: declare those buffers, then include.
+// C++: include ray.h, intersect.h, motion.h and shape_uv.h at namespace scope,
+// then include this file inside a struct whose members are those names
+// (host/tracer/shader_kernels.h).
 #ifndef KDAR_TRACER_BVH_TRAVERSE_H
 #define KDAR_TRACER_BVH_TRAVERSE_H
 #include "../prelude.h"
@@ -16,6 +20,7 @@
 #include "ray.h"
 #include "intersect.h"
 #include "motion.h"
+#include "alpha.h"
 
 KDAR_FN TrAffine trInstanceInverse(uint i, float time) {
     TrAffine inv;
@@ -38,18 +43,28 @@ KDAR_FN bool trIntersectInstance(uint i, TrRay ray, bool anyHit, INOUT(TrHit) hi
     uint kind = kdarInstances[i].geom.x;
     if (kind != TR_SHAPE_TRIANGLES) {
         float ts = 0.0f;
-        bool hitIt;
-        if (kind == TR_SHAPE_SPHERE) {
-            hitIt = trRayPartialSphere(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
-                                       uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w, ray.tmin,
-                                       hit.t, ts);
-        } else if (kind == TR_SHAPE_DISK) {
-            hitIt = trRayDisk(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
-                              uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w, ray.tmin, hit.t, ts);
-        } else {
-            hitIt = trRayCylinder(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
-                                  uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w, ray.tmin,
-                                  hit.t, ts);
+        bool hitIt = false;
+        float tmin = ray.tmin;
+        // Two roots at most: a masked-out nearer one gives way to the farther.
+        for (uint root = 0u; root < 2u; root = root + 1u) {
+            if (kind == TR_SHAPE_SPHERE) {
+                hitIt = trRayPartialSphere(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
+                                           uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w,
+                                           tmin, hit.t, ts);
+            } else if (kind == TR_SHAPE_DISK) {
+                hitIt = trRayDisk(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
+                                  uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w, tmin, hit.t,
+                                  ts);
+            } else {
+                hitIt = trRayCylinder(o, d, kdarInstances[i].boundsLo.w, uintBitsToFloat(kdarInstances[i].geom.z),
+                                      uintBitsToFloat(kdarInstances[i].geom.w), kdarInstances[i].boundsHi.w, tmin,
+                                      hit.t, ts);
+            }
+            if (!hitIt) break;
+            PRECISE vec3 po = o + d * ts;
+            if (!trAlphaIgnores(i, TR_NONE, 0.0f, 0.0f, po, ray)) break;
+            hitIt = false;
+            tmin = ts;
         }
         if (hitIt) {
             hit.t = ts;
@@ -86,7 +101,8 @@ KDAR_FN bool trIntersectInstance(uint i, TrRay ray, bool anyHit, INOUT(TrHit) hi
                 float bu = 0.0f;
                 float bv = 0.0f;
                 if (trRayTriangle(o, d, trXyz(kdarTriangles[tri].p0), trXyz(kdarTriangles[tri].e1),
-                                  trXyz(kdarTriangles[tri].e2), ray.tmin, hit.t, tt, bu, bv)) {
+                                  trXyz(kdarTriangles[tri].e2), ray.tmin, hit.t, tt, bu, bv) &&
+                    !trAlphaIgnores(i, tri, bu, bv, vec3(0.0f, 0.0f, 0.0f), ray)) {
                     hit.t = tt;
                     hit.inst = i;
                     hit.prim = kdarTriangles[tri].id.x;

@@ -100,8 +100,11 @@ struct GpuInstance {
     vec4 emission;  // rgb: area-light radiance L; w: 1 = two-sided
     uvec4 geom;     // x kind (TR_SHAPE_*), y root node (TR_NONE: empty), z first triangle, w triangle count
                     // (sphere, cylinder: z, w floatBitsToUint of zmin, zmax; disk: of height, innerradius)
-    uvec4 shade;    // x material, y area-light index or TR_NONE, z reverseOrientation, w unused
+    uvec4 shade;    // x material, y area-light index or TR_NONE, z reverseOrientation, w the alpha
+                    // mask's texture program (alpha.h): first op << 4 | op count (0: none)
 };
+#define TR_ALPHA_FIRST(w) ((w) >> 4u)
+#define TR_ALPHA_COUNT(w) ((w) & 15u)
 
 // Depth-first: an inner node's left child is the next node, its right child is meta.x.
 struct GpuBvhNode {

@@ -14,6 +14,7 @@
 #include "tmath.h"
 #include "motion.h"
 #include "ray.h"
+#include "shape_uv.h"
 
 KDAR_FN TrXform trInstanceXformAt(uint i, float time) { return trMotionAt(kdarInstances[i].motion, time); }
 
@@ -127,9 +128,8 @@ KDAR_FN PRECISE float trTriangleWorldArea(TrXform x, uint tri) {
 }
 // A sphere instance that is not cut by zmin, zmax or phimax.
 KDAR_FN bool trIsWholeSphere(uint inst) {
-    PRECISE float r = kdarInstances[inst].boundsLo.w;
-    return uintBitsToFloat(kdarInstances[inst].geom.z) <= -r && uintBitsToFloat(kdarInstances[inst].geom.w) >= r &&
-           kdarInstances[inst].boundsHi.w >= 1.0f;
+    return trIsWholeSphereAt(kdarInstances[inst].boundsLo.w, uintBitsToFloat(kdarInstances[inst].geom.z),
+                             uintBitsToFloat(kdarInstances[inst].geom.w), kdarInstances[inst].boundsHi.w);
 }
 KDAR_FN PRECISE float trAnalyticWorldArea(TrXform x, uint inst, vec3 n0) {
     vec3 t1;
@@ -261,24 +261,9 @@ KDAR_FN PRECISE float trAreaLightPdfA(uint j, uint tri, vec3 p, float time) {
 // pbrt-v4's (u, v) of the sphere, cylinder or disk of instance inst at the
 // object-space point po on it.
 KDAR_FN vec2 trQuadricUv(uint inst, vec3 po) {
-    uint kind = kdarInstances[inst].geom.x;
-    if (kind == TR_SHAPE_SPHERE && trIsWholeSphere(inst)) return trSphereUv(po);
-    PRECISE float phi = trAngleTurns(po.x, po.y);
-    if (phi >= 1.0f) phi = 0.0f;
-    PRECISE float u = phi / kdarInstances[inst].boundsHi.w;
-    PRECISE float a = uintBitsToFloat(kdarInstances[inst].geom.z);
-    PRECISE float b = uintBitsToFloat(kdarInstances[inst].geom.w);
-    PRECISE float r = kdarInstances[inst].boundsLo.w;
-    if (kind == TR_SHAPE_SPHERE) {  // pbrt's (φ/phimax, (θ − θ(zmin))/(θ(zmax) − θ(zmin))), θ in turns
-        PRECISE float theta = trAngleTurns(po.z, sqrt(po.x * po.x + po.y * po.y));
-        PRECISE float t0 = trAngleTurns(a, sqrt(max(r * r - a * a, 0.0f)));
-        PRECISE float t1 = trAngleTurns(b, sqrt(max(r * r - b * b, 0.0f)));
-        return vec2(u, (theta - t0) / (t1 - t0));
-    }
-    if (kind == TR_SHAPE_CYLINDER) return vec2(u, (po.z - a) / (b - a));  // pbrt's (φ/phimax, (z − zmin)/(zmax − zmin))
-    // the disk's: (φ/phimax, (radius − r)/(radius − innerradius))
-    PRECISE float rho = sqrt(po.x * po.x + po.y * po.y);
-    return vec2(u, (r - rho) / (r - b));
+    return trQuadricUvAt(kdarInstances[inst].geom.x, kdarInstances[inst].boundsLo.w,
+                         uintBitsToFloat(kdarInstances[inst].geom.z), uintBitsToFloat(kdarInstances[inst].geom.w),
+                         kdarInstances[inst].boundsHi.w, po);
 }
 
 // pbrt-v4's dpdu, dpdv, dndu, dndv of the sphere, cylinder or disk of
@@ -354,12 +339,7 @@ KDAR_FN vec2 trSurfaceUv(TrHit hit, vec3 p, float time) {
     if (hit.tri == TR_NONE) {
         return trQuadricUv(hit.inst, trXfPoint(trInstanceXformAt(hit.inst, time).inv, p));
     }
-    PRECISE vec4 a = kdarTriangles[hit.tri].uv01;
-    PRECISE vec4 c = kdarTriangles[hit.tri].uv2;
-    PRECISE float b0 = 1.0f - hit.u - hit.v;
-    PRECISE float u = (a.x * b0 + a.z * hit.u) + c.x * hit.v;
-    PRECISE float v = (a.y * b0 + a.w * hit.u) + c.y * hit.v;
-    return vec2(u, v);
+    return trTriangleUvAt(kdarTriangles[hit.tri].uv01, kdarTriangles[hit.tri].uv2, hit.u, hit.v);
 }
 
 #endif
