@@ -69,18 +69,19 @@ TEST(PbrtRealScenes, FilmSensorValuesKdarCannotApplyAreRecordedAtTheParameter) {
                           "  \"float iso\" 400\n"  // applied (FilmIsoAndShutterScaleTheEmittersAsPbrtsSensor)
                           "  \"float whitebalance\" 5000\n"
                           "  \"string sensor\" \"canon_eos_5d_mkiv\"\n"
-                          "  \"float maxcomponentvalue\" 10\n"
+                          "  \"float maxcomponentvalue\" 10\n"  // applied (max_component_test.cpp)
                           "  \"float cropwindow\" [0.25 0.75 0 0.5]\n" + W);
     EXPECT_EQ(approximation(s, {"'whitebalance' 5000 ignored"}).rfind("real.pbrt:3: ", 0), 0u);
     EXPECT_EQ(approximation(s, {"'sensor' \"canon_eos_5d_mkiv\" ignored"}).rfind("real.pbrt:4: ", 0), 0u);
-    EXPECT_EQ(approximation(s, {"'maxcomponentvalue' 10 ignored"}).rfind("real.pbrt:5: ", 0), 0u);
+    EXPECT_EQ(s.film.maxComponentValue, 10.0f);
+    for (const std::string& a : s.approximations) EXPECT_EQ(a.find("maxcomponentvalue"), std::string::npos) << a;
     // pbrt's crop of 200x100 by [0.25 0.75 0 0.5]: x 50..150, y 0..50 → 100x50,
     // applied (the image rendered and written), not an approximation.
     EXPECT_EQ(s.film.cropX, 50);
     EXPECT_EQ(s.film.cropY, 0);
     EXPECT_EQ(s.film.renderWidth(), 100);
     EXPECT_EQ(s.film.renderHeight(), 50);
-    EXPECT_EQ(s.approximations.size(), 3u);
+    EXPECT_EQ(s.approximations.size(), 2u);
     // pbrt computes the bounds in float: [0.07 0.6 0.15 0.3] of 100x100 is x 7 … 60,
     // y 16 … 30 (in double 0.07·100 rounds up to 8 and 0.6·100 down to 60).
     const Scene f = parse("Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 100 "

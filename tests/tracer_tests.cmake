@@ -9,6 +9,7 @@ target_sources(kdar_tests PRIVATE
   tracer_materials_test.cpp
   tracer_texture_test.cpp
   tracer_alpha_test.cpp
+  max_component_test.cpp
   tracer_normals_test.cpp
   tracer_quadrics_test.cpp
   tracer_spot_test.cpp

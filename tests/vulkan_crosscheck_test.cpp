@@ -75,6 +75,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "Camera \"perspective\" \"float fov\" 45 \"float lensradius\" 0.05 \"float focaldistance\" 4\n"
                "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 20 \"string filename\" \"p.exr\"\n"
                "  \"float cropwindow\" [0 1 0.2 1]\n"  // pbrt's crop: rows 4 … 19, a 24 x 16 image
+               "  \"float maxcomponentvalue\" 3\n"   // clamps the sky's bright texel and the lights' glints
                "Integrator \"path\" \"integer maxdepth\" 6\n"
                "WorldBegin\n"
                "LightSource \"infinite\" \"rgb L\" [0.2 0.25 0.3]\n"

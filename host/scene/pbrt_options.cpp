@@ -36,17 +36,21 @@ void sensorParams(Context& ctx, ParamList& p, const std::string& context, const 
                                   "balance)");
 }
 
-// pbrt clamps each sample so that its largest RGB component is at most
-// maxcomponentvalue (default: no clamp). kdar's samples feed the kd-tree's
-// error estimate unclamped, so the clamp is not applied.
+// maxcomponentvalue (default: no clamp): pbrt-v4's RGBFilm scales each
+// camera sample so that the largest component of its sensor value (CIE XYZ for
+// the default sensor, the imaging ratio included) is at most this value.
+// Applied exactly so (shading.h trClampToMaxComponent); the kd-tree sees the
+// clamped values, as pbrt's film does.
 void maxComponentParam(Context& ctx, ParamList& p, const std::string& context, const SourceLoc& at) {
     const SourceLoc mAt = p.where("maxcomponentvalue", at);
     if (!p.has("maxcomponentvalue")) return;
     const float m = p.getFloat("maxcomponentvalue", 0.0f);
     if (!(m > 0.0f)) fail(mAt, context + ": maxcomponentvalue must be > 0");
-    ctx.approximate(mAt, fmt::format("Film parameter 'maxcomponentvalue' {:g} ignored: kdar does not clamp "
-                                     "sample values",
-                                     m));
+    // +Inf (pbrt's default) is no clamp; a finite value below the smallest
+    // normal float would flush to 0 on the device: refused as meaningless.
+    if (std::isfinite(m) && m < 1.17549435e-38f)
+        fail(mAt, fmt::format("{}: maxcomponentvalue {:g} is below the smallest normal float", context, m));
+    ctx.scene.film.maxComponentValue = std::isfinite(m) ? m : 0.0f;
 }
 
 // pixelbounds [x0 x1 y0 y1]: the pixels [x0, x1) × [y0, y1), clamped to the film

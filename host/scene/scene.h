@@ -68,6 +68,9 @@ struct Film {
     int height = 720;
     std::string filename = "kdar.exr";
     float iso = 100.0f;  // pbrt's PixelSensor: the image × exposure time × iso / 100 (applied to the emitters)
+    // pbrt's maxcomponentvalue: each sample scaled so that its largest CIE XYZ
+    // component is at most this (0: no clamp, pbrt's default of infinity).
+    float maxComponentValue = 0.0f;
     float diagonal = 35.0f;  // mm: the film's physical size (pbrt's "diagonal"; a realistic camera's only)
     // pbrt's cropwindow as pixel bounds [x0, x0 + w) × [y0, y0 + h) of the film
     // (ceil of the NDC corners × the resolution, as pbrt): kdar renders and

@@ -504,7 +504,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
             grow(l.position);
     grow(glm::vec3(cam.cameraToWorld.start[3]));
     grow(glm::vec3(cam.cameraToWorld.end[3]));
-    out.info.scale = glm::vec4(extent > 0.0f && extent < 1.0f ? extent : 1.0f, 0.0f, 0.0f, 0.0f);
+    out.info.scale = glm::vec4(extent > 0.0f && extent < 1.0f ? extent : 1.0f, scene.film.maxComponentValue, 0.0f, 0.0f);
     out.info.path = glm::uvec4(uint32_t(scene.maxDepth), 0u, 0u, 0u);
 
     const Dim order[7] = {Dim::X, Dim::Y, Dim::Time, Dim::LensU, Dim::LensV, Dim::LightS, Dim::LightT};

@@ -184,7 +184,8 @@ struct GpuCamera {
 struct GpuSceneInfo {
     uvec4 counts;  // x instances, y lights, z area lights, w seed
     vec4 env;      // rgb: summed radiance of the infinite lights, w: 1 if any
-    vec4 scale;    // x: min(1, the scene's extent), the absolute part of shadow-ray offsets; yzw unused
+    vec4 scale;    // x: min(1, the scene's extent), the absolute part of shadow-ray offsets;
+                   // y: pbrt's maxcomponentvalue (0: no clamp); zw unused
     uvec4 path;    // x: most path vertices shaded (pbrt's maxdepth; 1 = direct lighting, 0 = emission only); yzw unused
 };
 

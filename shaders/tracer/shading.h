@@ -676,6 +676,32 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
 // The render-space sample's value: its camera ray shaded, a realistic
 // camera's weighted by lens.h (nothing where the lens vignettes it). One call
 // of trShadeRay: the shading code is inlined once in the kernels.
+// pbrt-v4's RGBFilm::AddSample clamp: a camera sample whose largest sensor
+// component exceeds maxcomponentvalue m is scaled by m / that component. The
+// default sensor (cie1931) reports CIE XYZ, so the components compared are X, Y
+// and Z of the linear sRGB value (the sRGB / D65 matrix, Y(1, 1, 1) = 1, as
+// pbrt's normalised emitters); the imaging ratio is already in the emitters.
+// A NaN passes unchanged (kdar's sample check reports it).
+KDAR_FN vec3 trClampToMaxComponent(vec3 rgb, float m) {
+    if (!(m > 0.0f)) return rgb;
+    PRECISE float x0 = 0.4124564f * rgb.x;
+    PRECISE float x1 = 0.3575761f * rgb.y;
+    PRECISE float x2 = 0.1804375f * rgb.z;
+    PRECISE float y0 = 0.2126729f * rgb.x;
+    PRECISE float y1 = 0.7151522f * rgb.y;
+    PRECISE float y2 = 0.0721750f * rgb.z;
+    PRECISE float z0 = 0.0193339f * rgb.x;
+    PRECISE float z1 = 0.1191920f * rgb.y;
+    PRECISE float z2 = 0.9503041f * rgb.z;
+    PRECISE float X = x0 + x1 + x2;
+    PRECISE float Y = y0 + y1 + y2;
+    PRECISE float Z = z0 + z1 + z2;
+    float largest = max(X, max(Y, Z));
+    if (!(largest > m)) return rgb;
+    PRECISE float k = m / largest;
+    return rgb * k;
+}
+
 KDAR_FN TrResult trShadeSample(TrSample s) {
     float time = trCameraTime(kdarCamera, s.t);
     vec3 dirCam;
@@ -698,6 +724,7 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
     }
     TrResult r = trShadeRay(s, ray, dirCam, time);
     if (realistic) r.rgb = r.rgb * weight;
+    r.rgb = trClampToMaxComponent(r.rgb, kdarInfo.scale.y);
     return r;
 }
 
