@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "film/color_matrix.h"
 #include "job_settings.h"
 #include "multi_device.h"
 #include "kdar/bytes.h"
@@ -365,6 +366,11 @@ RenderOutcome renderScene(const RenderJob& job) {
         if (job.strict) throw Error(what + "; --strict: no image written");
         out.warnings.push_back(what + " and were removed; --strict makes this an error");
     }
+    // pbrt's film records sensor values and converts them to the output colour
+    // space when it writes the image (RGBFilm's outputRGBFromSensorRGB): kdar's
+    // samplers, like pbrt's film, work on the sensor's values, and the white
+    // balance, a linear map, is applied to the finished image, on every device alike.
+    if (scene.film.whiteBalanceKelvin > 0.0f) applyColorMatrix(out.result.image, scene.film.whiteBalance);
     // Loading and acceleration-structure time lead the sampler's own stages.
     auto& stages = out.result.stats.stageSeconds;
     stages.insert(stages.begin(), {{"load", loadSeconds}, {"accel", buildSeconds}});

@@ -94,8 +94,8 @@ TEST(PbrtRealScenes, FilmSensorValuesKdarCannotApplyAreRecordedAtTheParameter) {
     expectMentions(parseError("Film \"rgb\" \"integer xresolution\" 2 \"float cropwindow\" [0.1 0.2 0 1]\n" + W),
                    {"holds no pixel of the 2x720 film"});
     // With strict loading, the first is an error at its parameter.
-    expectMentions(parseError("Film \"rgb\" \"float whitebalance\" 400\n" + W, "real.pbrt", LoadOptions{true}),
-                   {"real.pbrt:1:12:", "whitebalance", "strict"});
+    expectMentions(parseError("Film \"rgb\" \"string sensor\" \"canon_eos_5d_mkiv\"\n" + W, "real.pbrt", LoadOptions{true}),
+                   {"real.pbrt:1:12:", "sensor", "strict"});
 }
 
 // pbrt-v4's other Film parameters: pixelbounds [x0 x1 y0 y1] (pixels, clamped
@@ -299,7 +299,7 @@ TEST(PbrtRealScenes, EveryClampedMaterialValueIsRecorded) {
 TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
     TempDir dir;
     writeFile(dir.file("s.pbrt"),
-              "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4 \"float whitebalance\" 5000\n"
+              "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4 \"string sensor\" \"canon_eos_5d_mkiv\"\n"
               "Sampler \"halton\" \"integer pixelsamples\" 1\nCamera \"perspective\"\nWorldBegin\n"
               "Material \"coateddiffuse\" \"float roughness\" 0.0001\nTranslate 0 0 5\nShape \"sphere\"\n");
     const auto lines = [](const std::string& out, const std::string& prefix) {
@@ -322,5 +322,5 @@ TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
     // ... and they include the ones this test is about, from load time.
     std::string all;
     for (const std::string& a : fromInfo) all += a + "\n";
-    expectMentions(all, {"'whitebalance' 5000 ignored", "roughness alpha 0.01 clamped", "no lights"});
+    expectMentions(all, {"'sensor' \"canon_eos_5d_mkiv\" ignored", "roughness alpha 0.01 clamped", "no lights"});
 }

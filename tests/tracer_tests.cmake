@@ -10,6 +10,7 @@ target_sources(kdar_tests PRIVATE
   tracer_texture_test.cpp
   tracer_alpha_test.cpp
   max_component_test.cpp
+  white_balance_test.cpp
   tracer_normals_test.cpp
   tracer_quadrics_test.cpp
   tracer_spot_test.cpp

@@ -97,12 +97,13 @@ glm::dvec3 xyzSum(const SpectrumFn& s) {
     return sum;
 }
 
-// XYZ → linear sRGB (IEC 61966-2-1: Rec. 709 primaries, D65 white).
-glm::vec3 toSrgb(const glm::dvec3& c) {
-    return glm::vec3(float(3.2404542 * c.x - 1.5371385 * c.y - 0.4985314 * c.z),
-                     float(-0.9692660 * c.x + 1.8760108 * c.y + 0.0415560 * c.z),
-                     float(0.0556434 * c.x - 0.2040259 * c.y + 1.0572252 * c.z));
-}
+// XYZ → linear sRGB (IEC 61966-2-1: Rec. 709 primaries, D65 white); glm's
+// matrices are column-major, so the rows of the standard appear as columns.
+const glm::dmat3 kSrgbFromXyz(3.2404542, -0.9692660, 0.0556434,  // column X
+                              -1.5371385, 1.8760108, -0.2040259,  // column Y
+                              -0.4985314, 0.0415560, 1.0572252);  // column Z
+
+glm::vec3 toSrgb(const glm::dvec3& c) { return glm::vec3(kSrgbFromXyz * c); }
 
 }  // namespace
 
@@ -177,6 +178,65 @@ SpectrumFn blackbody(double kelvin) {
     };
     const double peak = planck(2.8977721e-3 / kelvin * 1e9);
     return [planck, peak](double l) { return planck(l) / peak; };
+}
+
+namespace {
+// The CIE daylight components S0, S1, S2 every 10 nm over 300 … 830 nm.
+constexpr int kDaylightBands = 54;
+constexpr double kDaylightS[3][kDaylightBands] = {
+    {0.04, 6, 29.6, 55.3, 57.3, 61.8, 61.5, 68.8, 63.4, 65.8, 94.8, 104.8,
+     105.9, 96.8, 113.9, 125.6, 125.5, 121.3, 121.3, 113.5, 113.1, 110.8, 106.5, 108.8,
+     105.3, 104.4, 100, 96, 95.1, 89.1, 90.5, 90.3, 88.4, 84, 85.1, 81.9,
+     82.6, 84.9, 81.3, 71.9, 74.3, 76.4, 63.3, 71.7, 77, 65.2, 47.7, 68.6,
+     65, 66, 61, 53.3, 58.9, 61.9},
+    {0.02, 4.5, 22.4, 42, 40.6, 41.6, 38, 42.4, 38.5, 35, 43.4, 46.3,
+     43.9, 37.1, 36.7, 35.9, 32.6, 27.9, 24.3, 20.1, 16.2, 13.2, 8.6, 6.1,
+     4.2, 1.9, 0, -1.6, -3.5, -3.5, -5.8, -7.2, -8.6, -9.5, -10.9, -10.7,
+     -12, -14, -13.6, -12, -13.3, -12.9, -10.6, -11.6, -12.2, -10.2, -7.8, -11.2,
+     -10.4, -10.6, -9.7, -8.3, -9.3, -9.8},
+    {0, 2, 4, 8.5, 7.8, 6.7, 5.3, 6.1, 3, 1.2, -1.1, -0.5,
+     -0.7, -1.2, -2.6, -2.9, -2.8, -2.6, -2.6, -1.8, -1.5, -1.3, -1.2, -1,
+     -0.5, -0.3, 0, 0.2, 0.5, 2.1, 3.2, 4.1, 4.7, 5.1, 6.7, 7.3,
+     8.6, 9.8, 10.2, 8.3, 9.6, 8.5, 7, 7.6, 8, 6.7, 5.2, 7.4,
+     6.8, 7, 6.4, 5.5, 6.1, 6.5}};
+
+// Bradford's cone response (LMS from XYZ), the matrix pbrt-v4's WhiteBalance uses.
+const glm::dmat3 kLmsFromXyz(0.8951, -0.7502, 0.0389,  // columns: X, Y, Z
+                             0.2664, 1.7135, -0.0685,  //
+                             -0.1614, 0.0367, 1.0296);
+
+glm::dvec3 xyzOfChromaticity(const glm::dvec2& xy) {  // at luminance Y = 1
+    return glm::dvec3(xy.x / xy.y, 1.0, (1.0 - xy.x - xy.y) / xy.y);
+}
+}  // namespace
+
+SpectrumFn daylight(double kelvin) {
+    const double cct = kelvin * 1.4388 / 1.4380;
+    if (cct < 4000.0) return blackbody(cct);
+    const double x = cct <= 7000.0
+                         ? -4.607e9 / (cct * cct * cct) + 2.9678e6 / (cct * cct) + 0.09911e3 / cct + 0.244063
+                         : -2.0064e9 / (cct * cct * cct) + 1.9018e6 / (cct * cct) + 0.24748e3 / cct + 0.23704;
+    const double y = -3.0 * x * x + 2.870 * x - 0.275;
+    const double M = 0.0241 + 0.2562 * x - 0.7341 * y;
+    const double M1 = (-1.3515 - 1.7703 * x + 5.9114 * y) / M;
+    const double M2 = (0.0300 - 31.4424 * x + 30.0717 * y) / M;
+    return [M1, M2](double l) {
+        if (l < 300.0 || l > 830.0) return 0.0;
+        const double t = (l - 300.0) / 10.0;
+        const int i = std::min(int(t), kDaylightBands - 2);
+        const double f = t - double(i);
+        auto at = [&](int k) { return kDaylightS[0][k] + M1 * kDaylightS[1][k] + M2 * kDaylightS[2][k]; };
+        return 0.01 * (at(i) * (1.0 - f) + at(i + 1) * f);
+    };
+}
+
+glm::dmat3 whiteBalanceRgb(double kelvin) {
+    const Table& w = d65();
+    const glm::dvec3 src = kLmsFromXyz * xyzOfChromaticity(chromaticity(daylight(kelvin)));
+    const glm::dvec3 dst = kLmsFromXyz * xyzOfChromaticity(chromaticity([&w](double l) { return w.at(0, l); }));
+    const glm::dmat3 correct(dst.x / src.x, 0.0, 0.0, 0.0, dst.y / src.y, 0.0, 0.0, 0.0, dst.z / src.z);
+    const glm::dmat3 balance = glm::inverse(kLmsFromXyz) * correct * kLmsFromXyz;
+    return kSrgbFromXyz * balance * glm::inverse(kSrgbFromXyz);
 }
 
 }  // namespace kdar::pbrt

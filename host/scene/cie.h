@@ -62,4 +62,18 @@ SpectrumFn piecewiseLinear(std::vector<double> pairs);
 // pbrt-v4's BlackbodySpectrum: Planck's law at T kelvin over its peak value.
 SpectrumFn blackbody(double kelvin);
 
+// pbrt-v4's Spectra::D(T): the CIE daylight illuminant at the correlated colour
+// temperature T·1.4388/1.4380 (T on the old scale of the second radiation
+// constant, so D(6500) is D65's), S0 + M1·S1 + M2·S2 of the CIE's 10 nm daylight
+// components (CIE 015, Colorimetry; linear between, as pbrt's 5 nm table is);
+// below 4000 K, where the daylight locus is not defined, a blackbody at it.
+SpectrumFn daylight(double kelvin);
+
+// pbrt-v4's white balance of its default sensor (Film "whitebalance" T with
+// "cie1931"): von Kries in Bradford's LMS from the white of daylight(T) to the
+// output colour space's white (the xy of the D65 spectrum, sRGB's), as a matrix
+// on kdar's linear sRGB: XYZ -> balanced -> sRGB. T's white at luminance 1
+// becomes (1, 1, 1).
+glm::dmat3 whiteBalanceRgb(double kelvin);
+
 }  // namespace kdar::pbrt

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "kdar/error.h"
+#include "scene/cie.h"
 #include "scene/pbrt_context.h"
 
 namespace kdar::pbrt {
@@ -14,8 +15,10 @@ namespace {
 
 // iso, whitebalance and sensor form pbrt-v4's PixelSensor. With the CIE 1931
 // sensor (the default) the image is the radiance times pbrt's imaging ratio,
-// exposure time × iso / 100 (applyImagingRatio: exact). A white balance or
-// another sensor changes the image in a way kdar does not reproduce: recorded.
+// exposure time × iso / 100 (applyImagingRatio: exact), and a whitebalance T
+// adapts the white of pbrt's daylight illuminant D(T) to sRGB's (cie.h
+// whiteBalanceRgb: exact). Another sensor's response kdar does not reproduce:
+// recorded, and its white balance with it.
 void sensorParams(Context& ctx, ParamList& p, const std::string& context, const SourceLoc& at) {
     const SourceLoc isoAt = p.where("iso", at);
     const float iso = p.getFloat("iso", 100.0f);
@@ -23,17 +26,31 @@ void sensorParams(Context& ctx, ParamList& p, const std::string& context, const 
     ctx.scene.film.iso = iso;
     const SourceLoc wbAt = p.where("whitebalance", at);
     const float wb = p.getFloat("whitebalance", 0.0f);
-    if (wb < 0.0f) fail(wbAt, context + ": whitebalance must be >= 0 (0: none)");
-    if (wb != 0.0f)
-        ctx.approximate(wbAt, fmt::format("Film parameter 'whitebalance' {:g} ignored: kdar applies no white "
-                                          "balance",
-                                          wb));
+    if (wb < 0.0f || !std::isfinite(wb)) fail(wbAt, context + ": whitebalance must be finite and >= 0 (0: none)");
     const SourceLoc sensorAt = p.where("sensor", at);
     const std::string sensor = p.getString("sensor", "cie1931");
-    if (sensor != "cie1931")
+    if (sensor != "cie1931") {
         ctx.approximate(sensorAt, "Film parameter 'sensor' \"" + sensor + "\" ignored: kdar writes CIE 1931 "
                                   "(linear RGB) values, not a camera sensor's response (nor its default white "
                                   "balance)");
+        if (wb != 0.0f)
+            ctx.approximate(wbAt, fmt::format("Film parameter 'whitebalance' {:g} ignored: it balances the sensor "
+                                              "\"{}\" that kdar does not model",
+                                              wb, sensor));
+        return;
+    }
+    if (wb == 0.0f) return;
+    const glm::dmat3 m = whiteBalanceRgb(double(wb));
+    // A temperature so low that its blackbody has no visible light (a few K) has
+    // no white to balance: said, where pbrt would divide by zero.
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r)
+            if (!std::isfinite(m[c][r]) || std::abs(m[c][r]) > 1e6)
+                fail(wbAt, fmt::format("{}: whitebalance {:g} K: a light of that colour temperature has no visible "
+                                       "white to balance (use a temperature in kelvin, such as 5000, or 0 for none)",
+                                       context, wb));
+    ctx.scene.film.whiteBalanceKelvin = wb;
+    ctx.scene.film.whiteBalance = glm::mat3(m);
 }
 
 // maxcomponentvalue (default: no clamp): pbrt-v4's RGBFilm scales each

@@ -71,6 +71,11 @@ struct Film {
     // pbrt's maxcomponentvalue: each sample scaled so that its largest CIE XYZ
     // component is at most this (0: no clamp, pbrt's default of infinity).
     float maxComponentValue = 0.0f;
+    // pbrt's whitebalance (kelvin; 0: none) with the cie1931 sensor: the image's
+    // linear sRGB times whiteBalance (cie.h whiteBalanceRgb), applied to the
+    // finished image as pbrt applies its outputRGBFromSensorRGB.
+    float whiteBalanceKelvin = 0.0f;
+    glm::mat3 whiteBalance{1.0f};
     float diagonal = 35.0f;  // mm: the film's physical size (pbrt's "diagonal"; a realistic camera's only)
     // pbrt's cropwindow as pixel bounds [x0, x0 + w) × [y0, y0 + h) of the film
     // (ceil of the NDC corners × the resolution, as pbrt): kdar renders and
