@@ -1,6 +1,7 @@
 // mpi_render_test.cpp — `mpirun -n N kdar render` end to end (label mpi;
 // docs/scale-out.md): 1–4 ranks write the EXR of one process byte for byte,
-// for every bundled scene on the CPU reference and on lavapipe; a rank that
+// for every bundled scene on the CPU reference (on lavapipe: two scenes, 1 and
+// 3 ranks); a rank that
 // dies or whose device fails ends the render with a message naming it and
 // what had completed, and no output; bad input is reported once; what cannot
 // be distributed is refused. Ranks oversubscribe the machine's cores.
@@ -73,7 +74,11 @@ TEST_P(MpiEveryScene, OneToFourRanksWriteTheBytesOfOneProcess) {
     ASSERT_EQ(one.exitCode, 0) << one.output;
     const std::string expected = readBytes(dir.file("one.exr"));
     ASSERT_GT(expected.size(), 1000u);
-    for (int n = 1; n <= 4; ++n) {
+    // On lavapipe 1 and 3 ranks (one, and an uneven split of the subspaces):
+    // each lavapipe process costs ~7 s of kernel compilation and setup, and 2 and
+    // 4 ranks split as the CPU runs below show.
+    const std::vector<int> ranks = device == "lavapipe" ? std::vector<int>{1, 3} : std::vector<int>{1, 2, 3, 4};
+    for (int n : ranks) {
         const std::string out = dir.file("n" + std::to_string(n) + ".exr");
         const MpiRun r = mpirun(n, "render " + common + out + " --stats " + out + ".json");
         ASSERT_EQ(r.exitCode, 0) << n << " ranks:\n" << r.output;
@@ -89,7 +94,7 @@ TEST_P(MpiEveryScene, OneToFourRanksWriteTheBytesOfOneProcess) {
 // Every bundled scene on the CPU reference; on lavapipe the two ends of the
 // render space, D = 7 (default) and D = 2 (pinhole_static). lavapipe's image of
 // every scene equals the CPU reference's (VulkanCrosscheckCli), so the other
-// five would check the ranks' split again at 17 s each (11 lavapipe processes).
+// five would check the ranks' split again (5 lavapipe processes each).
 std::vector<SceneOnDevice> scenesOnDevices() {
     std::vector<SceneOnDevice> out;
     for (const char* s : {"default.pbrt", "motion_balls.pbrt", "pinhole_static.pbrt", "pool_dof.pbrt",

@@ -1,8 +1,9 @@
 # vulkan tests: a SEPARATE executable, kdar_vulkan_tests (needs a Vulkan
 # device; ctest label "vulkan"), and three ways to run it:
 #   1. every test on its own (gtest_discover_tests);
-#   2. vulkan_sync_validation: the whole binary under VK_LAYER_KHRONOS_validation
-#      with synchronization validation;
+#   2. vulkan_sync_validation: the binary (less two every-scene repeats) under
+#      VK_LAYER_KHRONOS_validation with synchronization validation, the kdar
+#      processes its CLI tests start included (tests/run_cli.h);
 #   3. vulkan_gpu_assisted_validation: a small subset under GPU-assisted
 #      validation (instrumented shaders are slow on lavapipe).
 # The fixture fails a test on any validation message (tests/vulkan_fixture.h).
@@ -40,7 +41,11 @@ include(${PROJECT_SOURCE_DIR}/host/crosscheck/sources.cmake)
 gtest_discover_tests(kdar_vulkan_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS "vulkan" ENVIRONMENT "${KDAR_MESA_CACHE}")
 
-add_test(NAME vulkan_sync_validation COMMAND kdar_vulkan_tests)
+# Every test but the two that repeat the kd and trace pipelines over all seven
+# bundled scenes: under the layer they would take half its time to record the
+# same command streams again (the other crosscheck tests cover each camera,
+# path tracing and the kd-tree's waves).
+add_test(NAME vulkan_sync_validation COMMAND kdar_vulkan_tests "--gtest_filter=-*OnEveryBundledScene:*EveryBundledSceneIsBitIdentical*")
 set_tests_properties(vulkan_sync_validation PROPERTIES LABELS "vulkan" TIMEOUT 600
   ENVIRONMENT "VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;${KDAR_MESA_CACHE}")
 
