@@ -12,8 +12,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "kdar/error.h"
 #include "kdar/sampler.h"
@@ -155,12 +157,57 @@ std::string errorOf(const std::string& text) {
     return "(no error)";
 }
 
+// Irradiance at x (normal n) from a polygon of unit radiance: Lambert's formula,
+// ½ |Σ θ_i (γ_i · n)| over the edges (θ_i the angle an edge subtends at x,
+// γ_i the unit normal of the plane through x and the edge).
+double polygonIrradiance(const std::vector<glm::dvec3>& poly, const glm::dvec3& x, const glm::dvec3& n) {
+    double sum = 0.0;
+    for (size_t i = 0; i < poly.size(); ++i) {
+        const glm::dvec3 a = glm::normalize(poly[i] - x), b = glm::normalize(poly[(i + 1) % poly.size()] - x);
+        sum += std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0)) * glm::dot(glm::normalize(glm::cross(a, b)), n);
+    }
+    return 0.5 * std::abs(sum);
+}
+
+// A unit-radiance square light at z = 1 over a floor of reflectance ½, its
+// half x > 0 masked out by a checkerboard alpha: the floor at (0.2, 0.1, 0),
+// under the masked half and seen by a 1-pixel orthographic camera from the side,
+// is lit by the kept half alone, ½/π · E of Lambert's formula for the
+// rectangle [−0.5, 0] × [−0.5, 0.5] (next-event estimation's points on the
+// masked half emit nothing, as in pbrt-v4's DiffuseAreaLight).
+TEST(TracerAlpha, AnAreaLightsMaskedPartCastsNoLight) {
+    const glm::dvec3 x0(0.2, 0.1, 0.0), n(0.0, 0.0, 1.0);
+    const double kept = 0.5 / M_PI * polygonIrradiance({{-0.5, -0.5, 1.0}, {0.0, -0.5, 1.0}, {0.0, 0.5, 1.0},
+                                                        {-0.5, 0.5, 1.0}}, x0, n);
+    const double whole = 0.5 / M_PI * polygonIrradiance({{-0.5, -0.5, 1.0}, {0.5, -0.5, 1.0}, {0.5, 0.5, 1.0},
+                                                         {-0.5, 0.5, 1.0}}, x0, n);
+    auto scene = [](const std::string& alpha) {
+        return "LookAt 3.2 0.1 0.5  0.2 0.1 0  0 0 1\n"
+               "Camera \"orthographic\" \"float screenwindow\" [-0.005 0.005 -0.005 0.005]\n"
+               "Film \"rgb\" \"integer xresolution\" 1 \"integer yresolution\" 1\nWorldBegin\n"
+               "Texture \"half\" \"float\" \"checkerboard\" \"float tex1\" 1 \"float tex2\" 0 \"float uscale\" 2 "
+               "\"float vscale\" 1\n"
+               "Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5]\n"
+               "Shape \"trianglemesh\" \"point3 P\" [-9 -9 0  9 -9 0  9 9 0  -9 9 0] \"integer indices\" [0 1 2 0 2 3]\n"
+               "AttributeBegin\nAreaLightSource \"diffuse\" \"rgb L\" [1 1 1] \"bool twosided\" true\n"
+               "Shape \"trianglemesh\" \"point3 P\" [-0.5 -0.5 1  0.5 -0.5 1  0.5 0.5 1  -0.5 0.5 1] "
+               "\"point2 uv\" [0 0  1 0  1 1  0 1] \"integer indices\" [0 1 2 0 2 3] " + alpha + "\nAttributeEnd\n";
+    };
+    const int spp = 16384;
+    for (TracerKind tracer : kTracers) {
+        const RenderResult masked = render(scene("\"texture alpha\" \"half\""), 1, spp, tracer);
+        const RenderResult full = render(scene(""), 1, spp, tracer);
+        // A uniform point of the square: relative spread ~1.1 per sample with half of them 0.
+        EXPECT_NEAR(masked.image.rgb[1], kept, 4.0 * 1.2 * kept / std::sqrt(double(spp))) << "the kept half";
+        EXPECT_NEAR(full.image.rgb[1], whole, 4.0 * 0.6 * whole / std::sqrt(double(spp))) << "no mask";
+        EXPECT_GT(whole, 2.0 * kept);  // the masked half is the nearer one
+        // Alpha 0 everywhere: no light at all.
+        EXPECT_EQ(render(scene("\"float alpha\" 0"), 1, 64, tracer).image.rgb[1], 0.0f);
+    }
+}
+
 TEST(TracerAlpha, BadAlphasAreErrorsAtTheParameter) {
     const std::string w = "WorldBegin\n";
-    EXPECT_NE(errorOf(w + "AreaLightSource \"diffuse\"\nShape \"sphere\" \"float alpha\" 0.5\n").find("bad.pbrt:3:"),
-              std::string::npos);
-    EXPECT_NE(errorOf(w + "AreaLightSource \"diffuse\"\nShape \"sphere\" \"float alpha\" 0.5\n").find("area light"),
-              std::string::npos);
     EXPECT_NE(errorOf(w + "Texture \"c\" \"spectrum\" \"constant\" \"rgb value\" [1 1 1]\nShape \"sphere\" \"texture alpha\" \"c\"\n")
                   .find("bad.pbrt:3:"),
               std::string::npos);

@@ -47,7 +47,8 @@ TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
 // a constant and an image infinite light (its importance sampling and its
 // lookup on a miss), goniometric and projection lights, Russian roulette,
 // textured reflectances, roughnesses and mix amounts, media between a coat
-// and its base, bump mapping, bit for bit on the device.
+// and its base, bump mapping, normal maps, alpha masks (on area lights too),
+// the film's clamp, bit for bit on the device.
 TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
     kdar::test::TempDir dir("kdar-path-xc");
     kdar::Image sky(16, 16);
@@ -93,7 +94,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "AttributeBegin\n"
                "AreaLightSource \"diffuse\" \"rgb L\" [6 6 6]\n"
                "Shape \"trianglemesh\" \"point3 P\" [-0.5 3 -0.5  0.5 3 -0.5  0.5 3 0.5  -0.5 3 0.5] "
-               "\"integer indices\" [0 1 2 0 2 3]\n"
+               "\"integer indices\" [0 1 2 0 2 3] \"float alpha\" 0.6\n"  // its light masked by the points' hash
                "AttributeEnd\n"
                // Shading normals (interpolated, leaning) on a diffuse wall, bump-mapped by an image.
                "Texture \"bumps\" \"float\" \"imagemap\" \"string filename\" \"gonio.exr\" \"float uscale\" 3 \"float scale\" 0.2\n"
@@ -131,7 +132,8 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "AttributeBegin\n Translate -2 0 1\n Rotate -90 1 0 0\n AreaLightSource \"diffuse\" \"rgb L\" [1 3 2]\n"
                " Shape \"cylinder\" \"float radius\" 0.05 \"float zmin\" 0 \"float zmax\" 1.2\nAttributeEnd\n"
                "AttributeBegin\n Translate 1 2.5 -1\n Rotate 90 1 0 0\n AreaLightSource \"diffuse\" \"rgb L\" [3 2 1]\n"
-               " Shape \"disk\" \"float radius\" 0.4 \"float innerradius\" 0.1 \"float phimax\" 300\nAttributeEnd\n"
+               " Shape \"disk\" \"float radius\" 0.4 \"float innerradius\" 0.1 \"float phimax\" 300 \"texture alpha\" \"amt\"\n"
+               "AttributeEnd\n"
                "AttributeBegin\n Translate 0.2 0.01 -1.8\n Rotate -90 1 0 0\n Material \"diffuse\" \"texture reflectance\" \"floor\"\n"
                "  \"string normalmap\" \"nmap.exr\"\n"
                " Shape \"disk\" \"float radius\" 0.5\nAttributeEnd\n"

@@ -328,8 +328,8 @@ void bilinearMesh(Context& ctx, ParamList& params, const SourceLoc& at) {
 }
 
 // pbrt-v4's "alpha" of a shape (scene.cpp getAlphaTexture): a float texture,
-// or a value below 1 made a constant one; none at 1 and above. kdar does not
-// mask area lights' emission (pbrt's DiffuseAreaLight::AlphaMasked): refused there.
+// or a value below 1 made a constant one; none at 1 and above. On an area
+// light it masks the emission too (alpha.h trAlphaMasksLightPoint).
 int shapeAlpha(Context& ctx, ParamList& params, const SourceLoc& at) {
     if (!params.has("alpha")) return -1;
     const SourceLoc aAt = params.where("alpha", at);
@@ -340,9 +340,6 @@ int shapeAlpha(Context& ctx, ParamList& params, const SourceLoc& at) {
         if (a >= 1.0f) return -1;
         alpha = floatConstantTexture(ctx, std::max(a, 0.0f));
     }
-    if (ctx.gs.areaLight)
-        fail(aAt, "unsupported parameter \"alpha\" on an area light: kdar does not mask an emitter's light "
-                  "(docs/scene-format.md)");
     checkTextureSize(ctx, alpha, aAt, "Shape: its alpha");
     return alpha;
 }

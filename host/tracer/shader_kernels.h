@@ -36,9 +36,10 @@ struct BvhKernel {
     const GpuTexOp* kdarTexOps = nullptr;
 #include "shaders/tracer/bvh_traverse.h"
 };
-// texture.h reads buffers, so each kernel struct needs its own copy: the
-// ShadingKernel below includes it again.
+// texture.h and alpha.h read buffers, so each kernel struct needs its own
+// copy: the ShadingKernel below includes them again (an area light's alpha).
 #undef KDAR_TRACER_TEXTURE_H
+#undef KDAR_TRACER_ALPHA_H
 
 template <class Tracer>
 struct ShadingKernel {

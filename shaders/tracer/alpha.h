@@ -26,11 +26,11 @@ KDAR_FN float trAlphaHash(TrRay ray) {
     return rngToUnitFloat(h.x);
 }
 
-// Whether instance inst's alpha mask ignores its hit: triangle tri at
-// barycentrics (b1, b2), or (tri = TR_NONE) the quadric's object-space point po.
-KDAR_FN bool trAlphaIgnores(uint inst, uint tri, float b1, float b2, vec3 po, TrRay worldRay) {
+// Instance inst's alpha texture at triangle tri's barycentrics (b1, b2), or
+// (tri = TR_NONE) at the quadric's object-space point po; the instance must
+// have an alpha program (shade.w != 0).
+KDAR_FN float trAlphaAt(uint inst, uint tri, float b1, float b2, vec3 po) {
     uint program = kdarInstances[inst].shade.w;
-    if (program == 0u) return false;
     vec2 uv;
     if (tri == TR_NONE) {
         uv = trQuadricUvAt(kdarInstances[inst].geom.x, kdarInstances[inst].boundsLo.w,
@@ -39,10 +39,31 @@ KDAR_FN bool trAlphaIgnores(uint inst, uint tri, float b1, float b2, vec3 po, Tr
     } else {
         uv = trTriangleUvAt(kdarTriangles[tri].uv01, kdarTriangles[tri].uv2, b1, b2);
     }
-    float a = trEvalTexture(TR_ALPHA_FIRST(program), TR_ALPHA_COUNT(program), uv).x;
+    return trEvalTexture(TR_ALPHA_FIRST(program), TR_ALPHA_COUNT(program), uv).x;
+}
+
+// Whether instance inst's alpha mask ignores its hit: triangle tri at
+// barycentrics (b1, b2), or (tri = TR_NONE) the quadric's object-space point po.
+KDAR_FN bool trAlphaIgnores(uint inst, uint tri, float b1, float b2, vec3 po, TrRay worldRay) {
+    if (kdarInstances[inst].shade.w == 0u) return false;
+    float a = trAlphaAt(inst, tri, b1, b2, po);
     if (!(a < 1.0f)) return false;
     float u = a <= 0.0f ? 1.0f : trAlphaHash(worldRay);
     return u > a;
+}
+
+// Whether a point that an area light's sampling chose (world point pw; tri,
+// b1, b2, po as above) is masked out: pbrt-v4's DiffuseAreaLight::AlphaMasked,
+// u > a with u a hash of the point (1 where a <= 0). Next-event estimation
+// then finds no light there, as a ray through it finds none (the ray's own
+// alpha test): a light of alpha 0 and 1 emits exactly where it is kept.
+KDAR_FN bool trAlphaMasksLightPoint(uint inst, uint tri, float b1, float b2, vec3 po, vec3 pw) {
+    if (kdarInstances[inst].shade.w == 0u) return false;
+    float a = trAlphaAt(inst, tri, b1, b2, po);
+    if (!(a < 1.0f)) return false;
+    if (a <= 0.0f) return true;
+    uvec4 h = pcg4d(uvec4(floatBitsToUint(pw.x), floatBitsToUint(pw.y), floatBitsToUint(pw.z), RNG_ALPHA_POINT));
+    return rngToUnitFloat(h.x) > a;
 }
 
 #endif

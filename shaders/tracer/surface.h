@@ -187,9 +187,12 @@ KDAR_FN void trSampleQuadric(uint inst, float ls, float lt, OUT(vec3) po, OUT(ve
 }
 
 // A point on area light j at time `time` from (ls, lt): world point, unit
-// emitting-side normal and the area density (per world area) of the choice.
+// emitting-side normal and the area density (per world area) of the choice;
+// where on the shape, for its alpha mask: the kdarTriangles index and
+// barycentrics (b1, b2) of a mesh's point, or (tri = TR_NONE) a quadric's
+// object-space point po.
 KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3) pl, OUT(vec3) nl,
-                               OUT(float) pdfA) {
+                               OUT(float) pdfA, OUT(uint) triAt, OUT(vec2) baryAt, OUT(vec3) poAt) {
     uint inst = kdarAreaLights[j].info.x;
     uint count = kdarAreaLights[j].info.z;
     TrXform x = trInstanceXformAt(inst, time);
@@ -197,10 +200,14 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
     vec3 ns = vec3(0.0f, 0.0f, 0.0f);  // a mesh's shading normal there: it emits on that side (pbrt's FaceForward)
     PRECISE float area;
     PRECISE float pick = 1.0f;
+    triAt = TR_NONE;
+    baryAt = vec2(0.0f, 0.0f);
+    poAt = vec3(0.0f, 0.0f, 0.0f);
     if (count == 0u) {  // sphere, cylinder, disk: uniform in object-space area, density by the Jacobian
         PRECISE vec3 n0;
         PRECISE vec3 po;
         trSampleQuadric(inst, ls, lt, po, n0);
+        poAt = po;
         pl = trXfPoint(x.fwd, po);
         nw = trXfNormal(x.inv, n0);
         area = trAnalyticWorldArea(x, inst, n0);
@@ -225,6 +232,8 @@ KDAR_FN bool trSampleAreaLight(uint j, float ls, float lt, float time, OUT(vec3)
         PRECISE float b1 = su * (1.0f - lt);
         PRECISE float b2 = su * lt;
         PRECISE vec3 po = (trXyz(kdarTriangles[tri].p0) + e1 * b1) + e2 * b2;
+        triAt = tri;
+        baryAt = vec2(b1, b2);
         pl = trXfPoint(x.fwd, po);
         nw = trXfNormal(x.inv, trCross(e1, e2));
         area = trTriangleWorldArea(x, tri);
