@@ -73,6 +73,18 @@ TEST(FilmMaxComponent, ASampleAboveTheClampIsScaledToItsLargestXyzComponent) {
     }
 }
 
+TEST(FilmMaxComponent, ASampleFarAboveTheClampKeepsItsColourAtTheClamp) {
+    // 8e37 / 1 and 1e9 / 1e-30: the scale m / largest is below the normal floats,
+    // the clamped value is not (a white sky's largest component is Z = 1.089 L).
+    const double white = 1.0 / largestXyz(1.0, 1.0, 1.0);
+    for (TracerKind tracer : kTracers) {
+        const RenderResult big = render(skyScene("\"float maxcomponentvalue\" 1", "8e37 8e37 8e37", false), 8, 1, tracer);
+        EXPECT_NEAR(big.image.rgb[0], white, white * 1e-6);
+        const RenderResult tiny = render(skyScene("\"float maxcomponentvalue\" 1e-30", "1e9 1e9 1e9", false), 8, 1, tracer);
+        EXPECT_NEAR(tiny.image.rgb[2], 1e-30 * white, 1e-30 * white * 1e-6);
+    }
+}
+
 TEST(FilmMaxComponent, TheClampActsOnEachSampleNotOnThePixel) {
     // One pixel whose left half is black: with the clamp per sample the pixel is
     // the sky's fraction f of the clamped value (largest XYZ = f m, f ~ 1/2 over

@@ -150,6 +150,9 @@ TEST(PbrtRealScenes, FilmIsoAndShutterScaleTheEmittersAsPbrtsSensor) {
                      "Camera \"perspective\" \"float shutteropen\" 0.5 \"float shutterclose\" 0.5\n"),
               2.0f)
         << "an instant (which pbrt refuses) is rendered with exposure time 1";
+    // Earlier pbrt-v4's Film "scale" (scenes of the public collection give it) multiplies too.
+    EXPECT_EQ(scaled("Film \"rgb\" \"float iso\" 200 \"float scale\" 1.5\n", ""), 3.0f);
+    expectMentions(parseError("Film \"rgb\" \"float scale\" 0\n" + W), {"real.pbrt:1:12:", "scale must be finite and > 0"});
     expectMentions(parseError("Film \"rgb\" \"float iso\" 1e12\nWorldBegin\nLightSource \"point\" \"rgb I\" [1e30 1 1]\n"),
                    {"real.pbrt:3:", "imaging ratio", "overflows single precision"});
 }
@@ -323,4 +326,20 @@ TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
     std::string all;
     for (const std::string& a : fromInfo) all += a + "\n";
     expectMentions(all, {"'sensor' \"canon_eos_5d_mkiv\" ignored", "roughness alpha 0.01 clamped", "no lights"});
+}
+
+// `kdar info` says what the film does to the image beyond the scene's light.
+TEST(PbrtRealScenes, InfoPrintsTheFilmsClampWhiteBalanceAndImagingRatio) {
+    TempDir dir;
+    writeFile(dir.file("f.pbrt"), "Film \"rgb\" \"float maxcomponentvalue\" 3 \"float whitebalance\" 5000 "
+                                  "\"float iso\" 200 \"float scale\" 2\nCamera \"perspective\"\nWorldBegin\n" + kLight);
+    const kdar::test::CliRun info = kdar::test::runKdar("info --no-devices " + dir.file("f.pbrt"));
+    ASSERT_EQ(info.exitCode, 0) << info.output;
+    expectMentions(info.output, {"sample clamp: largest CIE XYZ component at most 3",
+                                 "white balance: from 5000 K", "imaging ratio: 4 (exposure time 1 x iso 200 / 100 x "
+                                                               "film scale 2)"});
+    writeFile(dir.file("plain.pbrt"), "Camera \"perspective\"\nWorldBegin\n" + kLight);
+    const kdar::test::CliRun plain = kdar::test::runKdar("info --no-devices " + dir.file("plain.pbrt"));
+    EXPECT_EQ(plain.output.find("sample clamp"), std::string::npos) << plain.output;
+    EXPECT_EQ(plain.output.find("imaging ratio"), std::string::npos) << plain.output;
 }

@@ -93,15 +93,25 @@ TEST(WhiteBalance, ARenderedSkyOfTheBalancedTemperatureComesOutWhite) {
     EXPECT_NEAR(Y, 1.0, 1e-3);
 }
 
-TEST(WhiteBalance, ATemperatureWithNoVisibleLightIsAnErrorAtTheParameter) {
+TEST(WhiteBalance, ATemperatureOutsideTheBlackbodysRangeOrAnUnknownSensorIsAnErrorAtTheParameter) {
     test::TempDir dir("kdar-wb");
-    try {
-        renderSky(dir, "\"float whitebalance\" 1", "\"rgb L\" [1 1 1]");
-        ADD_FAILURE() << "whitebalance 1 K accepted";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("wb.pbrt:3:"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("whitebalance 1 K"), std::string::npos) << e.what();
+    auto errorOf = [&](const std::string& film) {
+        try {
+            renderSky(dir, film, "\"rgb L\" [1 1 1]");
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    for (const char* t : {"1", "99", "-1", "2e6"}) {
+        const std::string e = errorOf(std::string("\"float whitebalance\" ") + t);
+        EXPECT_NE(e.find("wb.pbrt:3:"), std::string::npos) << e;
+        EXPECT_NE(e.find("100 … 1e6 kelvin"), std::string::npos) << e;
     }
+    EXPECT_EQ(errorOf("\"float whitebalance\" 100"), "(no error)");
+    // pbrt-v4 refuses a sensor it does not know; a typo gets a suggestion.
+    const std::string typo = errorOf("\"string sensor\" \"cie1932\"");
+    EXPECT_NE(typo.find("unknown sensor \"cie1932\" (did you mean 'cie1931'?)"), std::string::npos) << typo;
 }
 
 }  // namespace

@@ -45,6 +45,20 @@ void printScene(const InfoOptions& o) {
     if (scene.film.cropWidth > 0)
         fmt::print("crop window: {}x{} pixels at ({}, {}), the image written\n", scene.film.cropWidth,
                    scene.film.cropHeight, scene.film.cropX, scene.film.cropY);
+    if (scene.film.maxComponentValue > 0.0f)
+        fmt::print("sample clamp: largest CIE XYZ component at most {:g} (maxcomponentvalue)\n",
+                   scene.film.maxComponentValue);
+    if (scene.film.whiteBalanceKelvin > 0.0f)
+        fmt::print("white balance: from {:g} K to sRGB's D65 white (whitebalance)\n", scene.film.whiteBalanceKelvin);
+    if (scene.film.iso != 100.0f || scene.film.scale != 1.0f ||
+        scene.camera.shutterClose - scene.camera.shutterOpen != 1.0f) {
+        const double shutter = double(scene.camera.shutterClose) - double(scene.camera.shutterOpen);
+        const double exposure = shutter > 0.0 ? shutter : 1.0;
+        fmt::print("imaging ratio: {:g} (exposure time {:g} x iso {:g} / 100 x film scale {:g}), applied to the "
+                   "emitters\n",
+                   exposure * double(scene.film.iso) / 100.0 * double(scene.film.scale), exposure, scene.film.iso,
+                   scene.film.scale);
+    }
     fmt::print("spp: {}\n", scene.samplesPerPixel);
     fmt::print("D: {}\n", space.D());
     for (int i = 0; i < space.D(); ++i) fmt::print("  {:<3} {}\n", dimName(space.dims[i]), space.reasons[i]);

@@ -1,13 +1,17 @@
 // pbrt_options.cpp — the options-block directives that only set values: Film,
 // Sampler and Integrator. What kdar cannot apply is recorded as an
 // approximation at the parameter, never dropped silently.
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "kdar/error.h"
 #include "scene/cie.h"
 #include "scene/pbrt_context.h"
+#include "scene/suggest.h"
 
 namespace kdar::pbrt {
 
@@ -26,9 +30,24 @@ void sensorParams(Context& ctx, ParamList& p, const std::string& context, const 
     ctx.scene.film.iso = iso;
     const SourceLoc wbAt = p.where("whitebalance", at);
     const float wb = p.getFloat("whitebalance", 0.0f);
-    if (wb < 0.0f || !std::isfinite(wb)) fail(wbAt, context + ": whitebalance must be finite and >= 0 (0: none)");
+    // pbrt takes any value; kdar the range of its blackbody (100 … 1e6 K), below
+    // which the balance is of a white with hardly any visible light.
+    if (wb != 0.0f && !(wb >= 100.0f && wb <= 1e6f))
+        fail(wbAt, fmt::format("{}: whitebalance {:g}: a colour temperature of 100 … 1e6 kelvin, or 0 for none",
+                               context, wb));
     const SourceLoc sensorAt = p.where("sensor", at);
     const std::string sensor = p.getString("sensor", "cie1931");
+    // pbrt-v4's sensors: its CIE observer and the cameras whose curves it ships
+    // (named spectra "<camera>_r", "_g", "_b"); another name is its error too.
+    static const std::vector<std::string> kSensors = {
+        "cie1931",          "canon_eos_100d", "canon_eos_1dx_mkii", "canon_eos_200d",    "canon_eos_200d_mkii",
+        "canon_eos_5d",     "canon_eos_5d_mkii", "canon_eos_5d_mkiii", "canon_eos_5d_mkiv", "canon_eos_5ds",
+        "canon_eos_m",      "hasselblad_l1d_20c", "nikon_d810",       "nikon_d850",        "sony_ilce_6400",
+        "sony_ilce_7m3",    "sony_ilce_7rm3",   "sony_ilce_9"};
+    if (std::find(kSensors.begin(), kSensors.end(), sensor) == kSensors.end())
+        fail(sensorAt, fmt::format("{}: unknown sensor \"{}\"{} (pbrt-v4's: \"cie1931\" or a camera such as "
+                                   "\"canon_eos_5d_mkiv\")",
+                                   context, sensor, didYouMean(sensor, kSensors)));
     if (sensor != "cie1931") {
         ctx.approximate(sensorAt, "Film parameter 'sensor' \"" + sensor + "\" ignored: kdar writes CIE 1931 "
                                   "(linear RGB) values, not a camera sensor's response (nor its default white "
@@ -40,17 +59,8 @@ void sensorParams(Context& ctx, ParamList& p, const std::string& context, const 
         return;
     }
     if (wb == 0.0f) return;
-    const glm::dmat3 m = whiteBalanceRgb(double(wb));
-    // A temperature so low that its blackbody has no visible light (a few K) has
-    // no white to balance: said, where pbrt would divide by zero.
-    for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r)
-            if (!std::isfinite(m[c][r]) || std::abs(m[c][r]) > 1e6)
-                fail(wbAt, fmt::format("{}: whitebalance {:g} K: a light of that colour temperature has no visible "
-                                       "white to balance (use a temperature in kelvin, such as 5000, or 0 for none)",
-                                       context, wb));
     ctx.scene.film.whiteBalanceKelvin = wb;
-    ctx.scene.film.whiteBalance = glm::mat3(m);
+    ctx.scene.film.whiteBalance = glm::mat3(whiteBalanceRgb(double(wb)));
 }
 
 // maxcomponentvalue (default: no clamp): pbrt-v4's RGBFilm scales each
@@ -130,12 +140,12 @@ void applyImagingRatio(Context& ctx) {
     // exposure time being shutterclose − shutteropen (pbrt refuses a shutter
     // that does not open; kdar renders that instant with exposure time 1).
     const double shutter = double(s.camera.shutterClose) - double(s.camera.shutterOpen);
-    const double ratio = (shutter > 0.0 ? shutter : 1.0) * double(s.film.iso) / 100.0;
+    const double ratio = (shutter > 0.0 ? shutter : 1.0) * double(s.film.iso) / 100.0 * double(s.film.scale);
     if (ratio == 1.0) return;
     const float r = float(ratio);
     for (Light& l : s.lights) l.radiance *= r;
     for (Shape& sh : s.shapes) sh.emission *= r;
-    const std::string why = fmt::format(" times pbrt's imaging ratio (exposure time × iso / 100 = {:g}) overflows "
+    const std::string why = fmt::format(" times pbrt's imaging ratio (exposure time × iso / 100 × the film's scale = {:g}) overflows "
                                         "single precision", ratio);
     for (const Light& l : s.lights)
         if (!std::isfinite(l.radiance.x + l.radiance.y + l.radiance.z)) throw Error(l.where + ": the light" + why);
@@ -167,6 +177,14 @@ void setFilm(Context& ctx, const std::string& type, ParamList& p, const SourceLo
         fail(p.where("diagonal", at), context + ": diagonal must be finite and > 0 (mm)");
     sensorParams(ctx, p, context, at);
     maxComponentParam(ctx, p, context, at);
+    // "scale": read by earlier pbrt-v4 releases (the image times it; scenes of
+    // the public pbrt-v4 collection still give it), no longer by pbrt-v4 itself.
+    // kdar applies it with the imaging ratio, to the emitters (exact: linear).
+    if (p.has("scale")) {
+        const float sc = p.getFloat("scale", 1.0f);
+        if (!(sc > 0.0f) || !std::isfinite(sc)) fail(p.where("scale", at), context + ": scale must be finite and > 0");
+        f.scale = sc;
+    }
     cropWindowParam(ctx, p, context, at, f);
     // pbrt-v4 writes half floats unless "savefp16" is false; kdar always writes
     // 32-bit floats (more precision, the same values).

@@ -67,6 +67,7 @@ struct Film {
     int width = 1280;
     int height = 720;
     std::string filename = "kdar.exr";
+    float scale = 1.0f;  // earlier pbrt-v4's Film "scale": the image × it (applied with the imaging ratio)
     float iso = 100.0f;  // pbrt's PixelSensor: the image × exposure time × iso / 100 (applied to the emitters)
     // pbrt's maxcomponentvalue: each sample scaled so that its largest CIE XYZ
     // component is at most this (0: no clamp, pbrt's default of infinity).

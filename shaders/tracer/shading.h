@@ -40,6 +40,7 @@
 #include "ray.h"
 #include "camera.h"
 #include "envmap.h"
+#include "alpha.h"
 #include "bsdf.h"
 #include "layered.h"
 #include "texture.h"
@@ -269,7 +270,12 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
             vec3 pl;
             vec3 nl;
             float pdfA = 0.0f;
-            if (!trSampleAreaLight(j, ls, lt, time, pl, nl, pdfA)) continue;
+            uint triAt;
+            vec2 baryAt;
+            vec3 poAt;
+            if (!trSampleAreaLight(j, ls, lt, time, pl, nl, pdfA, triAt, baryAt, poAt)) continue;
+            // An alpha-masked point emits nothing (pbrt-v4's DiffuseAreaLight::L).
+            if (trAlphaMasksLightPoint(kdarAreaLights[j].info.x, triAt, baryAt.x, baryAt.y, poAt, pl)) continue;
             PRECISE vec3 v = pl - p;
             PRECISE float d2 = trDot(v, v);
             if (!(d2 > 1.0e-36f)) continue;  // a light on the surface (and no denormal d2)
@@ -698,8 +704,10 @@ KDAR_FN vec3 trClampToMaxComponent(vec3 rgb, float m) {
     PRECISE float Z = z0 + z1 + z2;
     float largest = max(X, max(Y, Z));
     if (!(largest > m)) return rgb;
-    PRECISE float k = m / largest;
-    return rgb * k;
+    // rgb / largest first: m / largest alone would fall below the normal
+    // floats (and flush to 0) for a sample 1e38 times the clamp.
+    PRECISE vec3 unit = rgb / largest;
+    return unit * m;
 }
 
 KDAR_FN TrResult trShadeSample(TrSample s) {
