@@ -46,7 +46,10 @@ gtest_discover_tests(kdar_vulkan_tests DISCOVERY_TIMEOUT 60
 # same command streams again (the other crosscheck tests cover each camera,
 # path tracing and the kd-tree's waves).
 add_test(NAME vulkan_sync_validation COMMAND kdar_vulkan_tests "--gtest_filter=-*OnEveryBundledScene:*EveryBundledSceneIsBitIdentical*")
-set_tests_properties(vulkan_sync_validation PROPERTIES LABELS "vulkan" TIMEOUT 600
+# COST: the longest test (about 100 s on lavapipe) starts first, so that under
+# -j2 the rest runs beside it rather than after it (a fresh build tree has no
+# timing history for ctest to order by).
+set_tests_properties(vulkan_sync_validation PROPERTIES LABELS "vulkan" TIMEOUT 600 COST 10000
   ENVIRONMENT "VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;${KDAR_MESA_CACHE}")
 
 add_test(NAME vulkan_gpu_assisted_validation COMMAND kdar_vulkan_tests

@@ -25,4 +25,4 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=
 cmake --build build-asan --target kdar_cpu_tests
 lavapipe_leak='Lavapipe'
 ctest --test-dir build-asan -L cpu -E "$lavapipe_leak" --output-on-failure -j2
-ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --test-dir build-asan -L cpu -R "$lavapipe_leak" --output-on-failure
+ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --test-dir build-asan -L cpu -R "$lavapipe_leak" --output-on-failure -j2
