@@ -11,6 +11,7 @@
 
 #include "kdar/error.h"
 #include "kdar/sampler.h"
+#include "render_scene_text.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "tracer/scene_integrand.h"
@@ -40,14 +41,7 @@ std::string skyScene(const std::string& film, const std::string& L, bool half) {
 }
 
 RenderResult render(const std::string& text, int res, int spp, TracerKind tracer) {
-    const Scene scene = parseSceneString(text, "clamp.pbrt");
-    SamplerSettings s;
-    s.width = res;
-    s.height = res;
-    s.spp = spp;
-    s.seed = 5;
-    const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, s.seed);
-    return renderRandom(*f, s);
+    return test::renderSceneText(text, "clamp.pbrt", res, res, spp, tracer, 5);
 }
 
 TEST(FilmMaxComponent, ASampleAboveTheClampIsScaledToItsLargestXyzComponent) {

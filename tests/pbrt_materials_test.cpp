@@ -592,13 +592,17 @@ TEST(PbrtMaterials, TexturedRoughnessIsATextureOfAlpha) {
     EXPECT_EQ(s.textures.at(size_t(raw.roughnessTexture)).name, "r");
     EXPECT_EQ(s.textures.at(size_t(raw.roughnessTexture)).kind, TextureKind::Constant) << "no remap: the texture itself";
 
-    // Values 0 (smooth, as pbrt's) and 0.01 (alpha 0.1): nothing clamped; 1e-4 (alpha 0.01) is.
+    // Values 0 (smooth, as pbrt's), 0.01 (alpha 0.1) and 1.5e-6 (alpha 0.0012,
+    // just rough): nothing clamped; 4 (alpha 2) is, to 1.
     materialOf("Texture \"c\" \"float\" \"checkerboard\" \"float tex1\" 0 \"float tex2\" 0.01\n"
                "Material \"conductor\" \"texture roughness\" \"c\"", &s);
     EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
-    materialOf("Texture \"c\" \"float\" \"checkerboard\" \"float tex1\" 0 \"float tex2\" 1e-4\n"
+    materialOf("Texture \"c\" \"float\" \"checkerboard\" \"float tex1\" 0 \"float tex2\" 1.5e-6\n"
                "Material \"conductor\" \"texture roughness\" \"c\"", &s);
-    EXPECT_TRUE(hasApproximation(s, "textured roughness alpha 0.01 clamped to 0.05"));
+    EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
+    materialOf("Texture \"c\" \"float\" \"checkerboard\" \"float tex1\" 0 \"float tex2\" 4\n"
+               "Material \"conductor\" \"texture roughness\" \"c\"", &s);
+    EXPECT_TRUE(hasApproximation(s, "textured roughness alpha 2 clamped to 1"));
     materialOf("Texture \"i\" \"float\" \"imagemap\" \"string filename\" \"r.exr\"\n"
                "Material \"conductor\" \"texture roughness\" \"i\"", &s);
     EXPECT_TRUE(hasApproximation(s, "textured roughness")) << "an image's values are not known to the parser";

@@ -266,9 +266,14 @@ TEST(PbrtRealScenes, ASceneWithoutLightsIsRecorded) {
 // ---- clamped values ----
 
 TEST(PbrtRealScenes, EveryClampedMaterialValueIsRecorded) {
-    // roughness 0.001 → alpha sqrt(0.001) = 0.0316, below the tracer's 0.05.
-    const Scene s = parse(W + "Material \"conductor\" \"float roughness\" 0.001\nShape \"sphere\"\n");
-    expectMentions(approximation(s, {"roughness alpha 0.0316228 clamped to 0.05"}), {"real.pbrt:3: "});
+    // roughness 4 → alpha 2, beyond the tracer's widest lobe (1); roughness
+    // 0.001 → alpha 0.0316 and 1.5e-6 → 0.0012 are rough lobes, as in pbrt.
+    const Scene s = parse(W + "Material \"conductor\" \"float roughness\" 4\nShape \"sphere\"\n");
+    expectMentions(approximation(s, {"roughness alpha 2 clamped to 1"}), {"real.pbrt:3: "});
+    for (const char* r : {"0.001", "1.5e-6"})
+        EXPECT_FALSE(anyApproximation(parse(W + "Material \"conductor\" \"float roughness\" " + r + "\nShape \"sphere\"\n"),
+                                      "clamped"))
+            << r;
     // A coat of pbrt's default roughness 0 is smooth (a delta lobe in the
     // layered walk), as a conductor or dielectric of roughness 0 is a perfect
     // mirror / smooth glass; 0.05 itself is not clamped.
@@ -304,7 +309,7 @@ TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
     writeFile(dir.file("s.pbrt"),
               "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4 \"string sensor\" \"canon_eos_5d_mkiv\"\n"
               "Sampler \"halton\" \"integer pixelsamples\" 1\nCamera \"perspective\"\nWorldBegin\n"
-              "Material \"coateddiffuse\" \"float roughness\" 0.0001\nTranslate 0 0 5\nShape \"sphere\"\n");
+              "Material \"coateddiffuse\" \"float roughness\" 4\nTranslate 0 0 5\nShape \"sphere\"\n");
     const auto lines = [](const std::string& out, const std::string& prefix) {
         std::set<std::string> got;
         std::istringstream in(out);
@@ -325,7 +330,7 @@ TEST(PbrtRealScenes, InfoListsEveryApproximationRenderDoes) {
     // ... and they include the ones this test is about, from load time.
     std::string all;
     for (const std::string& a : fromInfo) all += a + "\n";
-    expectMentions(all, {"'sensor' \"canon_eos_5d_mkiv\" ignored", "roughness alpha 0.01 clamped", "no lights"});
+    expectMentions(all, {"'sensor' \"canon_eos_5d_mkiv\" ignored", "roughness alpha 2 clamped to 1", "no lights"});
 }
 
 // `kdar info` says what the film does to the image beyond the scene's light.

@@ -19,6 +19,7 @@
 
 #include "kdar/error.h"
 #include "kdar/sampler.h"
+#include "render_scene_text.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "temp_dir.h"
@@ -31,14 +32,7 @@ const TracerKind kTracers[] = {TracerKind::Shared, TracerKind::Embree};
 const glm::vec3 kSky(0.25f, 0.5f, 1.0f);
 
 RenderResult render(const std::string& text, int res, int spp, TracerKind tracer, std::uint32_t seed = 11) {
-    const Scene scene = parseSceneString(text, "alpha.pbrt");
-    SamplerSettings s;
-    s.width = res;
-    s.height = res;
-    s.spp = spp;
-    s.seed = seed;
-    const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, s.seed);
-    return renderRandom(*f, s);
+    return test::renderSceneText(text, "alpha.pbrt", res, res, spp, tracer, seed);
 }
 
 glm::vec3 pixel(const RenderResult& r, int x, int y) {

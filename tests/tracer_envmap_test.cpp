@@ -18,6 +18,7 @@
 #include "film/exr_io.h"
 #include "kdar/error.h"
 #include "kdar/sampler.h"
+#include "render_scene_text.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "temp_dir.h"
@@ -56,14 +57,7 @@ std::string lit(const std::string& map, const std::string& camera, int depth, co
 }
 
 RenderResult render(const std::string& text, const std::string& dir, int spp) {
-    const Scene scene = parseSceneString(text, dir + "/scene.pbrt");
-    SamplerSettings s;
-    s.width = 24;
-    s.height = 24;
-    s.spp = spp;
-    s.seed = 7;
-    const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), TracerKind::Embree, s.width, s.height, s.seed);
-    return renderRandom(*f, s);
+    return test::renderSceneText(text, dir + "/scene.pbrt", 24, 24, spp, TracerKind::Embree, 7);
 }
 
 const char* kSphere = "Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5]\nShape \"sphere\" \"float radius\" 1\n";

@@ -116,8 +116,8 @@ TEST(TracerMaterials, TheDensityIsTheSamplersAndBothAlbedosAgree) {
     }
     // Light entering the denser medium cannot gain energy (radiance is divided
     // by η² there; leaving it, multiplied): the sampled albedo stays below 1,
-    // down to the narrowest lobe.
-    for (float alpha : {0.05f, 0.3f, 1.0f}) {
+    // down to the narrowest lobe (pbrt's rough range starts at alpha 1e-3).
+    for (float alpha : {0.002f, 0.01f, 0.05f, 0.3f, 1.0f}) {
         Bsdf b(roughGlass(1.5f, alpha));
         for (float cosO : {0.95f, 0.6f, 0.2f}) {
             const Albedos a = albedos(b, glm::vec3(std::sqrt(1.0f - cosO * cosO), 0.0f, cosO), true, n);
@@ -142,7 +142,7 @@ TEST(TracerMaterials, ARoughConductorIsPbrtsMicrofacetBrdf) {
     m.k = glm::vec4(3.9f, 2.4f, 2.1f, 0.0f);
     const glm::vec3 nrm(0.0f, 0.0f, 1.0f);
     std::mt19937 rng(11);
-    for (float alpha : {0.1f, 0.5f, 1.0f}) {
+    for (float alpha : {0.01f, 0.1f, 0.5f, 1.0f}) {
         m.specular.w = alpha;
         const Bsdf rough(m);
         const double a2 = double(alpha) * alpha;
@@ -165,7 +165,11 @@ TEST(TracerMaterials, ARoughConductorIsPbrtsMicrofacetBrdf) {
                 const double F = 0.5 * (std::norm((n * oh - cosT) / (n * oh + cosT)) +
                                         std::norm((oh - n * cosT) / (oh + n * cosT)));
                 const double expected = D * G * F / (4.0 * co * ci);
-                EXPECT_NEAR(f[c], expected, 2e-4 * expected + 1e-6) << "alpha " << alpha << " co " << co << " ci " << ci;
+                // D ∝ 1/dd², dd = 1 − (n·h)²(1 − α²): the float (n·h)² is off by up to
+                // ~2^-23, a relative 2·2^-23/dd in D, large near a narrow lobe's peak
+                // (pbrt's 1 − cos²θ has the same cancellation).
+                const double tol = 2e-4 + 4.0 * 1.2e-7 / dd;
+                EXPECT_NEAR(f[c], expected, tol * expected + 1e-6) << "alpha " << alpha << " co " << co << " ci " << ci;
             }
         }
     }
@@ -185,7 +189,7 @@ TEST(TracerMaterials, EverySampledWeightIsBoundedUpToTheNumbersExtremes) {
     const float us[] = {0.0f, 1.0f / 16777216.0f, 0.25f, 0.5f, 0.949373901f, last};
     const glm::vec3 nrm(0.0f, 0.0f, 1.0f);
     int sampled = 0;
-    for (float alpha : {0.05f, 0.2236f, 0.7f}) {
+    for (float alpha : {0.0011f, 0.01f, 0.05f, 0.2236f, 0.7f}) {
         gold.specular.w = alpha;
         for (const GpuMaterial& m : {gold, roughGlass(1.5f, alpha)}) {
             const Bsdf b(m);

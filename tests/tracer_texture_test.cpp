@@ -20,6 +20,7 @@
 #include "film/exr_io.h"
 #include "kdar/error.h"
 #include "kdar/sampler.h"
+#include "render_scene_text.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "temp_dir.h"
@@ -43,14 +44,7 @@ std::string quadScene(const std::string& material, int res) {
 }
 
 RenderResult render(const std::string& text, const std::string& dir, int res, int spp, TracerKind tracer) {
-    const Scene scene = parseSceneString(text, dir + "/scene.pbrt");
-    SamplerSettings s;
-    s.width = res;
-    s.height = res;
-    s.spp = spp;
-    s.seed = 11;
-    const auto f = makeSceneIntegrand(scene, deriveRenderSpace(scene), tracer, s.width, s.height, s.seed);
-    return renderRandom(*f, s);
+    return test::renderSceneText(text, dir + "/scene.pbrt", res, res, spp, tracer, 11);
 }
 
 glm::vec3 pixel(const RenderResult& r, int x, int y) {

@@ -152,19 +152,16 @@ int texturedRoughness(Context& ctx, ParamList& params, const SourceLoc& at, cons
     checkTextureSize(ctx, alpha, tAt, params.context() + " (its " + prefix + "roughness, remapped and averaged)");
     const auto values = textureValues(ctx.scene.textures, alpha);
     if (!values) {
-        ctx.approximate(tAt, fmt::format("{}: textured {}roughness: where its alpha is in {:g} … {:g} it is clamped "
-                                         "to {:g}, and above 1 to 1 (kdar's microfacet lobe; below {:g} a perfect "
-                                         "specular lobe, as pbrt's)",
-                                         params.context(), prefix, kSmoothRoughnessAlpha, kMinRoughnessAlpha,
-                                         kMinRoughnessAlpha, kSmoothRoughnessAlpha));
+        ctx.approximate(tAt, fmt::format("{}: textured {}roughness: where its alpha is above 1 it is clamped to 1 "
+                                         "(kdar's microfacet lobe; below {:g} a perfect specular lobe, as pbrt's)",
+                                         params.context(), prefix, kSmoothRoughnessAlpha));
         return alpha;
     }
     for (float a : *values)  // the values it takes: each clamp named, as a given roughness's
-        if (a >= kSmoothRoughnessAlpha && (a < kMinRoughnessAlpha || a > 1.0f))
-            ctx.approximate(tAt, fmt::format("{}: textured {}roughness alpha {:g} clamped to {:g} (kdar's microfacet "
-                                             "lobe is no narrower{})",
-                                             params.context(), prefix, a, a > 1.0f ? 1.0f : kMinRoughnessAlpha,
-                                             a > 1.0f ? "" : "; below 0.001 it is a perfect specular lobe"));
+        if (a > 1.0f)
+            ctx.approximate(tAt, fmt::format("{}: textured {}roughness alpha {:g} clamped to 1 (kdar's microfacet "
+                                             "lobe is no wider)",
+                                             params.context(), prefix, a));
     return alpha;
 }
 
@@ -198,17 +195,10 @@ float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at, bool*
     const float alpha = remap ? std::sqrt(rough) : rough;
     if (smooth) *smooth = alpha < kSmoothRoughnessAlpha;
     if (smooth && *smooth) return alpha;
-    // The tracer's lobe clamps alpha to [kMinRoughnessAlpha, 1] (toGpuMaterial):
-    // a coat of roughness 0 becomes glossy, and beyond 1 is no rougher.
+    // The tracer's lobe takes every alpha from pbrt's smooth threshold up
+    // (kMinRoughnessAlpha); beyond 1 it is no rougher (toGpuMaterial).
     const SourceLoc rAt = params.where(prefix + (params.has(prefix + "roughness") ? "roughness" : "uroughness"), at);
-    if (alpha < kMinRoughnessAlpha)
-        ctx.approximate(rAt, fmt::format("{}: {}roughness alpha {:g} clamped to {:g} (kdar's microfacet lobe is no "
-                                         "narrower{})",
-                                         params.context(), prefix, alpha, kMinRoughnessAlpha,
-                                         smooth ? fmt::format("; below {:g} it is a perfect specular lobe",
-                                                              kSmoothRoughnessAlpha)
-                                                : std::string()));
-    else if (alpha > 1.0f)
+    if (alpha > 1.0f)
         ctx.approximate(rAt, fmt::format("{}: {}roughness alpha {:g} clamped to 1", params.context(), prefix, alpha));
     return alpha;
 }

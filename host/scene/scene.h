@@ -104,8 +104,12 @@ enum class MaterialKind {
 };
 
 // The smallest roughness alpha the tracer's microfacet lobe takes (toGpuMaterial
-// clamps to [this, 1]); the parser records every clamp as an approximation.
-constexpr float kMinRoughnessAlpha = 0.05f;
+// clamps to [this, 1]): pbrt's threshold of a smooth surface, below which the
+// lobe is a delta (kSmoothRoughnessAlpha), so only an alpha above 1 is ever
+// clamped (recorded). It was 0.05 until 2026-12-24: the clamp every real scene
+// with a near-mirror recorded (tests/tracer_materials_test.cpp checks the lobe
+// down to 1.1e-3).
+constexpr float kMinRoughnessAlpha = 1.0e-3f;
 // Below this alpha a conductor or dielectric is a perfect mirror / smooth glass
 // (pbrt-v4's TrowbridgeReitzDistribution::EffectivelySmooth).
 constexpr float kSmoothRoughnessAlpha = 1e-3f;

@@ -54,7 +54,7 @@
 // Roughness alphas (scene.h kMinRoughnessAlpha, kSmoothRoughnessAlpha): the
 // microfacet lobe's narrowest, and below which a lobe is a delta (pbrt's
 // "effectively smooth"; a layer's smooth interface is alpha 0).
-#define TR_MIN_ALPHA 0.05f
+#define TR_MIN_ALPHA 1.0e-3f
 #define TR_SMOOTH_ALPHA 1.0e-3f
 #define TR_TEX_CONSTANT 0u      // value
 #define TR_TEX_IMAGE 1u         // bilinear lookup in kdarTexels (texture.h)
