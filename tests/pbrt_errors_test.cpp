@@ -87,7 +87,7 @@ TEST(PbrtErrors, WrongCountOfValues) {
 
 TEST(PbrtErrors, UnknownAndUnsupportedDirectives) {
     expectError(W + "Frobnicate 1 2 3\n", {"bad.pbrt:2:1:", "unknown directive 'Frobnicate'"});
-    expectError(W + "ObjectBegin \"o\"\n", {"bad.pbrt:2:1:", "unsupported directive 'ObjectBegin'"});
+    expectError(W + "MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"\n", {"bad.pbrt:2:1:", "unsupported directive 'MakeNamedMedium'"});
     expectError(W + "Texture \"t\" \"spectrum\" \"imagemap\"\n", {"bad.pbrt:2:1:", "imagemap needs a \"string filename\""});
     expectError(W + "Texture \"t\" \"spectrum\" \"fbm\"\n", {"bad.pbrt:2:1:", "unsupported texture class \"fbm\""});
     expectError(W + "Texture \"t\" \"spectrum\" \"checkerbord\"\n", {"did you mean 'checkerboard'"});

@@ -49,6 +49,13 @@ struct PendingMaterial {
     std::string includeChain;  // Context::includeChain() at the use
 };
 
+// An ObjectBegin … ObjectEnd definition: its shapes as they were defined (the
+// CTM of their definition in objectToWorld), copied by each ObjectInstance.
+struct ObjectDefinition {
+    std::vector<Shape> shapes;
+    SourceLoc at;
+};
+
 struct Context {
     Scene scene;
     LoadOptions options;
@@ -60,6 +67,12 @@ struct Context {
     std::map<std::string, PendingMaterial> pendingMaterials;
     std::map<std::string, int> floatTextures, spectrumTextures;  // Texture names → Scene::textures
     std::vector<SourceLoc> includedFrom;  // the Include directives being read, outermost first
+    std::map<std::string, ObjectDefinition> objects;  // ObjectBegin names
+    std::string definingObject;                       // inside ObjectBegin: its name
+    size_t definitionFirstShape = 0;                  // ... Scene::shapes from here on are its shapes
+    size_t definitionStackDepth = 0;                  // ... the attribute stack below its own push
+    std::uint64_t instancedTriangles = 0;             // triangles ObjectInstance has copied
+    std::uint64_t instancedShapes = 0;                // ... and shapes
     SourceLoc worldBeginAt;
     SourceLoc realisticAt;      // a realistic camera's "lensfile" parameter
     std::string realisticFile;  // ... as written

@@ -232,6 +232,9 @@ private:
             bool transformOnly = w == "TransformEnd";
             if (ctx_.stack.empty())
                 fail(d.loc, w + " without a matching " + (transformOnly ? "TransformBegin" : "AttributeBegin"));
+            if (!ctx_.definingObject.empty() && ctx_.stack.size() == ctx_.definitionStackDepth)
+                fail(d.loc, w + " would close the ObjectBegin \"" + ctx_.definingObject + "\" at " +
+                                ctx_.stack.back().at.str() + " (ObjectEnd closes it)");
             PushedState& top = ctx_.stack.back();
             if (top.transformOnly != transformOnly)
                 fail(d.loc, w + " closes the " + (top.transformOnly ? "TransformBegin" : "AttributeBegin") +
@@ -281,8 +284,18 @@ private:
             ParamList p = parseParams(lex, "Shape \"" + type + "\"");
             std::string why = whyNotPlaceable(ctx_.currentTransform());
             if (!why.empty()) fail(d.loc, "Shape \"" + type + "\": " + why);
+            const size_t before = ctx_.scene.shapes.size();
             addShape(ctx_, type, p, d.loc);
             checkCoordinates(ctx_.scene.shapes.back(), d.loc, "Shape \"" + type + "\"");
+            if (!ctx_.definingObject.empty() && ctx_.gs.areaLight) {
+                // pbrt-v4 warns "Area lights not supported with object instancing"
+                // and keeps the shape without its emission: so does kdar.
+                ctx_.approximate(d.loc, "Shape \"" + type + "\" in the object \"" + ctx_.definingObject +
+                                            "\": an area light inside an object definition emits nothing, as in "
+                                            "pbrt-v4 (which warns that area lights are not supported with object "
+                                            "instancing)");
+                for (size_t i = before; i < ctx_.scene.shapes.size(); ++i) ctx_.scene.shapes[i].emission = glm::vec3(0.0f);
+            }
             return;
         }
         if (w == "Material") {
@@ -327,9 +340,11 @@ private:
             addTexture(ctx_, name, type, cls, p, d.loc);
             return;
         }
-        static const char* const unsupported[] = {
-            "ObjectBegin", "ObjectEnd", "ObjectInstance", "MakeNamedMedium", "MediumInterface",
-            "Attribute", "Option", "ColorSpace", "Accelerator"};
+        if (w == "ObjectBegin") return objectBegin(lex, d);
+        if (w == "ObjectEnd") return objectEnd(lex, d);
+        if (w == "ObjectInstance") return objectInstance(lex, d);
+        static const char* const unsupported[] = {"MakeNamedMedium", "MediumInterface", "Attribute", "Option",
+                                                  "ColorSpace", "Accelerator"};
         for (const char* u : unsupported)
             if (w == u) fail(d.loc, "unsupported directive '" + w + "' (see docs/scene-format.md for kdar's subset)");
         fail(d.loc, "unknown directive '" + w + "'" + didYouMean(w, kDirectives));
@@ -344,6 +359,84 @@ private:
         "MakeNamedMaterial", "NamedMaterial", "AreaLightSource", "LightSource", "Texture", "ObjectBegin",
         "ObjectEnd", "ObjectInstance", "MakeNamedMedium", "MediumInterface", "Attribute", "Option", "ColorSpace",
         "Accelerator"};
+
+    // Object instancing (pbrt-v4's ObjectBegin / ObjectEnd / ObjectInstance),
+    // flattened: each instance is a copy of the definition's shapes, placed by
+    // the instance's CTM times the CTM of their definition (pbrt's
+    // renderFromInstance · renderFromObject), its motion included. kdar has no
+    // instanced acceleration structure, so the copies count against
+    // kMaxInstancedTriangles. ObjectBegin is an AttributeBegin, ObjectEnd its
+    // AttributeEnd, as in pbrt-v4.
+    static constexpr std::uint64_t kMaxInstancedTriangles = 20000000;
+    static constexpr std::uint64_t kMaxInstancedShapes = 1000000;
+
+    void objectBegin(Lexer& lex, const Token& d) {
+        requireWorld(d, true);
+        const std::string name = stringArg(lex, d, "object name");
+        noParams(lex, d);
+        if (!ctx_.definingObject.empty())
+            fail(d.loc, "ObjectBegin \"" + name + "\" inside the definition of \"" + ctx_.definingObject +
+                            "\" (pbrt-v4 does not nest object definitions)");
+        if (auto it = ctx_.objects.find(name); it != ctx_.objects.end())
+            fail(d.loc, "ObjectBegin \"" + name + "\": the object is already defined at " + it->second.at.str());
+        ctx_.stack.push_back(PushedState{ctx_.gs, false, d.loc});
+        ctx_.definingObject = name;
+        ctx_.definitionFirstShape = ctx_.scene.shapes.size();
+        ctx_.definitionStackDepth = ctx_.stack.size();
+        ctx_.objects[name].at = d.loc;
+    }
+
+    void objectEnd(Lexer& lex, const Token& d) {
+        noParams(lex, d);
+        if (ctx_.definingObject.empty()) fail(d.loc, "ObjectEnd without a matching ObjectBegin");
+        if (ctx_.stack.size() != ctx_.definitionStackDepth)
+            fail(d.loc, "ObjectEnd closes the object \"" + ctx_.definingObject + "\" before the " +
+                            (ctx_.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin") + " at " +
+                            ctx_.stack.back().at.str());
+        std::vector<Shape>& shapes = ctx_.objects[ctx_.definingObject].shapes;
+        for (size_t i = ctx_.definitionFirstShape; i < ctx_.scene.shapes.size(); ++i)
+            shapes.push_back(std::move(ctx_.scene.shapes[i]));
+        ctx_.scene.shapes.resize(ctx_.definitionFirstShape);
+        ctx_.gs = ctx_.stack.back().state;
+        ctx_.stack.pop_back();
+        ctx_.definingObject.clear();
+    }
+
+    void objectInstance(Lexer& lex, const Token& d) {
+        requireWorld(d, true);
+        const std::string name = stringArg(lex, d, "object name");
+        noParams(lex, d);
+        if (!ctx_.definingObject.empty())
+            fail(d.loc, "ObjectInstance \"" + name + "\" inside the definition of \"" + ctx_.definingObject +
+                            "\" (pbrt-v4 refuses it too)");
+        const auto it = ctx_.objects.find(name);
+        if (it == ctx_.objects.end()) {
+            std::vector<std::string> known;
+            for (const auto& [n, def] : ctx_.objects) known.push_back(n);
+            fail(d.loc, "ObjectInstance \"" + name + "\": no ObjectBegin defines it before here" +
+                            didYouMean(name, known));
+        }
+        const AnimatedTransform inst = ctx_.currentTransform();
+        const std::string why = whyNotPlaceable(inst);
+        if (!why.empty()) fail(d.loc, "ObjectInstance \"" + name + "\": " + why);
+        for (const Shape& def : it->second.shapes) {
+            ctx_.instancedTriangles += def.mesh.triangles.size();
+            ++ctx_.instancedShapes;
+            if (ctx_.instancedTriangles > kMaxInstancedTriangles || ctx_.instancedShapes > kMaxInstancedShapes)
+                fail(d.loc, fmt::format("ObjectInstance \"{}\": the instances so far copy more than {} triangles "
+                                        "or {} shapes (kdar flattens instances into copies; it has no instanced "
+                                        "acceleration structure)",
+                                        name, kMaxInstancedTriangles, kMaxInstancedShapes));
+            Shape s = def;
+            s.objectToWorld.start = inst.start * def.objectToWorld.start;
+            s.objectToWorld.end = inst.end * def.objectToWorld.end;
+            s.objectToWorld.startTime = inst.startTime;
+            s.objectToWorld.endTime = inst.endTime;
+            s.where = d.loc.fileLine();
+            ctx_.scene.shapes.push_back(std::move(s));
+            checkCoordinates(ctx_.scene.shapes.back(), d.loc, "ObjectInstance \"" + name + "\"");
+        }
+    }
 
     void include(Lexer& lex, const Token& d) {
         const SourceLoc nameAt = lex.peek().loc;
@@ -576,6 +669,8 @@ void finishRealisticCamera(Context& ctx) {
 }
 
 Scene finishScene(Context& ctx, const std::string& path) {
+    if (!ctx.definingObject.empty())
+        fail(ctx.objects[ctx.definingObject].at, "missing ObjectEnd for this ObjectBegin \"" + ctx.definingObject + "\"");
     if (!ctx.stack.empty())
         fail(ctx.stack.back().at, std::string("missing ") + (ctx.stack.back().transformOnly ? "TransformEnd" : "AttributeEnd") +
                                       " for this " + (ctx.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin"));
