@@ -218,4 +218,39 @@ TEST(TracerEnvMap, NegativeTexelsAreClampedToZero) {
     EXPECT_TRUE(a.image.rgb == b.image.rgb);
 }
 
+// pbrt-v4's portal (PortalImageInfiniteLight): light only from the directions
+// in front of the portal quad. A uniform map of radiance 1 behind a portal
+// facing +x: a camera looking along +x sees 1, along −x sees 0; a floor of
+// reflectance ½ facing +z receives E = ∫ over the quarter sphere z > 0, x > 0
+// of cos θ = π/2, so its radiance is ½ / π · π/2 = 1/4.
+TEST(TracerEnvMap, APortalLetsLightInOnlyFromTheDirectionsInFrontOfIt) {
+    test::TempDir dir("kdar-env");
+    writeMap(dir.file("one.exr"), 8, [](int, int) { return glm::vec3(1.0f); });
+    const std::string portal = "LightSource \"infinite\" \"string filename\" \"one.exr\" "
+                               "\"point3 portal\" [2 0 0  2 0 1  2 1 1  2 1 0]\n";
+    auto view = [&](const std::string& lookAt) {
+        return lookAt + "Camera \"perspective\" \"float fov\" 10\n"
+                        "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4\nWorldBegin\n" + portal;
+    };
+    for (TracerKind tracer : {TracerKind::Shared, TracerKind::Embree}) {
+        const RenderResult front = test::renderSceneText(view("LookAt 0 0 0  1 0 0.2  0 0 1\n"), dir.file("a.pbrt"), 4, 4,
+                                                         1, tracer, 3);
+        const RenderResult back = test::renderSceneText(view("LookAt 0 0 0  -1 0 0.2  0 0 1\n"), dir.file("a.pbrt"), 4, 4,
+                                                        1, tracer, 3);
+        EXPECT_EQ(front.image.rgb[0], 1.0f);
+        EXPECT_EQ(back.image.rgb[0], 0.0f);
+        const std::string floor = "LookAt 0 0 3  0 0 0  0 1 0\nCamera \"orthographic\" \"float screenwindow\" "
+                                  "[-0.1 0.1 -0.1 0.1]\nFilm \"rgb\" \"integer xresolution\" 1 \"integer yresolution\" 1\n"
+                                  "WorldBegin\n" + portal + "Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5]\n"
+                                  "Shape \"trianglemesh\" \"point3 P\" [-9 -9 0  9 -9 0  9 9 0  -9 9 0] "
+                                  "\"integer indices\" [0 1 2 0 2 3]\n";
+        const int spp = 16384;
+        const RenderResult lit = test::renderSceneText(floor, dir.file("f.pbrt"), 1, 1, spp, tracer, 3);
+        // Uniform map sampling: each sample is ½/π · cos θ · 4π = 2 cos θ where it
+        // lands in the quarter sphere (probability ¼), else 0: mean ¼, mean
+        // square 1/3, sd 0.52.
+        EXPECT_NEAR(lit.image.rgb[1], 0.25, 4.0 * 0.52 / std::sqrt(double(spp)));
+    }
+}
+
 }  // namespace kdar

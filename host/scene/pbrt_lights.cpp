@@ -190,10 +190,30 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
     } else if (type == "infinite" && params.has("filename")) {
         light.kind = LightKind::ImageInfinite;
         if (params.has("L")) fail(params.where("L", at), params.context() + ": give either \"L\" or \"filename\", not both");
-        // Before the file is looked for (the same words as ParamList::finish's for a constant light).
-        if (params.has("portal"))
-            fail(params.where("portal", at), "unsupported parameter \"portal\" for " + params.context() +
-                                                 ": kdar has no portal infinite lights (docs/scene-format.md)");
+        // pbrt-v4's PortalImageInfiniteLight: the map's light comes only from
+        // the directions in front of the portal quad p0 p1 p2 p3 (its frame's z,
+        // p03 × p01, the points in the light's space). kdar keeps that
+        // restriction exactly and samples the whole map (unbiased; pbrt samples
+        // the portal's rectified image, resampled bilinearly): recorded.
+        if (params.has("portal")) {
+            const SourceLoc pAt = params.where("portal", at);
+            const std::vector<glm::vec3> q = params.getPoints("portal");
+            if (q.size() != 4)
+                fail(pAt, fmt::format("{}: the portal takes 4 points (a quadrilateral), got {}", params.context(),
+                                      q.size()));
+            glm::vec3 w[4];
+            for (int i = 0; i < 4; ++i) w[i] = glm::vec3(m * glm::vec4(q[size_t(i)], 1.0f));
+            const glm::dvec3 p03 = glm::dvec3(w[3]) - glm::dvec3(w[0]), p01 = glm::dvec3(w[1]) - glm::dvec3(w[0]);
+            const glm::dvec3 n = glm::cross(p03, p01);
+            const double len = glm::length(n);
+            if (!(len > 0.0) || !std::isfinite(len))
+                fail(pAt, params.context() + ": the portal's points p0 p1 p3 are collinear (no plane to face)");
+            light.portalNormal = glm::vec3(n / len);
+            light.hasPortal = true;
+            ctx.approximate(pAt, params.context() + ": portal: the map's light is limited to the directions in front "
+                                 "of the portal, as pbrt's, but importance-sampled over the whole map and looked up "
+                                 "in it (pbrt samples and looks up its resampled image of the portal)");
+        }
         const float scale = params.getFloat("scale", 1.0f);
         if (const Param* q = params.consume("illuminance"))
             ctx.approximate(q->loc, params.context() + ": 'illuminance' ignored (the map is used at its own scale)");

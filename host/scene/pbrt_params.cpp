@@ -334,7 +334,7 @@ const Param* ParamList::consume(const std::string& name) {
 // pbrt-v4 parameters kdar knows but does not implement: reported as
 // unsupported (what the feature is), not as unknown (which reads like a typo).
 constexpr std::pair<const char*, const char*> kUnsupportedParams[] = {
-    {"portal", "portal infinite lights"},
+    {"portal", "portal for a constant infinite light (a portal goes with an image map, \"string filename\")"},
 };
 
 void ParamList::finish() const {

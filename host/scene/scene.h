@@ -247,6 +247,10 @@ struct Light {
     // or scale (projection), before "power" (> 0: applied with the image).
     std::string filename;                  // resolved path (empty: a goniometric light without one)
     glm::mat4 lightToWorld{1.0f};          // the CTM at the LightSource
+    // ImageInfinite with pbrt's "portal": light only from the directions w with
+    // w · portalNormal > 0 (world space; the portal frame's z, p03 × p01).
+    bool hasPortal = false;
+    glm::vec3 portalNormal{0.0f, 0.0f, 1.0f};
     float power = -1.0f;                   // Goniometric, Projection: pbrt's "power"
     float fovDegrees = 90.0f;              // Projection: the image's field of view (its shorter axis)
     std::string where;

@@ -157,6 +157,7 @@ shader::GpuLight appendEnvironmentMap(const Light& l, std::vector<float>& data) 
     shader::GpuLight g{};
     g.radiance = glm::vec4(float(sum[0] / texels), float(sum[1] / texels), float(sum[2] / texels), 0.0f);
     g.kind = glm::uvec4(TR_LIGHT_IMAGE, uint32_t(o), uint32_t(n), total > 0.0 ? 0u : 1u);
+    if (l.hasPortal) g.vec = glm::vec4(l.portalNormal, 1.0f);
     return g;
 }
 

@@ -152,7 +152,8 @@ struct GpuTexOp {
 
 struct GpuLight {
     vec4 radiance;  // rgb: I (point) or L (distant, infinite); image: the map's mean
-    vec4 vec;       // point, spot: world position; distant: unit direction TOWARD the light
+    vec4 vec;       // point, spot: world position; distant: unit direction TOWARD the light;
+                    // image: w 1 with a portal, xyz its unit normal (light only from dir · xyz > 0)
     uvec4 kind;     // x: TR_LIGHT_*; image: y offset in kdarImages, z N, w 1 if the map is black
 };
 

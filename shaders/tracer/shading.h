@@ -80,6 +80,9 @@ KDAR_FN uint trEnvTexel(uint l, vec3 dir) {
 
 // Radiance arriving along -dir... from direction dir (world, any length).
 KDAR_FN vec3 trEnvRadiance(uint l, vec3 dir) {
+    // A portal (pbrt-v4's PortalImageInfiniteLight) lets light in only from
+    // the directions in front of it.
+    if (kdarLights[l].vec.w != 0.0f && !(trDot(dir, trXyz(kdarLights[l].vec)) > 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
     return trImageVec3(kdarLights[l].kind.y + 18u + 3u * trEnvTexel(l, dir));
 }
 
