@@ -52,8 +52,36 @@ TEST(PbrtInstancing, AnInstanceIsItsCtmTimesTheDefinitionsCtm) {
     // Vertex (1, 1, 0) of the moving instance: (2, 1, 0) at the start, (2, 1, 3) at the end.
     EXPECT_EQ(worldOfVertex(s.shapes[2], 2), glm::vec3(2.0f, 1.0f, 0.0f));
     EXPECT_EQ(worldOfVertex(s.shapes[2], 2, true), glm::vec3(2.0f, 1.0f, 3.0f));
+    // pbrt-v4 resolves instances after the scene: one used before its ObjectBegin is placed too.
+    const Scene early = parseSceneString(kHead + "Translate 0 2 0\nObjectInstance \"q\"\nIdentity\n"
+                                         "ObjectBegin \"q\"\nTranslate 1 0 0\n" + kQuad + "ObjectEnd\n", "inst.pbrt");
+    ASSERT_EQ(early.shapes.size(), 1u);
+    EXPECT_EQ(worldOfVertex(early.shapes[0], 0), a);
     // A definition never instanced renders nothing.
     EXPECT_TRUE(parseSceneString(kHead + "ObjectBegin \"q\"\n" + kQuad + "ObjectEnd\n", "inst.pbrt").shapes.empty());
+}
+
+// A rotating instance moves its shapes along the arc, as pbrt-v4 interpolates
+// the instance's transform alone and applies the definition's after it: at
+// time ½ of a 90° turn about y, the vertex defined at x = 2 is at 45°.
+TEST(PbrtInstancing, AMovingInstanceInterpolatesItsOwnTransformOnly) {
+    const Scene s = parseSceneString(kHead + "ObjectBegin \"q\"\nTranslate 2 0 0\n" + kQuad + "ObjectEnd\n"
+                                     "ActiveTransform EndTime\nRotate 90 0 1 0\nActiveTransform All\n"
+                                     "ObjectInstance \"q\"\n", "inst.pbrt");
+    ASSERT_EQ(s.shapes.size(), 1u);
+    EXPECT_TRUE(s.approximations.empty()) << s.approximations.front();
+    const Shape& q = s.shapes[0];
+    // The instance's own motion, from the identity to the 90° turn, over the
+    // definition's translation now in the vertices.
+    EXPECT_EQ(q.objectToWorld.start, glm::mat4(1.0f));
+    EXPECT_NEAR(q.mesh.positions[0].x, 2.0f, 1e-6f);
+    // A quadric cannot carry it: the product is interpolated, and recorded.
+    const Scene quad = parseSceneString(kHead + "ObjectBegin \"b\"\nTranslate 2 0 0\nShape \"sphere\"\nObjectEnd\n"
+                                        "ActiveTransform EndTime\nRotate 90 0 1 0\nActiveTransform All\n"
+                                        "ObjectInstance \"b\"\n", "inst.pbrt");
+    bool recorded = false;
+    for (const std::string& a : quad.approximations) recorded = recorded || a.find("chord, not the arc") != std::string::npos;
+    EXPECT_TRUE(recorded);
 }
 
 TEST(PbrtInstancing, AnInstancedSceneRendersTheBitsOfItsShapesWrittenOut) {
@@ -85,7 +113,7 @@ TEST(PbrtInstancing, MisuseIsAnErrorAtTheDirective) {
         EXPECT_NE(e.find(what), std::string::npos) << e;
     };
     expectError(errorOf(kHead + def + "ObjectInstance \"tre\"\n"), "inst.pbrt:9:",
-                "no ObjectBegin defines it before here (did you mean 'tree'?)");
+                "no ObjectBegin in the scene defines it (did you mean 'tree'?)");
     expectError(errorOf(kHead + "ObjectBegin \"a\"\nObjectBegin \"b\"\n"), "inst.pbrt:7:", "does not nest");
     expectError(errorOf(kHead + def + "ObjectBegin \"x\"\nObjectInstance \"tree\"\n"), "inst.pbrt:10:",
                 "inside the definition of \"x\"");
@@ -100,7 +128,7 @@ TEST(PbrtInstancing, MisuseIsAnErrorAtTheDirective) {
     {
         std::string many = kHead + "ObjectBegin \"s\"\nShape \"sphere\"\nObjectEnd\n";
         for (int i = 0; i < 1000001; ++i) many += "ObjectInstance \"s\"\n";
-        expectError(errorOf(many), "inst.pbrt:1000009:", "more than 20000000 triangles or 1000000 shapes");
+        expectError(errorOf(many), "inst.pbrt:1000009:", "copy 1000001 shapes, more than the 1000000");
     }
     // An area light inside a definition emits nothing, as in pbrt-v4 (recorded).
     const Scene s = parseSceneString(kHead + "ObjectBegin \"lamp\"\nAreaLightSource \"diffuse\" \"rgb L\" [5 5 5]\n" +

@@ -19,6 +19,7 @@
 
 #include "green_mean.h"
 #include "kdar/sampler.h"
+#include "render_scene_text.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "tracer/scene_integrand.h"
@@ -350,6 +351,37 @@ TEST(TracerMaterials, WhiteFurnaceOfTransmittingMaterials) {
         EXPECT_LT(r1.value, 1.0 + 5 * r1.standardError);
         EXPECT_GT(r1.value, r3.value + 5 * std::hypot(r1.standardError, r3.standardError));
         EXPECT_GT(r3.value, 0.7);
+    }
+}
+
+// A white furnace under direct lighting (no Integrator: maxdepth 1): a sphere
+// of a lossless conductor (reflectance 1) under a sky of radiance 1 reflects 1
+// wherever it is seen, up to GGX's single-scattering loss (at grazing angles
+// a few percent). With a narrow lobe (alpha 0.01, roughness 1e-4) next-event
+// estimation alone found the peak by chance (pixels of 100 beside pixels of
+// 0.3 at 16 spp); following the lobe's own direction too (trNarrowLobe) makes
+// every sample close to 1.
+TEST(TracerMaterials, ANarrowLobeUnderDirectLightingIsAFurnaceOfOne) {
+    for (const char* roughness : {"1e-4", "1e-6", "0.002"}) {
+        const std::string scene = std::string("LookAt 0 0 -5  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 10\n"
+                                              "Film \"rgb\" \"integer xresolution\" 8 \"integer yresolution\" 8\n"
+                                              "WorldBegin\nLightSource \"infinite\" \"rgb L\" [1 1 1]\n"
+                                              "Material \"conductor\" \"rgb reflectance\" [1 1 1] \"float roughness\" ") +
+                                  roughness + "\nShape \"sphere\"\n";
+        for (TracerKind tracer : {TracerKind::Shared, TracerKind::Embree}) {
+            const RenderResult r = test::renderSceneText(scene, "furnace.pbrt", 8, 8, 16, tracer, 5);
+            float lo = 1e30f, hi = 0.0f;
+            double mean = 0.0;
+            for (float v : r.image.rgb) {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+                mean += v / double(r.image.rgb.size());
+            }
+            // Grazing pixels lose up to ~6 % at alpha 0.045 (single scattering).
+            EXPECT_GT(lo, 0.9f) << "roughness " << roughness;
+            EXPECT_GT(mean, 0.98) << "roughness " << roughness;
+            EXPECT_LT(hi, 1.01f) << "roughness " << roughness;
+        }
     }
 }
 

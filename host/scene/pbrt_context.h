@@ -56,6 +56,13 @@ struct ObjectDefinition {
     SourceLoc at;
 };
 
+// An ObjectInstance of a name not yet defined: placed when the scene ends.
+struct PendingInstance {
+    std::string name;
+    AnimatedTransform inst;
+    SourceLoc at;
+};
+
 struct Context {
     Scene scene;
     LoadOptions options;
@@ -73,6 +80,7 @@ struct Context {
     size_t definitionStackDepth = 0;                  // ... the attribute stack below its own push
     std::uint64_t instancedTriangles = 0;             // triangles ObjectInstance has copied
     std::uint64_t instancedShapes = 0;                // ... and shapes
+    std::vector<PendingInstance> pendingInstances;   // ObjectInstance before its ObjectBegin
     SourceLoc worldBeginAt;
     SourceLoc realisticAt;      // a realistic camera's "lensfile" parameter
     std::string realisticFile;  // ... as written

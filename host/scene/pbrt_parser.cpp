@@ -409,35 +409,83 @@ private:
         if (!ctx_.definingObject.empty())
             fail(d.loc, "ObjectInstance \"" + name + "\" inside the definition of \"" + ctx_.definingObject +
                             "\" (pbrt-v4 refuses it too)");
-        const auto it = ctx_.objects.find(name);
-        if (it == ctx_.objects.end()) {
-            std::vector<std::string> known;
-            for (const auto& [n, def] : ctx_.objects) known.push_back(n);
-            fail(d.loc, "ObjectInstance \"" + name + "\": no ObjectBegin defines it before here" +
-                            didYouMean(name, known));
-        }
         const AnimatedTransform inst = ctx_.currentTransform();
         const std::string why = whyNotPlaceable(inst);
         if (!why.empty()) fail(d.loc, "ObjectInstance \"" + name + "\": " + why);
+        // pbrt-v4 resolves instances after the whole scene: one used before its
+        // ObjectBegin is placed when the scene ends (finishScene).
+        if (ctx_.objects.count(name) == 0) {
+            ctx_.pendingInstances.push_back(PendingInstance{name, inst, d.loc});
+            return;
+        }
+        instantiateObject(ctx_, name, inst, d.loc);
+    }
+
+public:
+    // Copies object `name`'s shapes into the scene, placed by `inst` (see
+    // objectBegin). A moving instance of a static definition's mesh carries the
+    // definition's transform in its vertices, so that only the instance's own
+    // motion is interpolated, as pbrt's AnimatedPrimitive over the definition;
+    // a quadric cannot, and a moving definition under a transformed instance
+    // is interpolated as one product (both recorded).
+    static void instantiateObject(Context& ctx, const std::string& name, const AnimatedTransform& inst,
+                                  const SourceLoc& at) {
+        const auto it = ctx.objects.find(name);
+        if (it == ctx.objects.end()) {
+            std::vector<std::string> known;
+            for (const auto& [n, def] : ctx.objects) known.push_back(n);
+            fail(at, "ObjectInstance \"" + name + "\": no ObjectBegin in the scene defines it" + didYouMean(name, known));
+        }
+        const bool instMoves = inst.start != inst.end;
+        const bool instIdentity = !instMoves && inst.start == glm::mat4(1.0f);
+        bool productNoted = false;
         for (const Shape& def : it->second.shapes) {
-            ctx_.instancedTriangles += def.mesh.triangles.size();
-            ++ctx_.instancedShapes;
-            if (ctx_.instancedTriangles > kMaxInstancedTriangles || ctx_.instancedShapes > kMaxInstancedShapes)
-                fail(d.loc, fmt::format("ObjectInstance \"{}\": the instances so far copy more than {} triangles "
-                                        "or {} shapes (kdar flattens instances into copies; it has no instanced "
-                                        "acceleration structure)",
-                                        name, kMaxInstancedTriangles, kMaxInstancedShapes));
+            ctx.instancedTriangles += def.mesh.triangles.size();
+            ++ctx.instancedShapes;
+            if (ctx.instancedTriangles > kMaxInstancedTriangles)
+                fail(at, fmt::format("ObjectInstance \"{}\": the instances so far copy {} triangles, more than the "
+                                     "{} kdar copies (it flattens instances; it has no instanced acceleration "
+                                     "structure)",
+                                     name, ctx.instancedTriangles, kMaxInstancedTriangles));
+            if (ctx.instancedShapes > kMaxInstancedShapes)
+                fail(at, fmt::format("ObjectInstance \"{}\": the instances so far copy {} shapes, more than the {} "
+                                     "kdar copies (it flattens instances; it has no instanced acceleration structure)",
+                                     name, ctx.instancedShapes, kMaxInstancedShapes));
             Shape s = def;
-            s.objectToWorld.start = inst.start * def.objectToWorld.start;
-            s.objectToWorld.end = inst.end * def.objectToWorld.end;
-            s.objectToWorld.startTime = inst.startTime;
-            s.objectToWorld.endTime = inst.endTime;
-            s.where = d.loc.fileLine();
-            ctx_.scene.shapes.push_back(std::move(s));
-            checkCoordinates(ctx_.scene.shapes.back(), d.loc, "ObjectInstance \"" + name + "\"");
+            const bool defMoves = def.objectToWorld.start != def.objectToWorld.end;
+            if (instMoves && !defMoves && s.kind == ShapeKind::Triangles) {
+                const glm::mat4 D = def.objectToWorld.start;
+                const glm::mat3 N = glm::transpose(glm::inverse(glm::mat3(D)));
+                for (glm::vec3& p : s.mesh.positions) p = glm::vec3(D * glm::vec4(p, 1.0f));
+                for (glm::vec3& n : s.mesh.normals) n = N * n;
+                // The object-space normal is cross(e1, e2): D's mirror, now in the
+                // vertices, would turn it; the orientation turns it back.
+                if (glm::determinant(glm::mat3(D)) < 0.0f) s.reverseOrientation = !s.reverseOrientation;
+                s.objectToWorld = inst;
+            } else {
+                if (!productNoted && ((instMoves && s.objectToWorld.start != glm::mat4(1.0f)) ||
+                                      (defMoves && !instIdentity))) {
+                    ctx.approximate(at, "ObjectInstance \"" + name + "\": the motion of a " +
+                                            (instMoves ? "moving instance of a sphere, cylinder or disk placed inside "
+                                                         "its definition"
+                                                       : "moving definition under a transformed instance") +
+                                            " is interpolated as one transform, the product of both, where pbrt "
+                                            "interpolates each (a rotating instance's shape then moves along the "
+                                            "chord, not the arc)");
+                    productNoted = true;
+                }
+                s.objectToWorld.start = inst.start * def.objectToWorld.start;
+                s.objectToWorld.end = inst.end * def.objectToWorld.end;
+                s.objectToWorld.startTime = inst.startTime;
+                s.objectToWorld.endTime = inst.endTime;
+            }
+            s.where = at.fileLine();
+            ctx.scene.shapes.push_back(std::move(s));
+            checkCoordinates(ctx.scene.shapes.back(), at, "ObjectInstance \"" + name + "\"");
         }
     }
 
+private:
     void include(Lexer& lex, const Token& d) {
         const SourceLoc nameAt = lex.peek().loc;
         std::string name = stringArg(lex, d, "file name");
@@ -671,6 +719,7 @@ void finishRealisticCamera(Context& ctx) {
 Scene finishScene(Context& ctx, const std::string& path) {
     if (!ctx.definingObject.empty())
         fail(ctx.objects[ctx.definingObject].at, "missing ObjectEnd for this ObjectBegin \"" + ctx.definingObject + "\"");
+    for (const PendingInstance& p : ctx.pendingInstances) Parser::instantiateObject(ctx, p.name, p.inst, p.at);
     if (!ctx.stack.empty())
         fail(ctx.stack.back().at, std::string("missing ") + (ctx.stack.back().transformOnly ? "TransformEnd" : "AttributeEnd") +
                                       " for this " + (ctx.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin"));

@@ -542,6 +542,20 @@ KDAR_FN vec2 trScreenVelocity(uint inst, vec3 p, float time) {
     return r1 - r0;
 }
 
+// A lobe narrower than alpha 0.05 (a conductor's, a glass's, a coat's or a
+// coated conductor's base): next-event estimation alone meets its peak only
+// by chance, so at a path's last vertex its own sampled direction is followed
+// too, to the emitter or sky it sees, weighted against the lights' sampling
+// (MIS), as pbrt's path integrator does at every vertex. Wider lobes keep plain
+// next-event estimation there (one ray less; their images as before).
+KDAR_FN bool trNarrowLobe(GpuMaterial m) {
+    uint k = m.kind.x;
+    if (k != TR_MAT_CONDUCTOR && k != TR_MAT_DIELECTRIC && k != TR_MAT_COATED && k != TR_MAT_COATED_CONDUCTOR)
+        return false;
+    float base = k == TR_MAT_COATED_CONDUCTOR ? m.diffuse.w : 0.0f;
+    return (m.specular.w > 0.0f && m.specular.w < 0.05f) || (base > 0.0f && base < 0.05f);
+}
+
 // Light leaves the visible side of an emitter (front unless two-sided).
 KDAR_FN bool trEmitsToward(uint inst, float co) {
     return kdarInstances[inst].shade.y != TR_NONE && (co > 0.0f || kdarInstances[inst].emission.w != 0.0f);
@@ -606,8 +620,11 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
         // (an emitter, the sky), as pbrt's last bounce adds emission. So does a
         // delta part, whose sampled directions alone are followed there (the
         // rest was next-event estimation's).
-        if (!specular) rgb = rgb + beta * trDirectLight(ls, lt, key, depth, m, p, ngv, ns, front, wo, time, bounces);
-        if (!bounces && !specular && !deltaPart) break;
+        // follow: a direction is sampled from the material (to bounce on, or at
+        // the last vertex of a narrow lobe to find emission: trNarrowLobe).
+        bool follow = bounces || trNarrowLobe(m);
+        if (!specular) rgb = rgb + beta * trDirectLight(ls, lt, key, depth, m, p, ngv, ns, front, wo, time, follow);
+        if (!follow && !specular && !deltaPart) break;
         vec3 wi;
         PRECISE float pdf = 0.0f;  // 0: a specular bounce, seen with weight 1
         if (trIsLayered(m)) {  // a walk through the layers: its weight, the MIS density apart
@@ -615,7 +632,7 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
             bool delta;
             if (!trLayeredSample(m, ns, wo, seed, trLayerStream(key, depth, 0u), wi, weight, delta))
                 break;
-            if (!bounces && !delta) break;
+            if (!follow && !delta) break;
             beta = beta * weight;
             if (!delta) {
                 pdf = trLayeredPdf(m, ns, wo, wi);
