@@ -11,6 +11,7 @@
 #include "kdar/error.h"
 #include "kdar/sampler.h"
 #include "render_scene_text.h"
+#include "scene_error_text.h"
 #include "scene/pbrt_parser.h"
 
 namespace kdar {
@@ -26,14 +27,7 @@ glm::vec3 worldOfVertex(const Shape& s, int v, bool end = false) {
     return glm::vec3((end ? s.objectToWorld.end : s.objectToWorld.start) * glm::vec4(s.mesh.positions[size_t(v)], 1.0f));
 }
 
-std::string errorOf(const std::string& text) {
-    try {
-        (void)parseSceneString(text, "inst.pbrt");
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
+std::string errorOf(const std::string& text) { return test::sceneErrorOf(text, "inst.pbrt"); }
 
 TEST(PbrtInstancing, AnInstanceIsItsCtmTimesTheDefinitionsCtm) {
     const Scene s = parseSceneString(kHead + "ObjectBegin \"q\"\nTranslate 1 0 0\n" + kQuad + "ObjectEnd\n"

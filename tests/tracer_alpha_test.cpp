@@ -20,6 +20,7 @@
 #include "kdar/error.h"
 #include "kdar/sampler.h"
 #include "render_scene_text.h"
+#include "scene_error_text.h"
 #include "scene/derive_space.h"
 #include "scene/pbrt_parser.h"
 #include "temp_dir.h"
@@ -142,14 +143,7 @@ TEST(TracerAlpha, AMaskedSpheresFartherRootIsSeenThroughItsNearerOne) {
     }
 }
 
-std::string errorOf(const std::string& text) {
-    try {
-        (void)parseSceneString(text, "bad.pbrt");
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
+std::string errorOf(const std::string& text) { return test::sceneErrorOf(text, "bad.pbrt"); }
 
 // Irradiance at x (normal n) from a polygon of unit radiance: Lambert's formula,
 // ½ |Σ θ_i (γ_i · n)| over the edges (θ_i the angle an edge subtends at x,

@@ -52,11 +52,9 @@ void printScene(const InfoOptions& o) {
         fmt::print("white balance: from {:g} K to sRGB's D65 white (whitebalance)\n", scene.film.whiteBalanceKelvin);
     if (scene.film.iso != 100.0f || scene.film.scale != 1.0f ||
         scene.camera.shutterClose - scene.camera.shutterOpen != 1.0f) {
-        const double shutter = double(scene.camera.shutterClose) - double(scene.camera.shutterOpen);
-        const double exposure = shutter > 0.0 ? shutter : 1.0;
         fmt::print("imaging ratio: {:g} (exposure time {:g} x iso {:g} / 100 x film scale {:g}), applied to the "
                    "emitters\n",
-                   exposure * double(scene.film.iso) / 100.0 * double(scene.film.scale), exposure, scene.film.iso,
+                   imagingRatio(scene.film, scene.camera), exposureTime(scene.camera), scene.film.iso,
                    scene.film.scale);
     }
     fmt::print("spp: {}\n", scene.samplesPerPixel);

@@ -101,6 +101,16 @@ struct Context {
 
 // Directive handlers beyond the parser core. `at` is the directive's location.
 void addShape(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);
+// The ranges of docs/limits.md for a shape just added (pbrt_shapes.cpp); `what`
+// names the directive in the message.
+void checkShapeCoordinates(const Shape& s, const SourceLoc& at, const std::string& what);
+// Object instancing (pbrt_instancing.cpp): ObjectBegin, ObjectEnd and
+// ObjectInstance; at the end of parsing the instances used before their
+// definitions are placed.
+void beginObject(Context& ctx, const std::string& name, const SourceLoc& at);
+void endObject(Context& ctx, const SourceLoc& at);
+void instanceObject(Context& ctx, const std::string& name, const SourceLoc& at);
+void placePendingInstances(Context& ctx);
 int addMaterial(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at,
                 const std::string& name);
 void setAreaLight(Context& ctx, const std::string& type, ParamList& params, const SourceLoc& at);

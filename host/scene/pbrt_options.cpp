@@ -139,8 +139,7 @@ void applyImagingRatio(Context& ctx) {
     // pbrt-v4 multiplies the sensor's values by exposure time × iso / 100, the
     // exposure time being shutterclose − shutteropen (pbrt refuses a shutter
     // that does not open; kdar renders that instant with exposure time 1).
-    const double shutter = double(s.camera.shutterClose) - double(s.camera.shutterOpen);
-    const double ratio = (shutter > 0.0 ? shutter : 1.0) * double(s.film.iso) / 100.0 * double(s.film.scale);
+    const double ratio = imagingRatio(s.film, s.camera);
     if (ratio == 1.0) return;
     const float r = float(ratio);
     for (Light& l : s.lights) l.radiance *= r;

@@ -286,7 +286,7 @@ private:
             if (!why.empty()) fail(d.loc, "Shape \"" + type + "\": " + why);
             const size_t before = ctx_.scene.shapes.size();
             addShape(ctx_, type, p, d.loc);
-            checkCoordinates(ctx_.scene.shapes.back(), d.loc, "Shape \"" + type + "\"");
+            checkShapeCoordinates(ctx_.scene.shapes.back(), d.loc, "Shape \"" + type + "\"");
             if (!ctx_.definingObject.empty() && ctx_.gs.areaLight) {
                 // pbrt-v4 warns "Area lights not supported with object instancing"
                 // and keeps the shape without its emission: so does kdar.
@@ -360,132 +360,27 @@ private:
         "ObjectEnd", "ObjectInstance", "MakeNamedMedium", "MediumInterface", "Attribute", "Option", "ColorSpace",
         "Accelerator"};
 
-    // Object instancing (pbrt-v4's ObjectBegin / ObjectEnd / ObjectInstance),
-    // flattened: each instance is a copy of the definition's shapes, placed by
-    // the instance's CTM times the CTM of their definition (pbrt's
-    // renderFromInstance · renderFromObject), its motion included. kdar has no
-    // instanced acceleration structure, so the copies count against
-    // kMaxInstancedTriangles. ObjectBegin is an AttributeBegin, ObjectEnd its
-    // AttributeEnd, as in pbrt-v4.
-    static constexpr std::uint64_t kMaxInstancedTriangles = 20000000;
-    static constexpr std::uint64_t kMaxInstancedShapes = 1000000;
-
+    // Object instancing (pbrt_instancing.cpp): the directives' words are read
+    // here, the definitions and copies kept there.
     void objectBegin(Lexer& lex, const Token& d) {
         requireWorld(d, true);
         const std::string name = stringArg(lex, d, "object name");
         noParams(lex, d);
-        if (!ctx_.definingObject.empty())
-            fail(d.loc, "ObjectBegin \"" + name + "\" inside the definition of \"" + ctx_.definingObject +
-                            "\" (pbrt-v4 does not nest object definitions)");
-        if (auto it = ctx_.objects.find(name); it != ctx_.objects.end())
-            fail(d.loc, "ObjectBegin \"" + name + "\": the object is already defined at " + it->second.at.str());
-        ctx_.stack.push_back(PushedState{ctx_.gs, false, d.loc});
-        ctx_.definingObject = name;
-        ctx_.definitionFirstShape = ctx_.scene.shapes.size();
-        ctx_.definitionStackDepth = ctx_.stack.size();
-        ctx_.objects[name].at = d.loc;
+        beginObject(ctx_, name, d.loc);
     }
 
     void objectEnd(Lexer& lex, const Token& d) {
         noParams(lex, d);
-        if (ctx_.definingObject.empty()) fail(d.loc, "ObjectEnd without a matching ObjectBegin");
-        if (ctx_.stack.size() != ctx_.definitionStackDepth)
-            fail(d.loc, "ObjectEnd closes the object \"" + ctx_.definingObject + "\" before the " +
-                            (ctx_.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin") + " at " +
-                            ctx_.stack.back().at.str());
-        std::vector<Shape>& shapes = ctx_.objects[ctx_.definingObject].shapes;
-        for (size_t i = ctx_.definitionFirstShape; i < ctx_.scene.shapes.size(); ++i)
-            shapes.push_back(std::move(ctx_.scene.shapes[i]));
-        ctx_.scene.shapes.resize(ctx_.definitionFirstShape);
-        ctx_.gs = ctx_.stack.back().state;
-        ctx_.stack.pop_back();
-        ctx_.definingObject.clear();
+        endObject(ctx_, d.loc);
     }
 
     void objectInstance(Lexer& lex, const Token& d) {
         requireWorld(d, true);
         const std::string name = stringArg(lex, d, "object name");
         noParams(lex, d);
-        if (!ctx_.definingObject.empty())
-            fail(d.loc, "ObjectInstance \"" + name + "\" inside the definition of \"" + ctx_.definingObject +
-                            "\" (pbrt-v4 refuses it too)");
-        const AnimatedTransform inst = ctx_.currentTransform();
-        const std::string why = whyNotPlaceable(inst);
-        if (!why.empty()) fail(d.loc, "ObjectInstance \"" + name + "\": " + why);
-        // pbrt-v4 resolves instances after the whole scene: one used before its
-        // ObjectBegin is placed when the scene ends (finishScene).
-        if (ctx_.objects.count(name) == 0) {
-            ctx_.pendingInstances.push_back(PendingInstance{name, inst, d.loc});
-            return;
-        }
-        instantiateObject(ctx_, name, inst, d.loc);
+        instanceObject(ctx_, name, d.loc);
     }
 
-public:
-    // Copies object `name`'s shapes into the scene, placed by `inst` (see
-    // objectBegin). A moving instance of a static definition's mesh carries the
-    // definition's transform in its vertices, so that only the instance's own
-    // motion is interpolated, as pbrt's AnimatedPrimitive over the definition;
-    // a quadric cannot, and a moving definition under a transformed instance
-    // is interpolated as one product (both recorded).
-    static void instantiateObject(Context& ctx, const std::string& name, const AnimatedTransform& inst,
-                                  const SourceLoc& at) {
-        const auto it = ctx.objects.find(name);
-        if (it == ctx.objects.end()) {
-            std::vector<std::string> known;
-            for (const auto& [n, def] : ctx.objects) known.push_back(n);
-            fail(at, "ObjectInstance \"" + name + "\": no ObjectBegin in the scene defines it" + didYouMean(name, known));
-        }
-        const bool instMoves = inst.start != inst.end;
-        const bool instIdentity = !instMoves && inst.start == glm::mat4(1.0f);
-        bool productNoted = false;
-        for (const Shape& def : it->second.shapes) {
-            ctx.instancedTriangles += def.mesh.triangles.size();
-            ++ctx.instancedShapes;
-            if (ctx.instancedTriangles > kMaxInstancedTriangles)
-                fail(at, fmt::format("ObjectInstance \"{}\": the instances so far copy {} triangles, more than the "
-                                     "{} kdar copies (it flattens instances; it has no instanced acceleration "
-                                     "structure)",
-                                     name, ctx.instancedTriangles, kMaxInstancedTriangles));
-            if (ctx.instancedShapes > kMaxInstancedShapes)
-                fail(at, fmt::format("ObjectInstance \"{}\": the instances so far copy {} shapes, more than the {} "
-                                     "kdar copies (it flattens instances; it has no instanced acceleration structure)",
-                                     name, ctx.instancedShapes, kMaxInstancedShapes));
-            Shape s = def;
-            const bool defMoves = def.objectToWorld.start != def.objectToWorld.end;
-            if (instMoves && !defMoves && s.kind == ShapeKind::Triangles) {
-                const glm::mat4 D = def.objectToWorld.start;
-                const glm::mat3 N = glm::transpose(glm::inverse(glm::mat3(D)));
-                for (glm::vec3& p : s.mesh.positions) p = glm::vec3(D * glm::vec4(p, 1.0f));
-                for (glm::vec3& n : s.mesh.normals) n = N * n;
-                // The object-space normal is cross(e1, e2): D's mirror, now in the
-                // vertices, would turn it; the orientation turns it back.
-                if (glm::determinant(glm::mat3(D)) < 0.0f) s.reverseOrientation = !s.reverseOrientation;
-                s.objectToWorld = inst;
-            } else {
-                if (!productNoted && ((instMoves && s.objectToWorld.start != glm::mat4(1.0f)) ||
-                                      (defMoves && !instIdentity))) {
-                    ctx.approximate(at, "ObjectInstance \"" + name + "\": the motion of a " +
-                                            (instMoves ? "moving instance of a sphere, cylinder or disk placed inside "
-                                                         "its definition"
-                                                       : "moving definition under a transformed instance") +
-                                            " is interpolated as one transform, the product of both, where pbrt "
-                                            "interpolates each (a rotating instance's shape then moves along the "
-                                            "chord, not the arc)");
-                    productNoted = true;
-                }
-                s.objectToWorld.start = inst.start * def.objectToWorld.start;
-                s.objectToWorld.end = inst.end * def.objectToWorld.end;
-                s.objectToWorld.startTime = inst.startTime;
-                s.objectToWorld.endTime = inst.endTime;
-            }
-            s.where = at.fileLine();
-            ctx.scene.shapes.push_back(std::move(s));
-            checkCoordinates(ctx.scene.shapes.back(), at, "ObjectInstance \"" + name + "\"");
-        }
-    }
-
-private:
     void include(Lexer& lex, const Token& d) {
         const SourceLoc nameAt = lex.peek().loc;
         std::string name = stringArg(lex, d, "file name");
@@ -507,65 +402,6 @@ private:
         }
         ctx_.includedFrom.pop_back();
         --ctx_.includeDepth;
-    }
-
-    // The ranges of docs/limits.md ("Scene numbers and geometry", limits.h) for
-    // the shape just added: world coordinates over its motion up to
-    // kMaxSceneCoordinate, mesh coordinates up to kMaxMeshCoordinate, and a
-    // size (the largest side of its world box) of 0 or at least kMinShapeSize.
-    static void checkCoordinates(const Shape& s, const SourceLoc& at, const std::string& what) {
-        glm::vec3 lo(-s.radius), hi(s.radius);
-        if (s.kind == ShapeKind::Cylinder) {
-            lo.z = s.zmin;
-            hi.z = s.zmax;
-        } else if (s.kind == ShapeKind::Disk) {
-            lo.z = hi.z = s.height;
-        } else if (s.kind != ShapeKind::Sphere) {
-            if (s.mesh.triangles.empty()) return;
-            lo = hi = s.mesh.positions[s.mesh.triangles[0].x];
-            for (const glm::uvec3& t : s.mesh.triangles)
-                for (int k = 0; k < 3; ++k) {
-                    lo = glm::min(lo, s.mesh.positions[t[k]]);
-                    hi = glm::max(hi, s.mesh.positions[t[k]]);
-                }
-            const float objFar = std::max({-lo.x, -lo.y, -lo.z, hi.x, hi.y, hi.z});
-            if (objFar > kMaxMeshCoordinate)
-                fail(at, fmt::format("{}: a vertex has the coordinate {:g}; kdar's ray-triangle test multiplies three "
-                                     "lengths in single precision and holds mesh coordinates up to 1e12: give the "
-                                     "vertices at a smaller scale and a Scale transform",
-                                     what, double(objFar)));
-        }
-        int step = 0;
-        const float far = farthestCoordinate(s.objectToWorld, lo, hi, &step);
-        if (far > kMaxSceneCoordinate) {
-            const char* when = s.objectToWorld.start == s.objectToWorld.end ? ""
-                               : step == 0                                  ? " at the start time"
-                               : step == 64                                 ? " at the end time"
-                                                                            : " during its motion";
-            fail(at, fmt::format("{}: the shape reaches the world coordinate {:g}{}; kdar traces coordinates up to "
-                                 "1e18 (Embree's limit is 1.8e18; single precision has no room beyond): scale the "
-                                 "scene down",
-                                 what, double(far), when));
-        }
-        // A quadric is intersected in object space, where r² must stay a normal
-        // float whatever the transform makes of it.
-        if (s.kind != ShapeKind::Triangles && 2.0f * s.radius < kMinShapeSize)
-            fail(at, fmt::format("{}: the radius {:g} is below what kdar traces (a shape 1e-12 across: its squared "
-                                 "lengths stay normal floats): give a larger radius and a Scale transform",
-                                 what, double(s.radius)));
-        glm::dvec3 wlo(INFINITY), whi(-INFINITY);
-        for (int c = 0; c < 8; ++c) {
-            const glm::dvec4 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0);
-            const glm::dvec3 w(glm::dmat4(s.objectToWorld.start) * corner);
-            wlo = glm::min(wlo, w);
-            whi = glm::max(whi, w);
-        }
-        const double size = std::max({whi.x - wlo.x, whi.y - wlo.y, whi.z - wlo.z});
-        if (size > 0.0 && size < double(kMinShapeSize))
-            fail(at, fmt::format("{}: the shape is {:g} across; kdar traces shapes from 1e-12 across up (its "
-                                 "squared lengths and products of three lengths stay normal floats): scale the scene "
-                                 "up",
-                                 what, size));
     }
 
     // pbrt-v4's RealisticCamera: "lensfile" (read now), "aperturediameter" (mm,
@@ -719,7 +555,7 @@ void finishRealisticCamera(Context& ctx) {
 Scene finishScene(Context& ctx, const std::string& path) {
     if (!ctx.definingObject.empty())
         fail(ctx.objects[ctx.definingObject].at, "missing ObjectEnd for this ObjectBegin \"" + ctx.definingObject + "\"");
-    for (const PendingInstance& p : ctx.pendingInstances) Parser::instantiateObject(ctx, p.name, p.inst, p.at);
+    placePendingInstances(ctx);
     if (!ctx.stack.empty())
         fail(ctx.stack.back().at, std::string("missing ") + (ctx.stack.back().transformOnly ? "TransformEnd" : "AttributeEnd") +
                                       " for this " + (ctx.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin"));

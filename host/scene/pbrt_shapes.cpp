@@ -11,9 +11,11 @@
 #include <glm/geometric.hpp>
 
 #include "kdar/error.h"
+#include "kdar/limits.h"
 #include "scene/loop_subdiv.h"
 #include "scene/pbrt_context.h"
 #include "scene/ply_reader.h"
+#include "scene/transform.h"
 
 namespace kdar::pbrt {
 
@@ -363,6 +365,65 @@ void addShape(Context& ctx, const std::string& type, ParamList& params, const So
     const size_t before = ctx.scene.shapes.size();
     addShapeOfType(ctx, type, params, at);
     for (size_t i = before; i < ctx.scene.shapes.size(); ++i) ctx.scene.shapes[i].alphaTexture = alpha;
+}
+
+// The ranges of docs/limits.md ("Scene numbers and geometry", limits.h) for
+// the shape just added: world coordinates over its motion up to
+// kMaxSceneCoordinate, mesh coordinates up to kMaxMeshCoordinate, and a
+// size (the largest side of its world box) of 0 or at least kMinShapeSize.
+void checkShapeCoordinates(const Shape& s, const SourceLoc& at, const std::string& what) {
+    glm::vec3 lo(-s.radius), hi(s.radius);
+    if (s.kind == ShapeKind::Cylinder) {
+        lo.z = s.zmin;
+        hi.z = s.zmax;
+    } else if (s.kind == ShapeKind::Disk) {
+        lo.z = hi.z = s.height;
+    } else if (s.kind != ShapeKind::Sphere) {
+        if (s.mesh.triangles.empty()) return;
+        lo = hi = s.mesh.positions[s.mesh.triangles[0].x];
+        for (const glm::uvec3& t : s.mesh.triangles)
+            for (int k = 0; k < 3; ++k) {
+                lo = glm::min(lo, s.mesh.positions[t[k]]);
+                hi = glm::max(hi, s.mesh.positions[t[k]]);
+            }
+        const float objFar = std::max({-lo.x, -lo.y, -lo.z, hi.x, hi.y, hi.z});
+        if (objFar > kMaxMeshCoordinate)
+            fail(at, fmt::format("{}: a vertex has the coordinate {:g}; kdar's ray-triangle test multiplies three "
+                                 "lengths in single precision and holds mesh coordinates up to 1e12: give the "
+                                 "vertices at a smaller scale and a Scale transform",
+                                 what, double(objFar)));
+    }
+    int step = 0;
+    const float far = farthestCoordinate(s.objectToWorld, lo, hi, &step);
+    if (far > kMaxSceneCoordinate) {
+        const char* when = s.objectToWorld.start == s.objectToWorld.end ? ""
+                           : step == 0                                  ? " at the start time"
+                           : step == 64                                 ? " at the end time"
+                                                                        : " during its motion";
+        fail(at, fmt::format("{}: the shape reaches the world coordinate {:g}{}; kdar traces coordinates up to "
+                             "1e18 (Embree's limit is 1.8e18; single precision has no room beyond): scale the "
+                             "scene down",
+                             what, double(far), when));
+    }
+    // A quadric is intersected in object space, where r² must stay a normal
+    // float whatever the transform makes of it.
+    if (s.kind != ShapeKind::Triangles && 2.0f * s.radius < kMinShapeSize)
+        fail(at, fmt::format("{}: the radius {:g} is below what kdar traces (a shape 1e-12 across: its squared "
+                             "lengths stay normal floats): give a larger radius and a Scale transform",
+                             what, double(s.radius)));
+    glm::dvec3 wlo(INFINITY), whi(-INFINITY);
+    for (int c = 0; c < 8; ++c) {
+        const glm::dvec4 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0);
+        const glm::dvec3 w(glm::dmat4(s.objectToWorld.start) * corner);
+        wlo = glm::min(wlo, w);
+        whi = glm::max(whi, w);
+    }
+    const double size = std::max({whi.x - wlo.x, whi.y - wlo.y, whi.z - wlo.z});
+    if (size > 0.0 && size < double(kMinShapeSize))
+        fail(at, fmt::format("{}: the shape is {:g} across; kdar traces shapes from 1e-12 across up (its "
+                             "squared lengths and products of three lengths stay normal floats): scale the scene "
+                             "up",
+                             what, size));
 }
 
 }  // namespace kdar::pbrt

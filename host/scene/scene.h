@@ -92,6 +92,17 @@ struct Film {
     }
 };
 
+// pbrt-v4's sensor imaging ratio: the exposure time (shutterclose −
+// shutteropen; 1 for a shutter that does not open, which pbrt refuses) × iso /
+// 100, times earlier pbrt-v4's Film "scale". kdar applies it to the emitters.
+inline double exposureTime(const Camera& c) {
+    const double shutter = double(c.shutterClose) - double(c.shutterOpen);
+    return shutter > 0.0 ? shutter : 1.0;
+}
+inline double imagingRatio(const Film& f, const Camera& c) {
+    return exposureTime(c) * double(f.iso) / 100.0 * double(f.scale);
+}
+
 enum class MaterialKind {
     Diffuse,               // Lambertian, reflectance
     Conductor,             // metal: complex index eta + i·k, roughness (microfacet lobe or a mirror)

@@ -17,6 +17,7 @@ set(KDAR_SCENE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/conductor_fit.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cie.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_parser.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pbrt_instancing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_options.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_shapes.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_materials.cpp
