@@ -89,7 +89,10 @@ TEST(PbrtErrors, UnknownAndUnsupportedDirectives) {
     expectError(W + "Frobnicate 1 2 3\n", {"bad.pbrt:2:1:", "unknown directive 'Frobnicate'"});
     expectError(W + "MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"\n", {"bad.pbrt:2:1:", "unsupported directive 'MakeNamedMedium'"});
     expectError(W + "Texture \"t\" \"spectrum\" \"imagemap\"\n", {"bad.pbrt:2:1:", "imagemap needs a \"string filename\""});
-    expectError(W + "Texture \"t\" \"spectrum\" \"fbm\"\n", {"bad.pbrt:2:1:", "unsupported texture class \"fbm\""});
+    expectError(W + "Texture \"t\" \"spectrum\" \"marble\"\n", {"bad.pbrt:2:1:", "unsupported texture class \"marble\""});
+    expectError(W + "Texture \"t\" \"spectrum\" \"fbm\"\n", {"bad.pbrt:2:1:", "\"fbm\" is a float texture in pbrt-v4"});
+    expectError(W + "Texture \"t\" \"float\" \"wrinkle\"\n", {"bad.pbrt:2:1:", "unknown texture class \"wrinkle\"",
+                                                             "did you mean 'wrinkled'"});
     expectError(W + "Texture \"t\" \"spectrum\" \"checkerbord\"\n", {"did you mean 'checkerboard'"});
     expectError(W + "Texture \"t\" \"colour\" \"constant\"\n", {"bad.pbrt:2:1:", "unknown texture type \"colour\""});
     expectError(W + "Translate 1 2 3\n\"oops\" 1\n", {"bad.pbrt:3:1:", "expected a directive", "\"oops\""});

@@ -8,6 +8,7 @@ target_sources(kdar_tests PRIVATE
   tracer_envmap_test.cpp
   tracer_materials_test.cpp
   tracer_texture_test.cpp
+  tracer_texture_mapping_test.cpp
   tracer_alpha_test.cpp
   max_component_test.cpp
   white_balance_test.cpp

@@ -568,9 +568,9 @@ TEST(TracerTexture, BadTexturesAreErrorsNamingWhatAndWhere) {
                      d),
              {"scene.pbrt:3:", "unknown wrap mode \"mirror\""});
     expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"a.exr\" \"string mapping\" "
-                            "\"spherical\"\n",
+                            "\"sphercal\"\n",
                      d),
-             {"scene.pbrt:3:", "unsupported mapping \"spherical\""});
+             {"scene.pbrt:3:", "unknown mapping \"sphercal\"", "did you mean 'spherical'"});
     // A chain of mixes of 10 textures and values: more than the 8 registers.
     std::string chain = head + "Texture \"t0\" \"spectrum\" \"constant\"\n";
     for (int i = 1; i <= 3; ++i)

@@ -180,7 +180,36 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "AttributeEnd\n"
                "AttributeBegin\n Translate 0.6 0.2 -1.8\n"
                " Material \"mix\" \"string materials\" [\"glass\" \"frosted\"] \"texture amount\" \"amt\"\n"
-               " Shape \"sphere\" \"float radius\" 0.2\nAttributeEnd\n",
+               " Shape \"sphere\" \"float radius\" 0.2\nAttributeEnd\n"
+               // pbrt-v4's point mappings and procedural textures (texture.h, noise.h):
+               // wrinkled bumps in a moved texture space, an image mapped spherically,
+               // a windy roughness, directionmix, planar dots blended by fbm, a
+               // cylindrical checkerboard and a 3D one.
+               "AttributeBegin\n Translate 0 0 0.3\n Scale 0.25 0.25 0.25\n"
+               " Texture \"grain\" \"float\" \"wrinkled\" \"integer octaves\" 4\n"
+               " Texture \"cells\" \"spectrum\" \"checkerboard\" \"integer dimension\" 3 \"rgb tex1\" [0.8 0.3 0.2]\n"
+               " Texture \"sph\" \"spectrum\" \"imagemap\" \"string filename\" \"wood.exr\" \"string mapping\" \"spherical\"\n"
+               "AttributeEnd\n"
+               "Texture \"gs\" \"float\" \"scale\" \"texture tex\" \"grain\" \"float scale\" 0.05\n"
+               "Texture \"wind\" \"float\" \"windy\"\n"
+               "Texture \"fb\" \"float\" \"fbm\" \"float roughness\" 0.6 \"integer octaves\" 5\n"
+               "Texture \"dm\" \"spectrum\" \"directionmix\" \"texture tex1\" \"wood\" \"rgb tex2\" [0.2 0.5 0.3]\n"
+               "Texture \"spots\" \"spectrum\" \"dots\" \"string mapping\" \"planar\" \"vector3 v1\" [3 0 0] "
+               "\"vector3 v2\" [0 3 0] \"float udelta\" 0.2 \"rgb inside\" [0.9 0.8 0.1]\n"
+               "Texture \"spotmix\" \"spectrum\" \"mix\" \"texture tex1\" \"spots\" \"rgb tex2\" [0.1 0.1 0.6] "
+               "\"texture amount\" \"fb\"\n"
+               "Texture \"rings\" \"spectrum\" \"checkerboard\" \"string mapping\" \"cylindrical\" \"rgb tex2\" [0.1 0.2 0.9]\n"
+               "AttributeBegin\n Translate -1.5 1.3 0.6\n Material \"diffuse\" \"texture reflectance\" \"sph\" "
+               "\"texture displacement\" \"gs\"\n Shape \"sphere\" \"float radius\" 0.3\nAttributeEnd\n"
+               "AttributeBegin\n Translate 1.5 1.3 0.6\n Material \"conductor\" \"texture reflectance\" \"dm\" "
+               "\"texture roughness\" \"wind\"\n Shape \"sphere\" \"float radius\" 0.3\nAttributeEnd\n"
+               "AttributeBegin\n Translate 0 1.4 1.2\n Material \"diffuse\" \"texture reflectance\" \"cells\"\n"
+               " Shape \"sphere\" \"float radius\" 0.25\nAttributeEnd\n"
+               "AttributeBegin\n Material \"diffuse\" \"texture reflectance\" \"spotmix\"\n"
+               " Shape \"trianglemesh\" \"point3 P\" [-1 1.8 2.5  1 1.8 2.5  1 2.6 2.5  -1 2.6 2.5] \"integer indices\" [0 2 1 0 3 2]\n"
+               "AttributeEnd\n"
+               "AttributeBegin\n Translate -2.4 0 1.5\n Rotate -90 1 0 0\n Material \"diffuse\" \"texture reflectance\" \"rings\"\n"
+               " Shape \"cylinder\" \"float radius\" 0.2 \"float zmin\" 0 \"float zmax\" 0.7\nAttributeEnd\n",
                f);
     std::fclose(f);
     CliRun r = kdarCli("crosscheck " + dir.file("path.pbrt") + " --spp 4 --seed 5 --darts 3 --u0 4 --waves 2 --device " +

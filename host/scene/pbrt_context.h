@@ -153,6 +153,9 @@ int normalMapTexture(Context& ctx, ParamList& params, const SourceLoc& at);
 // The values texture t's first channel can take (at most 64, computed as
 // texture.h does), or nothing when an image (or too many values) is involved.
 std::optional<std::vector<float>> textureValues(const std::vector<Texture>& textures, int t);
+// The first texture of t's tree (t included) that reads the hit's point or
+// normal rather than its (u, v) alone; nullptr when none does.
+const Texture* textureNeedingPoint(const std::vector<Texture>& textures, int t);
 // An error at `at` when texture's program exceeds kMaxTextureOps ops.
 void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context);
 

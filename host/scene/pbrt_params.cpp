@@ -241,6 +241,16 @@ std::optional<glm::vec3> ParamList::getPoint(const std::string& name) {
     return v;
 }
 
+std::optional<glm::vec3> ParamList::getVector(const std::string& name) {
+    Param* p = find(name, {"vector3", "vector"});
+    if (!p) return std::nullopt;
+    expectCount(*p, 3, context_);
+    glm::vec3 v(float(p->numbers[0]), float(p->numbers[1]), float(p->numbers[2]));
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+        fail(p->loc, context_ + ": parameter " + quoted(*p) + " is not finite");
+    return v;
+}
+
 std::vector<glm::vec3> ParamList::getPoints(const std::string& name) {
     std::vector<glm::vec3> out;
     Param* p = find(name, {"point3"});

@@ -30,18 +30,63 @@ int addConstant(Context& ctx, const glm::vec3& value, bool isFloat) {
     return int(ctx.scene.textures.size()) - 1;
 }
 
-// pbrt's "uv" mapping: (s, t) = (uscale·u + udelta, vscale·v + vdelta).
-void uvMapping(ParamList& params, const SourceLoc& at, Texture& t) {
+// Texture space from world space: the inverse of the CTM at the Texture
+// directive (pbrt-v4 keeps the CTM at the shutter's open for textures).
+glm::mat4 textureSpace(const Context& ctx, const SourceLoc& at, const std::string& context) {
+    const glm::mat4& m = ctx.gs.ctm[0];
+    const float det = glm::determinant(glm::mat3(m));
+    if (!std::isfinite(det) || std::fabs(det) < 1.0e-30f)
+        fail(at, context + ": the current transformation is singular, so the texture has no texture space");
+    return glm::inverse(m);
+}
+
+// pbrt-v4's 2D texture mappings (TextureMapping2D::Create): "uv" (s, t) =
+// (uscale·u + udelta, vscale·v + vdelta); "spherical", "cylindrical" and
+// "planar" (udelta + q·v1, vdelta + q·v2) of the point q in texture space.
+void textureMapping(Context& ctx, ParamList& params, const SourceLoc& at, Texture& t) {
+    const SourceLoc mAt = params.where("mapping", at);
     const std::string mapping = params.getString("mapping", "uv");
-    if (mapping != "uv")
-        fail(params.where("mapping", at), params.context() + ": unsupported mapping \"" + mapping +
-                                              "\" (kdar supports \"uv\")");
-    t.su = params.getFloat("uscale", 1.0f);
-    t.sv = params.getFloat("vscale", 1.0f);
-    t.du = params.getFloat("udelta", 0.0f);
-    t.dv = params.getFloat("vdelta", 0.0f);
+    if (mapping == "uv") t.mapping = TextureMapping::UV;
+    else if (mapping == "spherical") t.mapping = TextureMapping::Spherical;
+    else if (mapping == "cylindrical") t.mapping = TextureMapping::Cylindrical;
+    else if (mapping == "planar") t.mapping = TextureMapping::Planar;
+    else
+        fail(mAt, params.context() + ": unknown mapping \"" + mapping +
+                      "\" (pbrt's are uv, spherical, cylindrical, planar)" +
+                      didYouMean(mapping, {"uv", "spherical", "cylindrical", "planar"}));
+    if (t.mapping != TextureMapping::UV) {
+        t.textureFromWorld = textureSpace(ctx, at, params.context());
+        // pbrt reads no scale for these mappings (it warns of the parameter as unused).
+        for (const char* unused : {"uscale", "vscale"})
+            if (const Param* p = params.consume(unused))
+                ctx.approximate(p->loc, params.context() + ": '" + unused + "' is not used by the " + mapping +
+                                            " mapping (as in pbrt-v4)");
+    }
+    if (t.mapping == TextureMapping::Planar) {
+        t.v1 = params.getVector("v1").value_or(glm::vec3(1.0f, 0.0f, 0.0f));
+        t.v2 = params.getVector("v2").value_or(glm::vec3(0.0f, 1.0f, 0.0f));
+    }
+    if (t.mapping == TextureMapping::UV) {
+        t.su = params.getFloat("uscale", 1.0f);
+        t.sv = params.getFloat("vscale", 1.0f);
+    }
+    if (t.mapping == TextureMapping::UV || t.mapping == TextureMapping::Planar) {
+        t.du = params.getFloat("udelta", 0.0f);
+        t.dv = params.getFloat("vdelta", 0.0f);
+    }
     for (float v : {t.su, t.sv, t.du, t.dv})
         if (!std::isfinite(v)) fail(at, params.context() + ": uscale, vscale, udelta and vdelta must be finite");
+}
+
+// fbm and wrinkled's parameters (pbrt-v4: "integer octaves" 8, "float roughness" 0.5).
+void noiseParameters(ParamList& params, const SourceLoc& at, Texture& t) {
+    t.octaves = params.getInt("octaves", 8);
+    if (t.octaves < 0 || t.octaves > kMaxNoiseOctaves)
+        fail(params.where("octaves", at), params.context() + fmt::format(": 'octaves' must lie in 0 ... {} (given {})",
+                                                                         kMaxNoiseOctaves, t.octaves));
+    t.omega = params.getFloat("roughness", 0.5f);
+    if (!std::isfinite(t.omega))
+        fail(params.where("roughness", at), params.context() + ": 'roughness' must be finite");
 }
 
 void imageMap(Context& ctx, ParamList& params, const SourceLoc& at, Texture& t) {
@@ -87,7 +132,7 @@ void imageMap(Context& ctx, ParamList& params, const SourceLoc& at, Texture& t) 
                             "integrate the texture)");
     if (const Param* p = params.consume("maxanisotropy"))
         ctx.approximate(p->loc, params.context() + ": 'maxanisotropy' ignored (no EWA filtering)");
-    uvMapping(params, at, t);
+    textureMapping(ctx, params, at, t);
 }
 
 // Ops of the texture program of t (texture.h evaluates at most kMaxTextureOps).
@@ -148,7 +193,9 @@ std::optional<std::vector<float>> textureValues(const std::vector<Texture>& text
     constexpr size_t kMost = 64;
     const Texture& x = textures[size_t(t)];
     if (x.kind == TextureKind::Constant) return std::vector<float>{x.value.x};
-    if (x.kind == TextureKind::Image) return std::nullopt;
+    if (x.kind == TextureKind::Image || x.kind == TextureKind::FBm || x.kind == TextureKind::Wrinkled ||
+        x.kind == TextureKind::Windy || x.kind == TextureKind::DirectionMix)
+        return std::nullopt;
     const auto a = textureValues(textures, x.a);
     if (!a) return std::nullopt;
     std::vector<float> out;
@@ -161,7 +208,7 @@ std::optional<std::vector<float>> textureValues(const std::vector<Texture>& text
     }
     const auto b = textureValues(textures, x.b);
     if (!b) return std::nullopt;
-    if (x.kind == TextureKind::Checkerboard) {
+    if (x.kind == TextureKind::Checkerboard || x.kind == TextureKind::Dots) {
         for (float v : *a) add(v);
         for (float v : *b) add(v);
     } else if (x.kind == TextureKind::Scale) {
@@ -196,11 +243,18 @@ void addTexture(Context& ctx, const std::string& name, const std::string& type, 
         imageMap(ctx, params, at, t);
     } else if (cls == "checkerboard") {
         t.kind = TextureKind::Checkerboard;
-        if (params.getInt("dimension", 2) != 2)
-            fail(params.where("dimension", at), params.context() + ": only 2D checkerboards are supported");
+        const int dimension = params.getInt("dimension", 2);
+        if (dimension != 2 && dimension != 3)
+            fail(params.where("dimension", at),
+                 params.context() + fmt::format(": 'dimension' must be 2 or 3 (given {})", dimension));
         t.a = textureOperand(ctx, params, "tex1", isFloat, 1.0f, at);
         t.b = textureOperand(ctx, params, "tex2", isFloat, 0.0f, at);
-        uvMapping(params, at, t);
+        if (dimension == 3) {
+            t.mapping = TextureMapping::Point3D;
+            t.textureFromWorld = textureSpace(ctx, at, params.context());
+        } else {
+            textureMapping(ctx, params, at, t);
+        }
     } else if (cls == "scale") {
         t.kind = TextureKind::Scale;
         t.a = textureOperand(ctx, params, "tex", isFloat, 1.0f, at);
@@ -210,10 +264,37 @@ void addTexture(Context& ctx, const std::string& name, const std::string& type, 
         t.a = textureOperand(ctx, params, "tex1", isFloat, 0.0f, at);
         t.b = textureOperand(ctx, params, "tex2", isFloat, 1.0f, at);
         t.amount = textureOperand(ctx, params, "amount", true, 0.5f, at);
+    } else if (cls == "directionmix") {
+        t.kind = TextureKind::DirectionMix;
+        t.a = textureOperand(ctx, params, "tex1", isFloat, 0.0f, at);
+        t.b = textureOperand(ctx, params, "tex2", isFloat, 1.0f, at);
+        const SourceLoc dAt = params.where("dir", at);
+        const glm::vec3 dir = params.getVector("dir").value_or(glm::vec3(0.0f, 1.0f, 0.0f));
+        // pbrt-v4: Normalize(renderFromTexture(dir)), the CTM's linear part.
+        const glm::vec3 world = glm::mat3(ctx.gs.ctm[0]) * dir;
+        const float len = glm::length(world);
+        if (!(len > 1.0e-30f) || !std::isfinite(len))
+            fail(dAt, params.context() + ": 'dir' (in world space) must be a nonzero finite direction");
+        t.direction = world / len;
+    } else if (cls == "dots") {
+        t.kind = TextureKind::Dots;
+        t.a = textureOperand(ctx, params, "outside", isFloat, 0.0f, at);
+        t.b = textureOperand(ctx, params, "inside", isFloat, 1.0f, at);
+        textureMapping(ctx, params, at, t);
+    } else if (isFloat && (cls == "fbm" || cls == "wrinkled" || cls == "windy")) {
+        t.kind = cls == "fbm" ? TextureKind::FBm : cls == "wrinkled" ? TextureKind::Wrinkled : TextureKind::Windy;
+        if (cls != "windy") noiseParameters(params, at, t);
+        t.textureFromWorld = textureSpace(ctx, at, params.context());
+    } else if (!isFloat && (cls == "fbm" || cls == "wrinkled" || cls == "windy")) {
+        fail(at, "Texture \"" + name + "\": \"" + cls + "\" is a float texture in pbrt-v4 (declare it \"float\")");
     } else {
-        fail(at, "Texture \"" + name + "\": unsupported texture class \"" + cls +
-                     "\" (kdar supports imagemap, checkerboard, scale, mix, constant)" +
-                     didYouMean(cls, {"imagemap", "checkerboard", "scale", "mix", "constant"}));
+        static const std::vector<std::string> kClasses = {"imagemap", "checkerboard", "scale", "mix", "constant",
+                                                          "directionmix", "dots", "fbm", "wrinkled", "windy"};
+        const bool known = cls == "bilerp" || cls == "marble" || cls == "ptex";
+        fail(at, "Texture \"" + name + "\": " + (known ? "unsupported" : "unknown") + " texture class \"" + cls +
+                     "\" (kdar supports imagemap, checkerboard, scale, mix, constant, directionmix, dots, fbm, "
+                     "wrinkled, windy)" +
+                     (known ? std::string() : didYouMean(cls, kClasses)));
     }
     for (int c = 0; c < 3; ++c)
         if (!std::isfinite(t.value[c])) fail(at, "Texture \"" + name + "\": the value must be finite");
@@ -258,6 +339,18 @@ int scaledTexture(Context& ctx, int texture, float scale) {
     product.name = ctx.scene.textures[size_t(texture)].name;
     ctx.scene.textures.push_back(product);
     return int(ctx.scene.textures.size()) - 1;
+}
+
+const Texture* textureNeedingPoint(const std::vector<Texture>& textures, int t) {
+    const Texture& x = textures[size_t(t)];
+    const bool own = x.mapping != TextureMapping::UV || x.kind == TextureKind::FBm ||
+                     x.kind == TextureKind::Wrinkled || x.kind == TextureKind::Windy ||
+                     x.kind == TextureKind::DirectionMix;
+    if (own) return &x;
+    for (int c : {x.a, x.b, x.amount})
+        if (c >= 0)
+            if (const Texture* y = textureNeedingPoint(textures, c)) return y;
+    return nullptr;
 }
 
 void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context) {

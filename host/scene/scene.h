@@ -180,20 +180,40 @@ struct TriangleMesh {
 // Float textures are stored as grey RGB; every texture's value is RGB.
 // Sqrt (sqrt(max(a, 0))) is no pbrt class: pbrt's RoughnessToAlpha applied to a
 // textured roughness.
-enum class TextureKind { Constant, Image, Checkerboard, Scale, Mix, Sqrt };
+// DirectionMix, Dots, FBm, Wrinkled and Windy are pbrt-v4's directionmix, dots,
+// fbm, wrinkled and windy (shaders/tracer/noise.h, texture.h).
+enum class TextureKind { Constant, Image, Checkerboard, Scale, Mix, Sqrt, DirectionMix, Dots, FBm, Wrinkled, Windy };
+// How a 2D texture (image, checkerboard, dots) finds (s, t): pbrt-v4's
+// "uv", "spherical", "cylindrical" and "planar" mappings; Point3D is a 3D
+// checkerboard's texture-space point.
+enum class TextureMapping { UV, Spherical, Cylindrical, Planar, Point3D };
 // The most textures and values one material texture may combine (the
 // registers of shaders/tracer/texture.h, TR_TEX_REGISTERS).
 constexpr int kMaxTextureOps = 8;
+// The most octaves of an fbm or wrinkled texture (shaders/tracer/noise.h,
+// TR_NOISE_MAX_OCTAVES: beyond ~30 the octaves are finer than float resolution).
+constexpr int kMaxNoiseOctaves = 32;
 enum class TextureWrap { Repeat, Black, Clamp };
 
 struct Texture {
     TextureKind kind = TextureKind::Constant;
     glm::vec3 value{0.0f};      // Constant
     // Operands (indices into Scene::textures, each defined before this one):
-    // Checkerboard tex1, tex2; Scale tex, scale; Mix tex1, tex2, amount.
+    // Checkerboard tex1, tex2; Scale tex, scale; Mix tex1, tex2, amount;
+    // DirectionMix tex1, tex2; Dots outside, inside.
     int a = -1, b = -1, amount = -1;
-    // Image, Checkerboard: (s, t) = (su·u + du, sv·v + dv) (pbrt's "uv" mapping).
+    // Image, Checkerboard, Dots: (s, t) = (su·u + du, sv·v + dv) (pbrt's "uv"
+    // mapping); planar: (du + q·v1, dv + q·v2), q the point in texture space.
+    TextureMapping mapping = TextureMapping::UV;
     float su = 1.0f, sv = 1.0f, du = 0.0f, dv = 0.0f;
+    glm::vec3 v1{1.0f, 0.0f, 0.0f}, v2{0.0f, 1.0f, 0.0f};
+    // Texture space from world space: the inverse of the CTM at the Texture
+    // directive (spherical, cylindrical, planar mappings; FBm, Wrinkled, Windy;
+    // a 3D checkerboard).
+    glm::mat4 textureFromWorld{1.0f};
+    glm::vec3 direction{0.0f, 1.0f, 0.0f};  // DirectionMix: unit, world space (a weighs |n·direction|)
+    float omega = 0.5f;                     // FBm, Wrinkled: pbrt's "roughness"
+    int octaves = 8;                        // FBm, Wrinkled
     // Image: the file (read when the scene is flattened, tracer/texture_images.cpp),
     // its encoding, the value's scale, then invert (1 − v). A float texture
     // reads the image's first channel.

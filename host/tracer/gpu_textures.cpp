@@ -7,11 +7,13 @@
 #include <fmt/format.h>
 
 #include "kdar/error.h"
+#include "tracer/perlin.h"
 #include "tracer/texture_images.h"
 
 namespace kdar {
 
 static_assert(kMaxTextureOps == int(TR_TEX_REGISTERS), "scene.h's limit is texture.h's register count");
+static_assert(kMaxNoiseOctaves == int(TR_NOISE_MAX_OCTAVES), "scene.h's limit is noise.h's");
 
 namespace {
 // No denormal reaches the devices (one may flush it, the other not).
@@ -27,6 +29,21 @@ std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& 
         if (operands[k] >= 0) reg[k] = emit(operands[k], prog);
     shader::GpuTexOp op{};
     op.map = glm::vec4(x.su, x.sv, x.du, x.dv);
+    // Texture space ← world: the rows of the affine part (glm is column-major).
+    const glm::mat4& m = x.textureFromWorld;
+    op.toTexX = glm::vec4(m[0][0], m[1][0], m[2][0], m[3][0]);
+    op.toTexY = glm::vec4(m[0][1], m[1][1], m[2][1], m[3][1]);
+    op.toTexZ = glm::vec4(m[0][2], m[1][2], m[2][2], m[3][2]);
+    op.planeS = glm::vec4(x.kind == TextureKind::DirectionMix ? x.direction : x.v1, 0.0f);
+    op.planeT = glm::vec4(x.v2, 0.0f);
+    switch (x.mapping) {
+        case TextureMapping::UV: op.mapping.x = TR_TEX_MAP_UV; break;
+        case TextureMapping::Spherical: op.mapping.x = TR_TEX_MAP_SPHERICAL; break;
+        case TextureMapping::Cylindrical: op.mapping.x = TR_TEX_MAP_CYLINDRICAL; break;
+        case TextureMapping::Planar: op.mapping.x = TR_TEX_MAP_PLANAR; break;
+        case TextureMapping::Point3D: op.mapping.x = TR_TEX_MAP_3D; break;
+    }
+    op.mapping.y = std::uint32_t(x.octaves);
     switch (x.kind) {
         case TextureKind::Constant:
             op.op = glm::uvec4(TR_TEX_CONSTANT, 0u, 0u, 0u);
@@ -56,11 +73,39 @@ std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& 
         case TextureKind::Scale: op.op = glm::uvec4(TR_TEX_SCALE, reg[0], reg[1], 0u); break;
         case TextureKind::Mix: op.op = glm::uvec4(TR_TEX_MIX, reg[0], reg[1], reg[2]); break;
         case TextureKind::Sqrt: op.op = glm::uvec4(TR_TEX_SQRT, reg[0], 0u, 0u); break;
+        case TextureKind::DirectionMix: op.op = glm::uvec4(TR_TEX_DIRECTION_MIX, reg[0], reg[1], 0u); break;
+        case TextureKind::Dots:
+            op.op = glm::uvec4(TR_TEX_DOTS, reg[0], reg[1], 0u);
+            op.image.x = noiseTable();
+            break;
+        case TextureKind::FBm:
+        case TextureKind::Wrinkled:
+        case TextureKind::Windy:
+            op.op = glm::uvec4(x.kind == TextureKind::FBm        ? TR_TEX_FBM
+                               : x.kind == TextureKind::Wrinkled ? TR_TEX_WRINKLED
+                                                                 : TR_TEX_WINDY,
+                               0u, 0u, 0u);
+            op.value = glm::vec4(x.omega, 0.0f, 0.0f, 0.0f);
+            op.image.x = noiseTable();
+            break;
     }
     op.value = noDenormal(op.value);
     op.map = noDenormal(op.map);
+    op.toTexX = noDenormal(op.toTexX);
+    op.toTexY = noDenormal(op.toTexY);
+    op.toTexZ = noDenormal(op.toTexZ);
+    op.planeS = noDenormal(op.planeS);
+    op.planeT = noDenormal(op.planeT);
     prog.push_back(op);
     return std::uint32_t(prog.size()) - 1u;
+}
+
+std::uint32_t TextureProgramBuilder::noiseTable() {
+    if (!noiseTable_) {
+        noiseTable_ = std::uint32_t(texels.size());
+        for (std::uint8_t v : perlinPermutation()) texels.push_back(float(v));
+    }
+    return *noiseTable_;
 }
 
 glm::uvec2 TextureProgramBuilder::program(int t, const std::string& user) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "scene/scene.h"
@@ -27,10 +28,13 @@ public:
 
 private:
     std::uint32_t emit(int t, std::vector<shader::GpuTexOp>& prog);
+    // Where Perlin's permutation lies in texels (appended on first use).
+    std::uint32_t noiseTable();
 
     const Scene& scene_;
     std::map<int, glm::uvec2> programs_;
-    std::map<int, glm::uvec3> images_;  // image texture → (first texel float, width, height)
+    std::map<int, glm::uvec3> images_;
+    std::optional<std::uint32_t> noiseTable_;  // image texture → (first texel float, width, height)
 };
 
 // Reads every image texture (the errors buildGpuScene would give), for `kdar info`.

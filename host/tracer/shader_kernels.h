@@ -39,6 +39,7 @@ struct BvhKernel {
 // texture.h and alpha.h read buffers, so each kernel struct needs its own
 // copy: the ShadingKernel below includes them again (an area light's alpha).
 #undef KDAR_TRACER_TEXTURE_H
+#undef KDAR_TRACER_NOISE_H
 #undef KDAR_TRACER_ALPHA_H
 
 template <class Tracer>

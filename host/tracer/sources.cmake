@@ -6,6 +6,7 @@ target_sources(kdar_host PRIVATE
   tracer/gpu_scene.cpp
   tracer/gpu_textures.cpp
   tracer/image_lights.cpp
+  tracer/perlin.cpp
   tracer/png_raw.cpp
   tracer/scene_integrand.cpp
   tracer/synthetic_scene.cpp

@@ -39,7 +39,9 @@ KDAR_FN float trAlphaAt(uint inst, uint tri, float b1, float b2, vec3 po) {
     } else {
         uv = trTriangleUvAt(kdarTriangles[tri].uv01, kdarTriangles[tri].uv2, b1, b2);
     }
-    return trEvalTexture(TR_ALPHA_FIRST(program), TR_ALPHA_COUNT(program), uv).x;
+    // uv-mapped textures only (the host refuses others): no point or normal.
+    return trEvalTexture(TR_ALPHA_FIRST(program), TR_ALPHA_COUNT(program),
+                         trTexCtx(uv, vec3(0.0f, 0.0f, 0.0f), vec3(0.0f, 0.0f, 0.0f))).x;
 }
 
 // Whether instance inst's alpha mask ignores its hit: triangle tri at

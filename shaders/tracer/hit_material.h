@@ -27,7 +27,7 @@ KDAR_FN float trClamp01(float x) { return x > 0.0f ? min(x, 1.0f) : 0.0f; }
 // Material kind.z is chosen with probability 1 − amount, kind.w with amount;
 // a textured amount (tex2.xy) is evaluated at the hit, clamped to [0, 1] as
 // pbrt's MixMaterial does (amount ≤ 0: the first, ≥ 1: the second).
-KDAR_FN uint trResolveMaterial(uint m, float u, TrHit hit, vec3 p, float time) {
+KDAR_FN uint trResolveMaterial(uint m, float u, TrHit hit, vec3 p, vec3 ng, float time) {
     PRECISE float r = u;
     bool haveUv = false;
     vec2 uv = vec2(0.0f, 0.0f);
@@ -37,7 +37,7 @@ KDAR_FN uint trResolveMaterial(uint m, float u, TrHit hit, vec3 p, float time) {
         if (kdarMaterials[m].tex2.y != 0u) {
             if (!haveUv) uv = trSurfaceUv(hit, p, time);
             haveUv = true;
-            amount = trClamp01(trEvalTexture(kdarMaterials[m].tex2.x, kdarMaterials[m].tex2.y, uv).x);
+            amount = trClamp01(trEvalTexture(kdarMaterials[m].tex2.x, kdarMaterials[m].tex2.y, trTexCtx(uv, p, ng)).x);
             if (amount < 1.17549435e-38f) amount = 0.0f;  // no denormal divides r
         }
         if (r < amount) {
@@ -63,10 +63,10 @@ KDAR_FN float trClampAlpha(float a) { return a > TR_MIN_ALPHA ? min(a, 1.0f) : T
 // k = 2√r / √(1 − r), r ≤ 0.9999; a coated conductor's relative to its coat,
 // as the host's conductorIndex); roughness alphas by trAlphaIsSmooth /
 // trClampAlpha.
-KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, float time) {
+KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, vec3 ng, float time) {
     GpuMaterial mat = kdarMaterials[m];
     if (mat.tex.y == 0u && mat.tex.w == 0u && mat.tex2.y == 0u && mat.tex2.w == 0u) return mat;
-    vec2 uv = trSurfaceUv(hit, p, time);
+    TrTexCtx uv = trTexCtx(trSurfaceUv(hit, p, time), p, ng);
     bool conductor = mat.kind.x == TR_MAT_CONDUCTOR || mat.kind.x == TR_MAT_COATED_CONDUCTOR;
     if (mat.tex.y != 0u) {
         vec3 t = trEvalTexture(mat.tex.x, mat.tex.y, uv);
@@ -116,7 +116,8 @@ KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, float time) {
 // both are given) gives a hit of unperturbed shading normal ns, turned to ng's
 // side. Its textures are looked up in one loop (one copy of the texture code
 // in the kernel): the displacement d at the hit's (u, v) and at (u + du, v),
-// (u, v + dv), or the map's value.
+// (u, v + dv) (the point moved by du·dpdu, dv·dpdv alike, as pbrt's shifted
+// contexts), or the map's value.
 //
 // Bump: dpdu' = dpdu + (d(u + du) − d)/du · ns + d · dndu (v alike), the
 // normal normalize(dpdu' × dpdv'): that of the surface p + d·ns to first order
@@ -139,7 +140,8 @@ KDAR_FN vec3 trPerturbedNormal(GpuMaterial m, TrHit hit, vec3 p, float time, vec
     vec3 value[3];
     for (uint i = 0u; i < (mapped ? 1u : 3u); i = i + 1u) {
         PRECISE vec2 at = vec2(i == 1u ? uv.x + TR_BUMP_DELTA : uv.x, i == 2u ? uv.y + TR_BUMP_DELTA : uv.y);
-        value[i] = trEvalTexture(mapped ? m.tex3.z : m.tex3.x, mapped ? m.tex3.w : m.tex3.y, at);
+        PRECISE vec3 pAt = i == 1u ? p + dpdu * TR_BUMP_DELTA : (i == 2u ? p + dpdv * TR_BUMP_DELTA : p);
+        value[i] = trEvalTexture(mapped ? m.tex3.z : m.tex3.x, mapped ? m.tex3.w : m.tex3.y, trTexCtx(at, pAt, ng));
     }
     PRECISE vec3 n;
     if (mapped) {

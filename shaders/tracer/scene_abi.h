@@ -62,6 +62,17 @@
 #define TR_TEX_SCALE 3u         // operands y × z
 #define TR_TEX_MIX 4u           // operands y·(1 − a) + z·a, a = operand w's first channel
 #define TR_TEX_SQRT 5u          // sqrt(max(operand y, 0)): pbrt's RoughnessToAlpha
+#define TR_TEX_DIRECTION_MIX 6u // operands y·|n·dir| + z·(1 − |n·dir|), dir = planeS.xyz (unit, world)
+#define TR_TEX_DOTS 7u          // operands y (outside the dots), z (inside); image.x the noise table
+#define TR_TEX_FBM 8u           // pbrt's FBm at the texture-space point: value.x ω, mapping.y octaves,
+#define TR_TEX_WRINKLED 9u      // Turbulence alike; windy: none (image.x the noise table: noise.h)
+#define TR_TEX_WINDY 10u
+// GpuTexOp::mapping.x: how image, checkerboard and dots ops find (s, t) (texture.h).
+#define TR_TEX_MAP_UV 0u           // (map.x·u + map.z, map.y·v + map.w)
+#define TR_TEX_MAP_SPHERICAL 1u    // of the texture-space point (toTexX..Z)
+#define TR_TEX_MAP_CYLINDRICAL 2u
+#define TR_TEX_MAP_PLANAR 3u       // (map.z + q·planeS, map.w + q·planeT)
+#define TR_TEX_MAP_3D 4u           // a 3D checkerboard: the texture-space point itself
 #define TR_TEX_WRAP_REPEAT 0u
 #define TR_TEX_WRAP_BLACK 1u
 #define TR_TEX_WRAP_CLAMP 2u
@@ -146,8 +157,15 @@ struct GpuMaterial {
 struct GpuTexOp {
     uvec4 op;     // x: TR_TEX_*, y, z, w: operand registers
     vec4 value;   // constant: rgb; image: x the scale, y 1 = invert (1 − v), z 1 = a float image (no clamp at 0)
-    vec4 map;     // image, checkerboard: (s, t) = (x·u + z, y·v + w)
-    uvec4 image;  // image: x first float in kdarImages (rgb texels, rows top first), y width, z height, w wrap
+    vec4 map;     // image, checkerboard, dots: the uv mapping (s, t) = (x·u + z, y·v + w); planar: z, w the deltas
+    uvec4 image;  // image: x first float in kdarImages (rgb texels, rows top first), y width, z height, w wrap;
+                  // dots, fbm, wrinkled, windy: x first of the 256 floats of Perlin's permutation
+    vec4 toTexX;  // texture space ← world: rows of an affine map (spherical, cylindrical, planar, 3D)
+    vec4 toTexY;
+    vec4 toTexZ;
+    vec4 planeS;  // planar: xyz v1 (s); directionmix: xyz the unit direction
+    vec4 planeT;  // planar: xyz v2 (t)
+    uvec4 mapping;  // x: TR_TEX_MAP_*; y: fbm, wrinkled: octaves
 };
 
 struct GpuLight {
@@ -196,7 +214,7 @@ static_assert(sizeof(GpuInstance) == 22 * 16, "GpuInstance std430 size");
 static_assert(sizeof(GpuBvhNode) == 48, "GpuBvhNode std430 size");
 static_assert(sizeof(GpuTriangle) == 96, "GpuTriangle std430 size");
 static_assert(sizeof(GpuMaterial) == 144, "GpuMaterial std430 size");
-static_assert(sizeof(GpuTexOp) == 64, "GpuTexOp std430 size");
+static_assert(sizeof(GpuTexOp) == 160, "GpuTexOp std430 size");
 static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
 static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");
 static_assert(sizeof(GpuCamera) == 23 * 16, "GpuCamera std430 size");

@@ -371,8 +371,8 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
         uint k = TR_RNG_PATH + 8u * depth;
         uint mi = kdarInstances[inst].shade.x;
         if (kdarMaterials[mi].kind.x == TR_MAT_MIX)
-            mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u), hit, p, time);
-        GpuMaterial m = trShadingMaterial(mi, hit, p, time);
+            mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u), hit, p, ng, time);
+        GpuMaterial m = trShadingMaterial(mi, hit, p, ng, time);
         // A normal map or bump mapping moves the shading normal (and so the
         // BSDF's side and frame).
         if (m.tex3.w != 0u || m.tex3.y != 0u) {

@@ -1,6 +1,7 @@
 // texture.h — texture programs (pbrt-v4's imagemap, checkerboard, scale, mix,
-// constant; and the square root by which a textured roughness becomes an
-// alpha) evaluated at a surface point's (u, v).
+// constant, directionmix, dots, fbm, wrinkled, windy; and the square root by
+// which a textured roughness becomes an alpha) evaluated at a surface point
+// (TrTexCtx: its (u, v), its world point, its geometric normal).
 //
 // The host flattens each material's texture tree into a program of at most
 // TR_TEX_REGISTERS ops (GpuTexOp, scene_abi.h): op i writes register i from
@@ -20,6 +21,46 @@
 #include "../prelude.h"
 #include "scene_abi.h"
 #include "tmath.h"
+#include "noise.h"
+
+// Where a texture is evaluated: the surface's (u, v), world point and
+// geometric normal (either side). Alpha masks pass p = n = 0 (the host allows
+// them uv-mapped textures only).
+struct TrTexCtx {
+    vec2 uv;
+    vec3 p;
+    vec3 n;
+};
+
+KDAR_FN TrTexCtx trTexCtx(vec2 uv, vec3 p, vec3 n) {
+    TrTexCtx c;
+    c.uv = uv;
+    c.p = p;
+    c.n = n;
+    return c;
+}
+
+// p in op o's texture space (the rows toTexX..Z of an affine map).
+KDAR_FN PRECISE vec3 trTexPoint(GpuTexOp o, vec3 p) {
+    return vec3(trDot(trXyz(o.toTexX), p) + o.toTexX.w, trDot(trXyz(o.toTexY), p) + o.toTexY.w,
+                trDot(trXyz(o.toTexZ), p) + o.toTexZ.w);
+}
+
+// pbrt-v4's TextureMapping2D of op o at c (texture.h's header).
+KDAR_FN PRECISE vec2 trTexMap2D(GpuTexOp o, TrTexCtx c) {
+    uint mapping = o.mapping.x;
+    if (mapping == TR_TEX_MAP_UV) return vec2(o.map.x * c.uv.x + o.map.z, o.map.y * c.uv.y + o.map.w);
+    PRECISE vec3 q = trTexPoint(o, c.p);
+    if (mapping == TR_TEX_MAP_PLANAR)
+        return vec2(o.map.z + trDot(q, trXyz(o.planeS)), o.map.w + trDot(q, trXyz(o.planeT)));
+    PRECISE float phi = trAngleTurns(q.x, q.y);  // atan2(y, x) in turns, [0, 1]
+    if (mapping == TR_TEX_MAP_CYLINDRICAL)        // (π + atan2(y, x))/2π: atan2 in (−π, π]
+        return vec2(phi > 0.5f ? phi - 0.5f : phi + 0.5f, q.z);
+    // Spherical: θ/π of the direction from the origin, φ/2π in [0, 1) (0 at the origin).
+    if (phi >= 1.0f) phi = 0.0f;
+    PRECISE float rho = sqrt(q.x * q.x + q.y * q.y);
+    return vec2(2.0f * trAngleTurns(q.z, rho), phi);
+}
 
 // A texture coordinate reduced to where the wrap mode can still tell values
 // apart: repeat → [0, 1); black and clamp → [−1, 2] (beyond one texture width
@@ -82,19 +123,40 @@ KDAR_FN bool trCheckerOdd(float s, float t) {
     return halfF != floor(halfF);
 }
 
-// The value of the texture program [first, first + count) at (u, v).
-KDAR_FN vec3 trEvalTexture(uint first, uint count, vec2 uv) {
+// The odd cells of a 3D checkerboard: floor(x) + floor(y) + floor(z) odd.
+KDAR_FN bool trChecker3DOdd(vec3 q) {
+    PRECISE float x = abs(q.x) < 3.0e38f ? q.x : 0.0f;
+    PRECISE float y = abs(q.y) < 3.0e38f ? q.y : 0.0f;
+    PRECISE float z = abs(q.z) < 3.0e38f ? q.z : 0.0f;
+    PRECISE float f = (floor(x) + floor(y)) + floor(z);
+    PRECISE float halfF = f * 0.5f;
+    return halfF != floor(halfF);
+}
+
+// The value of the texture program [first, first + count) at c.
+KDAR_FN vec3 trEvalTexture(uint first, uint count, TrTexCtx c) {
     vec3 reg[TR_TEX_REGISTERS];
     uint n = min(count, TR_TEX_REGISTERS);
     for (uint i = 0u; i < n; i = i + 1u) {
         GpuTexOp o = kdarTexOps[first + i];
         uint kind = o.op.x;
         PRECISE vec3 v = trXyz(o.value);
-        if (kind == TR_TEX_IMAGE || kind == TR_TEX_CHECKERBOARD) {
-            PRECISE float s = o.map.x * uv.x + o.map.z;
-            PRECISE float t = o.map.y * uv.y + o.map.w;
-            if (kind == TR_TEX_IMAGE) v = trTexImage(o, s, t);
-            else v = trCheckerOdd(s, t) ? reg[o.op.z] : reg[o.op.y];
+        if (kind == TR_TEX_CHECKERBOARD && o.mapping.x == TR_TEX_MAP_3D) {
+            v = trChecker3DOdd(trTexPoint(o, c.p)) ? reg[o.op.z] : reg[o.op.y];
+        } else if (kind == TR_TEX_IMAGE || kind == TR_TEX_CHECKERBOARD || kind == TR_TEX_DOTS) {
+            PRECISE vec2 st = trTexMap2D(o, c);
+            if (kind == TR_TEX_IMAGE) v = trTexImage(o, st.x, st.y);
+            else if (kind == TR_TEX_DOTS) v = trInsidePolkaDot(o.image.x, st.x, st.y) ? reg[o.op.z] : reg[o.op.y];
+            else v = trCheckerOdd(st.x, st.y) ? reg[o.op.z] : reg[o.op.y];
+        } else if (kind == TR_TEX_FBM || kind == TR_TEX_WRINKLED || kind == TR_TEX_WINDY) {
+            PRECISE vec3 q = trTexPoint(o, c.p);
+            PRECISE float f = kind == TR_TEX_WINDY ? trWindy(o.image.x, q)
+                                                   : trFractalNoise(o.image.x, q, o.value.x, o.mapping.y,
+                                                                    kind == TR_TEX_WRINKLED);
+            v = vec3(f, f, f);
+        } else if (kind == TR_TEX_DIRECTION_MIX) {
+            PRECISE float a = abs(trDot(c.n, trXyz(o.planeS)));
+            v = reg[o.op.y] * a + reg[o.op.z] * (1.0f - a);
         } else if (kind == TR_TEX_SCALE) {
             v = reg[o.op.y] * reg[o.op.z];
         } else if (kind == TR_TEX_MIX) {
