@@ -138,8 +138,8 @@ TEST(PbrtErrors, UnsupportedTypes) {
                 {"bad.pbrt:2:", "the portal takes 4 points (a quadrilateral), got 3"});
     expectError(W + "LightSource \"infinite\" \"string filename\" \"sky.exr\" \"point3 portal\" [0 0 0 1 0 0 2 0 0 3 0 0]\n",
                 {"bad.pbrt:2:", "collinear"});
-    expectError(W + "LightSource \"infinite\" \"rgb L\" [1 1 1] \"point3 portal\" [0 0 0 1 0 0 1 1 0 0 1 0]\n",
-                {"bad.pbrt:2:", "unsupported parameter \"point3 portal\"", "a portal goes with an image map"});
+    expectError(W + "LightSource \"infinite\" \"rgb L\" [1 1 1] \"point3 portal\" [0 0 0 1 0 0 1 1 0]\n",
+                {"bad.pbrt:2:", "the portal takes 4 points (a quadrilateral), got 3"});
     expectError(W + "Material \"diffuse\" \"texture reflectance\" \"checks\"\n", {"bad.pbrt:2:20:", "texture"});
 }
 

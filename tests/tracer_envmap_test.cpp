@@ -222,12 +222,14 @@ TEST(TracerEnvMap, NegativeTexelsAreClampedToZero) {
 // in front of the portal quad. A uniform map of radiance 1 behind a portal
 // facing +x: a camera looking along +x sees 1, along −x sees 0; a floor of
 // reflectance ½ facing +z receives E = ∫ over the quarter sphere z > 0, x > 0
-// of cos θ = π/2, so its radiance is ½ / π · π/2 = 1/4.
+// of cos θ = π/2, so its radiance is ½ / π · π/2 = 1/4. A constant "L" with
+// a portal (no map: pbrt-v4 makes it a 1 × 1 map) behaves the same.
 TEST(TracerEnvMap, APortalLetsLightInOnlyFromTheDirectionsInFrontOfIt) {
     test::TempDir dir("kdar-env");
     writeMap(dir.file("one.exr"), 8, [](int, int) { return glm::vec3(1.0f); });
-    const std::string portal = "LightSource \"infinite\" \"string filename\" \"one.exr\" "
-                               "\"point3 portal\" [2 0 0  2 0 1  2 1 1  2 1 0]\n";
+    for (const std::string light : {"LightSource \"infinite\" \"string filename\" \"one.exr\" ",
+                                    "LightSource \"infinite\" \"rgb L\" [2 2 2] \"float scale\" 0.5 "}) {
+    const std::string portal = light + "\"point3 portal\" [2 0 0  2 0 1  2 1 1  2 1 0]\n";
     auto view = [&](const std::string& lookAt) {
         return lookAt + "Camera \"perspective\" \"float fov\" 10\n"
                         "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4\nWorldBegin\n" + portal;
@@ -249,7 +251,8 @@ TEST(TracerEnvMap, APortalLetsLightInOnlyFromTheDirectionsInFrontOfIt) {
         // Uniform map sampling: each sample is ½/π · cos θ · 4π = 2 cos θ where it
         // lands in the quarter sphere (probability ¼), else 0: mean ¼, mean
         // square 1/3, sd 0.52.
-        EXPECT_NEAR(lit.image.rgb[1], 0.25, 4.0 * 0.52 / std::sqrt(double(spp)));
+        EXPECT_NEAR(lit.image.rgb[1], 0.25, 4.0 * 0.52 / std::sqrt(double(spp))) << light;
+    }
     }
 }
 

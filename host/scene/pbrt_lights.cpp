@@ -187,9 +187,13 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         if (!(len > 0.0f)) fail(at, params.context() + ": 'from' and 'to' must differ");
         light.radiance = scaledEmission(L, scale, "L", params, at);
         light.direction = d / len;
-    } else if (type == "infinite" && params.has("filename")) {
+    } else if (type == "infinite" && (params.has("filename") || params.has("portal"))) {
         light.kind = LightKind::ImageInfinite;
-        if (params.has("L")) fail(params.where("L", at), params.context() + ": give either \"L\" or \"filename\", not both");
+        // pbrt-v4: a constant "L" with a portal becomes a portal light of a 1 × 1
+        // image of L's RGB (lights.cpp), so the portal applies to it too.
+        light.uniformMap = !params.has("filename");
+        if (!light.uniformMap && params.has("L"))
+            fail(params.where("L", at), params.context() + ": give either \"L\" or \"filename\", not both");
         // pbrt-v4's PortalImageInfiniteLight: the map's light comes only from
         // the directions in front of the portal quad p0 p1 p2 p3 (its frame's z,
         // p03 × p01, the points in the light's space). kdar keeps that
@@ -217,8 +221,12 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         const float scale = params.getFloat("scale", 1.0f);
         if (const Param* q = params.consume("illuminance"))
             ctx.approximate(q->loc, params.context() + ": 'illuminance' ignored (the map is used at its own scale)");
-        light.filename = lightImageFile(ctx, params, at, true);
-        light.radiance = glm::vec3(scale);
+        if (light.uniformMap) {
+            light.radiance = scaledEmission(emissionParam(ctx, params, "L", at), scale, "L", params, at);
+        } else {
+            light.filename = lightImageFile(ctx, params, at, true);
+            light.radiance = glm::vec3(scale);
+        }
         light.lightToWorld = m;
         requireInvertible(m, params, at, "orient an environment map");
     } else if (type == "infinite") {

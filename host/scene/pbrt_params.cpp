@@ -341,19 +341,9 @@ const Param* ParamList::consume(const std::string& name) {
     return nullptr;
 }
 
-// pbrt-v4 parameters kdar knows but does not implement: reported as
-// unsupported (what the feature is), not as unknown (which reads like a typo).
-constexpr std::pair<const char*, const char*> kUnsupportedParams[] = {
-    {"portal", "portal for a constant infinite light (a portal goes with an image map, \"string filename\")"},
-};
-
 void ParamList::finish() const {
     for (const Param& p : params_) {
         if (p.used) continue;
-        for (const auto& [name, feature] : kUnsupportedParams)
-            if (p.name == name)
-                fail(p.loc, "unsupported parameter " + quoted(p) + " for " + context_ + ": kdar has no " + feature +
-                                " (docs/scene-format.md)");
         fail(p.loc, "unknown parameter " + quoted(p) + " for " + context_ + didYouMean(p.name, asked_));
     }
 }

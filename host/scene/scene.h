@@ -282,6 +282,9 @@ struct Light {
     // w · portalNormal > 0 (world space; the portal frame's z, p03 × p01).
     bool hasPortal = false;
     glm::vec3 portalNormal{0.0f, 0.0f, 1.0f};
+    // ImageInfinite made of a constant "L" with a portal (no filename): pbrt-v4
+    // makes a 1 × 1 image of L's RGB; radiance then holds L × scale.
+    bool uniformMap = false;
     float power = -1.0f;                   // Goniometric, Projection: pbrt's "power"
     float fovDegrees = 90.0f;              // Projection: the image's field of view (its shorter axis)
     std::string where;

@@ -95,10 +95,15 @@ Box worldBoundOverMotion(const shader::GpuMotion& g, const glm::vec3& lo, const 
 // layout of scene_abi.h (kdarImages); its GpuLight points at them.
 shader::GpuLight appendEnvironmentMap(const Light& l, std::vector<float>& data) {
     Image img;
-    try {
-        img = readExr(l.filename);
-    } catch (const Error& e) {
-        throw Error(l.where + ": LightSource \"infinite\": " + e.what());
+    if (l.uniformMap) {  // a constant L with a portal: one texel of 1, times radiance (L × scale)
+        img = Image(1, 1);
+        img.rgb = {1.0f, 1.0f, 1.0f};
+    } else {
+        try {
+            img = readExr(l.filename);
+        } catch (const Error& e) {
+            throw Error(l.where + ": LightSource \"infinite\": " + e.what());
+        }
     }
     if (img.width != img.height)
         throw Error(fmt::format("{}: LightSource \"infinite\": {} is {}x{}, not square: pbrt-v4's image infinite "
