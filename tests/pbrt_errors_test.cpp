@@ -89,7 +89,8 @@ TEST(PbrtErrors, UnknownAndUnsupportedDirectives) {
     expectError(W + "Frobnicate 1 2 3\n", {"bad.pbrt:2:1:", "unknown directive 'Frobnicate'"});
     expectError(W + "MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"\n", {"bad.pbrt:2:1:", "unsupported directive 'MakeNamedMedium'"});
     expectError(W + "Texture \"t\" \"spectrum\" \"imagemap\"\n", {"bad.pbrt:2:1:", "imagemap needs a \"string filename\""});
-    expectError(W + "Texture \"t\" \"spectrum\" \"marble\"\n", {"bad.pbrt:2:1:", "unsupported texture class \"marble\""});
+    expectError(W + "Texture \"t\" \"spectrum\" \"bilerp\"\n", {"bad.pbrt:2:1:", "unsupported texture class \"bilerp\""});
+    expectError(W + "Texture \"t\" \"float\" \"marble\"\n", {"bad.pbrt:2:1:", "\"marble\" is a spectrum texture"});
     expectError(W + "Texture \"t\" \"spectrum\" \"fbm\"\n", {"bad.pbrt:2:1:", "\"fbm\" is a float texture in pbrt-v4"});
     expectError(W + "Texture \"t\" \"float\" \"wrinkle\"\n", {"bad.pbrt:2:1:", "unknown texture class \"wrinkle\"",
                                                              "did you mean 'wrinkled'"});
@@ -175,7 +176,12 @@ TEST(PbrtErrors, ScopesAndBlocks) {
     expectError("Shape \"sphere\"\n", {"bad.pbrt:1:1:", "only allowed after WorldBegin"});
     expectError(W + "Camera \"perspective\"\n", {"bad.pbrt:2:1:", "only allowed before WorldBegin"});
     expectError("Camera \"perspective\"\n", {"bad.pbrt", "no WorldBegin"});
-    expectError(W + "NamedMaterial \"ghost\"\n", {"bad.pbrt:2:1:", "unknown material \"ghost\""});
+    expectError(W + "NamedMaterial \"ghost\"\nShape \"sphere\"\n", {"bad.pbrt:2:1:", "unknown material \"ghost\""});
+    // A NamedMaterial that no shape shades with is not an error (as in pbrt-v4,
+    // which looks names up when it makes a shape's material: watercolor's "BG").
+    EXPECT_NO_THROW((void)parseSceneString(W + "Shape \"sphere\"\nAttributeBegin\nNamedMaterial \"ghost2\"\nAttributeEnd\n"
+                                                "NamedMaterial \"ghost\"\n",
+                                            "ok.pbrt"));
     expectError(W + "CoordSysTransform \"nowhere\"\n", {"bad.pbrt:2:1:", "\"nowhere\""});
     expectError(W + "ActiveTransform Sometimes\n", {"bad.pbrt:2:17:", "'Sometimes'"});
     expectError("LookAt 0 0 0  0 0 1  0 0 1\n" + W, {"bad.pbrt:1:1:", "LookAt"});

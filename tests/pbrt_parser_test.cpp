@@ -375,6 +375,25 @@ TEST(PbrtParser, SphereRadiusAndSingleValueWithoutBrackets) {
     EXPECT_FLOAT_EQ(s.shapes[0].radius, 3.5f);
 }
 
+// pbrt-v4 takes the first of two parameters of one name and type (the later
+// is shadowed: villa of the public collection gives a roughness twice); of
+// two types the lookup would be ambiguous here, so that stays an error.
+TEST(PbrtParser, ARepeatedParameterTakesTheFirstValueAsPbrt) {
+    Scene s = parse("WorldBegin\nMaterial \"diffuse\" \"rgb reflectance\" [0.2 0.3 0.4] \"rgb reflectance\" [0.9 0.9 0.9]\n"
+                    "Shape \"sphere\" \"float radius\" 2 \"float radius\" 5\n");
+    ASSERT_EQ(s.shapes.size(), 1u);
+    EXPECT_FLOAT_EQ(s.shapes[0].radius, 2.0f);
+    EXPECT_FLOAT_EQ(s.materials[size_t(s.shapes[0].material)].reflectance.y, 0.3f);
+    try {
+        (void)parse("WorldBegin\nShape \"sphere\" \"float radius\" 2 \"integer radius\" 5\n");
+        ADD_FAILURE() << "two types of one name were accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("test.pbrt:2:33: Shape \"sphere\": parameter 'radius' is given twice, as float and integer"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 TEST(PbrtParser, StringsHonourEscapesAndCommentsEndAtNewline) {
     Scene s = parse("Film \"rgb\" \"string filename\" \"a\\\"b.exr\" # \"string filename\" \"x\"\nWorldBegin\n");
     EXPECT_EQ(s.film.filename, "a\"b.exr");

@@ -86,7 +86,7 @@ struct TextureKernel {
     glm::vec3 eval(const shader::GpuTexOp& op, glm::vec2 uv, glm::vec3 p, glm::vec3 n) {
         ops = {op};
         k.kdarTexOps = ops.data();
-        return k.trEvalTexture(0u, 1u, k.trTexCtx(uv, p, n));
+        return k.trEvalTexture(0u, 1u, k.trTexCtx(uv, p, n), true);
     }
 };
 
@@ -157,6 +157,46 @@ TEST(TextureNoise, FbmWrinkledAndWindyArePbrtsSumsOfOctaves) {
     op.toTexX.w = 0.5f;
     EXPECT_NEAR(t.eval(op, glm::vec2(0), glm::vec3(2, 3, 4), glm::vec3(0)).x, refNoise(2.5, 3, 4), 1e-6);
     EXPECT_NE(refNoise(2.5, 3, 4), 0.0);
+}
+
+// pbrt-v4's MarbleTexture, in double: sin of the fbm-perturbed height, then
+// 1.5 × a cubic Bézier (de Casteljau) through four of its nine colours.
+glm::dvec3 refMarble(glm::dvec3 p, double omega, int octaves, double scale, double variation) {
+    const glm::dvec3 c[9] = {{.58, .58, .6}, {.58, .58, .6}, {.58, .58, .6}, {.5, .5, .5},   {.6, .59, .58},
+                             {.58, .58, .6}, {.58, .58, .6}, {.2, .2, .33},  {.58, .58, .6}};
+    p *= scale;
+    const double m = p.y + variation * refFractal(p, omega, octaves, false);
+    double t = 0.5 + 0.5 * std::sin(m);
+    const int first = std::min(int(std::floor(t * 6)), 5);
+    t = t * 6 - first;
+    auto L = [t](glm::dvec3 a, glm::dvec3 b) { return (1 - t) * a + t * b; };
+    const glm::dvec3 c01 = L(c[first], c[first + 1]), c12 = L(c[first + 1], c[first + 2]),
+                     c23 = L(c[first + 2], c[first + 3]);
+    return 1.5 * L(L(c01, c12), L(c12, c23));
+}
+
+TEST(TextureNoise, MarbleIsPbrtsMarble) {
+    TextureKernel t;
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> U(-30.0f, 30.0f);
+    for (const auto& [omega, octaves, scale, variation] :
+         {std::tuple{0.5f, 8u, 1.0f, 0.2f}, std::tuple{0.7f, 3u, 4.0f, 1.5f}, std::tuple{0.5f, 0u, 0.3f, 0.0f}}) {
+        shader::GpuTexOp op = identityOp(TR_TEX_MARBLE);
+        op.value = glm::vec4(omega, scale, variation, 0.0f);
+        op.mapping.y = octaves;
+        double worst = 0.0, lo = 1.0, hi = 0.0;
+        for (int i = 0; i < 4000; ++i) {
+            const glm::vec3 p(U(rng), U(rng), U(rng));
+            const glm::dvec3 want = refMarble(glm::dvec3(p), omega, int(octaves), scale, variation);
+            const glm::vec3 got = t.eval(op, glm::vec2(0), p, glm::vec3(0));
+            for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(double(got[k]) - want[k]));
+            lo = std::min(lo, want.x);
+            hi = std::max(hi, want.x);
+        }
+        // sin's argument carries fbm's float error times the scale (up to ~1e-4 here).
+        EXPECT_LT(worst, 5e-4) << omega << " " << octaves << " " << scale << " " << variation;
+        EXPECT_GT(hi - lo, 0.2) << "the veins' colours are reached";
+    }
 }
 
 TEST(TextureMapping, SphericalCylindricalAndPlanarArePbrtsFormulas) {

@@ -272,6 +272,14 @@ TEST(TracerTexture, TexturedRoughnessReflectanceAndMixAmountAreThePointsMaterial
          "Material \"coatedconductor\" \"texture reflectance\" \"c\" \"float interface.eta\" 1.7 \"float interface.roughness\" 0.04",
          "Material \"coatedconductor\" \"rgb reflectance\" [0.9 0.5 0.2] \"float interface.eta\" 1.7 \"float interface.roughness\" 0.04",
          "Material \"coatedconductor\" \"rgb reflectance\" [0.3 0.3 0.8] \"float interface.eta\" 1.7 \"float interface.roughness\" 0.04"},
+        {"a coat's thickness over a diffuse base, a medium between", checker("t", "float", "0.02", "0.6"),
+         "Material \"coateddiffuse\" \"texture thickness\" \"t\" \"rgb albedo\" [0.8 0.5 0.3] \"float roughness\" 0.1",
+         "Material \"coateddiffuse\" \"float thickness\" 0.02 \"rgb albedo\" [0.8 0.5 0.3] \"float roughness\" 0.1",
+         "Material \"coateddiffuse\" \"float thickness\" 0.6 \"rgb albedo\" [0.8 0.5 0.3] \"float roughness\" 0.1"},
+        {"a coated conductor's thickness (0: no layer between, as a negative value is)", checker("t", "float", "-1", "0.3"),
+         "Material \"coatedconductor\" \"texture thickness\" \"t\" \"rgb albedo\" [0.5 0.5 0.5] \"float g\" 0.3",
+         "Material \"coatedconductor\" \"float thickness\" 0 \"rgb albedo\" [0.5 0.5 0.5] \"float g\" 0.3",
+         "Material \"coatedconductor\" \"float thickness\" 0.3 \"rgb albedo\" [0.5 0.5 0.5] \"float g\" 0.3"},
         {"a mix's amount: 0 the first material, 1 the second", mixDefs,
          "Material \"mix\" \"string materials\" [\"red\" \"metal\"] \"texture amount\" \"amt\"", "NamedMaterial \"red\"",
          "NamedMaterial \"metal\""},
@@ -548,9 +556,9 @@ TEST(TracerTexture, BadTexturesAreErrorsNamingWhatAndWhere) {
              {"scene.pbrt:4:", "no spectrum texture named \"wod\"", "did you mean 'wood'"});
     expectIn(errorOf(head + "Texture \"f\" \"float\" \"constant\"\nMaterial \"diffuse\" \"texture reflectance\" \"f\"\n", d),
              {"scene.pbrt:4:", "there is a float texture of that name"});
-    expectIn(errorOf(head + "Texture \"f\" \"float\" \"constant\"\nMaterial \"coateddiffuse\" \"texture thickness\" \"f\"\n",
+    expectIn(errorOf(head + "Texture \"f\" \"float\" \"constant\"\nMaterial \"coateddiffuse\" \"texture albedo\" \"f\"\n",
                      d),
-             {"scene.pbrt:4:", "'thickness' is a texture reference", "reflectance, transmittance and roughness"});
+             {"scene.pbrt:4:", "'albedo' is a texture reference", "reflectance, transmittance, roughness"});
     expectIn(errorOf(head + "Texture \"p\" \"spectrum\" \"imagemap\" \"string filename\" \"pic.jpg\"\n"
                             "Material \"diffuse\" \"texture reflectance\" \"p\"\nShape \"sphere\"\n",
                      d),

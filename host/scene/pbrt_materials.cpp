@@ -350,7 +350,18 @@ void addMixMaterial(Context& ctx, ParamList& params, const SourceLoc& at, Materi
 // (0.01), the walks' maxdepth (10) and nsamples (1), and the medium between
 // the layers (albedo, g).
 void layerParams(Context& ctx, ParamList& params, const SourceLoc& at, Material& m) {
-    m.thickness = params.getFloat("thickness", 0.01f);
+    // A textured thickness is evaluated at each hit (hit_material.h; negative
+    // values and NaN there are 0: no layer).
+    m.thicknessTexture = textureParam(ctx, params, "thickness", true);
+    if (m.thicknessTexture >= 0)
+        if (const auto values = textureValues(ctx.scene.textures, m.thicknessTexture))
+            for (float v : *values)
+                if (!(v >= 0.0f)) {
+                    ctx.approximate(params.where("thickness", at),
+                                    params.context() + ": textured thickness: negative values are taken as 0");
+                    break;
+                }
+    m.thickness = m.thicknessTexture >= 0 ? 0.01f : params.getFloat("thickness", 0.01f);
     if (!(m.thickness >= 0.0f) || !std::isfinite(m.thickness))
         fail(params.where("thickness", at), params.context() + ": 'thickness' must be finite and >= 0");
     const int depth = params.getInt("maxdepth", 10), samples = params.getInt("nsamples", 1);
@@ -487,11 +498,21 @@ void useNamedMaterial(Context& ctx, const std::string& name, const SourceLoc& at
 }
 
 void checkNamedMaterialsDefined(const Context& ctx) {
+    // A name never defined is an error where something would shade with it: a
+    // shape, or a mix (pbrt-v4 looks names up when it makes a shape's
+    // material; a NamedMaterial no shape follows is not an error there).
+    auto used = [&ctx](int slot) {
+        for (const Shape& shape : ctx.scene.shapes)
+            if (shape.material == slot) return true;
+        for (const Material& m : ctx.scene.materials)
+            if (m.kind == MaterialKind::Mix && (m.mixA == slot || m.mixB == slot)) return true;
+        return false;
+    };
     // The earliest use in the file order is reported (std::map orders by name).
     const PendingMaterial* first = nullptr;
     std::string firstName;
     for (const auto& [name, p] : ctx.pendingMaterials)
-        if (!first || p.slot < first->slot) first = &p, firstName = name;
+        if ((!first || p.slot < first->slot) && used(p.slot)) first = &p, firstName = name;
     if (!first) return;
     std::vector<std::string> known;
     for (const auto& [name, index] : ctx.namedMaterials) known.push_back(name);

@@ -109,8 +109,16 @@ ParamList parseParams(Lexer& lex, const std::string& context) {
         const TypeInfo* ti = lookupType(type);
         if (!ti) fail(decl.loc, context + ": unknown parameter type '" + type + "' in \"" + decl.text + "\"");
         p.type = ti->normalised;
-        for (const Param& q : params)
-            if (q.name == name) fail(decl.loc, context + ": parameter '" + name + "' is given twice");
+        // pbrt-v4 looks a parameter up by name and type and takes the first; a
+        // later one of the same type is shadowed (its ReportUnused allows it).
+        // The same name with another type would be ambiguous here: an error.
+        bool shadowed = false;
+        for (const Param& q : params) {
+            if (q.name != name) continue;
+            if (q.type != p.type)
+                fail(decl.loc, context + ": parameter '" + name + "' is given twice, as " + q.type + " and " + p.type);
+            shadowed = true;
+        }
 
         if (lex.peek().kind == TokKind::LBracket) {
             Token open = lex.next();
@@ -149,7 +157,7 @@ ParamList parseParams(Lexer& lex, const std::string& context) {
             fail(p.loc, "parameter " + quoted(p) + " needs a multiple of " + std::to_string(ti->tuple) +
                             " values, got " + std::to_string(n));
         }
-        params.push_back(std::move(p));
+        if (!shadowed) params.push_back(std::move(p));
     }
     return ParamList(std::move(params), context);
 }
@@ -179,7 +187,8 @@ Param* ParamList::find(const std::string& name, std::initializer_list<const char
         }
         if (p.type == "texture")
             fail(p.loc, context_ + ": parameter '" + name + "' is a texture reference; kdar takes textures for a "
-                                   "material's reflectance, transmittance and roughness and a mix's amount only");
+                                   "material's reflectance, transmittance, roughness, displacement and a coat's "
+                                   "thickness, a mix's amount and a shape's alpha only");
         fail(p.loc, context_ + ": parameter '" + name + "' must be of type " + allowed + ", not " + p.type);
     }
     return nullptr;

@@ -194,7 +194,7 @@ std::optional<std::vector<float>> textureValues(const std::vector<Texture>& text
     const Texture& x = textures[size_t(t)];
     if (x.kind == TextureKind::Constant) return std::vector<float>{x.value.x};
     if (x.kind == TextureKind::Image || x.kind == TextureKind::FBm || x.kind == TextureKind::Wrinkled ||
-        x.kind == TextureKind::Windy || x.kind == TextureKind::DirectionMix)
+        x.kind == TextureKind::Windy || x.kind == TextureKind::Marble || x.kind == TextureKind::DirectionMix)
         return std::nullopt;
     const auto a = textureValues(textures, x.a);
     if (!a) return std::nullopt;
@@ -285,15 +285,25 @@ void addTexture(Context& ctx, const std::string& name, const std::string& type, 
         t.kind = cls == "fbm" ? TextureKind::FBm : cls == "wrinkled" ? TextureKind::Wrinkled : TextureKind::Windy;
         if (cls != "windy") noiseParameters(params, at, t);
         t.textureFromWorld = textureSpace(ctx, at, params.context());
+    } else if (!isFloat && cls == "marble") {
+        t.kind = TextureKind::Marble;
+        noiseParameters(params, at, t);
+        t.marbleScale = params.getFloat("scale", 1.0f);
+        t.variation = params.getFloat("variation", 0.2f);
+        if (!std::isfinite(t.marbleScale) || !std::isfinite(t.variation))
+            fail(at, params.context() + ": 'scale' and 'variation' must be finite");
+        t.textureFromWorld = textureSpace(ctx, at, params.context());
+    } else if (isFloat && cls == "marble") {
+        fail(at, "Texture \"" + name + "\": \"marble\" is a spectrum texture in pbrt-v4 (declare it \"spectrum\")");
     } else if (!isFloat && (cls == "fbm" || cls == "wrinkled" || cls == "windy")) {
         fail(at, "Texture \"" + name + "\": \"" + cls + "\" is a float texture in pbrt-v4 (declare it \"float\")");
     } else {
-        static const std::vector<std::string> kClasses = {"imagemap", "checkerboard", "scale", "mix", "constant",
-                                                          "directionmix", "dots", "fbm", "wrinkled", "windy"};
-        const bool known = cls == "bilerp" || cls == "marble" || cls == "ptex";
+        static const std::vector<std::string> kClasses = {"imagemap", "checkerboard", "scale", "mix",    "constant",
+                                                          "directionmix", "dots", "fbm", "wrinkled", "windy", "marble"};
+        const bool known = cls == "bilerp" || cls == "ptex";
         fail(at, "Texture \"" + name + "\": " + (known ? "unsupported" : "unknown") + " texture class \"" + cls +
                      "\" (kdar supports imagemap, checkerboard, scale, mix, constant, directionmix, dots, fbm, "
-                     "wrinkled, windy)" +
+                     "wrinkled, windy, marble)" +
                      (known ? std::string() : didYouMean(cls, kClasses)));
     }
     for (int c = 0; c < 3; ++c)
@@ -345,7 +355,7 @@ const Texture* textureNeedingPoint(const std::vector<Texture>& textures, int t) 
     const Texture& x = textures[size_t(t)];
     const bool own = x.mapping != TextureMapping::UV || x.kind == TextureKind::FBm ||
                      x.kind == TextureKind::Wrinkled || x.kind == TextureKind::Windy ||
-                     x.kind == TextureKind::DirectionMix;
+                     x.kind == TextureKind::Marble || x.kind == TextureKind::DirectionMix;
     if (own) return &x;
     for (int c : {x.a, x.b, x.amount})
         if (c >= 0)

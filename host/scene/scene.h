@@ -147,6 +147,7 @@ struct Material {
     // Coated materials (pbrt-v4's LayeredBxDF, shaders/tracer/layered.h): the
     // layer's thickness and the random walks' bounces and count.
     float thickness = 0.01f;
+    int thicknessTexture = -1;  // coated: a float texture of the thickness, evaluated per hit (-1: none)
     int layerMaxDepth = 10, layerSamples = 1;
     glm::vec3 albedo{0.0f};  // the medium between the layers (0: none)
     float g = 0.0f;          // its Henyey–Greenstein asymmetry, in [−0.99, 0.99]
@@ -180,9 +181,10 @@ struct TriangleMesh {
 // Float textures are stored as grey RGB; every texture's value is RGB.
 // Sqrt (sqrt(max(a, 0))) is no pbrt class: pbrt's RoughnessToAlpha applied to a
 // textured roughness.
-// DirectionMix, Dots, FBm, Wrinkled and Windy are pbrt-v4's directionmix, dots,
-// fbm, wrinkled and windy (shaders/tracer/noise.h, texture.h).
-enum class TextureKind { Constant, Image, Checkerboard, Scale, Mix, Sqrt, DirectionMix, Dots, FBm, Wrinkled, Windy };
+// DirectionMix, Dots, FBm, Wrinkled, Windy and Marble are pbrt-v4's
+// directionmix, dots, fbm, wrinkled, windy and marble (shaders/tracer/noise.h,
+// texture.h).
+enum class TextureKind { Constant, Image, Checkerboard, Scale, Mix, Sqrt, DirectionMix, Dots, FBm, Wrinkled, Windy, Marble };
 // How a 2D texture (image, checkerboard, dots) finds (s, t): pbrt-v4's
 // "uv", "spherical", "cylindrical" and "planar" mappings; Point3D is a 3D
 // checkerboard's texture-space point.
@@ -208,12 +210,13 @@ struct Texture {
     float su = 1.0f, sv = 1.0f, du = 0.0f, dv = 0.0f;
     glm::vec3 v1{1.0f, 0.0f, 0.0f}, v2{0.0f, 1.0f, 0.0f};
     // Texture space from world space: the inverse of the CTM at the Texture
-    // directive (spherical, cylindrical, planar mappings; FBm, Wrinkled, Windy;
+    // directive (spherical, cylindrical, planar mappings; FBm, Wrinkled, Windy, Marble;
     // a 3D checkerboard).
     glm::mat4 textureFromWorld{1.0f};
     glm::vec3 direction{0.0f, 1.0f, 0.0f};  // DirectionMix: unit, world space (a weighs |n·direction|)
-    float omega = 0.5f;                     // FBm, Wrinkled: pbrt's "roughness"
-    int octaves = 8;                        // FBm, Wrinkled
+    float omega = 0.5f;                     // FBm, Wrinkled, Marble: pbrt's "roughness"
+    int octaves = 8;                        // FBm, Wrinkled, Marble
+    float marbleScale = 1.0f, variation = 0.2f;  // Marble
     // Image: the file (read when the scene is flattened, tracer/texture_images.cpp),
     // its encoding, the value's scale, then invert (1 − v). A float texture
     // reads the image's first channel.

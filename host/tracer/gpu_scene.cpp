@@ -272,6 +272,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         g.tex = glm::uvec4(program(m.reflectanceTexture), program(m.transmittanceTexture));
         g.tex2 = glm::uvec4(program(alphaOrAmount), program(m.baseRoughnessTexture));
         g.tex3 = glm::uvec4(program(m.displacementTexture), program(m.normalMapTexture));
+        g.tex4 = glm::uvec4(program(m.thicknessTexture), 0u, 0u);
         out.materials.push_back(g);
     }
     if (out.materials.empty()) out.materials.push_back(toGpuMaterial(Material{}));
@@ -527,7 +528,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         throw Error("the scene's environment maps and textures exceed 2^32 floats");
     for (shader::GpuTexOp& op : out.texOps)
         if (op.op.x == TR_TEX_IMAGE || op.op.x == TR_TEX_DOTS || op.op.x == TR_TEX_FBM ||
-            op.op.x == TR_TEX_WRINKLED || op.op.x == TR_TEX_WINDY)
+            op.op.x == TR_TEX_WRINKLED || op.op.x == TR_TEX_WINDY || op.op.x == TR_TEX_MARBLE)
             op.image.x += std::uint32_t(out.images.size());  // texels, Perlin's permutation
     out.images.insert(out.images.end(), texels.begin(), texels.end());
     if (out.texOps.empty()) out.texOps.push_back(shader::GpuTexOp{});

@@ -78,6 +78,11 @@ std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& 
             op.op = glm::uvec4(TR_TEX_DOTS, reg[0], reg[1], 0u);
             op.image.x = noiseTable();
             break;
+        case TextureKind::Marble:
+            op.op = glm::uvec4(TR_TEX_MARBLE, 0u, 0u, 0u);
+            op.value = glm::vec4(x.omega, x.marbleScale, x.variation, 0.0f);
+            op.image.x = noiseTable();
+            break;
         case TextureKind::FBm:
         case TextureKind::Wrinkled:
         case TextureKind::Windy:

@@ -39,9 +39,10 @@ KDAR_FN float trAlphaAt(uint inst, uint tri, float b1, float b2, vec3 po) {
     } else {
         uv = trTriangleUvAt(kdarTriangles[tri].uv01, kdarTriangles[tri].uv2, b1, b2);
     }
-    // uv-mapped textures only (the host refuses others): no point or normal.
+    // uv-mapped textures only (the host refuses others): no point or normal,
+    // and no code of the ops that read them in the traversal (pointOps false).
     return trEvalTexture(TR_ALPHA_FIRST(program), TR_ALPHA_COUNT(program),
-                         trTexCtx(uv, vec3(0.0f, 0.0f, 0.0f), vec3(0.0f, 0.0f, 0.0f))).x;
+                         trTexCtx(uv, vec3(0.0f, 0.0f, 0.0f), vec3(0.0f, 0.0f, 0.0f)), false).x;
 }
 
 // Whether instance inst's alpha mask ignores its hit: triangle tri at

@@ -37,7 +37,7 @@ KDAR_FN uint trResolveMaterial(uint m, float u, TrHit hit, vec3 p, vec3 ng, floa
         if (kdarMaterials[m].tex2.y != 0u) {
             if (!haveUv) uv = trSurfaceUv(hit, p, time);
             haveUv = true;
-            amount = trClamp01(trEvalTexture(kdarMaterials[m].tex2.x, kdarMaterials[m].tex2.y, trTexCtx(uv, p, ng)).x);
+            amount = trClamp01(trEvalTexture(kdarMaterials[m].tex2.x, kdarMaterials[m].tex2.y, trTexCtx(uv, p, ng), true).x);
             if (amount < 1.17549435e-38f) amount = 0.0f;  // no denormal divides r
         }
         if (r < amount) {
@@ -65,11 +65,20 @@ KDAR_FN float trClampAlpha(float a) { return a > TR_MIN_ALPHA ? min(a, 1.0f) : T
 // trClampAlpha.
 KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, vec3 ng, float time) {
     GpuMaterial mat = kdarMaterials[m];
-    if (mat.tex.y == 0u && mat.tex.w == 0u && mat.tex2.y == 0u && mat.tex2.w == 0u) return mat;
+    if (mat.tex.y == 0u && mat.tex.w == 0u && mat.tex2.y == 0u && mat.tex2.w == 0u && mat.tex4.y == 0u) return mat;
     TrTexCtx uv = trTexCtx(trSurfaceUv(hit, p, time), p, ng);
+    // The material's programs in turn through one call (the kernels inline
+    // every call site of the texture code): 0 reflectance, 1 transmittance,
+    // 2 the lobe's alpha, 3 a coated conductor's base alpha, 4 a coat's thickness.
+    vec3 value[5];
+    for (uint i = 0u; i < 5u; i = i + 1u) {
+        uint first = i == 0u ? mat.tex.x : (i == 1u ? mat.tex.z : (i == 2u ? mat.tex2.x : (i == 3u ? mat.tex2.z : mat.tex4.x)));
+        uint count = i == 0u ? mat.tex.y : (i == 1u ? mat.tex.w : (i == 2u ? mat.tex2.y : (i == 3u ? mat.tex2.w : mat.tex4.y)));
+        value[i] = count != 0u ? trEvalTexture(first, count, uv, true) : vec3(0.0f, 0.0f, 0.0f);
+    }
     bool conductor = mat.kind.x == TR_MAT_CONDUCTOR || mat.kind.x == TR_MAT_COATED_CONDUCTOR;
     if (mat.tex.y != 0u) {
-        vec3 t = trEvalTexture(mat.tex.x, mat.tex.y, uv);
+        vec3 t = value[0];
         PRECISE vec3 r = vec3(trClamp01(t.x), trClamp01(t.y), trClamp01(t.z));
         if (conductor) {
             mat.specular = vec4(r.x, r.y, r.z, mat.specular.w);
@@ -88,23 +97,29 @@ KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, vec3 ng, float 
         }
     }
     if (mat.tex.w != 0u) {
-        vec3 t = trEvalTexture(mat.tex.z, mat.tex.w, uv);
+        vec3 t = value[1];
         mat.specular = vec4(trClamp01(t.x), trClamp01(t.y), trClamp01(t.z), mat.specular.w);
     }
     bool layered = mat.kind.x == TR_MAT_COATED || mat.kind.x == TR_MAT_COATED_CONDUCTOR;
     if (mat.tex2.y != 0u) {  // the lobe's (a coat's) alpha
-        PRECISE float a = trEvalTexture(mat.tex2.x, mat.tex2.y, uv).x;
+        PRECISE float a = value[2].x;
         bool isSmooth = trAlphaIsSmooth(a);
         mat.specular.w = layered && isSmooth ? 0.0f : trClampAlpha(a);
         if (!layered) mat.kind.y = isSmooth ? 1u : 0u;
     }
     if (mat.tex2.w != 0u) {  // a coated conductor's base alpha
-        PRECISE float a = trEvalTexture(mat.tex2.z, mat.tex2.w, uv).x;
+        PRECISE float a = value[3].x;
         mat.diffuse.w = trAlphaIsSmooth(a) ? 0.0f : trClampAlpha(a);
+    }
+    if (mat.tex4.y != 0u) {  // a coat's thickness: negative and NaN are 0 (no layer), capped far beyond opaque
+        PRECISE float t = value[4].x;
+        mat.k.w = t >= 1.17549435e-38f ? min(t, 1.0e30f) : 0.0f;
+        // No layer, no medium: as the host writes a given thickness of 0.
+        if (mat.k.w == 0.0f) mat.medium = vec4(0.0f, 0.0f, 0.0f, 0.0f);
     }
     // A coated conductor is a delta material when both its layers are smooth
     // and no medium scatters between them.
-    if (mat.kind.x == TR_MAT_COATED_CONDUCTOR && (mat.tex2.y != 0u || mat.tex2.w != 0u))
+    if (mat.kind.x == TR_MAT_COATED_CONDUCTOR && (mat.tex2.y != 0u || mat.tex2.w != 0u || mat.tex4.y != 0u))
         mat.kind.y = mat.specular.w == 0.0f && mat.diffuse.w == 0.0f && !trHasMedium(mat) ? 1u : 0u;
     return mat;
 }
@@ -141,7 +156,7 @@ KDAR_FN vec3 trPerturbedNormal(GpuMaterial m, TrHit hit, vec3 p, float time, vec
     for (uint i = 0u; i < (mapped ? 1u : 3u); i = i + 1u) {
         PRECISE vec2 at = vec2(i == 1u ? uv.x + TR_BUMP_DELTA : uv.x, i == 2u ? uv.y + TR_BUMP_DELTA : uv.y);
         PRECISE vec3 pAt = i == 1u ? p + dpdu * TR_BUMP_DELTA : (i == 2u ? p + dpdv * TR_BUMP_DELTA : p);
-        value[i] = trEvalTexture(mapped ? m.tex3.z : m.tex3.x, mapped ? m.tex3.w : m.tex3.y, trTexCtx(at, pAt, ng));
+        value[i] = trEvalTexture(mapped ? m.tex3.z : m.tex3.x, mapped ? m.tex3.w : m.tex3.y, trTexCtx(at, pAt, ng), true);
     }
     PRECISE vec3 n;
     if (mapped) {

@@ -1,5 +1,5 @@
 // noise.h — pbrt-v4's Perlin noise (util/noise.cpp: Noise, FBm, Turbulence)
-// and the procedural textures built on it (fbm, wrinkled, windy, dots).
+// and the procedural textures built on it (fbm, wrinkled, windy, marble, dots).
 //
 // Noise is Perlin's gradient noise: at each corner of the unit lattice cell
 // around p one of 12 gradients (hashed by Perlin's permutation, which the host
@@ -98,11 +98,31 @@ KDAR_FN PRECISE float trFractalNoise(uint perm, vec3 p, float omega, uint octave
     return sum;
 }
 
-// pbrt's WindyTexture: |FBm(0.1 p, ω 0.5, 3 octaves)| · FBm(p, 0.5, 6).
-KDAR_FN PRECISE float trWindy(uint perm, vec3 p) {
-    PRECISE float strength = trFractalNoise(perm, p * 0.1f, 0.5f, 3u, false);
-    PRECISE float height = trFractalNoise(perm, p, 0.5f, 6u, false);
-    return abs(strength) * height;
+// pbrt's MarbleTexture's nine colours (a constant array indexed by a variable
+// is slow on lavapipe: prelude.h).
+KDAR_FN vec3 trMarbleColor(uint i) {
+    if (i == 3u) return vec3(0.5f, 0.5f, 0.5f);
+    if (i == 4u) return vec3(0.6f, 0.59f, 0.58f);
+    if (i == 7u) return vec3(0.2f, 0.2f, 0.33f);
+    return vec3(0.58f, 0.58f, 0.6f);
+}
+
+// pbrt-v4's MarbleTexture's colour of m = p.y + variation·FBm(p) (p the
+// scaled texture-space point): t = ½ + ½ sin m, then 1.5 × the cubic Bézier
+// of the colours first … first + 3 at 6t − first (first = ⌊6t⌋ ≤ 5).
+KDAR_FN PRECISE vec3 trMarbleColorAt(float m) {
+    PRECISE float turns = m * 0.159154943091895f;  // 1/2π
+    turns = abs(turns) < 8388608.0f ? turns - floor(turns) : 0.0f;
+    PRECISE float t = 0.5f + 0.5f * trSinCosTurns(turns).x;
+    PRECISE float ft = floor(t * 6.0f);
+    uint first = uint(min(max(ft, 0.0f), 5.0f));
+    PRECISE float u = t * 6.0f - float(first);
+    PRECISE vec3 c01 = trMarbleColor(first) * (1.0f - u) + trMarbleColor(first + 1u) * u;
+    PRECISE vec3 c12 = trMarbleColor(first + 1u) * (1.0f - u) + trMarbleColor(first + 2u) * u;
+    PRECISE vec3 c23 = trMarbleColor(first + 2u) * (1.0f - u) + trMarbleColor(first + 3u) * u;
+    PRECISE vec3 c012 = c01 * (1.0f - u) + c12 * u;
+    PRECISE vec3 c123 = c12 * (1.0f - u) + c23 * u;
+    return (c012 * (1.0f - u) + c123 * u) * 1.5f;
 }
 
 // pbrt's InsidePolkaDot: (s, t) is inside the dot of its unit cell (cells
@@ -112,11 +132,18 @@ KDAR_FN bool trInsidePolkaDot(uint perm, float s, float t) {
     if (!(abs(s) < 1.0e30f) || !(abs(t) < 1.0e30f)) return false;
     PRECISE float sc = floor(s + 0.5f);
     PRECISE float tc = floor(t + 0.5f);
-    if (!(trNoise(perm, vec3(sc + 0.5f, tc + 0.5f, 0.5f)) > 0.0f)) return false;
+    // The three noise values through one call (the kernels inline each call).
+    float n[3];
+    for (uint i = 0u; i < 3u; i = i + 1u) {
+        PRECISE vec3 at = i == 0u ? vec3(sc + 0.5f, tc + 0.5f, 0.5f)
+                                  : (i == 1u ? vec3(sc + 1.5f, tc + 2.8f, 0.5f) : vec3(sc + 4.5f, tc + 9.8f, 0.5f));
+        n[i] = trNoise(perm, at);
+    }
+    if (!(n[0] > 0.0f)) return false;
     PRECISE float radius = 0.35f;
     PRECISE float maxShift = 0.5f - radius;
-    PRECISE float s0 = sc + maxShift * trNoise(perm, vec3(sc + 1.5f, tc + 2.8f, 0.5f));
-    PRECISE float t0 = tc + maxShift * trNoise(perm, vec3(sc + 4.5f, tc + 9.8f, 0.5f));
+    PRECISE float s0 = sc + maxShift * n[1];
+    PRECISE float t0 = tc + maxShift * n[2];
     PRECISE float ds = s - s0;
     PRECISE float dt = t - t0;
     return ds * ds + dt * dt < radius * radius;

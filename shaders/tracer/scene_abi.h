@@ -67,6 +67,7 @@
 #define TR_TEX_FBM 8u           // pbrt's FBm at the texture-space point: value.x ω, mapping.y octaves,
 #define TR_TEX_WRINKLED 9u      // Turbulence alike; windy: none (image.x the noise table: noise.h)
 #define TR_TEX_WINDY 10u
+#define TR_TEX_MARBLE 11u       // pbrt's marble: value.x ω, y scale, z variation, mapping.y octaves
 // GpuTexOp::mapping.x: how image, checkerboard and dots ops find (s, t) (texture.h).
 #define TR_TEX_MAP_UV 0u           // (map.x·u + map.z, map.y·v + map.w)
 #define TR_TEX_MAP_SPHERICAL 1u    // of the texture-space point (toTexX..Z)
@@ -149,6 +150,7 @@ struct GpuMaterial {
                     // Henyey–Greenstein asymmetry g in [−0.99, 0.99]
     uvec4 tex3;     // x, y: the displacement's texture program (bump mapping); z, w: the
                     // normal map's (shading.h trPerturbedNormal; 0 ops: none)
+    uvec4 tex4;     // x, y: a coated material's thickness program (k.w at each hit); z, w unused
 };
 
 // One op of a texture program: ops first .. first + count − 1 of a material's
@@ -213,7 +215,7 @@ static_assert(sizeof(GpuMotion) == 17 * 16, "GpuMotion std430 size");
 static_assert(sizeof(GpuInstance) == 22 * 16, "GpuInstance std430 size");
 static_assert(sizeof(GpuBvhNode) == 48, "GpuBvhNode std430 size");
 static_assert(sizeof(GpuTriangle) == 96, "GpuTriangle std430 size");
-static_assert(sizeof(GpuMaterial) == 144, "GpuMaterial std430 size");
+static_assert(sizeof(GpuMaterial) == 160, "GpuMaterial std430 size");
 static_assert(sizeof(GpuTexOp) == 160, "GpuTexOp std430 size");
 static_assert(sizeof(GpuLight) == 48, "GpuLight std430 size");
 static_assert(sizeof(GpuAreaLight) == 16, "GpuAreaLight std430 size");

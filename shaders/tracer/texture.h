@@ -1,5 +1,5 @@
 // texture.h — texture programs (pbrt-v4's imagemap, checkerboard, scale, mix,
-// constant, directionmix, dots, fbm, wrinkled, windy; and the square root by
+// constant, directionmix, dots, fbm, wrinkled, windy, marble; and the square root by
 // which a textured roughness becomes an alpha) evaluated at a surface point
 // (TrTexCtx: its (u, v), its world point, its geometric normal).
 //
@@ -133,28 +133,43 @@ KDAR_FN bool trChecker3DOdd(vec3 q) {
     return halfF != floor(halfF);
 }
 
-// The value of the texture program [first, first + count) at c.
-KDAR_FN vec3 trEvalTexture(uint first, uint count, TrTexCtx c) {
+// The value of the texture program [first, first + count) at c. pointOps
+// false (a literal: the compilers then drop that code) leaves out the mappings
+// and ops that read c.p or c.n, for programs the host made uv-only (alpha masks).
+KDAR_FN vec3 trEvalTexture(uint first, uint count, TrTexCtx c, bool pointOps) {
     vec3 reg[TR_TEX_REGISTERS];
     uint n = min(count, TR_TEX_REGISTERS);
     for (uint i = 0u; i < n; i = i + 1u) {
         GpuTexOp o = kdarTexOps[first + i];
         uint kind = o.op.x;
         PRECISE vec3 v = trXyz(o.value);
-        if (kind == TR_TEX_CHECKERBOARD && o.mapping.x == TR_TEX_MAP_3D) {
+        if (pointOps && kind == TR_TEX_CHECKERBOARD && o.mapping.x == TR_TEX_MAP_3D) {
             v = trChecker3DOdd(trTexPoint(o, c.p)) ? reg[o.op.z] : reg[o.op.y];
-        } else if (kind == TR_TEX_IMAGE || kind == TR_TEX_CHECKERBOARD || kind == TR_TEX_DOTS) {
-            PRECISE vec2 st = trTexMap2D(o, c);
+        } else if (kind == TR_TEX_IMAGE || kind == TR_TEX_CHECKERBOARD || (pointOps && kind == TR_TEX_DOTS)) {
+            PRECISE vec2 st = pointOps ? trTexMap2D(o, c)
+                                       : vec2(o.map.x * c.uv.x + o.map.z, o.map.y * c.uv.y + o.map.w);
             if (kind == TR_TEX_IMAGE) v = trTexImage(o, st.x, st.y);
             else if (kind == TR_TEX_DOTS) v = trInsidePolkaDot(o.image.x, st.x, st.y) ? reg[o.op.z] : reg[o.op.y];
             else v = trCheckerOdd(st.x, st.y) ? reg[o.op.z] : reg[o.op.y];
-        } else if (kind == TR_TEX_FBM || kind == TR_TEX_WRINKLED || kind == TR_TEX_WINDY) {
+        } else if (pointOps && (kind == TR_TEX_FBM || kind == TR_TEX_WRINKLED || kind == TR_TEX_WINDY ||
+                                kind == TR_TEX_MARBLE)) {
+            // One call of the fractal sum serves them all (the kernels inline
+            // each call): fbm, wrinkled (turbulence), marble's FBm of the point
+            // times its scale, and windy's two sums, |FBm(0.1 q, ½, 3)| · FBm(q, ½, 6).
+            bool windy = kind == TR_TEX_WINDY;
             PRECISE vec3 q = trTexPoint(o, c.p);
-            PRECISE float f = kind == TR_TEX_WINDY ? trWindy(o.image.x, q)
-                                                   : trFractalNoise(o.image.x, q, o.value.x, o.mapping.y,
-                                                                    kind == TR_TEX_WRINKLED);
-            v = vec3(f, f, f);
-        } else if (kind == TR_TEX_DIRECTION_MIX) {
+            if (kind == TR_TEX_MARBLE) q = q * o.value.y;
+            PRECISE float f = 1.0f;
+            for (uint pass = 0u; pass < (windy ? 2u : 1u); pass = pass + 1u) {
+                bool strength = windy && pass == 0u;
+                PRECISE vec3 at = strength ? q * 0.1f : q;
+                uint octaves = windy ? (strength ? 3u : 6u) : o.mapping.y;
+                PRECISE float sum = trFractalNoise(o.image.x, at, windy ? 0.5f : o.value.x, octaves,
+                                                   kind == TR_TEX_WRINKLED);
+                f = f * (strength ? abs(sum) : sum);
+            }
+            v = kind == TR_TEX_MARBLE ? trMarbleColorAt(q.y + o.value.z * f) : vec3(f, f, f);
+        } else if (pointOps && kind == TR_TEX_DIRECTION_MIX) {
             PRECISE float a = abs(trDot(c.n, trXyz(o.planeS)));
             v = reg[o.op.y] * a + reg[o.op.z] * (1.0f - a);
         } else if (kind == TR_TEX_SCALE) {
