@@ -338,6 +338,50 @@ TEST(TracerTexture, BumpMappingTiltsTheShadingNormalByTheDisplacementsSlope) {
 
 std::string errorOf(const std::string& text, const std::string& dir, bool render);
 
+// pbrt-v4 makes every texture before the materials and shapes, so these may
+// name a texture defined later in the file (watercolor of the public
+// collection does): the image is the one of the texture defined first. A
+// texture's own operands must still be defined before it, as in pbrt.
+TEST(TracerTexture, MaterialsAndShapesMayNameATextureDefinedLater) {
+    test::TempDir dir("kdar-tex");
+    const std::string tex = "Texture \"c\" \"spectrum\" \"checkerboard\" \"rgb tex1\" [0.2 0.3 0.4] \"rgb tex2\" "
+                            "[0.9 0.8 0.7] \"float uscale\" 4 \"float vscale\" 4\n"
+                            "Texture \"r\" \"float\" \"checkerboard\" \"float tex1\" 0.1 \"float tex2\" 0.4\n";
+    const std::string mat = "Material \"coateddiffuse\" \"texture reflectance\" \"c\" \"texture roughness\" \"r\"";
+    const std::string shape =
+        "Shape \"trianglemesh\" \"point3 P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] \"point2 uv\" [0 0  1 0  1 1  0 1] "
+        "\"integer indices\" [0 2 1 0 3 2]\n";
+    const std::string head = "LookAt 0 0 -1  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 90\n"
+                             "Film \"rgb\" \"integer xresolution\" 16 \"integer yresolution\" 16\nWorldBegin\n"
+                             "LightSource \"infinite\" \"rgb L\" [1 1 1]\n";
+    for (TracerKind tracer : kTracers) {
+        const RenderResult before = render(head + tex + mat + "\n" + shape, dir.path.string(), 16, 4, tracer);
+        const RenderResult after = render(head + mat + "\n" + shape + tex, dir.path.string(), 16, 4, tracer);
+        EXPECT_TRUE(before.image.rgb == after.image.rgb);
+        EXPECT_NE(pixel(before, 1, 1), pixel(before, 5, 1)) << "two squares of the checkerboard";
+    }
+    const std::string d = dir.path.string();
+    const std::string w = "WorldBegin\nLightSource \"point\"\n";
+    std::string e = errorOf(w + "Material \"diffuse\" \"texture reflectance\" \"wod\"\nShape \"sphere\"\n"
+                                "Texture \"wood\" \"spectrum\" \"constant\"\n",
+                            d, false);
+    EXPECT_NE(e.find("scene.pbrt:3:20: Material \"diffuse\": no spectrum texture named \"wod\" (no Texture directive "
+                     "defines it in the scene)"),
+              std::string::npos)
+        << e;
+    EXPECT_NE(e.find("did you mean 'wood'"), std::string::npos) << e;
+    e = errorOf(w + "Material \"diffuse\" \"texture reflectance\" \"f\"\nTexture \"f\" \"float\" \"constant\"\n", d,
+                false);
+    EXPECT_NE(e.find("there is a float texture of that name"), std::string::npos) << e;
+    e = errorOf(w + "Shape \"sphere\" \"texture alpha\" \"a\"\nTexture \"a\" \"float\" \"fbm\"\n", d, false);
+    EXPECT_NE(e.find("Shape: its alpha texture \"a\""), std::string::npos) << e;
+    e = errorOf(w + "Texture \"m\" \"spectrum\" \"scale\" \"texture tex\" \"later\"\n"
+                    "Texture \"later\" \"spectrum\" \"constant\"\n",
+                d, false);
+    EXPECT_NE(e.find("scene.pbrt:3:"), std::string::npos) << e;
+    EXPECT_NE(e.find("a Texture directive must define it first"), std::string::npos) << e;
+}
+
 // An RGB PNG (8-bit) of one colour.
 void writePngRgb(const std::string& path, int w, int h, glm::u8vec3 rgb) {
     png_image image{};

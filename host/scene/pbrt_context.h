@@ -49,6 +49,18 @@ struct PendingMaterial {
     std::string includeChain;  // Context::includeChain() at the use
 };
 
+// A material's or shape's reference to a texture not defined yet (pbrt-v4
+// makes every texture before the materials and shapes): its slot in
+// Scene::textures, filled when parsing ends (resolvePendingTextures).
+struct PendingTexture {
+    int slot = 0;
+    std::string name;
+    bool isFloat = false;
+    SourceLoc at;
+    std::string context;       // ParamList::context() of the reference
+    std::string includeChain;  // Context::includeChain() at the reference
+};
+
 // An ObjectBegin … ObjectEnd definition: its shapes as they were defined (the
 // CTM of their definition in objectToWorld), copied by each ObjectInstance.
 struct ObjectDefinition {
@@ -73,6 +85,8 @@ struct Context {
     std::map<std::string, int> namedMaterials;
     std::map<std::string, PendingMaterial> pendingMaterials;
     std::map<std::string, int> floatTextures, spectrumTextures;  // Texture names → Scene::textures
+    std::vector<PendingTexture> pendingTextures;
+    bool definingTexture = false;  // inside a Texture directive: its operands must be defined before it
     std::vector<SourceLoc> includedFrom;  // the Include directives being read, outermost first
     std::map<std::string, ObjectDefinition> objects;  // ObjectBegin names
     std::string definingObject;                       // inside ObjectBegin: its name
@@ -156,6 +170,13 @@ std::optional<std::vector<float>> textureValues(const std::vector<Texture>& text
 // The first texture of t's tree (t included) that reads the hit's point or
 // normal rather than its (u, v) alone; nullptr when none does.
 const Texture* textureNeedingPoint(const std::vector<Texture>& textures, int t);
+// Why texture `alpha` cannot be a shape's alpha mask ("" when it can): it
+// reads the hit's point or normal, which alpha tests inside the traversal lack.
+std::string alphaTextureProblem(const std::vector<Texture>& textures, int alpha);
+// At the end of parsing: every pending texture reference filled with its
+// definition (an error where none exists), and the shapes' alpha textures
+// checked again (they may have been pending).
+void resolvePendingTextures(Context& ctx);
 // An error at `at` when texture's program exceeds kMaxTextureOps ops.
 void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context);
 

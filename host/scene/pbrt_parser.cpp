@@ -560,6 +560,7 @@ Scene finishScene(Context& ctx, const std::string& path) {
         fail(ctx.stack.back().at, std::string("missing ") + (ctx.stack.back().transformOnly ? "TransformEnd" : "AttributeEnd") +
                                       " for this " + (ctx.stack.back().transformOnly ? "TransformBegin" : "AttributeBegin"));
     if (!ctx.inWorld) throw Error(path + ": the scene has no WorldBegin");
+    resolvePendingTextures(ctx);
     checkNamedMaterialsDefined(ctx);
     checkMixMaterials(ctx);
     applyImagingRatio(ctx);

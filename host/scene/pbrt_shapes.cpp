@@ -345,10 +345,8 @@ int shapeAlpha(Context& ctx, ParamList& params, const SourceLoc& at) {
     checkTextureSize(ctx, alpha, aAt, "Shape: its alpha");
     // Alpha tests run inside ray traversal, which knows a hit's (u, v) but not
     // its world point or normal (shaders/tracer/alpha.h).
-    if (const Texture* x = textureNeedingPoint(ctx.scene.textures, alpha))
-        fail(aAt, "Shape: its alpha texture \"" + x->name + "\" (" + x->where +
-                      ") depends on the point or the normal (a spherical, cylindrical or planar mapping, a 3D "
-                      "texture or directionmix); kdar's alpha masks take uv-mapped textures");
+    const std::string problem = alphaTextureProblem(ctx.scene.textures, alpha);
+    if (!problem.empty()) fail(aAt, "Shape: " + problem);
     return alpha;
 }
 

@@ -193,7 +193,7 @@ std::optional<std::vector<float>> textureValues(const std::vector<Texture>& text
     constexpr size_t kMost = 64;
     const Texture& x = textures[size_t(t)];
     if (x.kind == TextureKind::Constant) return std::vector<float>{x.value.x};
-    if (x.kind == TextureKind::Image || x.kind == TextureKind::FBm || x.kind == TextureKind::Wrinkled ||
+    if (x.kind == TextureKind::Pending || x.kind == TextureKind::Image || x.kind == TextureKind::FBm || x.kind == TextureKind::Wrinkled ||
         x.kind == TextureKind::Windy || x.kind == TextureKind::Marble || x.kind == TextureKind::DirectionMix)
         return std::nullopt;
     const auto a = textureValues(textures, x.a);
@@ -227,6 +227,11 @@ std::optional<std::vector<float>> textureValues(const std::vector<Texture>& text
 
 void addTexture(Context& ctx, const std::string& name, const std::string& type, const std::string& cls,
                 ParamList& params, const SourceLoc& at) {
+    ctx.definingTexture = true;
+    struct Done {
+        Context& ctx;
+        ~Done() { ctx.definingTexture = false; }
+    } done{ctx};
     bool isFloat = false;
     if (type == "float") isFloat = true;
     else if (type != "spectrum" && type != "color" && type != "rgb")
@@ -327,6 +332,19 @@ int textureParam(Context& ctx, ParamList& params, const std::string& name, bool 
     const std::string& ref = p->strings[0];
     const std::map<std::string, int>& known = texturesOf(ctx, isFloat);
     auto it = known.find(ref);
+    if (it == known.end() && !ctx.definingTexture) {
+        // A material or shape may name a texture defined later (pbrt-v4 makes
+        // every texture first): a placeholder, filled when parsing ends.
+        Texture t;
+        t.kind = TextureKind::Pending;
+        t.isFloat = isFloat;
+        t.name = ref;
+        t.where = p->loc.str();
+        ctx.scene.textures.push_back(t);
+        const int slot = int(ctx.scene.textures.size()) - 1;
+        ctx.pendingTextures.push_back(PendingTexture{slot, ref, isFloat, p->loc, params.context(), ctx.includeChain()});
+        return slot;
+    }
     if (it == known.end()) {
         std::vector<std::string> names;
         for (const auto& [n, i] : known) names.push_back(n);
@@ -361,6 +379,40 @@ const Texture* textureNeedingPoint(const std::vector<Texture>& textures, int t) 
         if (c >= 0)
             if (const Texture* y = textureNeedingPoint(textures, c)) return y;
     return nullptr;
+}
+
+void resolvePendingTextures(Context& ctx) {
+    for (const PendingTexture& p : ctx.pendingTextures) {
+        const std::map<std::string, int>& known = texturesOf(ctx, p.isFloat);
+        auto it = known.find(p.name);
+        if (it == known.end()) {
+            std::vector<std::string> names;
+            for (const auto& [n, i] : known) names.push_back(n);
+            const bool otherKind = texturesOf(ctx, !p.isFloat).count(p.name) > 0;
+            throw Error(p.at.str() + ": " + p.context + ": no " + (p.isFloat ? "float" : "spectrum") +
+                        " texture named \"" + p.name + "\"" +
+                        (otherKind ? std::string(" (there is a ") + (p.isFloat ? "spectrum" : "float") +
+                                         " texture of that name)"
+                                   : " (no Texture directive defines it in the scene)" + didYouMean(p.name, names)) +
+                        p.includeChain);
+        }
+        ctx.scene.textures[size_t(p.slot)] = ctx.scene.textures[size_t(it->second)];
+        checkTextureSize(ctx, p.slot, p.at, p.context);
+    }
+    if (ctx.pendingTextures.empty()) return;
+    for (const Shape& s : ctx.scene.shapes) {
+        const std::string problem = s.alphaTexture >= 0 ? alphaTextureProblem(ctx.scene.textures, s.alphaTexture) : "";
+        if (!problem.empty()) throw Error(s.where + ": Shape: " + problem);
+    }
+    ctx.pendingTextures.clear();
+}
+
+std::string alphaTextureProblem(const std::vector<Texture>& textures, int alpha) {
+    const Texture* x = textureNeedingPoint(textures, alpha);
+    if (!x) return "";
+    return "its alpha texture \"" + x->name + "\" (" + x->where +
+           ") depends on the point or the normal (a spherical, cylindrical or planar mapping, a 3D texture or "
+           "directionmix); kdar's alpha masks take uv-mapped textures";
 }
 
 void checkTextureSize(const Context& ctx, int texture, const SourceLoc& at, const std::string& context) {

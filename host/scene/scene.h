@@ -184,7 +184,10 @@ struct TriangleMesh {
 // DirectionMix, Dots, FBm, Wrinkled, Windy and Marble are pbrt-v4's
 // directionmix, dots, fbm, wrinkled, windy and marble (shaders/tracer/noise.h,
 // texture.h).
-enum class TextureKind { Constant, Image, Checkerboard, Scale, Mix, Sqrt, DirectionMix, Dots, FBm, Wrinkled, Windy, Marble };
+// Pending is a reference to a texture defined later in the file, only while
+// parsing (pbrt_textures.cpp resolvePendingTextures).
+enum class TextureKind { Constant, Image, Checkerboard, Scale, Mix, Sqrt, DirectionMix, Dots, FBm, Wrinkled, Windy, Marble,
+                         Pending };
 // How a 2D texture (image, checkerboard, dots) finds (s, t): pbrt-v4's
 // "uv", "spherical", "cylindrical" and "planar" mappings; Point3D is a 3D
 // checkerboard's texture-space point.

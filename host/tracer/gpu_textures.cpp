@@ -73,6 +73,8 @@ std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& 
         case TextureKind::Scale: op.op = glm::uvec4(TR_TEX_SCALE, reg[0], reg[1], 0u); break;
         case TextureKind::Mix: op.op = glm::uvec4(TR_TEX_MIX, reg[0], reg[1], reg[2]); break;
         case TextureKind::Sqrt: op.op = glm::uvec4(TR_TEX_SQRT, reg[0], 0u, 0u); break;
+        case TextureKind::Pending:  // resolved when parsing ends (pbrt_textures.cpp)
+            throw Error(x.where + ": texture \"" + x.name + "\" was never resolved (an internal error)");
         case TextureKind::DirectionMix: op.op = glm::uvec4(TR_TEX_DIRECTION_MIX, reg[0], reg[1], 0u); break;
         case TextureKind::Dots:
             op.op = glm::uvec4(TR_TEX_DOTS, reg[0], reg[1], 0u);
