@@ -6,6 +6,7 @@ target_sources(kdar_tests PRIVATE
   pbrt_errors_test.cpp
   pbrt_scenes_test.cpp
   pbrt_instancing_test.cpp
+  pbrt_media_test.cpp
   ply_reader_test.cpp
   loop_subdiv_test.cpp
   scene_input_files_test.cpp

@@ -31,6 +31,7 @@ struct GraphicsState {
     bool areaLight = false;
     glm::vec3 areaL{0.0f};  // L · scale
     bool areaTwoSided = false;
+    std::string insideMedium, outsideMedium;  // MediumInterface ("": none)
 };
 
 struct PushedState {
@@ -61,6 +62,21 @@ struct PendingTexture {
     std::string includeChain;  // Context::includeChain() at the reference
 };
 
+// MakeNamedMedium's name → where and of which type (pbrt_media.cpp).
+struct NamedMedium {
+    SourceLoc at;
+    std::string type;
+};
+
+// A shape, the camera or a light made while a MediumInterface names a medium
+// (checked when parsing ends, when the shape's material is known).
+struct MediumUse {
+    enum class Who { Shape, Camera, Light } who = Who::Shape;
+    std::string inside, outside;
+    int material = 0;  // a shape's material slot
+    SourceLoc at;
+};
+
 // An ObjectBegin … ObjectEnd definition: its shapes as they were defined (the
 // CTM of their definition in objectToWorld), copied by each ObjectInstance.
 struct ObjectDefinition {
@@ -86,6 +102,8 @@ struct Context {
     std::map<std::string, PendingMaterial> pendingMaterials;
     std::map<std::string, int> floatTextures, spectrumTextures;  // Texture names → Scene::textures
     std::vector<PendingTexture> pendingTextures;
+    std::map<std::string, NamedMedium> media;
+    std::vector<MediumUse> mediumUses;
     bool definingTexture = false;  // inside a Texture directive: its operands must be defined before it
     std::vector<SourceLoc> includedFrom;  // the Include directives being read, outermost first
     std::map<std::string, ObjectDefinition> objects;  // ObjectBegin names
@@ -173,6 +191,13 @@ const Texture* textureNeedingPoint(const std::vector<Texture>& textures, int t);
 // Why texture `alpha` cannot be a shape's alpha mask ("" when it can): it
 // reads the hit's point or normal, which alpha tests inside the traversal lack.
 std::string alphaTextureProblem(const std::vector<Texture>& textures, int alpha);
+// Media (pbrt_media.cpp): MakeNamedMedium's definition; a shape, the camera
+// or a light made under a MediumInterface naming a medium; and, when parsing
+// ends, the check that ignores media inside dielectric shapes (recorded) and
+// refuses every other use.
+void defineMedium(Context& ctx, const std::string& name, ParamList& params, const SourceLoc& at);
+void noteMediumUse(Context& ctx, MediumUse::Who who, const SourceLoc& at);
+void checkMedia(Context& ctx);
 // At the end of parsing: every pending texture reference filled with its
 // definition (an error where none exists), and the shapes' alpha textures
 // checked again (they may have been pending).

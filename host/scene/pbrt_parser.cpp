@@ -286,6 +286,7 @@ private:
             if (!why.empty()) fail(d.loc, "Shape \"" + type + "\": " + why);
             const size_t before = ctx_.scene.shapes.size();
             addShape(ctx_, type, p, d.loc);
+            noteMediumUse(ctx_, MediumUse::Who::Shape, d.loc);
             checkShapeCoordinates(ctx_.scene.shapes.back(), d.loc, "Shape \"" + type + "\"");
             if (!ctx_.definingObject.empty() && ctx_.gs.areaLight) {
                 // pbrt-v4 warns "Area lights not supported with object instancing"
@@ -329,6 +330,7 @@ private:
             std::string type = stringArg(lex, d, "light type");
             ParamList p = parseParams(lex, "LightSource \"" + type + "\"");
             addLight(ctx_, type, p, d.loc);
+            noteMediumUse(ctx_, MediumUse::Who::Light, d.loc);
             return;
         }
         if (w == "Texture") {
@@ -343,8 +345,18 @@ private:
         if (w == "ObjectBegin") return objectBegin(lex, d);
         if (w == "ObjectEnd") return objectEnd(lex, d);
         if (w == "ObjectInstance") return objectInstance(lex, d);
-        static const char* const unsupported[] = {"MakeNamedMedium", "MediumInterface", "Attribute", "Option",
-                                                  "ColorSpace", "Accelerator"};
+        if (w == "MakeNamedMedium") {
+            std::string name = stringArg(lex, d, "medium name");
+            ParamList p = parseParams(lex, "MakeNamedMedium \"" + name + "\"");
+            defineMedium(ctx_, name, p, d.loc);
+            return;
+        }
+        if (w == "MediumInterface") {  // pbrt-v4: "inside" ["outside"], one name for both
+            ctx_.gs.insideMedium = stringArg(lex, d, "medium name");
+            ctx_.gs.outsideMedium = lex.peek().kind == TokKind::String ? lex.next().text : ctx_.gs.insideMedium;
+            return;
+        }
+        static const char* const unsupported[] = {"Attribute", "Option", "ColorSpace", "Accelerator"};
         for (const char* u : unsupported)
             if (w == u) fail(d.loc, "unsupported directive '" + w + "' (see docs/scene-format.md for kdar's subset)");
         fail(d.loc, "unknown directive '" + w + "'" + didYouMean(w, kDirectives));
@@ -437,6 +449,7 @@ private:
         requireWorld(d, false);
         std::string type = stringArg(lex, d, "camera type");
         ParamList p = parseParams(lex, "Camera \"" + type + "\"");
+        noteMediumUse(ctx_, MediumUse::Who::Camera, d.loc);
         if (type != "perspective" && type != "orthographic" && type != "spherical" && type != "realistic")
             fail(d.loc, "unsupported camera type \"" + type +
                             "\" (kdar supports \"perspective\", \"orthographic\", \"spherical\" and \"realistic\")");
@@ -563,6 +576,7 @@ Scene finishScene(Context& ctx, const std::string& path) {
     resolvePendingTextures(ctx);
     checkNamedMaterialsDefined(ctx);
     checkMixMaterials(ctx);
+    checkMedia(ctx);
     applyImagingRatio(ctx);
     finishRealisticCamera(ctx);
     // Not an error (pbrt renders it), but almost always a mistake worth a warning.

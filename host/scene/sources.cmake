@@ -22,6 +22,7 @@ set(KDAR_SCENE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_shapes.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_materials.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_lights.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pbrt_media.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pbrt_textures.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ply_reader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_sniff.cpp
