@@ -61,7 +61,9 @@ void checkMedia(Context& ctx) {
             "the scene's (only a medium inside dielectric shapes is ignored, their glass rendered clear)",
             medium, definedAt(ctx, medium),
             *what ? std::string(what) + "'s (MediumInterface's outside)"
-                  : !u.outside.empty() ? "outside this shape" : "inside a shape that is not a dielectric");
+                  : !u.outside.empty() ? "outside this shape (also where that is inside another glass: kdar does "
+                                         "not nest media)"
+                                       : "inside a shape that is not a dielectric");
         if (u.who != MediumUse::Who::Shape) {
             if (!u.outside.empty()) fail(u.at, refused);
             continue;  // a camera or light "inside" a medium is no medium for them (pbrt reads the outside)

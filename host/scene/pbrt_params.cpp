@@ -240,8 +240,8 @@ std::vector<std::string> ParamList::getStrings(const std::string& name) {
     return p ? p->strings : std::vector<std::string>{};
 }
 
-std::optional<glm::vec3> ParamList::getPoint(const std::string& name) {
-    Param* p = find(name, {"point3"});
+std::optional<glm::vec3> ParamList::getTriple(const std::string& name, std::initializer_list<const char*> types) {
+    Param* p = find(name, types);
     if (!p) return std::nullopt;
     expectCount(*p, 3, context_);
     glm::vec3 v(float(p->numbers[0]), float(p->numbers[1]), float(p->numbers[2]));
@@ -250,15 +250,8 @@ std::optional<glm::vec3> ParamList::getPoint(const std::string& name) {
     return v;
 }
 
-std::optional<glm::vec3> ParamList::getVector(const std::string& name) {
-    Param* p = find(name, {"vector3", "vector"});
-    if (!p) return std::nullopt;
-    expectCount(*p, 3, context_);
-    glm::vec3 v(float(p->numbers[0]), float(p->numbers[1]), float(p->numbers[2]));
-    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-        fail(p->loc, context_ + ": parameter " + quoted(*p) + " is not finite");
-    return v;
-}
+std::optional<glm::vec3> ParamList::getPoint(const std::string& name) { return getTriple(name, {"point3"}); }
+std::optional<glm::vec3> ParamList::getVector(const std::string& name) { return getTriple(name, {"vector3"}); }
 
 std::vector<glm::vec3> ParamList::getPoints(const std::string& name) {
     std::vector<glm::vec3> out;

@@ -53,7 +53,7 @@ public:
     std::string getString(const std::string& name, const std::string& fallback);
     std::vector<std::string> getStrings(const std::string& name);  // string array (any count)
     std::optional<glm::vec3> getPoint(const std::string& name);  // one point3
-    std::optional<glm::vec3> getVector(const std::string& name);  // one vector3 (or "vector")
+    std::optional<glm::vec3> getVector(const std::string& name);  // one vector3 ("vector" is read as it)
     std::vector<glm::vec3> getPoints(const std::string& name);   // point3 array (any count)
     std::vector<long long> getInts(const std::string& name);     // integer array
     std::vector<double> getFloats(const std::string& name);      // float array (any count)
@@ -70,6 +70,7 @@ public:
 
 private:
     Param* find(const std::string& name, std::initializer_list<const char*> types);
+    std::optional<glm::vec3> getTriple(const std::string& name, std::initializer_list<const char*> types);
     std::vector<Param> params_;
     std::string context_;
     // Every name a handler asked for (read, consumed or tested): what the
