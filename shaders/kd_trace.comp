@@ -8,6 +8,7 @@
 // slot order and work-group size do not matter.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "kdtree/kd_bindings.glsl"
 #include "kdtree/kd_loop_probe.glsl"
 #include "tracer/scene_abi.h"

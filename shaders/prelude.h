@@ -24,6 +24,7 @@
 // operation is already evaluated as written, which is what GLSL `precise` asks for.
 #define PRECISE
 #define KDAR_STATIC_ASSERT(cond, msg) static_assert(cond, msg)
+#define KDAR_DONT_UNROLL
 // Integer read-modify-writes that several GPU invocations may do to one word
 // (sub-image sums, counters). Integer addition and max are exact and
 // commutative, so the result is the same in any order; the CPU reference runs
@@ -38,6 +39,10 @@
 // that must not be reassociated are declared `PRECISE type f(...)`.
 #define PRECISE precise
 #define KDAR_STATIC_ASSERT(cond, msg)
+// A loop the compilers must not unroll (GL_EXT_control_flow_attributes: the
+// including .comp enables it): one whose body inlines large code, such as a
+// texture program, would otherwise be copied once per iteration.
+#define KDAR_DONT_UNROLL [[dont_unroll]]
 #define ATOMIC_ADD(ref, v) atomicAdd(ref, v)
 #define ATOMIC_MAX(ref, v) atomicMax(ref, v)
 #endif

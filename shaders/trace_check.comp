@@ -11,6 +11,7 @@
 // docs/tracers.md refer to it).
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "tracer/scene_abi.h"
 
 layout(local_size_x = 64) in;

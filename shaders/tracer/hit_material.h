@@ -71,7 +71,7 @@ KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, vec3 ng, float 
     // every call site of the texture code): 0 reflectance, 1 transmittance,
     // 2 the lobe's alpha, 3 a coated conductor's base alpha, 4 a coat's thickness.
     vec3 value[5];
-    for (uint i = 0u; i < 5u; i = i + 1u) {
+    KDAR_DONT_UNROLL for (uint i = 0u; i < 5u; i = i + 1u) {
         uint first = i == 0u ? mat.tex.x : (i == 1u ? mat.tex.z : (i == 2u ? mat.tex2.x : (i == 3u ? mat.tex2.z : mat.tex4.x)));
         uint count = i == 0u ? mat.tex.y : (i == 1u ? mat.tex.w : (i == 2u ? mat.tex2.y : (i == 3u ? mat.tex2.w : mat.tex4.y)));
         value[i] = count != 0u ? trEvalTexture(first, count, uv, true) : vec3(0.0f, 0.0f, 0.0f);
@@ -153,7 +153,7 @@ KDAR_FN vec3 trPerturbedNormal(GpuMaterial m, TrHit hit, vec3 p, float time, vec
     vec2 uv = trSurfaceUv(hit, p, time);
     bool mapped = m.tex3.w != 0u;
     vec3 value[3];
-    for (uint i = 0u; i < (mapped ? 1u : 3u); i = i + 1u) {
+    KDAR_DONT_UNROLL for (uint i = 0u; i < (mapped ? 1u : 3u); i = i + 1u) {
         PRECISE vec2 at = vec2(i == 1u ? uv.x + TR_BUMP_DELTA : uv.x, i == 2u ? uv.y + TR_BUMP_DELTA : uv.y);
         PRECISE vec3 pAt = i == 1u ? p + dpdu * TR_BUMP_DELTA : (i == 2u ? p + dpdv * TR_BUMP_DELTA : p);
         value[i] = trEvalTexture(mapped ? m.tex3.z : m.tex3.x, mapped ? m.tex3.w : m.tex3.y, trTexCtx(at, pAt, ng), true);

@@ -134,7 +134,7 @@ KDAR_FN bool trInsidePolkaDot(uint perm, float s, float t) {
     PRECISE float tc = floor(t + 0.5f);
     // The three noise values through one call (the kernels inline each call).
     float n[3];
-    for (uint i = 0u; i < 3u; i = i + 1u) {
+    KDAR_DONT_UNROLL for (uint i = 0u; i < 3u; i = i + 1u) {
         PRECISE vec3 at = i == 0u ? vec3(sc + 0.5f, tc + 0.5f, 0.5f)
                                   : (i == 1u ? vec3(sc + 1.5f, tc + 2.8f, 0.5f) : vec3(sc + 4.5f, tc + 9.8f, 0.5f));
         n[i] = trNoise(perm, at);

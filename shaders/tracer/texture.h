@@ -160,7 +160,7 @@ KDAR_FN vec3 trEvalTexture(uint first, uint count, TrTexCtx c, bool pointOps) {
             PRECISE vec3 q = trTexPoint(o, c.p);
             if (kind == TR_TEX_MARBLE) q = q * o.value.y;
             PRECISE float f = 1.0f;
-            for (uint pass = 0u; pass < (windy ? 2u : 1u); pass = pass + 1u) {
+            KDAR_DONT_UNROLL for (uint pass = 0u; pass < (windy ? 2u : 1u); pass = pass + 1u) {
                 bool strength = windy && pass == 0u;
                 PRECISE vec3 at = strength ? q * 0.1f : q;
                 uint octaves = windy ? (strength ? 3u : 6u) : o.mapping.y;
