@@ -9,6 +9,7 @@
 
 #include "kdar/error.h"
 #include "render_scene_text.h"
+#include "scene_error_text.h"
 #include "scene/pbrt_parser.h"
 #include "temp_dir.h"
 
@@ -20,14 +21,7 @@ const std::string kHead = "LookAt 0 0 -4  0 0 0  0 1 0\nCamera \"perspective\" \
                           "LightSource \"infinite\" \"rgb L\" [0.5 0.6 0.7]\n"
                           "Shape \"trianglemesh\" \"point3 P\" [-3 -1 2  3 -1 2  3 3 2  -3 3 2] \"integer indices\" [0 1 2 0 2 3]\n";
 
-std::string errorOf(const std::string& text) {
-    try {
-        (void)parseSceneString(text, "m.pbrt");
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
+std::string errorOf(const std::string& text) { return test::sceneErrorOf(text, "m.pbrt"); }
 
 TEST(PbrtMedia, AMediumInsideGlassIsIgnoredAndRecorded) {
     test::TempDir dir("kdar-media");

@@ -18,11 +18,10 @@
 #include "kdar/error.h"
 #include "kdar/sampler.h"
 #include "render_scene_text.h"
-#include "scene/derive_space.h"
+#include "scene_error_text.h"
 #include "scene/pbrt_parser.h"
 #include "temp_dir.h"
 #include "tracer/perlin.h"
-#include "tracer/scene_integrand.h"
 
 namespace kdar {
 namespace {
@@ -385,14 +384,9 @@ TEST(TextureMapping, BumpOfAPointMappedDisplacementFollowsTheShiftedPoint) {
     }
 }
 
+// Every error below is the parser's.
 std::string errorOf(const std::string& text, const test::TempDir& dir) {
-    try {
-        const Scene scene = parseSceneString(text, dir.file("scene.pbrt"));
-        (void)makeSceneIntegrand(scene, deriveRenderSpace(scene), TracerKind::Shared, 4, 4, 1);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
+    return test::sceneErrorOf(text, dir.file("scene.pbrt"));
 }
 
 TEST(TextureMapping, BadMappingsAndNoiseParametersAreErrorsNamingWhatAndWhere) {

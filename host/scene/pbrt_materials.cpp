@@ -361,6 +361,7 @@ void layerParams(Context& ctx, ParamList& params, const SourceLoc& at, Material&
                                     params.context() + ": textured thickness: negative values are taken as 0");
                     break;
                 }
+    // (with a texture, pbrt's default stands in: a layer, so the host writes the medium; each hit writes its own)
     m.thickness = m.thicknessTexture >= 0 ? 0.01f : params.getFloat("thickness", 0.01f);
     if (!(m.thickness >= 0.0f) || !std::isfinite(m.thickness))
         fail(params.where("thickness", at), params.context() + ": 'thickness' must be finite and >= 0");

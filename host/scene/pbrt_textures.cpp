@@ -193,9 +193,11 @@ std::optional<std::vector<float>> textureValues(const std::vector<Texture>& text
     constexpr size_t kMost = 64;
     const Texture& x = textures[size_t(t)];
     if (x.kind == TextureKind::Constant) return std::vector<float>{x.value.x};
-    if (x.kind == TextureKind::Pending || x.kind == TextureKind::Image || x.kind == TextureKind::FBm || x.kind == TextureKind::Wrinkled ||
-        x.kind == TextureKind::Windy || x.kind == TextureKind::Marble || x.kind == TextureKind::DirectionMix)
-        return std::nullopt;
+    // Only combinations of values have values the parser can list (images,
+    // noise, directionmix and pending references do not).
+    const bool combines = x.kind == TextureKind::Checkerboard || x.kind == TextureKind::Dots ||
+                          x.kind == TextureKind::Scale || x.kind == TextureKind::Mix || x.kind == TextureKind::Sqrt;
+    if (!combines) return std::nullopt;
     const auto a = textureValues(textures, x.a);
     if (!a) return std::nullopt;
     std::vector<float> out;

@@ -527,9 +527,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
     if (out.images.size() + texels.size() > size_t(UINT32_MAX))
         throw Error("the scene's environment maps and textures exceed 2^32 floats");
     for (shader::GpuTexOp& op : out.texOps)
-        if (op.op.x == TR_TEX_IMAGE || op.op.x == TR_TEX_DOTS || op.op.x == TR_TEX_FBM ||
-            op.op.x == TR_TEX_WRINKLED || op.op.x == TR_TEX_WINDY || op.op.x == TR_TEX_MARBLE)
-            op.image.x += std::uint32_t(out.images.size());  // texels, Perlin's permutation
+        if (readsTexels(op)) op.image.x += std::uint32_t(out.images.size());
     out.images.insert(out.images.end(), texels.begin(), texels.end());
     if (out.texOps.empty()) out.texOps.push_back(shader::GpuTexOp{});
     if (out.instances.empty()) out.instances.push_back(shader::GpuInstance{});  // counts.x stays 0

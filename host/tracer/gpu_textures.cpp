@@ -107,6 +107,12 @@ std::uint32_t TextureProgramBuilder::emit(int t, std::vector<shader::GpuTexOp>& 
     return std::uint32_t(prog.size()) - 1u;
 }
 
+bool readsTexels(const shader::GpuTexOp& op) {
+    const std::uint32_t k = op.op.x;
+    return k == TR_TEX_IMAGE || k == TR_TEX_DOTS || k == TR_TEX_FBM || k == TR_TEX_WRINKLED || k == TR_TEX_WINDY ||
+           k == TR_TEX_MARBLE;
+}
+
 std::uint32_t TextureProgramBuilder::noiseTable() {
     if (!noiseTable_) {
         noiseTable_ = std::uint32_t(texels.size());

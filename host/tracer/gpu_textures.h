@@ -33,9 +33,13 @@ private:
 
     const Scene& scene_;
     std::map<int, glm::uvec2> programs_;
-    std::map<int, glm::uvec3> images_;
-    std::optional<std::uint32_t> noiseTable_;  // image texture → (first texel float, width, height)
+    std::map<int, glm::uvec3> images_;  // image texture → (first texel float, width, height)
+    std::optional<std::uint32_t> noiseTable_;
 };
+
+// Whether op's image.x is an offset into the builder's texels (an image's
+// texels, Perlin's permutation), which moves with them into kdarImages.
+bool readsTexels(const shader::GpuTexOp& op);
 
 // Reads every image texture (the errors buildGpuScene would give), for `kdar info`.
 void checkTextureImages(const Scene& scene);

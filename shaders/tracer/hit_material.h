@@ -66,7 +66,7 @@ KDAR_FN float trClampAlpha(float a) { return a > TR_MIN_ALPHA ? min(a, 1.0f) : T
 KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, vec3 ng, float time) {
     GpuMaterial mat = kdarMaterials[m];
     if (mat.tex.y == 0u && mat.tex.w == 0u && mat.tex2.y == 0u && mat.tex2.w == 0u && mat.tex4.y == 0u) return mat;
-    TrTexCtx uv = trTexCtx(trSurfaceUv(hit, p, time), p, ng);
+    TrTexCtx at = trTexCtx(trSurfaceUv(hit, p, time), p, ng);
     // The material's programs in turn through one call (the kernels inline
     // every call site of the texture code): 0 reflectance, 1 transmittance,
     // 2 the lobe's alpha, 3 a coated conductor's base alpha, 4 a coat's thickness.
@@ -74,7 +74,7 @@ KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, vec3 ng, float 
     KDAR_DONT_UNROLL for (uint i = 0u; i < 5u; i = i + 1u) {
         uint first = i == 0u ? mat.tex.x : (i == 1u ? mat.tex.z : (i == 2u ? mat.tex2.x : (i == 3u ? mat.tex2.z : mat.tex4.x)));
         uint count = i == 0u ? mat.tex.y : (i == 1u ? mat.tex.w : (i == 2u ? mat.tex2.y : (i == 3u ? mat.tex2.w : mat.tex4.y)));
-        value[i] = count != 0u ? trEvalTexture(first, count, uv, true) : vec3(0.0f, 0.0f, 0.0f);
+        value[i] = count != 0u ? trEvalTexture(first, count, at, true) : vec3(0.0f, 0.0f, 0.0f);
     }
     bool conductor = mat.kind.x == TR_MAT_CONDUCTOR || mat.kind.x == TR_MAT_COATED_CONDUCTOR;
     if (mat.tex.y != 0u) {
