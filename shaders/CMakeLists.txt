@@ -9,7 +9,6 @@ target_link_libraries(kdar_shaders INTERFACE glm::glm)
 # shared headers are valid GLSL.
 set(KDAR_KERNELS
   selftest.comp
-  trace_check.comp
   kd_gen_error.comp
   kd_gen_plan.comp
   kd_select.comp

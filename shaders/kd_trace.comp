@@ -1,10 +1,15 @@
-// kd_trace.comp — evaluates the darts of one round: the scene integrand at every
-// valid dart slot (paper §4: "sampling" of a round), through the same
-// shared tracer and shading as trace_check.comp. C++ twin: the CPU loop in
-// cpu_reference/kdtree/kd_rounds.cpp calls the Integrand (shared tracer in the
-// crosscheck) on the same points; test: the crosscheck tests.
+// kd_trace.comp — the trace kernel: the scene integrand at every valid dart slot,
+// through the shared BVH tracer and shading (shaders/tracer/). Two callers:
+//  - the kd rounds (paper §4: "sampling" of a round; host/vk_kdtree/), whose C++
+//    twin is the CPU loop in cpu_reference/kdtree/kd_rounds.cpp calling the
+//    Integrand on the same points; values stored with denormals flushed;
+//  - VulkanTracePath (host/vk_trace/: stage 1's samples, the random sampler on a
+//    device, `kdar crosscheck`'s trace stage), whose C++ twin is the shared
+//    tracer itself (TracerKind::Shared): run.w = KD_TRACE_RAW, values as traced.
+// One kernel for both, so a device compiles the shading code once (lavapipe:
+// about 35 s cold; docs/vulkan.md, "Compile time on lavapipe").
 // Invocation j = one dart slot: reads dpos[j] and ddat[j], writes dval[j], daux[j]
-// (r, g, b / depth, velocity x, y; denormals flushed). An evaluation depends on its point only, so
+// (r, g, b / depth, velocity x, y). An evaluation depends on its point only, so
 // slot order and work-group size do not matter.
 #version 460
 #extension GL_GOOGLE_include_directive : require
@@ -50,13 +55,14 @@ void main() {
     s.ls = coord(base, pc.dimsB.y);
     s.lt = coord(base, pc.dimsB.z);
     TrResult r = trShadeSample(s);
-    // Stored as the kd kernels store every outside value (smath.h), like the
-    // CPU loop in kd_rounds.cpp: no denormal enters a buffer.
-    dval[j * 4u + 0u] = kdFlushDenormal(r.rgb.x);
-    dval[j * 4u + 1u] = kdFlushDenormal(r.rgb.y);
-    dval[j * 4u + 2u] = kdFlushDenormal(r.rgb.z);
-    daux[j * 4u + 0u] = kdFlushDenormal(r.depth);
-    daux[j * 4u + 1u] = kdFlushDenormal(r.velocity.x);
-    daux[j * 4u + 2u] = kdFlushDenormal(r.velocity.y);
-    kdCheckLoopLimit(j / pc.run.z, KD_K_TRACE);  // run.z = K
+    // The kd rounds store values as the kd kernels store every outside value
+    // (smath.h), like the CPU loop in kd_rounds.cpp: no denormal enters a buffer.
+    bool raw = pc.run.w == KD_TRACE_RAW;
+    dval[j * 4u + 0u] = raw ? r.rgb.x : kdFlushDenormal(r.rgb.x);
+    dval[j * 4u + 1u] = raw ? r.rgb.y : kdFlushDenormal(r.rgb.y);
+    dval[j * 4u + 2u] = raw ? r.rgb.z : kdFlushDenormal(r.rgb.z);
+    daux[j * 4u + 0u] = raw ? r.depth : kdFlushDenormal(r.depth);
+    daux[j * 4u + 1u] = raw ? r.velocity.x : kdFlushDenormal(r.velocity.x);
+    daux[j * 4u + 2u] = raw ? r.velocity.y : kdFlushDenormal(r.velocity.y);
+    kdCheckLoopLimit(j / pc.run.z, KD_K_TRACE);  // run.z = K (the trace path: its batch, one tree record)
 }

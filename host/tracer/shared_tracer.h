@@ -1,5 +1,5 @@
 // shared_tracer.h — the shared BVH tracer (shaders/tracer/bvh_traverse.h) run
-// in C++ over a GpuScene: the CPU twin of what trace_check.comp traverses.
+// in C++ over a GpuScene: the CPU twin of what kd_trace.comp traverses.
 #pragma once
 
 #include "tracer/gpu_scene.h"

@@ -17,23 +17,24 @@
 #include "vk/timer.h"
 #include "vk_trace/scene_buffers.h"
 
+// The kd kernels' ABI (binding numbers, KdTracePush), in the namespace where
+// gpu_scene.h put the GLSL types it is written in. (Not cpu_reference's
+// kernels.h: its namespace kd holds a second shaders/rng.h, which one
+// translation unit cannot have with gpu_scene.h's: the include guard.)
+namespace kdar::shader {
+#include "shaders/kdtree/kdtree_abi.h"
+}  // namespace kdar::shader
+
 namespace kdar {
 
 namespace {
 
-constexpr std::uint32_t kLocalSize = 64;        // trace_check.comp's local_size_x
-constexpr std::uint32_t kResultFloats = 8;      // r g b depth vx vy 0 0 per sample
+// kd_trace.comp with the kd rounds' work-group width (vulkan_wave_backend.cpp),
+// so that both share one pipeline and one lavapipe compilation.
+constexpr std::uint32_t kLocalSize = 32;
+constexpr std::uint32_t kSlotFloats = KD_MAXD;  // dpos: KD_MAXD floats a slot
+constexpr std::uint32_t kSlotWords = 4;         // ddat, dval, daux: 4 words a slot
 constexpr std::size_t kDefaultMaxBatch = 1u << 20;
-constexpr std::uint32_t kBindings = 12;
-
-// trace_check.comp's push-constant block (std430: two uvec4, two uint).
-struct TracePush {
-    std::uint32_t dimsA[4];  // index in a sample of x, y, t, u (TR_NONE: absent)
-    std::uint32_t dimsB[4];  // v, ls, lt, unused
-    std::uint32_t count;
-    std::uint32_t D;
-};
-static_assert(sizeof(TracePush) == 40, "TracePush matches the GLSL block");
 
 double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -43,29 +44,44 @@ std::string mib(std::uint64_t bytes) { return fmt::format("{:.1f} MiB ({} bytes)
 
 }  // namespace
 
+// The kd rounds' trace kernel on a batch of samples: the batch is the dart slots
+// 0..n-1 (all valid) of one tree, whose record holds the loop-limit probe's
+// flag. The other kd buffers are not read: one small buffer stands for them all.
 struct VulkanTracePath::State {
     vk::VulkanContext* ctx = nullptr;
     std::uint64_t bindingLimit = 0;
     std::size_t maxBatch = 0;
     int D = 2;
-    TracePush push{};
-    std::optional<SceneBuffers> scene;           // bindings 0..8
-    std::optional<vk::Buffer> samples, results;  // bindings 9, 10; grown on demand
-    std::size_t capacity = 0;                    // samples the two buffers hold now
+    shader::KdTracePush push{};
+    std::optional<SceneBuffers> scene;                    // KD_B_SCENE ..
+    std::optional<vk::Buffer> unused, tree;               // the kd bindings kd_trace does not read; one tree record
+    std::optional<vk::Buffer> dpos, ddat, dval, daux;     // grown on demand
+    std::size_t capacity = 0;                             // slots the four buffers hold now
     std::optional<vk::Kernel> kernel;
     std::optional<vk::Recorder> recorder;
     std::optional<vk::Timer> timer;
-    std::vector<float> staging;                  // one batch of results
+    std::vector<float> packed;                            // one batch of points, KD_MAXD a slot
+    std::vector<float> values, aux;                       // one batch of results
     VulkanTraceStats stats;
 
     void ensureCapacity(std::size_t n) {
         if (n <= capacity) return;
-        samples.reset();
-        results.reset();
-        samples.emplace(*ctx, std::uint64_t(n) * std::uint64_t(D) * sizeof(float), "trace samples");
-        results.emplace(*ctx, std::uint64_t(n) * kResultFloats * sizeof(float), "trace results");
-        kernel->bind(10, *samples);
-        kernel->bind(11, *results);
+        dpos.reset();
+        ddat.reset();
+        dval.reset();
+        daux.reset();
+        const std::uint64_t slots = n;
+        dpos.emplace(*ctx, slots * kSlotFloats * sizeof(float), "trace samples");
+        ddat.emplace(*ctx, slots * kSlotWords * sizeof(std::uint32_t), "trace slot flags");
+        dval.emplace(*ctx, slots * kSlotWords * sizeof(float), "trace values");
+        daux.emplace(*ctx, slots * kSlotWords * sizeof(float), "trace depth and velocity");
+        std::vector<std::uint32_t> flags(std::size_t(slots) * kSlotWords, 0u);
+        for (std::size_t i = 0; i < n; ++i) flags[i * kSlotWords + 1] = KD_D_VALID;
+        ddat->upload(flags.data(), flags.size() * sizeof(std::uint32_t));
+        kernel->bind(KD_B_DPOS, *dpos);
+        kernel->bind(KD_B_DDAT, *ddat);
+        kernel->bind(KD_B_DVAL, *dval);
+        kernel->bind(KD_B_DAUX, *daux);
         capacity = n;
     }
 };
@@ -79,10 +95,10 @@ VulkanTracePath::VulkanTracePath(vk::VulkanContext& ctx, const GpuScene& g, cons
     s.bindingLimit = info.maxStorageBufferRange;
     if (options.maxBindingBytes > 0) s.bindingLimit = std::min(s.bindingLimit, options.maxBindingBytes);
 
-    // Batch: both per-sample bindings within the limit, the group count within
-    // maxComputeWorkGroupCount[0], at most maxBatch.
-    const std::uint64_t perSample = std::max<std::uint64_t>(std::uint64_t(g.D) * sizeof(float),
-                                                            kResultFloats * sizeof(float));
+    // Batch: every per-slot binding within the limit (dpos, KD_MAXD floats a
+    // slot, is the largest), the group count within maxComputeWorkGroupCount[0],
+    // at most maxBatch.
+    const std::uint64_t perSample = std::max<std::uint64_t>(kSlotFloats, kSlotWords) * sizeof(float);
     std::uint64_t batch = s.bindingLimit / perSample;
     batch = std::min<std::uint64_t>(batch, std::uint64_t(info.maxComputeWorkGroupCount[0]) * kLocalSize);
     batch = std::min<std::uint64_t>(batch, options.maxBatch > 0 ? options.maxBatch : kDefaultMaxBatch);
@@ -91,12 +107,16 @@ VulkanTracePath::VulkanTracePath(vk::VulkanContext& ctx, const GpuScene& g, cons
                                 info.name, mib(s.bindingLimit)));
     s.maxBatch = std::size_t(batch);
 
-    traceDims(g, s.push.dimsA, s.push.dimsB);
-    s.push.D = std::uint32_t(g.D);
+    traceDims(g, &s.push.dimsA.x, &s.push.dimsB.x);
+    s.push.run.w = KD_TRACE_RAW;
     s.scene.emplace(ctx, g, s.bindingLimit);
 
-    s.kernel.emplace(ctx, "trace_check", kBindings, std::uint32_t(sizeof(TracePush)));
-    s.scene->bind(*s.kernel, 0);
+    s.kernel.emplace(ctx, "kd_trace", KD_TRACE_BINDINGS, std::uint32_t(sizeof(shader::KdTracePush)), kLocalSize);
+    s.scene->bind(*s.kernel, KD_B_SCENE);
+    s.unused.emplace(ctx, 16, "trace: kd buffers not read");
+    s.tree.emplace(ctx, KD_TREE_U * sizeof(std::uint32_t), "trace tree record");
+    for (std::uint32_t b = 0; b < KD_BINDINGS; ++b) s.kernel->bind(b, *s.unused);
+    s.kernel->bind(KD_B_TREE, *s.tree);
     s.recorder.emplace(ctx, "trace");
     s.timer.emplace(ctx, 4);
 }
@@ -108,15 +128,22 @@ VulkanTracePath::~VulkanTracePath() = default;
 void VulkanTracePath::evaluate(const float* points, std::size_t count, SampleValue* out) {
     State& s = *s_;
     s.ensureCapacity(std::min(count, s.maxBatch));
+    const std::size_t D = std::size_t(s.D);
     for (std::size_t first = 0; first < count; first += s.maxBatch) {
         const std::size_t n = std::min(s.maxBatch, count - first);
         auto t0 = std::chrono::steady_clock::now();
-        s.samples->upload(points + first * std::size_t(s.D), std::uint64_t(n) * std::uint64_t(s.D) * sizeof(float));
+        s.packed.assign(n * kSlotFloats, 0.0f);
+        for (std::size_t i = 0; i < n; ++i)
+            std::memcpy(&s.packed[i * kSlotFloats], points + (first + i) * D, D * sizeof(float));
+        s.dpos->upload(s.packed.data(), s.packed.size() * sizeof(float));
         s.stats.uploadMs += msSince(t0);
 
-        TracePush push = s.push;
-        push.count = std::uint32_t(n);
+        shader::KdTracePush push = s.push;
+        push.run.x = std::uint32_t(n);
+        push.run.z = std::uint32_t(n);  // one tree: its record carries the loop-limit flag
         const std::uint32_t groups = std::uint32_t((n + kLocalSize - 1) / kLocalSize);
+        s.recorder->fill(*s.tree, 0u);
+        s.recorder->barrier("trace tree record zeroed -> kd_trace reads KT_ZERO, sets KT_LOOP_LIMIT");
         s.timer->begin(*s.recorder, "trace");
         s.recorder->dispatch(*s.kernel, &push, sizeof push, groups);
         s.timer->end(*s.recorder, "trace");
@@ -125,20 +152,23 @@ void VulkanTracePath::evaluate(const float* points, std::size_t count, SampleVal
         for (const vk::StageTime& st : s.timer->results()) s.stats.traceMs += st.ms;
 
         t0 = std::chrono::steady_clock::now();
-        s.staging.resize(n * kResultFloats);
-        s.results->download(s.staging.data(), std::uint64_t(n) * kResultFloats * sizeof(float));
+        std::uint32_t loopLimit = 0;
+        s.tree->download(&loopLimit, sizeof loopLimit, KT_LOOP_LIMIT * sizeof(std::uint32_t));
+        if (loopLimit != 0)
+            throw Error(fmt::format("device {}: the trace kernel ran into the driver's loop limit (65535 loop "
+                                    "iterations per SIMD batch) in samples {}..{}: their results would be wrong; use "
+                                    "--device cpu (docs/vulkan.md, \"lavapipe's loop limit\")",
+                                    s.ctx->info().name, first, first + n - 1));
+        s.values.resize(n * kSlotWords);
+        s.aux.resize(n * kSlotWords);
+        s.dval->download(s.values.data(), s.values.size() * sizeof(float));
+        s.daux->download(s.aux.data(), s.aux.size() * sizeof(float));
         for (std::size_t i = 0; i < n; ++i) {
-            const float* r = &s.staging[i * kResultFloats];
-            if (r[6] != 0.0f)
-                throw Error(fmt::format("device {}: the trace kernel ran into the driver's loop limit (65535 loop "
-                                        "iterations per SIMD batch) at sample {}: its result would be wrong; use "
-                                        "--device cpu (docs/vulkan.md, \"lavapipe's loop limit\")",
-                                        s.ctx->info().name, first + i));
             SampleValue& v = out[first + i];
-            std::memcpy(v.rgb, r, 3 * sizeof(float));
-            v.depth = r[3];
-            v.velocity[0] = r[4];
-            v.velocity[1] = r[5];
+            std::memcpy(v.rgb, &s.values[i * kSlotWords], 3 * sizeof(float));
+            v.depth = s.aux[i * kSlotWords + 0];
+            v.velocity[0] = s.aux[i * kSlotWords + 1];
+            v.velocity[1] = s.aux[i * kSlotWords + 2];
         }
         s.stats.downloadMs += msSince(t0);
         s.stats.samples += n;

@@ -1,5 +1,6 @@
-// vulkan_trace_path.h — the trace kernel (shaders/trace_check.comp) on a Vulkan
-// device: the GPU twin of the C++ shared tracer + shading (TracerKind::Shared).
+// vulkan_trace_path.h — the trace kernel (shaders/kd_trace.comp, the kd rounds'
+// own, run on a list of points) on a Vulkan device: the GPU twin of the C++
+// shared tracer + shading (TracerKind::Shared).
 //
 //   VulkanTracePath path(ctx, gpuScene);      // uploads the scene once
 //   path.evaluate(points, count, values);     // count × D floats in, SampleValues out
@@ -7,7 +8,7 @@
 // Scene buffers are uploaded once, each its own binding with a debug name
 // ("scene header", "scene instances", ...). A scene buffer larger than the
 // device's maxStorageBufferRange is a kdar::Error naming that buffer. Samples
-// and results go through two reusable buffers; evaluate() splits the points
+// and results go through reusable buffers; evaluate() splits the points
 // into batches so that neither binding exceeds that limit (nor the work group
 // count limit, nor Options::maxBatch). Not thread-safe: one caller at a time
 // (makeVulkanIntegrand serialises). docs/vulkan.md, section "Trace kernel".

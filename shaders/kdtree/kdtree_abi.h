@@ -177,7 +177,10 @@ struct KdPush {
 KDAR_STATIC_ASSERT(sizeof(KdPush) == 128, "KdPush must match std430 and fit 128 bytes");
 
 // kd_trace.comp: dimsA = index in a sample of (x, y, t, u), dimsB = (v, ls, lt, -),
-// TR_NONE when absent; run = (dart slots, first slot, K darts per tree, 0).
+// TR_NONE when absent; run = (dart slots, first slot, K darts per tree, mode):
+// mode 0 = the kd rounds (denormals flushed), KD_TRACE_RAW = VulkanTracePath
+// (values as traced, the shared tracer's bits).
+#define KD_TRACE_RAW 1u
 struct KdTracePush {
     uvec4 dimsA;
     uvec4 dimsB;
