@@ -38,8 +38,12 @@ TEST(WhiteBalance, TheBalancedTemperaturesWhiteBecomesSrgbsWhite) {
         const glm::dvec3 balanced = whiteBalanceRgb(kelvin) * glm::dvec3(white);
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(balanced[c], d65[c], 2e-6) << kelvin << " K, channel " << c;
         // Not the identity: a warm or cool white is moved (except near 6500 K).
-        if (kelvin < 6000.0) EXPECT_GT(white.x - white.z, 0.05f) << kelvin;
-        if (kelvin > 7000.0) EXPECT_LT(white.x - white.z, -0.05f) << kelvin;
+        if (kelvin < 6000.0) {
+            EXPECT_GT(white.x - white.z, 0.05f) << kelvin;
+        }
+        if (kelvin > 7000.0) {
+            EXPECT_LT(white.x - white.z, -0.05f) << kelvin;
+        }
     }
     // D(6500) is D65 (6500 K on the old radiation constant): close to no balance.
     const glm::dmat3 m = whiteBalanceRgb(6500.0);
