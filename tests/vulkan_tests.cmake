@@ -45,8 +45,12 @@ gtest_discover_tests(kdar_vulkan_tests DISCOVERY_TIMEOUT 60
 # Every test but the two that repeat the kd and trace pipelines over all seven
 # bundled scenes: under the layer they would take half its time to record the
 # same command streams again (the other crosscheck tests cover each camera,
-# path tracing and the kd-tree's waves).
-add_test(NAME vulkan_sync_validation COMMAND kdar_vulkan_tests "--gtest_filter=-*OnEveryBundledScene:*EveryBundledSceneIsBitIdentical*")
+# path tracing and the kd-tree's waves). Nor the multi-device render (about 25 s
+# under the layer): each of its contexts records one device's command streams
+# for a share of the subspaces, streams the single-device tests validate, and
+# the contexts share no Vulkan object for the layer to check between them.
+add_test(NAME vulkan_sync_validation COMMAND kdar_vulkan_tests
+  "--gtest_filter=-*OnEveryBundledScene:*EveryBundledSceneIsBitIdentical*:MultiDevice.SeveralLavapipeContexts*")
 # COST: the longest test (about 100 s on lavapipe) starts first, so that under
 # -j2 the rest runs beside it rather than after it (a fresh build tree has no
 # timing history for ctest to order by).
