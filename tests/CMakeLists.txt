@@ -16,12 +16,32 @@ set(KDAR_MESA_CACHE "MESA_SHADER_CACHE_DIR=${KDAR_MESA_SHADER_CACHE_DIR}")
 # (and swallowed the next property). The discovered names are known only when
 # ctest reads the generated file, so a second file, included after it, labels
 # them from the TEST_LIST variable it sets.
+# The same file makes each test whose name says lavapipe (any case) wait for
+# the fixture that compiles the kernels (lavapipe_kernels, below).
 function(kdar_discover_tests target labels)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_LIST ${target}_TESTS ${ARGN})
   set(file "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake")
-  file(WRITE "${file}" "set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${labels}\")\n")
+  file(WRITE "${file}" "set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${labels}\")
+foreach(t IN LISTS ${target}_TESTS)
+  if(t MATCHES \"[Ll]avapipe\")
+    set_tests_properties(\"\${t}\" PROPERTIES FIXTURES_REQUIRED lavapipe_kernels)
+  endif()
+endforeach()
+")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
 endfunction()
+
+# lavapipe compiles a pipeline at its first use and Mesa caches it
+# (KDAR_MESA_CACHE), but tests started together each compiled the kernels
+# again: in CI the trace kernel's cold compile (about 40 s) ran in five
+# processes at once. This test compiles every kernel once (a crosscheck runs
+# them all); the tests that use lavapipe require it, and the CPU tests run
+# beside it. Without a lavapipe device it does nothing: those tests skip.
+add_test(NAME lavapipe_kernels_compiled COMMAND sh -c
+  "\"$0\" crosscheck \"$1\" --res 8x8 --spp 1 --device lavapipe || echo 'no lavapipe: the tests that need it skip'"
+  "$<TARGET_FILE:kdar>" "${PROJECT_SOURCE_DIR}/scenes/default.pbrt")
+set_tests_properties(lavapipe_kernels_compiled PROPERTIES FIXTURES_SETUP lavapipe_kernels LABELS "vulkan"
+  COST 100000 ENVIRONMENT "${KDAR_MESA_CACHE}")
 add_executable(kdar_tests)
 target_sources(kdar_tests PRIVATE
   render_space_test.cpp
@@ -65,7 +85,7 @@ function(kdar_test_pch target)
   endif()
 endfunction()
 kdar_test_pch(kdar_tests)
-gtest_discover_tests(kdar_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cpu" ENVIRONMENT "${KDAR_MESA_CACHE}")
+kdar_discover_tests(kdar_tests "cpu" PROPERTIES ENVIRONMENT "${KDAR_MESA_CACHE}")
 
 # kdar_extremes_tests: both samplers at the edges of the documented ranges
 # (docs/limits.md); label "extremes" (and "cpu": they need no device).

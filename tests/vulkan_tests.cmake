@@ -39,8 +39,10 @@ include(${PROJECT_SOURCE_DIR}/host/vk_trace/sources.cmake)
 include(${PROJECT_SOURCE_DIR}/host/crosscheck/sources.cmake)
 
 # KDAR_MESA_CACHE (tests/CMakeLists.txt): the build tree's Mesa shader cache.
+# Every vulkan test runs on lavapipe in CI: each waits for the kernels'
+# compilation (lavapipe_kernels_compiled, tests/CMakeLists.txt).
 gtest_discover_tests(kdar_vulkan_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "vulkan" ENVIRONMENT "${KDAR_MESA_CACHE}")
+  PROPERTIES LABELS "vulkan" ENVIRONMENT "${KDAR_MESA_CACHE}" FIXTURES_REQUIRED lavapipe_kernels)
 
 # Every test but the two that repeat the kd and trace pipelines over all seven
 # bundled scenes: under the layer they would take half its time to record the
@@ -55,11 +57,13 @@ add_test(NAME vulkan_sync_validation COMMAND kdar_vulkan_tests
 # -j2 the rest runs beside it rather than after it (a fresh build tree has no
 # timing history for ctest to order by).
 set_tests_properties(vulkan_sync_validation PROPERTIES LABELS "vulkan" TIMEOUT 600 COST 10000
+  FIXTURES_REQUIRED lavapipe_kernels
   ENVIRONMENT "VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;${KDAR_MESA_CACHE}")
 
 add_test(NAME vulkan_gpu_assisted_validation COMMAND kdar_vulkan_tests
   "--gtest_filter=*GpuAssisted*:*BufferRoundTripDirect:*RebindingBetweenDispatches*:*ManyDispatches*")
 set_tests_properties(vulkan_gpu_assisted_validation PROPERTIES LABELS "vulkan" TIMEOUT 600
+  FIXTURES_REQUIRED lavapipe_kernels
   ENVIRONMENT "VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation;VK_LAYER_ENABLES=VK_VALIDATION_FEATURE_ENABLE_GPU_ASSISTED_EXT;${KDAR_MESA_CACHE}")
 
 # kdar_vulkan_extremes_tests: the Vulkan path at the device's own limits
@@ -69,4 +73,5 @@ add_executable(kdar_vulkan_extremes_tests vulkan_extremes_test.cpp)
 set_source_files_properties(vulkan_extremes_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 target_link_libraries(kdar_vulkan_extremes_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main)
 target_include_directories(kdar_vulkan_extremes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-kdar_discover_tests(kdar_vulkan_extremes_tests "vulkan;extremes" PROPERTIES TIMEOUT 600 ENVIRONMENT "${KDAR_MESA_CACHE}")
+kdar_discover_tests(kdar_vulkan_extremes_tests "vulkan;extremes" PROPERTIES TIMEOUT 600 ENVIRONMENT "${KDAR_MESA_CACHE}"
+  FIXTURES_REQUIRED lavapipe_kernels)
