@@ -218,42 +218,107 @@ TEST(TracerEnvMap, NegativeTexelsAreClampedToZero) {
     EXPECT_TRUE(a.image.rgb == b.image.rgb);
 }
 
-// pbrt-v4's portal (PortalImageInfiniteLight): light only from the directions
-// in front of the portal quad. A uniform map of radiance 1 behind a portal
-// facing +x: a camera looking along +x sees 1, along −x sees 0; a floor of
-// reflectance ½ facing +z receives E = ∫ over the quarter sphere z > 0, x > 0
-// of cos θ = π/2, so its radiance is ½ / π · π/2 = 1/4. A constant "L" with
-// a portal (no map: pbrt-v4 makes it a 1 × 1 map) behaves the same.
-TEST(TracerEnvMap, APortalLetsLightInOnlyFromTheDirectionsInFrontOfIt) {
+// pbrt-v4's portal (PortalImageInfiniteLight): light only along the rays that
+// pass through the portal quad, from the side it faces (its Le is zero outside
+// the portal's bounds seen from the ray's origin). Radiance 1 — a uniform map,
+// and a constant "L" with a portal, which pbrt-v4 makes a 1 × 1 map — behind a
+// 2 × 2 portal at height h = 1 facing +z (p03 × p01 = +z: light from above):
+//  - a camera under it looking up through it sees 1; looking up past its
+//    edge, looking down, or above it looking up: 0. (Light from the whole
+//    half-space in front of the portal, kdar's rule until 2026-12-25, gave the
+//    second and fourth 1.)
+//  - a floor of reflectance ½ below its centre receives E = L ∫ cos θ dω over
+//    the square = 4 π F L, F the corner form factor of a rectangle parallel to
+//    the receiver (Hottel's closed form, X = Y = a/h = 1), so its radiance is
+//    ½ / π · E = 2 F = 0.277063 (the half-space gave ½): with direct lighting,
+//    which samples the portal by area, and with path tracing at maxdepth 2,
+//    which weights those samples against the BSDF's escaping rays (MIS).
+double portalCornerFormFactor(double X, double Y) {
+    const double a = std::sqrt(1.0 + X * X), b = std::sqrt(1.0 + Y * Y);
+    return (X / a * std::atan(Y / a) + Y / b * std::atan(X / b)) / (2.0 * M_PI);
+}
+
+TEST(TracerEnvMap, APortalLetsLightInOnlyAlongTheRaysThroughIt) {
     test::TempDir dir("kdar-env");
     writeMap(dir.file("one.exr"), 8, [](int, int) { return glm::vec3(1.0f); });
+    const double floorTruth = 0.5 * 4.0 * portalCornerFormFactor(1.0, 1.0);
+    ASSERT_NEAR(floorTruth, 0.277063, 1e-6);
+    // The direct-lighting estimator's standard deviation at the floor point:
+    // a uniform point (x, y) of the square gives ρ/π · A · h² / d⁴, d² = h² + x² + y².
+    double m1 = 0.0, m2 = 0.0;
+    const int grid = 400;
+    for (int j = 0; j < grid; ++j)
+        for (int i = 0; i < grid; ++i) {
+            const double x = -1.0 + 2.0 * (i + 0.5) / grid, y = -1.0 + 2.0 * (j + 0.5) / grid;
+            const double d2 = 1.0 + x * x + y * y, v = 0.5 / M_PI * 4.0 / (d2 * d2);
+            m1 += v;
+            m2 += v * v;
+        }
+    m1 /= double(grid) * grid;
+    m2 /= double(grid) * grid;
+    ASSERT_NEAR(m1, floorTruth, 1e-4);  // the closed form, integrated another way
+    const double sdDirect = std::sqrt(m2 - m1 * m1);
     for (const std::string light : {"LightSource \"infinite\" \"string filename\" \"one.exr\" ",
                                     "LightSource \"infinite\" \"rgb L\" [2 2 2] \"float scale\" 0.5 "}) {
-    const std::string portal = light + "\"point3 portal\" [2 0 0  2 0 1  2 1 1  2 1 0]\n";
-    auto view = [&](const std::string& lookAt) {
-        return lookAt + "Camera \"perspective\" \"float fov\" 10\n"
-                        "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4\nWorldBegin\n" + portal;
+        const std::string portal = light + "\"point3 portal\" [-1 -1 1  -1 1 1  1 1 1  1 -1 1]\n";
+        auto view = [&](const std::string& lookAt) {
+            return lookAt + "Camera \"perspective\" \"float fov\" 10\n"
+                            "Film \"rgb\" \"integer xresolution\" 4 \"integer yresolution\" 4\nWorldBegin\n" + portal;
+        };
+        auto seen = [&](const std::string& lookAt, TracerKind tracer) {
+            return test::renderSceneText(view(lookAt), dir.file("a.pbrt"), 4, 4, 1, tracer, 3).image.rgb;
+        };
+        for (TracerKind tracer : {TracerKind::Shared, TracerKind::Embree}) {
+            const char* name = tracer == TracerKind::Shared ? "shared" : "embree";
+            for (float v : seen("LookAt 0 0 0.5  0.01 0 1.5  0 1 0\n", tracer)) EXPECT_EQ(v, 1.0f) << name << light;
+            for (const char* lookAt : {"LookAt 0 0 0.5  3 0 1.5  0 0 1\n",   // up, through z = 1 at x = 1.5
+                                       "LookAt 0 0 0.5  0.01 0 -1  0 1 0\n",  // down
+                                       "LookAt 0 0 2  0.01 0 3  0 1 0\n"})    // up, above the portal
+                for (float v : seen(lookAt, tracer)) EXPECT_EQ(v, 0.0f) << name << " " << lookAt << light;
+            for (const char* integrator : {"", "Integrator \"path\" \"integer maxdepth\" 2\n"}) {
+                const std::string floor = std::string("LookAt 0 0 3  0 0 0  0 1 0\nCamera \"orthographic\" "
+                                                      "\"float screenwindow\" [-0.01 0.01 -0.01 0.01]\n") +
+                                          integrator +
+                                          "Film \"rgb\" \"integer xresolution\" 1 \"integer yresolution\" 1\n"
+                                          "WorldBegin\n" + portal +
+                                          "Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5]\n"
+                                          "Shape \"trianglemesh\" \"point3 P\" [-9 -9 0  9 -9 0  9 9 0  -9 9 0] "
+                                          "\"integer indices\" [0 1 2 0 2 3]\n";
+                const int spp = 4096;
+                const RenderResult lit = test::renderSceneText(floor, dir.file("f.pbrt"), 1, 1, spp, tracer, 3);
+                // Path tracing adds a BSDF sample (≤ ρ = ½ a sample) to the light's:
+                // its deviation is at most the light sample's plus ½.
+                const double sd = integrator[0] == '\0' ? sdDirect : sdDirect + 0.5;
+                EXPECT_NEAR(lit.image.rgb[1], floorTruth, 4.0 * sd / std::sqrt(double(spp)))
+                    << name << " " << integrator << light;
+            }
+        }
+    }
+}
+
+// What kdar records of a portal: nothing for a rectangular portal on a
+// constant L (exactly pbrt-v4's light); for a map, the lookup in the map
+// itself rather than in pbrt's resampled rectified image; for a quad that is
+// not a rectangle (pbrt-v4 reports it too), the parallelogram kdar takes.
+TEST(TracerEnvMap, APortalRecordsOnlyWhatDiffersFromPbrt) {
+    test::TempDir dir("kdar-env");
+    writeMap(dir.file("one.exr"), 4, [](int, int) { return glm::vec3(1.0f); });
+    auto approximations = [&](const std::string& light) {
+        const std::string text = "Camera \"perspective\"\nFilm \"rgb\" \"integer xresolution\" 4 "
+                                 "\"integer yresolution\" 4\nWorldBegin\n" + light + "\n";
+        std::string all;
+        for (const std::string& a : parseSceneString(text, dir.file("p.pbrt")).approximations) all += a + "\n";
+        return all;
     };
-    for (TracerKind tracer : {TracerKind::Shared, TracerKind::Embree}) {
-        const RenderResult front = test::renderSceneText(view("LookAt 0 0 0  1 0 0.2  0 0 1\n"), dir.file("a.pbrt"), 4, 4,
-                                                         1, tracer, 3);
-        const RenderResult back = test::renderSceneText(view("LookAt 0 0 0  -1 0 0.2  0 0 1\n"), dir.file("a.pbrt"), 4, 4,
-                                                        1, tracer, 3);
-        EXPECT_EQ(front.image.rgb[0], 1.0f);
-        EXPECT_EQ(back.image.rgb[0], 0.0f);
-        const std::string floor = "LookAt 0 0 3  0 0 0  0 1 0\nCamera \"orthographic\" \"float screenwindow\" "
-                                  "[-0.1 0.1 -0.1 0.1]\nFilm \"rgb\" \"integer xresolution\" 1 \"integer yresolution\" 1\n"
-                                  "WorldBegin\n" + portal + "Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5]\n"
-                                  "Shape \"trianglemesh\" \"point3 P\" [-9 -9 0  9 -9 0  9 9 0  -9 9 0] "
-                                  "\"integer indices\" [0 1 2 0 2 3]\n";
-        const int spp = 16384;
-        const RenderResult lit = test::renderSceneText(floor, dir.file("f.pbrt"), 1, 1, spp, tracer, 3);
-        // Uniform map sampling: each sample is ½/π · cos θ · 4π = 2 cos θ where it
-        // lands in the quarter sphere (probability ¼), else 0: mean ¼, mean
-        // square 1/3, sd 0.52.
-        EXPECT_NEAR(lit.image.rgb[1], 0.25, 4.0 * 0.52 / std::sqrt(double(spp))) << light;
-    }
-    }
+    const std::string square = "\"point3 portal\" [-1 -1 1  -1 1 1  1 1 1  1 -1 1]";
+    const std::string sheared = "\"point3 portal\" [-1 -1 1  -1 1 1  1.5 1 1  1 -1 1]";
+    EXPECT_EQ(approximations("LightSource \"infinite\" \"rgb L\" [1 1 1] " + square).find("portal"), std::string::npos)
+        << approximations("LightSource \"infinite\" \"rgb L\" [1 1 1] " + square);
+    const std::string map = approximations("LightSource \"infinite\" \"string filename\" \"one.exr\" " + square);
+    EXPECT_NE(map.find("looked up nearest in itself"), std::string::npos) << map;
+    EXPECT_EQ(map.find("not a rectangle"), std::string::npos) << map;
+    const std::string bent = approximations("LightSource \"infinite\" \"rgb L\" [1 1 1] " + sheared);
+    EXPECT_NE(bent.find("the portal is not a rectangle"), std::string::npos) << bent;
 }
 
 }  // namespace kdar

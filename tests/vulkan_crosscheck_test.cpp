@@ -81,7 +81,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "WorldBegin\n"
                "LightSource \"infinite\" \"rgb L\" [0.2 0.25 0.3]\n"
                "AttributeBegin\n Rotate -90 1 0 0\n LightSource \"infinite\" \"string filename\" \"sky.exr\"\n"
-               "  \"point3 portal\" [0 0 0  0 0 1  0 1 1  0 1 0]\nAttributeEnd\n"  // light only from x > 0
+               "  \"point3 portal\" [0 0 0  0 0 1  0 1 1  0 1 0]\nAttributeEnd\n"  // light only through its square at x = 0, from x > 0
                // A spotlight under a non-uniform scale (its cone measured in its own space).
                "AttributeBegin\n Scale 1.5 1 0.7\n LightSource \"spot\" \"point3 from\" [0.5 2.5 -1.5] \"point3 to\" [0 0 0.5]\n"
                "  \"float coneangle\" 25 \"float conedeltaangle\" 10 \"rgb I\" [4 3 2]\nAttributeEnd\n"

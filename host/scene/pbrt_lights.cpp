@@ -194,29 +194,45 @@ void addLight(Context& ctx, const std::string& type, ParamList& params, const So
         light.uniformMap = !params.has("filename");
         if (!light.uniformMap && params.has("L"))
             fail(params.where("L", at), params.context() + ": give either \"L\" or \"filename\", not both");
-        // pbrt-v4's PortalImageInfiniteLight: the map's light comes only from
-        // the directions in front of the portal quad p0 p1 p2 p3 (its frame's z,
-        // p03 × p01, the points in the light's space). kdar keeps that
-        // restriction exactly and samples the whole map (unbiased; pbrt samples
-        // the portal's rectified image, resampled bilinearly): recorded.
+        // pbrt-v4's PortalImageInfiniteLight: the map's light comes only along
+        // the rays through the portal quad p0 p1 p2 p3 (the points in the
+        // light's space) from the side its frame's z (p03 × p01) faces: its Le
+        // is zero outside the portal's bounds seen from the ray's origin. kdar
+        // keeps that exactly (shaders/tracer/env_light.h) and samples the
+        // portal by area, pbrt its rectified image (both unbiased).
         if (params.has("portal")) {
             const SourceLoc pAt = params.where("portal", at);
             const std::vector<glm::vec3> q = params.getPoints("portal");
             if (q.size() != 4)
                 fail(pAt, fmt::format("{}: the portal takes 4 points (a quadrilateral), got {}", params.context(),
                                       q.size()));
-            glm::vec3 w[4];
-            for (int i = 0; i < 4; ++i) w[i] = glm::vec3(m * glm::vec4(q[size_t(i)], 1.0f));
-            const glm::dvec3 p03 = glm::dvec3(w[3]) - glm::dvec3(w[0]), p01 = glm::dvec3(w[1]) - glm::dvec3(w[0]);
+            glm::dvec3 w[4];
+            for (int i = 0; i < 4; ++i) w[i] = glm::dvec3(m * glm::vec4(q[size_t(i)], 1.0f));
+            const glm::dvec3 p03 = w[3] - w[0], p01 = w[1] - w[0];
             const glm::dvec3 n = glm::cross(p03, p01);
             const double len = glm::length(n);
             if (!(len > 0.0) || !std::isfinite(len))
                 fail(pAt, params.context() + ": the portal's points p0 p1 p3 are collinear (no plane to face)");
             light.portalNormal = glm::vec3(n / len);
+            light.portalCorner = glm::vec3(w[0]);
+            light.portalEdge1 = glm::vec3(p01);
+            light.portalEdge2 = glm::vec3(p03);
             light.hasPortal = true;
-            ctx.approximate(pAt, params.context() + ": portal: the map's light is limited to the directions in front "
-                                 "of the portal, as pbrt's, but importance-sampled over the whole map and looked up "
-                                 "in it (pbrt samples and looks up its resampled image of the portal)");
+            // pbrt-v4 checks the quad is a rectangle (opposite edges parallel,
+            // sides perpendicular, within 0.001) and says so when it is not;
+            // its rectified image then no longer matches the quad. kdar takes
+            // the parallelogram on p0→p1 and p0→p3.
+            auto unit = [](glm::dvec3 v) { return v / glm::length(v); };
+            const glm::dvec3 u01 = unit(p01), u12 = unit(w[2] - w[1]), u32 = unit(w[2] - w[3]), u03 = unit(p03);
+            const bool rectangle = std::abs(glm::dot(u01, u32) - 1.0) <= 1e-3 && std::abs(glm::dot(u12, u03) - 1.0) <= 1e-3 &&
+                                   std::abs(glm::dot(u01, u12)) <= 1e-3 && std::abs(glm::dot(u12, u32)) <= 1e-3 &&
+                                   std::abs(glm::dot(u32, u03)) <= 1e-3 && std::abs(glm::dot(u03, u01)) <= 1e-3;
+            if (!rectangle)
+                ctx.approximate(pAt, params.context() + ": the portal is not a rectangle (pbrt-v4 reports it too): "
+                                     "kdar takes the parallelogram on p0->p1 and p0->p3");
+            if (!light.uniformMap)
+                ctx.approximate(pAt, params.context() + ": portal: the map is looked up nearest in itself, where "
+                                     "pbrt looks up its bilinear resampling into the portal's rectified image");
         }
         const float scale = params.getFloat("scale", 1.0f);
         if (const Param* q = params.consume("illuminance"))

@@ -284,10 +284,13 @@ struct Light {
     // or scale (projection), before "power" (> 0: applied with the image).
     std::string filename;                  // resolved path (empty: a goniometric light without one)
     glm::mat4 lightToWorld{1.0f};          // the CTM at the LightSource
-    // ImageInfinite with pbrt's "portal": light only from the directions w with
-    // w · portalNormal > 0 (world space; the portal frame's z, p03 × p01).
+    // ImageInfinite with pbrt's "portal": light only along the rays that pass
+    // through the parallelogram portalCorner + s·portalEdge1 + t·portalEdge2
+    // (s, t in [0, 1]; world space: pbrt's p0, p0→p1, p0→p3) coming from the
+    // side its normal faces (pbrt's portal frame's z, p03 × p01, unit).
     bool hasPortal = false;
     glm::vec3 portalNormal{0.0f, 0.0f, 1.0f};
+    glm::vec3 portalCorner{0.0f}, portalEdge1{0.0f}, portalEdge2{0.0f};
     // ImageInfinite made of a constant "L" with a portal (no filename): pbrt-v4
     // makes a 1 × 1 image of L's RGB; radiance then holds L × scale.
     bool uniformMap = false;

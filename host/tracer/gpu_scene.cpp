@@ -91,6 +91,20 @@ Box worldBoundOverMotion(const shader::GpuMotion& g, const glm::vec3& lo, const 
     return b;
 }
 
+// A portal's 16 floats (scene_abi.h): its corner, edges e1, e2, the dual
+// vectors f1, f2 of the edges in their plane (f_i · e_j = δ_ij: a point's
+// parallelogram coordinates are (q − corner) · f), and its area.
+void appendPortal(const Light& l, float* out) {
+    const glm::dvec3 e1(l.portalEdge1), e2(l.portalEdge2);
+    const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
+    const double det = g11 * g22 - g12 * g12;  // |e1 × e2|², > 0: the parser refused collinear points
+    const glm::dvec3 f1 = (g22 * e1 - g12 * e2) / det, f2 = (g11 * e2 - g12 * e1) / det;
+    const glm::vec3 v[5] = {l.portalCorner, l.portalEdge1, l.portalEdge2, glm::vec3(f1), glm::vec3(f2)};
+    for (int k = 0; k < 5; ++k)
+        for (int c = 0; c < 3; ++c) out[k * 3 + c] = v[k][c];
+    out[15] = float(std::sqrt(det));
+}
+
 // An image infinite light's map and sampling tables appended to `data` in the
 // layout of scene_abi.h (kdarImages); its GpuLight points at them.
 shader::GpuLight appendEnvironmentMap(const Light& l, std::vector<float>& data) {
@@ -111,10 +125,10 @@ shader::GpuLight appendEnvironmentMap(const Light& l, std::vector<float>& data) 
                                 l.where, l.filename, img.width, img.height));
     const size_t n = size_t(img.width), texels = n * n;
     const size_t o = data.size();
-    if (o + 18 + texels * 7 + n > size_t(UINT32_MAX))
+    if (o + 18 + texels * 7 + n + 16 > size_t(UINT32_MAX))
         throw Error(l.where + ": LightSource \"infinite\": the environment maps exceed 2^32 floats");
     const glm::mat3 toLight = glm::mat3(glm::inverse(l.lightToWorld)), toWorld = glm::mat3(l.lightToWorld);
-    data.resize(o + 18 + texels * 4 + n + texels);
+    data.resize(o + 18 + texels * 4 + n + texels + (l.hasPortal ? 16 : 0));
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) {
             data[o + size_t(r) * 3 + c] = toLight[c][r];  // rows: glm is column-major
@@ -162,7 +176,10 @@ shader::GpuLight appendEnvironmentMap(const Light& l, std::vector<float>& data) 
     shader::GpuLight g{};
     g.radiance = glm::vec4(float(sum[0] / texels), float(sum[1] / texels), float(sum[2] / texels), 0.0f);
     g.kind = glm::uvec4(TR_LIGHT_IMAGE, uint32_t(o), uint32_t(n), total > 0.0 ? 0u : 1u);
-    if (l.hasPortal) g.vec = glm::vec4(l.portalNormal, 1.0f);
+    if (l.hasPortal) {
+        g.vec = glm::vec4(l.portalNormal, 1.0f);
+        appendPortal(l, &data[conditional + texels]);
+    }
     return g;
 }
 

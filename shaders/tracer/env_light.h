@@ -34,17 +34,52 @@ KDAR_FN uint trEnvTexel(uint l, vec3 dir) {
     return j * n + i;
 }
 
-// Radiance arriving along -dir... from direction dir (world, any length).
-KDAR_FN vec3 trEnvRadiance(uint l, vec3 dir) {
-    // A portal (pbrt-v4's PortalImageInfiniteLight) lets light in only from
-    // the directions in front of it.
-    if (kdarLights[l].vec.w != 0.0f && !(trDot(dir, trXyz(kdarLights[l].vec)) > 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
+// A portal's 16 floats (scene_abi.h), after its light's sampling tables:
+// corner at +0, edges e1 +3, e2 +6, their duals f1 +9, f2 +12, area +15.
+KDAR_FN uint trPortalAt(uint l) {
+    uint n = kdarLights[l].kind.z;
+    return kdarLights[l].kind.y + 18u + 5u * n * n + n;
+}
+
+KDAR_FN vec3 trPortalVec(uint a) { return vec3(kdarImages[a], kdarImages[a + 1u], kdarImages[a + 2u]); }
+
+// pbrt-v4's PortalImageInfiniteLight lets light in only along the rays through
+// its portal from the side the portal faces: where the ray origin + t·dir
+// (dir toward the light, any length: t is in its units) crosses the
+// parallelogram, t ≥ 0, coming from the side its normal faces (dir · n > 0);
+// −1 when it does not.
+KDAR_FN PRECISE float trPortalHit(uint l, vec3 origin, vec3 dir) {
+    PRECISE vec3 n = trXyz(kdarLights[l].vec);
+    PRECISE float dn = trDot(dir, n);
+    if (!(dn > 0.0f)) return -1.0f;
+    uint a = trPortalAt(l);
+    PRECISE vec3 c = trPortalVec(a);
+    PRECISE float t = trDot(c - origin, n) / dn;
+    if (!(t >= 0.0f)) return -1.0f;
+    PRECISE vec3 d = (origin + dir * t) - c;
+    PRECISE float s = trDot(d, trPortalVec(a + 9u));
+    PRECISE float u = trDot(d, trPortalVec(a + 12u));
+    if (!(s >= 0.0f && s <= 1.0f && u >= 0.0f && u <= 1.0f)) return -1.0f;
+    return t;
+}
+
+// Radiance arriving at origin from direction dir (any length: a camera ray's
+// under a scaled camera transform).
+KDAR_FN vec3 trEnvRadiance(uint l, vec3 origin, vec3 dir) {
+    if (kdarLights[l].vec.w != 0.0f && !(trPortalHit(l, origin, dir) >= 0.0f)) return vec3(0.0f, 0.0f, 0.0f);
     return trImageVec3(kdarLights[l].kind.y + 18u + 3u * trEnvTexel(l, dir));
 }
 
-// Solid-angle density with which trSampleEnv picks direction dir.
-KDAR_FN PRECISE float trEnvPdf(uint l, vec3 dir) {
+// Solid-angle density with which trSampleEnv picks the unit direction dir at origin.
+KDAR_FN PRECISE float trEnvPdf(uint l, vec3 origin, vec3 dir) {
     if (kdarLights[l].kind.w != 0u) return 0.0f;
+    if (kdarLights[l].vec.w != 0.0f) {
+        // By the portal's area: t² / (A cos θ) where the ray crosses it.
+        PRECISE float t = trPortalHit(l, origin, dir);
+        if (!(t >= 0.0f)) return 0.0f;
+        PRECISE float dn = trDot(dir, trXyz(kdarLights[l].vec));
+        return (t * t) / (kdarImages[trPortalAt(l) + 15u] * dn);
+    }
     uint n = kdarLights[l].kind.z;
     return kdarImages[kdarLights[l].kind.y + 18u + 3u * n * n + trEnvTexel(l, dir)] * (0.25f * TR_INV_PI);
 }
@@ -68,10 +103,24 @@ KDAR_FN uint trEnvSearch(uint first, uint count, float u, OUT(float) frac) {
     return lo;
 }
 
-// A world direction toward image light l, by its piecewise-constant density
-// over the square (row by the marginal, column by the row's conditional).
-KDAR_FN bool trSampleEnv(uint l, float u1, float u2, OUT(vec3) dir, OUT(float) pdf) {
+// A world direction toward image light l from origin: through a portal, a
+// uniform point of its parallelogram (solid-angle density d² / (A cos θ)); else
+// by the map's piecewise-constant density over the square (row by the
+// marginal, column by the row's conditional).
+KDAR_FN bool trSampleEnv(uint l, vec3 origin, float u1, float u2, OUT(vec3) dir, OUT(float) pdf) {
     if (kdarLights[l].kind.w != 0u) return false;
+    if (kdarLights[l].vec.w != 0.0f) {
+        uint a = trPortalAt(l);
+        PRECISE vec3 q = (trPortalVec(a) + trPortalVec(a + 3u) * u1) + trPortalVec(a + 6u) * u2;
+        PRECISE vec3 v = q - origin;
+        PRECISE float d2 = trDot(v, v);
+        if (!(d2 > 1.0e-36f)) return false;  // on the portal (and no denormal d2)
+        dir = v / sqrt(d2);
+        PRECISE float dn = trDot(dir, trXyz(kdarLights[l].vec));
+        if (!(dn > 0.0f)) return false;  // the portal faces away: no light through it reaches origin
+        pdf = d2 / (kdarImages[a + 15u] * dn);
+        return pdf > 0.0f && pdf < TR_INF_T;
+    }
     uint o = kdarLights[l].kind.y;
     uint n = kdarLights[l].kind.z;
     uint marginal = o + 18u + 4u * n * n;
@@ -89,15 +138,16 @@ KDAR_FN bool trSampleEnv(uint l, float u1, float u2, OUT(vec3) dir, OUT(float) p
     return pdf > 0.0f;
 }
 
-// What a ray escaping along dir sees: the constant infinite lights, and the
-// image lights, each weighted against its own sampling by the power heuristic
-// when bsdfPdf > 0 (a BSDF-sampled bounce; 0: a camera ray, weight 1).
-KDAR_FN vec3 trEscaped(vec3 dir, float bsdfPdf) {
+// What a ray from origin escaping along the unit dir sees: the constant
+// infinite lights, and the image lights, each weighted against its own
+// sampling by the power heuristic when bsdfPdf > 0 (a BSDF-sampled bounce; 0:
+// a camera ray, weight 1).
+KDAR_FN vec3 trEscaped(vec3 origin, vec3 dir, float bsdfPdf) {
     PRECISE vec3 sum = trXyz(kdarInfo.env);
     for (uint l = 0u; l < kdarInfo.counts.y; l = l + 1u) {
         if (kdarLights[l].kind.x != TR_LIGHT_IMAGE) continue;
-        PRECISE vec3 Le = trEnvRadiance(l, dir);
-        if (bsdfPdf > 0.0f) Le = Le * trPowerHeuristic(bsdfPdf, trEnvPdf(l, dir));
+        PRECISE vec3 Le = trEnvRadiance(l, origin, dir);
+        if (bsdfPdf > 0.0f) Le = Le * trPowerHeuristic(bsdfPdf, trEnvPdf(l, origin, dir));
         sum = sum + Le;
     }
     return sum;

@@ -20,7 +20,10 @@
 //                                  then N²·3 radiance texels (scale applied, row-major,
 //                                  row = v·N), N² texel densities over the square
 //                                  (N²·f/Σf, f the channel mean), N row CDFs (the
-//                                  marginal), N² column CDFs (one row of N per row);
+//                                  marginal), N² column CDFs (one row of N per row),
+//                                  with a portal (GpuLight::vec.w 1) 16 floats more:
+//                                  its corner, edges e1, e2, their duals f1, f2
+//                                  (3 floats each, world space) and its area;
 //                                  then the image textures' rgb texels (GpuTexOp::image);
 //                                  each TR_LIGHT_SPOT light's 14 floats at GpuLight::kind.y:
 //                                  [0, 9) world→light rows (the CTM's inverse linear part),
@@ -173,7 +176,7 @@ struct GpuTexOp {
 struct GpuLight {
     vec4 radiance;  // rgb: I (point) or L (distant, infinite); image: the map's mean
     vec4 vec;       // point, spot: world position; distant: unit direction TOWARD the light;
-                    // image: w 1 with a portal, xyz its unit normal (light only from dir · xyz > 0)
+                    // image: w 1 with a portal, xyz its unit normal (light only through it, from dir · xyz > 0)
     uvec4 kind;     // x: TR_LIGHT_*; image: y offset in kdarImages, z N, w 1 if the map is black
 };
 

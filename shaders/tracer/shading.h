@@ -242,10 +242,10 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
                 wi = lv;
             } else if (kind == TR_LIGHT_IMAGE) {
                 float pdfL;
-                if (!trSampleEnv(l, rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l),
+                if (!trSampleEnv(l, p, rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l),
                                  rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u), wi, pdfL))
                     continue;
-                L = trEnvRadiance(l, wi);
+                L = trEnvRadiance(l, p, wi);
                 den = pdfL;
                 if (bounces) pdfMis = pdfL;
             } else if (!bounces) {
@@ -338,7 +338,7 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
     res.velocity = vec2(0.0f, 0.0f);
     TrHit hit;
     if (!traceClosest(ray, hit)) {
-        res.rgb = trEscaped(ray.d, 0.0f);
+        res.rgb = trEscaped(ray.o, ray.d, 0.0f);
         return res;
     }
     res.depth = hit.t * dirCam.z;
@@ -438,7 +438,7 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
         next.tmax = TR_INF_T;
         next.time = time;
         if (!traceClosest(next, hit)) {
-            rgb = rgb + beta * trEscaped(wi, pdf);
+            rgb = rgb + beta * trEscaped(next.o, wi, pdf);
             break;
         }
         p = next.o + wi * hit.t;
