@@ -180,15 +180,28 @@ TEST(PbrtMaterials, NamedGlassesMatchTheirCatalogueIndex) {
         ASSERT_FALSE(pairs.empty()) << name;
         EXPECT_NEAR(pbrt::piecewiseLinear(pairs)(587.56), index, 1e-4) << name;
     }
-    // A dielectric takes its index at 532 nm: N-BK7's Sellmeier formula there
-    // (Schott's coefficients, λ in µm), and the dispersion it leaves out is recorded.
-    const double l2 = 0.532 * 0.532;
-    const double bk7 = std::sqrt(1.0 + 1.03961212 * l2 / (l2 - 0.00600069867) + 0.231792344 * l2 / (l2 - 0.0200179144) +
-                                 1.01046945 * l2 / (l2 - 103.560653));
+    // A dielectric takes its index at each channel's wavelength (630, 532, 465
+    // nm; the tracer disperses them): N-BK7's Sellmeier formula there (Schott's
+    // coefficients, λ in µm), with nothing recorded. A coat takes the 532 nm
+    // index and records the dispersion it leaves out.
+    auto bk7 = [](double um) {
+        const double l2 = um * um;
+        return std::sqrt(1.0 + 1.03961212 * l2 / (l2 - 0.00600069867) + 0.231792344 * l2 / (l2 - 0.0200179144) +
+                         1.01046945 * l2 / (l2 - 103.560653));
+    };
     Scene s;
     Material glass = materialOf("Material \"dielectric\" \"spectrum eta\" \"glass-BK7\"", &s);
-    EXPECT_NEAR(glass.ior, bk7, 2e-5);
-    EXPECT_TRUE(hasApproximation(s, "dispersion ignored"));
+    EXPECT_NEAR(glass.ior, bk7(0.532), 2e-5);
+    // pbrt's table is linear between samples ~22 nm apart: 3.3e-5 off the
+    // formula at 465 nm, where the curve bends most.
+    EXPECT_NEAR(glass.iorRgb.x, bk7(0.630), 2e-5);
+    EXPECT_NEAR(glass.iorRgb.y, bk7(0.532), 2e-5);
+    EXPECT_NEAR(glass.iorRgb.z, bk7(0.465), 5e-5);
+    EXPECT_FALSE(hasApproximation(s, "dispersion")) << s.approximations.front();
+    Scene coated;
+    Material coat = materialOf("Material \"coateddiffuse\" \"spectrum eta\" \"glass-BK7\"", &coated);
+    EXPECT_NEAR(coat.ior, bk7(0.532), 2e-5);
+    EXPECT_TRUE(hasApproximation(coated, "dispersion ignored"));
 }
 
 // Every named spectrum is a table kdar can use as an index: increasing
@@ -304,8 +317,9 @@ TEST(PbrtMaterials, DielectricIsGlassOfItsIndex) {
         << "index-matched: only passes light on";
     m = materialOf("Material \"dielectric\" \"spectrum eta\" \"glass-BK7\"", &s);
     EXPECT_NEAR(m.ior, 1.52f, 0.01f);
-    EXPECT_TRUE(hasApproximation(s, "mat.pbrt:2: ")) << "the dispersion that is not rendered";
-    EXPECT_TRUE(hasApproximation(s, "dispersion ignored"));
+    EXPECT_GT(m.iorRgb.z, m.iorRgb.y) << "normal dispersion: blue refracts more";
+    EXPECT_GT(m.iorRgb.y, m.iorRgb.x);
+    EXPECT_TRUE(s.approximations.empty()) << "dispersion is rendered: " << s.approximations.front();
     // Strict loading accepts what kdar renders exactly.
     EXPECT_NO_THROW(parse("WorldBegin\nMaterial \"dielectric\"\nShape \"sphere\"\nLightSource \"point\"\n",
                           LoadOptions{true}));

@@ -297,6 +297,46 @@ TEST(TracerMaterials, GlassAtNormalIncidenceReflectsFAndTransmitsTheRestOverEtaS
     }
 }
 
+// Dispersion: a dielectric whose index is a spectrum refracts each channel by
+// its index at that channel's wavelength (630, 532, 465 nm). The index
+// [400 1.9 700 1.3] (pbrt's piecewise-linear spectrum) is 1.44, 1.636 and 1.77
+// there; at normal incidence each channel of a glass quad under a sky of 1 is
+// its own F + (1 − F)/η² (the test above, per channel). A path keeps one
+// channel, × 3: with the index at 532 nm for all three, red is 0.410 instead
+// of 0.499 and blue 0.410 instead of 0.372.
+TEST(TracerMaterials, ADispersiveGlassRefractsEachChannelByItsOwnIndex) {
+    const double eta[3] = {1.9 - 0.6 * 230.0 / 300.0, 1.9 - 0.6 * 132.0 / 300.0, 1.9 - 0.6 * 65.0 / 300.0};
+    const std::string text = "LookAt 0 0 -5  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 2\n"
+                             "Film \"rgb\" \"integer xresolution\" 16 \"integer yresolution\" 16\n"
+                             "Integrator \"path\" \"integer maxdepth\" 1\nWorldBegin\n"
+                             "LightSource \"infinite\" \"rgb L\" [1 1 1]\n"
+                             "Material \"dielectric\" \"spectrum eta\" [400 1.9 700 1.3]\n" +
+                             std::string(kQuad);
+    const Scene scene = parseSceneString(text, "dispersion.pbrt");
+    EXPECT_TRUE(scene.approximations.empty()) << scene.approximations.front();
+    for (TracerKind tracer : kTracers) {
+        SamplerSettings st;
+        st.width = 16;
+        st.height = 16;
+        st.spp = 256;
+        st.seed = 5;
+        const RenderResult r = test::renderRandomScene(scene, st, tracer);
+        const double pixels = double(st.width) * st.height;
+        for (int c = 0; c < 3; ++c) {
+            double sum = 0.0, sum2 = 0.0;
+            for (size_t i = 0; i < size_t(pixels); ++i) {
+                const double v = r.image.rgb[i * 3 + size_t(c)];
+                sum += v;
+                sum2 += v * v;
+            }
+            const double mean = sum / pixels, se = std::sqrt((sum2 / pixels - mean * mean) / (pixels - 1.0));
+            const double F = (eta[c] - 1) * (eta[c] - 1) / ((eta[c] + 1) * (eta[c] + 1));
+            const double truth = F + (1 - F) / (eta[c] * eta[c]);
+            EXPECT_LT(std::abs(mean - truth), 5 * se + 1e-4) << "channel " << c << ": " << mean << " vs " << truth;
+        }
+    }
+}
+
 TEST(TracerMaterials, AMirrorReflectsItsReflectanceAndAMixItsAmount) {
     for (TracerKind tracer : kTracers) {
         // The conductor of "reflectance" 0.8 reflects 0.8 at normal incidence; a

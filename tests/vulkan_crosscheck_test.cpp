@@ -118,8 +118,8 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "\"integer indices\" [0 2 1 0 3 2]\n"
                "AttributeBegin\n Translate -1.6 0.4 0.8\n Material \"coateddiffuse\" \"texture reflectance\" \"blend\"\n"
                " Shape \"sphere\" \"float radius\" 0.4\nAttributeEnd\n"
-               // A thin dielectric pane.
-               "AttributeBegin\n Translate -0.3 0 -2.6\n Material \"thindielectric\"\n"
+               // A thin dielectric pane of a dispersive glass (each path one channel).
+               "AttributeBegin\n Translate -0.3 0 -2.6\n Material \"thindielectric\" \"spectrum eta\" \"glass-F11\"\n"
                " Shape \"trianglemesh\" \"point3 P\" [0 0 0  0.6 0 0  0.6 0.8 0  0 0.8 0] \"integer indices\" [0 1 2 0 2 3]\n"
                "AttributeEnd\n"
                // Exact quadrics: a partial cylinder of coated conductor, an

@@ -281,10 +281,13 @@ void conductorIndex(Context& ctx, ParamList& params, const SourceLoc& at, Materi
 }
 
 // A dielectric's index (parameter `name`, pbrt's default 1.5): a float or a
-// spectrum (pbrt's named glasses), at 532 nm where it varies (kdar renders no
-// dispersion), within [lo, hi]: Fresnel and refraction divide by it and its
+// spectrum (pbrt's named glasses), within [lo, hi] at each channel's
+// wavelength (630/532/465 nm): Fresnel and refraction divide by it and its
 // square, which must stay normal floats (a coat's index also divides the
-// conductor's, hence its narrower range).
+// conductor's, hence its narrower range). Returns the index at 532 nm; with
+// `perChannel` (dielectric, thindielectric) also the three, which the tracer
+// disperses (shading.h); without it (the coats) an index that varies is
+// recorded as taken at 532 nm.
 struct IorRange {
     float lo, hi;
     const char* text;  // for messages
@@ -293,16 +296,20 @@ constexpr IorRange kIorRange{1e-6f, 1e6f, "1e-6 … 1e6"};
 constexpr IorRange kCoatIorRange{1e-3f, 1e3f, "1e-3 … 1e3"};
 
 float dielectricIor(Context& ctx, ParamList& params, const SourceLoc& at, const std::string& name = "eta",
-                    const IorRange& range = kIorRange) {
+                    const IorRange& range = kIorRange, glm::vec3* perChannel = nullptr) {
     const SourceLoc eAt = params.where(name, at);
     const glm::vec3 eta = colorParam(ctx, params, name, glm::vec3(1.5f), at, SpectrumRole::Index);
     if (!(eta.x > 0.0f && eta.y > 0.0f && eta.z > 0.0f) || !std::isfinite(eta.x + eta.y + eta.z))
         fail(eAt, params.context() + ": " + name + " must be finite and > 0");
-    if (!(eta.y >= range.lo && eta.y <= range.hi))
-        fail(eAt, params.context() + ": " + name + " must be in " + range.text);
-    if (eta.x != eta.y || eta.y != eta.z)
+    for (int c = 0; c < 3; ++c)
+        if (!(eta[c] >= range.lo && eta[c] <= range.hi))
+            fail(eAt, params.context() + ": " + name + " must be in " + range.text);
+    if (perChannel) {
+        *perChannel = eta;
+    } else if (eta.x != eta.y || eta.y != eta.z) {
         ctx.approximate(eAt, fmt::format("{}: dispersion ignored: the index {:g} at 532 nm for every channel",
                                          params.context(), eta.y));
+    }
     return eta.y;
 }
 
@@ -425,11 +432,11 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
     } else if (type == "dielectric") {
         m.kind = MaterialKind::Dielectric;
         m.reflectance = glm::vec3(0.0f);
-        m.ior = dielectricIor(ctx, params, at);
+        m.ior = dielectricIor(ctx, params, at, "eta", kIorRange, &m.iorRgb);
         m.roughness = roughnessParam(ctx, params, at, &m.smooth, "", &m.roughnessTexture);
         // An index-matched interface only passes light on (pbrt: specular at eta 1).
-        if (m.ior == 1.0f) m.smooth = true, m.roughnessTexture = -1;
-        m.specular = fresnelNormalIncidence(glm::vec3(m.ior), glm::vec3(0.0f));
+        if (m.iorRgb == glm::vec3(1.0f)) m.smooth = true, m.roughnessTexture = -1;
+        m.specular = fresnelNormalIncidence(m.iorRgb, glm::vec3(0.0f));
     } else if (type == "coatedconductor") {
         // pbrt-v4's CoatedConductorMaterial: the conductor's index is relative
         // to the coat's (eta and k divided by interface.eta).
@@ -444,7 +451,7 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
     } else if (type == "thindielectric") {
         m.kind = MaterialKind::ThinDielectric;
         m.reflectance = glm::vec3(0.0f);
-        m.ior = dielectricIor(ctx, params, at);
+        m.ior = dielectricIor(ctx, params, at, "eta", kIorRange, &m.iorRgb);
         m.smooth = true;
     } else if (type == "diffusetransmission") {
         m.kind = MaterialKind::DiffuseTransmission;

@@ -139,7 +139,10 @@ struct Material {
     // tracer evaluates at every angle (pbrt-v4's FrComplex). A conductor given
     // by "reflectance" r has eta 1 and k = 2√r / √(1 − r), pbrt's conversion.
     glm::vec3 eta{1.0f}, k{0.0f};
-    float ior = 1.5f;             // Dielectric: index inside over outside; CoatedConductor: the coat's
+    float ior = 1.5f;             // Dielectric: index inside over outside (at 532 nm); coats: the coat's
+    // Dielectric, ThinDielectric: the index at each channel's wavelength
+    // (630/532/465 nm); unequal, a path through it follows one channel (dispersion).
+    glm::vec3 iorRgb{1.5f};
     float roughness = 0.0f;       // pbrt "roughness" (alpha); see kMinRoughnessAlpha, kSmoothRoughnessAlpha
     float baseRoughness = 0.0f;   // CoatedConductor: the conductor's alpha (the coat's is roughness)
     bool smooth = false;          // Conductor, Dielectric, a coat: a delta lobe (alpha below kSmoothRoughnessAlpha, or ior 1)

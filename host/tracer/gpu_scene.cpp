@@ -238,7 +238,7 @@ shader::GpuMaterial toGpuMaterial(const Material& m) {
     if (kind == TR_MAT_MIX) z = uint32_t(m.mixA), w = uint32_t(m.mixB);
     if (layered) z = uint32_t(m.layerMaxDepth), w = uint32_t(m.layerSamples);
     g.kind = glm::uvec4(kind, delta ? 1u : 0u, z, w);
-    g.eta = glm::vec4(kind == TR_MAT_DIELECTRIC || kind == TR_MAT_THIN_DIELECTRIC ? glm::vec3(m.ior) : m.eta,
+    g.eta = glm::vec4(kind == TR_MAT_DIELECTRIC || kind == TR_MAT_THIN_DIELECTRIC ? m.iorRgb : m.eta,
                       layered ? m.ior : 0.0f);
     // (a thickness below FLT_MIN is 0, as pbrt's: no denormal reaches the devices)
     g.k = glm::vec4(m.k, layered && m.thickness >= std::numeric_limits<float>::min() ? m.thickness : 0.0f);

@@ -55,7 +55,7 @@
 
 #define TR_RNG_ENV (RNG_MISC + 0x100u)  // + 2·light, + 2·light + 1: infinite-light directions
 #define TR_SHADOW_END 0.9999f            // shadow rays to a point stop at this fraction
-#define TR_RNG_PATH (RNG_MISC + 0x100000u)  // + 8·depth + k: bounce k 0-1 direction, 2 lobe, 3 roulette, 4-5 light point, 6 mix
+#define TR_RNG_PATH (RNG_MISC + 0x100000u)  // + 8·depth + k: bounce k 0-1 direction, 2 lobe, 3 roulette, 4-5 light point, 6 mix, 7 channel
 
 // A key for the hash that depends only on the sample's coordinates (and seed).
 KDAR_FN uint trSampleKey(TrSample s, uint seed) {
@@ -366,6 +366,7 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
     PRECISE float etaScale = 1.0f;
     float ls = s.ls;
     float lt = s.lt;
+    uint channel = 3u;  // the one channel a dispersive dielectric left the path (3: all)
     for (uint depth = 0u; depth < maxDepth; depth = depth + 1u) {
         bool bounces = depth + 1u < maxDepth;
         uint k = TR_RNG_PATH + 8u * depth;
@@ -373,6 +374,20 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
         if (kdarMaterials[mi].kind.x == TR_MAT_MIX)
             mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u), hit, p, ng, time);
         GpuMaterial m = trShadingMaterial(mi, hit, p, ng, time);
+        // Dispersion: a dielectric whose index differs between the channels'
+        // wavelengths (eta.xyz) sends each channel its own way. The path keeps
+        // one channel, picked uniformly at its first such vertex and carried
+        // × 3 (pbrt-v4 terminates its secondary wavelengths there), and
+        // refracts by that channel's index at every dielectric after it.
+        if ((m.kind.x == TR_MAT_DIELECTRIC || m.kind.x == TR_MAT_THIN_DIELECTRIC) &&
+            (m.eta.x != m.eta.y || m.eta.y != m.eta.z)) {
+            if (channel == 3u) {
+                channel = min(uint(rngFloat(seed, key, 0u, k + 7u) * 3.0f), 2u);
+                beta = beta * (channel == 0u ? vec3(3.0f, 0.0f, 0.0f)
+                                             : (channel == 1u ? vec3(0.0f, 3.0f, 0.0f) : vec3(0.0f, 0.0f, 3.0f)));
+            }
+            m.eta.x = channel == 0u ? m.eta.x : (channel == 1u ? m.eta.y : m.eta.z);
+        }
         // A normal map or bump mapping moves the shading normal (and so the
         // BSDF's side and frame).
         if (m.tex3.w != 0u || m.tex3.y != 0u) {
