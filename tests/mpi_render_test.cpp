@@ -23,8 +23,13 @@ namespace {
 
 // Containers that restrict ptrace break Open MPI's single-copy shared-memory
 // transfers (CMA); copying through the shared segment works everywhere.
+// --bind-to none: Open MPI binds each of 1 or 2 ranks to a core, and lavapipe
+// keys its shader cache by the CPUs a process may use, so a bound rank found
+// none of the kernels the other tests compiled and compiled them again
+// (40 s a render; docs/scale-out.md). Oversubscribed ranks gain nothing by
+// binding anyway.
 const std::string kMpirun = std::string(KDAR_MPIEXEC) +
-                            " --oversubscribe --allow-run-as-root --mca btl_vader_single_copy_mechanism none";
+                            " --oversubscribe --bind-to none --allow-run-as-root --mca btl_vader_single_copy_mechanism none";
 
 struct MpiRun {
     int exitCode;
