@@ -55,6 +55,7 @@ find_package(GTest CONFIG REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 include(cmake/EmbedShaders.cmake)
+include(cmake/PrecompiledHeaders.cmake)
 
 add_subdirectory(shaders)        # kdar_shaders: header-only kernel math + embedded SPIR-V
 add_subdirectory(cpu_reference)  # kdar_cpu_reference: CPU execution of the kernels

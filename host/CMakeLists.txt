@@ -24,6 +24,7 @@ target_include_directories(kdar_host
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Internal headers are reachable as "scene/scene.h" etc. for tests and the CLI.
 target_include_directories(kdar_host INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+kdar_precompile_headers(kdar_host <array> <atomic> <chrono> <cstddef> <mutex> <glm/glm.hpp>)
 target_link_libraries(kdar_host
   PUBLIC kdar_shaders kdar_cpu_reference kdar_spirv glm::glm
   PRIVATE embree OpenEXR::OpenEXR OpenEXR::OpenEXRCore TBB::tbb fmt::fmt PNG::PNG nlohmann_json::nlohmann_json

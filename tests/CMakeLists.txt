@@ -64,27 +64,7 @@ target_compile_definitions(kdar_tests PRIVATE
   KDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   KDAR_PIXEL_SOURCES_FILE="${PROJECT_BINARY_DIR}/kdar_pixel_sources.txt")
 add_dependencies(kdar_tests kdar)
-# The headers nearly every test file includes, parsed once per target rather
-# than once per file: GoogleTest, fmt and the standard library (about half of
-# a test file's compile time was these; never kdar's own headers, whose
-# namespace tricks (tracer/shader_kernels.h, cpu_reference/kdtree/kernels.h)
-# depend on what a file includes). Each target with many files has its own,
-# as clang refuses a header precompiled with other definitions.
-set(KDAR_TEST_PCH <gtest/gtest.h> <fmt/format.h> <algorithm> <cmath> <cstdint> <cstdio> <cstring>
-  <filesystem> <fstream> <functional> <limits> <map> <memory> <optional> <random> <set> <sstream>
-  <string> <vector>)
-# GCC 12 loses the system-header status of a precompiled header's code, so its
-# known false positives of -Warray-bounds and -Wstringop-* in the inlined
-# std::string ("offset [32, 38] is out of the bounds [0, 32]"), silent without a
-# precompiled header, were reported in 30 test files: they are off where the
-# header is used (every other warning stays, as in the rest of the tree).
-function(kdar_test_pch target)
-  target_precompile_headers(${target} PRIVATE ${KDAR_TEST_PCH})
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(${target} PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread)
-  endif()
-endfunction()
-kdar_test_pch(kdar_tests)
+kdar_precompile_headers(kdar_tests <gtest/gtest.h> <random>)  # cmake/PrecompiledHeaders.cmake
 kdar_discover_tests(kdar_tests "cpu" PROPERTIES ENVIRONMENT "${KDAR_MESA_CACHE}")
 
 # kdar_extremes_tests: both samplers at the edges of the documented ranges

@@ -25,7 +25,7 @@ set(KDAR_VULKAN_TEST_SOURCES
 target_sources(kdar_vulkan_tests PRIVATE ${KDAR_VULKAN_TEST_SOURCES})
 set_source_files_properties(${KDAR_VULKAN_TEST_SOURCES} PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 target_link_libraries(kdar_vulkan_tests PRIVATE kdar_host GTest::gtest GTest::gtest_main fmt::fmt)
-kdar_test_pch(kdar_vulkan_tests)  # tests/CMakeLists.txt
+kdar_precompile_headers(kdar_vulkan_tests <gtest/gtest.h> <random>)  # cmake/PrecompiledHeaders.cmake
 target_include_directories(kdar_vulkan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(kdar_vulkan_tests PRIVATE
   KDAR_CLI="$<TARGET_FILE:kdar>"
