@@ -315,13 +315,8 @@ TEST(TracerMaterials, ADispersiveGlassRefractsEachChannelByItsOwnIndex) {
     const Scene scene = parseSceneString(text, "dispersion.pbrt");
     EXPECT_TRUE(scene.approximations.empty()) << scene.approximations.front();
     for (TracerKind tracer : kTracers) {
-        SamplerSettings st;
-        st.width = 16;
-        st.height = 16;
-        st.spp = 256;
-        st.seed = 5;
-        const RenderResult r = test::renderRandomScene(scene, st, tracer);
-        const double pixels = double(st.width) * st.height;
+        const RenderResult r = test::renderSceneText(text, "dispersion.pbrt", 16, 16, 256, tracer, 5);
+        const double pixels = 16.0 * 16.0;
         for (int c = 0; c < 3; ++c) {
             double sum = 0.0, sum2 = 0.0;
             for (size_t i = 0; i < size_t(pixels); ++i) {
