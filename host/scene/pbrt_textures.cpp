@@ -21,6 +21,17 @@ std::map<std::string, int>& texturesOf(Context& ctx, bool isFloat) {
     return isFloat ? ctx.floatTextures : ctx.spectrumTextures;
 }
 
+// Why a reference to texture `ref` finds none: "no float texture named "x""
+// and either the other kind's texture of that name or `hint` and a suggestion.
+std::string noSuchTexture(Context& ctx, const std::string& ref, bool isFloat, const char* hint) {
+    std::vector<std::string> names;
+    for (const auto& [n, i] : texturesOf(ctx, isFloat)) names.push_back(n);
+    const bool otherKind = texturesOf(ctx, !isFloat).count(ref) > 0;
+    return std::string("no ") + (isFloat ? "float" : "spectrum") + " texture named \"" + ref + "\"" +
+           (otherKind ? std::string(" (there is a ") + (isFloat ? "spectrum" : "float") + " texture of that name)"
+                      : std::string(" (") + hint + ")" + didYouMean(ref, names));
+}
+
 int addConstant(Context& ctx, const glm::vec3& value, bool isFloat) {
     Texture t;
     t.kind = TextureKind::Constant;
@@ -347,16 +358,9 @@ int textureParam(Context& ctx, ParamList& params, const std::string& name, bool 
         ctx.pendingTextures.push_back(PendingTexture{slot, ref, isFloat, p->loc, params.context(), ctx.includeChain()});
         return slot;
     }
-    if (it == known.end()) {
-        std::vector<std::string> names;
-        for (const auto& [n, i] : known) names.push_back(n);
-        const bool otherKind = texturesOf(ctx, !isFloat).count(ref) > 0;
-        fail(p->loc, params.context() + ": parameter '" + name + "': no " + (isFloat ? "float" : "spectrum") +
-                         " texture named \"" + ref + "\"" +
-                         (otherKind ? std::string(" (there is a ") + (isFloat ? "spectrum" : "float") +
-                                          " texture of that name)"
-                                    : " (a Texture directive must define it first)" + didYouMean(ref, names)));
-    }
+    if (it == known.end())
+        fail(p->loc, params.context() + ": parameter '" + name + "': " +
+                         noSuchTexture(ctx, ref, isFloat, "a Texture directive must define it first"));
     checkTextureSize(ctx, it->second, p->loc, params.context());
     return it->second;
 }
@@ -387,17 +391,10 @@ void resolvePendingTextures(Context& ctx) {
     for (const PendingTexture& p : ctx.pendingTextures) {
         const std::map<std::string, int>& known = texturesOf(ctx, p.isFloat);
         auto it = known.find(p.name);
-        if (it == known.end()) {
-            std::vector<std::string> names;
-            for (const auto& [n, i] : known) names.push_back(n);
-            const bool otherKind = texturesOf(ctx, !p.isFloat).count(p.name) > 0;
-            throw Error(p.at.str() + ": " + p.context + ": no " + (p.isFloat ? "float" : "spectrum") +
-                        " texture named \"" + p.name + "\"" +
-                        (otherKind ? std::string(" (there is a ") + (p.isFloat ? "spectrum" : "float") +
-                                         " texture of that name)"
-                                   : " (no Texture directive defines it in the scene)" + didYouMean(p.name, names)) +
+        if (it == known.end())
+            throw Error(p.at.str() + ": " + p.context + ": " +
+                        noSuchTexture(ctx, p.name, p.isFloat, "no Texture directive defines it in the scene") +
                         p.includeChain);
-        }
         ctx.scene.textures[size_t(p.slot)] = ctx.scene.textures[size_t(it->second)];
         checkTextureSize(ctx, p.slot, p.at, p.context);
     }

@@ -230,7 +230,7 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     // kernel checks with its probe. GPUs have no such limit: 32 or 64 lanes.
     s.treeLocal = info.isLavapipe() ? 1u : 32u;
     s.listLocal = info.isLavapipe() ? 8u : 64u;
-    s.traceLocal = 32u;
+    s.traceLocal = KD_TRACE_LOCAL;  // VulkanTracePath's too
     const std::uint32_t pushBytes = sizeof(kd::KdPush);
     s.select.emplace(ctx, "kd_select", KD_BINDINGS, pushBytes, s.treeLocal);
     s.thr.emplace(ctx, "kd_throw", KD_BINDINGS, pushBytes, s.treeLocal);

@@ -29,9 +29,9 @@ namespace kdar {
 
 namespace {
 
-// kd_trace.comp with the kd rounds' work-group width (vulkan_wave_backend.cpp),
-// so that both share one pipeline and one lavapipe compilation.
-constexpr std::uint32_t kLocalSize = 32;
+// kd_trace.comp at the kd rounds' work-group width, so that both share one
+// pipeline and one lavapipe compilation.
+constexpr std::uint32_t kLocalSize = KD_TRACE_LOCAL;
 constexpr std::uint32_t kSlotFloats = KD_MAXD;  // dpos: KD_MAXD floats a slot
 constexpr std::uint32_t kSlotWords = 4;         // ddat, dval, daux: 4 words a slot
 constexpr std::size_t kDefaultMaxBatch = 1u << 20;
@@ -75,7 +75,7 @@ struct VulkanTracePath::State {
         ddat.emplace(*ctx, slots * kSlotWords * sizeof(std::uint32_t), "trace slot flags");
         dval.emplace(*ctx, slots * kSlotWords * sizeof(float), "trace values");
         daux.emplace(*ctx, slots * kSlotWords * sizeof(float), "trace depth and velocity");
-        std::vector<std::uint32_t> flags(std::size_t(slots) * kSlotWords, 0u);
+        std::vector<std::uint32_t> flags(n * kSlotWords, 0u);
         for (std::size_t i = 0; i < n; ++i) flags[i * kSlotWords + 1] = KD_D_VALID;
         ddat->upload(flags.data(), flags.size() * sizeof(std::uint32_t));
         kernel->bind(KD_B_DPOS, *dpos);

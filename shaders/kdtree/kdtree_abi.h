@@ -181,6 +181,9 @@ KDAR_STATIC_ASSERT(sizeof(KdPush) == 128, "KdPush must match std430 and fit 128 
 // mode 0 = the kd rounds (denormals flushed), KD_TRACE_RAW = VulkanTracePath
 // (values as traced, the shared tracer's bits).
 #define KD_TRACE_RAW 1u
+// kd_trace.comp's work-group width on every device, for both callers: one
+// width, one pipeline and one compilation of the shading code per device.
+#define KD_TRACE_LOCAL 32u
 struct KdTracePush {
     uvec4 dimsA;
     uvec4 dimsB;
