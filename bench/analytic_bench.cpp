@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
     app.add_option("--tries", base.dartTries, "kd-tree Poisson tries per dart");
     app.add_option("--generations", base.generations, "kd-tree generations");
     app.add_option("--adaptivity", base.adaptivity, "kd-tree adaptivity");
+    app.add_flag("--no-steer{false}", base.steer, "kd-tree: no steered second generation");
     app.add_option("--rho", base.rho, "kd-tree Poisson radius factor");
     app.add_option("--omega", base.omega, "kd-tree omega of Eq. 1");
     app.add_option("--reconstruct", reconstruct, "density | cells")->check(CLI::IsMember({"density", "cells"}));

@@ -282,6 +282,38 @@ TEST_F(KdKernels, ManyDartsPerRoundAndSplitsAtEverySample) {
     for (int t = 0; t < 5; ++t) EXPECT_EQ(last.field(uint32_t(t), KT_OWN_DONE), 150u - 20u * uint32_t(t));
 }
 
+// Steered stage 2 (steer.h): direct darts in two generations, the second
+// planned from the neighbours' luminance range (kd_gen_error), each pixel's
+// sums normalised at the splat; trees that split pixels between them (in x and
+// in the other dimensions), values with NaN and zero luminance among them.
+TEST_F(KdKernels, SteeredGenerationsAreBitIdentical) {
+    for (uint32_t D : {2u, 3u, 7u}) {
+        kd::KdParams p = baseParams(D, 32, 8);
+        p.iq = kd::uvec4(1u, 0u, D == 3u ? 2u : KD_NONE, KD_FLAG_DIRECT | KD_FLAG_STEER);
+        p.ir.w = 2u;
+        p.fq.w = 0.5f;
+        auto v = [](uint32_t i) -> std::array<float, 6> {
+            return {i % 11u == 0u ? kNaN : float(i % 5u) * 0.5f, float(i % 3u), 0.0f, 2.0f, 0.5f, 0.0f};
+        };
+        std::vector<TreeInput> trees;
+        for (int t = 0; t < 3; ++t) {
+            TreeInput in = spread(D, 12u, 0.0f, 1.0f, 16u * 12u * 6u / 3u, v);
+            if (D == 2u) {  // three columns, the cuts inside pixels
+                in.lo[0] = float(t) / 3.0f;
+                in.hi[0] = float(t + 1) / 3.0f;
+                for (auto& q : in.positions) q[0] = in.lo[0] + q[0] / 3.0f;
+            } else {  // three slabs of the last dimension: every pixel in every tree
+                in.lo[D - 1] = float(t) / 3.0f;
+                in.hi[D - 1] = float(t + 1) / 3.0f;
+                for (auto& q : in.positions) q[D - 1] = in.lo[D - 1] + q[D - 1] / 3.0f;
+            }
+            trees.push_back(in);
+        }
+        EXPECT_EQ(crosscheck(makeWave(p, trees), spaceOf(D)), "") << "D = " << D;
+        for (int t = 0; t < 3; ++t) EXPECT_EQ(last.field(uint32_t(t), KT_GEN), 2u) << "two generations, D = " << D;
+    }
+}
+
 // lavapipe's loop limit (65535 iterations per SIMD batch) would cut a dart's
 // search short and give wrong bits silently; the kernels' probe turns that into
 // a clear error. 4096 tries at rho = 1 in a D = 7 tree of one generation of 600

@@ -224,6 +224,7 @@ TEST(KdSampler, DartsDoNotDependOnTheEstimator) {
     for (int tries : {1, 4}) {
         SamplerSettings s = small(24, 16, 6);
         s.dartTries = tries;
+        s.steer = false;  // steering needs the density estimator's direct darts (kd_config.h)
         const RenderResult density = renderKdTree(f, s);
         s.reconstruction = Reconstruction::Cells;
         const RenderResult cells = renderKdTree(f, s);

@@ -5,6 +5,7 @@ target_sources(kdar_tests PRIVATE
   kdtree_tree_test.cpp
   kdtree_metric_test.cpp
   kd_dart_test.cpp
+  kd_steer_test.cpp
   mdas_test.cpp
   sampler_kdtree_test.cpp
   sampler_truth_test.cpp

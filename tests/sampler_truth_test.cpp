@@ -37,9 +37,11 @@ class Truth : public ::testing::TestWithParam<std::string> {};
 TEST_P(Truth, EveryUnbiasedSamplerIsAndNoSamplerLeaksOrLoses) {
     const AnalyticIntegrand c = makeCase(GetParam(), kW, kH);
     for (const std::string& name : samplerNames()) {
-        // The pixel samplers cost little: more seeds make their t-test sharper
+        // The pixel samplers and the kd-tree at 32 × 32 cost little: more seeds make their t-test sharper
         // (with 5 degrees of freedom |t| > 5 still happens once in 250 cases).
-        const int seeds = name == "kdtree" || name == "mdas" ? kSeeds : kPixelSamplerSeeds;
+        // The kd-tree's steered stage 2 cuts the small light's error 1000-fold, so
+        // that 6 seeds estimate its bias² to about ±40 % of it: 16 (0.01 s each).
+        const int seeds = name == "mdas" ? kSeeds : kPixelSamplerSeeds;
         const Convergence r = measure(c, name, SamplerFn(samplerByName(name)), SamplerSettings{}, kSpp, seeds);
         SCOPED_TRACE(formatRow(nullptr) + "\n" + formatRow(&r));
         EXPECT_EQ(r.lostPositives, 0) << "pixels left 0 where a sample of positive value landed";

@@ -45,6 +45,7 @@ struct Kernels {
 
 #include "shaders/kdtree/tree_nodes.h"
 #include "shaders/kdtree/tree_split.h"
+#include "shaders/kdtree/steer.h"
 #include "shaders/kdtree/generation.h"
 #include "shaders/kdtree/dart.h"
 #include "shaders/kdtree/insert.h"

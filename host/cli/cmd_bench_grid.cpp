@@ -83,6 +83,7 @@ const std::vector<GridParameter>& gridParameters() {
         {"adaptivity", [](SamplerSettings& s, const std::string& v) { s.adaptivity = float(number(v, "adaptivity")); }},
         {"knn", [](SamplerSettings& s, const std::string& v) { s.knn = integer(v, "knn"); }},
         {"border", [](SamplerSettings& s, const std::string& v) { s.borderExtension = onOff(v, "border"); }},
+        {"steer", [](SamplerSettings& s, const std::string& v) { s.steer = onOff(v, "steer"); }},
         {"reconstruct",
          [](SamplerSettings& s, const std::string& v) {
              if (v != "density" && v != "cells") throw Error("--param reconstruct: '" + v + "' must be density or cells");
@@ -267,7 +268,7 @@ void addGridOptions(CLI::App& cmd, GridOptions& o) {
         ->check(CLI::PositiveNumber);
     cmd.add_option("--param", o.params,
                    "with --grid: a kd-tree parameter and its values, NAME=V1,V2 (omega rho u0 u2 darts tries generations "
-                   "adaptivity knn border reconstruct); repeat for a product grid");
+                   "adaptivity knn border steer reconstruct); repeat for a product grid");
     cmd.add_option("--res", o.resolution, "with --grid: WIDTHxHEIGHT")->capture_default_str();
     cmd.add_option("--seeds", o.seeds, "with --grid: seeds per configuration")->check(CLI::Range(1, 1000))->capture_default_str();
     cmd.add_option("--ref-spp", o.referenceSpp, "with --grid: the Sobol reference's spp")->check(CLI::PositiveNumber)

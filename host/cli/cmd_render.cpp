@@ -127,9 +127,10 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
                                                 {"kdar:spp", std::to_string(st.spp)},
                                                 {"kdar:resolution", fmt::format("{}x{}", st.width, st.height)},
                                                 {"kdar:kdtree",
-                                                 fmt::format("adaptivity {} generations {} tries {} darts {} u0 {} u2 {} "
-                                                             "omega {} knn {} reconstruct {}",
-                                                             st.adaptivity, st.generations, st.dartTries,
+                                                 fmt::format("adaptivity {} steer {} generations {} tries {} darts {} "
+                                                             "u0 {} u2 {} omega {} knn {} reconstruct {}",
+                                                             st.adaptivity, st.steer ? "on" : "off",
+                                                             outcome.result.stats.get("generations"), st.dartTries,
                                                              outcome.result.stats.get("darts_per_round"),
                                                              st.u0, st.u2, st.omega, st.knn,
                                                              st.reconstruction == Reconstruction::Cells ? "cells"

@@ -82,13 +82,17 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
                    "Poisson tries per dart (1 = the stratum's scrambled Sobol points: no radius, --rho unused)")
         ->check(CLI::Range(1, 4096))
         ->capture_default_str();
-    cmd.add_option("--generations", o.settings.generations, "stage-2 dart generations G (1..8)")
+    cmd.add_option("--generations", o.settings.generations,
+                   "stage-2 dart generations G (1..8); G > 1: unsteered generations, as with --no-steer")
         ->check(CLI::Range(1, 8))
         ->capture_default_str();
     cmd.add_option("--adaptivity", o.settings.adaptivity,
                    "share of each generation's darts placed by error, the rest by volume (0..1)")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
+    cmd.add_flag("--no-steer{false}", o.settings.steer,
+                 "stage 2 in one generation planned from stage 1 alone, not two with the second steered by each "
+                 "pixel's neighbours (docs/sampler.md, \"Steering\")");
     cmd.add_option("--reconstruct", o.reconstruct, "density (default) | cells (the paper's Eq. 10)")
         ->check(CLI::IsMember({"density", "cells"}));
     cmd.add_flag("--no-border-extension", o.noBorderExtension, "subspaces do not borrow their neighbours' samples");

@@ -270,7 +270,9 @@ void AccuracyShadow::checkGeneration(const kd::Wave& w, uint32_t t, Tallies& out
         const double vol = oracle::pixelVolume(blo, bhi, D, Wd, Hd);
         // Weight (insert.h): (kdCorePixelVolume / n) · share: per dimension a
         // difference, a scaling by W or H and a product; then / n, · share, share itself.
-        out[DartWeight].add(w.saux[size_t(s) * 4 + 3], share * vol / double(darts), 3.0 * D + 5.0, kFlush, at);
+        // Steered (steer.h): every dart weighs 1 until the splat; no rounding.
+        if ((P.iq.w & KD_FLAG_STEER) != 0u) out[DartWeight].add(w.saux[size_t(s) * 4 + 3], 1.0, 1.0, kFlush, at);
+        else out[DartWeight].add(w.saux[size_t(s) * 4 + 3], share * vol / double(darts), 3.0 * D + 5.0, kFlush, at);
         // With Poisson tries, the part it was drawn in (dart.h kdStratumPart): its
         // true volume against vol / n. One try places scrambled Sobol points over
         // the whole stratum (lds.h): no part to check.
@@ -311,7 +313,10 @@ void AccuracyShadow::beforeGenerationPass(const kd::Wave& w, uint32_t t) {
 void AccuracyShadow::afterGenerationPass(const kd::Wave& w, uint32_t t) {
     if (w.field(t, KT_OWN_DONE) >= w.field(t, KT_BUDGET)) return;  // the pass was a no-op (generation.h)
     Tallies local{};
-    checkLeafErrors(w, t, w.field(t, KT_VIS), PlanLeafError, PlanFt, Where::Node, local);
+    // A steered generation 2 follows the neighbours' contrast (steer.h: exact
+    // min / max, one division, one log2), not Eq. 5–8: no leaf error to check.
+    if ((w.params.iq.w & KD_FLAG_STEER) == 0u || w.field(t, KT_GEN) < 2u)
+        checkLeafErrors(w, t, w.field(t, KT_VIS), PlanLeafError, PlanFt, Where::Node, local);
     checkPlan(w, t, local);
     merge(local);
 }
@@ -405,6 +410,24 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
                 for (uint32_t c = 0; c < 3; ++c) rec[KD_ACC_NUM + c].term(w.sval[size_t(s) * 4 + c], wt);
                 rec[KD_ACC_DEN].term(1.0f, wt);
             }
+            // KD_FLAG_STEER (splat.h kdSteerNormalise): the darts' plain sums became
+            // vol × their mean (two more roundings: vol / n and the product) and the
+            // weight the cell's volume.
+            if ((w.params.iq.w & KD_FLAG_STEER) != 0u)
+                for (uint32_t p = 0; p < pw * ph; ++p) {
+                    ExactSum* rec = &exact[(img + p) * KD_ACC_N];
+                    if (rec[KD_ACC_DEN].n == 0) continue;
+                    const double vol = double(k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw));
+                    const double scale = vol / rec[KD_ACC_DEN].value();
+                    for (uint32_t c = 0; c < 3; ++c) {
+                        ExactSum& x = rec[KD_ACC_NUM + c];
+                        x.sum *= scale;
+                        x.comp *= scale;
+                        x.abs *= scale;
+                        x.n += 2;
+                    }
+                    rec[KD_ACC_DEN] = ExactSum{vol, 0.0, vol, 1};
+                }
             // Each record against the exact sum of its terms (the accumulator's own
             // rounding: one per product, one per addition, each ≤ u·Σ|terms|).
             for (uint32_t p = 0; p < pw * ph; ++p) {

@@ -54,8 +54,9 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     if (td >= 0) flags |= KD_FLAG_FMOT;
     if (s.reconstruction == Reconstruction::Cells) flags |= KD_FLAG_CELLS;
     if (directStage2(s)) flags |= KD_FLAG_DIRECT | (s.accuracyShadow ? KD_FLAG_DIRECT_KEEP : 0u);
+    if (steeredStage2(s)) flags |= KD_FLAG_STEER;
     p.iq = kd::uvec4(uint32_t(s.dartTries), uint32_t(s.knn), td >= 0 ? uint32_t(td) : KD_NONE, flags);
-    p.ir = kd::uvec4(uint32_t(s.width), uint32_t(s.height), KD_KNN_LEAVES, uint32_t(s.generations));
+    p.ir = kd::uvec4(uint32_t(s.width), uint32_t(s.height), KD_KNN_LEAVES, uint32_t(stage2Generations(s)));
     const float log2Phi = 4.0f + 2.0f * std::log2(c.imageScale);  // 16 pixels of s² each
     // fp.w, the level scale, comes from the stage-1 seeds (stage1.cpp); 1 until then.
     p.fp = kd::vec4(s.rho, 3.0f, log2Phi, 1.0f);
@@ -67,7 +68,7 @@ KdConfig makeConfig(const RenderSpace& space, const SamplerSettings& s) {
     c.stage1.ip.z = uint32_t(s.u0);
     c.stage1.ip.w = 1u;
     c.stage1.ir.w = 0u;  // stage 1 has no generations: its darts see every value
-    c.stage1.iq.w &= ~uint32_t(KD_FLAG_DIRECT | KD_FLAG_DIRECT_KEEP);  // stage 1 keeps and splits: its leaves are the subspaces
+    c.stage1.iq.w &= ~uint32_t(KD_FLAG_DIRECT | KD_FLAG_DIRECT_KEEP | KD_FLAG_STEER);  // stage 1 keeps and splits: its leaves are the subspaces
     return c;
 }
 

@@ -37,6 +37,11 @@ inline bool directStage2AtTwoSpp(const SamplerSettings& s) {
     return s.generations == 1 && s.reconstruction == Reconstruction::Density && s.knn == 0 && s.dartTries == 1;
 }
 inline bool directStage2(const SamplerSettings& s) { return directStage2AtTwoSpp(s) && s.spp >= 2; }
+// Whether stage 2 is steered (KD_FLAG_STEER, shaders/kdtree/steer.h): direct
+// darts and s.steer. It then runs two generations whatever s.generations says
+// (which must be 1: --generations G > 1 asks for the unsteered generations).
+inline bool steeredStage2(const SamplerSettings& s) { return s.steer && directStage2(s); }
+inline int stage2Generations(const SamplerSettings& s) { return steeredStage2(s) ? 2 : s.generations; }
 inline bool storesStage2Samples(const SamplerSettings& s) { return !directStage2(s) || s.accuracyShadow; }
 
 }  // namespace kdar::sampler

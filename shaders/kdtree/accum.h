@@ -29,7 +29,9 @@
 #define KD_ACC_ERR 8u      // Σ log2 error · overlap
 #define KD_ACC_N 9u
 #define KD_IMG_DROPPED 18u // word: survivors not reconstructed here (coincident cells, stack)
-#define KD_IMG_WORDS 20u
+#define KD_IMG_YMAX 20u    // KD_FLAG_STEER: floats, the largest and the least luminance of the
+#define KD_IMG_YMIN 21u    // pixel's finite darts (steer.h reads generation 1's)
+#define KD_IMG_WORDS 22u
 
 // v·2^k for -126 < k <= 0 (exact unless the result falls below FLT_MIN: then 0).
 KDAR_FN PRECISE float kdScale2(float v, int k) {

@@ -212,7 +212,8 @@ KDAR_FN void kdThrowOneTry(uint j) {
     // The stratum's 7 scramble seeds: two hashes of 4 words each.
     uvec4 sA = uvec4(0u), sB = uvec4(0u);
     if (planned > 0u) {
-        uint key = RNG_LDS + tree[tb + KT_GEN] * 8u;
+        // Steered: one sequence per stratum over both generations (steer.h).
+        uint key = RNG_LDS + (kdSteered() ? 1u : tree[tb + KT_GEN]) * 8u;
         sA = pcg4d(uvec4(P.ip.y, stream, local, key));
         sB = pcg4d(uvec4(P.ip.y, stream, local, key + 1u));
     }

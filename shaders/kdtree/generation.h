@@ -31,6 +31,7 @@
 // No result depends on scheduling.
 #ifndef KDAR_KDTREE_GENERATION_H
 #define KDAR_KDTREE_GENERATION_H
+#include "steer.h"
 
 // log2 volume (scaled units) of leaf n ∩ the core of tree t; KD_LOG2_ZERO when empty.
 KDAR_FN PRECISE float kdCoreLog2Vol(uint t, uint n) {
@@ -64,7 +65,13 @@ KDAR_FN PRECISE float kdCorePixelVolume(uint t, uint n) {
 KDAR_FN bool kdTreeDone(uint t) { return tree[t * KD_TREE_U + KT_OWN_DONE] >= tree[t * KD_TREE_U + KT_BUDGET]; }
 
 KDAR_FN void kdGenLeafError(uint t, uint n) {
-    if (kdIsLeaf(n) && !kdTreeDone(t)) kdLeafError(n, tree[t * KD_TREE_U + KT_GEN] + 1u);
+    if (!kdIsLeaf(n) || kdTreeDone(t)) return;
+    uint g = tree[t * KD_TREE_U + KT_GEN];
+    if (kdSteered() && g == 1u) {  // generation 2 follows the neighbours' contrast (steer.h)
+        if (kdCoreLog2Vol(t, n) > KD_LOG2_ZERO) kdSteerError(t, n);
+        return;
+    }
+    kdLeafError(n, g + 1u);
 }
 
 // Darts of generation g (of G) for a tree with B darts, `done` of them thrown, and
@@ -77,6 +84,14 @@ KDAR_FN uint kdGenSize(uint B, uint done, uint g, uint G, uint L) {
     if (n < L) n = L;
     if (n >= rest || rest - n < 2u * L) n = rest;
     return n;
+}
+
+// Steered (steer.h): generation 1 takes half of the B darts, at least one per
+// stratum (all of them when B is below the strata), generation 2 the rest.
+KDAR_FN uint kdSteerGenSize(uint B, uint done, uint g, uint L) {
+    uint rest = B > done ? B - done : 0u;
+    if (g >= 2u) return rest;
+    return min(rest, max(B >> 1u, L));
 }
 
 // Step 2, tree t: opens the next generation. Strata: the leaves that meet the
@@ -95,11 +110,21 @@ KDAR_FN void kdGenPlan(uint t) {
     // Strata and the largest log2 share (shares are taken relative to it: no overflow).
     uint L = 0u;
     PRECISE float lmax = KD_LOG2_ZERO, vmax = KD_LOG2_ZERO;
+    // Steered (steer.h): generation 1 by volume alone; generation 2's strata are
+    // generation 1's (no splits in between), each continuing its Sobol sequence
+    // after the darts it had (kept in heapNode: stage 2 has no heap).
+    bool steered = kdSteered();
+    uint prevEnd = 0u;
     for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i) {
         if (!kdIsLeaf(i)) continue;
         PRECISE float lc = kdCoreLog2Vol(t, i);
         if (!(lc > KD_LOG2_ZERO)) continue;
         PRECISE float l = nstat[i * 4u] - nstat[i * 4u + 2u] + lc;
+        if (steered && g == 2u) {
+            uint end = nplan[(base + L) * 2u + 1u];
+            heapNode[i] = end - prevEnd;
+            prevEnd = end;
+        }
         nplan[(base + L) * 2u] = i;
         nplan[(base + L) * 2u + 1u] = floatBitsToUint(l);  // the error share, until the second loop
         heapKey[base + L] = lc;                              // scratch: stage 2 has no heap
@@ -117,16 +142,19 @@ KDAR_FN void kdGenPlan(uint t) {
         sv = sv + kdExp2(max(heapKey[base + k] - vmax, -120.0f));
     }
     PRECISE float total = 0.0f;
+    PRECISE float a = steered && g == 1u ? 0.0f : P.fq.w;
     for (uint k = 0u; k < L; ++k) {
         PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f)) / se;
         PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f)) / sv;
-        PRECISE float sh = P.fq.w * e + (1.0f - P.fq.w) * v;
+        PRECISE float sh = a * e + (1.0f - a) * v;
         nplan[(base + k) * 2u + 1u] = floatBitsToUint(sh);
         total = total + sh;
     }
     uint done = tree[tb + KT_OWN_DONE];
-    uint N = kdGenSize(tree[tb + KT_BUDGET], done, g, P.ir.w, L);
-    uint one = N >= L ? 1u : 0u;
+    uint N = steered ? kdSteerGenSize(tree[tb + KT_BUDGET], done, g, L) : kdGenSize(tree[tb + KT_BUDGET], done, g, P.ir.w, L);
+    // One dart per stratum first, but in a steered generation 2 (its shares
+    // already give every stratum at least (1 - a) of its volume's darts).
+    uint one = N >= L && !(steered && g == 2u) ? 1u : 0u;
     uint holes = 0u;
     uint M = N - one * L;  // darts given by the shares
     PRECISE float cum = 0.0f;

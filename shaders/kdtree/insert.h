@@ -74,7 +74,9 @@ KDAR_FN void kdSelect(uint t) {
             while (nplan[(base + k) * 2u + 1u] <= q) k = k + 1u;
             uint n = kdStratumDarts(t, k);
             ddat[(t * K + got) * 4u] = nplan[(base + k) * 2u];
-            ddat[(t * K + got) * 4u + 2u] = q - (nplan[(base + k) * 2u + 1u] - n);  // its part of the stratum
+            // its part of the stratum (steered generation 2: after generation 1's darts)
+            uint after = kdSteered() && tree[tb + KT_GEN] == 2u ? heapNode[nplan[(base + k) * 2u]] : 0u;
+            ddat[(t * K + got) * 4u + 2u] = after + q - (nplan[(base + k) * 2u + 1u] - n);
             ddat[(t * K + got) * 4u + 3u] = n;
             ddat[(t * K + got) * 4u + 1u] = KD_D_VALID;
         }
@@ -110,7 +112,8 @@ KDAR_FN void kdInsertDirect(uint t, uint j) {
     float r = dval[j * 4u], g = dval[j * 4u + 1u], b = dval[j * 4u + 2u];
     float fr, fg, fb, fy;
     bool ok = kdCleanValue(r, g, b, fr, fg, fb, fy);
-    PRECISE float w = kdDartWeight(t, j, leaf);
+    // Steered: weight 1, the splat turns the sums into vol × the stratum's mean (splat.h).
+    PRECISE float w = kdSteered() ? 1.0f : kdDartWeight(t, j, leaf);
     uint flags = KD_S_OWN | KD_S_EVAL | KD_S_NEW | (tree[tb + KT_GEN] << KD_S_GEN_SHIFT);
     uint h = kdFnv(tree[tb + KT_HASH], flags | (ok ? 0u : KD_S_NONFINITE));
     uint ph = kdFnv(tree[tb + KT_PHASH], flags);
@@ -131,6 +134,7 @@ KDAR_FN void kdInsertDirect(uint t, uint j) {
         sspp[p] = sspp[p] + 1u;
         if (ok) {
             uint o = p * KD_IMG_WORDS;
+            if (kdSteered()) kdSteerRecord(o, fy);  // for its neighbours' generation 2 (steer.h)
             for (uint c = 0u; c < 4u; ++c) {  // r, g, b into KD_ACC_NUM + c, then 1 into KD_ACC_DEN
                 uint a = c < 3u ? KD_ACC_NUM + c : KD_ACC_DEN;
                 float m = uintBitsToFloat(simg[o + 2u * a]);

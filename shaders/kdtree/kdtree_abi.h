@@ -136,6 +136,8 @@ KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
 #define KD_FLAG_DIRECT 8u       // stage-2 darts go straight to their pixel's accumulators, not into the tree
                                 // (one generation, density estimator, no kNN: nothing else reads them)
 #define KD_FLAG_DIRECT_KEEP 16u // with KD_FLAG_DIRECT: also write each dart's record, unlinked (the accuracy shadow reads them)
+#define KD_FLAG_STEER 32u       // with KD_FLAG_DIRECT and two generations: the second is steered by each pixel's
+                                // neighbours and every stratum is the mean of all its darts (generation.h, "Steering")
 
 // ---- Vulkan side (shaders/kd_*.comp, host/vk_kdtree/): binding numbers of the
 // buffers above, in set 0, the same for every kd kernel (each declares all of

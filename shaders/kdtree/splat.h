@@ -36,6 +36,7 @@
 #ifndef KDAR_KDTREE_SPLAT_H
 #define KDAR_KDTREE_SPLAT_H
 #include "accum.h"
+#include "steer.h"
 
 struct KdPixelAcc {
     float m[KD_ACC_N];
@@ -291,6 +292,24 @@ KDAR_FN uint kdSplatLeafInPixel(uint t, uint n, INOUT(KdPixelAcc) a, uint px, ui
     return 0u;
 }
 
+// KD_FLAG_STEER (steer.h), pixel record `a` of tree t, pixel (px, py), before
+// the splat adds to it: the darts' plain sums (weight 1 each, insert.h) become
+// vol × their mean and the weight the cell's volume, so that the records of one
+// pixel in several trees add as strata.
+KDAR_FN void kdSteerNormalise(uint t, uint px, uint py, INOUT(KdPixelAcc) a) {
+    if (a.m[KD_ACC_DEN] == 0.0f) return;
+    PRECISE float n = a.m[KD_ACC_DEN] * uintBitsToFloat(uint(a.e[KD_ACC_DEN] + 127) << 23u);  // exact: a count
+    PRECISE float vol = kdSteerVolume(t, px, py);
+    PRECISE float s = vol / n;
+    bool zero = !(s >= 1.17549435e-38f);
+    for (uint c = KD_ACC_NUM; c < KD_ACC_NUM + 3u; ++c) {
+        a.m[c] = zero ? 0.0f : a.m[c] * kdMantissaOf(s);
+        a.e[c] = zero ? 0 : a.e[c] + kdExponentOf(s);
+    }
+    a.m[KD_ACC_DEN] = zero ? 0.0f : vol;
+    a.e[KD_ACC_DEN] = 0;
+}
+
 // Step 3, pixel p (0 .. pw·ph − 1) of tree t's sub-image: depth first over the
 // nodes whose cells overlap the pixel (child 0 before child 1), so the sums run
 // in one fixed order. A tree without survivors covers its core with value 0.
@@ -311,6 +330,7 @@ KDAR_FN void kdSplatPixel(uint t, uint p) {
             a.m[i] = uintBitsToFloat(simg[o + 2u * i]);
             a.e[i] = int(simg[o + 2u * i + 1u]);
         }
+        if (kdSteered()) kdSteerNormalise(t, px, py, a);
     }
     uint dropped = 0u;
     uint root = tree[tb + KT_NODE_BASE];

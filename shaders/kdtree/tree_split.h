@@ -233,8 +233,10 @@ KDAR_FN void kdBuild(uint t) {
     nstat[base * 4u + 1u] = 0.0f;
     kdLeafError(base, tree[tb + KT_VIS]);
     if (P.ir.w > 0u) kdPixelSplit(t);  // the pixel grid first: strata are whole pixels
-    for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i)
-        if (kdIsLeaf(i)) kdSplit(t, i);
+    // Steered (steer.h): the strata are the pixel cells, one per pixel of the tree.
+    if (P.ir.w == 0u || (P.iq.w & KD_FLAG_STEER) == 0u)
+        for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i)
+            if (kdIsLeaf(i)) kdSplit(t, i);
     tree[tb + KT_HEAP_COUNT] = 0u;
 }
 

@@ -51,6 +51,11 @@ struct SamplerSettings {
     Reconstruction reconstruction = Reconstruction::Density;
     int generations = 1;          // G: stage-2 dart generations (generation.h; 1 = adapt to stage 1 only, the default: docs/sampler.md)
     float adaptivity = 0.5f;      // share of each generation's darts placed by error, the rest by volume (0: stratified)
+    // Stage 2 in two generations, the second steered by each pixel's neighbours
+    // (shaders/kdtree/steer.h; docs/sampler.md, "Steering"), where the darts go
+    // straight to their pixels (kd_config.h steeredStage2); false: one generation
+    // planned from stage 1 alone (--no-steer).
+    bool steer = true;
     bool validate = false;        // run the tree validator between stages
     // Accuracy shadow (kdar/accuracy.h): recompute each stage's key quantities in
     // double and report the float path's error per stage in RenderStats::accuracy.

@@ -1,0 +1,92 @@
+// steer.h — stage 2 steered by the neighbours (KD_FLAG_STEER; docs/sampler.md,
+// "Steering"). Shared by GLSL and C++.
+//
+// Why: the error of a stratum seen by stage 1 rests on 0–1 samples (NI is 1 %
+// of the budget), so darts placed by it follow noise (measured: sharper
+// allocations raise the error). Here a subspace's budget is thrown in two
+// generations over the same strata (the tree's pixel cells; no count splits):
+//   * generation 1, half the budget, by volume alone;
+//   * generation 2, the rest: a share a (--adaptivity) by the contrast of the
+//     generation-1 darts of the stratum's 8 neighbouring pixels in its tree,
+//     (max Y − min Y) / (|max Y| + |min Y|), the rest by volume;
+//   * a stratum's darts are the first n1 + n2 points of one scrambled Sobol
+//     sequence, and its estimate is their plain mean (vol / (n1 + n2) each).
+// Unbiased: the darts a stratum gets depend on other pixels' values only, whose
+// points are scrambled independently of its own, so its mean is unbiased given
+// its count. Contrast is a ratio of exact min / max: the same bits for radiance
+// × 2^k, and nothing to overflow over 1e-30 … 1e30.
+//
+// Invocation mapping: kdSteerError is one node (kd_gen_error), reading the
+// pixel records of its tree written by the generation-1 inserts; kdSteerVolume
+// is one pixel record (kd_splat_pixels, splat.h kdSteerNormalise). Neither
+// depends on scheduling.
+#ifndef KDAR_KDTREE_STEER_H
+#define KDAR_KDTREE_STEER_H
+#include "accum.h"
+#include "tree_split.h"
+
+KDAR_FN bool kdSteered() { return (P.iq.w & KD_FLAG_STEER) != 0u; }
+
+// Volume in pixel units of pixel (px, py)'s cell ∩ the core of tree t: the
+// stratum its darts lie in (the cell's planes are kdPixelSplit's kdPixelPlane).
+KDAR_FN PRECISE float kdSteerVolume(uint t, uint px, uint py) {
+    PRECISE float v = 1.0f;
+    for (uint d = 0u; d < P.ip.x; ++d) {
+        float lo = treeF[t * KD_TREE_F + d], hi = treeF[t * KD_TREE_F + 8u + d];
+        if (d < 2u) {
+            uint k = d == 0u ? px : py;
+            float res = float(d == 0u ? P.ir.x : P.ir.y);
+            lo = max(lo, kdPixelPlane(k, res));
+            hi = min(hi, kdPixelPlane(k + 1u, res));
+        }
+        PRECISE float e = hi - lo;
+        if (d == 0u) e = e * float(P.ir.x);
+        if (d == 1u) e = e * float(P.ir.y);
+        v = v * (e > 0.0f ? e : 0.0f);
+        if (v < 7.88860905e-31f) v = 0.0f;  // 2^-100: explicit flush, no denormals
+    }
+    return v;
+}
+
+// A finite dart of luminance y joins pixel record o (before its KD_ACC_DEN
+// counts it): the record's least and largest luminance, which do not depend
+// on the order the darts come in.
+KDAR_FN void kdSteerRecord(uint o, float y) {
+    bool first = simg[o + 2u * KD_ACC_DEN] == 0u;
+    float lo = uintBitsToFloat(simg[o + KD_IMG_YMIN]), hi = uintBitsToFloat(simg[o + KD_IMG_YMAX]);
+    simg[o + KD_IMG_YMIN] = floatBitsToUint(first ? y : min(lo, y));
+    simg[o + KD_IMG_YMAX] = floatBitsToUint(first ? y : max(hi, y));
+}
+
+// Leaf n of tree t (a stratum: it meets the core): its log2 error for the plan
+// of generation 2, log2(contrast of its 8 neighbours' generation-1 darts) +
+// log2 vol(leaf), so that kdGenPlan's share is contrast × vol(leaf ∩ core).
+// Its own pixel is left out: that is what keeps the estimate unbiased.
+KDAR_FN void kdSteerError(uint t, uint n) {
+    uint tb = t * KD_TREE_U;
+    float xlo = max(nlo[n * KD_MAXD], treeF[t * KD_TREE_F]);
+    float ylo = max(nlo[n * KD_MAXD + 1u], treeF[t * KD_TREE_F + 1u]);
+    uint rx = kdPixelOf(xlo, P.ir.x) - tree[tb + KT_PX0];
+    uint ry = kdPixelOf(ylo, P.ir.y) - tree[tb + KT_PY0];
+    uint pw = tree[tb + KT_PW], ph = tree[tb + KT_PH];
+    // The least and largest luminance over the neighbours' darts (a second
+    // largest / least, robust to one outlier, was measured worse: it misses the
+    // edges seen by few darts at 4 spp and the small light's single hits).
+    float lo = 0.0f, hi = 0.0f;
+    bool any = false;
+    for (uint k = 0u; k < 9u; ++k) {
+        uint qx = rx + k % 3u - 1u, qy = ry + k / 3u - 1u;  // wraps above pw, ph at the edges
+        if (k == 4u || qx >= pw || qy >= ph) continue;
+        uint o = (tree[tb + KT_IMG_BASE] + qy * pw + qx) * KD_IMG_WORDS;
+        if (simg[o + 2u * KD_ACC_DEN] == 0u) continue;  // no finite dart there
+        float a = uintBitsToFloat(simg[o + KD_IMG_YMIN]), b = uintBitsToFloat(simg[o + KD_IMG_YMAX]);
+        lo = any ? min(lo, a) : a;
+        hi = any ? max(hi, b) : b;
+        any = true;
+    }
+    PRECISE float den = abs(hi) + abs(lo);
+    PRECISE float c = any && den > 0.0f ? (hi - lo) / den : 0.0f;
+    nstat[n * 4u] = c > 0.0f ? kdLog2(c) + nstat[n * 4u + 2u] : KD_LOG2_ZERO;
+}
+
+#endif

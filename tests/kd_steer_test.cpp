@@ -1,0 +1,174 @@
+// kd_steer_test.cpp — stage 2 steered by the neighbours (shaders/kdtree/steer.h;
+// generation.h's plan, insert.h kdInsertDirect, splat.h kdSteerNormalise) on
+// the CPU reference, against what the design promises rather than against its
+// own output: a pixel's darts follow its neighbours and never its own values
+// (what keeps it unbiased), a stratum's darts are one Sobol sequence over both
+// generations, each pixel the plain mean of its darts, and the error beside
+// edges falls against the unsteered stage 2 and the sobol baseline. lavapipe
+// runs the same kernels bit for bit (kd_kernels_test.cpp, SteeredGenerations...).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <set>
+
+#include "cpu_reference/kdtree/kd_wave.h"
+#include "kdar/analytic.h"
+#include "kdar/convergence.h"
+#include "kdar/sampler.h"
+#include "kdar/wave_backend.h"
+
+using namespace kdar;
+
+namespace {
+
+constexpr uint32_t kW = 16, kH = 16, kSpp = 16;
+
+// x y only: a constant 0.25; with `spot` a value of 4.25 over the left 30 % of
+// pixel (7, 7), with `feature` the same over pixel (2, 2).
+class SpotIntegrand final : public Integrand {
+public:
+    SpotIntegrand(bool spot, bool feature)
+        : spot_(spot), feature_(feature), space_(makeRenderSpace(false, false, false)) {}
+    const RenderSpace& space() const override { return space_; }
+    void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+        for (std::size_t i = 0; i < n; ++i) {
+            const float x = p[i * 2] * float(kW), y = p[i * 2 + 1] * float(kH);
+            const bool in = (spot_ && x >= 7.0f && x < 7.3f && y >= 7.0f && y < 8.0f) ||
+                            (feature_ && x >= 2.0f && x < 2.3f && y >= 2.0f && y < 3.0f);
+            const float v = in ? 4.25f : 0.25f;
+            out[i] = SampleValue{{v, v, v}, 1.0f, {0.0f, 0.0f}};
+        }
+    }
+
+private:
+    bool spot_, feature_;
+    RenderSpace space_;
+};
+
+// One tree over the whole kW × kH image, steered, with `flags` added (e.g. KD_FLAG_DIRECT_KEEP),
+// 8 stage-1 samples of value 0.25 (the same in every run, so the plans of
+// generation 1 are equal; outside the core's count, so the spp AOV counts the
+// darts alone), kSpp darts per pixel.
+kd::Wave steeredWave(uint32_t extraFlags = 0u, bool steer = true) {
+    kd::KdParams p{};
+    p.ip = kd::uvec4(2u, 5u, 8u, 64u);
+    p.iq = kd::uvec4(1u, 0u, KD_NONE, KD_FLAG_DIRECT | (steer ? KD_FLAG_STEER : 0u) | extraFlags);
+    p.ir = kd::uvec4(kW, kH, KD_KNN_LEAVES, steer ? 2u : 1u);
+    p.fp = kd::vec4(0.6f, 3.0f, 4.0f, 1.0f);
+    p.fq = kd::vec4(0.0f, 1.0f, 8.0f, 0.5f);
+    for (int d = 0; d < 8; ++d) p.scale[d] = 1.0f;
+    p.scale[0] = float(kW);
+    p.scale[1] = float(kH);
+    kd::TreeSpec sp;
+    sp.budget = kW * kH * kSpp;
+    sp.sampleCap = 8u + 1u + ((extraFlags & KD_FLAG_DIRECT_KEEP) != 0u ? sp.budget + p.ip.w : 0u);
+    sp.nodeCap = kd::nodeCapacity(9u, p.ip.z) + 2u * (kW + 2u) * (kH + 2u);
+    for (int d = 0; d < 8; ++d) {
+        sp.rootLo[d] = sp.coreLo[d] = 0.0f;
+        sp.rootHi[d] = sp.coreHi[d] = 1.0f;
+    }
+    sp.px0 = sp.py0 = 0;
+    sp.pw = kW;
+    sp.ph = kH;
+    kd::Wave w;
+    w.allocate(p, {sp});
+    kd::Kernels k = w.kernels();
+    for (uint32_t i = 0; i < 8; ++i) {
+        const float pos[8] = {(float(i % 4) + 0.5f) / 4.0f, (float(i / 4) + 0.25f) / 2.0f};
+        const uint32_t s = w.addSample(0, pos, KD_S_EVAL);
+        k.kdWriteValue(s, 0.25f, 0.25f, 0.25f, 1.0f, 0.0f, 0.0f);
+    }
+    return w;
+}
+
+kd::Wave render(const Integrand& f, uint32_t extraFlags = 0u, bool steer = true) {
+    kd::Wave w = steeredWave(extraFlags, steer);
+    CpuWaveBackend cpu(f);
+    cpu.build(w);
+    cpu.rounds(w);
+    cpu.noise(w);
+    cpu.splat(w);
+    return w;
+}
+
+uint32_t sppAt(const kd::Wave& w, uint32_t x, uint32_t y) { return w.sspp[size_t(y) * kW + x]; }
+
+}  // namespace
+
+// The spot changes the values of pixel (7, 7) only. Its neighbours then see
+// contrast and take a large part of generation 2; the pixel itself takes the
+// darts it takes without the spot: its count depends on other pixels' values,
+// so its mean stays unbiased. (Up to one dart: the plan's cumulative rounding
+// runs over every stratum, docs/sampler.md "Steering". The feature at (2, 2),
+// in both renders, keeps the other contrast of the image the same.) Without
+// steering the neighbours gain nothing.
+TEST(KdSteer, NeighboursSteerAPixelAndItsOwnValuesDoNot) {
+    const kd::Wave before = render(SpotIntegrand(false, true)), spot = render(SpotIntegrand(true, true));
+    uint64_t total = 0;
+    for (uint32_t p = 0; p < kW * kH; ++p) total += spot.sspp[p];
+    EXPECT_EQ(total, uint64_t(kW) * kH * kSpp) << "the budget is spent exactly";
+    EXPECT_NEAR(double(sppAt(spot, 7, 7)), double(sppAt(before, 7, 7)), 1.0) << "the pixel's own values moved its darts";
+    for (uint32_t k = 0; k < 9; ++k) {
+        if (k == 4) continue;
+        const uint32_t x = 6 + k % 3, y = 6 + k / 3;
+        EXPECT_GE(sppAt(spot, x, y), 4 * sppAt(before, x, y)) << "neighbour (" << x << ", " << y << ")";
+        EXPECT_GE(sppAt(before, 1 + k % 3, 1 + k / 3), 2 * kSpp) << "the feature's neighbour " << k;
+    }
+    EXPECT_LT(sppAt(spot, 12, 12), kSpp) << "far pixels gave darts to the contrast";
+    const kd::Wave unsteered = render(SpotIntegrand(true, true), 0u, false);
+    for (uint32_t k = 0; k < 9; ++k)
+        EXPECT_LE(sppAt(unsteered, 6 + k % 3, 6 + k / 3), 2 * kSpp) << "stage 1 alone does not see the spot";
+}
+
+// With every pixel given the same share (no contrast), a pixel's 16 darts are
+// the first 16 points of one scrambled Sobol sequence: 8 from generation 1,
+// then points 8..15 in generation 2. Together they are a (0, 4, 2)-net, so each
+// of the pixel's 16 columns holds exactly one dart (a second sequence, or the
+// same 8 points again, would not), and the pixel is their plain mean.
+TEST(KdSteer, APixelsDartsAreOneSobolSequenceAndItsValueTheirMean) {
+    const kd::Wave w = render(SpotIntegrand(false, false), KD_FLAG_DIRECT_KEEP);
+    std::vector<std::set<uint32_t>> columns(kW * kH);
+    std::vector<uint32_t> darts(kW * kH, 0);
+    for (uint32_t s = 0; s < w.field(0, KT_SAMPLE_COUNT); ++s) {
+        if ((w.sflag[s] & KD_S_DIRECT) == 0u) continue;
+        const float x = w.spos[size_t(s) * KD_MAXD] * float(kW), y = w.spos[size_t(s) * KD_MAXD + 1] * float(kH);
+        const uint32_t px = uint32_t(x), py = uint32_t(y), p = py * kW + px;
+        columns[p].insert(uint32_t((x - float(px)) * 16.0f));
+        darts[p]++;
+    }
+    for (uint32_t p = 0; p < kW * kH; ++p) {
+        ASSERT_EQ(darts[p], kSpp) << "pixel " << p;
+        EXPECT_EQ(columns[p].size(), kSpp) << "pixel " << p << ": its darts do not stratify x";
+        const uint32_t* rec = &w.simg[size_t(p) * KD_IMG_WORDS];
+        float num, den;
+        std::memcpy(&num, &rec[2 * KD_ACC_NUM], 4);
+        std::memcpy(&den, &rec[2 * KD_ACC_DEN], 4);
+        const double v = std::ldexp(double(num), int32_t(rec[2 * KD_ACC_NUM + 1]));
+        const double d = std::ldexp(double(den), int32_t(rec[2 * KD_ACC_DEN + 1]));
+        EXPECT_EQ(d, 1.0) << "the weight of a whole pixel is its volume";
+        EXPECT_NEAR(v / d, 0.25, 1e-7) << "pixel " << p;
+    }
+}
+
+// Closed-form cases at 64 × 64, 16 spp, 6 seeds: against the exact pixel means,
+// the steered stage 2 has well under the error of the unsteered one and of the
+// sobol baseline where the error is beside edges (measured 0.3–0.6 of the
+// unsteered one: docs/sampler.md, "Steering"), and stays unbiased there.
+TEST(KdSteer, EdgesGetLessErrorThanWithoutSteeringAndThanSobol) {
+    for (const char* name : {"moving-edge", "penumbra", "edge-7d", "zero-beside-lit"}) {
+        SCOPED_TRACE(name);
+        const analytic::AnalyticIntegrand c = analytic::makeCase(name, 64, 64);
+        SamplerSettings off;
+        off.steer = false;
+        const auto kd = samplerByName("kdtree"), sobol = samplerByName("sobol");
+        const analytic::Convergence steered = analytic::measure(c, "kdtree", kd, SamplerSettings{}, 16, 6);
+        const analytic::Convergence unsteered = analytic::measure(c, "kdtree", kd, off, 16, 6);
+        const analytic::Convergence baseline = analytic::measure(c, "sobol", sobol, SamplerSettings{}, 16, 6);
+        EXPECT_LT(steered.relMSE, 0.75 * unsteered.relMSE);
+        EXPECT_LT(steered.relMSE, 0.75 * baseline.relMSE);
+        EXPECT_LT(std::abs(steered.meanZ()), 5.0);
+        EXPECT_LT(std::abs(steered.bandZ()), 5.0);
+    }
+}
