@@ -14,6 +14,7 @@
 #include <set>
 
 #include "cpu_reference/kdtree/kd_wave.h"
+#include "cpu_reference/kdtree/kernels.h"
 #include "kdar/analytic.h"
 #include "kdar/convergence.h"
 #include "kdar/sampler.h"
@@ -106,6 +107,7 @@ uint32_t sppAt(const kd::Wave& w, uint32_t x, uint32_t y) { return w.sspp[size_t
 // steering the neighbours gain nothing.
 TEST(KdSteer, NeighboursSteerAPixelAndItsOwnValuesDoNot) {
     const kd::Wave before = render(SpotIntegrand(false, true)), spot = render(SpotIntegrand(true, true));
+    const kd::Wave alone = render(SpotIntegrand(true, false));
     uint64_t total = 0;
     for (uint32_t p = 0; p < kW * kH; ++p) total += spot.sspp[p];
     EXPECT_EQ(total, uint64_t(kW) * kH * kSpp) << "the budget is spent exactly";
@@ -114,6 +116,11 @@ TEST(KdSteer, NeighboursSteerAPixelAndItsOwnValuesDoNot) {
         if (k == 4) continue;
         const uint32_t x = 6 + k % 3, y = 6 + k / 3;
         EXPECT_GE(sppAt(spot, x, y), 4 * sppAt(before, x, y)) << "neighbour (" << x << ", " << y << ")";
+        // KD_STEER_CAP: alone in the image, the spot's neighbours would share half of
+        // generation 2 (128 darts each); capped, each takes at most 6 times its
+        // volume's share (kSpp / 2), renormalised by the shares' sum (>= 1 - a = 0.5).
+        EXPECT_LE(sppAt(alone, x, y), kSpp / 2 + KD_STEER_CAP * kSpp) << "neighbour (" << x << ", " << y << ")";
+        EXPECT_GE(sppAt(alone, x, y), 4 * kSpp) << "neighbour (" << x << ", " << y << ")";
         EXPECT_GE(sppAt(before, 1 + k % 3, 1 + k / 3), 2 * kSpp) << "the feature's neighbour " << k;
     }
     EXPECT_LT(sppAt(spot, 12, 12), kSpp) << "far pixels gave darts to the contrast";

@@ -51,11 +51,7 @@ KDAR_FN PRECISE float kdCorePixelVolume(uint t, uint n) {
     for (uint d = 0u; d < P.ip.x; ++d) {
         float lo = max(nlo[n * KD_MAXD + d], treeF[t * KD_TREE_F + d]);
         float hi = min(nhi[n * KD_MAXD + d], treeF[t * KD_TREE_F + 8u + d]);
-        PRECISE float e = hi - lo;
-        if (d == 0u) e = e * float(P.ir.x);
-        if (d == 1u) e = e * float(P.ir.y);
-        v = v * (e > 0.0f ? e : 0.0f);
-        if (v < 7.88860905e-31f) v = 0.0f;  // 2^-100: explicit flush, no denormals
+        v = kdPixelVolumeStep(v, d, lo, hi);
     }
     return v;
 }
@@ -147,6 +143,7 @@ KDAR_FN void kdGenPlan(uint t) {
         PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f)) / se;
         PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f)) / sv;
         PRECISE float sh = a * e + (1.0f - a) * v;
+        if (steered && g == 2u) sh = min(sh, KD_STEER_CAP * v);  // steer.h: a rare hit does not take it all
         nplan[(base + k) * 2u + 1u] = floatBitsToUint(sh);
         total = total + sh;
     }

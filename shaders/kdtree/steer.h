@@ -7,7 +7,8 @@
 // generations over the same strata (the tree's pixel cells; no count splits):
 //   * generation 1, half the budget, by volume alone;
 //   * generation 2, the rest: a share a (--adaptivity) by the contrast of the
-//     generation-1 darts of the stratum's 8 neighbouring pixels in its tree,
+//     generation-1 darts of the stratum's 8 neighbouring pixels in its tree
+//     (at most KD_STEER_CAP times the stratum's volume share),
 //     (max Y − min Y) / (|max Y| + |min Y|), the rest by volume;
 //   * a stratum's darts are the first n1 + n2 points of one scrambled Sobol
 //     sequence, and its estimate is their plain mean (vol / (n1 + n2) each).
@@ -27,6 +28,15 @@
 
 KDAR_FN bool kdSteered() { return (P.iq.w & KD_FLAG_STEER) != 0u; }
 
+// No stratum's share of generation 2 exceeds KD_STEER_CAP times its volume's
+// share (kdGenPlan; the shares are renormalised by the cumulative rounding).
+// Why: a feature that generation 1 hit once (a strobe lit for 1/1000 of the
+// shutter, a line 1/64 px wide) gave its 8 neighbours 256 darts each at 4 spp
+// while the rest of the feature lost half its darts; with the cap at 6 the
+// thin lines' error at 4 spp fell from 1.20 to 1.00 of random's and the
+// strobe's at 16 spp by a quarter, with the edges unchanged (docs/sampler.md).
+#define KD_STEER_CAP 6.0f
+
 // Volume in pixel units of pixel (px, py)'s cell ∩ the core of tree t: the
 // stratum its darts lie in (the cell's planes are kdPixelSplit's kdPixelPlane).
 KDAR_FN PRECISE float kdSteerVolume(uint t, uint px, uint py) {
@@ -39,11 +49,7 @@ KDAR_FN PRECISE float kdSteerVolume(uint t, uint px, uint py) {
             lo = max(lo, kdPixelPlane(k, res));
             hi = min(hi, kdPixelPlane(k + 1u, res));
         }
-        PRECISE float e = hi - lo;
-        if (d == 0u) e = e * float(P.ir.x);
-        if (d == 1u) e = e * float(P.ir.y);
-        v = v * (e > 0.0f ? e : 0.0f);
-        if (v < 7.88860905e-31f) v = 0.0f;  // 2^-100: explicit flush, no denormals
+        v = kdPixelVolumeStep(v, d, lo, hi);
     }
     return v;
 }

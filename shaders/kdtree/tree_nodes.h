@@ -24,6 +24,17 @@ KDAR_FN bool kdFinite(float x) { return !isnan(x) && !isinf(x); }
 // the splat, the spp count and direct darts (kdPixelSplit cuts leaves to match it).
 KDAR_FN uint kdPixelOf(float x, uint res) { return min(uint(x * float(res)), res - 1u); }
 
+// One factor of a box volume in pixel units (x, y in pixels, the other
+// dimensions in [0,1)): v times extent [lo, hi) of dimension d, 0 when empty,
+// flushed below 2^-100 (no denormals).
+KDAR_FN PRECISE float kdPixelVolumeStep(float v, uint d, float lo, float hi) {
+    PRECISE float e = hi - lo;
+    if (d == 0u) e = e * float(P.ir.x);
+    if (d == 1u) e = e * float(P.ir.y);
+    PRECISE float r = v * (e > 0.0f ? e : 0.0f);
+    return r < 7.88860905e-31f ? 0.0f : r;
+}
+
 // log2 of the node's volume in scaled units (sum of per-dimension log2s: no underflow).
 KDAR_FN PRECISE float kdNodeLog2Vol(uint n) {
     PRECISE float s = 0.0f;
