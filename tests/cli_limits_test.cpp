@@ -53,6 +53,11 @@ TEST(CliLimits, UsageErrorsAreOneLineAndExitOne) {
     EXPECT_EQ(longToken.exitCode, 1);
     EXPECT_TRUE(contains(longToken.output, "characters ...]")) << longToken.output.substr(0, 300);
     EXPECT_LT(longToken.output.size(), 1000u);
+    // A negative thread count names the option and a range a person can read.
+    const CliRun threads = cli("render " + kScene + " --threads -1 --res 8x6 --spp 1");
+    EXPECT_EQ(threads.exitCode, 1) << threads.output;
+    EXPECT_TRUE(contains(threads.output, "--threads")) << threads.output;
+    EXPECT_LT(threads.output.size(), 200u) << threads.output;
     // --help still prints the help and succeeds.
     const CliRun help = cli("render --help");
     EXPECT_EQ(help.exitCode, 0);

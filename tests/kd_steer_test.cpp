@@ -1,8 +1,8 @@
 // kd_steer_test.cpp — stage 2 steered by the neighbours (shaders/kdtree/steer.h;
 // generation.h's plan, insert.h kdInsertDirect, splat.h kdSteerNormalise) on
 // the CPU reference, against what the design promises rather than against its
-// own output: a pixel's darts follow its neighbours and never its own values
-// (what keeps it unbiased), a stratum's darts are one Sobol sequence over both
+// own output: a pixel's darts follow its neighbours of the other checkerboard
+// colour and never a value of its own colour (what keeps it unbiased), a stratum's darts are one Sobol sequence over both
 // generations, each pixel the plain mean of its darts, and the error beside
 // edges falls against the unsteered stage 2 and the sobol baseline. lavapipe
 // runs the same kernels bit for bit (kd_kernels_test.cpp, SteeredGenerations...).
@@ -98,32 +98,35 @@ uint32_t sppAt(const kd::Wave& w, uint32_t x, uint32_t y) { return w.sspp[size_t
 
 }  // namespace
 
-// The spot changes the values of pixel (7, 7) only. Its neighbours then see
-// contrast and take a large part of generation 2; the pixel itself takes the
-// darts it takes without the spot: its count depends on other pixels' values,
-// so its mean stays unbiased. (Up to one dart: the plan's cumulative rounding
-// runs over every stratum, docs/sampler.md "Steering". The feature at (2, 2),
-// in both renders, keeps the other contrast of the image the same.) Without
-// steering the neighbours gain nothing.
+// The spot changes the values of pixel (7, 7) only. Its 4 neighbours then see
+// contrast and take a large part of generation 2; no pixel of the spot's own
+// colour on the checkerboard, (7, 7) itself included, takes one dart more or
+// less: their counts depend on the other colour's values alone, so their means
+// stay unbiased. (The feature at (2, 2), in both renders, keeps the rest of
+// the image's contrast the same.) Without steering the neighbours gain nothing.
 TEST(KdSteer, NeighboursSteerAPixelAndItsOwnValuesDoNot) {
     const kd::Wave before = render(SpotIntegrand(false, true)), spot = render(SpotIntegrand(true, true));
     const kd::Wave alone = render(SpotIntegrand(true, false));
     uint64_t total = 0;
     for (uint32_t p = 0; p < kW * kH; ++p) total += spot.sspp[p];
     EXPECT_EQ(total, uint64_t(kW) * kH * kSpp) << "the budget is spent exactly";
-    EXPECT_NEAR(double(sppAt(spot, 7, 7)), double(sppAt(before, 7, 7)), 1.0) << "the pixel's own values moved its darts";
-    for (uint32_t k = 0; k < 9; ++k) {
-        if (k == 4) continue;
+    for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x)
+            if ((x + y) % 2 == 0) {
+                EXPECT_EQ(sppAt(spot, x, y), sppAt(before, x, y)) << "the spot's values moved the darts of (" << x
+                                                                   << ", " << y << "), of its own colour";
+            }
+    for (uint32_t k = 1; k < 9; k += 2) {  // the 4 neighbours
         const uint32_t x = 6 + k % 3, y = 6 + k / 3;
         EXPECT_GE(sppAt(spot, x, y), 4 * sppAt(before, x, y)) << "neighbour (" << x << ", " << y << ")";
+        EXPECT_GE(sppAt(before, 1 + k % 3, 1 + k / 3), 2 * kSpp) << "the feature's neighbour " << k;
         // KD_STEER_CAP: alone in the image, the spot's neighbours would share half of
-        // generation 2 (128 darts each); capped, each takes at most 6 times its
-        // volume's share (kSpp / 2), renormalised by the shares' sum (>= 1 - a = 0.5).
+        // their colour's generation 2 (128 darts each); capped, each takes at most 6
+        // times its volume's share (kSpp / 2), renormalised by the shares' sum (>= 1 - a = 0.5).
         EXPECT_LE(sppAt(alone, x, y), kSpp / 2 + KD_STEER_CAP * kSpp) << "neighbour (" << x << ", " << y << ")";
         EXPECT_GE(sppAt(alone, x, y), 4 * kSpp) << "neighbour (" << x << ", " << y << ")";
-        EXPECT_GE(sppAt(before, 1 + k % 3, 1 + k / 3), 2 * kSpp) << "the feature's neighbour " << k;
     }
-    EXPECT_LT(sppAt(spot, 12, 12), kSpp) << "far pixels gave darts to the contrast";
+    EXPECT_LT(sppAt(spot, 13, 12), kSpp) << "far pixels of the neighbours' colour gave darts to the contrast";
     const kd::Wave unsteered = render(SpotIntegrand(true, true), 0u, false);
     for (uint32_t k = 0; k < 9; ++k)
         EXPECT_LE(sppAt(unsteered, 6 + k % 3, 6 + k / 3), 2 * kSpp) << "stage 1 alone does not see the spot";
@@ -178,4 +181,17 @@ TEST(KdSteer, EdgesGetLessErrorThanWithoutSteeringAndThanSobol) {
         EXPECT_LT(std::abs(steered.meanZ()), 5.0);
         EXPECT_LT(std::abs(steered.bandZ()), 5.0);
     }
+}
+
+// Exactly unbiased, not only within a few seeds' noise: a plan normalised over
+// all the strata of a tree let a pixel's values move its own count through its
+// neighbours' shares, and 1000 seeds put the 7-D edge's image mean 7.9 standard
+// errors low (-0.027 % of its energy) at 48 x 40, 4 spp. With each colour of
+// the checkerboard planned from the other colour alone it is within noise.
+TEST(KdSteer, TheImageMeanHasNoBiasOverFourHundredSeeds) {
+    const analytic::AnalyticIntegrand c = analytic::makeCase("edge-7d", 48, 40);
+    SamplerSettings s;
+    s.seed = 40000;
+    const analytic::Convergence r = analytic::measure(c, "kdtree", samplerByName("kdtree"), s, 4, 400);
+    EXPECT_LT(std::abs(r.meanZ()), 4.0) << "image mean " << r.meanImage << " vs the truth " << r.meanTruth;
 }

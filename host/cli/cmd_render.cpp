@@ -129,7 +129,8 @@ int runRender(RenderOptions& o, CLI::App& cmd) {
                                                 {"kdar:kdtree",
                                                  fmt::format("adaptivity {} steer {} generations {} tries {} darts {} "
                                                              "u0 {} u2 {} omega {} knn {} reconstruct {}",
-                                                             st.adaptivity, st.steer ? "on" : "off",
+                                                             st.adaptivity,
+                                                             outcome.result.stats.get("steered") > 0.0 ? "on" : "off",
                                                              outcome.result.stats.get("generations"), st.dartTries,
                                                              outcome.result.stats.get("darts_per_round"),
                                                              st.u0, st.u2, st.omega, st.knn,

@@ -35,7 +35,7 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("--spp", o.spp, "samples per pixel, overrides the scene");
     cmd.add_option("--seed", o.settings.seed, "random seed, 0..4294967295")->type_name("UINT32");
     cmd.add_option("--threads", o.settings.threads, "CPU worker threads (0 = all cores)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, 4096));  // a range the message can print (NonNegativeNumber prints DBL_MAX)
     cmd.add_option("--device", o.device,
                    "auto|gpu|lavapipe|cpu; render also takes several Vulkan devices: all (every GPU) or a list such as "
                    "gpu,gpu or gpu:1,gpu:3 (docs/scale-out.md)");
@@ -74,7 +74,7 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
             "", "non-negative size"))
         ->check(CLI::Range(std::size_t(1) << 16, std::size_t(1) << 40));
     cmd.add_option("--waves", o.settings.waveSubspaces, "at most N subspaces per stage-2 wave (0 = from --mem)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0, 1 << 30));
     cmd.add_option("--knn", o.settings.knn, "noise removal group size: 0 = off (the default), 2..16")
         ->check(CLI::IsMember({0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}))
         ->capture_default_str();

@@ -141,6 +141,7 @@ RenderResult SubspaceAssembler::finish(const KdPlan& plan, const WaveTotals& tot
     st.set("stalled", double(tot.stalled));
     st.set("rounds", double(tot.rounds));
     st.set("generations", double(generations_));
+    st.set("steered", (plan.cfg.params.iq.w & KD_FLAG_STEER) != 0u ? 1.0 : 0.0);  // steer.h: what ran, not what was asked
     st.set("strata_without_darts", double(holes_));
     st.set("fallback_pixels", double(fallbackPixels));
     st.set("waves", double(tot.waves));

@@ -131,38 +131,70 @@ KDAR_FN void kdGenPlan(uint t) {
     // Defensive mixture (docs/sampler.md, "Generations"): a share P.fq.w of the
     // darts follows the error, the rest the volume, so no stratum is sampled less
     // than (1 - a) times its volume's share and no weight exceeds 1/(1 - a) times
-    // the uniform one.
-    PRECISE float se = 0.0f, sv = 0.0f;
+    // the uniform one. A steered generation 2 plans its two pixel colours apart
+    // (steer.h kdSteerColour): each colour's darts are fixed by volumes alone and
+    // shared by its own strata, whose errors read only the other colour.
+    bool colours = steered && g == 2u;
+    PRECISE float se0 = 0.0f, se1 = 0.0f, sv0 = 0.0f, sv1 = 0.0f;
+    uint L0 = 0u;
     for (uint k = 0u; k < L; ++k) {
-        se = se + kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f));
-        sv = sv + kdExp2(max(heapKey[base + k] - vmax, -120.0f));
+        bool c1 = colours && kdSteerColour(t, nplan[(base + k) * 2u]) == 1u;
+        PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f));
+        PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f));
+        if (c1) {
+            se1 = se1 + e;
+            sv1 = sv1 + v;
+        } else {
+            se0 = se0 + e;
+            sv0 = sv0 + v;
+            L0 = L0 + 1u;
+        }
     }
-    PRECISE float total = 0.0f;
+    PRECISE float total0 = 0.0f, total1 = 0.0f;
     PRECISE float a = steered && g == 1u ? 0.0f : P.fq.w;
     for (uint k = 0u; k < L; ++k) {
-        PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f)) / se;
-        PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f)) / sv;
+        bool c1 = colours && kdSteerColour(t, nplan[(base + k) * 2u]) == 1u;
+        PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f)) / (c1 ? se1 : se0);
+        PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f)) / (c1 ? sv1 : sv0);
         PRECISE float sh = a * e + (1.0f - a) * v;
-        if (steered && g == 2u) sh = min(sh, KD_STEER_CAP * v);  // steer.h: a rare hit does not take it all
+        if (colours) sh = min(sh, KD_STEER_CAP * v);  // steer.h: a rare hit does not take it all
         nplan[(base + k) * 2u + 1u] = floatBitsToUint(sh);
-        total = total + sh;
+        if (c1) total1 = total1 + sh;
+        else total0 = total0 + sh;
     }
     uint done = tree[tb + KT_OWN_DONE];
     uint N = steered ? kdSteerGenSize(tree[tb + KT_BUDGET], done, g, L) : kdGenSize(tree[tb + KT_BUDGET], done, g, P.ir.w, L);
     // One dart per stratum first, but in a steered generation 2 (its shares
     // already give every stratum at least (1 - a) of its volume's darts).
-    uint one = N >= L && !(steered && g == 2u) ? 1u : 0u;
+    uint one = N >= L && !colours ? 1u : 0u;
     uint holes = 0u;
     uint M = N - one * L;  // darts given by the shares
-    PRECISE float cum = 0.0f;
-    uint prevC = 0u, end = 0u;
+    // Colour 1's darts by its volume (no colour 1 when not steered).
+    uint M1 = colours && L0 < L ? min(M, uint(floor((sv1 / (sv0 + sv1)) * float(M) + 0.5f))) : 0u;
+    if (L0 == 0u) M1 = M;
+    uint M0 = M - M1;
+    PRECISE float cum0 = 0.0f, cum1 = 0.0f;
+    uint prev0 = 0u, prev1 = 0u, seen0 = 0u, seen1 = 0u, end = 0u;
     for (uint k = 0u; k < L; ++k) {
-        cum = cum + uintBitsToFloat(nplan[(base + k) * 2u + 1u]);
-        uint C = k + 1u == L ? M : min(M, uint(floor((cum / total) * float(M))));
+        bool c1 = colours && kdSteerColour(t, nplan[(base + k) * 2u]) == 1u;
+        PRECISE float sh = uintBitsToFloat(nplan[(base + k) * 2u + 1u]);
+        uint C, prevC;
+        if (c1) {
+            cum1 = cum1 + sh;
+            seen1 = seen1 + 1u;
+            C = seen1 == L - L0 ? M1 : min(M1, uint(floor((cum1 / total1) * float(M1))));
+            prevC = prev1;
+        } else {
+            cum0 = cum0 + sh;
+            seen0 = seen0 + 1u;
+            C = seen0 == L0 ? M0 : min(M0, uint(floor((cum0 / total0) * float(M0))));
+            prevC = prev0;
+        }
         if (C < prevC) C = prevC;
         end = end + one + (C - prevC);
-        if (one + (C - prevC) == 0u) holes = holes + 1u;
-        prevC = C;
+        if (one + (C - prevC) == 0u && !colours) holes = holes + 1u;  // steered: it has generation 1's darts
+        if (c1) prev1 = C;
+        else prev0 = C;
         nplan[(base + k) * 2u + 1u] = end;
     }
     tree[tb + KT_PLAN_COUNT] = L;

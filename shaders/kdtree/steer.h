@@ -6,16 +6,18 @@
 // allocations raise the error). Here a subspace's budget is thrown in two
 // generations over the same strata (the tree's pixel cells; no count splits):
 //   * generation 1, half the budget, by volume alone;
-//   * generation 2, the rest: a share a (--adaptivity) by the contrast of the
-//     generation-1 darts of the stratum's 8 neighbouring pixels in its tree
-//     (at most KD_STEER_CAP times the stratum's volume share),
-//     (max Y − min Y) / (|max Y| + |min Y|), the rest by volume;
+//   * generation 2, the rest: a share a (--adaptivity) by the contrast
+//     (max Y − min Y) / (|max Y| + |min Y|) of the generation-1 darts of the
+//     stratum's 4 neighbouring pixels in its tree (12 below 8 spp: the 5 × 5
+//     window's pixels of the other checkerboard colour), at most KD_STEER_CAP
+//     times the stratum's volume share, the rest by volume; each colour of the
+//     checkerboard gets its darts by volume and shares them among its strata;
 //   * a stratum's darts are the first n1 + n2 points of one scrambled Sobol
 //     sequence, and its estimate is their plain mean (vol / (n1 + n2) each).
-// Unbiased: the darts a stratum gets depend on other pixels' values only, whose
-// points are scrambled independently of its own, so its mean is unbiased given
-// its count. Contrast is a ratio of exact min / max: the same bits for radiance
-// × 2^k, and nothing to overflow over 1e-30 … 1e30.
+// Unbiased: the darts a stratum gets depend on the other colour's values only,
+// whose points are scrambled independently of its own, so its mean is
+// unbiased given its count. Contrast is a ratio of exact min / max: the same
+// bits for radiance × 2^k, and nothing to overflow over 1e-30 … 1e30.
 //
 // Invocation mapping: kdSteerError is one node (kd_gen_error), reading the
 // pixel records of its tree written by the generation-1 inserts; kdSteerVolume
@@ -54,6 +56,24 @@ KDAR_FN PRECISE float kdSteerVolume(uint t, uint px, uint py) {
     return v;
 }
 
+// Pixel (rx, ry) of leaf n (a stratum of tree t: it meets the core) in the
+// tree's sub-image.
+KDAR_FN uvec2 kdSteerPixel(uint t, uint n) {
+    uint tb = t * KD_TREE_U;
+    float xlo = max(nlo[n * KD_MAXD], treeF[t * KD_TREE_F]);
+    float ylo = max(nlo[n * KD_MAXD + 1u], treeF[t * KD_TREE_F + 1u]);
+    return uvec2(kdPixelOf(xlo, P.ir.x) - tree[tb + KT_PX0], kdPixelOf(ylo, P.ir.y) - tree[tb + KT_PY0]);
+}
+
+// The stratum's colour on the image's checkerboard, (x + y) mod 2: its
+// 4 neighbours are of the other colour, and generation 2 plans each colour
+// with a dart count of its own (generation.h kdGenPlan), so that no stratum's
+// darts depend on any value of its colour, its own included.
+KDAR_FN uint kdSteerColour(uint t, uint n) {
+    uvec2 r = kdSteerPixel(t, n);
+    return (r.x + tree[t * KD_TREE_U + KT_PX0] + r.y + tree[t * KD_TREE_U + KT_PY0]) & 1u;
+}
+
 // A finite dart of luminance y joins pixel record o (before its KD_ACC_DEN
 // counts it): the record's least and largest luminance, which do not depend
 // on the order the darts come in.
@@ -65,24 +85,33 @@ KDAR_FN void kdSteerRecord(uint o, float y) {
 }
 
 // Leaf n of tree t (a stratum: it meets the core): its log2 error for the plan
-// of generation 2, log2(contrast of its 8 neighbours' generation-1 darts) +
+// of generation 2, log2(contrast of its neighbours' generation-1 darts) +
 // log2 vol(leaf), so that kdGenPlan's share is contrast × vol(leaf ∩ core).
-// Its own pixel is left out: that is what keeps the estimate unbiased.
+// Only pixels of the other colour are read: that keeps the estimate unbiased.
 KDAR_FN void kdSteerError(uint t, uint n) {
     uint tb = t * KD_TREE_U;
-    float xlo = max(nlo[n * KD_MAXD], treeF[t * KD_TREE_F]);
-    float ylo = max(nlo[n * KD_MAXD + 1u], treeF[t * KD_TREE_F + 1u]);
-    uint rx = kdPixelOf(xlo, P.ir.x) - tree[tb + KT_PX0];
-    uint ry = kdPixelOf(ylo, P.ir.y) - tree[tb + KT_PY0];
+    uvec2 r = kdSteerPixel(t, n);
+    uint rx = r.x, ry = r.y;
     uint pw = tree[tb + KT_PW], ph = tree[tb + KT_PH];
     // The least and largest luminance over the neighbours' darts (a second
     // largest / least, robust to one outlier, was measured worse: it misses the
     // edges seen by few darts at 4 spp and the small light's single hits).
+    // The 4 neighbours, or with fewer than 16 darts among them (below 8 spp)
+    // also the 8 a knight's move away: the 5 x 5 window's pixels of the other
+    // colour. The choice counts darts, not values: it does not steer either.
+    uint seen = 0u;
+    for (uint k = 7u; k < 18u; k += 2u) {  // k = 7, 11, 13, 17 (9 and 15 are not)
+        uint qx = rx + k % 5u - 2u, qy = ry + k / 5u - 2u;
+        if (k == 9u || k == 15u || qx >= pw || qy >= ph) continue;
+        seen = seen + sspp[tree[tb + KT_IMG_BASE] + qy * pw + qx];
+    }
+    bool wide = seen < 16u;
     float lo = 0.0f, hi = 0.0f;
     bool any = false;
-    for (uint k = 0u; k < 9u; ++k) {
-        uint qx = rx + k % 3u - 1u, qy = ry + k / 3u - 1u;  // wraps above pw, ph at the edges
-        if (k == 4u || qx >= pw || qy >= ph) continue;
+    for (uint k = 0u; k < 25u; ++k) {
+        uint qx = rx + k % 5u - 2u, qy = ry + k / 5u - 2u;  // wraps above pw, ph at the edges
+        bool near = k == 7u || k == 11u || k == 13u || k == 17u;
+        if ((k & 1u) == 0u || !(near || wide) || qx >= pw || qy >= ph) continue;
         uint o = (tree[tb + KT_IMG_BASE] + qy * pw + qx) * KD_IMG_WORDS;
         if (simg[o + 2u * KD_ACC_DEN] == 0u) continue;  // no finite dart there
         float a = uintBitsToFloat(simg[o + KD_IMG_YMIN]), b = uintBitsToFloat(simg[o + KD_IMG_YMAX]);
