@@ -43,6 +43,18 @@ TEST(VulkanCrosscheckCli, EveryBundledSceneIsBitIdenticalStageByStage) {
     }
 }
 
+// The steered stage 2 plans its second generation after the first is thrown;
+// a tree of thousands of strata (the default scene at 160x120 has subspaces of
+// about 2000 pixels) would loop past lavapipe's limit in kd_gen_plan, so there
+// the host runs that pass (vulkan_wave_backend.cpp planOnHost): the render
+// neither fails nor loses a bit.
+TEST(VulkanCrosscheckCli, ALargeTreesSecondGenerationIsPlannedWithinLavapipesLoopLimit) {
+    CliRun r = kdarCli(std::string("crosscheck ") + KDAR_SOURCE_DIR + "/scenes/default.pbrt --res 160x120 --spp 4 " +
+                       "--trace-samples 64 --device " + testDeviceName());
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_TRUE(contains(r.output, "image:  bit-identical")) << r.output;
+}
+
 // Path tracing (Integrator "path"): every lobe's bounce, both MIS strategies,
 // a constant and an image infinite light (its importance sampling and its
 // lookup on a miss), goniometric and projection lights, Russian roulette,

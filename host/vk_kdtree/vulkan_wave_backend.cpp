@@ -188,6 +188,16 @@ struct VulkanWaveBackend::State {
                 wave.bind(*k);
         resident = &w;
     }
+    // Whether a generation pass of wave w must run on the host: on lavapipe
+    // (loop limit) when a tree's plan would loop more than about 40 000 times
+    // (kdGenPlan: its nodes, D + 4 iterations per stratum).
+    bool lavapipe = false;
+    bool planOnHost(const kd::Wave& w) const {
+        if (!lavapipe) return false;
+        for (std::uint32_t t = 0; t < w.treeCount(); ++t)
+            if (std::uint64_t(w.field(t, KT_NODE_COUNT)) * (w.params.ip.x + 4u) > 40000u) return true;
+        return false;
+    }
     void requireResident(const kd::Wave& w) const {
         if (resident != &w) throw Error("VulkanWaveBackend: a stage was called for a wave that was not built on it");
     }
@@ -228,6 +238,7 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     // direct inserts (kd_insert_direct: at most 1024 darts of a few short loops
     // each, the lanes in lock step; 8 trees a batch made it 1.6x faster). Every
     // kernel checks with its probe. GPUs have no such limit: 32 or 64 lanes.
+    s.lavapipe = info.isLavapipe();
     s.treeLocal = info.isLavapipe() ? 1u : 32u;
     s.listLocal = info.isLavapipe() ? 8u : 64u;
     s.traceLocal = KD_TRACE_LOCAL;  // VulkanTracePath's too
@@ -321,6 +332,16 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
                 if (!threw) break;
             }
             if (!anotherGeneration(w)) break;
+            if (s.planOnHost(w)) {
+                // lavapipe: kd_gen_plan walks all of a tree's strata in one invocation,
+                // past the driver's loop limit from about 5000 strata (a subspace of
+                // 5000 pixels, the default scene at 160x120). The host runs the same
+                // pass (kd_generation.cpp) on the wave and gives it back: the same bits.
+                s.wave.download(w);
+                for (std::uint32_t t = 0; t < T; ++t) kd::generationPass(w, t);
+                s.load(w);
+                continue;
+            }
             s.beginStage("generations");
             s.dispatchRange(*s.genError, push, std::uint32_t(w.heapNode.size()), s.listLocal);
             s.rec->barrier("kd_gen_error wrote every leaf's error -> kd_gen_plan reads them");
