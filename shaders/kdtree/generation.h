@@ -105,7 +105,9 @@ KDAR_FN void kdGenPlan(uint t) {
     tree[tb + KT_VIS] = g;
     // Strata and the largest log2 share (shares are taken relative to it: no overflow).
     uint L = 0u;
-    PRECISE float lmax = KD_LOG2_ZERO, vmax = KD_LOG2_ZERO;
+    // lmax per colour (steered generation 2, below): a colour's shares must not
+    // move with the other colour's errors, not even by a rounding.
+    PRECISE float lmax = KD_LOG2_ZERO, lmax1 = KD_LOG2_ZERO, vmax = KD_LOG2_ZERO;
     // Steered (steer.h): generation 1 by volume alone; generation 2's strata are
     // generation 1's (no splits in between), each continuing its Sobol sequence
     // after the darts it had (kept in heapNode: stage 2 has no heap).
@@ -124,7 +126,8 @@ KDAR_FN void kdGenPlan(uint t) {
         nplan[(base + L) * 2u] = i;
         nplan[(base + L) * 2u + 1u] = floatBitsToUint(l);  // the error share, until the second loop
         heapKey[base + L] = lc;                              // scratch: stage 2 has no heap
-        lmax = max(lmax, l);
+        if (steered && g == 2u && kdSteerColour(t, i) == 1u) lmax1 = max(lmax1, l);
+        else lmax = max(lmax, l);
         vmax = max(vmax, lc);
         L = L + 1u;
     }
@@ -139,7 +142,7 @@ KDAR_FN void kdGenPlan(uint t) {
     uint L0 = 0u;
     for (uint k = 0u; k < L; ++k) {
         bool c1 = colours && kdSteerColour(t, nplan[(base + k) * 2u]) == 1u;
-        PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f));
+        PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - (c1 ? lmax1 : lmax), -120.0f));
         PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f));
         if (c1) {
             se1 = se1 + e;
@@ -154,7 +157,8 @@ KDAR_FN void kdGenPlan(uint t) {
     PRECISE float a = steered && g == 1u ? 0.0f : P.fq.w;
     for (uint k = 0u; k < L; ++k) {
         bool c1 = colours && kdSteerColour(t, nplan[(base + k) * 2u]) == 1u;
-        PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - lmax, -120.0f)) / (c1 ? se1 : se0);
+        PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - (c1 ? lmax1 : lmax), -120.0f)) /
+                          (c1 ? se1 : se0);
         PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f)) / (c1 ? sv1 : sv0);
         PRECISE float sh = a * e + (1.0f - a) * v;
         if (colours) sh = min(sh, KD_STEER_CAP * v);  // steer.h: a rare hit does not take it all
