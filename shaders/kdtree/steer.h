@@ -56,13 +56,11 @@ KDAR_FN PRECISE float kdSteerVolume(uint t, uint px, uint py) {
     return v;
 }
 
-// Pixel (rx, ry) of leaf n (a stratum of tree t: it meets the core) in the
-// tree's sub-image.
+// The image pixel of leaf n (a stratum of tree t: it meets the core).
 KDAR_FN uvec2 kdSteerPixel(uint t, uint n) {
-    uint tb = t * KD_TREE_U;
     float xlo = max(nlo[n * KD_MAXD], treeF[t * KD_TREE_F]);
     float ylo = max(nlo[n * KD_MAXD + 1u], treeF[t * KD_TREE_F + 1u]);
-    return uvec2(kdPixelOf(xlo, P.ir.x) - tree[tb + KT_PX0], kdPixelOf(ylo, P.ir.y) - tree[tb + KT_PY0]);
+    return uvec2(kdPixelOf(xlo, P.ir.x), kdPixelOf(ylo, P.ir.y));
 }
 
 // The stratum's colour on the image's checkerboard, (x + y) mod 2: its
@@ -70,9 +68,13 @@ KDAR_FN uvec2 kdSteerPixel(uint t, uint n) {
 // with a dart count of its own (generation.h kdGenPlan), so that no stratum's
 // darts depend on any value of its colour, its own included.
 KDAR_FN uint kdSteerColour(uint t, uint n) {
-    uvec2 r = kdSteerPixel(t, n);
-    return (r.x + tree[t * KD_TREE_U + KT_PX0] + r.y + tree[t * KD_TREE_U + KT_PY0]) & 1u;
+    uvec2 p = kdSteerPixel(t, n);
+    return (p.x + p.y) & 1u;
 }
+
+// Pixel k (0..24, row by row) of the 5 x 5 window around a stratum's pixel:
+// one of its 4 neighbours.
+KDAR_FN bool kdSteerNear(uint k) { return k == 7u || k == 11u || k == 13u || k == 17u; }
 
 // A finite dart of luminance y joins pixel record o (before its KD_ACC_DEN
 // counts it): the record's least and largest luminance, which do not depend
@@ -90,28 +92,26 @@ KDAR_FN void kdSteerRecord(uint o, float y) {
 // Only pixels of the other colour are read: that keeps the estimate unbiased.
 KDAR_FN void kdSteerError(uint t, uint n) {
     uint tb = t * KD_TREE_U;
-    uvec2 r = kdSteerPixel(t, n);
-    uint rx = r.x, ry = r.y;
+    uvec2 p = kdSteerPixel(t, n);
+    uint rx = p.x - tree[tb + KT_PX0], ry = p.y - tree[tb + KT_PY0];  // in the tree's sub-image
     uint pw = tree[tb + KT_PW], ph = tree[tb + KT_PH];
-    // The least and largest luminance over the neighbours' darts (a second
+    // The pixels read: the 4 neighbours, or with fewer than 16 darts among them
+    // (below 8 spp) also the 8 a knight's move away: the 5 x 5 window's pixels
+    // of the other colour (odd k). The choice counts darts, not values: it does
+    // not steer either. Over them, the least and largest luminance (a second
     // largest / least, robust to one outlier, was measured worse: it misses the
     // edges seen by few darts at 4 spp and the small light's single hits).
-    // The 4 neighbours, or with fewer than 16 darts among them (below 8 spp)
-    // also the 8 a knight's move away: the 5 x 5 window's pixels of the other
-    // colour. The choice counts darts, not values: it does not steer either.
     uint seen = 0u;
-    for (uint k = 7u; k < 18u; k += 2u) {  // k = 7, 11, 13, 17 (9 and 15 are not)
-        uint qx = rx + k % 5u - 2u, qy = ry + k / 5u - 2u;
-        if (k == 9u || k == 15u || qx >= pw || qy >= ph) continue;
-        seen = seen + sspp[tree[tb + KT_IMG_BASE] + qy * pw + qx];
+    for (uint k = 0u; k < 25u; ++k) {
+        uint qx = rx + k % 5u - 2u, qy = ry + k / 5u - 2u;  // wraps above pw, ph at the edges
+        if (kdSteerNear(k) && qx < pw && qy < ph) seen = seen + sspp[tree[tb + KT_IMG_BASE] + qy * pw + qx];
     }
     bool wide = seen < 16u;
     float lo = 0.0f, hi = 0.0f;
     bool any = false;
     for (uint k = 0u; k < 25u; ++k) {
-        uint qx = rx + k % 5u - 2u, qy = ry + k / 5u - 2u;  // wraps above pw, ph at the edges
-        bool near = k == 7u || k == 11u || k == 13u || k == 17u;
-        if ((k & 1u) == 0u || !(near || wide) || qx >= pw || qy >= ph) continue;
+        uint qx = rx + k % 5u - 2u, qy = ry + k / 5u - 2u;
+        if ((k & 1u) == 0u || !(wide || kdSteerNear(k)) || qx >= pw || qy >= ph) continue;
         uint o = (tree[tb + KT_IMG_BASE] + qy * pw + qx) * KD_IMG_WORDS;
         if (simg[o + 2u * KD_ACC_DEN] == 0u) continue;  // no finite dart there
         float a = uintBitsToFloat(simg[o + KD_IMG_YMIN]), b = uintBitsToFloat(simg[o + KD_IMG_YMAX]);
