@@ -54,10 +54,10 @@ void main() {
     s.v = coord(base, pc.dimsB.x);
     s.ls = coord(base, pc.dimsB.y);
     s.lt = coord(base, pc.dimsB.z);
-    TrResult r = trShadeSample(s);
+    TrResult r = trShadeSample(s, (pc.run.w & KD_TRACE_NO_MOTION) == 0u);
     // The kd rounds store values as the kd kernels store every outside value
     // (smath.h), like the CPU loop in kd_rounds.cpp: no denormal enters a buffer.
-    bool raw = pc.run.w == KD_TRACE_RAW;
+    bool raw = (pc.run.w & KD_TRACE_RAW) != 0u;
     dval[j * 4u + 0u] = raw ? r.rgb.x : kdFlushDenormal(r.rgb.x);
     dval[j * 4u + 1u] = raw ? r.rgb.y : kdFlushDenormal(r.rgb.y);
     dval[j * 4u + 2u] = raw ? r.rgb.z : kdFlushDenormal(r.rgb.z);

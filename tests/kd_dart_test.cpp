@@ -167,7 +167,7 @@ TEST(KdDarts, DirectDartsGoToTheirPixelsAndNotIntoTheTree) {
         buildAll(w);
         const uint32_t built = w.field(0, KT_NODE_COUNT);
         EXPECT_EQ(built, 7u) << "the pixel cuts of a 2 x 2 image";
-        runRounds(w, [](const float*, std::size_t n, float* out) {
+        runRounds(w, [](const float*, std::size_t n, float* out, bool) {
             for (std::size_t i = 0; i < n * 8; ++i) out[i] = (i % 8) < 3 ? 0.5f : 0.0f;
         });
         EXPECT_EQ(w.field(0, KT_OWN_DONE), 64u);

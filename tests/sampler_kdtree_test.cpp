@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -329,4 +330,45 @@ TEST(KdSampler, TheDefaultDartsPerRoundFillAGpuDispatch) {
     EXPECT_GT(t.stats.get("waves"), 1.0);
     tight.darts = 64;
     EXPECT_EQ(renderKdTree(ramp, tight).stats.get("waves"), t.stats.get("waves"));
+}
+
+namespace {
+// Counts which entry point the sampler took for each evaluation.
+class CallCounter final : public FnIntegrand {
+public:
+    using FnIntegrand::FnIntegrand;
+    void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+        full += n;
+        FnIntegrand::evaluate(p, n, out);
+    }
+    void evaluateRadiance(const float* p, std::size_t n, SampleValue* out) const override {
+        radianceOnly += n;
+        FnIntegrand::evaluate(p, n, out);
+    }
+    mutable std::atomic<std::size_t> full{0}, radianceOnly{0};
+};
+}  // namespace
+
+// Stage 1's samples feed the leaf error, whose F_mot reads their velocity:
+// evaluate(). Darts that go straight to their pixels (the default, steered or
+// not) are read for their radiance only: evaluateRadiance(), which a scene
+// answers without reprojecting the hit. Stored stage-2 samples (generations,
+// kNN noise removal) keep evaluate().
+TEST(KdSampler, DirectDartsAreEvaluatedWithoutMotionStageOneWithIt) {
+    const int W = 24, H = 16, spp = 8;
+    for (bool direct : {true, false}) {
+        CallCounter f(spaceD(3), [](const float* p) { return p[0] < 0.4f + 0.2f * p[2] ? 1.0f : 0.0f; });
+        SamplerSettings s = small(W, H, spp);
+        if (!direct) s.generations = 2;
+        RenderResult r = renderKdTree(f, s);
+        const double NI = r.stats.get("NI"), NT = double(W) * H * spp;
+        ASSERT_GT(NI, 0.0);
+        if (direct) {
+            EXPECT_EQ(double(f.full.load()), NI);
+            EXPECT_EQ(double(f.radianceOnly.load()), NT - NI);
+        } else {
+            EXPECT_EQ(double(f.full.load()), NT);
+            EXPECT_EQ(f.radianceOnly.load(), 0u);
+        }
+    }
 }

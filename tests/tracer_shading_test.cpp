@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 
 #include "scene/transform.h"
@@ -210,6 +211,36 @@ TEST(TracerShading, RandomSamplesAreFiniteAndTracersAgree) {
     EXPECT_GT(hits, n / 10);
     EXPECT_GT(lit, n / 100);
     EXPECT_GE(agree, int(0.995 * n));
+}
+
+// evaluateRadiance (what the pixel samplers and the kd-tree's direct darts
+// call) skips the screen velocity and nothing else: the same radiance and
+// depth bits as evaluate, on both tracers, on a scene whose objects move.
+TEST(TracerShading, RadianceOnlyIsTheSameBitsWithoutTheVelocity) {
+    SyntheticSceneOptions o;
+    o.moving = true;
+    Scene scene = makeSyntheticScene(o);
+    RenderSpace space = makeRenderSpace(true, false, false);
+    const int n = 4000;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> U(0.0f, 1.0f);
+    std::vector<float> pts(size_t(n) * 3);
+    for (float& p : pts) p = U(rng);
+    for (TracerKind kind : {TracerKind::Shared, TracerKind::Embree}) {
+        auto f = makeSceneIntegrand(scene, space, kind, 64, 48, 3u);
+        std::vector<SampleValue> full(n), radiance(n);
+        f->evaluate(pts.data(), n, full.data());
+        f->evaluateRadiance(pts.data(), n, radiance.data());
+        int moving = 0;
+        for (int i = 0; i < n; ++i) {
+            for (int c = 0; c < 3; ++c) ASSERT_EQ(std::memcmp(&full[i].rgb[c], &radiance[i].rgb[c], 4), 0) << i;
+            ASSERT_EQ(std::memcmp(&full[i].depth, &radiance[i].depth, 4), 0) << i;
+            EXPECT_EQ(radiance[i].velocity[0], 0.0f);
+            EXPECT_EQ(radiance[i].velocity[1], 0.0f);
+            moving += full[i].velocity[0] != 0.0f || full[i].velocity[1] != 0.0f;
+        }
+        EXPECT_GT(moving, n / 50) << "the scene must move for the comparison to mean anything";
+    }
 }
 
 }  // namespace

@@ -53,6 +53,7 @@ RoundStats runRounds(Wave& w, const EvalFn& eval) {
     // darts on 2 cores), so each round's slots are split too. Either way every slot
     // is thrown and evaluated exactly as alone: the same bits.
     const bool nested = T < 2u * uint32_t(workerCount());
+    const bool motion = dartsReadMotion(w.params);
     auto forSlots = [nested](uint32_t n, const std::function<void(uint32_t, uint32_t)>& body) {
         if (!nested || n <= kSlotGrain) {
             if (n > 0) body(0, n);
@@ -79,7 +80,7 @@ RoundStats runRounds(Wave& w, const EvalFn& eval) {
                             const size_t j = size_t(t) * K + q;
                             for (uint32_t d = 0; d < D; ++d) points[size_t(q) * D + d] = w.dpos[j * KD_MAXD + d];
                         }
-                        eval(points.data() + size_t(b) * D, e - b, out.data() + size_t(b) * 8);
+                        eval(points.data() + size_t(b) * D, e - b, out.data() + size_t(b) * 8, motion);
                         for (uint32_t q = b; q < e; ++q) {
                             const size_t j = size_t(t) * K + q;
                             // As kd_trace.comp stores them: no denormal enters a buffer.

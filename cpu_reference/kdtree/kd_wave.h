@@ -48,7 +48,17 @@ std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::siz
 
 // Evaluates count points (D floats each) into out (8 floats each: r, g, b,
 // depth, velocity x, velocity y, 0, 0). Called once per round: the trace dispatch.
-using EvalFn = std::function<void(const float* points, std::size_t count, float* out)>;
+// motion = false: the velocity may be left 0 (dartsReadMotion).
+using EvalFn = std::function<void(const float* points, std::size_t count, float* out, bool motion)>;
+
+// Whether a wave's kernels read its darts' screen velocity: stage 1 and stored
+// stage-2 samples do (the leaf error's F_mot, tree_nodes.h); darts that go
+// straight to their pixels (KD_FLAG_DIRECT, insert.h) unkept do not, so their
+// evaluation skips it, on both devices (kd_trace.comp's KD_TRACE_NO_MOTION):
+// their values, hashes and images are the same bits either way.
+inline bool dartsReadMotion(const KdParams& p) {
+    return !(p.ir.w != 0u && (p.iq.w & KD_FLAG_DIRECT) != 0u && (p.iq.w & KD_FLAG_DIRECT_KEEP) == 0u);
+}
 
 class Wave;
 

@@ -60,6 +60,15 @@ public:
     const RenderSpace& space() const override { return f_.space(); }
     void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
         f_.evaluate(p, n, out);
+        count(n);
+    }
+    void evaluateRadiance(const float* p, std::size_t n, SampleValue* out) const override {
+        f_.evaluateRadiance(p, n, out);
+        count(n);
+    }
+
+private:
+    void count(std::size_t n) const {
         const uint64_t done = done_.fetch_add(n, std::memory_order_relaxed) + n;
         if (done - std::min(done, reported_.load(std::memory_order_relaxed)) >= uint64_t(total_ / 200.0) + 1) {
             reported_.store(done, std::memory_order_relaxed);
@@ -67,7 +76,6 @@ public:
         }
     }
 
-private:
     const Integrand& f_;
     const std::function<void(double)>& report_;
     double total_;

@@ -55,9 +55,9 @@ public:
     void operator()(const float* points, std::size_t n, float* rgb, uint64_t firstIndex) {
         values_.resize(std::max(values_.size(), n));
         if (n < 64)  // one adaptive sample: no thread hand-off
-            f_.evaluate(points, n, values_.data());
+            f_.evaluateRadiance(points, n, values_.data());  // its contrast and leaves read radiance only
         else
-            parallelFor(n, [&](std::size_t b, std::size_t e) { f_.evaluate(points + b * D_, e - b, values_.data() + b); }, 64);
+            parallelFor(n, [&](std::size_t b, std::size_t e) { f_.evaluateRadiance(points + b * D_, e - b, values_.data() + b); }, 64);
         for (std::size_t i = 0; i < n; ++i) {
             const float* c = values_[i].rgb;
             const bool finite = std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]);

@@ -90,7 +90,7 @@ void accumulatePixels(const Integrand& f, const SamplerSettings& s, const PixelP
                     ++j;
                     settle();
                 }
-                f.evaluate(points.data(), n, values.data());
+                f.evaluateRadiance(points.data(), n, values.data());  // radiance is all a pixel mean reads
                 evaluated += n;
                 for (size_t i = 0; i < n; ++i) {
                     const size_t pixel = owner[i];

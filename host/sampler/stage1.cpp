@@ -12,10 +12,11 @@
 namespace kdar::sampler {
 
 kd::EvalFn makeEval(const Integrand& f) {
-    return [&f](const float* pts, std::size_t count, float* out) {
+    return [&f](const float* pts, std::size_t count, float* out, bool motion) {
         thread_local std::vector<SampleValue> v;  // one per worker: no allocation per round
         v.resize(count);
-        f.evaluate(pts, count, v.data());
+        if (motion) f.evaluate(pts, count, v.data());
+        else f.evaluateRadiance(pts, count, v.data());
         for (std::size_t i = 0; i < count; ++i) {
             float* o = out + i * 8;
             o[0] = v[i].rgb[0];
@@ -81,7 +82,7 @@ Stage1 runStage1(const Integrand& f, const SamplerSettings& s, const KdConfig& c
             pts[i * D + d] = kd::rngFloat(s.seed, 0u, uint32_t(i), RNG_SEEDING + uint32_t(d));
     std::vector<float> out(size_t(r.seeds) * 8);
     kd::EvalFn eval = makeEval(f);
-    eval(pts.data(), r.seeds, out.data());
+    eval(pts.data(), r.seeds, out.data(), true);
     kd::Kernels k = r.wave.kernels();
     for (uint64_t i = 0; i < r.seeds; ++i) {
         uint32_t si = r.wave.addSample(0, &pts[i * D], KD_S_OWN | KD_S_EVAL);

@@ -19,6 +19,14 @@ public:
     const RenderSpace& space() const override { return space_; }
 
     void evaluate(const float* points, std::size_t count, SampleValue* out) const override {
+        shade(points, count, out, true);
+    }
+    void evaluateRadiance(const float* points, std::size_t count, SampleValue* out) const override {
+        shade(points, count, out, false);
+    }
+
+private:
+    void shade(const float* points, std::size_t count, SampleValue* out, bool motion) const {
         shader::ShadingKernel<Tracer> k;
         k.tracer = tracer_.get();
         k.kdarCamera = gpu_.camera;
@@ -43,7 +51,7 @@ public:
             s.v = coord(4);
             s.ls = coord(5);
             s.lt = coord(6);
-            shader::TrResult r = k.trShadeSample(s);
+            shader::TrResult r = k.trShadeSample(s, motion);
             out[i].rgb[0] = r.rgb.x;
             out[i].rgb[1] = r.rgb.y;
             out[i].rgb[2] = r.rgb.z;
@@ -53,7 +61,6 @@ public:
         }
     }
 
-private:
     RenderSpace space_;
     GpuScene gpu_;
     std::unique_ptr<Tracer> tracer_;

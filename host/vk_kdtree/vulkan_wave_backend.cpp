@@ -300,6 +300,7 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
         const kd::KdPush push = s.pushFor(w);
         const bool direct = directDarts(w.params);
         s.tracePush.run.z = K;  // kd_trace maps slot → tree for its loop-limit probe
+        s.tracePush.run.w = kd::dartsReadMotion(w.params) ? 0u : KD_TRACE_NO_MOTION;  // as kd_rounds.cpp
         for (;;) {  // generations (generation.h): rounds until none throws, then the pass
             for (;;) {
                 // As many rounds as the largest tree still needs at least (from the

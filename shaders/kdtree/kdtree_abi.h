@@ -180,9 +180,11 @@ KDAR_STATIC_ASSERT(sizeof(KdPush) == 128, "KdPush must match std430 and fit 128 
 
 // kd_trace.comp: dimsA = index in a sample of (x, y, t, u), dimsB = (v, ls, lt, -),
 // TR_NONE when absent; run = (dart slots, first slot, K darts per tree, mode):
-// mode 0 = the kd rounds (denormals flushed), KD_TRACE_RAW = VulkanTracePath
-// (values as traced, the shared tracer's bits).
+// mode bits: KD_TRACE_RAW = VulkanTracePath (values as traced, the shared
+// tracer's bits; else the kd rounds, denormals flushed), KD_TRACE_NO_MOTION =
+// the screen velocity is not computed (0: kd_wave.h's dartsReadMotion).
 #define KD_TRACE_RAW 1u
+#define KD_TRACE_NO_MOTION 2u
 // kd_trace.comp's work-group width on every device, for both callers: one
 // width, one pipeline and one compilation of the shading code per device.
 #define KD_TRACE_LOCAL 32u

@@ -330,8 +330,10 @@ KDAR_FN bool trEmitsToward(uint inst, float co) {
 }
 
 // The sample's value along its camera ray (world space; dirCam the unit
-// camera-space direction, whose z gives depth).
-KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
+// camera-space direction, whose z gives depth). The screen velocity only when
+// `motion` asks for it (0 otherwise): its reprojection over the shutter costs
+// what a shadow ray does, and only the kd-tree's error metric reads it.
+KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time, bool motion) {
     TrResult res;
     res.rgb = vec3(0.0f, 0.0f, 0.0f);
     res.depth = uintBitsToFloat(0x7F800000u);
@@ -354,7 +356,7 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time) {
     bool front = trDot(nsOut, wo) >= 0.0f;
     PRECISE vec3 ns = front ? nsOut : -nsOut;
     uint inst = hit.inst;
-    res.velocity = trScreenVelocity(inst, p, time);
+    if (motion) res.velocity = trScreenVelocity(inst, p, time);
     PRECISE vec3 rgb = vec3(0.0f, 0.0f, 0.0f);
     if (trEmitsToward(inst, co)) rgb = trXyz(kdarInstances[inst].emission);
     uint seed = kdarInfo.counts.w;
@@ -528,7 +530,7 @@ KDAR_FN vec3 trClampToMaxComponent(vec3 rgb, float m) {
     return unit * m;
 }
 
-KDAR_FN TrResult trShadeSample(TrSample s) {
+KDAR_FN TrResult trShadeSample(TrSample s, bool motion) {
     float time = trCameraTime(kdarCamera, s.t);
     vec3 dirCam;
     TrRay ray;
@@ -548,7 +550,7 @@ KDAR_FN TrResult trShadeSample(TrSample s) {
         none.velocity = vec2(0.0f, 0.0f);
         return none;
     }
-    TrResult r = trShadeRay(s, ray, dirCam, time);
+    TrResult r = trShadeRay(s, ray, dirCam, time, motion);
     if (realistic) r.rgb = r.rgb * weight;
     r.rgb = trClampToMaxComponent(r.rgb, kdarInfo.scale.y);
     return r;

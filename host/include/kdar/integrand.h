@@ -23,6 +23,13 @@ public:
     // points: count × D coordinates in [0,1), in RenderSpace order.
     // Must be thread-safe: samplers call it concurrently on disjoint ranges.
     virtual void evaluate(const float* points, std::size_t count, SampleValue* out) const = 0;
+    // The same radiance and depth, the velocity 0 or the real one: for callers that
+    // read nothing else (the pixel samplers, the kd-tree's darts that go straight
+    // to their pixels), so a scene need not reproject every hit over the shutter.
+    // The radiance must be the bits evaluate() gives.
+    virtual void evaluateRadiance(const float* points, std::size_t count, SampleValue* out) const {
+        evaluate(points, count, out);
+    }
 };
 
 }  // namespace kdar
