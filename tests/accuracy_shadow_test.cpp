@@ -115,8 +115,10 @@ void expectRows(const AccuracyReport& r, const std::vector<std::string>& keys, c
 const std::vector<std::string> kEveryRenderRow = {
     "setup/gamma(D/2+1)", "setup/unit ball", "stage1/log2 volume", "stage1/leaf error", "stage1/radius^2",
     "border/radius",      "plan/leaf error", "plan/core log2 volume", "plan/radius^2", "darts/weight",
-    "tree/log2 volume", "splat/cell cover", "splat/accumulator", "image/pixel value",
-    "image/weight sum"};
+    "tree/log2 volume", "splat/accumulator", "image/pixel value", "image/weight sum"};
+// Where the splat walks the tree's cells: every pixel without steering; with
+// it (the default) only pixels without a finite dart (splat.h kdSplatPixel).
+const std::vector<std::string> kCellRows = {"splat/cell cover"};
 
 // Prints the table of a case when KDAR_SHADOW_PRINT is set (docs/limits.md's numbers).
 void maybePrint(const std::string& what, const AccuracyReport& r) {
@@ -171,17 +173,23 @@ TEST(AccuracyShadow, ClosedFormCasesAreWithinTheirBounds) {
         const DepthMotionIntegrand dm(spaceD(D));
         for (const Integrand* f : {static_cast<const Integrand*>(&lin), static_cast<const Integrand*>(&con),
                                    static_cast<const Integrand*>(&dm)}) {
-            SamplerSettings s = settings(16, 12, 16);
-            if (f == &dm) {  // F_dep on (D = 7 has a lens): focus at 4, 0.05 lens, 100 px per tangent
-                s.lensRadius = 0.05f;
-                s.focalDistance = 4.0f;
-                s.pixelsPerTangent = 100.0f;
+            for (bool steer : {true, false}) {
+                SamplerSettings s = settings(16, 12, 16);
+                s.steer = steer;
+                if (f == &dm) {  // F_dep on (D = 7 has a lens): focus at 4, 0.05 lens, 100 px per tangent
+                    s.lensRadius = 0.05f;
+                    s.focalDistance = 4.0f;
+                    s.pixelsPerTangent = 100.0f;
+                }
+                const std::string what = "D " + std::to_string(D) +
+                                         (f == &lin ? " linear" : f == &con ? " constant" : " depth/motion") +
+                                         (steer ? "" : " unsteered");
+                const RenderResult r = renderKdTree(*f, s);
+                maybePrint(what, r.stats.accuracy);
+                expectRows(r.stats.accuracy, kEveryRenderRow, what);
+                if (!steer) expectRows(r.stats.accuracy, kCellRows, what);
+                expectWithinBounds(r.stats.accuracy, what);
             }
-            const std::string what = "D " + std::to_string(D) + (f == &lin ? " linear" : f == &con ? " constant" : " depth/motion");
-            const RenderResult r = renderKdTree(*f, s);
-            maybePrint(what, r.stats.accuracy);
-            expectRows(r.stats.accuracy, kEveryRenderRow, what);
-            expectWithinBounds(r.stats.accuracy, what);
         }
     }
 }

@@ -52,7 +52,7 @@ private:
 // 8 stage-1 samples of value 0.25 (the same in every run, so the plans of
 // generation 1 are equal; outside the core's count, so the spp AOV counts the
 // darts alone), kSpp darts per pixel.
-kd::Wave steeredWave(uint32_t extraFlags = 0u, bool steer = true) {
+kd::Wave steeredWave(uint32_t extraFlags = 0u, bool steer = true, uint32_t stage1Flags = KD_S_EVAL) {
     kd::KdParams p{};
     p.ip = kd::uvec4(2u, 5u, 8u, 64u);
     p.iq = kd::uvec4(1u, 0u, KD_NONE, KD_FLAG_DIRECT | (steer ? KD_FLAG_STEER : 0u) | extraFlags);
@@ -78,14 +78,14 @@ kd::Wave steeredWave(uint32_t extraFlags = 0u, bool steer = true) {
     kd::Kernels k = w.kernels();
     for (uint32_t i = 0; i < 8; ++i) {
         const float pos[8] = {(float(i % 4) + 0.5f) / 4.0f, (float(i / 4) + 0.25f) / 2.0f};
-        const uint32_t s = w.addSample(0, pos, KD_S_EVAL);
+        const uint32_t s = w.addSample(0, pos, stage1Flags);
         k.kdWriteValue(s, 0.25f, 0.25f, 0.25f, 1.0f, 0.0f, 0.0f);
     }
     return w;
 }
 
-kd::Wave render(const Integrand& f, uint32_t extraFlags = 0u, bool steer = true) {
-    kd::Wave w = steeredWave(extraFlags, steer);
+kd::Wave render(const Integrand& f, uint32_t extraFlags = 0u, bool steer = true, uint32_t stage1Flags = KD_S_EVAL) {
+    kd::Wave w = steeredWave(extraFlags, steer, stage1Flags);
     CpuWaveBackend cpu(f);
     cpu.build(w);
     cpu.rounds(w);
@@ -194,4 +194,61 @@ TEST(KdSteer, TheImageMeanHasNoBiasOverFourHundredSeeds) {
     s.seed = 40000;
     const analytic::Convergence r = analytic::measure(c, "kdtree", samplerByName("kdtree"), s, 4, 400);
     EXPECT_LT(std::abs(r.meanZ()), 4.0) << "image mean " << r.meanImage << " vs the truth " << r.meanTruth;
+}
+
+namespace {
+// 0.25 left of pixel column 8, 0.75 from it on; NaN in pixel column `nanColumn`.
+class EdgeIntegrand final : public Integrand {
+public:
+    explicit EdgeIntegrand(int nanColumn) : nanColumn_(nanColumn), space_(makeRenderSpace(false, false, false)) {}
+    const RenderSpace& space() const override { return space_; }
+    void evaluate(const float* p, std::size_t n, SampleValue* out) const override {
+        for (std::size_t i = 0; i < n; ++i) {
+            const int x = int(p[i * 2] * float(kW));
+            const float v = x == nanColumn_ ? std::nanf("") : x < 8 ? 0.25f : 0.75f;
+            out[i] = SampleValue{{v, v, v}, 1.0f, {0.0f, 0.0f}};
+        }
+    }
+
+private:
+    int nanColumn_;
+    RenderSpace space_;
+};
+
+double accumulator(const kd::Wave& w, uint32_t p, uint32_t i) {
+    const uint32_t* rec = &w.simg[size_t(p) * KD_IMG_WORDS];
+    float m;
+    std::memcpy(&m, &rec[2 * i], 4);
+    return std::ldexp(double(m), int32_t(rec[2 * i + 1]));
+}
+}  // namespace
+
+// A steered pixel with a finite dart is its darts' mean alone (splat.h
+// kdSplatPixel): no walk of the tree, so stage 1's samples (0.25 here, in the
+// tree) add no fallback to it; its cover is its volume and its error AOV the
+// log2 contrast that planned its generation 2: (0.75 − 0.25)/(0.75 + 0.25) =
+// 1/2 for the columns beside the edge (7 and 8, whose 4 neighbours straddle
+// it at 16 spp), none (KD_LOG2_ZERO) elsewhere. A pixel whose darts were all
+// NaN still takes the walk: its fallback is stage 1's 0.25 over its cell
+// (the stage-1 samples are the tree's own here, so they survive into cells).
+TEST(KdSteer, PixelsWithDartsAreTheirDartsMeanAloneAndTheRestFallBack) {
+    const kd::Wave w = render(EdgeIntegrand(3), 0u, true, KD_S_EVAL | KD_S_OWN);
+    for (uint32_t y = 0; y < kH; ++y)
+        for (uint32_t x = 0; x < kW; ++x) {
+            SCOPED_TRACE(testing::Message() << "pixel (" << x << ", " << y << ")");
+            const uint32_t p = y * kW + x;
+            EXPECT_NEAR(accumulator(w, p, KD_ACC_COVER), 1.0, 1e-6);
+            const double fb = accumulator(w, p, KD_ACC_FB);
+            if (x == 3) {
+                EXPECT_EQ(accumulator(w, p, KD_ACC_DEN), 0.0) << "every dart was NaN";
+                EXPECT_NEAR(fb, 0.25, 1e-6) << "the fallback: stage 1's value over the pixel";
+                continue;
+            }
+            EXPECT_EQ(fb, 0.0) << "the cells were walked";
+            EXPECT_NEAR(accumulator(w, p, KD_ACC_NUM) / accumulator(w, p, KD_ACC_DEN), x < 8 ? 0.25 : 0.75, 1e-7);
+            const double err = accumulator(w, p, KD_ACC_ERR);
+            // Columns 2 and 4 see the NaN column's empty records only on one side: no contrast either.
+            if (x == 7 || x == 8) EXPECT_NEAR(err, -1.0, 1e-4);
+            else EXPECT_LE(err, -1e8);
+        }
 }

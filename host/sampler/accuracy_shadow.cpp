@@ -346,6 +346,26 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
             const uint32_t px0 = w.field(t, KT_PX0), py0 = w.field(t, KT_PY0), pw = w.field(t, KT_PW),
                            ph = w.field(t, KT_PH), img = w.field(t, KT_IMG_BASE);
             const bool empty = w.heapNode[base] == 0u;
+            // KD_FLAG_DIRECT_KEEP: the darts in no leaf added v·w and w at their insert.
+            for (uint32_t s = w.field(t, KT_SAMPLE_BASE), se = s + w.field(t, KT_SAMPLE_COUNT); s < se; ++s) {
+                if ((w.sflag[s] & KD_S_DIRECT) == 0u || (w.sflag[s] & KD_S_NONFINITE) != 0u) continue;
+                const uint32_t rx = k.kdPixelX(s) - px0, ry = k.kdPixelY(s) - py0;
+                if (rx >= pw || ry >= ph) continue;
+                ExactSum* rec = &exact[(img + ry * pw + rx) * KD_ACC_N];
+                const float wt = w.saux[size_t(s) * 4 + 3];
+                for (uint32_t c = 0; c < 3; ++c) rec[KD_ACC_NUM + c].term(w.sval[size_t(s) * 4 + c], wt);
+                rec[KD_ACC_DEN].term(1.0f, wt);
+            }
+            // Steered pixels with a finite dart are their darts' mean alone (splat.h
+            // kdSplatPixel): no cell adds to them; their cover is their volume and
+            // their error the steering contrast (both added below).
+            std::vector<uint8_t> own(size_t(pw) * ph, 0);
+            if ((w.params.iq.w & KD_FLAG_STEER) != 0u)
+                for (uint32_t p = 0; p < pw * ph; ++p) {
+                    const uint32_t n = exact[(img + p) * KD_ACC_N + KD_ACC_DEN].n;
+                    const float vol = k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw);
+                    own[p] = n > 0 && vol / float(n) >= 1.17549435e-38f;  // kdSteerNormalise's `zero`
+                }
             for (uint32_t n = base; n < base + count; ++n) {
                 if (empty ? n != base : (!isLeaf(w, n) || w.heapNode[n] == 0u)) continue;
                 kd::vec4 lo0, lo1, hi0, hi1;
@@ -366,6 +386,7 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
                 const uint32_t survivors = w.heapNode[n];
                 for (uint32_t py = y0; py < y1; ++py)
                     for (uint32_t px = x0; px < x1; ++px) {
+                        if (px >= px0 && py >= py0 && own[size_t(py - py0) * pw + (px - px0)]) continue;
                         const float fx = float(px), fy = float(py);
                         // splat.h kdSplatLeafInPixel / kdSplatPixel: (ox · oy) · volOther.
                         const float ox = k.kdOverlap1(lo[0], hi[0], Wf, fx), oy = k.kdOverlap1(lo[1], hi[1], Hf, fy);
@@ -400,23 +421,13 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
                         }
                     }
             }
-            // KD_FLAG_DIRECT_KEEP: the darts in no leaf added v·w and w at their insert.
-            for (uint32_t s = w.field(t, KT_SAMPLE_BASE), se = s + w.field(t, KT_SAMPLE_COUNT); s < se; ++s) {
-                if ((w.sflag[s] & KD_S_DIRECT) == 0u || (w.sflag[s] & KD_S_NONFINITE) != 0u) continue;
-                const uint32_t rx = k.kdPixelX(s) - px0, ry = k.kdPixelY(s) - py0;
-                if (rx >= pw || ry >= ph) continue;
-                ExactSum* rec = &exact[(img + ry * pw + rx) * KD_ACC_N];
-                const float wt = w.saux[size_t(s) * 4 + 3];
-                for (uint32_t c = 0; c < 3; ++c) rec[KD_ACC_NUM + c].term(w.sval[size_t(s) * 4 + c], wt);
-                rec[KD_ACC_DEN].term(1.0f, wt);
-            }
             // KD_FLAG_STEER (splat.h kdSteerNormalise): the darts' plain sums became
             // vol × their mean (two more roundings: vol / n and the product) and the
             // weight the cell's volume.
             if ((w.params.iq.w & KD_FLAG_STEER) != 0u)
                 for (uint32_t p = 0; p < pw * ph; ++p) {
                     ExactSum* rec = &exact[(img + p) * KD_ACC_N];
-                    if (rec[KD_ACC_DEN].n == 0) continue;
+                    if (rec[KD_ACC_DEN].n == 0 || !(rec[KD_ACC_DEN].value() > 0.0)) continue;  // no finite dart
                     const double vol = double(k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw));
                     const double scale = vol / rec[KD_ACC_DEN].value();
                     for (uint32_t c = 0; c < 3; ++c) {
@@ -427,6 +438,12 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
                         x.n += 2;
                     }
                     rec[KD_ACC_DEN] = ExactSum{vol, 0.0, vol, 1};
+                    if (!own[p]) continue;
+                    const float volF = k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw);
+                    float err;
+                    std::memcpy(&err, &w.simg[(img + p) * KD_IMG_WORDS + KD_IMG_STEER], 4);
+                    rec[KD_ACC_COVER].term(1.0f, volF);
+                    rec[KD_ACC_ERR].term(err, volF);
                 }
             // Each record against the exact sum of its terms (the accumulator's own
             // rounding: one per product, one per addition, each ≤ u·Σ|terms|).

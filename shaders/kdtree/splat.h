@@ -325,12 +325,33 @@ KDAR_FN void kdSplatPixel(uint t, uint p) {
         a.e[i] = 0;
     }
     uint o = (tree[tb + KT_IMG_BASE] + p) * KD_IMG_WORDS;
+    bool ownDarts = false;
     if ((P.iq.w & KD_FLAG_DIRECT) != 0u) {  // the darts' sums, added at their insert (insert.h)
         for (uint i = KD_ACC_NUM; i <= KD_ACC_DEN; ++i) {
             a.m[i] = uintBitsToFloat(simg[o + 2u * i]);
             a.e[i] = int(simg[o + 2u * i + 1u]);
         }
-        if (kdSteered()) kdSteerNormalise(t, px, py, a);
+        if (kdSteered()) {
+            kdSteerNormalise(t, px, py, a);
+            ownDarts = a.m[KD_ACC_DEN] > 0.0f;
+        }
+    }
+    // Steered, a stratum with a finite dart is the pixel's estimate on its own
+    // (its darts' mean, above): stage 1's samples only steer, so the tree's
+    // cells have nothing to add (their fallback is read only where no dart
+    // landed). Its cover is its volume (the cells' overlaps sum to it) and its
+    // error the log2 contrast that planned its generation 2; no walk of the
+    // tree (which cost a tenth of a 4-spp render). The rest take the walk.
+    if (ownDarts) {
+        PRECISE float vol = a.m[KD_ACC_DEN];  // exponent 0: kdSteerNormalise stored vol itself
+        kdAcc(a, KD_ACC_COVER, 1.0f, vol);
+        kdAcc(a, KD_ACC_ERR, uintBitsToFloat(simg[o + KD_IMG_STEER]), vol);
+        for (uint i = 0u; i < KD_ACC_N; ++i) {
+            simg[o + 2u * i] = floatBitsToUint(a.m[i]);
+            simg[o + 2u * i + 1u] = uint(a.e[i]);
+        }
+        simg[o + KD_IMG_DROPPED] = 0u;
+        return;
     }
     uint dropped = 0u;
     uint root = tree[tb + KT_NODE_BASE];
@@ -393,7 +414,6 @@ KDAR_FN void kdSplatPixel(uint t, uint p) {
         simg[o + 2u * i + 1u] = uint(a.e[i]);
     }
     simg[o + KD_IMG_DROPPED] = dropped;
-    simg[o + KD_IMG_DROPPED + 1u] = 0u;
 }
 
 #endif
