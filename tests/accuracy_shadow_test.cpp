@@ -114,11 +114,12 @@ void expectRows(const AccuracyReport& r, const std::vector<std::string>& keys, c
 
 const std::vector<std::string> kEveryRenderRow = {
     "setup/gamma(D/2+1)", "setup/unit ball", "stage1/log2 volume", "stage1/leaf error", "stage1/radius^2",
-    "border/radius",      "plan/leaf error", "plan/core log2 volume", "plan/radius^2", "darts/weight",
+    "border/radius",      "plan/core log2 volume", "plan/radius^2", "darts/weight",
     "tree/log2 volume", "splat/accumulator", "image/pixel value", "image/weight sum"};
-// Where the splat walks the tree's cells: every pixel without steering; with
-// it (the default) only pixels without a finite dart (splat.h kdSplatPixel).
-const std::vector<std::string> kCellRows = {"splat/cell cover"};
+// Without steering only: the plan's leaf errors (steered, generation 1 goes by
+// volume and generation 2 by the neighbours' contrast), and the splat's walk
+// of the cells (steered, only pixels without a finite dart take it).
+const std::vector<std::string> kUnsteeredRows = {"plan/leaf error", "splat/cell cover"};
 
 // Prints the table of a case when KDAR_SHADOW_PRINT is set (docs/limits.md's numbers).
 void maybePrint(const std::string& what, const AccuracyReport& r) {
@@ -187,7 +188,7 @@ TEST(AccuracyShadow, ClosedFormCasesAreWithinTheirBounds) {
                 const RenderResult r = renderKdTree(*f, s);
                 maybePrint(what, r.stats.accuracy);
                 expectRows(r.stats.accuracy, kEveryRenderRow, what);
-                if (!steer) expectRows(r.stats.accuracy, kCellRows, what);
+                if (!steer) expectRows(r.stats.accuracy, kUnsteeredRows, what);
                 expectWithinBounds(r.stats.accuracy, what);
             }
         }

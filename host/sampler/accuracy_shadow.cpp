@@ -313,9 +313,10 @@ void AccuracyShadow::beforeGenerationPass(const kd::Wave& w, uint32_t t) {
 void AccuracyShadow::afterGenerationPass(const kd::Wave& w, uint32_t t) {
     if (w.field(t, KT_OWN_DONE) >= w.field(t, KT_BUDGET)) return;  // the pass was a no-op (generation.h)
     Tallies local{};
-    // A steered generation 2 follows the neighbours' contrast (steer.h: exact
-    // min / max, one division, one log2), not Eq. 5–8: no leaf error to check.
-    if ((w.params.iq.w & KD_FLAG_STEER) == 0u || w.field(t, KT_GEN) < 2u)
+    // Steered, generation 1 goes by volume alone and generation 2 by the
+    // neighbours' contrast (steer.h: exact min / max, one division, one log2),
+    // not Eq. 5–8: no leaf error is computed, none to check.
+    if ((w.params.iq.w & KD_FLAG_STEER) == 0u)
         checkLeafErrors(w, t, w.field(t, KT_VIS), PlanLeafError, PlanFt, Where::Node, local);
     checkPlan(w, t, local);
     merge(local);

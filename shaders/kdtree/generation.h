@@ -63,8 +63,11 @@ KDAR_FN bool kdTreeDone(uint t) { return tree[t * KD_TREE_U + KT_OWN_DONE] >= tr
 KDAR_FN void kdGenLeafError(uint t, uint n) {
     if (!kdIsLeaf(n) || kdTreeDone(t)) return;
     uint g = tree[t * KD_TREE_U + KT_GEN];
-    if (kdSteered() && g == 1u) {  // generation 2 follows the neighbours' contrast (steer.h)
-        if (kdCoreLog2Vol(t, n) > KD_LOG2_ZERO) kdSteerError(t, n);
+    // Steered (steer.h): generation 1 goes by volume alone (kdGenPlan gives the
+    // error no share: no leaf error to compute), generation 2 by the
+    // neighbours' contrast.
+    if (kdSteered()) {
+        if (g == 1u && kdCoreLog2Vol(t, n) > KD_LOG2_ZERO) kdSteerError(t, n);
         return;
     }
     kdLeafError(n, g + 1u);
@@ -96,6 +99,8 @@ KDAR_FN uint kdSteerGenSize(uint B, uint done, uint g, uint L) {
 // the total is exact; nplan[2i+1] = end of stratum i's darts). With fewer darts
 // than strata (a budget too small to cover its pixels) the first strata get none
 // of the +1 and the rounding alone decides.
+#define KD_PLAN_COLOUR1 0x80000000u  // kdGenPlan's scratch: the stratum is of colour 1 (node ids are below 2^31)
+
 KDAR_FN void kdGenPlan(uint t) {
     if (kdTreeDone(t)) return;  // its budget is spent: nothing changes (extra passes are no-ops)
     uint tb = t * KD_TREE_U;
@@ -123,10 +128,13 @@ KDAR_FN void kdGenPlan(uint t) {
             heapNode[i] = end - prevEnd;
             prevEnd = end;
         }
-        nplan[(base + L) * 2u] = i;
+        // The colour (steered generation 2) rides in bit 31 of the node id until
+        // the last loop: computed once per stratum.
+        bool c1 = steered && g == 2u && kdSteerColour(t, i) == 1u;
+        nplan[(base + L) * 2u] = i | (c1 ? KD_PLAN_COLOUR1 : 0u);
         nplan[(base + L) * 2u + 1u] = floatBitsToUint(l);  // the error share, until the second loop
         heapKey[base + L] = lc;                              // scratch: stage 2 has no heap
-        if (steered && g == 2u && kdSteerColour(t, i) == 1u) lmax1 = max(lmax1, l);
+        if (c1) lmax1 = max(lmax1, l);
         else lmax = max(lmax, l);
         vmax = max(vmax, lc);
         L = L + 1u;
@@ -141,9 +149,11 @@ KDAR_FN void kdGenPlan(uint t) {
     PRECISE float se0 = 0.0f, se1 = 0.0f, sv0 = 0.0f, sv1 = 0.0f;
     uint L0 = 0u;
     for (uint k = 0u; k < L; ++k) {
-        bool c1 = colours && kdSteerColour(t, nplan[(base + k) * 2u]) == 1u;
+        bool c1 = (nplan[(base + k) * 2u] & KD_PLAN_COLOUR1) != 0u;
         PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - (c1 ? lmax1 : lmax), -120.0f));
         PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f));
+        nplan[(base + k) * 2u + 1u] = floatBitsToUint(e);  // the next loop divides them by the sums
+        heapKey[base + k] = v;
         if (c1) {
             se1 = se1 + e;
             sv1 = sv1 + v;
@@ -156,10 +166,9 @@ KDAR_FN void kdGenPlan(uint t) {
     PRECISE float total0 = 0.0f, total1 = 0.0f;
     PRECISE float a = steered && g == 1u ? 0.0f : P.fq.w;
     for (uint k = 0u; k < L; ++k) {
-        bool c1 = colours && kdSteerColour(t, nplan[(base + k) * 2u]) == 1u;
-        PRECISE float e = kdExp2(max(uintBitsToFloat(nplan[(base + k) * 2u + 1u]) - (c1 ? lmax1 : lmax), -120.0f)) /
-                          (c1 ? se1 : se0);
-        PRECISE float v = kdExp2(max(heapKey[base + k] - vmax, -120.0f)) / (c1 ? sv1 : sv0);
+        bool c1 = (nplan[(base + k) * 2u] & KD_PLAN_COLOUR1) != 0u;
+        PRECISE float e = uintBitsToFloat(nplan[(base + k) * 2u + 1u]) / (c1 ? se1 : se0);
+        PRECISE float v = heapKey[base + k] / (c1 ? sv1 : sv0);
         PRECISE float sh = a * e + (1.0f - a) * v;
         if (colours) sh = min(sh, KD_STEER_CAP * v);  // steer.h: a rare hit does not take it all
         nplan[(base + k) * 2u + 1u] = floatBitsToUint(sh);
@@ -180,7 +189,8 @@ KDAR_FN void kdGenPlan(uint t) {
     PRECISE float cum0 = 0.0f, cum1 = 0.0f;
     uint prev0 = 0u, prev1 = 0u, seen0 = 0u, seen1 = 0u, end = 0u;
     for (uint k = 0u; k < L; ++k) {
-        bool c1 = colours && kdSteerColour(t, nplan[(base + k) * 2u]) == 1u;
+        bool c1 = (nplan[(base + k) * 2u] & KD_PLAN_COLOUR1) != 0u;
+        nplan[(base + k) * 2u] = nplan[(base + k) * 2u] & ~KD_PLAN_COLOUR1;  // the node id alone, for kdSelect
         PRECISE float sh = uintBitsToFloat(nplan[(base + k) * 2u + 1u]);
         uint C, prevC;
         if (c1) {
