@@ -7,8 +7,8 @@
 // Generator matrices: Joe & Kuo's direction numbers ("Constructing Sobol
 // sequences with better two-dimensional projections", SIAM J. Sci. Comput.
 // 2008; the new-joe-kuo-6.21201 table), dimension 0 being van der Corput.
-// host/sampler/sobol.h derives them again from the primitive polynomials and
-// checks this table against them at compile time. Points are in natural (not
+// host/sampler/sobol.h derives them again from the primitive polynomials, and
+// a test checks kdSobolDirection against them. Points are in natural (not
 // Gray-code) order: sample i is the XOR of the direction numbers of the set
 // bits of i, so the first 2^m points of every dimension fall one in each
 // interval of width 2^-m, and dimensions 0 and 1 form a (0, m, 2)-net.
@@ -29,7 +29,7 @@
 // (bits 0–2), coefficients a (bits 3–6), initial direction integers m_1..m_s
 // (4 bits each from bit 7). host/sampler/sobol.h derives the same direction
 // numbers with its own loop, and tests/baseline_samplers_test.cpp checks that
-// kdSobol gives each of them.
+// the points of the table built from kdSobolDirection are each of them.
 KDAR_FN uint kdSobolPrimitive(uint dim) {
     return dim == 1u ? 0x81u
          : dim == 2u ? 0x188Au
@@ -39,21 +39,21 @@ KDAR_FN uint kdSobolPrimitive(uint dim) {
                      : 0x6A98A4u;
 }
 
-// Coordinate `dim` (< 7) of Sobol point `index`, as 32 fraction bits: the XOR
-// of direction numbers v_k of the set bits k of index. The v_k come from the
-// recurrence as the loop goes (v_k = v_{k−s} ^ (v_{k−s} >> s) ^ the a-selected
-// v_{k−i}), not from a table: a dynamically indexed constant array cost
-// lavapipe 6x the whole throw kernel (docs/vulkan.md). The loop ends after the
-// highest set bit of index (at most 32 iterations: a stratum's darts are few,
-// so usually a handful; lavapipe's loop budget, VULKAN-FACTS).
-KDAR_FN uint kdSobol(uint index, uint dim) {
+// Direction number v_k (k < 32) of dimension `dim` (< 7), as 32 fraction bits,
+// by the recurrence v_k = v_{k−s} ^ (v_{k−s} >> s) ^ the a-selected v_{k−i}
+// (van der Corput for dimension 0). Point `index` of a dimension is the XOR of
+// the v_k of the set bits k of index. Nothing evaluates this per point: the
+// kernels read the 7 × 32 numbers from a table filled once from it
+// (kdtree_abi.h KD_B_SOBOL, cpu_reference/kdtree/sobol_table.h; the host's
+// sobol sampler reads the same table), since the recurrence per point cost
+// half of a dart's throw. A table in the shader itself (a dynamically indexed
+// constant array) cost lavapipe 6x the whole throw kernel (docs/vulkan.md).
+KDAR_FN uint kdSobolDirection(uint dim, uint kOut) {
     uint code = kdSobolPrimitive(dim);
     uint s = code & 7u, a = (code >> 3u) & 15u;
     uint w1 = 0u, w2 = 0u, w3 = 0u, w4 = 0u;  // v_{k-1} .. v_{k-4}
-    uint x = 0u;
-    for (uint k = 0u; k < 32u; ++k) {
-        if ((index >> k) == 0u) break;
-        uint v;
+    uint v = 0u;
+    for (uint k = 0u; k <= kOut && k < 32u; ++k) {
         if (dim == 0u) {
             v = 0x80000000u >> k;  // van der Corput
         } else if (k < s) {
@@ -65,13 +65,12 @@ KDAR_FN uint kdSobol(uint index, uint dim) {
             if (s > 2u && ((a >> (s - 3u)) & 1u) != 0u) v = v ^ w2;
             if (s > 3u && ((a >> (s - 4u)) & 1u) != 0u) v = v ^ w3;
         }
-        if (((index >> k) & 1u) != 0u) x = x ^ v;
         w4 = w3;
         w3 = w2;
         w2 = w1;
         w1 = v;
     }
-    return x;
+    return v;
 }
 
 KDAR_FN uint kdReverseBits(uint v) {

@@ -2,6 +2,8 @@
 // scatter) and the byte accounting the memory control uses (DESIGN.md §3 stage 2.4).
 #include "cpu_reference/kdtree/kd_wave.h"
 
+#include "cpu_reference/kdtree/sobol_table.h"
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -133,6 +135,7 @@ Kernels Wave::kernels() {
     k.simg = simg.data();
     k.sspp = sspp.data();
     k.nplan = nplan.data();
+    k.ksobol = sobolDirections();
     return k;
 }
 

@@ -42,6 +42,7 @@ struct Kernels {
     uint* simg;
     uint* sspp;
     uint* nplan;
+    const uint* ksobol;  // KD_B_SOBOL: sobol_table.h
 
 #include "shaders/kdtree/tree_nodes.h"
 #include "shaders/kdtree/tree_split.h"

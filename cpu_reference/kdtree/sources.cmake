@@ -7,4 +7,5 @@ target_sources(kdar_cpu_reference PRIVATE
   kdtree/kd_rounds.cpp
   kdtree/kd_noise.cpp
   kdtree/kd_splat.cpp
+  kdtree/sobol_table.cpp
 )

@@ -3,7 +3,7 @@
 // from). The points and the scramble are shaders/lds.h's, the kd-tree darts'
 // too; this header derives the direction numbers once more from the primitive
 // polynomials (kDirections), which tests/baseline_samplers_test.cpp checks
-// shaders/lds.h's kdSobol against.
+// shaders/lds.h's kdSobolDirection (through sample) against.
 //
 // Generator matrices: Joe & Kuo's direction numbers ("Constructing Sobol
 // sequences with better two-dimensional projections", SIAM J. Sci. Comput.
@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 
+#include "cpu_reference/kdtree/sobol_table.h"
 #include "sampler/sampler_rng.h"
 
 namespace kdar::sobol {
@@ -59,8 +60,15 @@ constexpr std::array<std::array<uint32_t, 32>, kDims> directionNumbers() {
 
 inline constexpr std::array<std::array<uint32_t, 32>, kDims> kDirections = detail::directionNumbers();
 
-// Coordinate `dim` of point `index`, as 32 fraction bits (shaders/lds.h).
-inline uint32_t sample(uint32_t index, int dim) { return shader::kdSobol(index, uint32_t(dim)); }
+// Coordinate `dim` of point `index`, as 32 fraction bits: the XOR of the
+// direction numbers of its set bits, from the table the kd-tree's darts read
+// too (cpu_reference/kdtree/sobol_table.h, built from shaders/lds.h).
+inline uint32_t sample(uint32_t index, int dim) {
+    const uint32_t* v = kd::sobolDirections() + 32 * dim;
+    uint32_t x = 0;
+    for (int k = 0; index != 0; ++k, index >>= 1) x ^= v[k] & (0u - (index & 1u));  // dart.h kdSobolPoint: no branch
+    return x;
+}
 
 inline uint32_t reverseBits(uint32_t v) { return shader::kdReverseBits(v); }
 

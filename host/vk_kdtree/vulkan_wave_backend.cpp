@@ -11,7 +11,9 @@
 #include <fmt/format.h>
 
 #include "cpu_reference/kdtree/kd_wave.h"
+#include "cpu_reference/kdtree/sobol_table.h"
 #include "kdar/error.h"
+#include "vk/buffer.h"
 #include "vk/kernel.h"
 #include "vk/recorder.h"
 #include "vk/timer.h"
@@ -82,6 +84,7 @@ struct VulkanWaveBackend::State {
     std::optional<vk::Recorder> rec;
     std::optional<vk::Timer> timer;
     DeviceWave wave;
+    std::optional<vk::Buffer> sobol;  // KD_B_SOBOL of every kd kernel but kd_trace (sobol_table.h)
     const kd::Wave* resident = nullptr;  // the host wave whose arrays the device holds
     std::map<std::string, double> deviceMs;
     std::map<std::string, double> kernelSec;  // options.timeEachKernel
@@ -243,21 +246,26 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     s.listLocal = info.isLavapipe() ? 8u : 64u;
     s.traceLocal = KD_TRACE_LOCAL;  // VulkanTracePath's too
     const std::uint32_t pushBytes = sizeof(kd::KdPush);
-    s.select.emplace(ctx, "kd_select", KD_BINDINGS, pushBytes, s.treeLocal);
-    s.thr.emplace(ctx, "kd_throw", KD_BINDINGS, pushBytes, s.treeLocal);
+    s.select.emplace(ctx, "kd_select", KD_KERNEL_BINDINGS, pushBytes, s.treeLocal);
+    s.thr.emplace(ctx, "kd_throw", KD_KERNEL_BINDINGS, pushBytes, s.treeLocal);
     // With one try a dart does no distance search (a few bounded loops): a full
     // batch stays far below lavapipe's loop limit, as for the per-sample kernels.
-    s.thrOneTry.emplace(ctx, "kd_throw_one", KD_BINDINGS, pushBytes, s.listLocal);
+    s.thrOneTry.emplace(ctx, "kd_throw_one", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
     s.trace.emplace(ctx, "kd_trace", KD_TRACE_BINDINGS, std::uint32_t(sizeof(kd::KdTracePush)), s.traceLocal);
-    s.insert.emplace(ctx, "kd_insert", KD_BINDINGS, pushBytes, s.treeLocal);
-    s.insertDirect.emplace(ctx, "kd_insert_direct", KD_BINDINGS, pushBytes, s.listLocal);
-    s.genError.emplace(ctx, "kd_gen_error", KD_BINDINGS, pushBytes, s.listLocal);
-    s.genPlan.emplace(ctx, "kd_gen_plan", KD_BINDINGS, pushBytes, s.treeLocal);
-    s.noise.emplace(ctx, "kd_noise", KD_BINDINGS, pushBytes, s.listLocal);
-    s.splatSamples.emplace(ctx, "kd_splat_samples", KD_BINDINGS, pushBytes, s.listLocal);
-    s.splatLeaves.emplace(ctx, "kd_splat_leaves", KD_BINDINGS, pushBytes, s.listLocal);
-    s.splatPixels.emplace(ctx, "kd_splat_pixels", KD_BINDINGS, pushBytes, s.listLocal);
+    s.insert.emplace(ctx, "kd_insert", KD_KERNEL_BINDINGS, pushBytes, s.treeLocal);
+    s.insertDirect.emplace(ctx, "kd_insert_direct", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
+    s.genError.emplace(ctx, "kd_gen_error", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
+    s.genPlan.emplace(ctx, "kd_gen_plan", KD_KERNEL_BINDINGS, pushBytes, s.treeLocal);
+    s.noise.emplace(ctx, "kd_noise", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
+    s.splatSamples.emplace(ctx, "kd_splat_samples", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
+    s.splatLeaves.emplace(ctx, "kd_splat_leaves", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
+    s.splatPixels.emplace(ctx, "kd_splat_pixels", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
     s.scene.bind(*s.trace, KD_B_SCENE);
+    s.sobol.emplace(ctx, KD_SOBOL_TABLE_WORDS * sizeof(std::uint32_t), "kd Sobol directions");
+    s.sobol->upload(kd::sobolDirections(), KD_SOBOL_TABLE_WORDS * sizeof(std::uint32_t));
+    for (vk::Kernel* k : {&*s.select, &*s.thr, &*s.thrOneTry, &*s.insert, &*s.insertDirect, &*s.genError, &*s.genPlan,
+                          &*s.noise, &*s.splatSamples, &*s.splatLeaves, &*s.splatPixels})
+        k->bind(KD_B_SOBOL, *s.sobol);
     s.rec.emplace(ctx, "kd waves");
     s.timer.emplace(ctx, s.timerPairs());
 }

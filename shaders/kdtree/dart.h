@@ -155,6 +155,19 @@ KDAR_FN void kdStratumPart(INOUT(vec4) lo0, INOUT(vec4) lo1, INOUT(vec4) hi0, IN
     }
 }
 
+// Coordinate `dim` of Sobol point `index` (lds.h), as 32 fraction bits: the XOR
+// of the direction numbers of its set bits, read from the device's table. The
+// bit selects by a mask, not a branch: the index bits are as good as random,
+// and a mispredicted branch per bit cost more than the rest of the throw.
+KDAR_FN uint kdSobolPoint(uint index, uint dim) {
+    uint x = 0u;
+    for (uint k = 0u; k < 32u; ++k) {
+        if ((index >> k) == 0u) break;
+        x = x ^ (ksobol[dim * 32u + k] & (0u - ((index >> k) & 1u)));
+    }
+    return x;
+}
+
 // What a throw of dart slot j starts from: its tree, its leaf (or stratum) and
 // the box leaf ∩ the tree's core, the darts planned for the stratum, its RNG
 // index and stream.
@@ -224,7 +237,7 @@ KDAR_FN void kdThrowOneTry(uint j) {
             uint e = d & 3u;
             uint seedD = e == 0u ? sv.x : (e == 1u ? sv.y : (e == 2u ? sv.z : sv.w));
             float u = planned == 0u ? rngFloat(P.ip.y, stream, idx, RNG_DART + d)
-                                    : rngToUnitFloat(kdOwenScramble(kdSobol(part, d), seedD));
+                                    : rngToUnitFloat(kdOwenScramble(kdSobolPoint(part, d), seedD));
             float lo = kdGet(lo0, lo1, d), hi = kdGet(hi0, hi1, d);
             PRECISE float x = lo + u * (hi - lo);
             if (!(x < hi)) x = uintBitsToFloat(floatBitsToUint(hi) - 1u);

@@ -33,3 +33,6 @@ layout(std430, set = 0, binding = KD_B_DAUX) buffer KdDaux { float daux[]; };
 layout(std430, set = 0, binding = KD_B_SIMG) buffer KdSimg { uint simg[]; };
 layout(std430, set = 0, binding = KD_B_SSPP) buffer KdSspp { uint sspp[]; };
 layout(std430, set = 0, binding = KD_B_NPLAN) buffer KdNplan { uint nplan[]; };
+#ifndef KD_TRACE_KERNEL  // kd_trace has its scene there (kdtree_abi.h)
+layout(std430, set = 0, binding = KD_B_SOBOL) readonly buffer KdSobol { uint ksobol[]; };
+#endif

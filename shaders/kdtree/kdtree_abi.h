@@ -164,7 +164,14 @@ KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
 #define KD_B_SIMG 19
 #define KD_B_SSPP 20
 #define KD_B_NPLAN 21
-#define KD_BINDINGS 22       // kd_trace.comp adds the 10 scene buffers at 22..31
+#define KD_BINDINGS 22       // the wave's arrays (DeviceWave binds 0..21)
+// Every kd kernel but kd_trace also reads the Sobol direction numbers
+// (lds.h kdSobolDirection; dart.h kdSobolPoint), KD_SOBOL_TABLE_WORDS uints at
+// dim·32 + k, one buffer per device (cpu_reference/kdtree/sobol_table.h).
+// kd_trace has the 10 scene buffers from binding 22 on instead.
+#define KD_B_SOBOL 22
+#define KD_SOBOL_TABLE_WORDS 224u
+#define KD_KERNEL_BINDINGS 23
 #define KD_B_SCENE 22
 #define KD_TRACE_BINDINGS 32 // lavapipe's maxPerStageDescriptorStorageBuffers: no room for another
 
