@@ -149,6 +149,27 @@ TEST_F(Cli, InfoPrintsRenderSpaceWithReasons) {
     EXPECT_NE(r.output.find("triangles: 2"), std::string::npos) << r.output;
 }
 
+// Count and threshold options name what they want: CLI11's PositiveNumber
+// said "not in range 0.000000 to 1797693134862315708..." (DBL_MAX written out).
+TEST_F(Cli, CountAndThresholdOptionsSayWhatTheyWant) {
+    const std::string scene = p("tiny.pbrt");
+    const struct {
+        std::string args, says;
+    } cases[] = {
+        {"bench --samplers " + scene + " --sizes 16x12 --spp 0", "must be at least 1, not 0"},
+        {"bench --samplers " + scene + " --sizes 16x12 --spp 16,64", "'16,64' is not a whole number"},
+        {"bench --grid --scenes " + scene + " --spp-list 4,x", "'x' is not a whole number"},
+        {"bench --grid --scenes " + scene + " --ref-spp 0", "must be at least 1, not 0"},
+        {"render " + scene + " --outlier-tau -1 -o " + p("tau.exr"), "must be above 0, not -1"},
+    };
+    for (const auto& c : cases) {
+        CliRun r = cli(c.args);
+        EXPECT_NE(r.exitCode, 0) << c.args;
+        EXPECT_NE(r.output.find(c.says), std::string::npos) << c.args << "\n" << r.output;
+        EXPECT_EQ(r.output.find("179769313486231570"), std::string::npos) << c.args << "\n" << r.output;
+    }
+}
+
 TEST_F(Cli, BadInputFailsCleanlyAndKeepsExistingOutput) {
     std::string scene = p("tiny.pbrt");
     expectFailureKeepsOutput("render " + p("missing.pbrt"), "missing.pbrt");

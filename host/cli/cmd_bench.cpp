@@ -38,6 +38,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/checks.h"
 #include "cli/bench_grid.h"
 #include "cli/bench_ranks.h"
 #include "cli/commands.h"
@@ -468,7 +469,7 @@ Runner addBenchCommand(CLI::App& app) {
     addRanksOptions(*cmd, o->ranksOptions);
     cmd->add_option("scene", o->scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
     cmd->add_option("--sizes", o->sizes, "comma-separated image sizes WIDTHxHEIGHT")->capture_default_str();
-    cmd->add_option("--spp", o->spp, "samples per pixel (default: the scene's)")->check(CLI::PositiveNumber);
+    cmd->add_option("--spp", o->spp, "samples per pixel (default: the scene's)")->check(cli::atLeastOne());
     cmd->add_option("--seed", o->seed, "random seed");
     cmd->add_option("--threads", o->threads, "CPU worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
     cmd->add_option("--vulkan-device", o->vulkanDevice, "lavapipe|gpu|auto")

@@ -16,6 +16,7 @@
 // error × time E_k(T_k + N c) falls below a baseline's E_b(T_b + N c) for
 // c > (E_k T_k − E_b T_b) / (N (E_b − E_k)) when E_k < E_b; "never" when the
 // kd-tree's error at equal spp is not lower, 0 when it already wins.
+#include "cli/checks.h"
 #include "cli/bench_grid.h"
 
 #include <algorithm>
@@ -265,13 +266,13 @@ void addGridOptions(CLI::App& cmd, GridOptions& o) {
     cmd.add_option("--sampler-list", o.samplers, "with --grid: samplers (default: all)")->delimiter(',')
         ->check(CLI::IsMember(samplerNames()));
     cmd.add_option("--spp-list", o.spps, "with --grid: samples per pixel (default: 4,16,64)")->delimiter(',')
-        ->check(CLI::PositiveNumber);
+        ->check(cli::atLeastOne());
     cmd.add_option("--param", o.params,
                    "with --grid: a kd-tree parameter and its values, NAME=V1,V2 (omega rho u0 u2 darts tries generations "
                    "adaptivity knn border steer reconstruct); repeat for a product grid");
     cmd.add_option("--res", o.resolution, "with --grid: WIDTHxHEIGHT")->capture_default_str();
     cmd.add_option("--seeds", o.seeds, "with --grid: seeds per configuration")->check(CLI::Range(1, 1000))->capture_default_str();
-    cmd.add_option("--ref-spp", o.referenceSpp, "with --grid: the Sobol reference's spp")->check(CLI::PositiveNumber)
+    cmd.add_option("--ref-spp", o.referenceSpp, "with --grid: the Sobol reference's spp")->check(cli::atLeastOne())
         ->capture_default_str();
     cmd.add_option("--device", o.device, "with --grid: cpu|lavapipe|gpu|auto")
         ->check(CLI::IsMember({"cpu", "lavapipe", "gpu", "auto"}))

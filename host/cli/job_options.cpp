@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/checks.h"
 #include "cli/commands.h"
 #include "kdar/error.h"
 #include "kdar/limits.h"
@@ -96,7 +97,7 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("--reconstruct", o.reconstruct, "density (default) | cells (the paper's Eq. 10)")
         ->check(CLI::IsMember({"density", "cells"}));
     cmd.add_flag("--no-border-extension", o.noBorderExtension, "subspaces do not borrow their neighbours' samples");
-    cmd.add_option("--outlier-tau", o.settings.outlierTau, "noise removal threshold τ")->check(CLI::PositiveNumber);
+    cmd.add_option("--outlier-tau", o.settings.outlierTau, "noise removal threshold τ")->check(cli::aboveZero());
     cmd.add_option("--image-scale", o.settings.imageScale, "scale s of the image dims: 0 = by scene, else 1/1024..1024")
         ->check([](const std::string& v) -> std::string {
             const float s = std::strtof(v.c_str(), nullptr);

@@ -1,0 +1,40 @@
+// checks.h — option validators whose messages say what is wanted (CLI11's
+// PositiveNumber prints "not in range 0.000000 to <DBL_MAX written out>").
+#pragma once
+
+#include <cerrno>
+#include <cstdlib>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace kdar::cli {
+
+// A whole number of at least 1 (samples per pixel, spp lists, reference spp).
+inline CLI::Validator atLeastOne() {
+    return CLI::Validator(
+        [](std::string& v) -> std::string {
+            errno = 0;
+            char* end = nullptr;
+            const long long n = std::strtoll(v.c_str(), &end, 10);
+            if (v.empty() || *end != '\0' || errno != 0) return "'" + v + "' is not a whole number";
+            if (n < 1) return "must be at least 1, not " + v;
+            return "";
+        },
+        "INT>=1");
+}
+
+// A real number above 0 (thresholds).
+inline CLI::Validator aboveZero() {
+    return CLI::Validator(
+        [](std::string& v) -> std::string {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end != '\0') return "'" + v + "' is not a number";
+            if (!(x > 0.0)) return "must be above 0, not " + v;
+            return "";
+        },
+        "NUMBER>0");
+}
+
+}  // namespace kdar::cli
