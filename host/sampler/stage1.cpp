@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "cpu_reference/kdtree/kd_wave.h"
+#include "cpu_reference/parallel.h"
 
 namespace kdar::sampler {
 
@@ -82,7 +83,9 @@ Stage1 runStage1(const Integrand& f, const SamplerSettings& s, const KdConfig& c
             pts[i * D + d] = kd::rngFloat(s.seed, 0u, uint32_t(i), RNG_SEEDING + uint32_t(d));
     std::vector<float> out(size_t(r.seeds) * 8);
     kd::EvalFn eval = makeEval(f);
-    eval(pts.data(), r.seeds, out.data(), true);
+    // The seeds are independent points: evaluated on every worker (each value
+    // depends on its point alone, so the chunking changes no bit).
+    parallelFor(r.seeds, [&](size_t b, size_t e) { eval(&pts[b * D], e - b, &out[b * 8], true); }, 64);
     kd::Kernels k = r.wave.kernels();
     for (uint64_t i = 0; i < r.seeds; ++i) {
         uint32_t si = r.wave.addSample(0, &pts[i * D], KD_S_OWN | KD_S_EVAL);
