@@ -226,9 +226,10 @@ double accumulator(const kd::Wave& w, uint32_t p, uint32_t i) {
 // A steered pixel with a finite dart is its darts' mean alone (splat.h
 // kdSplatPixel): no walk of the tree, so stage 1's samples (0.25 here, in the
 // tree) add no fallback to it; its cover is its volume and its error AOV the
-// log2 contrast that planned its generation 2: (0.75 − 0.25)/(0.75 + 0.25) =
-// 1/2 for the columns beside the edge (7 and 8, whose 4 neighbours straddle
-// it at 16 spp), none (KD_LOG2_ZERO) elsewhere. A pixel whose darts were all
+// log2 error that planned its generation 2, log2 contrast + log2 volume (0:
+// a pixel is 1 × 1 in scaled units here): (0.75 − 0.25)/(0.75 + 0.25) = 1/2
+// for the columns beside the edge (7 and 8, whose 4 neighbours straddle it at
+// 16 spp), none (KD_LOG2_ZERO) elsewhere. A pixel whose darts were all
 // NaN still takes the walk: its fallback is stage 1's 0.25 over its cell
 // (the stage-1 samples are the tree's own here, so they survive into cells).
 TEST(KdSteer, PixelsWithDartsAreTheirDartsMeanAloneAndTheRestFallBack) {

@@ -68,6 +68,8 @@ void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
     dval.assign(size_t(T) * K * 4, 0.0f);
     daux.assign(size_t(T) * K * 4, 0.0f);
     simg.assign(I * KD_IMG_WORDS, 0u);
+    const uint32_t noError = floatBitsToUint(KD_LOG2_ZERO);  // until a steered generation 2 is planned (steer.h)
+    for (size_t r = 0; r < I; ++r) simg[r * KD_IMG_WORDS + KD_IMG_STEER] = noError;
     sspp.assign(I, 0u);
     nplan.assign(N * 2, 0u);
     for (uint32_t t = 0; t < T; ++t) {  // scatter the descriptors

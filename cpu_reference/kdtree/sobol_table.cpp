@@ -7,6 +7,8 @@
 
 namespace kdar::kd {
 
+static_assert(KD_SOBOL_TABLE_WORDS == KD_SOBOL_DIMS * 32u, "one entry per dimension and bit (kdtree_abi.h, lds.h)");
+
 const std::uint32_t* sobolDirections() {
     static const std::array<std::uint32_t, KD_SOBOL_TABLE_WORDS> table = [] {
         std::array<std::uint32_t, KD_SOBOL_TABLE_WORDS> t{};

@@ -363,9 +363,9 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
             std::vector<uint8_t> own(size_t(pw) * ph, 0);
             if ((w.params.iq.w & KD_FLAG_STEER) != 0u)
                 for (uint32_t p = 0; p < pw * ph; ++p) {
-                    const uint32_t n = exact[(img + p) * KD_ACC_N + KD_ACC_DEN].n;
+                    const double n = exact[(img + p) * KD_ACC_N + KD_ACC_DEN].value();  // finite darts, weight 1 each
                     const float vol = k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw);
-                    own[p] = n > 0 && vol / float(n) >= 1.17549435e-38f;  // kdSteerNormalise's `zero`
+                    own[p] = n > 0.0 && vol / float(n) >= 1.17549435e-38f;  // kdSteerNormalise's `zero`
                 }
             for (uint32_t n = base; n < base + count; ++n) {
                 if (empty ? n != base : (!isLeaf(w, n) || w.heapNode[n] == 0u)) continue;
@@ -429,7 +429,13 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
                 for (uint32_t p = 0; p < pw * ph; ++p) {
                     ExactSum* rec = &exact[(img + p) * KD_ACC_N];
                     if (rec[KD_ACC_DEN].n == 0 || !(rec[KD_ACC_DEN].value() > 0.0)) continue;  // no finite dart
-                    const double vol = double(k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw));
+                    const float volF = k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw);
+                    if (!(volF / float(rec[KD_ACC_DEN].value()) >= 1.17549435e-38f)) {  // kdSteerNormalise's `zero`
+                        for (uint32_t c = 0; c < 3; ++c) rec[KD_ACC_NUM + c] = ExactSum{};
+                        rec[KD_ACC_DEN] = ExactSum{};
+                        continue;
+                    }
+                    const double vol = double(volF);
                     const double scale = vol / rec[KD_ACC_DEN].value();
                     for (uint32_t c = 0; c < 3; ++c) {
                         ExactSum& x = rec[KD_ACC_NUM + c];
@@ -440,7 +446,6 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
                     }
                     rec[KD_ACC_DEN] = ExactSum{vol, 0.0, vol, 1};
                     if (!own[p]) continue;
-                    const float volF = k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw);
                     float err;
                     std::memcpy(&err, &w.simg[(img + p) * KD_IMG_WORDS + KD_IMG_STEER], 4);
                     rec[KD_ACC_COVER].term(1.0f, volF);

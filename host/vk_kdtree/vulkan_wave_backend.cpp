@@ -77,6 +77,7 @@ struct VulkanWaveBackend::State {
     std::uint64_t bindingLimit = 0;
     std::uint32_t maxGroups = 0;
     SceneBuffers scene;
+    std::optional<vk::Buffer> sobol;  // KD_B_SOBOL of every kd kernel but kd_trace (sobol_table.h): outlives them
     kd::KdTracePush tracePush{};
     std::optional<vk::Kernel> select, thr, thrOneTry, trace, insert, insertDirect, genError, genPlan, noise, splatSamples, splatLeaves,
         splatPixels;
@@ -84,7 +85,6 @@ struct VulkanWaveBackend::State {
     std::optional<vk::Recorder> rec;
     std::optional<vk::Timer> timer;
     DeviceWave wave;
-    std::optional<vk::Buffer> sobol;  // KD_B_SOBOL of every kd kernel but kd_trace (sobol_table.h)
     const kd::Wave* resident = nullptr;  // the host wave whose arrays the device holds
     std::map<std::string, double> deviceMs;
     std::map<std::string, double> kernelSec;  // options.timeEachKernel

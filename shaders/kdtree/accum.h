@@ -29,8 +29,9 @@
 #define KD_ACC_ERR 8u      // Σ log2 error · overlap
 #define KD_ACC_N 9u
 #define KD_IMG_DROPPED 18u // word: survivors not reconstructed here (coincident cells, stack)
-#define KD_IMG_STEER 19u   // KD_FLAG_STEER: float, log2 of the neighbour contrast that planned
-                           // the pixel's generation 2 (steer.h; KD_LOG2_ZERO until then)
+#define KD_IMG_STEER 19u   // KD_FLAG_STEER: float, the log2 error (neighbour contrast × volume)
+                           // that planned the pixel's generation 2 (steer.h; KD_LOG2_ZERO, as
+                           // Wave::allocate writes it, where none was planned)
 #define KD_IMG_YMAX 20u    // KD_FLAG_STEER: floats, the largest and the least luminance of the
 #define KD_IMG_YMIN 21u    // pixel's finite darts (steer.h reads generation 1's)
 #define KD_IMG_WORDS 22u

@@ -340,7 +340,7 @@ KDAR_FN void kdSplatPixel(uint t, uint p) {
     // (its darts' mean, above): stage 1's samples only steer, so the tree's
     // cells have nothing to add (their fallback is read only where no dart
     // landed). Its cover is its volume (the cells' overlaps sum to it) and its
-    // error the log2 contrast that planned its generation 2; no walk of the
+    // error the one that planned its generation 2 (steer.h); no walk of the
     // tree (which cost a tenth of a 4-spp render). The rest take the walk.
     if (ownDarts) {
         PRECISE float vol = a.m[KD_ACC_DEN];  // exponent 0: kdSteerNormalise stored vol itself

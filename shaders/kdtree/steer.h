@@ -84,7 +84,6 @@ KDAR_FN void kdSteerRecord(uint o, float y) {
     float lo = uintBitsToFloat(simg[o + KD_IMG_YMIN]), hi = uintBitsToFloat(simg[o + KD_IMG_YMAX]);
     simg[o + KD_IMG_YMIN] = floatBitsToUint(first ? y : min(lo, y));
     simg[o + KD_IMG_YMAX] = floatBitsToUint(first ? y : max(hi, y));
-    if (first) simg[o + KD_IMG_STEER] = floatBitsToUint(KD_LOG2_ZERO);  // no generation 2 planned yet
 }
 
 // Leaf n of tree t (a stratum: it meets the core): its log2 error for the plan
@@ -122,11 +121,11 @@ KDAR_FN void kdSteerError(uint t, uint n) {
     }
     PRECISE float den = abs(hi) + abs(lo);
     PRECISE float c = any && den > 0.0f ? (hi - lo) / den : 0.0f;
-    PRECISE float lc = c > 0.0f ? kdLog2(c) : KD_LOG2_ZERO;
-    nstat[n * 4u] = c > 0.0f ? lc + nstat[n * 4u + 2u] : KD_LOG2_ZERO;
+    PRECISE float e = c > 0.0f ? kdLog2(c) + nstat[n * 4u + 2u] : KD_LOG2_ZERO;
+    nstat[n * 4u] = e;
     // The error AOV of the pixel (splat.h kdSplatPixel): its own record, which
     // no other stratum reads or writes.
-    simg[(tree[tb + KT_IMG_BASE] + ry * pw + rx) * KD_IMG_WORDS + KD_IMG_STEER] = floatBitsToUint(lc);
+    simg[(tree[tb + KT_IMG_BASE] + ry * pw + rx) * KD_IMG_WORDS + KD_IMG_STEER] = floatBitsToUint(e);
 }
 
 #endif
