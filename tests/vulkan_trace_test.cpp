@@ -182,6 +182,32 @@ TEST_F(VulkanTest, TraceSplitsBatchesWithoutChangingResults) {
     a.evaluate(points.data(), 0, vc.data());  // nothing to do
 }
 
+// Radiance only (what the pixel samplers read: Integrand::evaluateRadiance):
+// the device gives the C++ shared tracer's radiance-only bits, velocity 0,
+// on a scene that moves (so the full evaluation's velocity is not 0).
+TEST_F(VulkanTest, TraceRadianceOnlyMatchesTheCppTracerWithoutTheVelocity) {
+    Scene scene = syntheticScene(15);  // moving, rotating, lens, area light: D = 7
+    RenderSpace space = deriveRenderSpace(scene);
+    GpuScene g = buildGpuScene(scene, space, 40, 30, 5u);
+    std::vector<float> points = randomSamplerPoints(space, 40, 30, 2, 5u);
+    const std::size_t n = points.size() / std::size_t(space.D());
+    auto cpu = makeSceneIntegrand(scene, space, TracerKind::Shared, 40, 30, 5u);
+    std::vector<SampleValue> full(n), cpuRadiance(n), gpuRadiance(n);
+    cpu->evaluate(points.data(), n, full.data());
+    cpu->evaluateRadiance(points.data(), n, cpuRadiance.data());
+    VulkanTracePath path(*ctx, g);
+    path.evaluate(points.data(), n, gpuRadiance.data(), false);
+    std::size_t bad = 0, moving = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        bad += !sameBits(cpuRadiance[i], gpuRadiance[i]);
+        moving += full[i].velocity[0] != 0.0f || full[i].velocity[1] != 0.0f;
+        EXPECT_EQ(gpuRadiance[i].velocity[0], 0.0f);
+        EXPECT_EQ(gpuRadiance[i].velocity[1], 0.0f);
+    }
+    EXPECT_EQ(bad, 0u);
+    EXPECT_GT(moving, n / 50) << "the scene must move for the comparison to mean anything";
+}
+
 TEST_F(VulkanTest, TraceRejectsSceneBufferAboveBindingLimit) {
     Scene scene = syntheticScene(3);
     RenderSpace space = deriveRenderSpace(scene);

@@ -21,6 +21,10 @@ public:
         std::lock_guard<std::mutex> lock(mutex_);
         path_.evaluate(points, count, out);
     }
+    void evaluateRadiance(const float* points, std::size_t count, SampleValue* out) const override {
+        std::lock_guard<std::mutex> lock(mutex_);
+        path_.evaluate(points, count, out, false);
+    }
 
 private:
     RenderSpace space_;

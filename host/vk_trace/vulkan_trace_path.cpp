@@ -125,7 +125,7 @@ VulkanTracePath::VulkanTracePath(VulkanTracePath&&) noexcept = default;
 VulkanTracePath& VulkanTracePath::operator=(VulkanTracePath&&) noexcept = default;
 VulkanTracePath::~VulkanTracePath() = default;
 
-void VulkanTracePath::evaluate(const float* points, std::size_t count, SampleValue* out) {
+void VulkanTracePath::evaluate(const float* points, std::size_t count, SampleValue* out, bool motion) {
     State& s = *s_;
     s.ensureCapacity(std::min(count, s.maxBatch));
     const std::size_t D = std::size_t(s.D);
@@ -139,6 +139,7 @@ void VulkanTracePath::evaluate(const float* points, std::size_t count, SampleVal
         s.stats.uploadMs += msSince(t0);
 
         shader::KdTracePush push = s.push;
+        push.run.w = KD_TRACE_RAW | (motion ? 0u : KD_TRACE_NO_MOTION);
         push.run.x = std::uint32_t(n);
         push.run.z = std::uint32_t(n);  // one tree: its record carries the loop-limit flag
         const std::uint32_t groups = std::uint32_t((n + kLocalSize - 1) / kLocalSize);
@@ -196,6 +197,10 @@ public:
     void evaluate(const float* points, std::size_t count, SampleValue* out) const override {
         std::lock_guard<std::mutex> lock(mutex_);
         path_->evaluate(points, count, out);
+    }
+    void evaluateRadiance(const float* points, std::size_t count, SampleValue* out) const override {
+        std::lock_guard<std::mutex> lock(mutex_);
+        path_->evaluate(points, count, out, false);
     }
 
 private:

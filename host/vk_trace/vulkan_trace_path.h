@@ -58,7 +58,8 @@ public:
     ~VulkanTracePath();
 
     // points: count × D coordinates in RenderSpace order (D of the GpuScene).
-    void evaluate(const float* points, std::size_t count, SampleValue* out);
+    // motion = false: the screen velocity is not computed (0; Integrand::evaluateRadiance).
+    void evaluate(const float* points, std::size_t count, SampleValue* out, bool motion = true);
 
     std::size_t batchCapacity() const;   // samples per dispatch
     int dimensions() const;              // D
