@@ -3,8 +3,10 @@
 // Every kd kernel includes this first, then the shared headers it runs, so the
 // kernel text reads the same names as its C++ twin (cpu_reference/kdtree/kernels.h,
 // whose struct members are these buffers). All blocks are declared by every
-// kernel (one descriptor-set layout for all of them); a kernel touches only the
-// ranges its header comment names. The parameters are push constants (KdPush).
+// kernel (one descriptor-set layout for all of them; kd_trace, which defines
+// KD_TRACE_KERNEL, has its scene buffers where the others have the Sobol
+// table); a kernel touches only the ranges its header comment names. The
+// parameters are push constants (KdPush).
 
 #include "../rng.h"
 #include "../lds.h"
