@@ -38,9 +38,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "cli/checks.h"
 #include "cli/bench_grid.h"
 #include "cli/bench_ranks.h"
+#include "cli/checks.h"
 #include "cli/commands.h"
 #include "cli/job_options.h"
 #include "cli/report.h"

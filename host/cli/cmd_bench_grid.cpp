@@ -16,7 +16,6 @@
 // error × time E_k(T_k + N c) falls below a baseline's E_b(T_b + N c) for
 // c > (E_k T_k − E_b T_b) / (N (E_b − E_k)) when E_k < E_b; "never" when the
 // kd-tree's error at equal spp is not lower, 0 when it already wins.
-#include "cli/checks.h"
 #include "cli/bench_grid.h"
 
 #include <algorithm>
@@ -29,6 +28,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/checks.h"
 #include "cli/commands.h"
 #include "cli/job_options.h"
 #include "cli/reference_cache.h"

@@ -359,14 +359,17 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
             }
             // Steered pixels with a finite dart are their darts' mean alone (splat.h
             // kdSplatPixel): no cell adds to them; their cover is their volume and
-            // their error the steering contrast (both added below).
+            // their error the one that planned their generation 2 (both added
+            // below). `own` is kdSplatPixel's test: a finite dart (weight 1 each)
+            // and no underflow of vol / n in kdSteerNormalise.
+            const bool steered = (w.params.iq.w & KD_FLAG_STEER) != 0u;
             std::vector<uint8_t> own(size_t(pw) * ph, 0);
-            if ((w.params.iq.w & KD_FLAG_STEER) != 0u)
-                for (uint32_t p = 0; p < pw * ph; ++p) {
-                    const double n = exact[(img + p) * KD_ACC_N + KD_ACC_DEN].value();  // finite darts, weight 1 each
-                    const float vol = k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw);
-                    own[p] = n > 0.0 && vol / float(n) >= 1.17549435e-38f;  // kdSteerNormalise's `zero`
-                }
+            std::vector<float> vol(steered ? size_t(pw) * ph : 0);
+            for (uint32_t p = 0; p < vol.size(); ++p) {
+                const double n = exact[(img + p) * KD_ACC_N + KD_ACC_DEN].value();
+                vol[p] = k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw);
+                own[p] = n > 0.0 && vol[p] / float(n) >= 1.17549435e-38f;
+            }
             for (uint32_t n = base; n < base + count; ++n) {
                 if (empty ? n != base : (!isLeaf(w, n) || w.heapNode[n] == 0u)) continue;
                 kd::vec4 lo0, lo1, hi0, hi1;
@@ -387,7 +390,7 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
                 const uint32_t survivors = w.heapNode[n];
                 for (uint32_t py = y0; py < y1; ++py)
                     for (uint32_t px = x0; px < x1; ++px) {
-                        if (px >= px0 && py >= py0 && own[size_t(py - py0) * pw + (px - px0)]) continue;
+                        if (own[size_t(py - py0) * pw + (px - px0)]) continue;  // span() keeps px, py in the sub-image
                         const float fx = float(px), fy = float(py);
                         // splat.h kdSplatLeafInPixel / kdSplatPixel: (ox · oy) · volOther.
                         const float ox = k.kdOverlap1(lo[0], hi[0], Wf, fx), oy = k.kdOverlap1(lo[1], hi[1], Hf, fy);
@@ -425,32 +428,29 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
             // KD_FLAG_STEER (splat.h kdSteerNormalise): the darts' plain sums became
             // vol × their mean (two more roundings: vol / n and the product) and the
             // weight the cell's volume.
-            if ((w.params.iq.w & KD_FLAG_STEER) != 0u)
-                for (uint32_t p = 0; p < pw * ph; ++p) {
-                    ExactSum* rec = &exact[(img + p) * KD_ACC_N];
-                    if (rec[KD_ACC_DEN].n == 0 || !(rec[KD_ACC_DEN].value() > 0.0)) continue;  // no finite dart
-                    const float volF = k.kdSteerVolume(t, px0 + p % pw, py0 + p / pw);
-                    if (!(volF / float(rec[KD_ACC_DEN].value()) >= 1.17549435e-38f)) {  // kdSteerNormalise's `zero`
-                        for (uint32_t c = 0; c < 3; ++c) rec[KD_ACC_NUM + c] = ExactSum{};
-                        rec[KD_ACC_DEN] = ExactSum{};
-                        continue;
-                    }
-                    const double vol = double(volF);
-                    const double scale = vol / rec[KD_ACC_DEN].value();
-                    for (uint32_t c = 0; c < 3; ++c) {
-                        ExactSum& x = rec[KD_ACC_NUM + c];
-                        x.sum *= scale;
-                        x.comp *= scale;
-                        x.abs *= scale;
-                        x.n += 2;
-                    }
-                    rec[KD_ACC_DEN] = ExactSum{vol, 0.0, vol, 1};
-                    if (!own[p]) continue;
-                    float err;
-                    std::memcpy(&err, &w.simg[(img + p) * KD_IMG_WORDS + KD_IMG_STEER], 4);
-                    rec[KD_ACC_COVER].term(1.0f, volF);
-                    rec[KD_ACC_ERR].term(err, volF);
+            for (uint32_t p = 0; p < vol.size(); ++p) {
+                ExactSum* rec = &exact[(img + p) * KD_ACC_N];
+                if (!(rec[KD_ACC_DEN].value() > 0.0)) continue;  // no finite dart: nothing normalised
+                if (!own[p]) {  // vol / n underflowed: kdSteerNormalise zeroed the sums
+                    for (uint32_t c = 0; c < 3; ++c) rec[KD_ACC_NUM + c] = ExactSum{};
+                    rec[KD_ACC_DEN] = ExactSum{};
+                    continue;
                 }
+                const double v = double(vol[p]);
+                const double scale = v / rec[KD_ACC_DEN].value();
+                for (uint32_t c = 0; c < 3; ++c) {
+                    ExactSum& x = rec[KD_ACC_NUM + c];
+                    x.sum *= scale;
+                    x.comp *= scale;
+                    x.abs *= scale;
+                    x.n += 2;
+                }
+                rec[KD_ACC_DEN] = ExactSum{v, 0.0, v, 1};
+                float err;
+                std::memcpy(&err, &w.simg[(img + p) * KD_IMG_WORDS + KD_IMG_STEER], 4);
+                rec[KD_ACC_COVER].term(1.0f, vol[p]);
+                rec[KD_ACC_ERR].term(err, vol[p]);
+            }
             // Each record against the exact sum of its terms (the accumulator's own
             // rounding: one per product, one per addition, each ≤ u·Σ|terms|).
             for (uint32_t p = 0; p < pw * ph; ++p) {
