@@ -527,6 +527,18 @@ TEST(AccuracyShadowCli, RenderPrintsTheTableAndAddsItToTheStats) {
     EXPECT_FALSE(nlohmann::json::parse(kdar::test::readBytes(dir.file("t.json"))).contains("accuracy_shadow"));
 }
 
+// With --validate too: the darts the shadow keeps are records outside the tree
+// (KD_FLAG_DIRECT_KEEP), which the tree invariants allow (the validator once
+// refused them: "root counts 515 samples, tree has 46435").
+TEST(AccuracyShadowCli, WithTheTreeValidatorToo) {
+    kdar::test::TempDir dir("kdar-shadow-validate");
+    std::ofstream(dir.file("s.pbrt")) << kScene;
+    const auto r = kdar::test::runKdar("render " + dir.file("s.pbrt") + " --device cpu --accuracy-shadow --validate -o " +
+                                       dir.file("s.exr"));
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find("pixel value"), std::string::npos) << r.output;
+}
+
 // On a Vulkan device, or with a sampler that has no kd-tree kernels, it is refused
 // before sampling, and nothing is written.
 TEST(AccuracyShadowCli, RefusedOnVulkanDevicesAndOtherSamplers) {

@@ -54,7 +54,11 @@ void validateWave(const kd::Wave& w, const std::string& stage, bool unitRoot) {
         auto lo = [&](uint32_t n, uint32_t d) { return w.nlo[size_t(n) * KD_MAXD + d]; };
         auto hi = [&](uint32_t n, uint32_t d) { return w.nhi[size_t(n) * KD_MAXD + d]; };
         if (w.nlink[nb * 4 + 3] != KD_NONE) fail(t, "root has a parent");
-        if (w.nlink[nb * 4 + 2] != sc) fail(t, fmt::format("root counts {} samples, tree has {}", w.nlink[nb * 4 + 2], sc));
+        // KD_FLAG_DIRECT_KEEP's dart records are kept unlinked (insert.h): not in the tree.
+        uint32_t linked = 0;
+        for (uint32_t s = sb; s < sb + sc; ++s) linked += (w.sflag[s] & KD_S_DIRECT) == 0u ? 1u : 0u;
+        if (w.nlink[nb * 4 + 2] != linked)
+            fail(t, fmt::format("root counts {} samples, tree has {} linked", w.nlink[nb * 4 + 2], linked));
         if (unitRoot)
             for (uint32_t d = 0; d < D; ++d)
                 if (lo(nb, d) != 0.0f || hi(nb, d) != 1.0f) fail(t, "root is not [0,1)^D: subspaces do not tile the space");
