@@ -23,6 +23,7 @@
 #define RNG_MDAS         0x08000000u  // + dim: mdas baseline, stream = sample index; index 0 (initial) or candidate
 #define RNG_ALPHA        0x09000000u  // the alpha (cut-out) test of a ray (tracer/alpha.h, keyed by the ray's bits)
 #define RNG_ALPHA_POINT  0x0A000000u  // the alpha mask of an area light's point (tracer/alpha.h, keyed by its bits)
+#define RNG_PLAN         0x0B000000u  // + colour: the offset of a kd-tree generation's cumulative rounding (index = generation)
 #define RNG_MISC         0x0F000000u
 
 KDAR_FN uvec4 pcg4d(uvec4 v) {

@@ -131,7 +131,7 @@ TEST(CliLimits, MemTakesSizesWithUnits) {
 // budget too short for more than a few spp renders a pilot's spp (warned).
 TEST(CliLimits, TimeBudgetPilotsFitATightMem) {
     kdar::test::TempDir dir("kdar-budget-mem");
-    const std::string base = "render " + kScene + " --res 128x128 --device cpu --mem 6MiB -o " + dir.file("t.exr");
+    const std::string base = "render " + kScene + " --res 128x128 --device cpu --mem 2MiB -o " + dir.file("t.exr");
     const CliRun twoSpp = cli(base + " --spp 2");
     EXPECT_EQ(twoSpp.exitCode, 1) << "the case needs a 2-spp render that does not fit: " << twoSpp.output;
     const CliRun budget = cli(base + " --time-budget 0.3");

@@ -240,7 +240,27 @@ TEST_F(KdKernels, ZeroDenormalAndLastCoordinatesAndCoincidentSamples) {
     uint32_t dropped = last.field(0, KT_DROPPED);
     for (std::size_t o = 0; o < last.sspp.size(); ++o) dropped += last.simg[o * KD_IMG_WORDS + KD_IMG_DROPPED];
     if (cells) {
-        EXPECT_EQ(dropped, 11u);  // twelve at one point: one cell
+        // The twelve at one point keep one cell: 11 dropped. A survivor of the
+        // same leaf whose final cell the twelve's coincident medians cannot
+        // split off (a dart placed there) is dropped with them: at most those.
+        kd::Kernels k = last.kernels();
+        const float at[3] = {0.25f, 0.75f, 0.5f};
+        uint32_t sharing = 0;
+        for (uint32_t n = 0; n < last.field(0, KT_NODE_COUNT); ++n) {
+            if (last.nlink[size_t(n) * 4] != KD_NONE) continue;  // not a leaf
+            uint32_t here = 0, others = 0;
+            for (uint32_t q = last.nlink[size_t(n) * 4 + 1]; q != KD_NONE; q = last.snext[q]) {
+                if (!k.kdSurvives(q)) continue;
+                const bool same = std::memcmp(&last.spos[size_t(q) * KD_MAXD], at, sizeof(at)) == 0;
+                (same ? here : others)++;
+            }
+            if (here > 0) {
+                EXPECT_EQ(here, 12u) << "the twelve share one leaf";
+                sharing = others;
+            }
+        }
+        EXPECT_GE(dropped, 11u);
+        EXPECT_LE(dropped, 11u + sharing);
     } else {
         EXPECT_EQ(dropped, 0u);
     }

@@ -14,13 +14,14 @@ namespace kdar::kd {
 
 void splatAll(Wave& w) {
     Kernels k = w.kernels();
+    // As the GPU: the whole heapNode buffer zeroed (node slots and, steered, the
+    // plan's per-pixel counts: generation.h), then the survivor counts.
+    std::fill(w.heapNode.begin(), w.heapNode.end(), 0u);
     parallelFor(w.treeCount(), [&](size_t b, size_t e) {
         for (size_t ti = b; ti < e; ++ti) {
             const uint32_t t = uint32_t(ti);
             const uint32_t base = w.field(t, KT_NODE_BASE), sb = w.field(t, KT_SAMPLE_BASE);
             for (uint32_t s = sb; s < sb + w.field(t, KT_SAMPLE_COUNT); ++s) k.kdSplatSample(t, s);
-            // The GPU zeroes the whole heapNode buffer: every slot of the tree's range.
-            std::fill(w.heapNode.begin() + base, w.heapNode.begin() + base + w.field(t, KT_NODE_CAP), 0u);
             for (uint32_t n = base; n < base + w.field(t, KT_NODE_COUNT); ++n) k.kdSplatLeafCount(t, n);
         }
     }, 1);

@@ -17,11 +17,15 @@ uint32_t nodeCapacity(uint32_t samples, uint32_t split) {
 
 std::size_t treeBytes(uint32_t sampleCap, uint32_t nodeCap, uint32_t K, std::size_t pixels, bool anisotropy) {
     const std::size_t perSample = (8 + 4 + 4) * sizeof(float) + 3 * sizeof(uint32_t);
-    const std::size_t perNode = (8 + 8 + (anisotropy ? 8 : 0) + 4 + 1) * sizeof(float) + (4 + 1 + 2) * sizeof(uint32_t);
+    const std::size_t perNode = (8 + 8 + (anisotropy ? 8 : 0) + 4) * sizeof(float) + 4 * sizeof(uint32_t);
+    // The heap or plan and its scratch (heapNode, heapKey, nplan): one entry per
+    // stratum, a leaf or (steered) a pixel; sized for either.
+    const std::size_t perStratum = sizeof(float) + 3 * sizeof(uint32_t);
     const std::size_t perDart = (8 + 4 + 4) * sizeof(float) + 4 * sizeof(uint32_t) + 8 * sizeof(float);
     const std::size_t perPixel = (KD_IMG_WORDS + 1) * sizeof(uint32_t);
     const std::size_t perTree = KD_TREE_U * sizeof(uint32_t) + KD_TREE_F * sizeof(float);
-    return perSample * sampleCap + perNode * nodeCap + perDart * K + perPixel * pixels + perTree;
+    return perSample * sampleCap + perNode * nodeCap + perStratum * std::max<std::size_t>(nodeCap, pixels) +
+           perDart * K + perPixel * pixels + perTree;
 }
 
 WaveCounts countsOf(const TreeSpec& spec) {
@@ -59,8 +63,11 @@ void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
     naniso.assign((p.iq.x > 1u ? N : 1u) * KD_MAXD, 0.0f);  // vectors for Poisson tries only
     nstat.assign(N * 4, 0.0f);
     nlink.assign(N * 4, KD_NONE);
-    heapNode.assign(N, 0u);
-    heapKey.assign(N, 0.0f);
+    // The plan's arrays: a stratum per leaf (at the node base) or per pixel
+    // (steered, at the pixel records' base: generation.h kdPlanBase).
+    const size_t strata = std::max(N, I);
+    heapNode.assign(strata, 0u);
+    heapKey.assign(strata, 0.0f);
     tree.assign(size_t(T) * KD_TREE_U, 0u);
     treeF.assign(size_t(T) * KD_TREE_F, 0.0f);
     dpos.assign(size_t(T) * K * KD_MAXD, 0.0f);
@@ -71,7 +78,7 @@ void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
     const uint32_t noError = floatBitsToUint(KD_LOG2_ZERO);  // until a steered generation 2 is planned (steer.h)
     for (size_t r = 0; r < I; ++r) simg[r * KD_IMG_WORDS + KD_IMG_STEER] = noError;
     sspp.assign(I, 0u);
-    nplan.assign(N * 2, 0u);
+    nplan.assign(strata * 2, 0u);
     for (uint32_t t = 0; t < T; ++t) {  // scatter the descriptors
         const TreeSpec& sp = trees[t];
         uint32_t* d = &tree[size_t(t) * KD_TREE_U];

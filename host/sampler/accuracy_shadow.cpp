@@ -198,12 +198,27 @@ void AccuracyShadow::checkTreeVolumes(const kd::Wave& w) {
 // ---- a generation's plan (after the pass) and its darts (once it is thrown)
 
 namespace {
-// Leaf n ∩ the core of tree t (generation.h kdCoreLog2Vol, kdThrowDart).
-void coreBox(const kd::Wave& w, uint32_t t, uint32_t n, float lo[8], float hi[8]) {
-    for (uint32_t d = 0; d < 8; ++d) {
-        lo[d] = std::max(w.nlo[size_t(n) * KD_MAXD + d], w.treeF[size_t(t) * KD_TREE_F + d]);
-        hi[d] = std::min(w.nhi[size_t(n) * KD_MAXD + d], w.treeF[size_t(t) * KD_TREE_F + 8 + d]);
+bool steeredWave(const kd::Wave& w) { return (w.params.iq.w & KD_FLAG_STEER) != 0u; }
+
+// Stratum `id` of tree t ∩ the core: leaf id (generation.h kdCoreLog2Vol,
+// dart.h kdDartStart) or, steered, pixel record id's cell (steer.h kdSteerBounds).
+void stratumBox(const kd::Wave& w, kd::Kernels& k, uint32_t t, uint32_t id, float lo[8], float hi[8]) {
+    if (steeredWave(w)) {
+        const kd::uvec2 p = k.kdSteerPixel(t, id - w.field(t, KT_IMG_BASE));
+        for (uint32_t d = 0; d < 8; ++d) k.kdSteerBounds(t, p.x, p.y, d, lo[d], hi[d]);
+        return;
     }
+    for (uint32_t d = 0; d < 8; ++d) {
+        lo[d] = std::max(w.nlo[size_t(id) * KD_MAXD + d], w.treeF[size_t(t) * KD_TREE_F + d]);
+        hi[d] = std::min(w.nhi[size_t(id) * KD_MAXD + d], w.treeF[size_t(t) * KD_TREE_F + 8 + d]);
+    }
+}
+
+// The kernel's log2 volume of the same stratum (scaled units).
+float stratumLog2Vol(const kd::Wave& w, kd::Kernels& k, uint32_t t, uint32_t id) {
+    if (!steeredWave(w)) return k.kdCoreLog2Vol(t, id);
+    const kd::uvec2 p = k.kdSteerPixel(t, id - w.field(t, KT_IMG_BASE));
+    return k.kdSteerLog2Vol(t, p.x, p.y);
 }
 }  // namespace
 
@@ -211,16 +226,16 @@ void AccuracyShadow::checkPlan(const kd::Wave& w, uint32_t t, Tallies& out) cons
     const kd::KdParams& P = w.params;
     const uint32_t D = P.ip.x;
     kd::Kernels k = kernelsOf(w);
-    const uint32_t base = w.field(t, KT_NODE_BASE), L = w.field(t, KT_PLAN_COUNT), gen = w.field(t, KT_GEN);
+    const uint32_t base = k.kdPlanBase(t), L = w.field(t, KT_PLAN_COUNT), gen = w.field(t, KT_GEN);
     uint32_t start = 0;
     for (uint32_t i = 0; i < L; ++i) {
         const uint32_t n = w.nplan[size_t(base + i) * 2], end = w.nplan[size_t(base + i) * 2 + 1];
         const uint32_t darts = end - start;
         start = end;
         float lo[8], hi[8];
-        coreBox(w, t, n, lo, hi);
+        stratumBox(w, k, t, n, lo, hi);
         const Where at{Where::Node, {wave_, subspaceOf_[t], n - base, gen}};
-        const float lc = k.kdCoreLog2Vol(t, n);
+        const float lc = stratumLog2Vol(w, k, t, n);
         const oracle::Log2Volume v = oracle::log2BoxVolume(lo, hi, P.scale, D);
         addLog2(out[PlanCoreVolume], lc, v.log2vol, v.boundU, at);
         if (darts == 0) continue;  // a hole: no dart, no radius
@@ -237,7 +252,7 @@ void AccuracyShadow::checkGeneration(const kd::Wave& w, uint32_t t, Tallies& out
     const kd::KdParams& P = w.params;
     const uint32_t D = P.ip.x;
     kd::Kernels k = kernelsOf(w);
-    const uint32_t base = w.field(t, KT_NODE_BASE), sb = w.field(t, KT_SAMPLE_BASE);
+    const uint32_t base = k.kdPlanBase(t), sb = w.field(t, KT_SAMPLE_BASE);
     const uint32_t se = sb + w.field(t, KT_SAMPLE_COUNT);
     // The generation's samples in index order are its darts q = 0, 1, ... (slots
     // are inserted in order), so q gives the stratum and the part (insert.h kdSelect).
@@ -265,7 +280,7 @@ void AccuracyShadow::checkGeneration(const kd::Wave& w, uint32_t t, Tallies& out
         const uint32_t startK = kIdx == 0 ? 0 : w.nplan[size_t(base + kIdx - 1) * 2 + 1];
         const uint32_t n = w.nplan[size_t(base + kIdx) * 2], darts = end - startK, part = q - startK;
         float blo[8], bhi[8];
-        coreBox(w, t, n, blo, bhi);
+        stratumBox(w, k, t, n, blo, bhi);
         const Where at{Where::Sample, {wave_, subspaceOf_[t], s - sb, g, n - base}};
         const double vol = oracle::pixelVolume(blo, bhi, D, Wd, Hd);
         // Weight (insert.h): (kdCorePixelVolume / n) · share: per dimension a

@@ -37,8 +37,11 @@ void sizeSubspace(PlannedSubspace& out, const KdPlan& plan, const SamplerSetting
     const uint32_t paidCap = uint32_t(out.initial.size()) + (directStage2(s) ? 1u : sp.budget + K);
     sp.sampleCap = uint32_t(out.initial.size()) + (storesStage2Samples(s) ? sp.budget + K : 1u);
     // Splits by count (of the initial samples only when the darts are not linked),
-    // plus the cuts at pixel boundaries of the extended box (kdPixelSplit).
-    const std::size_t cuts = pixelsSpanned(sp.rootLo[0], sp.rootHi[0], W) * pixelsSpanned(sp.rootLo[1], sp.rootHi[1], H);
+    // plus the cuts at pixel boundaries of the extended box (kdPixelSplit; none
+    // when steered: its strata are pixels, not nodes, steer.h).
+    const std::size_t cuts = steeredStage2(s) ? 0u
+                                              : pixelsSpanned(sp.rootLo[0], sp.rootHi[0], W) *
+                                                    pixelsSpanned(sp.rootLo[1], sp.rootHi[1], H);
     const uint32_t splitting = directStage2(s) ? uint32_t(out.initial.size()) + 1u : sp.sampleCap;
     sp.nodeCap = uint32_t(kd::nodeCapacity(splitting, uint32_t(s.u2)) + 2 * cuts);
     // The tree's arrays, and its share of the round scratch (K points and values

@@ -6,6 +6,7 @@
 #include "vk_kdtree/vulkan_wave_backend.h"
 
 #include <algorithm>
+#include <bit>
 #include <optional>
 
 #include <fmt/format.h>
@@ -197,8 +198,15 @@ struct VulkanWaveBackend::State {
     bool lavapipe = false;
     bool planOnHost(const kd::Wave& w) const {
         if (!lavapipe) return false;
-        for (std::uint32_t t = 0; t < w.treeCount(); ++t)
-            if (std::uint64_t(w.field(t, KT_NODE_COUNT)) * (w.params.ip.x + 4u) > 40000u) return true;
+        // Loop iterations per stratum: a leaf's D + 4; steered, a pixel's D + 4 and
+        // the 32 of its cell's four planes (steer.h kdSteerBounds, kdPixelPlane),
+        // over the Morton grid's powers of two (generation.h kdGenPlan).
+        const bool steered = (w.params.iq.w & KD_FLAG_STEER) != 0u;
+        for (std::uint32_t t = 0; t < w.treeCount(); ++t) {
+            const std::uint64_t strata = steered ? std::bit_ceil(std::uint64_t(w.field(t, KT_PW))) * std::bit_ceil(std::uint64_t(w.field(t, KT_PH)))
+                                                 : std::uint64_t(w.field(t, KT_NODE_COUNT));
+            if (strata * (w.params.ip.x + 4u + (steered ? 32u : 0u)) > 40000u) return true;
+        }
         return false;
     }
     void requireResident(const kd::Wave& w) const {
@@ -352,7 +360,9 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
                 continue;
             }
             s.beginStage("generations");
-            s.dispatchRange(*s.genError, push, std::uint32_t(w.heapNode.size()), s.listLocal);
+            // One invocation per node slot, or steered per pixel record (kd_gen_error.comp).
+            const bool steered = (w.params.iq.w & KD_FLAG_STEER) != 0u;
+            s.dispatchRange(*s.genError, push, std::uint32_t(steered ? w.sspp.size() : w.nlo.size() / KD_MAXD), s.listLocal);
             s.rec->barrier("kd_gen_error wrote every leaf's error -> kd_gen_plan reads them");
             s.dispatchRange(*s.genPlan, push, T, s.treeLocal);
             s.rec->barrier("kd_gen_plan wrote plans and descriptors -> the next kd_select");
@@ -389,7 +399,7 @@ void VulkanWaveBackend::splat(kd::Wave& w) {
         s.dispatchRange(*s.splatSamples, push, std::uint32_t(w.sflag.size()), s.listLocal);
         s.rec->fill(s.wave.buffer(KD_B_HEAPNODE), 0u);  // survivor counts start at 0 (all trees' node slots)
         s.rec->barrier("kd_splat_samples set the exponents' maxima; heapNode zeroed -> kd_splat_leaves");
-        s.dispatchRange(*s.splatLeaves, push, std::uint32_t(w.heapNode.size()), s.listLocal);
+        s.dispatchRange(*s.splatLeaves, push, std::uint32_t(w.nlo.size() / KD_MAXD), s.listLocal);  // node slots
         s.rec->barrier("kd_splat_leaves counted the survivors of every subtree -> kd_splat_pixels reads them");
         s.dispatchRange(*s.splatPixels, push, std::uint32_t(w.sspp.size()), s.listLocal);
         s.endStage();

@@ -197,9 +197,19 @@ KDAR_FN bool kdDartStart(uint j, OUT(KdDartStart) s) {
     s.lo1 = vec4(0.0f);
     s.hi0 = vec4(0.0f);
     s.hi1 = vec4(0.0f);
+    // Steered (steer.h): the stratum is a pixel record, its box the pixel's cell ∩ core.
+    bool pixel = kdSteered() && s.planned > 0u;
+    uvec2 px = pixel ? kdSteerPixel(s.t, s.leaf - tree[s.tb + KT_IMG_BASE]) : uvec2(0u);
     for (uint d = 0u; d < P.ip.x; ++d) {
-        kdSet(s.lo0, s.lo1, d, max(nlo[s.leaf * KD_MAXD + d], treeF[s.t * KD_TREE_F + d]));
-        kdSet(s.hi0, s.hi1, d, min(nhi[s.leaf * KD_MAXD + d], treeF[s.t * KD_TREE_F + 8u + d]));
+        float lo, hi;
+        if (pixel) {
+            kdSteerBounds(s.t, px.x, px.y, d, lo, hi);
+        } else {
+            lo = max(nlo[s.leaf * KD_MAXD + d], treeF[s.t * KD_TREE_F + d]);
+            hi = min(nhi[s.leaf * KD_MAXD + d], treeF[s.t * KD_TREE_F + 8u + d]);
+        }
+        kdSet(s.lo0, s.lo1, d, lo);
+        kdSet(s.hi0, s.hi1, d, hi);
     }
     return true;
 }
@@ -209,7 +219,7 @@ KDAR_FN bool kdDartStart(uint j, OUT(KdDartStart) s) {
 // Stage 2 with one try (the default, docs/sampler.md "Darts"): the stratum's
 // `planned` darts are its first `planned` Owen-scrambled Sobol points (lds.h),
 // this dart point ddat[j].z, the scramble keyed by (subspace, stratum node
-// within its tree, generation, dimension). Each point alone is uniform in the stratum, so
+// (steered: pixel) within its tree, generation, dimension). Each point alone is uniform in the stratum, so
 // the weight vol/n stays unbiased; together they stratify every dimension
 // and the pair (x, y) as a (0, m, 2)-net. No radius, no distance search.
 // Stage 1 (planned = 0): uniform in the leaf ∩ core. kd_throw_one.comp runs
@@ -221,7 +231,9 @@ KDAR_FN void kdThrowOneTry(uint j) {
     vec4 lo0 = s.lo0, lo1 = s.lo1, hi0 = s.hi0, hi1 = s.hi1;
     uint D = P.ip.x;
     uint part = ddat[j * 4u + 2u];
-    uint local = leaf - tree[tb + KT_NODE_BASE];  // the stratum's node within its tree: the same in any wave
+    // The stratum within its tree (its node, steered its pixel in the sub-image):
+    // the same in any wave.
+    uint local = leaf - tree[tb + (kdSteered() && planned > 0u ? KT_IMG_BASE : KT_NODE_BASE)];
     // The stratum's 7 scramble seeds: two hashes of 4 words each.
     uvec4 sA = uvec4(0u), sB = uvec4(0u);
     if (planned > 0u) {

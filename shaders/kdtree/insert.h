@@ -45,9 +45,9 @@ KDAR_FN void kdWriteValue(uint s, float r, float g, float b, float dep, float vx
 }
 
 // Fill tree t's dart slots: min(K, darts left in this generation) of them.
-// ddat[j] = (leaf or stratum node, KD_D_VALID, the dart's index among the
-// stratum's darts (stage 2; kdThrowDart replaces it by its rejected tries),
-// darts planned for the stratum (stage 2) or 0).
+// ddat[j] = (leaf or stratum node (steered: stratum pixel record), KD_D_VALID,
+// the dart's index among the stratum's darts (stage 2; kdThrowDart replaces it
+// by its rejected tries), darts planned for the stratum (stage 2) or 0).
 KDAR_FN void kdSelect(uint t) {
     uint K = P.ip.w;
     uint tb = t * KD_TREE_U;
@@ -64,7 +64,7 @@ KDAR_FN void kdSelect(uint t) {
             got = got + 1u;
         }
     } else {
-        uint base = tree[tb + KT_NODE_BASE];
+        uint base = kdPlanBase(t);
         // Plan entries q are consecutive and the strata's ends ascend, so after one
         // search the stratum of each next entry is found by walking on (at most the
         // round's entries plus its strata steps): the same k as kdStratumOf(t, q).
@@ -74,8 +74,9 @@ KDAR_FN void kdSelect(uint t) {
             while (nplan[(base + k) * 2u + 1u] <= q) k = k + 1u;
             uint n = kdStratumDarts(t, k);
             ddat[(t * K + got) * 4u] = nplan[(base + k) * 2u];
-            // its part of the stratum (steered generation 2: after generation 1's darts)
-            uint after = kdSteered() && tree[tb + KT_GEN] == 2u ? heapNode[nplan[(base + k) * 2u]] : 0u;
+            // Its part of the stratum (steered generation 2: after generation 1's
+            // darts, which kdGenPlan kept in heapNode).
+            uint after = kdSteered() && tree[tb + KT_GEN] == 2u ? heapNode[base + k] : 0u;
             ddat[(t * K + got) * 4u + 2u] = after + q - (nplan[(base + k) * 2u + 1u] - n);
             ddat[(t * K + got) * 4u + 3u] = n;
             ddat[(t * K + got) * 4u + 1u] = KD_D_VALID;

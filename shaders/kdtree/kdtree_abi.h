@@ -21,11 +21,13 @@
 //   nlink uint[n*4+c]   first child (children are n0, n0+1; KD_NONE = leaf),
 //                       head of the sample list (leaves), sample count of the
 //                       subtree (fakes included), parent (KD_NONE = root)
-//   heapNode uint[n], heapKey float[n]  stage 1: max-heap of leaves, at nodeBase;
-//                       stage 2: heapNode holds per-node sample counts where a
-//                       pass needs them (reconstruction)
-//   nplan uint[n*2+c]   stage 2: the current generation's strata at nodeBase: leaf
-//                       node, end of its darts in the generation (prefix sum)
+//   heapNode uint[n], heapKey float[max(n, p)]  stage 1: max-heap of leaves, at
+//                       nodeBase; stage 2: heapNode holds per-node sample counts
+//                       where a pass needs them (reconstruction), heapKey the
+//                       plan's scratch (as nplan)
+//   nplan uint[max(n, p)*2+c]  stage 2: the current generation's strata at nodeBase:
+//                       leaf node, end of its darts in the generation (prefix
+//                       sum); steered (steer.h), at imgBase: pixel record, end
 //   tree  uint[t*KD_TREE_U+KT_*]   per-tree descriptor; treeF float[t*16+d]: core
 //                       box lo (d), hi (8+d): the subspace itself, without extension
 //   dpos  float[j*8+d], ddat uint[j*4+c], dval float[j*4], daux float[j*4]:
@@ -82,7 +84,7 @@
 #define KT_GEN 15u           // generation of the darts thrown now (stage 1: 0; generation.h)
 #define KT_VIS 25u           // the error metric sees samples of generations < KT_VIS
 #define KT_GEN_END 28u       // own samples done when the current generation ends
-#define KT_PLAN_COUNT 29u    // strata of the current generation (nplan entries at KT_NODE_BASE)
+#define KT_PLAN_COUNT 29u    // strata of the current generation (nplan entries at KT_NODE_BASE; steered at KT_IMG_BASE)
 #define KT_PLAN_NEXT 30u     // darts of the current generation handed out so far
 #define KT_GEN_SIZE 31u      // darts of the current generation
 #define KT_HASH 32u          // KD_FLAG_DIRECT: FNV-1a of the darts' flags, positions and values, in dart order

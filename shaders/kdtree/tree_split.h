@@ -182,12 +182,17 @@ KDAR_FN bool kdSplit(uint t, uint n) {
 // sample's pixel index uint(x · res) is below k (the rule of kdPixelX).
 KDAR_FN float kdPixelPlane(uint k, float res) {
     float p = float(k) / res;
-    for (uint i = 0u; i < 4u; ++i) {  // a few ulps at most: bounded
+    // A few ulps at most: bounded. Each loop stops at its first step that
+    // changes nothing (every later one would change nothing either).
+    for (uint i = 0u; i < 4u; ++i) {
         float below = uintBitsToFloat(floatBitsToUint(p) - 1u);
-        if (below * res >= float(k)) p = below;
+        if (!(below * res >= float(k))) break;
+        p = below;
     }
-    for (uint i = 0u; i < 4u; ++i)
-        if (p * res < float(k)) p = uintBitsToFloat(floatBitsToUint(p) + 1u);
+    for (uint i = 0u; i < 4u; ++i) {
+        if (!(p * res < float(k))) break;
+        p = uintBitsToFloat(floatBitsToUint(p) + 1u);
+    }
     return p;
 }
 
@@ -212,7 +217,7 @@ KDAR_FN void kdPixelSplit(uint t) {
 }
 
 // Initial build of tree t: its root (node base, box set, all initial samples
-// linked) is cut at pixel boundaries in stage 2 (kdPixelSplit), then split
+// linked) is cut at pixel boundaries in unsteered stage 2 (kdPixelSplit), then split
 // breadth-first in node order until no leaf exceeds P.ip.z. Then
 // stage 1 builds its heap (kdBuildHeap), stage 2 plans generation 1 (generation.h).
 KDAR_FN void kdBuild(uint t) {
@@ -232,11 +237,12 @@ KDAR_FN void kdBuild(uint t) {
     nstat[base * 4u + 3u] = 0.0f;
     nstat[base * 4u + 1u] = 0.0f;
     kdLeafError(base, tree[tb + KT_VIS]);
-    if (P.ir.w > 0u) kdPixelSplit(t);  // the pixel grid first: strata are whole pixels
-    // Steered (steer.h): the strata are the pixel cells, one per pixel of the tree.
-    if (P.ir.w == 0u || (P.iq.w & KD_FLAG_STEER) == 0u)
-        for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i)
-            if (kdIsLeaf(i)) kdSplit(t, i);
+    // Stage 2, the pixel grid first: strata are whole pixels. Steered (steer.h),
+    // the strata are the pixels themselves, not nodes: the tree holds only the
+    // stage-1 samples, split by count, for the splat's fallback cells.
+    if (P.ir.w > 0u && (P.iq.w & KD_FLAG_STEER) == 0u) kdPixelSplit(t);
+    for (uint i = base; i < base + tree[tb + KT_NODE_COUNT]; ++i)
+        if (kdIsLeaf(i)) kdSplit(t, i);
     tree[tb + KT_HEAP_COUNT] = 0u;
 }
 
