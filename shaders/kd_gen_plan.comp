@@ -3,8 +3,10 @@
 // (kdtree/generation.h; DESIGN.md §3 stage 2.2). C++ twin:
 // cpu_reference/kdtree/kd_generation.cpp (generationPass); tests:
 // tests/kd_kernels_test.cpp.
-// Invocation t = one tree: it walks its own nodes in order and writes only its
-// plan (nplan at its node base) and descriptor: trees share nothing.
+// Invocation t = one tree: it walks its own strata in order (its leaves, or
+// steered its pixel records in Morton order) and writes only its plan (nplan,
+// heapKey and heapNode at its node base, steered at its pixel-record base, and
+// then its pixels' KD_IMG_STEER words) and descriptor: trees share nothing.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "kdtree/kd_bindings.glsl"

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <stdexcept>
 
 namespace kdar::kd {
 
@@ -42,6 +43,11 @@ std::size_t largestBufferBytes(const WaveCounts& c, uint32_t K) {
 }
 
 void Wave::allocate(const KdParams& p, const std::vector<TreeSpec>& trees) {
+    // Steered strata are pixel records, not nodes (steer.h): only the direct
+    // darts' one-try path handles them (the Poisson tries and the stored insert
+    // would read a node there). The host sets them so (kd_config.h).
+    if ((p.iq.w & KD_FLAG_STEER) != 0u && ((p.iq.w & KD_FLAG_DIRECT) == 0u || p.iq.x != 1u || p.ir.w != 2u))
+        throw std::invalid_argument("kd wave: KD_FLAG_STEER needs KD_FLAG_DIRECT, one try and two generations");
     params = p;
     specs = trees;
     const uint32_t T = uint32_t(trees.size()), K = p.ip.w;

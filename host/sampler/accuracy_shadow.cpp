@@ -234,7 +234,7 @@ void AccuracyShadow::checkPlan(const kd::Wave& w, uint32_t t, Tallies& out) cons
         start = end;
         float lo[8], hi[8];
         stratumBox(w, k, t, n, lo, hi);
-        const Where at{Where::Node, {wave_, subspaceOf_[t], n - base, gen}};
+        const Where at{Where::Node, {wave_, subspaceOf_[t], n - base, gen, steeredWave(w) ? 1u : 0u}};
         const float lc = stratumLog2Vol(w, k, t, n);
         const oracle::Log2Volume v = oracle::log2BoxVolume(lo, hi, P.scale, D);
         addLog2(out[PlanCoreVolume], lc, v.log2vol, v.boundU, at);
@@ -625,12 +625,12 @@ std::string AccuracyShadow::describe(Row r, const Where& at) const {
         case Where::Dim: return fmt::format("D = {}", v[0]);
         case Where::Stage1Node: return fmt::format("stage-1 node {}", v[0]);
         case Where::Subspace: return fmt::format("subspace {}", v[0]);
-        case Where::Node:
+        case Where::Node:  // v[4]: a steered stratum, a pixel of the sub-image (steer.h)
             return r == TreeVolume ? fmt::format("wave {} subspace {} node {}", v[0], v[1], v[2])
-                                   : fmt::format("wave {} subspace {} node {} generation {}", v[0], v[1], v[2], v[3]);
+                                   : fmt::format("wave {} subspace {} {} {} generation {}", v[0], v[1],
+                                                 v[4] ? "pixel stratum" : "node", v[2], v[3]);
         case Where::Sample:
-            return fmt::format("wave {} subspace {} sample {} (generation {}, stratum node {})", v[0], v[1], v[2], v[3],
-                               v[4]);
+            return fmt::format("wave {} subspace {} sample {} (generation {}, stratum {})", v[0], v[1], v[2], v[3], v[4]);
         case Where::Cell: return fmt::format("wave {} subspace {} leaf {} pixel ({}, {})", v[0], v[1], v[2], v[3], v[4]);
         case Where::Record:
             return fmt::format("wave {} subspace {} pixel ({}, {}) {}", v[0], v[1], v[2], v[3],

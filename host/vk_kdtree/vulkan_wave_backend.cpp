@@ -363,7 +363,7 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
             // One invocation per node slot, or steered per pixel record (kd_gen_error.comp).
             const bool steered = (w.params.iq.w & KD_FLAG_STEER) != 0u;
             s.dispatchRange(*s.genError, push, std::uint32_t(steered ? w.sspp.size() : w.nlo.size() / KD_MAXD), s.listLocal);
-            s.rec->barrier("kd_gen_error wrote every leaf's error -> kd_gen_plan reads them");
+            s.rec->barrier("kd_gen_error wrote every stratum's error -> kd_gen_plan reads them");
             s.dispatchRange(*s.genPlan, push, T, s.treeLocal);
             s.rec->barrier("kd_gen_plan wrote plans and descriptors -> the next kd_select");
             s.endStage();

@@ -126,7 +126,7 @@ KDAR_FN uvec2 kdMortonPixel(uint m, uint bx, uint by) {
 
 // Step 2, tree t: opens the next generation. Strata: the leaves that meet the
 // core, in node order (nplan[2i] = node; steered, the pixels whose cells meet
-// it, row by row, nplan[2i] = pixel record). Each gets one dart, the rest go in
+// it, in Morton order, nplan[2i] = pixel record). Each gets one dart, the rest go in
 // proportion to ε · vol(leaf ∩ core) / vol(leaf) by cumulative rounding (no sort,
 // the total is exact; nplan[2i+1] = end of stratum i's darts). With fewer darts
 // than strata (a budget too small to cover its pixels) the first strata get none
@@ -246,12 +246,14 @@ KDAR_FN void kdGenPlan(uint t) {
     uint holes = 0u;
     uint M = N - one * L;  // darts given by the shares
     // Colour 1's darts by its volume (no colour 1 when not steered).
-    uint M1 = colours && L0 < L ? min(M, uint(floor((sv1 / (sv0 + sv1)) * float(M) + 0.5f))) : 0u;
+    PRECISE float m1 = (sv1 / (sv0 + sv1)) * float(M) + 0.5f;  // PRECISE: no fused multiply-add on either side
+    uint M1 = colours && L0 < L ? min(M, uint(floor(m1))) : 0u;
     if (L0 == 0u) M1 = M;
     uint M0 = M - M1;
     // The cumulative rounding starts at a random offset per tree, generation and
     // colour (keyed by them, never by a value: unbiased as before), so that no
     // fixed pattern of the remainders lines up with the image over the seeds.
+    // Steered or not: the unsteered generations round the same way.
     float off0 = rngFloat(P.ip.y, tree[tb + KT_SUBSPACE], g, RNG_PLAN);
     float off1 = rngFloat(P.ip.y, tree[tb + KT_SUBSPACE], g, RNG_PLAN + 1u);
     PRECISE float cum0 = 0.0f, cum1 = 0.0f;
@@ -264,12 +266,14 @@ KDAR_FN void kdGenPlan(uint t) {
         if (c1) {
             cum1 = cum1 + sh;
             seen1 = seen1 + 1u;
-            C = seen1 == L - L0 ? M1 : min(M1, uint(floor((cum1 / total1) * float(M1) + off1)));
+            PRECISE float x = (cum1 / total1) * float(M1) + off1;
+            C = seen1 == L - L0 ? M1 : min(M1, uint(floor(x)));
             prevC = prev1;
         } else {
             cum0 = cum0 + sh;
             seen0 = seen0 + 1u;
-            C = seen0 == L0 ? M0 : min(M0, uint(floor((cum0 / total0) * float(M0) + off0)));
+            PRECISE float x = (cum0 / total0) * float(M0) + off0;
+            C = seen0 == L0 ? M0 : min(M0, uint(floor(x)));
             prevC = prev0;
         }
         if (C < prevC) C = prevC;

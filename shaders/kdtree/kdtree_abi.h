@@ -21,10 +21,11 @@
 //   nlink uint[n*4+c]   first child (children are n0, n0+1; KD_NONE = leaf),
 //                       head of the sample list (leaves), sample count of the
 //                       subtree (fakes included), parent (KD_NONE = root)
-//   heapNode uint[n], heapKey float[max(n, p)]  stage 1: max-heap of leaves, at
-//                       nodeBase; stage 2: heapNode holds per-node sample counts
-//                       where a pass needs them (reconstruction), heapKey the
-//                       plan's scratch (as nplan)
+//   heapNode uint[max(n, p)], heapKey float[max(n, p)]  stage 1: max-heap of
+//                       leaves, at nodeBase; stage 2: heapNode holds per-node
+//                       sample counts where a pass needs them (reconstruction)
+//                       and, steered, each stratum's generation-1 darts (as
+//                       nplan), heapKey the plan's scratch (as nplan)
 //   nplan uint[max(n, p)*2+c]  stage 2: the current generation's strata at nodeBase:
 //                       leaf node, end of its darts in the generation (prefix
 //                       sum); steered (steer.h), at imgBase: pixel record, end
