@@ -626,6 +626,42 @@ TEST(PbrtMaterials, TexturedRoughnessIsATextureOfAlpha) {
     EXPECT_LT(matched.roughnessTexture, 0);
 }
 
+// A textured uroughness ≠ vroughness on a conductor or a dielectric stays two
+// textures of alpha (u's in roughnessTexture, v's in vRoughnessTexture), each
+// remapped, nothing averaged or recorded where no value is clamped; equal ones
+// are one; a coat's pair is still averaged (the test above).
+TEST(PbrtMaterials, ATexturedRoughnessPairStaysTwoAlphasOnConductorsAndDielectrics) {
+    const std::string tex = "Texture \"r\" \"float\" \"constant\" \"float value\" 0.25\n"
+                            "Texture \"c\" \"float\" \"checkerboard\" \"float tex1\" 0.01 \"float tex2\" 0.04\n";
+    for (const char* type : {"conductor", "dielectric"}) {
+        Scene s;
+        Material m = materialOf(tex + "Material \"" + type + "\" \"texture uroughness\" \"r\" \"texture vroughness\" \"c\"", &s);
+        ASSERT_GE(m.roughnessTexture, 0) << type;
+        ASSERT_GE(m.vRoughnessTexture, 0) << type;
+        const Texture& u = s.textures.at(size_t(m.roughnessTexture));
+        const Texture& v = s.textures.at(size_t(m.vRoughnessTexture));
+        ASSERT_EQ(u.kind, TextureKind::Sqrt);
+        ASSERT_EQ(v.kind, TextureKind::Sqrt);
+        EXPECT_EQ(s.textures.at(size_t(u.a)).name, "r");
+        EXPECT_EQ(s.textures.at(size_t(v.a)).name, "c");
+        EXPECT_FALSE(m.smooth) << "decided per hit";
+        EXPECT_TRUE(s.approximations.empty()) << type << ": " << s.approximations.front();
+        // A number beside a texture is a constant texture of it.
+        Material n = materialOf(tex + "Material \"" + type + "\" \"texture uroughness\" \"c\" \"float vroughness\" 0.09", &s);
+        ASSERT_GE(n.vRoughnessTexture, 0) << type;
+        EXPECT_EQ(s.textures.at(size_t(s.textures.at(size_t(n.vRoughnessTexture)).a)).value.x, 0.09f);
+        EXPECT_TRUE(s.approximations.empty()) << type << ": " << s.approximations.front();
+        Material same = materialOf(tex + "Material \"" + type + "\" \"texture uroughness\" \"r\" \"texture vroughness\" \"r\"", &s);
+        EXPECT_GE(same.roughnessTexture, 0);
+        EXPECT_LT(same.vRoughnessTexture, 0) << type << ": the same texture twice is isotropic";
+    }
+    // One alpha of the pair below the lobe's least (u 0: alpha 0) where the other is rough: raised, recorded.
+    Scene low;
+    materialOf("Texture \"z\" \"float\" \"constant\" \"float value\" 0\n"
+               "Material \"conductor\" \"texture uroughness\" \"z\" \"float vroughness\" 0.09", &low);
+    EXPECT_TRUE(hasApproximation(low, "is raised to it where the other is not")) << (low.approximations.empty() ? "" : low.approximations.front());
+}
+
 // A conductor's reflectance and a mix's amount as textures.
 TEST(PbrtMaterials, ConductorReflectanceAndMixAmountTakeTextures) {
     Scene s;

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <complex>
 #include <random>
@@ -222,6 +224,37 @@ TEST(TracerAnisotropic, TheLobeFollowsTheSurfacesDpdu) {
         ASSERT_GT(sum, 0.0);
         EXPECT_LT(turnedDiff, 1e-4 * sum);   // rounding only: the same samples of the same lobe
         EXPECT_GT(swappedDiff, 0.2 * sum);  // the highlight stretched the other way
+    }
+}
+
+// A textured pair is the same lobe per hit: constant textures of u and v
+// render the bits of the given pair (both tracers), which is not the lobe of
+// their average (what a textured pair was before: scene-format.md).
+TEST(TracerAnisotropic, ATexturedPairIsTheGivenPairPerHit) {
+    const std::string head =
+        "LookAt 0 0 3  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 40\n"
+        "Film \"rgb\" \"integer xresolution\" 24 \"integer yresolution\" 24 \"string filename\" \"a.exr\"\n"
+        "WorldBegin\nLightSource \"point\" \"point3 from\" [0.4 0.3 1.2] \"rgb I\" [3 3 3]\n"
+        "Texture \"u\" \"float\" \"constant\" \"float value\" 0.4\n"
+        "Texture \"v\" \"float\" \"constant\" \"float value\" 0.03\n";
+    const std::string quad =
+        "\nShape \"trianglemesh\" \"point3 P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] \"integer indices\" [0 1 2 0 2 3] "
+        "\"point2 uv\" [0 0  1 0  1 1  0 1]\n";
+    const std::string material = "Material \"conductor\" \"rgb reflectance\" [0.9 0.8 0.7] \"bool remaproughness\" false ";
+    for (TracerKind tracer : {TracerKind::Embree, TracerKind::Shared}) {
+        const auto render = [&](const std::string& text) {
+            return test::renderSceneText(text, "aniso.pbrt", 24, 24, 8, tracer, 4).image.rgb;
+        };
+        const std::vector<float> given = render(head + material + "\"float uroughness\" 0.4 \"float vroughness\" 0.03" + quad);
+        const std::vector<float> textured = render(head + material + "\"texture uroughness\" \"u\" \"texture vroughness\" \"v\"" + quad);
+        const std::vector<float> averaged = render(head + material + "\"float roughness\" 0.215" + quad);
+        ASSERT_EQ(given.size(), textured.size());
+        EXPECT_EQ(std::memcmp(given.data(), textured.data(), given.size() * sizeof(float)), 0)
+            << "a constant textured pair is the given pair";
+        double sum = 0.0, diff = 0.0;
+        for (size_t i = 0; i < given.size(); ++i) sum += given[i], diff += std::fabs(double(averaged[i]) - given[i]);
+        ASSERT_GT(sum, 0.0);
+        EXPECT_GT(diff, 0.1 * sum) << "the pair is not its average";
     }
 }
 

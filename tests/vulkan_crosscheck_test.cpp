@@ -226,7 +226,7 @@ TEST(VulkanCrosscheckCli, APathTracedSceneIsBitIdentical) {
                "AttributeBegin\n Translate -1.5 1.3 0.6\n Material \"diffuse\" \"texture reflectance\" \"sph\" "
                "\"texture displacement\" \"gs\"\n Shape \"sphere\" \"float radius\" 0.3\nAttributeEnd\n"
                "AttributeBegin\n Translate 1.5 1.3 0.6\n Material \"conductor\" \"texture reflectance\" \"dm\" "
-               "\"texture roughness\" \"wind\"\n Shape \"sphere\" \"float radius\" 0.3\nAttributeEnd\n"
+               "\"texture uroughness\" \"wind\" \"float vroughness\" 0.05\n Shape \"sphere\" \"float radius\" 0.3\nAttributeEnd\n"
                "AttributeBegin\n Translate 0 1.4 1.2\n Material \"coateddiffuse\" \"texture reflectance\" \"marb\" "
                "\"texture thickness\" \"fb\" \"rgb albedo\" [0.3 0.4 0.5]\n"
                " Shape \"sphere\" \"float radius\" 0.25\nAttributeEnd\n"

@@ -127,8 +127,12 @@ bool sameFloatTexture(const std::vector<Texture>& textures, int a, int b) {
 }
 
 // The texture of alpha for a textured roughness (see roughnessParam), or -1
-// when none of prefix's roughness parameters is a texture.
-int texturedRoughness(Context& ctx, ParamList& params, const SourceLoc& at, const std::string& prefix) {
+// when none of prefix's roughness parameters is a texture. With `vTexture`
+// (a material whose lobe can be anisotropic), a uroughness ≠ vroughness pair
+// stays two textures: u's alpha returned, v's in *vTexture (else -1).
+int texturedRoughness(Context& ctx, ParamList& params, const SourceLoc& at, const std::string& prefix,
+                      int* vTexture = nullptr) {
+    if (vTexture) *vTexture = -1;
     const std::string rName = prefix + "roughness", uName = prefix + "uroughness", vName = prefix + "vroughness";
     if (!isTextureParam(params, rName) && !isTextureParam(params, uName) && !isTextureParam(params, vName)) return -1;
     const std::string first = isTextureParam(params, rName) ? rName : isTextureParam(params, uName) ? uName : vName;
@@ -136,33 +140,57 @@ int texturedRoughness(Context& ctx, ParamList& params, const SourceLoc& at, cons
     const int r = textureOperand(ctx, params, rName, true, 0.0f, at);
     const int u = params.has(uName) ? textureOperand(ctx, params, uName, true, 0.0f, at) : r;
     const int v = params.has(vName) ? textureOperand(ctx, params, vName, true, 0.0f, at) : r;
+    const bool pair = !sameFloatTexture(ctx.scene.textures, u, v);
     int rough = u;
-    if (!sameFloatTexture(ctx.scene.textures, u, v)) {
+    if (pair && !vTexture) {
         ctx.approximate(params.where(uName, at),
                         params.context() + ": anisotropic " + prefix + "roughness averaged to an isotropic one");
         rough = derivedFloatTexture(ctx, TextureKind::Mix, u, v, floatConstantTexture(ctx, 0.5f));
     }
-    // A roughness the parser can tell is negative is the float parameter's error.
-    if (const auto raw = textureValues(ctx.scene.textures, rough))
-        for (float r : *raw)
-            if (!(r >= 0.0f))
-                fail(tAt, fmt::format("{}: {}roughness must be >= 0 (the texture takes {:g})", params.context(), prefix,
-                                      double(r)));
-    const int alpha = params.getBool("remaproughness", true) ? derivedFloatTexture(ctx, TextureKind::Sqrt, rough) : rough;
-    checkTextureSize(ctx, alpha, tAt, params.context() + " (its " + prefix + "roughness, remapped and averaged)");
-    const auto values = textureValues(ctx.scene.textures, alpha);
-    if (!values) {
-        ctx.approximate(tAt, fmt::format("{}: textured {}roughness: where its alpha is above 1 it is clamped to 1 "
-                                         "(kdar's microfacet lobe; below {:g} a perfect specular lobe, as pbrt's)",
-                                         params.context(), prefix, kSmoothRoughnessAlpha));
+    // Each roughness texture's alpha (pbrt's remap a texture op), its negative
+    // values the float parameter's error, its clamps recorded.
+    const auto alphaOf = [&](int r, const std::string& name) {
+        if (const auto raw = textureValues(ctx.scene.textures, r))
+            for (float x : *raw)
+                if (!(x >= 0.0f))
+                    fail(tAt, fmt::format("{}: {} must be >= 0 (the texture takes {:g})", params.context(), name,
+                                          double(x)));
+        const int alpha = params.getBool("remaproughness", true) ? derivedFloatTexture(ctx, TextureKind::Sqrt, r) : r;
+        checkTextureSize(ctx, alpha, tAt,
+                         params.context() + " (its " + name + (pair && !vTexture ? ", remapped and averaged)" : ", remapped)"));
+        const auto values = textureValues(ctx.scene.textures, alpha);
+        if (!values) {
+            ctx.approximate(tAt, fmt::format("{}: textured {}: where its alpha is above 1 it is clamped to 1 "
+                                             "(kdar's microfacet lobe; below {:g} a perfect specular lobe, as pbrt's{})",
+                                             params.context(), name, kSmoothRoughnessAlpha,
+                                             pair && vTexture ? "; one alpha of the pair below it takes it while "
+                                                                "the other is above" : ""));
+            return alpha;
+        }
+        for (float a : *values)  // the values it takes: each clamp named, as a given roughness's
+            if (a > 1.0f)
+                ctx.approximate(tAt, fmt::format("{}: textured {} alpha {:g} clamped to 1 (kdar's microfacet "
+                                                 "lobe is no wider)",
+                                                 params.context(), name, a));
         return alpha;
+    };
+    if (!(pair && vTexture)) return alphaOf(rough, prefix + "roughness");
+    // The anisotropic lobe's two alphas, per hit (shaders/tracer/hit_material.h).
+    *vTexture = alphaOf(v, vName);
+    const int uAlpha = alphaOf(u, uName);
+    // As a given pair's (roughnessParam): one alpha below the lobe's least while
+    // the other is not smooth takes the least, recorded where the values tell.
+    const auto uv = textureValues(ctx.scene.textures, uAlpha), vv = textureValues(ctx.scene.textures, *vTexture);
+    if (uv && vv && !uv->empty() && !vv->empty()) {
+        const auto [uLo, uHi] = std::minmax_element(uv->begin(), uv->end());
+        const auto [vLo, vHi] = std::minmax_element(vv->begin(), vv->end());
+        if ((*uLo < kMinRoughnessAlpha && *vHi >= kSmoothRoughnessAlpha) ||
+            (*vLo < kMinRoughnessAlpha && *uHi >= kSmoothRoughnessAlpha))
+            ctx.approximate(tAt, fmt::format("{}: textured {}roughness: an alpha below {:g} is raised to it where the "
+                                             "other is not (kdar's anisotropic lobe is no narrower along one axis)",
+                                             params.context(), prefix, kMinRoughnessAlpha));
     }
-    for (float a : *values)  // the values it takes: each clamp named, as a given roughness's
-        if (a > 1.0f)
-            ctx.approximate(tAt, fmt::format("{}: textured {}roughness alpha {:g} clamped to 1 (kdar's microfacet "
-                                             "lobe is no wider)",
-                                             params.context(), prefix, a));
-    return alpha;
+    return uAlpha;
 }
 
 // pbrt's roughness handling: "roughness", or "uroughness"/"vroughness" (averaged
@@ -177,9 +205,9 @@ int texturedRoughness(Context& ctx, ParamList& params, const SourceLoc& at, cons
 // trShadingMaterial, by the same rules); the clamps are recorded unless every
 // value the texture can take is free of them.
 float roughnessParam(Context& ctx, ParamList& params, const SourceLoc& at, bool* smooth, const std::string& prefix,
-                     int* texture, float* alphaV = nullptr) {
+                     int* texture, float* alphaV = nullptr, int* vTexture = nullptr) {
     if (alphaV) *alphaV = -1.0f;
-    *texture = texturedRoughness(ctx, params, at, prefix);
+    *texture = texturedRoughness(ctx, params, at, prefix, vTexture);
     if (*texture >= 0) {
         *smooth = false;
         return 0.0f;
@@ -423,7 +451,8 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
         m.kind = MaterialKind::Conductor;
         m.reflectance = glm::vec3(0.0f);
         conductorIndex(ctx, params, at, m, "");
-        m.roughness = roughnessParam(ctx, params, at, &m.smooth, "", &m.roughnessTexture, &m.vRoughness);
+        m.roughness =
+            roughnessParam(ctx, params, at, &m.smooth, "", &m.roughnessTexture, &m.vRoughness, &m.vRoughnessTexture);
     } else if (type == "coateddiffuse") {
         m.kind = MaterialKind::CoatedDiffuse;
         m.reflectance = reflectanceOrTexture(ctx, params, "reflectance", glm::vec3(0.5f), at, m.reflectanceTexture);
@@ -448,9 +477,10 @@ int addMaterial(Context& ctx, const std::string& type, ParamList& params, const 
         m.kind = MaterialKind::Dielectric;
         m.reflectance = glm::vec3(0.0f);
         m.ior = dielectricIor(ctx, params, at, "eta", kIorRange, m.iorRgb);
-        m.roughness = roughnessParam(ctx, params, at, &m.smooth, "", &m.roughnessTexture, &m.vRoughness);
+        m.roughness =
+            roughnessParam(ctx, params, at, &m.smooth, "", &m.roughnessTexture, &m.vRoughness, &m.vRoughnessTexture);
         // An index-matched interface only passes light on (pbrt: specular at eta 1).
-        if (m.iorRgb == glm::vec3(1.0f)) m.smooth = true, m.roughnessTexture = -1;
+        if (m.iorRgb == glm::vec3(1.0f)) m.smooth = true, m.roughnessTexture = -1, m.vRoughnessTexture = -1;
         m.specular = fresnelNormalIncidence(m.iorRgb, glm::vec3(0.0f));
     } else if (type == "coatedconductor") {
         // pbrt-v4's CoatedConductorMaterial: the conductor's index is relative

@@ -164,6 +164,10 @@ struct Material {
     // tracer decides smoothness and clamps per hit); of a mix's amount.
     int reflectanceTexture = -1, transmittanceTexture = -1;
     int roughnessTexture = -1, baseRoughnessTexture = -1;
+    // A conductor's or dielectric's vroughness alpha where its roughness is
+    // textured and uroughness ≠ vroughness (roughnessTexture is then u's): the
+    // anisotropic lobe, per hit.
+    int vRoughnessTexture = -1;
     int displacementTexture = -1;  // pbrt's "displacement": bump mapping
     // pbrt's "normalmap": an RGB image texture (linear, repeat, no clamp) whose
     // 2·rgb − 1 is the shading normal in the frame (dpdu, n); it wins over a displacement.

@@ -329,7 +329,7 @@ GpuScene buildGpuScene(const Scene& scene, const RenderSpace& space, int width, 
         g.tex = glm::uvec4(program(m.reflectanceTexture), program(m.transmittanceTexture));
         g.tex2 = glm::uvec4(program(alphaOrAmount), program(m.baseRoughnessTexture));
         g.tex3 = glm::uvec4(program(m.displacementTexture), program(m.normalMapTexture));
-        g.tex4 = glm::uvec4(program(m.thicknessTexture), 0u, 0u);
+        g.tex4 = glm::uvec4(program(m.thicknessTexture), program(m.vRoughnessTexture));
         out.materials.push_back(g);
     }
     if (out.materials.empty()) out.materials.push_back(toGpuMaterial(Material{}));

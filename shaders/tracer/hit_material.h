@@ -65,15 +65,18 @@ KDAR_FN float trClampAlpha(float a) { return a > TR_MIN_ALPHA ? min(a, 1.0f) : T
 // trClampAlpha.
 KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, vec3 ng, float time) {
     GpuMaterial mat = kdarMaterials[m];
-    if (mat.tex.y == 0u && mat.tex.w == 0u && mat.tex2.y == 0u && mat.tex2.w == 0u && mat.tex4.y == 0u) return mat;
+    if (mat.tex.y == 0u && mat.tex.w == 0u && mat.tex2.y == 0u && mat.tex2.w == 0u && mat.tex4.y == 0u &&
+        mat.tex4.w == 0u)
+        return mat;
     TrTexCtx at = trTexCtx(trSurfaceUv(hit, p, time), p, ng);
     // The material's programs in turn through one call (the kernels inline
     // every call site of the texture code): 0 reflectance, 1 transmittance,
-    // 2 the lobe's alpha, 3 a coated conductor's base alpha, 4 a coat's thickness.
-    vec3 value[5];
-    KDAR_DONT_UNROLL for (uint i = 0u; i < 5u; i = i + 1u) {
-        uint first = i == 0u ? mat.tex.x : (i == 1u ? mat.tex.z : (i == 2u ? mat.tex2.x : (i == 3u ? mat.tex2.z : mat.tex4.x)));
-        uint count = i == 0u ? mat.tex.y : (i == 1u ? mat.tex.w : (i == 2u ? mat.tex2.y : (i == 3u ? mat.tex2.w : mat.tex4.y)));
+    // 2 the lobe's alpha, 3 a coated conductor's base alpha, 4 a coat's
+    // thickness, 5 the anisotropic lobe's vroughness alpha.
+    vec3 value[6];
+    KDAR_DONT_UNROLL for (uint i = 0u; i < 6u; i = i + 1u) {
+        uint first = i == 0u ? mat.tex.x : (i == 1u ? mat.tex.z : (i == 2u ? mat.tex2.x : (i == 3u ? mat.tex2.z : (i == 4u ? mat.tex4.x : mat.tex4.z))));
+        uint count = i == 0u ? mat.tex.y : (i == 1u ? mat.tex.w : (i == 2u ? mat.tex2.y : (i == 3u ? mat.tex2.w : (i == 4u ? mat.tex4.y : mat.tex4.w))));
         value[i] = count != 0u ? trEvalTexture(first, count, at, true) : vec3(0.0f, 0.0f, 0.0f);
     }
     bool conductor = mat.kind.x == TR_MAT_CONDUCTOR || mat.kind.x == TR_MAT_COATED_CONDUCTOR;
@@ -106,6 +109,16 @@ KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, vec3 ng, float 
         PRECISE float a = value[2].x;
         bool isSmooth = trAlphaIsSmooth(a);
         mat.specular.w = layered && isSmooth ? 0.0f : trClampAlpha(a);
+        // A textured pair (tex4.zw: conductor, dielectric): the lobe along the
+        // tangent takes a, across it b, as the host sets constant ones
+        // (gpu_scene.cpp toGpuMaterial): smooth when both are (pbrt-v4's
+        // EffectivelySmooth), each clamped alike, isotropic when they then agree.
+        if (mat.tex4.w != 0u) {
+            PRECISE float b = value[5].x;
+            isSmooth = isSmooth && trAlphaIsSmooth(b);
+            PRECISE float cb = trClampAlpha(b);
+            mat.aniso = vec4(mat.aniso.x, mat.aniso.y, mat.aniso.z, cb == mat.specular.w ? 0.0f : cb);
+        }
         if (!layered) mat.kind.y = isSmooth ? 1u : 0u;
     }
     if (mat.tex2.w != 0u) {  // a coated conductor's base alpha

@@ -153,7 +153,9 @@ struct GpuMaterial {
                     // Henyey–Greenstein asymmetry g in [−0.99, 0.99]
     uvec4 tex3;     // x, y: the displacement's texture program (bump mapping); z, w: the
                     // normal map's (shading.h trPerturbedNormal; 0 ops: none)
-    uvec4 tex4;     // x, y: a coated material's thickness program (k.w at each hit); z, w unused
+    uvec4 tex4;     // x, y: a coated material's thickness program (k.w at each hit); z, w: a
+                    // conductor's or dielectric's vroughness alpha (aniso.w at each hit, with
+                    // tex2.xy u's: the anisotropic lobe of a textured pair)
     vec4 aniso;     // conductor, dielectric: w the GGX alpha along n × tangent where it differs from
                     // specular.w's (anisotropic; 0: isotropic); xyz the hit's unit shading tangent, along
                     // which specular.w applies (0 in the buffer: the shading loop fills it in, bsdf.h)
