@@ -240,7 +240,7 @@ KDAR_FN void kdThrowOneTry(uint j) {
         // Steered: one sequence per stratum over both generations (steer.h).
         uint key = RNG_LDS + (kdSteered() ? 1u : tree[tb + KT_GEN]) * 8u;
         sA = pcg4d(uvec4(P.ip.y, stream, local, key));
-        sB = pcg4d(uvec4(P.ip.y, stream, local, key + 1u));
+        if (D > 4u) sB = pcg4d(uvec4(P.ip.y, stream, local, key + 1u));  // dimensions 4..6 only
     }
     for (uint d = 0u; d < KD_MAXD; ++d) {
         float c = 0.0f;
