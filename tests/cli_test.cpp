@@ -161,6 +161,10 @@ TEST_F(Cli, CountAndThresholdOptionsSayWhatTheyWant) {
         {"bench --grid --scenes " + scene + " --spp-list 4,x", "'x' is not a whole number"},
         {"bench --grid --scenes " + scene + " --ref-spp 0", "must be at least 1, not 0"},
         {"render " + scene + " --outlier-tau -1 -o " + p("tau.exr"), "must be above 0, not -1"},
+        {"render " + scene + " --seed -1 -o " + p("seed.exr"), "must be a whole number in 0..4294967295, not -1"},
+        {"render " + scene + " --seed 4294967296 -o " + p("seed.exr"), "in 0..4294967295, not 4294967296"},
+        {"bench --samplers " + scene + " --sizes 16x12 --seed x", "in 0..4294967295, not x"},
+        {"reference " + scene + " --res 8x6 --seed 1e3", "in 0..4294967295, not 1e3"},
     };
     for (const auto& c : cases) {
         CliRun r = cli(c.args);

@@ -37,4 +37,19 @@ inline CLI::Validator aboveZero() {
         "NUMBER>0");
 }
 
+// A 32-bit seed: a whole number in 0..4294967295 (CLI11 alone says only
+// "Could not convert" for -1 or 2^32).
+inline CLI::Validator seed32() {
+    return CLI::Validator(
+        [](std::string& v) -> std::string {
+            errno = 0;
+            char* end = nullptr;
+            const long long n = std::strtoll(v.c_str(), &end, 10);
+            if (v.empty() || *end != '\0' || errno != 0 || n < 0 || n > 4294967295LL)
+                return "must be a whole number in 0..4294967295, not " + v;
+            return "";
+        },
+        "UINT32");
+}
+
 }  // namespace kdar::cli

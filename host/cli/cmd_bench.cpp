@@ -470,7 +470,7 @@ Runner addBenchCommand(CLI::App& app) {
     cmd->add_option("scene", o->scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
     cmd->add_option("--sizes", o->sizes, "comma-separated image sizes WIDTHxHEIGHT")->capture_default_str();
     cmd->add_option("--spp", o->spp, "samples per pixel (default: the scene's)")->check(cli::atLeastOne());
-    cmd->add_option("--seed", o->seed, "random seed");
+    cmd->add_option("--seed", o->seed, "random seed, 0..4294967295")->check(cli::seed32());
     cmd->add_option("--threads", o->threads, "CPU worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
     cmd->add_option("--vulkan-device", o->vulkanDevice, "lavapipe|gpu|auto")
         ->check(CLI::IsMember({"lavapipe", "gpu", "auto"}))

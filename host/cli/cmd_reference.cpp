@@ -11,6 +11,7 @@
 // scripts can write `ref=$(kdar reference scene.pbrt --res 160x120)`.
 #include <fmt/format.h>
 
+#include "cli/checks.h"
 #include "cli/commands.h"
 #include "cli/reference_cache.h"
 
@@ -34,6 +35,7 @@ Runner addReferenceCommand(CLI::App& app) {
     cmd->add_option("--res", o->resolution, "WIDTHxHEIGHT (default: the scene's Film)");
     cmd->add_option("--spp", o->spp, "samples per pixel")->capture_default_str();
     cmd->add_option("--seed", o->seed, "scramble seed, 0..4294967295 (keep it apart from the measured renders' seeds)")
+        ->check(seed32())
         ->capture_default_str();
     cmd->add_option("--threads", o->threads, "CPU worker threads (0 = all cores)");
     cmd->add_option("-o,--output", o->output, "write here instead of the cache");

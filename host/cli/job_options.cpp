@@ -34,7 +34,7 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("scene", o.scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
     cmd.add_option("--res", o.resolution, "resolution WIDTHxHEIGHT, overrides the scene");
     cmd.add_option("--spp", o.spp, "samples per pixel, overrides the scene");
-    cmd.add_option("--seed", o.settings.seed, "random seed, 0..4294967295")->type_name("UINT32");
+    cmd.add_option("--seed", o.settings.seed, "random seed, 0..4294967295")->check(cli::seed32());
     cmd.add_option("--threads", o.settings.threads, "CPU worker threads (0 = all cores)")
         ->check(CLI::Range(0, 4096));  // a range the message can print (NonNegativeNumber prints DBL_MAX)
     cmd.add_option("--device", o.device,
