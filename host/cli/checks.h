@@ -10,14 +10,20 @@
 
 namespace kdar::cli {
 
+// v as a whole number in long long's range (false: not one).
+inline bool wholeNumber(const std::string& v, long long& n) {
+    errno = 0;
+    char* end = nullptr;
+    n = std::strtoll(v.c_str(), &end, 10);
+    return !v.empty() && *end == '\0' && errno == 0;
+}
+
 // A whole number of at least 1 (samples per pixel, spp lists, reference spp).
 inline CLI::Validator atLeastOne() {
     return CLI::Validator(
         [](std::string& v) -> std::string {
-            errno = 0;
-            char* end = nullptr;
-            const long long n = std::strtoll(v.c_str(), &end, 10);
-            if (v.empty() || *end != '\0' || errno != 0) return "'" + v + "' is not a whole number";
+            long long n = 0;
+            if (!wholeNumber(v, n)) return "'" + v + "' is not a whole number";
             if (n < 1) return "must be at least 1, not " + v;
             return "";
         },
@@ -42,11 +48,8 @@ inline CLI::Validator aboveZero() {
 inline CLI::Validator seed32() {
     return CLI::Validator(
         [](std::string& v) -> std::string {
-            errno = 0;
-            char* end = nullptr;
-            const long long n = std::strtoll(v.c_str(), &end, 10);
-            if (v.empty() || *end != '\0' || errno != 0 || n < 0 || n > 4294967295LL)
-                return "must be a whole number in 0..4294967295, not " + v;
+            long long n = 0;
+            if (!wholeNumber(v, n) || n < 0 || n > 4294967295LL) return "must be a whole number in 0..4294967295, not " + v;
             return "";
         },
         "UINT32");
