@@ -286,7 +286,7 @@ void AccuracyShadow::checkGeneration(const kd::Wave& w, uint32_t t, Tallies& out
         // Weight (insert.h): (kdCorePixelVolume / n) · share: per dimension a
         // difference, a scaling by W or H and a product; then / n, · share, share itself.
         // Steered (steer.h): every dart weighs 1 until the splat; no rounding.
-        if ((P.iq.w & KD_FLAG_STEER) != 0u) out[DartWeight].add(w.saux[size_t(s) * 4 + 3], 1.0, 1.0, kFlush, at);
+        if (steeredWave(w)) out[DartWeight].add(w.saux[size_t(s) * 4 + 3], 1.0, 1.0, kFlush, at);
         else out[DartWeight].add(w.saux[size_t(s) * 4 + 3], share * vol / double(darts), 3.0 * D + 5.0, kFlush, at);
         // With Poisson tries, the part it was drawn in (dart.h kdStratumPart): its
         // true volume against vol / n. One try places scrambled Sobol points over
@@ -331,7 +331,7 @@ void AccuracyShadow::afterGenerationPass(const kd::Wave& w, uint32_t t) {
     // Steered, generation 1 goes by volume alone and generation 2 by the
     // neighbours' contrast (steer.h: exact min / max, one division, one log2),
     // not Eq. 5–8: no leaf error is computed, none to check.
-    if ((w.params.iq.w & KD_FLAG_STEER) == 0u)
+    if (!steeredWave(w))
         checkLeafErrors(w, t, w.field(t, KT_VIS), PlanLeafError, PlanFt, Where::Node, local);
     checkPlan(w, t, local);
     merge(local);
@@ -377,7 +377,7 @@ void AccuracyShadow::checkSplat(const kd::Wave& w) {
             // their error the one that planned their generation 2 (both added
             // below). `own` is kdSplatPixel's test: a finite dart (weight 1 each)
             // and no underflow of vol / n in kdSteerNormalise.
-            const bool steered = (w.params.iq.w & KD_FLAG_STEER) != 0u;
+            const bool steered = steeredWave(w);
             std::vector<uint8_t> own(size_t(pw) * ph, 0);
             std::vector<float> vol(steered ? size_t(pw) * ph : 0);
             for (uint32_t p = 0; p < vol.size(); ++p) {

@@ -150,7 +150,7 @@ KDAR_FN void kdGenPlan(uint t) {
     // record; each stratum continues its Sobol sequence after generation 1's
     // darts (insert.h kdSelect).
     bool steered = kdSteered();
-    uint count = steered ? tree[tb + KT_PW] * tree[tb + KT_PH] : tree[tb + KT_NODE_COUNT];
+    uint count = tree[tb + KT_NODE_COUNT];
     PRECISE float lother = steered ? kdSteerLog2VolOther(t) : 0.0f;
     // Steered, the pixels in Morton order (kdMortonPixel), so that the
     // cumulative rounding below spreads its remainders over the image in 2D
@@ -163,16 +163,17 @@ KDAR_FN void kdGenPlan(uint t) {
     }
     for (uint m = 0u; m < count; ++m) {
         uint r = m;
+        uvec2 p = uvec2(0u);  // steered: the image pixel of stratum r
         if (steered) {
-            uvec2 q = kdMortonPixel(m, bx, by);
+            uvec2 q = kdMortonPixel(m, bx, by);  // in the sub-image
             if (q.x >= tree[tb + KT_PW] || q.y >= tree[tb + KT_PH]) continue;
             r = q.y * tree[tb + KT_PW] + q.x;
+            p = uvec2(tree[tb + KT_PX0] + q.x, tree[tb + KT_PY0] + q.y);
         }
         uint i = base + r;  // the node, or the pixel record
         PRECISE float lc, l;
         bool c1 = false;
         if (steered) {
-            uvec2 p = kdSteerPixel(t, r);
             lc = kdSteerLog2VolWith(t, p.x, p.y, lother);
             l = 0.0f;
             if (g == 2u && lc > KD_LOG2_ZERO) {  // contrast (steer.h kdSteerError) × volume
