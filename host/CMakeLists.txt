@@ -51,7 +51,7 @@ set_target_properties(kdar PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
 # tests/cli_reference_test.cpp fails for a header in shaders/tracer/ that is
 # not listed here).
 set(KDAR_TRACER_HEADERS)
-foreach(h alpha bsdf bvh_traverse camera env_light envmap hit_material intersect layered lens motion noise ray scene_abi shading shape_uv surface texture tmath)
+foreach(h alpha bsdf bvh_traverse camera env_light envmap features hit_material intersect layered lens motion noise ray scene_abi shading shape_uv surface texture tmath)
   list(APPEND KDAR_TRACER_HEADERS ${PROJECT_SOURCE_DIR}/shaders/tracer/${h}.h)
 endforeach()
 set(KDAR_PIXEL_SOURCES

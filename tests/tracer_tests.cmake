@@ -21,4 +21,5 @@ target_sources(kdar_tests PRIVATE
   camera_spherical_test.cpp
   camera_realistic_test.cpp
   tracer_layered_test.cpp
+  trace_features_test.cpp
 )

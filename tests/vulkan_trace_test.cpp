@@ -20,6 +20,7 @@
 #include "tracer/gpu_scene.h"
 #include "tracer/scene_integrand.h"
 #include "tracer/synthetic_scene.h"
+#include "tracer/trace_features.h"
 #include "vk/message_log.h"
 #include "vk_trace/vulkan_trace_path.h"
 #include "vulkan_fixture.h"
@@ -206,6 +207,44 @@ TEST_F(VulkanTest, TraceRadianceOnlyMatchesTheCppTracerWithoutTheVelocity) {
     }
     EXPECT_EQ(bad, 0u);
     EXPECT_GT(moving, n / 50) << "the scene must move for the comparison to mean anything";
+}
+
+// The trace kernel is specialized for what its scene uses
+// (shaders/tracer/features.h): with the scene's own features it gives the
+// whole C++ integrand's bits; with features it needs left out it gives
+// different ones, which shows that the specialization removes code (here the
+// default scene's coated ball and its moving ball: their samples change, and
+// only theirs can).
+TEST_F(VulkanTest, TraceSpecializedForItsSceneKeepsTheBitsAndLeavingAFeatureOutChangesThem) {
+    Scene scene = loadScene(std::string(KDAR_SOURCE_DIR) + "/scenes/default.pbrt");
+    RenderSpace space = deriveRenderSpace(scene);
+    GpuScene g = buildGpuScene(scene, space, 40, 30, 5u);
+    const std::uint32_t own = traceFeatures(g);
+    ASSERT_EQ(own & (TR_F_LAYERED | TR_F_MOTION), TR_F_LAYERED | TR_F_MOTION) << traceFeatureNames(own);
+    std::vector<float> points = randomSamplerPoints(space, 40, 30, 2, 5u);
+    const std::size_t n = points.size() / std::size_t(space.D());
+    std::vector<SampleValue> cpu = cpuValues(scene, space, 40, 30, 5u, points);
+
+    VulkanTracePath specialized(*ctx, g);
+    VulkanTraceOptions without;
+    without.traceFeatures = own & ~(TR_F_LAYERED | TR_F_MOTION);
+    VulkanTracePath lacking(*ctx, g, without);
+    std::vector<SampleValue> a(n), b(n);
+    specialized.evaluate(points.data(), n, a.data());
+    lacking.evaluate(points.data(), n, b.data());
+    std::size_t bad = 0, colour = 0, moving = 0, stopped = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        bad += !sameBits(cpu[i], a[i]);
+        colour += std::memcmp(cpu[i].rgb, b[i].rgb, sizeof cpu[i].rgb) != 0;
+        const bool moves = cpu[i].velocity[0] != 0.0f || cpu[i].velocity[1] != 0.0f;
+        moving += moves;
+        stopped += moves && b[i].velocity[0] == 0.0f && b[i].velocity[1] == 0.0f;
+    }
+    EXPECT_EQ(bad, 0u) << "the kernel specialized for " << traceFeatureNames(own);
+    EXPECT_GT(colour, n / 50) << "without layered materials the coated ball must shade differently";
+    EXPECT_LT(colour, n / 2) << "only the coated and the moving ball's samples can change";
+    ASSERT_GT(moving, 0u);
+    EXPECT_EQ(stopped, moving) << "without motion every moving sample must lose its velocity";
 }
 
 TEST_F(VulkanTest, TraceRejectsSceneBufferAboveBindingLimit) {

@@ -1,6 +1,7 @@
 // cmd_info.cpp — `kdar info [SCENE]`: the scene's render space (each dimension
 // with the reason it is present), resolution, spp, triangle and light counts,
-// and the Vulkan devices kdar can see with the features it uses. The
+// the shading features the Vulkan trace kernel is specialized for, and the
+// Vulkan devices kdar can see with the features it uses. The
 // "approximated:" lines are Scene::approximations, all recorded while loading
 // (material clamps included), so they are exactly the warnings `kdar render` prints.
 #include <fmt/format.h>
@@ -11,6 +12,7 @@
 #include "tracer/gpu_scene.h"
 #include "tracer/image_lights.h"
 #include "tracer/gpu_textures.h"
+#include "tracer/trace_features.h"
 #include "vk/device_info.h"
 
 namespace kdar::cli {
@@ -78,6 +80,9 @@ void printScene(const InfoOptions& o) {
         fmt::print("integrator: direct lighting (Integrator \"{}\", maxdepth 1)\n", scene.integratorName);
     else
         fmt::print("integrator: path tracing, maxdepth {} (Integrator \"{}\")\n", scene.maxDepth, scene.integratorName);
+    // What the Vulkan trace kernel is compiled for (shaders/tracer/features.h).
+    fmt::print("shading features: {}\n",
+               traceFeatureNames(traceFeatures(buildGpuScene(scene, space, scene.film.width, scene.film.height))));
     for (const std::string& a : scene.approximations) fmt::print("approximated: {}\n", a);
 }
 

@@ -11,4 +11,5 @@ target_sources(kdar_host PRIVATE
   tracer/scene_integrand.cpp
   tracer/synthetic_scene.cpp
   tracer/texture_images.cpp
+  tracer/trace_features.cpp
 )

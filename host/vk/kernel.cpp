@@ -81,11 +81,11 @@ struct Kernel::State {
 };
 
 Kernel::Kernel(VulkanContext& ctx, const char* spirvName, std::uint32_t bindings, std::uint32_t pushBytes,
-               std::uint32_t localSizeX)
-    : Kernel(ctx, lookup(spirvName), bindings, pushBytes, localSizeX) {}
+               std::uint32_t localSizeX, std::vector<std::uint32_t> specConstants)
+    : Kernel(ctx, lookup(spirvName), bindings, pushBytes, localSizeX, std::move(specConstants)) {}
 
 Kernel::Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings, std::uint32_t pushBytes,
-               std::uint32_t localSizeX)
+               std::uint32_t localSizeX, std::vector<std::uint32_t> specConstants)
     : k_(std::make_unique<State>()) {
     State& k = *k_;
     k.s = &ctx.state();
@@ -93,7 +93,7 @@ Kernel::Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings
     k.bindings = bindings;
     k.pushBytes = pushBytes;
     k.current.assign(bindings, Slot{});
-    k.shared = detail::sharedPipeline(*k.s, blob, bindings, pushBytes, localSizeX);
+    k.shared = detail::sharedPipeline(*k.s, blob, bindings, pushBytes, localSizeX, specConstants);
     k.setLayout = k.shared->setLayout;
     k.layout = k.shared->layout;
     k.pipeline = k.shared->pipeline;

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <volk.h>
 
@@ -35,10 +36,13 @@ public:
     // By registry name (shaders/spirv_registry.h); kdar::Error when unknown.
     // localSizeX > 0: the value of specialization constant 0, which the kd
     // kernels use as local_size_x_id (0: no specialization, the shader's size).
+    // specConstants[i]: the value of specialization constant i + 1 (kd_trace:
+    // the scene's features, shaders/tracer/features.h); kernels share a
+    // pipeline only with the same values.
     Kernel(VulkanContext& ctx, const char* spirvName, std::uint32_t bindings, std::uint32_t pushBytes,
-           std::uint32_t localSizeX = 0);
+           std::uint32_t localSizeX = 0, std::vector<std::uint32_t> specConstants = {});
     Kernel(VulkanContext& ctx, const SpirvBlob& blob, std::uint32_t bindings, std::uint32_t pushBytes,
-           std::uint32_t localSizeX = 0);
+           std::uint32_t localSizeX = 0, std::vector<std::uint32_t> specConstants = {});
     Kernel(Kernel&&) noexcept;
     Kernel& operator=(Kernel&&) noexcept;
     Kernel(const Kernel&) = delete;

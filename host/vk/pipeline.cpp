@@ -25,8 +25,9 @@ Pipeline::~Pipeline() {
 namespace {
 
 bool sameKey(const Pipeline& p, const SpirvBlob& blob, std::uint32_t bindings, std::uint32_t pushBytes,
-             std::uint32_t localSizeX) {
+             std::uint32_t localSizeX, const std::vector<std::uint32_t>& spec) {
     return p.bindings == bindings && p.pushBytes == pushBytes && p.localSizeX == localSizeX &&
+           p.specConstants == spec &&
            p.code.size() * sizeof(std::uint32_t) == blob.sizeBytes &&
            std::memcmp(p.code.data(), blob.code, blob.sizeBytes) == 0;
 }
@@ -51,7 +52,8 @@ void checkLimits(const DeviceState& s, const std::string& name, std::uint32_t bi
 }
 
 std::shared_ptr<Pipeline> createPipeline(DeviceState& s, const SpirvBlob& blob, std::uint32_t bindings,
-                                         std::uint32_t pushBytes, std::uint32_t localSizeX) {
+                                         std::uint32_t pushBytes, std::uint32_t localSizeX,
+                                         const std::vector<std::uint32_t>& spec) {
     auto p = std::make_shared<Pipeline>();
     p->s = &s;
     p->name = blob.name;
@@ -59,6 +61,7 @@ std::shared_ptr<Pipeline> createPipeline(DeviceState& s, const SpirvBlob& blob, 
     p->bindings = bindings;
     p->pushBytes = pushBytes;
     p->localSizeX = localSizeX;
+    p->specConstants = spec;
     const VolkDeviceTable& vk = s.vk;
     VkDevice dev = s.device;
 
@@ -92,10 +95,18 @@ std::shared_ptr<Pipeline> createPipeline(DeviceState& s, const SpirvBlob& blob, 
     ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     ci.stage.module = p->module;
     ci.stage.pName = "main";
-    // local_size_x_id = 0 in the shader: the work-group width, chosen per device.
-    VkSpecializationMapEntry entry{0, 0, sizeof(std::uint32_t)};
-    VkSpecializationInfo spec{1, &entry, sizeof(std::uint32_t), &localSizeX};
-    if (localSizeX > 0) ci.stage.pSpecializationInfo = &spec;
+    // local_size_x_id = 0 in the shader: the work-group width, chosen per device
+    // (0: the shader's own); constant_id 1, 2, ...: spec.
+    std::vector<std::uint32_t> values;
+    std::vector<VkSpecializationMapEntry> entries;
+    for (std::uint32_t id = 0; id <= spec.size(); ++id) {
+        if (id == 0 && localSizeX == 0) continue;
+        entries.push_back({id, std::uint32_t(values.size() * sizeof(std::uint32_t)), sizeof(std::uint32_t)});
+        values.push_back(id == 0 ? localSizeX : spec[id - 1]);
+    }
+    VkSpecializationInfo specInfo{std::uint32_t(entries.size()), entries.data(), values.size() * sizeof(std::uint32_t),
+                                  values.data()};
+    if (!entries.empty()) ci.stage.pSpecializationInfo = &specInfo;
     ci.layout = p->layout;
     vkCheck(vk.vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p->pipeline),
             "vkCreateComputePipelines(" + p->name + ")");
@@ -106,12 +117,13 @@ std::shared_ptr<Pipeline> createPipeline(DeviceState& s, const SpirvBlob& blob, 
 }  // namespace
 
 std::shared_ptr<const Pipeline> sharedPipeline(DeviceState& s, const SpirvBlob& blob, std::uint32_t bindings,
-                                               std::uint32_t pushBytes, std::uint32_t localSizeX) {
+                                               std::uint32_t pushBytes, std::uint32_t localSizeX,
+                                               const std::vector<std::uint32_t>& specConstants) {
     checkLimits(s, blob.name, bindings, pushBytes, localSizeX);
     std::lock_guard<std::mutex> lock(s.pipelinesMutex);
     for (const auto& p : s.pipelines)
-        if (sameKey(*p, blob, bindings, pushBytes, localSizeX)) return p;
-    s.pipelines.push_back(createPipeline(s, blob, bindings, pushBytes, localSizeX));
+        if (sameKey(*p, blob, bindings, pushBytes, localSizeX, specConstants)) return p;
+    s.pipelines.push_back(createPipeline(s, blob, bindings, pushBytes, localSizeX, specConstants));
     return s.pipelines.back();
 }
 

@@ -32,6 +32,7 @@ struct Pipeline {
     std::uint32_t bindings = 0;
     std::uint32_t pushBytes = 0;
     std::uint32_t localSizeX = 0;
+    std::vector<std::uint32_t> specConstants;  // constant_id 1, 2, ...
     VkShaderModule module = VK_NULL_HANDLE;
     VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
@@ -43,10 +44,11 @@ struct Pipeline {
     ~Pipeline();
 };
 
-// The pipeline for (blob, bindings, pushBytes, localSizeX) on this device:
-// created on first use, then the same object. kdar::Error when the device
-// cannot hold it (bindings, push-constant bytes, work-group width).
+// The pipeline for (blob, bindings, pushBytes, localSizeX, specConstants) on
+// this device: created on first use, then the same object. kdar::Error when
+// the device cannot hold it (bindings, push-constant bytes, work-group width).
 std::shared_ptr<const Pipeline> sharedPipeline(DeviceState& s, const SpirvBlob& blob, std::uint32_t bindings,
-                                               std::uint32_t pushBytes, std::uint32_t localSizeX);
+                                               std::uint32_t pushBytes, std::uint32_t localSizeX,
+                                               const std::vector<std::uint32_t>& specConstants);
 
 }  // namespace kdar::vk::detail

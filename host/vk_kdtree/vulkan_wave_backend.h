@@ -36,6 +36,10 @@ struct VulkanWaveOptions {
     // A timestamp pair around every kernel's dispatches (kdar bench --devices
     // --kernel-times): kernelSeconds() per kernel; the stages still add up.
     bool timeEachKernel = false;
+    // kd_trace's scene features (shaders/tracer/features.h); unset: the
+    // scene's own (tracer/trace_features.h). Tests set a wrong one to show
+    // that the specialization removes code.
+    std::optional<std::uint32_t> traceFeatures;
 };
 
 class VulkanWaveBackend final : public WaveBackend {

@@ -15,6 +15,7 @@
 #include "vk/kernel.h"
 #include "vk/recorder.h"
 #include "vk/timer.h"
+#include "tracer/trace_features.h"
 #include "vk_trace/scene_buffers.h"
 
 // The kd kernels' ABI (binding numbers, KdTracePush), in the namespace where
@@ -111,7 +112,8 @@ VulkanTracePath::VulkanTracePath(vk::VulkanContext& ctx, const GpuScene& g, cons
     s.push.run.w = KD_TRACE_RAW;
     s.scene.emplace(ctx, g, s.bindingLimit);
 
-    s.kernel.emplace(ctx, "kd_trace", KD_TRACE_BINDINGS, std::uint32_t(sizeof(shader::KdTracePush)), kLocalSize);
+    s.kernel.emplace(ctx, "kd_trace", KD_TRACE_BINDINGS, std::uint32_t(sizeof(shader::KdTracePush)), kLocalSize,
+                     std::vector<std::uint32_t>{options.traceFeatures.value_or(traceFeatures(g))});
     s.scene->bind(*s.kernel, KD_B_SCENE);
     s.unused.emplace(ctx, 16, "trace: kd buffers not read");
     s.tree.emplace(ctx, KD_TREE_U * sizeof(std::uint32_t), "trace tree record");

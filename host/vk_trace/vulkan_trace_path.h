@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,8 @@ struct VulkanTraceOptions {
     // A binding limit below the device's (0: the device's maxStorageBufferRange);
     // lets tests exercise the limit checks and the batch split cheaply.
     std::uint64_t maxBindingBytes = 0;
+    // kd_trace's scene features (shaders/tracer/features.h); unset: the scene's own.
+    std::optional<std::uint32_t> traceFeatures;
 };
 
 // Times of all evaluate() calls so far (host wall time; trace = GPU timestamps

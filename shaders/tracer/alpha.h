@@ -15,6 +15,7 @@
 #include "../prelude.h"
 #include "../rng.h"
 #include "scene_abi.h"
+#include "features.h"
 #include "ray.h"
 #include "texture.h"
 #include "shape_uv.h"
@@ -48,7 +49,7 @@ KDAR_FN float trAlphaAt(uint inst, uint tri, float b1, float b2, vec3 po) {
 // Whether instance inst's alpha mask ignores its hit: triangle tri at
 // barycentrics (b1, b2), or (tri = TR_NONE) the quadric's object-space point po.
 KDAR_FN bool trAlphaIgnores(uint inst, uint tri, float b1, float b2, vec3 po, TrRay worldRay) {
-    if (kdarInstances[inst].shade.w == 0u) return false;
+    if (!TR_HAS(TR_F_ALPHA) || kdarInstances[inst].shade.w == 0u) return false;
     float a = trAlphaAt(inst, tri, b1, b2, po);
     if (!(a < 1.0f)) return false;
     float u = a <= 0.0f ? 1.0f : trAlphaHash(worldRay);
@@ -61,7 +62,7 @@ KDAR_FN bool trAlphaIgnores(uint inst, uint tri, float b1, float b2, vec3 po, Tr
 // then finds no light there, as a ray through it finds none (the ray's own
 // alpha test): a light of alpha 0 and 1 emits exactly where it is kept.
 KDAR_FN bool trAlphaMasksLightPoint(uint inst, uint tri, float b1, float b2, vec3 po, vec3 pw) {
-    if (kdarInstances[inst].shade.w == 0u) return false;
+    if (!TR_HAS(TR_F_ALPHA) || kdarInstances[inst].shade.w == 0u) return false;
     float a = trAlphaAt(inst, tri, b1, b2, po);
     if (!(a < 1.0f)) return false;
     if (a <= 0.0f) return true;

@@ -17,6 +17,7 @@
 #define KDAR_TRACER_BVH_TRAVERSE_H
 #include "../prelude.h"
 #include "scene_abi.h"
+#include "features.h"
 #include "ray.h"
 #include "intersect.h"
 #include "motion.h"
@@ -24,7 +25,7 @@
 
 KDAR_FN TrAffine trInstanceInverse(uint i, float time) {
     TrAffine inv;
-    if (kdarInstances[i].motion.times.w == 0.0f) {
+    if (!TR_HAS(TR_F_MOTION) || kdarInstances[i].motion.times.w == 0.0f) {
         inv.r0 = kdarInstances[i].motion.inv[0];
         inv.r1 = kdarInstances[i].motion.inv[1];
         inv.r2 = kdarInstances[i].motion.inv[2];
@@ -41,7 +42,7 @@ KDAR_FN bool trIntersectInstance(uint i, TrRay ray, bool anyHit, INOUT(TrHit) hi
     PRECISE vec3 d = trXfVector(inv, ray.d);
     bool found = false;
     uint kind = kdarInstances[i].geom.x;
-    if (kind != TR_SHAPE_TRIANGLES) {
+    if (TR_HAS(TR_F_QUADRICS) && kind != TR_SHAPE_TRIANGLES) {
         float ts = 0.0f;
         bool hitIt = false;
         float tmin = ray.tmin;
@@ -78,7 +79,7 @@ KDAR_FN bool trIntersectInstance(uint i, TrRay ray, bool anyHit, INOUT(TrHit) hi
         return found;
     }
     uint node = kdarInstances[i].geom.y;
-    if (node == TR_NONE) return false;
+    if (!TR_HAS(TR_F_TRIANGLES) || node == TR_NONE) return false;
     PRECISE vec3 invD = vec3(trSafeRcp(d.x), trSafeRcp(d.y), trSafeRcp(d.z));
     uint stack[TR_BVH_STACK];
     int sp = 0;

@@ -10,6 +10,7 @@
 #define KDAR_TRACER_ENV_LIGHT_H
 #include "../prelude.h"
 #include "scene_abi.h"
+#include "features.h"
 #include "tmath.h"
 #include "envmap.h"
 #include "surface.h"
@@ -144,6 +145,7 @@ KDAR_FN bool trSampleEnv(uint l, vec3 origin, float u1, float u2, OUT(vec3) dir,
 // a camera ray, weight 1).
 KDAR_FN vec3 trEscaped(vec3 origin, vec3 dir, float bsdfPdf) {
     PRECISE vec3 sum = trXyz(kdarInfo.env);
+    if (!TR_HAS(TR_F_ENV_IMAGE)) return sum;
     for (uint l = 0u; l < kdarInfo.counts.y; l = l + 1u) {
         if (kdarLights[l].kind.x != TR_LIGHT_IMAGE) continue;
         PRECISE vec3 Le = trEnvRadiance(l, origin, dir);

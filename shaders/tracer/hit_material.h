@@ -10,6 +10,7 @@
 #define KDAR_TRACER_HIT_MATERIAL_H
 #include "../prelude.h"
 #include "scene_abi.h"
+#include "features.h"
 #include "tmath.h"
 #include "ray.h"
 #include "bsdf.h"
@@ -65,8 +66,8 @@ KDAR_FN float trClampAlpha(float a) { return a > TR_MIN_ALPHA ? min(a, 1.0f) : T
 // trClampAlpha.
 KDAR_FN GpuMaterial trShadingMaterial(uint m, TrHit hit, vec3 p, vec3 ng, float time) {
     GpuMaterial mat = kdarMaterials[m];
-    if (mat.tex.y == 0u && mat.tex.w == 0u && mat.tex2.y == 0u && mat.tex2.w == 0u && mat.tex4.y == 0u &&
-        mat.tex4.w == 0u)
+    if (!TR_HAS(TR_F_TEXTURES) || (mat.tex.y == 0u && mat.tex.w == 0u && mat.tex2.y == 0u && mat.tex2.w == 0u &&
+                                   mat.tex4.y == 0u && mat.tex4.w == 0u))
         return mat;
     TrTexCtx at = trTexCtx(trSurfaceUv(hit, p, time), p, ng);
     // The material's programs in turn through one call (the kernels inline

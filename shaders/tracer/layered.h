@@ -40,13 +40,14 @@
 #include "../prelude.h"
 #include "../rng.h"
 #include "scene_abi.h"
+#include "features.h"
 #include "tmath.h"
 #include "bsdf.h"
 
 #define TR_RNG_LAYERED (RNG_MISC + 0x200u)
 
 KDAR_FN bool trIsLayered(GpuMaterial mat) {
-    return mat.kind.x == TR_MAT_COATED || mat.kind.x == TR_MAT_COATED_CONDUCTOR;
+    return TR_HAS(TR_F_LAYERED) && (mat.kind.x == TR_MAT_COATED || mat.kind.x == TR_MAT_COATED_CONDUCTOR);
 }
 
 // pbrt's FastExp (2^(x·log2 e) by a cubic for the fraction and the exponent

@@ -9,6 +9,7 @@
 #define KDAR_TRACER_MOTION_H
 #include "../prelude.h"
 #include "scene_abi.h"
+#include "features.h"
 #include "tmath.h"
 
 struct TrAffine {
@@ -109,7 +110,7 @@ KDAR_FN PRECISE float trMotionFraction(vec4 times, float time) {
 
 KDAR_FN TrXform trMotionAt(GpuMotion m, float time) {
     TrXform x;
-    if (m.times.w == 0.0f) {
+    if (!TR_HAS(TR_F_MOTION) || m.times.w == 0.0f) {
         x.fwd.r0 = m.fwd[0];
         x.fwd.r1 = m.fwd[1];
         x.fwd.r2 = m.fwd[2];

@@ -39,6 +39,7 @@
 #include "../prelude.h"
 #include "../rng.h"
 #include "scene_abi.h"
+#include "features.h"
 #include "tmath.h"
 #include "motion.h"
 #include "ray.h"
@@ -185,7 +186,7 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
         bool toPoint = false;
         vec3 target = p;
         uint slot = 1u + l;
-        if (l == nLights) {
+        if (TR_HAS(TR_F_AREA_LIGHTS) && l == nLights) {
             uint j = rngUint(seed, key, depth, RNG_LIGHT_PICK) % nArea;
             vec3 pl;
             vec3 nl;
@@ -216,20 +217,21 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
             uint kind = kdarLights[l].kind.x;
             L = trXyz(kdarLights[l].radiance);
             PRECISE vec3 lv = trXyz(kdarLights[l].vec);
-            if (kind == TR_LIGHT_POINT || kind == TR_LIGHT_SPOT || kind == TR_LIGHT_GONIOMETRIC ||
-                kind == TR_LIGHT_PROJECTION) {
+            bool shaped = TR_HAS(TR_F_SHAPED_LIGHTS) &&
+                          (kind == TR_LIGHT_SPOT || kind == TR_LIGHT_GONIOMETRIC || kind == TR_LIGHT_PROJECTION);
+            if (kind == TR_LIGHT_POINT || shaped) {
                 PRECISE vec3 v = lv - p;
                 PRECISE float d2 = trDot(v, v);
                 if (!(d2 > 1.0e-36f)) continue;
-                if (kind == TR_LIGHT_SPOT) {
+                if (shaped && kind == TR_LIGHT_SPOT) {
                     PRECISE float falloff = trSpotFalloff(l, -v);
                     if (!(falloff > 0.0f)) continue;
                     L = L * falloff;
-                } else if (kind == TR_LIGHT_GONIOMETRIC) {
+                } else if (shaped && kind == TR_LIGHT_GONIOMETRIC) {
                     PRECISE float g = trGoniometricIntensity(l, -v);
                     if (!(g > 0.0f)) continue;
                     L = L * g;
-                } else if (kind == TR_LIGHT_PROJECTION) {
+                } else if (shaped && kind == TR_LIGHT_PROJECTION) {
                     PRECISE vec3 c = trProjectionIntensity(l, -v);
                     if (!(c.x > 0.0f || c.y > 0.0f || c.z > 0.0f)) continue;
                     L = L * c;
@@ -240,7 +242,7 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
                 target = lv;
             } else if (kind == TR_LIGHT_DISTANT) {
                 wi = lv;
-            } else if (kind == TR_LIGHT_IMAGE) {
+            } else if (TR_HAS(TR_F_ENV_IMAGE) && kind == TR_LIGHT_IMAGE) {
                 float pdfL;
                 if (!trSampleEnv(l, p, rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l),
                                  rngFloat(seed, key, depth, TR_RNG_ENV + 2u * l + 1u), wi, pdfL))
@@ -296,7 +298,7 @@ KDAR_FN vec3 trDirectLight(float ls, float lt, uint key, uint depth, GpuMaterial
 // Raster motion of the surface point p of instance `inst` (hit at `time`) over
 // the shutter; exactly zero when neither the instance nor the camera moves.
 KDAR_FN vec2 trScreenVelocity(uint inst, vec3 p, float time) {
-    if (kdarInstances[inst].motion.times.w == 0.0f && kdarCamera.motion.times.w == 0.0f)
+    if (!TR_HAS(TR_F_MOTION) || (kdarInstances[inst].motion.times.w == 0.0f && kdarCamera.motion.times.w == 0.0f))
         return vec2(0.0f, 0.0f);
     PRECISE vec3 pObj = trXfPoint(trInstanceXformAt(inst, time).inv, p);
     float t0 = kdarCamera.shutter.y;
@@ -370,10 +372,10 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time, bool
     float lt = s.lt;
     uint channel = 3u;  // the one channel a dispersive dielectric left the path (3: all)
     for (uint depth = 0u; depth < maxDepth; depth = depth + 1u) {
-        bool bounces = depth + 1u < maxDepth;
+        bool bounces = TR_HAS(TR_F_BOUNCES) && depth + 1u < maxDepth;
         uint k = TR_RNG_PATH + 8u * depth;
         uint mi = kdarInstances[inst].shade.x;
-        if (kdarMaterials[mi].kind.x == TR_MAT_MIX)
+        if (TR_HAS(TR_F_MIX) && kdarMaterials[mi].kind.x == TR_MAT_MIX)
             mi = trResolveMaterial(mi, rngFloat(seed, key, 0u, k + 6u), hit, p, ng, time);
         GpuMaterial m = trShadingMaterial(mi, hit, p, ng, time);
         // Dispersion: a dielectric (or a coat) whose index differs between the
@@ -385,7 +387,8 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time, bool
         // index is already relative to each channel's coat index).
         bool glassy = m.kind.x == TR_MAT_DIELECTRIC || m.kind.x == TR_MAT_THIN_DIELECTRIC;
         vec3 indices = glassy ? trXyz(m.eta) : trXyz(m.coatEta);
-        if ((glassy || trIsLayered(m)) && (indices.x != indices.y || indices.y != indices.z)) {
+        if (TR_HAS(TR_F_DISPERSION) && (glassy || trIsLayered(m)) &&
+            (indices.x != indices.y || indices.y != indices.z)) {
             if (channel == 3u) {
                 channel = min(uint(rngFloat(seed, key, 0u, k + 7u) * 3.0f), 2u);
                 beta = beta * (channel == 0u ? vec3(3.0f, 0.0f, 0.0f)
@@ -399,7 +402,7 @@ KDAR_FN TrResult trShadeRay(TrSample s, TrRay ray, vec3 dirCam, float time, bool
         // BSDF's side and frame); an anisotropic lobe is oriented by the hit's
         // tangent. Both from one evaluation of the surface's derivatives.
         bool bumped = m.tex3.w != 0u || m.tex3.y != 0u;
-        if (bumped || trAnisotropic(m)) {
+        if (TR_HAS(TR_F_BUMP_ANISO) && (bumped || trAnisotropic(m))) {
             vec3 dpdu;
             vec3 dpdv;
             vec3 dndu;
@@ -535,7 +538,7 @@ KDAR_FN TrResult trShadeSample(TrSample s, bool motion) {
     vec3 dirCam;
     TrRay ray;
     float weight = 1.0f;
-    bool realistic = kdarCamera.shutter.w == TR_CAMERA_REALISTIC;
+    bool realistic = TR_HAS(TR_F_REALISTIC) && kdarCamera.shutter.w == TR_CAMERA_REALISTIC;
     if (realistic) {
         vec3 oc;
         trRealisticCameraRay(s.x, s.y, s.u, s.v, oc, dirCam, weight);
