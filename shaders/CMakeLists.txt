@@ -15,6 +15,7 @@ set(KDAR_KERNELS
   kd_throw.comp
   kd_throw_one.comp
   kd_trace.comp
+  kd_trace_list.comp
   kd_insert.comp
   kd_insert_direct.comp
   kd_noise.comp

@@ -8,13 +8,17 @@
 //    tracer itself (TracerKind::Shared): run.w = KD_TRACE_RAW, values as traced.
 // One kernel for both, so a device compiles the shading code once (lavapipe:
 // about 35 s cold; docs/vulkan.md, "Compile time on lavapipe").
-// Invocation j = one dart slot: reads dpos[j] and ddat[j], writes dval[j], daux[j]
-// (r, g, b / depth, velocity x, y). An evaluation depends on its point only, so
-// slot order and work-group size do not matter.
+// Invocation i = one dart slot j: j = i (every slot, the invalid ones returning)
+// or, with run.w & KD_TRACE_LISTED, j = the dart list's entry i (kd_trace_list.comp,
+// dispatched indirectly: only the valid slots). Reads dpos[j] and ddat[j],
+// writes dval[j], daux[j] (r, g, b / depth, velocity x, y). An evaluation
+// depends on its point only, so slot order, list order and work-group size do
+// not matter.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #define KD_TRACE_KERNEL  // no Sobol table: the scene buffers take its binding (kdtree_abi.h)
+#define KD_DART_LIST     // the dart list at sval's binding
 #include "kdtree/kd_bindings.glsl"
 #include "kdtree/kd_loop_probe.glsl"
 #include "tracer/scene_abi.h"
@@ -42,8 +46,9 @@ bool traceOccluded(TrRay ray) { return trBvhOccluded(ray); }
 float coord(uint base, uint dim) { return dim == TR_NONE ? 0.5f : dpos[base + dim]; }
 
 void main() {
-    if (gl_GlobalInvocationID.x >= pc.run.x) return;
-    uint j = gl_GlobalInvocationID.x + pc.run.y;
+    bool listed = (pc.run.w & KD_TRACE_LISTED) != 0u;
+    if (gl_GlobalInvocationID.x >= (listed ? dlist[KD_DLIST_COUNT] : pc.run.x)) return;
+    uint j = listed ? dlist[KD_DLIST_HEAD + gl_GlobalInvocationID.x] : gl_GlobalInvocationID.x + pc.run.y;
     uint fl = ddat[j * 4u + 1u];
     if ((fl & KD_D_VALID) == 0u) return;
     uint base = j * KD_MAXD;

@@ -118,9 +118,11 @@ protected:
             return d.what();
         }
         last = std::move(w);
+        lastTrace = dev->waveBackend().traceCounts();
         return "";
     }
     kd::Wave last;  // the device's wave after a clean crosscheck
+    VulkanWaveBackend::TraceCounts lastTrace;  // its rounds' trace invocations
 };
 
 std::vector<float> uniformPoint(uint32_t D, uint32_t i, uint32_t stream) {
@@ -300,6 +302,36 @@ TEST_F(KdKernels, ManyDartsPerRoundAndSplitsAtEverySample) {
     }
     EXPECT_EQ(crosscheck(makeWave(p, trees), spaceOf(4)), "");
     for (int t = 0; t < 5; ++t) EXPECT_EQ(last.field(uint32_t(t), KT_OWN_DONE), 150u - 20u * uint32_t(t));
+}
+
+// The rounds trace the dart list (kd_trace_list.comp): one invocation per
+// valid dart, dispatched indirectly, where the slots of a round are five
+// trees x 64 and the trees run out of darts at different rounds. Bit-identical
+// either way; without the list (a round too large for one indirect dispatch:
+// maxGroupsX 1 holds 32 slots) every slot of every round is an invocation.
+TEST_F(KdKernels, TheTraceRunsOnlyTheValidDarts) {
+    kd::KdParams p = baseParams(4, 64, 1);
+    auto v = [](uint32_t i) -> std::array<float, 6> { return {float(i % 3), 1.0f, 0.0f, 2.0f, 0.0f, 0.0f}; };
+    std::vector<TreeInput> trees;
+    std::uint64_t darts = 0;
+    for (int t = 0; t < 5; ++t) {
+        TreeInput in = spread(4, 10u + 7u * uint32_t(t), 0.0f, 1.0f, 150u - 20u * uint32_t(t), v);
+        in.lo[0] = 0.2f * float(t);
+        in.hi[0] = 0.2f * float(t + 1);
+        for (auto& q : in.positions) q[0] = in.lo[0] + q[0] * 0.2f;
+        darts += in.budget;
+        trees.push_back(in);
+    }
+    const kd::Wave input = makeWave(p, trees);
+    EXPECT_EQ(crosscheck(input, spaceOf(4)), "");
+    EXPECT_EQ(lastTrace.listedDarts, darts) << "one trace invocation per dart thrown";
+    EXPECT_EQ(lastTrace.unlistedSlots, 0u);
+    VulkanWaveOptions small;
+    small.maxGroupsX = 1;
+    EXPECT_EQ(crosscheck(input, spaceOf(4), small), "");
+    EXPECT_EQ(lastTrace.listedDarts, 0u);
+    EXPECT_GT(lastTrace.unlistedSlots, 2 * darts) << "every slot of every round, the empty ones too";
+    EXPECT_EQ(lastTrace.unlistedSlots % (5u * 64u), 0u);
 }
 
 // Steered stage 2 (steer.h): direct darts in two generations, the second

@@ -94,6 +94,7 @@ struct SideRun {
     std::map<std::string, double> deviceSeconds;  // Vulkan only: GPU timestamps per stage
     std::vector<std::uint32_t> invocations;       // Vulkan only: of each kd dispatch of the render
     std::map<std::string, double> kernelSeconds;  // Vulkan with --kernel-times: GPU time per kernel
+    VulkanWaveBackend::TraceCounts trace;          // Vulkan only: the rounds' trace invocations
 };
 
 // Median and 10th percentile of the invocations per dispatch.
@@ -190,6 +191,7 @@ SideRun runVulkan(const BenchOptions& o, VulkanRenderDevice& device, const Sampl
     for (const char* st : kDeviceStages) before[st] = backend.deviceSeconds(st);
     const std::map<std::string, double> kernelsBefore = backend.kernelSeconds();
     const std::size_t dispatchesBefore = backend.dispatchInvocations().size();
+    const VulkanWaveBackend::TraceCounts traceBefore = backend.traceCounts();
     SideRun r;
     r.label = device.context().info().isLavapipe() ? "lavapipe" : "gpu";
     auto t0 = std::chrono::steady_clock::now();
@@ -202,6 +204,9 @@ SideRun runVulkan(const BenchOptions& o, VulkanRenderDevice& device, const Sampl
     }
     const std::vector<std::uint32_t>& all = backend.dispatchInvocations();
     r.invocations.assign(all.begin() + std::ptrdiff_t(dispatchesBefore), all.end());
+    const VulkanWaveBackend::TraceCounts traceAfter = backend.traceCounts();
+    r.trace.listedDarts = traceAfter.listedDarts - traceBefore.listedDarts;
+    r.trace.unlistedSlots = traceAfter.unlistedSlots - traceBefore.unlistedSlots;
     return r;
 }
 
@@ -265,8 +270,10 @@ void printSize(const SizeRun& run) {
         fmt::print("{:<10} per kernel: {}\n", "", kernels);
     }
     const auto [median, p10] = medianAndP10(run.vulkan.invocations);
-    fmt::print("{:<10} {} kd dispatches, invocations per dispatch: median {}, p10 {}\n", "",
-               run.vulkan.invocations.size(), median, p10);
+    fmt::print("{:<10} {} kd dispatches, invocations per dispatch: median {}, p10 {} (the trace's indirect "
+               "dispatches apart: {} darts from the dart list, {} slots without)\n",
+               "", run.vulkan.invocations.size(), median, p10, run.vulkan.trace.listedDarts,
+               run.vulkan.trace.unlistedSlots);
     fmt::print("{:<10} {:.0f} samples, image: {}\n", "", run.cpu.result.stats.get("samples"),
                run.identical ? "bit-identical (" + run.imageNote + ")" : "DIFFERENT: " + run.imageNote);
     std::fflush(stdout);
@@ -290,6 +297,8 @@ nlohmann::json sideJson(const SideRun& r) {
         j["dispatches"] = r.invocations.size();
         j["invocations_per_dispatch_median"] = median;
         j["invocations_per_dispatch_p10"] = p10;
+        j["trace_listed_darts"] = r.trace.listedDarts;
+        j["trace_unlisted_slots"] = r.trace.unlistedSlots;
     }
     return j;
 }

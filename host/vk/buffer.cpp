@@ -81,8 +81,10 @@ Buffer::Buffer(VulkanContext& ctx, VkDeviceSize size, std::string name, BufferMe
                     formatBytesExact(info.maxMemoryAllocationSize) + " of device " + info.name);
     // Vulkan forbids size 0; an empty buffer still gets a valid handle.
     VkDeviceSize allocSize = std::max<VkDeviceSize>(size, 4);
-    const VkBufferUsageFlags usage =
-        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    // Indirect too: a kernel may write the group counts of a later dispatch
+    // (the dart list, host/vk_kdtree/).
+    const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                                     VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     Allocation a;
     bool ok = memory == BufferMemory::Auto && allocate(*s_, allocSize, usage, kDirect, true, name_, a);
     if (!ok) ok = allocate(*s_, allocSize, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, false, name_, a);

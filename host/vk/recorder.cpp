@@ -87,16 +87,10 @@ void Recorder::beginIfNeeded() {
     barrier("writes of earlier submissions -> this command buffer");
 }
 
-void Recorder::dispatch(Kernel& kernel, const void* push, std::size_t pushSize, std::uint32_t gx, std::uint32_t gy,
-                        std::uint32_t gz) {
+void Recorder::bindForDispatch(Kernel& kernel, const void* push, std::size_t pushSize) {
     if (pushSize != kernel.pushConstantSize())
         throw Error("dispatch of '" + kernel.name() + "': " + std::to_string(pushSize) +
                     " bytes of push constants given, the kernel declares " + std::to_string(kernel.pushConstantSize()));
-    const std::uint32_t* maxG = s_->info.maxComputeWorkGroupCount;
-    if (gx > maxG[0] || gy > maxG[1] || gz > maxG[2])
-        throw Error("dispatch of '" + kernel.name() + "': " + std::to_string(gx) + "x" + std::to_string(gy) + "x" +
-                    std::to_string(gz) + " workgroups exceeds the device's maxComputeWorkGroupCount " +
-                    std::to_string(maxG[0]) + "x" + std::to_string(maxG[1]) + "x" + std::to_string(maxG[2]));
     VkDescriptorSet set = kernel.descriptorSetForDispatch();  // may throw: before recording
     beginIfNeeded();
     const VolkDeviceTable& vk = s_->vk;
@@ -108,7 +102,27 @@ void Recorder::dispatch(Kernel& kernel, const void* push, std::size_t pushSize, 
     vk.vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.pipeline());
     vk.vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.layout(), 0, 1, &set, 0, nullptr);
     if (pushSize) vk.vkCmdPushConstants(cmd_, kernel.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, uint32_t(pushSize), push);
-    if (gx && gy && gz) vk.vkCmdDispatch(cmd_, gx, gy, gz);  // zero groups: nothing to run
+}
+
+void Recorder::dispatch(Kernel& kernel, const void* push, std::size_t pushSize, std::uint32_t gx, std::uint32_t gy,
+                        std::uint32_t gz) {
+    const std::uint32_t* maxG = s_->info.maxComputeWorkGroupCount;
+    if (gx > maxG[0] || gy > maxG[1] || gz > maxG[2])
+        throw Error("dispatch of '" + kernel.name() + "': " + std::to_string(gx) + "x" + std::to_string(gy) + "x" +
+                    std::to_string(gz) + " workgroups exceeds the device's maxComputeWorkGroupCount " +
+                    std::to_string(maxG[0]) + "x" + std::to_string(maxG[1]) + "x" + std::to_string(maxG[2]));
+    bindForDispatch(kernel, push, pushSize);
+    if (gx && gy && gz) s_->vk.vkCmdDispatch(cmd_, gx, gy, gz);  // zero groups: nothing to run
+    ++dispatches_;
+}
+
+void Recorder::dispatchIndirect(Kernel& kernel, const void* push, std::size_t pushSize, const Buffer& args,
+                                VkDeviceSize offset) {
+    if (offset % 4 || offset > args.size() || args.size() - offset < 3 * sizeof(std::uint32_t))
+        throw Error("indirect dispatch of '" + kernel.name() + "': offset " + std::to_string(offset) +
+                    " must be a multiple of 4 with 12 bytes after it in '" + args.name() + "'");
+    bindForDispatch(kernel, push, pushSize);
+    s_->vk.vkCmdDispatchIndirect(cmd_, args.handle(), offset);
     ++dispatches_;
 }
 
@@ -133,9 +147,11 @@ void Recorder::barrier(const char* why) {
     VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
     mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
-                       VK_ACCESS_TRANSFER_WRITE_BIT;
+                       VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
     const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
-    s_->vk.vkCmdPipelineBarrier(cmd_, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    // DRAW_INDIRECT: where vkCmdDispatchIndirect reads its group counts.
+    s_->vk.vkCmdPipelineBarrier(cmd_, stages, stages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0, 1, &mb, 0, nullptr, 0,
+                                nullptr);
 }
 
 void Recorder::beginLabel(const char* name) {

@@ -6,8 +6,8 @@
 //
 // Synchronisation is explicit and minimal: between two dispatches that touch
 // the same data, call barrier("why") — a compute/transfer -> compute/transfer
-// memory barrier whose reason also appears as a debug label in validation
-// messages and captures. submitAndWait() ends with a shader/transfer-write ->
+// (and indirect-argument) memory barrier whose reason also appears as a debug
+// label in validation messages and captures. submitAndWait() ends with a shader/transfer-write ->
 // host-read barrier, so mapped buffers can be read right after it returns.
 #pragma once
 
@@ -39,6 +39,12 @@ public:
     // against maxComputeWorkGroupCount (kdar::Error).
     void dispatch(Kernel& kernel, const void* push, std::size_t pushSize, std::uint32_t groupsX,
                   std::uint32_t groupsY = 1, std::uint32_t groupsZ = 1);
+    // The group counts read by the device from `args` at `offset` (three
+    // uints, vkCmdDispatchIndirect), written by an earlier dispatch: a
+    // barrier() between them makes them visible. The counts must stay within
+    // maxComputeWorkGroupCount, which the caller guarantees (the host cannot check).
+    void dispatchIndirect(Kernel& kernel, const void* push, std::size_t pushSize, const Buffer& args,
+                          VkDeviceSize offset);
     // Fills [offset, offset+bytes) of the buffer with a 32-bit pattern
     // (vkCmdFillBuffer; bytes = VK_WHOLE_SIZE: to the end). Needs a barrier before use.
     void fill(Buffer& buffer, std::uint32_t value, VkDeviceSize offset = 0, VkDeviceSize bytes = VK_WHOLE_SIZE);
@@ -57,6 +63,7 @@ public:
 private:
     void release();
     void beginIfNeeded();
+    void bindForDispatch(Kernel& kernel, const void* push, std::size_t pushSize);
 
     detail::DeviceState* s_ = nullptr;
     VkCommandPool pool_ = VK_NULL_HANDLE;

@@ -26,7 +26,8 @@ namespace kdar {
 
 namespace {
 
-// Dispatches per command buffer, at most (each round: select, throw, trace and the inserts).
+// Dispatches per command buffer, at most (each round: select, throw, the dart
+// list, trace and the inserts).
 constexpr std::uint32_t kDispatchesPerSubmit = 4096;
 // Darts one kd_insert invocation inserts in order: a split sorts at most
 // KD_LEAF_MAX coordinates per dimension tried, so 16 inserts stay far below
@@ -81,8 +82,14 @@ struct VulkanWaveBackend::State {
     SceneBuffers scene;
     std::optional<vk::Buffer> sobol;  // KD_B_SOBOL of every kd kernel but kd_trace (sobol_table.h): outlives them
     kd::KdTracePush tracePush{};
-    std::optional<vk::Kernel> select, thr, thrOneTry, trace, insert, insertDirect, genError, genPlan, noise, splatSamples, splatLeaves,
-        splatPixels;
+    std::optional<vk::Kernel> select, thr, thrOneTry, trace, traceList, insert, insertDirect, genError, genPlan, noise,
+        splatSamples, splatLeaves, splatPixels;
+    // The dart list (kdtree_abi.h KD_DLIST_*): kd_trace_list's output, kd_trace's
+    // entries and indirect group count. Grown to a wave's slots; the darts it
+    // listed before a regrowth are kept in listedBefore.
+    std::optional<vk::Buffer> dartList;
+    std::uint64_t listedBefore = 0;
+    std::uint64_t tracedSlots = 0;  // invocations of the trace dispatches that were not listed
     std::uint32_t treeLocal = 32, listLocal = 64, traceLocal = 32;  // work-group widths (see the constructor)
     std::optional<vk::Recorder> rec;
     std::optional<vk::Timer> timer;
@@ -110,7 +117,37 @@ struct VulkanWaveBackend::State {
         }
         endKernel(kernel);
     }
+    // The list's entries only, as many groups as kd_trace_list counted.
+    void dispatchListedTrace() {
+        beginKernel(*trace);
+        kd::KdTracePush p = tracePush;
+        p.run.x = 0;
+        p.run.y = 0;
+        p.run.w |= KD_TRACE_LISTED;
+        rec->dispatchIndirect(*trace, &p, sizeof p, *dartList, KD_DLIST_GROUPS * sizeof(std::uint32_t));
+        endKernel(*trace);
+    }
+    // A list big enough for `slots` entries, bound where kd_trace_list and
+    // kd_trace read it (after the wave's binding of sval there).
+    void prepareDartList(std::uint64_t slots) {
+        const std::uint64_t bytes = (KD_DLIST_HEAD + slots) * sizeof(std::uint32_t);
+        if (!dartList || dartList->size() < bytes) {
+            listedBefore += listedSoFar();
+            dartList.emplace(*ctx, bytes, "kd dart list");
+            const std::uint32_t init[KD_DLIST_HEAD] = {0u, 0u, 1u, 1u, 0u, 0u, 0u, 0u};  // groups y = z = 1
+            dartList->upload(init, sizeof init);
+        }
+        trace->bind(KD_B_DLIST, *dartList);
+        traceList->bind(KD_B_DLIST, *dartList);
+    }
+    std::uint64_t listedSoFar() const {
+        if (!dartList) return 0;
+        std::uint32_t total = 0;
+        dartList->download(&total, sizeof total, KD_DLIST_TOTAL * sizeof(std::uint32_t));
+        return total;
+    }
     void dispatchTrace(std::uint32_t slots) {
+        tracedSlots += slots;
         beginKernel(*trace);
         const std::uint64_t perDispatch = std::uint64_t(maxGroups) * traceLocal;
         for (std::uint64_t first = 0; first < slots; first += perDispatch) {
@@ -188,8 +225,8 @@ struct VulkanWaveBackend::State {
 
     void load(kd::Wave& w) {
         if (wave.load(w))
-            for (vk::Kernel* k : {&*select, &*thr, &*thrOneTry, &*trace, &*insert, &*insertDirect, &*genError, &*genPlan, &*noise,
-                                  &*splatSamples, &*splatLeaves, &*splatPixels})
+            for (vk::Kernel* k : {&*select, &*thr, &*thrOneTry, &*trace, &*traceList, &*insert, &*insertDirect, &*genError,
+                                  &*genPlan, &*noise, &*splatSamples, &*splatLeaves, &*splatPixels})
                 wave.bind(*k);
         resident = &w;
     }
@@ -264,6 +301,7 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     // lavapipe 3-8x faster than the whole integrand.
     s.trace.emplace(ctx, "kd_trace", KD_TRACE_BINDINGS, std::uint32_t(sizeof(kd::KdTracePush)), s.traceLocal,
                     std::vector<std::uint32_t>{options.traceFeatures.value_or(traceFeatures(scene))});
+    s.traceList.emplace(ctx, "kd_trace_list", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
     s.insert.emplace(ctx, "kd_insert", KD_KERNEL_BINDINGS, pushBytes, s.treeLocal);
     s.insertDirect.emplace(ctx, "kd_insert_direct", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
     s.genError.emplace(ctx, "kd_gen_error", KD_KERNEL_BINDINGS, pushBytes, s.listLocal);
@@ -275,8 +313,8 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     s.scene.bind(*s.trace, KD_B_SCENE);
     s.sobol.emplace(ctx, KD_SOBOL_TABLE_WORDS * sizeof(std::uint32_t), "kd Sobol directions");
     s.sobol->upload(kd::sobolDirections(), KD_SOBOL_TABLE_WORDS * sizeof(std::uint32_t));
-    for (vk::Kernel* k : {&*s.select, &*s.thr, &*s.thrOneTry, &*s.insert, &*s.insertDirect, &*s.genError, &*s.genPlan,
-                          &*s.noise, &*s.splatSamples, &*s.splatLeaves, &*s.splatPixels})
+    for (vk::Kernel* k : {&*s.select, &*s.thr, &*s.thrOneTry, &*s.traceList, &*s.insert, &*s.insertDirect, &*s.genError,
+                          &*s.genPlan, &*s.noise, &*s.splatSamples, &*s.splatLeaves, &*s.splatPixels})
         k->bind(KD_B_SOBOL, *s.sobol);
     s.rec.emplace(ctx, "kd waves");
     s.timer.emplace(ctx, s.timerPairs());
@@ -287,6 +325,9 @@ VulkanWaveBackend::~VulkanWaveBackend() = default;
 std::string VulkanWaveBackend::name() const { return s_->ctx->info().name; }
 std::uint64_t VulkanWaveBackend::maxBufferBytes() const { return s_->bindingLimit; }
 const std::vector<std::uint32_t>& VulkanWaveBackend::dispatchInvocations() const { return s_->invocations; }
+VulkanWaveBackend::TraceCounts VulkanWaveBackend::traceCounts() const {
+    return {s_->listedBefore + s_->listedSoFar(), s_->tracedSlots};
+}
 void VulkanWaveBackend::setSyncEveryStage(bool on) { s_->options.syncEveryStage = on; }
 
 const std::map<std::string, double>& VulkanWaveBackend::kernelSeconds() const { return s_->kernelSec; }
@@ -316,11 +357,15 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
         const std::uint32_t T = w.treeCount(), K = w.params.ip.w;
         const std::uint32_t perSubmit =
             std::max(1u, std::min(s.options.maxRoundsPerSubmit,
-                                  kDispatchesPerSubmit / (3u + (K + insertChunk(w.params) - 1) / insertChunk(w.params))));
+                                  kDispatchesPerSubmit / (4u + (K + insertChunk(w.params) - 1) / insertChunk(w.params))));
         const kd::KdPush push = s.pushFor(w);
         const bool direct = directDarts(w.params);
         s.tracePush.run.z = K;  // kd_trace maps slot → tree for its loop-limit probe
         s.tracePush.run.w = kd::dartsReadMotion(w.params) ? 0u : KD_TRACE_NO_MOTION;  // as kd_rounds.cpp
+        // The trace runs over the dart list when one indirect dispatch holds
+        // all slots (else over every slot, split as any dispatch).
+        const bool listed = std::uint64_t(T) * K <= std::uint64_t(s.maxGroups) * s.traceLocal;
+        if (listed) s.prepareDartList(std::uint64_t(T) * K);
         for (;;) {  // generations (generation.h): rounds until none throws, then the pass
             for (;;) {
                 // As many rounds as the largest tree still needs at least (from the
@@ -329,11 +374,18 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
                 s.beginStage("rounds");
                 for (std::uint32_t r = 0; r < batch; ++r) {
                     s.dispatchRange(*s.select, push, T, s.treeLocal);
+                    if (listed) s.rec->fill(*s.dartList, 0u, 0, 2 * sizeof(std::uint32_t));  // count, groups x
                     s.rec->barrier("kd_select filled the dart slots -> kd_throw reads them");
                     if (w.params.iq.x == 1u) s.dispatchRange(*s.thrOneTry, push, T * K, s.listLocal);
                     else s.dispatchRange(*s.thr, push, T * K, s.treeLocal);
-                    s.rec->barrier("kd_throw wrote dart positions and flags -> kd_trace reads them");
-                    s.dispatchTrace(T * K);
+                    s.rec->barrier("kd_throw wrote dart positions and flags -> kd_trace(_list) reads them");
+                    if (listed) {
+                        s.dispatchRange(*s.traceList, push, T * K, s.listLocal);
+                        s.rec->barrier("kd_trace_list wrote the dart list and its groups -> kd_trace reads them");
+                        s.dispatchListedTrace();
+                    } else {
+                        s.dispatchTrace(T * K);
+                    }
                     s.rec->barrier("kd_trace wrote dart values -> kd_insert reads them");
                     for (std::uint32_t k = 0; k < K; k += insertChunk(w.params)) {
                         const std::uint32_t n = std::min(insertChunk(w.params), K - k);

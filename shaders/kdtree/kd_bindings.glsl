@@ -14,7 +14,11 @@
 #include "kdtree_abi.h"
 
 layout(std430, set = 0, binding = KD_B_SPOS) buffer KdSpos { float spos[]; };
+#ifdef KD_DART_LIST  // kd_trace_list, kd_trace: the dart list where the others have sval (kdtree_abi.h)
+layout(std430, set = 0, binding = KD_B_DLIST) buffer KdDlist { uint dlist[]; };
+#else
 layout(std430, set = 0, binding = KD_B_SVAL) buffer KdSval { float sval[]; };
+#endif
 layout(std430, set = 0, binding = KD_B_SAUX) buffer KdSaux { float saux[]; };
 layout(std430, set = 0, binding = KD_B_SFLAG) buffer KdSflag { uint sflag[]; };
 layout(std430, set = 0, binding = KD_B_SNEXT) buffer KdSnext { uint snext[]; };

@@ -195,6 +195,25 @@ KDAR_STATIC_ASSERT(sizeof(KdPush) == 128, "KdPush must match std430 and fit 128 
 // the screen velocity is not computed (0: kd_wave.h's dartsReadMotion).
 #define KD_TRACE_RAW 1u
 #define KD_TRACE_NO_MOTION 2u
+#define KD_TRACE_LISTED 4u  // the invocations are the dart list's entries (below), not every slot
+
+// The dart list (Vulkan only, host/vk_kdtree/): each round, kd_trace_list
+// appends the index of every valid dart slot, and kd_trace runs one
+// invocation per entry through vkCmdDispatchIndirect, instead of one per slot
+// with the invalid ones returning. llvmpipe runs a returned invocation's code
+// all the same (masked), and about half the slots of a round are empty (trees
+// that select fewer darts than K, or none). Which invocation traces which
+// slot does not change any slot's value, so the order of the appends (atomic,
+// unordered) leaves every bit as it is. Words: count, then the indirect
+// dispatch's groups (x, y = 1, z = 1; x grows by one per KD_TRACE_LOCAL
+// entries), the entries appended over the whole render, then the entries
+// from word KD_DLIST_HEAD. kd_trace_list and kd_trace read no sample values:
+// the list takes the binding of sval.
+#define KD_DLIST_COUNT 0u
+#define KD_DLIST_GROUPS 1u
+#define KD_DLIST_TOTAL 4u
+#define KD_DLIST_HEAD 8u
+#define KD_B_DLIST KD_B_SVAL
 // kd_trace.comp's work-group width on every device, for both callers: one
 // width, one pipeline and one compilation of the shading code per device.
 #define KD_TRACE_LOCAL 32u
