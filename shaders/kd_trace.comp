@@ -17,8 +17,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
-#define KD_TRACE_KERNEL  // no Sobol table: the scene buffers take its binding (kdtree_abi.h)
-#define KD_DART_LIST     // the dart list at sval's binding
+#define KD_TRACE_KERNEL  // no Sobol table: the scene buffers take its binding; the dart list sval's (kdtree_abi.h)
 #include "kdtree/kd_bindings.glsl"
 #include "kdtree/kd_loop_probe.glsl"
 #include "tracer/scene_abi.h"

@@ -306,9 +306,9 @@ TEST_F(KdKernels, ManyDartsPerRoundAndSplitsAtEverySample) {
 
 // The rounds trace the dart list (kd_trace_list.comp): one invocation per
 // valid dart, dispatched indirectly, where the slots of a round are five
-// trees x 64 and the trees run out of darts at different rounds. Bit-identical
-// either way; without the list (a round too large for one indirect dispatch:
-// maxGroupsX 1 holds 32 slots) every slot of every round is an invocation.
+// trees x 64 and the trees run out of darts at different rounds. A round
+// larger than one indirect dispatch (maxGroupsX 1: 8 to 32 slots) is listed
+// in segments, one dispatch each: the same darts, the same bits.
 TEST_F(KdKernels, TheTraceRunsOnlyTheValidDarts) {
     kd::KdParams p = baseParams(4, 64, 1);
     auto v = [](uint32_t i) -> std::array<float, 6> { return {float(i % 3), 1.0f, 0.0f, 2.0f, 0.0f, 0.0f}; };
@@ -325,13 +325,13 @@ TEST_F(KdKernels, TheTraceRunsOnlyTheValidDarts) {
     const kd::Wave input = makeWave(p, trees);
     EXPECT_EQ(crosscheck(input, spaceOf(4)), "");
     EXPECT_EQ(lastTrace.listedDarts, darts) << "one trace invocation per dart thrown";
-    EXPECT_EQ(lastTrace.unlistedSlots, 0u);
+    const std::uint64_t rounds = lastTrace.dispatches;
+    EXPECT_GE(rounds, 3u) << "150 darts of a tree at 64 a round";
     VulkanWaveOptions small;
     small.maxGroupsX = 1;
     EXPECT_EQ(crosscheck(input, spaceOf(4), small), "");
-    EXPECT_EQ(lastTrace.listedDarts, 0u);
-    EXPECT_GT(lastTrace.unlistedSlots, 2 * darts) << "every slot of every round, the empty ones too";
-    EXPECT_EQ(lastTrace.unlistedSlots % (5u * 64u), 0u);
+    EXPECT_EQ(lastTrace.listedDarts, darts);
+    EXPECT_GE(lastTrace.dispatches, 10u * rounds) << "320 slots a round in segments of 32 at most";
 }
 
 // Steered stage 2 (steer.h): direct darts in two generations, the second

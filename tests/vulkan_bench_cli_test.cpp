@@ -99,11 +99,17 @@ TEST(VulkanBenchCli, DevicesSideBySideAndBitIdentical) {
             EXPECT_GT(s[side]["samples"].get<double>(), 0.0) << side;
         }
         EXPECT_EQ(s["cpu"]["samples"], s["vulkan"]["samples"]);
-        // Every round records at least a select, a throw, a trace and an insert
-        // dispatch; the p10 of invocations per dispatch is at most its median.
+        // Every round records at least a select, a dart list and an insert
+        // dispatch, and the one-try throw and the trace indirectly over the
+        // list, which holds the stage-2 darts (stage 1's samples are traced
+        // apart); the p10 of invocations per dispatch is at most its median.
         ASSERT_TRUE(s["vulkan"].contains("dispatches")) << s.dump(2);
-        EXPECT_GT(s["vulkan"]["rounds"].get<double>(), 0.0);
-        EXPECT_GE(s["vulkan"]["dispatches"].get<double>(), 4.0 * s["vulkan"]["rounds"].get<double>());
+        const double rounds = s["vulkan"]["rounds"].get<double>();
+        EXPECT_GT(rounds, 0.0);
+        EXPECT_GE(s["vulkan"]["dispatches"].get<double>(), 3.0 * rounds);
+        EXPECT_GE(s["vulkan"]["trace_indirect_dispatches"].get<double>(), rounds);
+        EXPECT_GT(s["vulkan"]["trace_listed_darts"].get<double>(), 0.0);
+        EXPECT_LT(s["vulkan"]["trace_listed_darts"].get<double>(), s["vulkan"]["samples"].get<double>());
         EXPECT_GE(s["vulkan"]["invocations_per_dispatch_median"].get<double>(),
                   s["vulkan"]["invocations_per_dispatch_p10"].get<double>());
         EXPECT_GE(s["vulkan"]["invocations_per_dispatch_p10"].get<double>(), 1.0);
@@ -114,8 +120,8 @@ TEST(VulkanBenchCli, DevicesSideBySideAndBitIdentical) {
 }
 
 // --kernel-times: a timestamp pair around each kernel's dispatches. With the
-// defaults (one try, direct darts) a round runs kd_select, kd_throw_one,
-// kd_trace and kd_insert_direct, and the splat its three kernels; never the
+// defaults (one try, direct darts) a round runs kd_select, kd_trace_list,
+// kd_throw_one, kd_trace and kd_insert_direct, and the splat its three kernels; never the
 // Poisson throw or the splitting insert. The kernels' times are what the stages
 // report, and no stage time is lost (its stage pair is not recorded then).
 TEST(VulkanBenchCli, KernelTimesNameEveryKernelThatRan) {
@@ -129,8 +135,8 @@ TEST(VulkanBenchCli, KernelTimesNameEveryKernelThatRan) {
     ASSERT_TRUE(v.contains("kernel_seconds")) << v.dump(2);
     const nlohmann::json& k = v["kernel_seconds"];
     double kernelsSum = 0.0;
-    for (const char* ran : {"kd_select", "kd_throw_one", "kd_trace", "kd_insert_direct", "kd_splat_samples",
-                            "kd_splat_leaves", "kd_splat_pixels"}) {
+    for (const char* ran : {"kd_select", "kd_trace_list", "kd_throw_one", "kd_trace", "kd_insert_direct",
+                            "kd_splat_samples", "kd_splat_leaves", "kd_splat_pixels"}) {
         ASSERT_TRUE(k.contains(ran)) << ran << "\n" << k.dump(2);
         EXPECT_GT(k[ran].get<double>(), 0.0) << ran;
         EXPECT_TRUE(contains(r.output, std::string(ran) + " ")) << ran << "\n" << r.output;

@@ -206,7 +206,7 @@ SideRun runVulkan(const BenchOptions& o, VulkanRenderDevice& device, const Sampl
     r.invocations.assign(all.begin() + std::ptrdiff_t(dispatchesBefore), all.end());
     const VulkanWaveBackend::TraceCounts traceAfter = backend.traceCounts();
     r.trace.listedDarts = traceAfter.listedDarts - traceBefore.listedDarts;
-    r.trace.unlistedSlots = traceAfter.unlistedSlots - traceBefore.unlistedSlots;
+    r.trace.dispatches = traceAfter.dispatches - traceBefore.dispatches;
     return r;
 }
 
@@ -270,10 +270,11 @@ void printSize(const SizeRun& run) {
         fmt::print("{:<10} per kernel: {}\n", "", kernels);
     }
     const auto [median, p10] = medianAndP10(run.vulkan.invocations);
-    fmt::print("{:<10} {} kd dispatches, invocations per dispatch: median {}, p10 {} (the trace's indirect "
-               "dispatches apart: {} darts from the dart list, {} slots without)\n",
-               "", run.vulkan.invocations.size(), median, p10, run.vulkan.trace.listedDarts,
-               run.vulkan.trace.unlistedSlots);
+    const VulkanWaveBackend::TraceCounts& tc = run.vulkan.trace;
+    fmt::print("{:<10} {} kd dispatches, invocations per dispatch: median {}, p10 {}; and {} indirect "
+               "trace dispatches (a one-try throw's as many) over {} listed darts, mean {:.0f}\n",
+               "", run.vulkan.invocations.size(), median, p10, tc.dispatches, tc.listedDarts,
+               tc.dispatches ? double(tc.listedDarts) / double(tc.dispatches) : 0.0);
     fmt::print("{:<10} {:.0f} samples, image: {}\n", "", run.cpu.result.stats.get("samples"),
                run.identical ? "bit-identical (" + run.imageNote + ")" : "DIFFERENT: " + run.imageNote);
     std::fflush(stdout);
@@ -298,7 +299,7 @@ nlohmann::json sideJson(const SideRun& r) {
         j["invocations_per_dispatch_median"] = median;
         j["invocations_per_dispatch_p10"] = p10;
         j["trace_listed_darts"] = r.trace.listedDarts;
-        j["trace_unlisted_slots"] = r.trace.unlistedSlots;
+        j["trace_indirect_dispatches"] = r.trace.dispatches;
     }
     return j;
 }

@@ -84,12 +84,12 @@ struct VulkanWaveBackend::State {
     kd::KdTracePush tracePush{};
     std::optional<vk::Kernel> select, thr, thrOneTry, trace, traceList, insert, insertDirect, genError, genPlan, noise,
         splatSamples, splatLeaves, splatPixels;
-    // The dart list (kdtree_abi.h KD_DLIST_*): kd_trace_list's output, kd_trace's
-    // entries and indirect group count. Grown to a wave's slots; the darts it
-    // listed before a regrowth are kept in listedBefore.
+    // The dart list (kdtree_abi.h KD_DLIST_*): kd_trace_list's output, the
+    // entries and indirect group counts of kd_throw_one and kd_trace. Grown to a
+    // round's segment; the darts it listed before a regrowth are kept in listedBefore.
     std::optional<vk::Buffer> dartList;
     std::uint64_t listedBefore = 0;
-    std::uint64_t tracedSlots = 0;  // invocations of the trace dispatches that were not listed
+    std::uint64_t listedTraces = 0;  // indirect trace dispatches recorded
     std::uint32_t treeLocal = 32, listLocal = 64, traceLocal = 32;  // work-group widths (see the constructor)
     std::optional<vk::Recorder> rec;
     std::optional<vk::Timer> timer;
@@ -103,19 +103,35 @@ struct VulkanWaveBackend::State {
     State(vk::VulkanContext& c, const GpuScene& g, std::uint64_t limit)
         : ctx(&c), bindingLimit(limit), scene(c, g, limit), wave(c) {}
 
-    // count invocations of `kernel` from index 0, split so that no dispatch
+    // count invocations of `kernel` from index `from`, split so that no dispatch
     // exceeds the group-count limit (run.y = first index of the part).
-    void dispatchRange(vk::Kernel& kernel, kd::KdPush push, std::uint32_t count, std::uint32_t local) {
+    void dispatchRange(vk::Kernel& kernel, kd::KdPush push, std::uint32_t count, std::uint32_t local,
+                       std::uint64_t from = 0) {
         beginKernel(kernel);
         const std::uint64_t perDispatch = std::uint64_t(maxGroups) * local;
         for (std::uint64_t first = 0; first < count; first += perDispatch) {
             const std::uint32_t n = std::uint32_t(std::min<std::uint64_t>(perDispatch, count - first));
             push.run.x = n;
-            push.run.y = std::uint32_t(first);
+            push.run.y = std::uint32_t(from + first);
             rec->dispatch(kernel, &push, sizeof push, (n + local - 1) / local);
             invocations.push_back(n);
         }
         endKernel(kernel);
+    }
+    // kd_throw_one over the list's entries (kd_trace_list after kd_select).
+    void dispatchListedThrow(kd::KdPush push) {
+        beginKernel(*thrOneTry);
+        push.run = kd::uvec4(0u, 0u, push.run.z, KD_LISTED);
+        rec->dispatchIndirect(*thrOneTry, &push, sizeof push, *dartList, KD_DLIST_LIST_GROUPS * sizeof(std::uint32_t));
+        endKernel(*thrOneTry);
+    }
+    // The list of slots first .. first+n-1 (emptied first): kd_trace_list.
+    void dispatchList(kd::KdPush push, std::uint64_t first, std::uint32_t n) {
+        rec->fill(*dartList, 0u, 0, 2 * sizeof(std::uint32_t));  // the count, kd_trace's groups x
+        rec->fill(*dartList, 0u, KD_DLIST_LIST_GROUPS * sizeof(std::uint32_t), sizeof(std::uint32_t));
+        rec->barrier("the dart list emptied -> kd_trace_list appends to it");
+        push.run.w = listLocal;  // kd_throw_one's width: kd_trace_list counts its groups too
+        dispatchRange(*traceList, push, n, listLocal, first);
     }
     // The list's entries only, as many groups as kd_trace_list counted.
     void dispatchListedTrace() {
@@ -125,39 +141,35 @@ struct VulkanWaveBackend::State {
         p.run.y = 0;
         p.run.w |= KD_TRACE_LISTED;
         rec->dispatchIndirect(*trace, &p, sizeof p, *dartList, KD_DLIST_GROUPS * sizeof(std::uint32_t));
+        ++listedTraces;
         endKernel(*trace);
     }
-    // A list big enough for `slots` entries, bound where kd_trace_list and
-    // kd_trace read it (after the wave's binding of sval there).
+    // A list big enough for `slots` entries, bound where the kernels read it.
     void prepareDartList(std::uint64_t slots) {
         const std::uint64_t bytes = (KD_DLIST_HEAD + slots) * sizeof(std::uint32_t);
-        if (!dartList || dartList->size() < bytes) {
-            listedBefore += listedSoFar();
-            dartList.emplace(*ctx, bytes, "kd dart list");
-            const std::uint32_t init[KD_DLIST_HEAD] = {0u, 0u, 1u, 1u, 0u, 0u, 0u, 0u};  // groups y = z = 1
-            dartList->upload(init, sizeof init);
-        }
-        trace->bind(KD_B_DLIST, *dartList);
-        traceList->bind(KD_B_DLIST, *dartList);
+        if (dartList && dartList->size() >= bytes) return;
+        listedBefore += listedSoFar();
+        dartList.emplace(*ctx, bytes, "kd dart list");
+        // The groups' y = z = 1 (VkDispatchIndirectCommand); the rest 0.
+        const std::uint32_t init[KD_DLIST_HEAD] = {0u, 0u, 1u, 1u, 0u, 1u, 1u, 0u};
+        dartList->upload(init, sizeof init);
+        bindDartList();
+    }
+    // KD_B_DLIST of every kd kernel; sval's binding of kd_trace, which the
+    // wave's binding (load) takes back, so this follows it.
+    void bindDartList() {
+        for (vk::Kernel* k : kdKernels()) k->bind(KD_B_DLIST, *dartList);
+        trace->bind(KD_B_TRACE_DLIST, *dartList);
+    }
+    std::vector<vk::Kernel*> kdKernels() {  // all but kd_trace
+        return {&*select, &*thr,      &*thrOneTry, &*traceList,    &*insert,      &*insertDirect, &*genError,
+                &*genPlan, &*noise, &*splatSamples, &*splatLeaves, &*splatPixels};
     }
     std::uint64_t listedSoFar() const {
         if (!dartList) return 0;
         std::uint32_t total = 0;
         dartList->download(&total, sizeof total, KD_DLIST_TOTAL * sizeof(std::uint32_t));
         return total;
-    }
-    void dispatchTrace(std::uint32_t slots) {
-        tracedSlots += slots;
-        beginKernel(*trace);
-        const std::uint64_t perDispatch = std::uint64_t(maxGroups) * traceLocal;
-        for (std::uint64_t first = 0; first < slots; first += perDispatch) {
-            kd::KdTracePush p = tracePush;
-            p.run.x = std::uint32_t(std::min<std::uint64_t>(perDispatch, slots - first));
-            p.run.y = std::uint32_t(first);
-            rec->dispatch(*trace, &p, sizeof p, (p.run.x + traceLocal - 1) / traceLocal);
-            invocations.push_back(p.run.x);
-        }
-        endKernel(*trace);
     }
 
     // A stage's device time: one timestamp pair around it, or (timeEachKernel)
@@ -224,10 +236,11 @@ struct VulkanWaveBackend::State {
     }
 
     void load(kd::Wave& w) {
-        if (wave.load(w))
-            for (vk::Kernel* k : {&*select, &*thr, &*thrOneTry, &*trace, &*traceList, &*insert, &*insertDirect, &*genError,
-                                  &*genPlan, &*noise, &*splatSamples, &*splatLeaves, &*splatPixels})
-                wave.bind(*k);
+        if (wave.load(w)) {
+            for (vk::Kernel* k : kdKernels()) wave.bind(*k);
+            wave.bind(*trace);
+            bindDartList();
+        }
         resident = &w;
     }
     // Whether a generation pass of wave w must run on the host: on lavapipe
@@ -313,9 +326,8 @@ VulkanWaveBackend::VulkanWaveBackend(vk::VulkanContext& ctx, const GpuScene& sce
     s.scene.bind(*s.trace, KD_B_SCENE);
     s.sobol.emplace(ctx, KD_SOBOL_TABLE_WORDS * sizeof(std::uint32_t), "kd Sobol directions");
     s.sobol->upload(kd::sobolDirections(), KD_SOBOL_TABLE_WORDS * sizeof(std::uint32_t));
-    for (vk::Kernel* k : {&*s.select, &*s.thr, &*s.thrOneTry, &*s.traceList, &*s.insert, &*s.insertDirect, &*s.genError,
-                          &*s.genPlan, &*s.noise, &*s.splatSamples, &*s.splatLeaves, &*s.splatPixels})
-        k->bind(KD_B_SOBOL, *s.sobol);
+    for (vk::Kernel* k : s.kdKernels()) k->bind(KD_B_SOBOL, *s.sobol);
+    s.prepareDartList(0);
     s.rec.emplace(ctx, "kd waves");
     s.timer.emplace(ctx, s.timerPairs());
 }
@@ -326,7 +338,7 @@ std::string VulkanWaveBackend::name() const { return s_->ctx->info().name; }
 std::uint64_t VulkanWaveBackend::maxBufferBytes() const { return s_->bindingLimit; }
 const std::vector<std::uint32_t>& VulkanWaveBackend::dispatchInvocations() const { return s_->invocations; }
 VulkanWaveBackend::TraceCounts VulkanWaveBackend::traceCounts() const {
-    return {s_->listedBefore + s_->listedSoFar(), s_->tracedSlots};
+    return {s_->listedBefore + s_->listedSoFar(), s_->listedTraces};
 }
 void VulkanWaveBackend::setSyncEveryStage(bool on) { s_->options.syncEveryStage = on; }
 
@@ -355,17 +367,24 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
     s.requireResident(w);
     return s.guarded([&] {
         const std::uint32_t T = w.treeCount(), K = w.params.ip.w;
+        // The trace, and a one-try throw, run over the dart list of the round's
+        // valid slots (kd_trace_list; a one-try throw keeps every selected dart,
+        // so its list is made after kd_select and serves the trace too), in
+        // segments of as many slots as one indirect dispatch of each can hold.
+        const bool oneTry = w.params.iq.x == 1u;
+        const std::uint64_t slots = std::uint64_t(T) * K;
+        const std::uint64_t segment =
+            std::uint64_t(s.maxGroups) * std::min(s.traceLocal, oneTry ? s.listLocal : s.traceLocal);
+        const std::uint32_t segments = std::uint32_t((slots + segment - 1) / segment);
+        s.prepareDartList(std::min(slots, segment));
+        const std::uint32_t perRound =
+            (oneTry ? 1u : 2u) + segments * (oneTry ? 3u : 2u) + (K + insertChunk(w.params) - 1) / insertChunk(w.params);
         const std::uint32_t perSubmit =
-            std::max(1u, std::min(s.options.maxRoundsPerSubmit,
-                                  kDispatchesPerSubmit / (4u + (K + insertChunk(w.params) - 1) / insertChunk(w.params))));
+            std::max(1u, std::min(s.options.maxRoundsPerSubmit, kDispatchesPerSubmit / perRound));
         const kd::KdPush push = s.pushFor(w);
         const bool direct = directDarts(w.params);
         s.tracePush.run.z = K;  // kd_trace maps slot → tree for its loop-limit probe
         s.tracePush.run.w = kd::dartsReadMotion(w.params) ? 0u : KD_TRACE_NO_MOTION;  // as kd_rounds.cpp
-        // The trace runs over the dart list when one indirect dispatch holds
-        // all slots (else over every slot, split as any dispatch).
-        const bool listed = std::uint64_t(T) * K <= std::uint64_t(s.maxGroups) * s.traceLocal;
-        if (listed) s.prepareDartList(std::uint64_t(T) * K);
         for (;;) {  // generations (generation.h): rounds until none throws, then the pass
             for (;;) {
                 // As many rounds as the largest tree still needs at least (from the
@@ -374,19 +393,21 @@ kd::RoundStats VulkanWaveBackend::rounds(kd::Wave& w) {
                 s.beginStage("rounds");
                 for (std::uint32_t r = 0; r < batch; ++r) {
                     s.dispatchRange(*s.select, push, T, s.treeLocal);
-                    if (listed) s.rec->fill(*s.dartList, 0u, 0, 2 * sizeof(std::uint32_t));  // count, groups x
-                    s.rec->barrier("kd_select filled the dart slots -> kd_throw reads them");
-                    if (w.params.iq.x == 1u) s.dispatchRange(*s.thrOneTry, push, T * K, s.listLocal);
-                    else s.dispatchRange(*s.thr, push, T * K, s.treeLocal);
-                    s.rec->barrier("kd_throw wrote dart positions and flags -> kd_trace(_list) reads them");
-                    if (listed) {
-                        s.dispatchRange(*s.traceList, push, T * K, s.listLocal);
-                        s.rec->barrier("kd_trace_list wrote the dart list and its groups -> kd_trace reads them");
-                        s.dispatchListedTrace();
-                    } else {
-                        s.dispatchTrace(T * K);
+                    s.rec->barrier("kd_select filled the dart slots -> kd_throw(_one) and kd_trace_list read them");
+                    if (!oneTry) {
+                        s.dispatchRange(*s.thr, push, T * K, s.treeLocal);
+                        s.rec->barrier("kd_throw wrote dart positions and flags -> kd_trace_list reads them");
                     }
-                    s.rec->barrier("kd_trace wrote dart values -> kd_insert reads them");
+                    for (std::uint64_t first = 0; first < slots; first += segment) {
+                        s.dispatchList(push, first, std::uint32_t(std::min(segment, slots - first)));
+                        s.rec->barrier("kd_trace_list wrote the dart list and its groups -> the listed kernels read them");
+                        if (oneTry) {
+                            s.dispatchListedThrow(push);
+                            s.rec->barrier("kd_throw_one wrote dart positions -> kd_trace reads them");
+                        }
+                        s.dispatchListedTrace();
+                        s.rec->barrier("kd_trace read the list and wrote dart values -> the next segment, kd_insert");
+                    }
                     for (std::uint32_t k = 0; k < K; k += insertChunk(w.params)) {
                         const std::uint32_t n = std::min(insertChunk(w.params), K - k);
                         kd::KdPush pk = push;

@@ -60,12 +60,12 @@ public:
     // Invocations of every kd dispatch recorded so far, in order (kdar bench
     // --devices: how full a dispatch keeps a GPU).
     const std::vector<std::uint32_t>& dispatchInvocations() const;
-    // The trace's invocations so far: darts run from the dart list (the valid
-    // slots only, dispatched indirectly: not in dispatchInvocations) and slots
-    // of rounds too large for one indirect dispatch (every slot).
+    // The rounds' trace so far: the darts it ran from the dart list (the valid
+    // slots only) and its indirect dispatches (one per round and segment;
+    // not in dispatchInvocations, whose counts the host knows).
     struct TraceCounts {
         std::uint64_t listedDarts = 0;
-        std::uint64_t unlistedSlots = 0;
+        std::uint64_t dispatches = 0;
     };
     TraceCounts traceCounts() const;
 

@@ -14,8 +14,8 @@
 #include "kdtree_abi.h"
 
 layout(std430, set = 0, binding = KD_B_SPOS) buffer KdSpos { float spos[]; };
-#ifdef KD_DART_LIST  // kd_trace_list, kd_trace: the dart list where the others have sval (kdtree_abi.h)
-layout(std430, set = 0, binding = KD_B_DLIST) buffer KdDlist { uint dlist[]; };
+#ifdef KD_TRACE_KERNEL  // kd_trace: the dart list where the others have sval (kdtree_abi.h)
+layout(std430, set = 0, binding = KD_B_TRACE_DLIST) buffer KdDlist { uint dlist[]; };
 #else
 layout(std430, set = 0, binding = KD_B_SVAL) buffer KdSval { float sval[]; };
 #endif
@@ -41,4 +41,5 @@ layout(std430, set = 0, binding = KD_B_SSPP) buffer KdSspp { uint sspp[]; };
 layout(std430, set = 0, binding = KD_B_NPLAN) buffer KdNplan { uint nplan[]; };
 #ifndef KD_TRACE_KERNEL  // kd_trace has its scene there (kdtree_abi.h)
 layout(std430, set = 0, binding = KD_B_SOBOL) readonly buffer KdSobol { uint ksobol[]; };
+layout(std430, set = 0, binding = KD_B_DLIST) buffer KdDlist { uint dlist[]; };
 #endif

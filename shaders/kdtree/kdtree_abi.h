@@ -174,7 +174,8 @@ KDAR_STATIC_ASSERT(sizeof(KdParams) == 112, "KdParams must match std430");
 // kd_trace has the 10 scene buffers from binding 22 on instead.
 #define KD_B_SOBOL 22
 #define KD_SOBOL_TABLE_WORDS 224u
-#define KD_KERNEL_BINDINGS 23
+#define KD_B_DLIST 23  // the dart list (below)
+#define KD_KERNEL_BINDINGS 24
 #define KD_B_SCENE 22
 #define KD_TRACE_BINDINGS 32 // lavapipe's maxPerStageDescriptorStorageBuffers: no room for another
 
@@ -198,22 +199,26 @@ KDAR_STATIC_ASSERT(sizeof(KdPush) == 128, "KdPush must match std430 and fit 128 
 #define KD_TRACE_LISTED 4u  // the invocations are the dart list's entries (below), not every slot
 
 // The dart list (Vulkan only, host/vk_kdtree/): each round, kd_trace_list
-// appends the index of every valid dart slot, and kd_trace runs one
-// invocation per entry through vkCmdDispatchIndirect, instead of one per slot
-// with the invalid ones returning. llvmpipe runs a returned invocation's code
-// all the same (masked), and about half the slots of a round are empty (trees
-// that select fewer darts than K, or none). Which invocation traces which
-// slot does not change any slot's value, so the order of the appends (atomic,
-// unordered) leaves every bit as it is. Words: count, then the indirect
-// dispatch's groups (x, y = 1, z = 1; x grows by one per KD_TRACE_LOCAL
-// entries), the entries appended over the whole render, then the entries
-// from word KD_DLIST_HEAD. kd_trace_list and kd_trace read no sample values:
-// the list takes the binding of sval.
+// appends the index of every valid dart slot, and kd_trace (and, with one
+// try, kd_throw_one) runs one invocation per entry through
+// vkCmdDispatchIndirect, instead of one per slot with the invalid ones
+// returning. llvmpipe runs a returned invocation's code all the same
+// (masked), and about half the slots of a round are empty (trees that select
+// fewer darts than K, or none). Which invocation handles which slot does not
+// change any slot's value, so the order of the appends (atomic, unordered)
+// leaves every bit as it is. Words: the count; kd_trace's groups (x, y = 1,
+// z = 1; x grows by one per KD_TRACE_LOCAL entries); the list kernels' groups
+// (x grows by one per kd_trace_list's run.w entries: kd_throw_one's width);
+// the entries appended over the whole render; the entries from word
+// KD_DLIST_HEAD. Every kd kernel has it at KD_B_DLIST; kd_trace, whose 32
+// bindings are full, reads no sample values and has it at sval's binding.
 #define KD_DLIST_COUNT 0u
 #define KD_DLIST_GROUPS 1u
-#define KD_DLIST_TOTAL 4u
+#define KD_DLIST_LIST_GROUPS 4u
+#define KD_DLIST_TOTAL 7u
 #define KD_DLIST_HEAD 8u
-#define KD_B_DLIST KD_B_SVAL
+#define KD_B_TRACE_DLIST KD_B_SVAL
+#define KD_LISTED 1u  // KdPush run.w of kd_throw_one: invocation i throws the list's entry i
 // kd_trace.comp's work-group width on every device, for both callers: one
 // width, one pipeline and one compilation of the shading code per device.
 #define KD_TRACE_LOCAL 32u
