@@ -233,6 +233,34 @@ TEST(CliBench, SamplersReportsTheKdTreesOwnCostNextToRandom) {
     EXPECT_NE(none.output.find("--samplers"), std::string::npos) << none.output;
 }
 
+// bench --devices and --samplers take the kd-tree's parameters as render does
+// (job_options.h addKdTreeOptions): --no-steer --generations 3 runs three
+// generations where the default runs two (the table's last column), and the
+// header names what was given. --grid has --param for them and refuses them.
+TEST(CliBench, SamplersTakeTheKdTreesParametersAsRenderDoes) {
+    const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt";
+    auto generations = [](const std::string& out) {
+        std::istringstream in(out.substr(out.find("\n16x12")));
+        std::string token, last;
+        std::string line;
+        std::getline(in, line);  // the empty rest of the header line
+        std::getline(in, line);
+        std::istringstream row(line);
+        while (row >> token) last = token;
+        return last;
+    };
+    CliRun plain = cli("bench --samplers " + scene + " --sizes 16x12 --spp 8 --no-warmup");
+    ASSERT_EQ(plain.exitCode, 0) << plain.output;
+    EXPECT_EQ(generations(plain.output), "2") << plain.output;
+    CliRun three = cli("bench --samplers " + scene + " --sizes 16x12 --spp 8 --no-warmup --no-steer --generations 3");
+    ASSERT_EQ(three.exitCode, 0) << three.output;
+    EXPECT_EQ(generations(three.output), "3") << three.output;
+    EXPECT_NE(three.output.find("kd-tree --generations 3 --no-steer"), std::string::npos) << three.output;
+    CliRun grid = cli("bench --grid --u0 4");
+    EXPECT_EQ(grid.exitCode, 1) << grid.output;
+    EXPECT_NE(grid.output.find("--param NAME=V1,V2"), std::string::npos) << grid.output;
+}
+
 TEST(CliOutputs, NoOutputMayReplaceTheSceneOrAnotherOutput) {
     kdar::test::TempDir dir("kdar-outputs");
     const std::string scene = std::string(KDAR_SOURCE_DIR) + "/scenes/pinhole_static.pbrt";

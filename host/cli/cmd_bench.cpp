@@ -80,7 +80,23 @@ struct BenchOptions {
     std::string json;
     bool warmup = true;
     bool kernelTimes = false;  // --kernel-times: a timestamp pair around every kd kernel's dispatches
+    // --devices, --samplers: the kd-tree's parameters, as `kdar render` takes
+    // them (job_options.h addKdTreeOptions); kdOptions tells which were given.
+    SamplerSettings kd;
+    std::vector<CLI::Option*> kdOptions;
 };
+
+// The kd-tree options given on the command line, as typed ("--u0 16 --darts 64").
+std::string givenKdOptions(const BenchOptions& o) {
+    std::string s;
+    for (const CLI::Option* opt : o.kdOptions) {
+        if (opt->count() == 0) continue;
+        s += (s.empty() ? "" : " ") + opt->get_name();
+        if (opt->get_expected_min() > 0)  // a flag has no value to show
+            for (const std::string& v : opt->results()) s += " " + v;
+    }
+    return s;
+}
 
 struct Size {
     int width = 0, height = 0;
@@ -159,6 +175,7 @@ std::unique_ptr<VulkanRenderDevice> openDevice(const BenchOptions& o, const Scen
 
 SamplerSettings settingsFor(const BenchOptions& o, const Scene& scene, Size size) {
     RenderJob job;
+    job.settings = o.kd;
     job.width = size.width;
     job.height = size.height;
     if (o.spp > 0) job.spp = o.spp;
@@ -348,7 +365,9 @@ SamplerRun runSamplers(const BenchOptions& o, const Scene& scene, const RenderSp
 
 int runSamplerBench(const BenchOptions& o, const std::vector<Size>& sizes, const std::string& scenePath,
                     const Scene& scene, const RenderSpace& space, int threads) {
-    fmt::print("kdar bench --samplers: {}, D = {}, {} CPU threads, Embree tracer\n", scenePath, space.D(), threads);
+    const std::string kd = givenKdOptions(o);
+    fmt::print("kdar bench --samplers: {}, D = {}, {} CPU threads, Embree tracer{}\n", scenePath, space.D(), threads,
+               kd.empty() ? "" : ", kd-tree " + kd);
     fmt::print("{:<10} {:>5} {:>9} {:>9} {:>8} {:>13} {:>13} {:>11} {:>11}\n", "size", "spp", "random s", "kdtree s",
                "kd/rnd", "random us/smp", "sampler us/s", "B/sample", "generations");
     nlohmann::json rows = nlohmann::json::array();
@@ -400,6 +419,10 @@ int runBench(BenchOptions& o) {
                                 "x spp x parameters against a reference, as CSV) or --ranks (one render over 1, 2, ... "
                                 "MPI ranks)",
                                 modes > 1 ? "choose one mode" : "say what to benchmark"));
+    if ((o.ranks || o.grid) && !givenKdOptions(o).empty())
+        throw Error(fmt::format("bench: {} takes the kd-tree's parameters from {}, not {}", o.grid ? "--grid" : "--ranks",
+                                o.grid ? "--param NAME=V1,V2 (omega rho u0 ...)" : "the render defaults",
+                                givenKdOptions(o)));
     if (o.ranks)
         return runRanks(o.ranksOptions, o.scene.empty() ? defaultScenePath() : o.scene, o.sizes, o.spp, o.seed, o.json);
     if (o.grid) {
@@ -427,8 +450,9 @@ int runBench(BenchOptions& o) {
         std::unique_ptr<VulkanRenderDevice> device = openDevice(o, scene, space, run.settings);
         if (i == 0) {
             vulkanName = device->context().info().name;
-            fmt::print("kdar bench --devices: {}, kd-tree sampler, {} spp, seed {}, D = {}, {} CPU threads\n",
-                       scenePath, run.settings.spp, run.settings.seed, space.D(), threads);
+            const std::string kd = givenKdOptions(o);
+            fmt::print("kdar bench --devices: {}, kd-tree sampler, {} spp, seed {}, D = {}, {} CPU threads{}\n",
+                       scenePath, run.settings.spp, run.settings.seed, space.D(), threads, kd.empty() ? "" : ", " + kd);
             fmt::print("cpu: C++ reference, shared tracer; {}: {}\n",
                        device->context().info().isLavapipe() ? "lavapipe" : "gpu", vulkanName);
             fmt::print("{}\n\n{}\n", o.warmup ? "untimed 1-spp warm-up per size and device (pipeline JIT not counted)"
@@ -449,6 +473,7 @@ int runBench(BenchOptions& o) {
         j["scene"] = scenePath;
         j["sampler"] = "kdtree";
         j["seed"] = o.seed;
+        j["kd_options"] = givenKdOptions(o);
         j["threads"] = threads;
         j["warmup"] = o.warmup;
         j["cpu_device"] = "cpu (C++ reference, shared tracer)";
@@ -489,6 +514,7 @@ Runner addBenchCommand(CLI::App& app) {
     cmd->add_flag("--warmup,!--no-warmup", o->warmup, "untimed 1-spp render before each timed one (default on)");
     cmd->add_flag("--kernel-times", o->kernelTimes,
                   "--devices: GPU time of each kd kernel (a timestamp pair around each kernel's dispatches)");
+    o->kdOptions = addKdTreeOptions(*cmd, o->kd);  // --devices, --samplers: as `kdar render` takes them
     return [o] { return runBench(*o); };
 }
 

@@ -30,6 +30,57 @@ std::pair<int, int> parseResolution(const std::string& text, const std::string& 
     return {int(w), int(h)};
 }
 
+std::vector<CLI::Option*> addKdTreeOptions(CLI::App& cmd, SamplerSettings& s) {
+    std::vector<CLI::Option*> opts;
+    opts.push_back(cmd.add_option("--omega", s.omega, "ω of Eq. 1: more, smaller subspaces")->check(CLI::Range(0.0, 1.0)));
+    opts.push_back(cmd.add_option("--rho", s.rho, "Poisson radius factor ρ")->check(CLI::Range(0.5, 0.75)));
+    opts.push_back(cmd.add_option("--u0", s.u0, "max samples per stage-1 leaf (UΩ)")->check(CLI::Range(2, 1 << 20)));
+    opts.push_back(cmd.add_option("--u2", s.u2, "max samples per stage-2 leaf (UΩ₂)")->check(CLI::Range(1, 16)));
+    opts.push_back(cmd.add_option("--darts", s.darts,
+                   "darts per subspace per round (K; 0 = chosen by the plan; with one try K does not change the image)")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str());
+    // Sizes as people write them: 512MiB, 8m (k, m, g = 1000^n; ki, mi, gi = 1024^n).
+    opts.push_back(cmd.add_option("--mem", s.memBytes,
+                   "memory budget for sample storage, bytes or a size (64KiB .. 1TiB: 512MiB, 2GB, 8m)")
+        ->transform(CLI::AsSizeValue(true))
+        // (CLI11 runs an option's transforms last-added first: this sees the text before AsSizeValue,
+        // which would wrap a negative number round to 2^64 - n)
+        ->transform(CLI::Validator(
+            [](std::string& v) { return v.find('-') == std::string::npos ? std::string() : "a size must not be negative"; },
+            "", "non-negative size"))
+        ->check(CLI::Range(std::size_t(1) << 16, std::size_t(1) << 40)));
+    opts.push_back(cmd.add_option("--waves", s.waveSubspaces, "at most N subspaces per stage-2 wave (0 = from --mem)")
+        ->check(CLI::Range(0, 1 << 30)));
+    opts.push_back(cmd.add_option("--knn", s.knn, "noise removal group size: 0 = off (the default), 2..16")
+        ->check(CLI::IsMember({0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}))
+        ->capture_default_str());
+    opts.push_back(cmd.add_option("--tries", s.dartTries,
+                   "Poisson tries per dart (1 = the stratum's scrambled Sobol points: no radius, --rho unused)")
+        ->check(CLI::Range(1, 4096))
+        ->capture_default_str());
+    opts.push_back(cmd.add_option("--generations", s.generations,
+                   "stage-2 dart generations G (1..8); G > 1: unsteered generations, as with --no-steer")
+        ->check(CLI::Range(1, 8))
+        ->capture_default_str());
+    opts.push_back(cmd.add_option("--adaptivity", s.adaptivity,
+                   "share of each generation's darts placed by error, the rest by volume (0..1)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str());
+    opts.push_back(cmd.add_flag("--no-steer{false}", s.steer,
+                 "stage 2 in one generation planned from stage 1 alone, not two with the second steered by each "
+                 "pixel's neighbours (docs/sampler.md, \"Steering\")"));
+    opts.push_back(cmd.add_option("--outlier-tau", s.outlierTau, "noise removal threshold τ")->check(cli::aboveZero()));
+    opts.push_back(cmd.add_option("--image-scale", s.imageScale, "scale s of the image dims: 0 = by scene, else 1/1024..1024")
+        ->check([](const std::string& v) -> std::string {
+            const float scale = std::strtof(v.c_str(), nullptr);
+            if (scale == 0.0f || (scale >= kMinImageScale && scale <= kMaxImageScale)) return "";
+            return v + " must be 0 (chosen by the scene) or in [1/1024, 1024]";
+        }));
+    opts.push_back(cmd.add_flag("--validate", s.validate, "check kd-tree invariants between stages"));
+    return opts;
+}
+
 void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
     cmd.add_option("scene", o.scene, "pbrt-v4 scene file (default: scenes/default.pbrt)");
     cmd.add_option("--res", o.resolution, "resolution WIDTHxHEIGHT, overrides the scene");
@@ -56,55 +107,10 @@ void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler) {
                        "seconds the render should take: spp is chosen from a pilot (instead of --spp)")
             ->check(CLI::Range(1e-3, 1e7));
     cmd.add_flag("--strict", o.strict, "approximated scene features and non-finite radiance samples are errors");
-    cmd.add_option("--omega", o.settings.omega, "ω of Eq. 1: more, smaller subspaces")->check(CLI::Range(0.0, 1.0));
-    cmd.add_option("--rho", o.settings.rho, "Poisson radius factor ρ")->check(CLI::Range(0.5, 0.75));
-    cmd.add_option("--u0", o.settings.u0, "max samples per stage-1 leaf (UΩ)")->check(CLI::Range(2, 1 << 20));
-    cmd.add_option("--u2", o.settings.u2, "max samples per stage-2 leaf (UΩ₂)")->check(CLI::Range(1, 16));
-    cmd.add_option("--darts", o.settings.darts,
-                   "darts per subspace per round (K; 0 = chosen by the plan; with one try K does not change the image)")
-        ->check(CLI::Range(0, 1024))
-        ->capture_default_str();
-    // Sizes as people write them: 512MiB, 8m (k, m, g = 1000^n; ki, mi, gi = 1024^n).
-    cmd.add_option("--mem", o.settings.memBytes,
-                   "memory budget for sample storage, bytes or a size (64KiB .. 1TiB: 512MiB, 2GB, 8m)")
-        ->transform(CLI::AsSizeValue(true))
-        // (CLI11 runs an option's transforms last-added first: this sees the text before AsSizeValue,
-        // which would wrap a negative number round to 2^64 - n)
-        ->transform(CLI::Validator(
-            [](std::string& v) { return v.find('-') == std::string::npos ? std::string() : "a size must not be negative"; },
-            "", "non-negative size"))
-        ->check(CLI::Range(std::size_t(1) << 16, std::size_t(1) << 40));
-    cmd.add_option("--waves", o.settings.waveSubspaces, "at most N subspaces per stage-2 wave (0 = from --mem)")
-        ->check(CLI::Range(0, 1 << 30));
-    cmd.add_option("--knn", o.settings.knn, "noise removal group size: 0 = off (the default), 2..16")
-        ->check(CLI::IsMember({0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16}))
-        ->capture_default_str();
-    cmd.add_option("--tries", o.settings.dartTries,
-                   "Poisson tries per dart (1 = the stratum's scrambled Sobol points: no radius, --rho unused)")
-        ->check(CLI::Range(1, 4096))
-        ->capture_default_str();
-    cmd.add_option("--generations", o.settings.generations,
-                   "stage-2 dart generations G (1..8); G > 1: unsteered generations, as with --no-steer")
-        ->check(CLI::Range(1, 8))
-        ->capture_default_str();
-    cmd.add_option("--adaptivity", o.settings.adaptivity,
-                   "share of each generation's darts placed by error, the rest by volume (0..1)")
-        ->check(CLI::Range(0.0, 1.0))
-        ->capture_default_str();
-    cmd.add_flag("--no-steer{false}", o.settings.steer,
-                 "stage 2 in one generation planned from stage 1 alone, not two with the second steered by each "
-                 "pixel's neighbours (docs/sampler.md, \"Steering\")");
     cmd.add_option("--reconstruct", o.reconstruct, "density (default) | cells (the paper's Eq. 10)")
         ->check(CLI::IsMember({"density", "cells"}));
     cmd.add_flag("--no-border-extension", o.noBorderExtension, "subspaces do not borrow their neighbours' samples");
-    cmd.add_option("--outlier-tau", o.settings.outlierTau, "noise removal threshold τ")->check(cli::aboveZero());
-    cmd.add_option("--image-scale", o.settings.imageScale, "scale s of the image dims: 0 = by scene, else 1/1024..1024")
-        ->check([](const std::string& v) -> std::string {
-            const float s = std::strtof(v.c_str(), nullptr);
-            if (s == 0.0f || (s >= kMinImageScale && s <= kMaxImageScale)) return "";
-            return v + " must be 0 (chosen by the scene) or in [1/1024, 1024]";
-        });
-    cmd.add_flag("--validate", o.settings.validate, "check kd-tree invariants between stages");
+    addKdTreeOptions(cmd, o.settings);
 }
 
 RenderJob makeJob(const JobOptions& o, const CLI::App& cmd) {

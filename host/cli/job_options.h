@@ -5,6 +5,7 @@
 
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -28,6 +29,10 @@ struct JobOptions {
 
 // withSampler: also --sampler kdtree|random (crosscheck checks the kd-tree path only).
 void addJobOptions(CLI::App& cmd, JobOptions& o, bool withSampler);
+// The kd-tree sampler's parameters (--omega ... --validate) into s; part of
+// addJobOptions, and of `kdar bench --devices / --samplers`. Returns the options
+// (a caller can tell which were given).
+std::vector<CLI::Option*> addKdTreeOptions(CLI::App& cmd, SamplerSettings& s);
 // "640x480" → {640, 480}; kdar::Error naming `what` (the option) for a malformed
 // text, a non-positive side, or a size beyond kdar/limits.h.
 std::pair<int, int> parseResolution(const std::string& text, const std::string& what);
