@@ -4,7 +4,7 @@
 // C++ twin on purpose: the CPU reference loops over the slots and skips the
 // invalid ones (kd_rounds.cpp), which is what the list does for the device;
 // it decides which invocation traces a slot, never a value. Tests: every
-// Vulkan crosscheck (bitwise), VulkanKdTree.TheTraceRunsOnlyTheValidDarts
+// Vulkan crosscheck (bitwise), KdKernels.TheTraceRunsOnlyTheValidDarts
 // (tests/kd_kernels_test.cpp).
 // Invocation j = dart slot j (kdRun: the split dispatch's range): a valid slot
 // takes the next entry (atomic: the order is the scheduler's); each
